@@ -1,0 +1,47 @@
+# DenseReward: one build for the SDK, the core, the CLI, the plugins and the tests.
+cmake_minimum_required(VERSION 3.20)
+project(DenseReward VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "build type" FORCE)
+endif()
+
+option(DENSEREWARD_BUILD_TESTS "build the test suite" ON)
+option(DENSEREWARD_SANITIZE "build everything with -fsanitize=address,undefined" OFF)
+
+find_program(DENSEREWARD_CCACHE ccache)
+if(DENSEREWARD_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${DENSEREWARD_CCACHE}")
+endif()
+
+if(DENSEREWARD_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(GNUInstallDirs)
+# Plugins live in <prefix>/lib/densereward/plugins, in the build tree as in an install, so the
+# loader finds them next to the executable (<prefix>/bin/../lib/densereward/plugins) either way.
+set(DENSEREWARD_PLUGIN_SUBDIR "lib/densereward/plugins")
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")
+set(DENSEREWARD_PLUGIN_OUTPUT_DIR "${CMAKE_BINARY_DIR}/${DENSEREWARD_PLUGIN_SUBDIR}")
+set(DENSEREWARD_PLUGIN_INSTALL_DIR "${DENSEREWARD_PLUGIN_SUBDIR}")
+set(DENSEREWARD_WARNINGS_AS_ERRORS ON)
+
+# Project code builds with warnings as errors; dependencies come in as SYSTEM includes.
+function(densereward_project_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
+endfunction()
+
+add_subdirectory(sdk)
+add_subdirectory(core)
+add_subdirectory(plugins)
+
+if(DENSEREWARD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

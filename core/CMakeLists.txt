@@ -1,0 +1,28 @@
+# The core: plugin loader, config, (later) pipeline, datasets, evaluation; and the CLI over it.
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_library(densereward_core SHARED
+  plugin_loader/plugin_registry.cpp
+  config/param_values.cpp
+  config/pipeline_config.cpp)
+target_include_directories(densereward_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(densereward_core PUBLIC DenseReward::sdk yaml-cpp ${CMAKE_DL_LIBS})
+target_compile_definitions(densereward_core PRIVATE
+  DENSEREWARD_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${DENSEREWARD_PLUGIN_SUBDIR}"
+  DENSEREWARD_PLUGIN_SUBDIR="${DENSEREWARD_PLUGIN_SUBDIR}")
+densereward_project_warnings(densereward_core)
+
+add_executable(densereward
+  cli/main.cpp
+  cli/plugin_commands.cpp
+  cli/config_commands.cpp)
+target_link_libraries(densereward PRIVATE densereward_core CLI11::CLI11)
+target_compile_definitions(densereward PRIVATE DENSEREWARD_VERSION="${PROJECT_VERSION}")
+set_target_properties(densereward PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+densereward_project_warnings(densereward)
+
+install(TARGETS densereward_core densereward
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/densereward/configs)

@@ -1,0 +1,21 @@
+// The subcommands of `densereward`, each a function returning the process exit code:
+// 0 success, 1 run-time failure, 2 usage or config error. main.cpp only parses arguments
+// (CLI11 stays in that one translation unit: it is slow to compile).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace densereward::cli {
+
+struct GlobalOptions {
+  std::vector<std::string> plugin_paths;  // --plugin-path, highest priority first
+  std::vector<std::string> overrides;     // --set KEY=VALUE
+};
+
+int plugins_list(const GlobalOptions& g);
+int plugins_describe(const GlobalOptions& g, const std::string& name);
+int config_check(const GlobalOptions& g, const std::string& file);
+int config_show(const GlobalOptions& g, const std::string& file);
+
+}  // namespace densereward::cli

@@ -1,0 +1,45 @@
+#include <iostream>
+
+#include "core/cli/commands.h"
+#include "core/config/pipeline_config.h"
+#include "core/plugin_loader/plugin_registry.h"
+
+namespace densereward::cli {
+namespace {
+
+std::vector<Override> parse_overrides(const GlobalOptions& g) {
+  std::vector<Override> out;
+  for (const std::string& s : g.overrides) out.push_back(parse_override(s));
+  return out;
+}
+
+}  // namespace
+
+int config_check(const GlobalOptions& g, const std::string& file) {
+  PluginRegistry registry(PluginRegistry::default_search_dirs(g.plugin_paths));
+  PipelineConfig cfg = PipelineConfig::load(file, parse_overrides(g), registry);
+  // Creating each plugin once catches what only its constructor can judge (combinations of
+  // values, files it must open).
+  size_t n = 0;
+  for (const PluginBlock* b : cfg.all_blocks()) {
+    try {
+      PluginRegistry::check_creatable(*b->factory, b->params);
+    } catch (const PluginLoadError& e) {
+      throw ConfigError(file + ": in '" + b->slot + "': " + e.what());
+    }
+    ++n;
+  }
+  std::cout << file << ": ok (" << n << " plugin block" << (n == 1 ? "" : "s")
+            << ", digest " << cfg.digest() << ")\n";
+  return 0;
+}
+
+int config_show(const GlobalOptions& g, const std::string& file) {
+  PluginRegistry registry(PluginRegistry::default_search_dirs(g.plugin_paths));
+  PipelineConfig cfg = PipelineConfig::load(file, parse_overrides(g), registry);
+  std::cout << "# effective config of " << file << " (digest " << cfg.digest() << ")\n"
+            << cfg.effective_yaml();
+  return 0;
+}
+
+}  // namespace densereward::cli

@@ -1,0 +1,130 @@
+// `densereward`: the command-line front over the core. Argument parsing only; each subcommand
+// lives in its own file behind core/cli/commands.h.
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+#include "core/cli/commands.h"
+#include "core/common/errors.h"
+#include "densereward/plugin_abi.h"
+
+#ifndef DENSEREWARD_VERSION
+#define DENSEREWARD_VERSION "0.0.0"
+#endif
+
+namespace {
+
+constexpr int kExitRunError = 1;
+constexpr int kExitUsage = 2;
+
+// Options every subcommand accepts.
+void add_global_options(CLI::App& app, densereward::cli::GlobalOptions& g) {
+  app.add_option("--plugin-path", g.plugin_paths,
+                 "directory to search for plugin libraries (repeatable; searched before "
+                 "DENSEREWARD_PLUGIN_PATH and the install directory)")
+      ->type_name("DIR");
+}
+
+void add_override_option(CLI::App& app, densereward::cli::GlobalOptions& g) {
+  app.add_option("--set", g.overrides,
+                 "override a config key, e.g. --set modes.0.weight=2 (repeatable)")
+      ->type_name("KEY=VALUE");
+}
+
+// CLI11 answers an unknown subcommand with "A subcommand is required"; name it instead.
+// Returns an error text, or empty when every command word is known.
+std::string unknown_command(CLI::App& app, int argc, char** argv) {
+  CLI::App* current = &app;
+  std::string chain = "densereward";
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--") break;
+    if (arg.rfind("-", 0) == 0) {
+      if ((arg == "--plugin-path" || arg == "--set") && i + 1 < argc) ++i;  // skip its value
+      continue;
+    }
+    const auto subs = current->get_subcommands([](CLI::App*) { return true; });
+    if (subs.empty()) break;  // a leaf: the rest are its positionals
+    CLI::App* next = nullptr;
+    std::string names;
+    for (CLI::App* s : subs) {
+      names += (names.empty() ? "" : ", ") + s->get_name();
+      if (s->get_name() == arg) next = s;
+    }
+    if (next == nullptr)
+      return "unknown command '" + arg + "' for '" + chain + "'; expected one of: " + names;
+    current = next;
+    chain += " " + arg;
+  }
+  return "";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace densereward;
+  cli::GlobalOptions g;
+  CLI::App app{
+      "DenseReward: failure-aware dense reward data for robot manipulation, and the tools to "
+      "measure and use reward models"};
+  app.set_version_flag("--version",
+                       std::string("densereward ") + DENSEREWARD_VERSION + " (plugin ABI " +
+                           std::to_string(DENSEREWARD_ABI_MAJOR) + "." +
+                           std::to_string(DENSEREWARD_ABI_MINOR) + ", toolchain " +
+                           DENSEREWARD_TOOLCHAIN_TAG + ")");
+  app.require_subcommand(1);
+  app.fallthrough();
+  add_global_options(app, g);
+
+  int code = 0;
+  std::string name, file;
+
+  CLI::App* plugins = app.add_subcommand("plugins", "list and describe the available plugins");
+  plugins->require_subcommand(1);
+  plugins->add_subcommand("list", "list every plugin found on the search path")
+      ->callback([&] { code = cli::plugins_list(g); });
+  CLI::App* describe =
+      plugins->add_subcommand("describe", "print a plugin's parameters, defaults and docs");
+  describe->add_option("NAME", name, "plugin name")->required();
+  describe->callback([&] { code = cli::plugins_describe(g, name); });
+
+  CLI::App* config = app.add_subcommand("config", "check and show pipeline configs");
+  config->require_subcommand(1);
+  CLI::App* check = config->add_subcommand(
+      "check", "validate a config: keys, types, ranges, plugins (errors name file:line)");
+  check->add_option("FILE", file, "pipeline YAML")->required();
+  add_override_option(*check, g);
+  check->callback([&] { code = cli::config_check(g, file); });
+  CLI::App* show =
+      config->add_subcommand("show", "print the effective config with every default filled in");
+  show->add_option("FILE", file, "pipeline YAML")->required();
+  add_override_option(*show, g);
+  show->callback([&] { code = cli::config_show(g, file); });
+
+  if (const std::string err = unknown_command(app, argc, argv); !err.empty()) {
+    std::cerr << "error: " << err << "\nRun with --help for more information.\n";
+    return kExitUsage;
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);  // prints the message and the usage hint
+    return kExitUsage;
+  } catch (const ConfigError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const RunError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitRunError;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitRunError;
+  }
+  return code;
+}

@@ -1,0 +1,503 @@
+#include "core/config/pipeline_config.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <sstream>
+
+#include "core/config/param_values.h"
+
+namespace fs = std::filesystem;
+
+namespace densereward {
+namespace {
+
+const char* const kReservedKeys[] = {"plugin", "library", "name"};
+
+// Levenshtein distance, for "did you mean" hints; keys are short, so the quadratic table is fine
+// and no library is worth pulling in for it.
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string join(const std::vector<std::string>& items) {
+  std::string s;
+  for (const auto& x : items) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+std::string suggestion(const std::string& key, const std::vector<std::string>& valid) {
+  std::string best;
+  size_t best_d = 3;  // only close matches
+  for (const auto& v : valid) {
+    size_t d = edit_distance(key, v);
+    if (d < best_d) {
+      best_d = d;
+      best = v;
+    }
+  }
+  return best.empty() ? "" : " (did you mean '" + best + "'?)";
+}
+
+std::vector<std::string> split_path(const std::string& path) {
+  std::vector<std::string> out;
+  std::stringstream ss(path);
+  std::string seg;
+  while (std::getline(ss, seg, '.')) out.push_back(seg);
+  return out;
+}
+
+bool parse_index(const std::string& seg, size_t& index) {
+  if (seg.empty() || !std::all_of(seg.begin(), seg.end(), ::isdigit)) return false;
+  index = std::stoul(seg);
+  return true;
+}
+
+// Knows where a node came from: a line of the file or a --set.
+class Locator {
+ public:
+  Locator(std::string file, const std::vector<Override>& overrides)
+      : file_(std::move(file)), overrides_(overrides) {}
+
+  [[nodiscard]] std::string at(const YAML::Node& node, const std::string& path) const {
+    for (const Override& o : overrides_)
+      if (path == o.path || path.rfind(o.path + ".", 0) == 0) return "--set " + o.text() + ": ";
+    const YAML::Mark m = node.Mark();
+    if (m.line < 0) return file_ + ": ";
+    return file_ + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1) + ": ";
+  }
+  [[nodiscard]] const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+  const std::vector<Override>& overrides_;
+};
+
+[[noreturn]] void fail(const Locator& loc, const YAML::Node& node, const std::string& path,
+                       const std::string& message) {
+  throw ConfigError(loc.at(node, path) + message);
+}
+
+std::string child_path(const std::string& parent, const std::string& key) {
+  return parent.empty() ? key : parent + "." + key;
+}
+
+// Map entries in file order, refusing duplicate keys (yaml-cpp keeps them silently).
+std::vector<std::pair<std::string, YAML::Node>> map_entries(const YAML::Node& map,
+                                                            const std::string& path,
+                                                            const Locator& loc) {
+  std::vector<std::pair<std::string, YAML::Node>> out;
+  std::map<std::string, int> first_line;
+  for (auto it = map.begin(); it != map.end(); ++it) {
+    const YAML::Node key = it->first;
+    if (!key.IsScalar()) fail(loc, key, path, "keys must be plain names");
+    const std::string k = key.Scalar();
+    if (auto f = first_line.find(k); f != first_line.end())
+      fail(loc, key, child_path(path, k),
+           "duplicate key '" + k + "' (first given at line " + std::to_string(f->second) + ")");
+    first_line[k] = key.Mark().line + 1;
+    out.emplace_back(k, it->second);
+  }
+  return out;
+}
+
+void apply_override(YAML::Node& root, const Override& o) {
+  const std::string where = "--set " + o.text() + ": ";
+  YAML::Node value;
+  try {
+    value = YAML::Load(o.value);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(where + "value is not valid YAML: " + e.msg);
+  }
+  const std::vector<std::string> segs = split_path(o.path);
+  if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  YAML::Node cur;
+  cur.reset(root);
+  for (size_t i = 0; i < segs.size(); ++i) {
+    const std::string& seg = segs[i];
+    if (seg.empty()) throw ConfigError(where + "empty key segment in '" + o.path + "'");
+    const bool last = i + 1 == segs.size();
+    if (cur.IsSequence()) {
+      size_t idx = 0;
+      if (!parse_index(seg, idx))
+        throw ConfigError(where + "'" + seg + "' must be a list index (0.." +
+                          std::to_string(cur.size() ? cur.size() - 1 : 0) + ")");
+      if (idx > cur.size() || (!last && idx == cur.size()))
+        throw ConfigError(where + "index " + seg + " is out of range: the list has " +
+                          std::to_string(cur.size()) + " entries");
+      if (last) {
+        if (idx == cur.size()) cur.push_back(value);
+        else cur[idx] = value;
+        return;
+      }
+      YAML::Node next = cur[idx];
+      cur.reset(next);
+    } else if (cur.IsMap() || cur.IsNull()) {
+      if (last) {
+        cur[seg] = value;
+        return;
+      }
+      if (!cur[seg] || cur[seg].IsNull() || cur[seg].IsScalar()) {
+        if (cur[seg] && cur[seg].IsScalar())
+          throw ConfigError(where + "'" + seg + "' holds a value, not a mapping");
+        cur[seg] = YAML::Node(YAML::NodeType::Map);
+      }
+      YAML::Node next = cur[seg];
+      cur.reset(next);
+    } else {
+      throw ConfigError(where + "cannot descend into a value at '" + seg + "'");
+    }
+  }
+}
+
+class Checker {
+ public:
+  Checker(const Locator& loc, PluginRegistry& registry, std::string base_dir)
+      : loc_(loc), registry_(registry), base_dir_(std::move(base_dir)) {}
+
+  PluginBlock block(const YAML::Node& node, const SlotSpec& spec, const std::string& slot,
+                    const std::string& path) {
+    PluginBlock b;
+    b.key = spec.key;
+    b.slot = slot;
+    std::vector<std::pair<std::string, YAML::Node>> entries;
+    YAML::Node plugin_node;
+    if (node.IsScalar()) {  // shorthand: `physics: mujoco`
+      plugin_node = node;
+      b.plugin = node.Scalar();
+    } else if (node.IsMap()) {
+      entries = map_entries(node, path, loc_);
+      for (const auto& [k, v] : entries)
+        if (k == "plugin") plugin_node = v;
+      if (!plugin_node) fail(loc_, node, path, "'" + slot + "' needs a 'plugin:' key naming a " +
+                                                   spec.kind + " plugin");
+      if (!plugin_node.IsScalar() || plugin_node.Scalar().empty())
+        fail(loc_, plugin_node, child_path(path, "plugin"), "'plugin' must be a plugin name");
+      b.plugin = plugin_node.Scalar();
+    } else {
+      fail(loc_, node, path,
+           "'" + slot + "' must be a mapping such as { plugin: NAME } or a plugin name");
+    }
+    for (const auto& [k, v] : entries) {
+      if (k == "library") {
+        if (!v.IsScalar()) fail(loc_, v, child_path(path, k), "'library' must be a file path");
+        b.library = v.Scalar();
+      } else if (k == "name") {
+        if (!v.IsScalar()) fail(loc_, v, child_path(path, k), "'name' must be a plain name");
+        b.params.instance_name = v.Scalar();
+      }
+    }
+    try {
+      b.factory = &registry_.resolve(spec.kind, b.plugin, b.library, base_dir_, slot);
+    } catch (const PluginLoadError& e) {
+      fail(loc_, plugin_node, child_path(path, "plugin"), e.what());
+    }
+    if (b.params.instance_name.empty()) b.params.instance_name = slot;
+    for (const ParamSpec& p : b.factory->params)
+      if (std::find(std::begin(kReservedKeys), std::end(kReservedKeys), p.name) !=
+              std::end(kReservedKeys) ||
+          find_spec(spec.extras, p.name) || find_child(spec, p.name))
+        fail(loc_, plugin_node, child_path(path, "plugin"),
+             "plugin '" + b.plugin + "' (" + b.factory->library_path + ") declares a parameter '" +
+                 p.name + "', a key that the '" + spec.key +
+                 "' slot reserves for itself; the plugin must rename it");
+    b.params.base_dir = base_dir_;
+
+    std::vector<std::string> valid(std::begin(kReservedKeys), std::end(kReservedKeys));
+    for (const auto& e : spec.extras) valid.push_back(e.name);
+    for (const auto& c : spec.children) valid.push_back(c.key);
+    for (const auto& p : b.factory->params) valid.push_back(p.name);
+
+    std::set<std::string> given;
+    for (const auto& [k, v] : entries) {
+      const std::string kp = child_path(path, k);
+      if (std::find(std::begin(kReservedKeys), std::end(kReservedKeys), k) !=
+          std::end(kReservedKeys))
+        continue;
+      given.insert(k);
+      if (const ParamSpec* e = find_spec(spec.extras, k)) {
+        b.extras[k] = value(v, *e, kp, "'" + slot + "'");
+      } else if (const SlotSpec* c = find_child(spec, k)) {
+        b.children.push_back(block(v, *c, slot + "." + k, kp));
+      } else if (const ParamSpec* p = find_spec(b.factory->params, k)) {
+        b.params.set(k, value(v, *p, kp, "plugin '" + b.plugin + "'"));
+      } else {
+        fail(loc_, v, kp,
+             "unknown key '" + k + "' in '" + slot + "' (plugin '" + b.plugin + "')" +
+                 suggestion(k, valid) + "; valid keys: " + join(valid));
+      }
+    }
+    for (const ParamSpec& e : spec.extras)
+      if (!given.count(e.name)) b.extras[e.name] = default_value(e, "slot '" + slot + "'");
+    for (const ParamSpec& p : b.factory->params)
+      if (!given.count(p.name))
+        b.params.set(p.name, default_value(p, "plugin '" + b.plugin + "' (" +
+                                                  b.factory->library_path + ")"));
+    return b;
+  }
+
+ private:
+  static const ParamSpec* find_spec(const ParamList& list, const std::string& key) {
+    for (const ParamSpec& s : list)
+      if (s.name == key) return &s;
+    return nullptr;
+  }
+  static const SlotSpec* find_child(const SlotSpec& spec, const std::string& key) {
+    for (const SlotSpec& c : spec.children)
+      if (c.key == key) return &c;
+    return nullptr;
+  }
+  ParamValue value(const YAML::Node& v, const ParamSpec& spec, const std::string& path,
+                   const std::string& owner) {
+    ParamValue out;
+    std::string why;
+    if (!to_param_value(v, spec, out, why))
+      fail(loc_, v, path, "bad value for '" + spec.name + "' of " + owner + ": " + why);
+    return out;
+  }
+  static ParamValue default_value(const ParamSpec& spec, const std::string& owner) {
+    ParamValue out;
+    std::string why;
+    if (!default_param_value(spec, out, why))
+      throw ConfigError(owner + " declares an unusable default for '" + spec.name + "': " + why);
+    return out;
+  }
+
+  const Locator& loc_;
+  PluginRegistry& registry_;
+  std::string base_dir_;
+};
+
+void emit_block(YAML::Emitter& e, const PluginBlock& b, bool with_paths) {
+  e << YAML::BeginMap;
+  e << YAML::Key << "plugin" << YAML::Value << b.plugin;
+  if (b.params.instance_name != b.slot)
+    e << YAML::Key << "name" << YAML::Value << b.params.instance_name;
+  if (!b.library.empty())
+    e << YAML::Key << "library" << YAML::Value
+      << (with_paths && b.factory ? b.factory->library_path : b.library);
+  for (const auto& [k, v] : b.extras) e << YAML::Key << k << YAML::Value << param_value_to_yaml(v);
+  for (const auto& [k, v] : b.params.values())
+    e << YAML::Key << k << YAML::Value << param_value_to_yaml(v);
+  for (const PluginBlock& c : b.children) {
+    e << YAML::Key << c.key << YAML::Value;
+    emit_block(e, c, with_paths);
+  }
+  e << YAML::EndMap;
+}
+
+std::string fnv1a_hex(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  std::ostringstream os;
+  os << std::hex;
+  os.width(16);
+  os.fill('0');
+  os << h;
+  return os.str();
+}
+
+}  // namespace
+
+Override parse_override(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError("--set " + text + ": expected KEY=VALUE, e.g. --set modes.0.weight=2");
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+const PluginBlock* PluginBlock::child(const std::string& key) const {
+  for (const PluginBlock& c : children)
+    if (c.key == key) return &c;
+  return nullptr;
+}
+
+const std::vector<SlotSpec>& pipeline_slots() {
+  static const std::vector<SlotSpec> slots = [] {
+    SlotSpec curve{"curve", "reward_curve", false,
+                   "reward curve of this mode (default: the curve the mode names)", {}, {}};
+    return std::vector<SlotSpec>{
+        {"physics", "physics", false, "the physics backend (simulator source)", {}, {}},
+        {"grasp", "grasp", false, "the grasp candidate sampler", {}, {}},
+        {"planner", "planner", false, "the joint-space motion planner", {}, {}},
+        {"modes", "failure_mode", true, "the mix of failure modes to generate",
+         {param_double("weight", 1.0, 0.0, {}, "relative share of this mode in the mix")},
+         {curve}},
+        {"scorer", "scorer", false, "the reward model used by eval, mpc and serve", {}, {}},
+    };
+  }();
+  return slots;
+}
+
+PipelineConfig PipelineConfig::load(const std::string& path,
+                                    const std::vector<Override>& overrides,
+                                    PluginRegistry& registry) {
+  std::ifstream in(path);
+  if (!in) {
+    std::error_code ec;
+    if (!fs::exists(path, ec)) throw ConfigError(path + ": config file does not exist");
+    throw ConfigError(path + ": config file cannot be read");
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::error_code ec;
+  std::string base = fs::absolute(path, ec).parent_path().string();
+  return parse(ss.str(), path, base, overrides, registry);
+}
+
+PipelineConfig PipelineConfig::parse(const std::string& text, const std::string& name,
+                                     const std::string& base_dir,
+                                     const std::vector<Override>& overrides,
+                                     PluginRegistry& registry) {
+  Locator loc(name, overrides);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(name + ":" + std::to_string(e.mark.line + 1) + ":" +
+                      std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
+  }
+  if (root.IsDefined() && !root.IsNull() && !root.IsMap())
+    fail(loc, root, "", "the config must be a mapping of sections (schema_version, physics, ...)");
+  for (const Override& o : overrides) apply_override(root, o);
+  if (!root.IsDefined() || root.IsNull() || root.size() == 0)
+    throw ConfigError(name + ": the config is empty; it needs at least 'schema_version: " +
+                      std::to_string(kSchemaVersion) + "'");
+
+  PipelineConfig cfg;
+  cfg.source_ = name;
+  cfg.base_dir_ = base_dir;
+  Checker checker(loc, registry, base_dir);
+
+  std::vector<std::string> valid{"schema_version"};
+  for (const SlotSpec& s : pipeline_slots()) valid.push_back(s.key);
+
+  const auto entries = map_entries(root, "", loc);
+  bool have_version = false;
+  for (const auto& [key, node] : entries) {
+    if (key == "schema_version") {
+      have_version = true;
+      if (!node.IsScalar() || node.Scalar() != std::to_string(kSchemaVersion))
+        fail(loc, node, key,
+             "unsupported schema_version '" + (node.IsScalar() ? node.Scalar() : "?") +
+                 "'; this version of DenseReward reads schema_version " +
+                 std::to_string(kSchemaVersion));
+      continue;
+    }
+    const SlotSpec* spec = nullptr;
+    for (const SlotSpec& s : pipeline_slots())
+      if (s.key == key) spec = &s;
+    if (spec == nullptr)
+      fail(loc, node, key,
+           "unknown section '" + key + "'" + suggestion(key, valid) + "; valid sections: " +
+               join(valid));
+    if (spec->list) {
+      if (!node.IsSequence())
+        fail(loc, node, key, "'" + key + "' must be a list of { plugin: NAME, ... } entries");
+      if (node.size() == 0) fail(loc, node, key, "'" + key + "' is an empty list");
+      std::vector<PluginBlock> blocks;
+      for (size_t i = 0; i < node.size(); ++i)
+        blocks.push_back(checker.block(node[i], *spec, key + "[" + std::to_string(i) + "]",
+                                       key + "." + std::to_string(i)));
+      cfg.lists_[key] = std::move(blocks);
+    } else {
+      cfg.slots_[key] = checker.block(node, *spec, key, key);
+    }
+  }
+  if (!have_version)
+    throw ConfigError(name + ": missing 'schema_version: " + std::to_string(kSchemaVersion) +
+                      "' at the top of the config");
+  for (const SlotSpec& s : pipeline_slots())
+    if (cfg.slots_.count(s.key) || cfg.lists_.count(s.key)) cfg.order_.push_back(s.key);
+  return cfg;
+}
+
+const PluginBlock* PipelineConfig::slot(const std::string& key) const {
+  auto it = slots_.find(key);
+  return it == slots_.end() ? nullptr : &it->second;
+}
+
+const std::vector<PluginBlock>& PipelineConfig::slot_list(const std::string& key) const {
+  static const std::vector<PluginBlock> empty;
+  auto it = lists_.find(key);
+  return it == lists_.end() ? empty : it->second;
+}
+
+const PluginBlock& PipelineConfig::require(const std::string& key) const {
+  if (const PluginBlock* b = slot(key)) return *b;
+  for (const SlotSpec& s : pipeline_slots())
+    if (s.key == key)
+      throw ConfigError(source_ + ": this command needs a '" + key + "' section (" + s.doc +
+                        "), e.g. '" + key + ": { plugin: NAME }'");
+  throw ConfigError(source_ + ": this command needs a '" + key + "' section");
+}
+
+std::vector<const PluginBlock*> PipelineConfig::all_blocks() const {
+  std::vector<const PluginBlock*> out;
+  std::function<void(const PluginBlock&)> add = [&](const PluginBlock& b) {
+    out.push_back(&b);
+    for (const PluginBlock& c : b.children) add(c);
+  };
+  for (const std::string& key : order_) {
+    if (const PluginBlock* b = slot(key)) add(*b);
+    for (const PluginBlock& b : slot_list(key)) add(b);
+  }
+  return out;
+}
+
+namespace {
+std::string emit_config(const std::vector<std::string>& order,
+                        const std::function<const PluginBlock*(const std::string&)>& slot,
+                        const std::function<const std::vector<PluginBlock>&(const std::string&)>& list,
+                        bool with_paths) {
+  YAML::Emitter e;
+  e << YAML::BeginMap << YAML::Key << "schema_version" << YAML::Value << kSchemaVersion;
+  for (const std::string& key : order) {
+    e << YAML::Key << key << YAML::Value;
+    if (const PluginBlock* b = slot(key)) {
+      emit_block(e, *b, with_paths);
+    } else {
+      e << YAML::BeginSeq;
+      for (const PluginBlock& b : list(key)) emit_block(e, b, with_paths);
+      e << YAML::EndSeq;
+    }
+  }
+  e << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+}  // namespace
+
+std::string PipelineConfig::effective_yaml() const {
+  return emit_config(order_, [this](const std::string& k) { return slot(k); },
+                     [this](const std::string& k) -> const std::vector<PluginBlock>& {
+                       return slot_list(k);
+                     },
+                     true);
+}
+
+std::string PipelineConfig::digest() const {
+  // Library paths are left out: the same config gives the same digest on every machine.
+  return fnv1a_hex(emit_config(order_, [this](const std::string& k) { return slot(k); },
+                               [this](const std::string& k) -> const std::vector<PluginBlock>& {
+                                 return slot_list(k);
+                               },
+                               false));
+}
+
+}  // namespace densereward

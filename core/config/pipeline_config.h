@@ -1,0 +1,89 @@
+// The pipeline YAML: parsing, `--set` overrides, checking against the schema and against each
+// plugin's declared parameters, defaults, and the effective config.
+//
+// Every error is a ConfigError whose text starts with the place it comes from: "FILE:LINE:COL:"
+// for a key in a file (lines and columns from 1), or "--set KEY=VALUE:" for an override.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/plugin_loader/plugin_registry.h"
+#include "densereward/params.h"
+
+namespace densereward {
+
+inline constexpr int kSchemaVersion = 1;
+
+// One `--set a.b=c` on the command line.
+struct Override {
+  std::string path;   // "modes.0.curve.half_life"
+  std::string value;  // YAML text
+  [[nodiscard]] std::string text() const { return path + "=" + value; }
+};
+// Parses "a.b=c"; throws ConfigError for text without '=' or with an empty key.
+Override parse_override(const std::string& text);
+
+// A plugin block of the config, checked and with defaults filled.
+struct PluginBlock {
+  std::string key;     // its key in the schema: "physics", "modes", "curve"
+  std::string slot;    // where it sits: "physics", "modes[1]", "modes[1].curve"
+  std::string plugin;  // plugin name
+  std::string library; // `library:` as written, empty when found by name
+  const FactoryInfo* factory = nullptr;
+  Params params;
+  std::map<std::string, ParamValue> extras;  // slot-level keys such as a mode's `weight`
+  std::vector<PluginBlock> children;         // nested plugin blocks such as a mode's `curve`
+  [[nodiscard]] const PluginBlock* child(const std::string& key) const;
+};
+
+// What a slot of the schema accepts.
+struct SlotSpec {
+  std::string key;   // "physics", "modes", "curve"
+  std::string kind;  // plugin kind it takes
+  bool list = false; // a list of blocks (modes) rather than one
+  std::string doc;
+  ParamList extras;  // slot-level keys besides plugin/library/name
+  std::vector<SlotSpec> children;
+};
+
+// The top-level slots of schema version 1.
+const std::vector<SlotSpec>& pipeline_slots();
+
+class PipelineConfig {
+ public:
+  // Reads `path`, applies `overrides`, resolves every plugin through `registry` and checks every
+  // block. Throws ConfigError.
+  static PipelineConfig load(const std::string& path, const std::vector<Override>& overrides,
+                             PluginRegistry& registry);
+  // The same from YAML text (`name` stands for the file in messages).
+  static PipelineConfig parse(const std::string& text, const std::string& name,
+                              const std::string& base_dir, const std::vector<Override>& overrides,
+                              PluginRegistry& registry);
+
+  [[nodiscard]] const std::string& source() const { return source_; }
+  [[nodiscard]] const std::string& base_dir() const { return base_dir_; }
+
+  [[nodiscard]] const PluginBlock* slot(const std::string& key) const;
+  [[nodiscard]] const std::vector<PluginBlock>& slot_list(const std::string& key) const;
+  // The block of a slot a command needs; ConfigError naming the file and the slot when absent.
+  [[nodiscard]] const PluginBlock& require(const std::string& key) const;
+
+  // Every block, nested ones included, in config order.
+  [[nodiscard]] std::vector<const PluginBlock*> all_blocks() const;
+
+  // The config with every default filled in, as YAML text; and a stable digest of it.
+  [[nodiscard]] std::string effective_yaml() const;
+  [[nodiscard]] std::string digest() const;
+
+ private:
+  std::string source_, base_dir_;
+  std::map<std::string, PluginBlock> slots_;
+  std::map<std::string, std::vector<PluginBlock>> lists_;
+  std::vector<std::string> order_;  // top-level keys in schema order
+};
+
+}  // namespace densereward

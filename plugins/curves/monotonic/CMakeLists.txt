@@ -1,0 +1,1 @@
+densereward_add_plugin(monotonic SOURCES monotonic_curve.cpp)

@@ -1,0 +1,1 @@
+densereward_add_plugin(mountain SOURCES mountain_curve.cpp)

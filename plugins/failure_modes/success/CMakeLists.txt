@@ -1,0 +1,1 @@
+densereward_add_plugin(success SOURCES success_mode.cpp)

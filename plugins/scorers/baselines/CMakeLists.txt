@@ -1,0 +1,1 @@
+densereward_add_plugin(baselines SOURCES baseline_scorers.cpp)

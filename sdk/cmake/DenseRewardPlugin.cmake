@@ -1,0 +1,29 @@
+# densereward_add_plugin(NAME SOURCES src... [LINK libs...])
+#
+# Builds a DenseReward plugin: a MODULE library named densereward_<NAME>.so, linked against the
+# SDK only, with hidden visibility (only the entry point is exported) and no undefined symbols,
+# installed to lib/densereward/plugins (override with DENSEREWARD_PLUGIN_INSTALL_DIR).
+function(densereward_add_plugin NAME)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LINK" ${ARGN})
+  if(NOT ARG_SOURCES)
+    message(FATAL_ERROR "densereward_add_plugin(${NAME}): SOURCES is required")
+  endif()
+  set(target densereward_${NAME})
+  add_library(${target} MODULE ${ARG_SOURCES})
+  target_link_libraries(${target} PRIVATE DenseReward::sdk ${ARG_LINK})
+  set_target_properties(${target} PROPERTIES
+    PREFIX ""
+    CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON)
+  target_link_options(${target} PRIVATE -Wl,--no-undefined)
+  if(DENSEREWARD_WARNINGS_AS_ERRORS)
+    target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
+  endif()
+  if(DENSEREWARD_PLUGIN_OUTPUT_DIR)
+    set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${DENSEREWARD_PLUGIN_OUTPUT_DIR}")
+  endif()
+  if(NOT DENSEREWARD_PLUGIN_INSTALL_DIR)
+    set(DENSEREWARD_PLUGIN_INSTALL_DIR "lib/densereward/plugins")
+  endif()
+  install(TARGETS ${target} LIBRARY DESTINATION "${DENSEREWARD_PLUGIN_INSTALL_DIR}")
+endfunction()

@@ -1,0 +1,112 @@
+// FailureMode: how an otherwise successful episode is changed, judged and labelled.
+//
+// Contract for a plugin author:
+//  - The episode runner calls the hooks at named points of an episode. Every hook defaults to
+//    "change nothing", so the `success` mode overrides none of them and a new mode overrides only
+//    what it perturbs: the grasp target (miss), a segment's plan request (collision: no avoidance),
+//    each control command (smooth: joint noise; fall: rotations during Move), and events (recover:
+//    ask for a replan after the first collision).
+//  - All randomness comes from `EpisodeContext::rng` (seeded from the episode's seed); a hook must
+//    never draw from any other source, or episodes stop being reproducible.
+//  - validate() is the mode's validity check (the paper's appendix B) on the finished record: it
+//    accepts, or rejects with a short reason that the statistics count ("object lifted").
+//  - curve() names the default reward curve and the anchor frames it needs; the config may pair the
+//    mode with another curve.
+//  - One instance serves one worker; hooks are called from that worker's thread only.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <random>
+#include <string>
+
+#include "densereward/episode.h"
+#include "densereward/motion_planner.h"
+#include "densereward/grasp_sampler.h"
+#include "densereward/types.h"
+
+namespace densereward {
+
+// The six motion segments of a pick-and-place, in order.
+enum class Segment : int {
+  kApproach = 0,   // to the pre-grasp pose above the object
+  kDescend = 1,    // down to the grasp pose
+  kClose = 2,      // close the gripper
+  kLift = 3,       // up with the object
+  kTransport = 4,  // above the container
+  kRelease = 5,    // lower and open
+  kReturn = 6      // optional: back home
+};
+
+inline const char* segment_name(Segment s) {
+  switch (s) {
+    case Segment::kApproach: return "approach";
+    case Segment::kDescend: return "descend";
+    case Segment::kClose: return "close";
+    case Segment::kLift: return "lift";
+    case Segment::kTransport: return "transport";
+    case Segment::kRelease: return "release";
+    case Segment::kReturn: return "return";
+  }
+  return "unknown";
+}
+
+// Read access to the live episode, and the episode's own random stream.
+struct EpisodeContext {
+  std::uint64_t seed = 0;
+  std::mt19937_64* rng = nullptr;  // the only random source a hook may use
+  double time = 0.0;
+  double control_dt = 0.01;
+  Phase phase = Phase::kReach;
+  Segment segment = Segment::kApproach;
+  Pose ee_pose = Pose::Identity();
+  Pose object_pose = Pose::Identity();
+  Pose container_pose = Pose::Identity();
+  const PlanningScene* scene = nullptr;
+  std::map<std::string, double> notes;  // values a mode wants recorded with the episode
+};
+
+// One control command about to be sent to the backend.
+struct JointCommand {
+  VecX positions;
+  VecX velocities;
+  double gripper_opening = 0.0;
+};
+
+enum class Reaction { kContinue, kReplan, kAbort };
+
+struct Verdict {
+  bool accepted = true;
+  std::string reason;  // why it was rejected; empty when accepted
+  static Verdict accept() { return {}; }
+  static Verdict reject(std::string why) { return {false, std::move(why)}; }
+};
+
+struct CurveRequest {
+  std::string curve;                   // default reward-curve plugin name
+  std::map<std::string, int> anchors;    // frames the curve needs, e.g. {"failure", 57}
+  std::map<std::string, double> values;  // numbers the curve needs, e.g. {"scale", 0.8}
+};
+
+class FailureMode {
+ public:
+  static constexpr const char* kKind = "failure_mode";
+  static constexpr std::uint32_t kInterfaceVersion = 1;
+
+  FailureMode() = default;
+  FailureMode(const FailureMode&) = delete;
+  FailureMode& operator=(const FailureMode&) = delete;
+  virtual ~FailureMode() = default;
+
+  // Called once before the episode starts.
+  virtual void on_episode_start(EpisodeContext&) {}
+  virtual void on_grasp_selected(EpisodeContext&, GraspCandidate& /*target*/) {}
+  virtual void on_plan_request(EpisodeContext&, Segment, PlanRequest&) {}
+  virtual void on_control(EpisodeContext&, JointCommand&) {}
+  virtual Reaction on_event(EpisodeContext&, const Event&) { return Reaction::kContinue; }
+
+  [[nodiscard]] virtual Verdict validate(const EpisodeRecord& record) const = 0;
+  [[nodiscard]] virtual CurveRequest curve(const EpisodeRecord& record) const = 0;
+};
+
+}  // namespace densereward

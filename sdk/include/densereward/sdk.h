@@ -1,0 +1,15 @@
+// Everything a plugin author needs, in one include.
+#pragma once
+
+#include "densereward/episode.h"
+#include "densereward/failure_mode.h"
+#include "densereward/grasp_sampler.h"
+#include "densereward/motion_planner.h"
+#include "densereward/params.h"
+#include "densereward/physics_backend.h"
+#include "densereward/plugin.h"
+#include "densereward/reward_curve.h"
+#include "densereward/scorer.h"
+#include "densereward/status.h"
+#include "densereward/types.h"
+#include "densereward/world.h"
