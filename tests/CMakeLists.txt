@@ -1,1 +1,41 @@
-add_subdirectory(unit)
+# GoogleTest suites run by ctest. Labels: loader, config, plugins, cli, sdk (CI runs the loader
+# and config labels again under ASan+UBSan).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_subdirectory(fixtures/plugins)
+
+set(TEST_DEFINITIONS
+  DR_PLUGIN_DIR="${DENSEREWARD_PLUGIN_OUTPUT_DIR}"
+  DR_FIXTURE_BROKEN_DIR="${FIXTURE_BROKEN_DIR}"
+  DR_FIXTURE_DUP_DIR="${FIXTURE_DUP_DIR}"
+  DR_FIXTURE_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures/configs"
+  DR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  DR_CLI="$<TARGET_FILE:densereward>")
+
+function(densereward_test name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE densereward_core GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE ${TEST_DEFINITIONS})
+  densereward_project_warnings(${name})
+  add_dependencies(${name} ${FIXTURE_TARGETS} densereward densereward_monotonic
+    densereward_mountain densereward_success densereward_baselines)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_MODE PRE_TEST)
+endfunction()
+
+densereward_test(plugin_registry_test loader unit/plugin_loader/plugin_registry_test.cpp)
+densereward_test(pipeline_config_test config
+  unit/config/pipeline_config_test.cpp unit/config/param_values_test.cpp)
+densereward_test(plugins_test plugins unit/plugins/curves_test.cpp unit/plugins/scorers_test.cpp
+  unit/plugins/success_mode_test.cpp)
+densereward_test(cli_test cli integration/cli_test.cpp)
+
+# A plugin built in another directory against an installed SDK, then loaded through YAML.
+add_test(NAME out_of_tree_plugin
+  COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${CMAKE_BINARY_DIR}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DWORK_DIR=${CMAKE_BINARY_DIR}/tests/out_of_tree
+    -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree/build_and_load.cmake)
+set_tests_properties(out_of_tree_plugin PROPERTIES LABELS sdk TIMEOUT 600)

@@ -96,10 +96,13 @@ std::string child_path(const std::string& parent, const std::string& key) {
 }
 
 // Map entries in file order, refusing duplicate keys (yaml-cpp keeps them silently).
-std::vector<std::pair<std::string, YAML::Node>> map_entries(const YAML::Node& map,
-                                                            const std::string& path,
-                                                            const Locator& loc) {
-  std::vector<std::pair<std::string, YAML::Node>> out;
+struct Entry {
+  std::string key;
+  YAML::Node key_node;  // for messages about the key itself
+  YAML::Node value;
+};
+std::vector<Entry> map_entries(const YAML::Node& map, const std::string& path, const Locator& loc) {
+  std::vector<Entry> out;
   std::map<std::string, int> first_line;
   for (auto it = map.begin(); it != map.end(); ++it) {
     const YAML::Node key = it->first;
@@ -109,7 +112,7 @@ std::vector<std::pair<std::string, YAML::Node>> map_entries(const YAML::Node& ma
       fail(loc, key, child_path(path, k),
            "duplicate key '" + k + "' (first given at line " + std::to_string(f->second) + ")");
     first_line[k] = key.Mark().line + 1;
-    out.emplace_back(k, it->second);
+    out.push_back({k, key, it->second});
   }
   return out;
 }
@@ -173,16 +176,21 @@ class Checker {
     PluginBlock b;
     b.key = spec.key;
     b.slot = slot;
-    std::vector<std::pair<std::string, YAML::Node>> entries;
+    std::vector<Entry> entries;
     YAML::Node plugin_node;
+    bool have_plugin = false;
     if (node.IsScalar()) {  // shorthand: `physics: mujoco`
-      plugin_node = node;
+      plugin_node.reset(node);
+      have_plugin = true;
       b.plugin = node.Scalar();
     } else if (node.IsMap()) {
       entries = map_entries(node, path, loc_);
-      for (const auto& [k, v] : entries)
-        if (k == "plugin") plugin_node = v;
-      if (!plugin_node) fail(loc_, node, path, "'" + slot + "' needs a 'plugin:' key naming a " +
+      for (const Entry& e : entries)
+        if (e.key == "plugin") {
+          plugin_node.reset(e.value);
+          have_plugin = true;
+        }
+      if (!have_plugin) fail(loc_, node, path, "'" + slot + "' needs a 'plugin:' key naming a " +
                                                    spec.kind + " plugin");
       if (!plugin_node.IsScalar() || plugin_node.Scalar().empty())
         fail(loc_, plugin_node, child_path(path, "plugin"), "'plugin' must be a plugin name");
@@ -191,7 +199,7 @@ class Checker {
       fail(loc_, node, path,
            "'" + slot + "' must be a mapping such as { plugin: NAME } or a plugin name");
     }
-    for (const auto& [k, v] : entries) {
+    for (const auto& [k, kn, v] : entries) {
       if (k == "library") {
         if (!v.IsScalar()) fail(loc_, v, child_path(path, k), "'library' must be a file path");
         b.library = v.Scalar();
@@ -222,7 +230,7 @@ class Checker {
     for (const auto& p : b.factory->params) valid.push_back(p.name);
 
     std::set<std::string> given;
-    for (const auto& [k, v] : entries) {
+    for (const auto& [k, key_node, v] : entries) {
       const std::string kp = child_path(path, k);
       if (std::find(std::begin(kReservedKeys), std::end(kReservedKeys), k) !=
           std::end(kReservedKeys))
@@ -235,7 +243,7 @@ class Checker {
       } else if (const ParamSpec* p = find_spec(b.factory->params, k)) {
         b.params.set(k, value(v, *p, kp, "plugin '" + b.plugin + "'"));
       } else {
-        fail(loc_, v, kp,
+        fail(loc_, key_node, kp,
              "unknown key '" + k + "' in '" + slot + "' (plugin '" + b.plugin + "')" +
                  suggestion(k, valid) + "; valid keys: " + join(valid));
       }
@@ -390,7 +398,7 @@ PipelineConfig PipelineConfig::parse(const std::string& text, const std::string&
 
   const auto entries = map_entries(root, "", loc);
   bool have_version = false;
-  for (const auto& [key, node] : entries) {
+  for (const auto& [key, key_node, node] : entries) {
     if (key == "schema_version") {
       have_version = true;
       if (!node.IsScalar() || node.Scalar() != std::to_string(kSchemaVersion))
@@ -404,7 +412,7 @@ PipelineConfig PipelineConfig::parse(const std::string& text, const std::string&
     for (const SlotSpec& s : pipeline_slots())
       if (s.key == key) spec = &s;
     if (spec == nullptr)
-      fail(loc, node, key,
+      fail(loc, key_node, key,
            "unknown section '" + key + "'" + suggestion(key, valid) + "; valid sections: " +
                join(valid));
     if (spec->list) {

@@ -1,0 +1,123 @@
+// The densereward command line: exit codes and the messages a user sees.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <string>
+
+namespace {
+
+struct CliRun {
+  int code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+CliRun run(const std::string& args) {
+  const std::string cmd = std::string(DR_CLI) + " " + args + " 2>&1";
+  CliRun r;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (p == nullptr) return r;
+  std::array<char, 4096> buf{};
+  size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
+  const int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+const std::string kConfigs = std::string(DR_SOURCE_DIR) + "/configs/";
+const std::string kFixtures = std::string(DR_FIXTURE_CONFIG_DIR) + "/";
+
+TEST(Cli, VersionAndHelp) {
+  CliRun v = run("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_NE(v.output.find("plugin ABI 1.0"), std::string::npos) << v.output;
+  CliRun h = run("--help");
+  EXPECT_EQ(h.code, 0);
+  EXPECT_NE(h.output.find("plugins"), std::string::npos) << h.output;
+  EXPECT_EQ(run("config check --help").code, 0);
+  EXPECT_EQ(run("plugins describe --help").code, 0);
+}
+
+TEST(Cli, PluginsListShowsShippedPlugins) {
+  CliRun r = run("plugins list");
+  EXPECT_EQ(r.code, 0) << r.output;
+  for (const char* name : {"monotonic", "mountain", "success", "time_linear", "random", "constant"})
+    EXPECT_NE(r.output.find(name), std::string::npos) << name;
+  EXPECT_NE(r.output.find("search path:"), std::string::npos);
+}
+
+TEST(Cli, PluginsListReportsBrokenLibraries) {
+  CliRun r = run(std::string("plugins list --plugin-path ") + DR_FIXTURE_BROKEN_DIR);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("libraries that were not loaded:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("major versions differ"), std::string::npos) << r.output;
+}
+
+TEST(Cli, PluginsDescribe) {
+  CliRun r = run("plugins describe mountain");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("half_life: double in [0.01, 100], default 0.8"), std::string::npos) << r.output;
+  CliRun bad = run("plugins describe nosuch");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find("no plugin named 'nosuch'"), std::string::npos) << bad.output;
+}
+
+TEST(Cli, ConfigCheckDefault) {
+  CliRun r = run("config check " + kConfigs + "default.yaml");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find(": ok ("), std::string::npos) << r.output;
+}
+
+TEST(Cli, MisspelledKeyGivesFileLineAndValidKeys) {
+  CliRun r = run("config check " + kFixtures + "misspelled.yaml");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("misspelled.yaml:5:32: unknown key 'half_lfe'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("valid keys: plugin, library, name, half_life, floor, max_peak"),
+            std::string::npos) << r.output;
+}
+
+TEST(Cli, SyntaxErrorAndMissingFile) {
+  CliRun s = run("config check " + kFixtures + "bad_syntax.yaml");
+  EXPECT_EQ(s.code, 2);
+  EXPECT_NE(s.output.find("bad_syntax.yaml:5:"), std::string::npos) << s.output;
+  EXPECT_NE(s.output.find("YAML syntax error"), std::string::npos) << s.output;
+  CliRun m = run("config check /no/such.yaml");
+  EXPECT_EQ(m.code, 2);
+  EXPECT_NE(m.output.find("/no/such.yaml: config file does not exist"), std::string::npos) << m.output;
+}
+
+TEST(Cli, BrokenPluginThroughConfig) {
+  CliRun r = run("config check " + kFixtures + "broken_plugin.yaml --plugin-path " + DR_FIXTURE_BROKEN_DIR);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("broken_plugin.yaml:5:22:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("major versions differ"), std::string::npos) << r.output;
+}
+
+TEST(Cli, SetOverridesAndShow) {
+  CliRun r = run("config show " + kConfigs + "default.yaml --set modes.0.curve.exponent=2");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("exponent: 2"), std::string::npos) << r.output;
+  CliRun bad = run("config check " + kConfigs + "default.yaml --set modes.0.curve.exponent=99");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find("--set modes.0.curve.exponent=99: bad value for 'exponent'"),
+            std::string::npos) << bad.output;
+  CliRun malformed = run("config check " + kConfigs + "default.yaml --set nothing");
+  EXPECT_EQ(malformed.code, 2);
+  EXPECT_NE(malformed.output.find("expected KEY=VALUE"), std::string::npos) << malformed.output;
+}
+
+TEST(Cli, UsageErrors) {
+  CliRun a = run("frobnicate");
+  EXPECT_EQ(a.code, 2);
+  EXPECT_NE(a.output.find("unknown command 'frobnicate'"), std::string::npos) << a.output;
+  CliRun b = run("plugins lst");
+  EXPECT_EQ(b.code, 2);
+  EXPECT_NE(b.output.find("expected one of: list, describe"), std::string::npos) << b.output;
+  EXPECT_EQ(run("plugins list --no-such-flag").code, 2);
+  EXPECT_EQ(run("config check").code, 2);
+  EXPECT_EQ(run("").code, 2);
+}
+
+}  // namespace

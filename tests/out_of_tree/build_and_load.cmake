@@ -1,0 +1,50 @@
+# Installs DenseReward into a prefix inside the build tree, builds sdk/examples/smoothstep_curve
+# as a separate CMake project that sees only that prefix, then loads the result through YAML with
+# the installed CLI. Run by ctest (test "out_of_tree_plugin").
+set(prefix "${WORK_DIR}/prefix")
+set(plugin_build "${WORK_DIR}/smoothstep_build")
+file(REMOVE_RECURSE "${WORK_DIR}")
+file(MAKE_DIRECTORY "${WORK_DIR}")
+
+function(run_step what)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${what} failed (${rc}):\n${out}\n${err}")
+  endif()
+  set(step_output "${out}${err}" PARENT_SCOPE)
+endfunction()
+
+run_step("install" ${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${prefix}")
+# Configure with only the installed prefix: no path into the source tree.
+run_step("configure example" ${CMAKE_COMMAND} -S "${prefix}/share/densereward/examples/smoothstep_curve"
+  -B "${plugin_build}" -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_CXX_COMPILER=${CXX_COMPILER}
+  -DCMAKE_BUILD_TYPE=Release)
+run_step("build example" ${CMAKE_COMMAND} --build "${plugin_build}")
+
+set(so "${plugin_build}/densereward_smoothstep.so")
+if(NOT EXISTS "${so}")
+  message(FATAL_ERROR "the example build did not produce ${so}")
+endif()
+
+# The installed CLI lists the example plugin from its directory...
+run_step("plugins list" "${prefix}/bin/densereward" plugins list --plugin-path "${plugin_build}")
+if(NOT step_output MATCHES "smoothstep +reward_curve +smoothstep@1.0.0")
+  message(FATAL_ERROR "plugins list does not show the example plugin:\n${step_output}")
+endif()
+
+# ...and a YAML file selects it by library path, with a parameter it declared.
+file(WRITE "${WORK_DIR}/oot.yaml" "schema_version: 1\nmodes:\n  - plugin: success\n    curve: { plugin: smoothstep, library: ${so}, sharpness: 2 }\n")
+run_step("config check" "${prefix}/bin/densereward" config check "${WORK_DIR}/oot.yaml")
+run_step("config show" "${prefix}/bin/densereward" config show "${WORK_DIR}/oot.yaml")
+if(NOT step_output MATCHES "sharpness: 2")
+  message(FATAL_ERROR "the effective config lacks the plugin's parameter:\n${step_output}")
+endif()
+
+# A value out of the declared range is refused with the file and line.
+file(WRITE "${WORK_DIR}/bad.yaml" "schema_version: 1\nmodes:\n  - plugin: success\n    curve: { plugin: smoothstep, library: ${so}, sharpness: 9 }\n")
+execute_process(COMMAND "${prefix}/bin/densereward" config check "${WORK_DIR}/bad.yaml"
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "bad.yaml:4:[0-9]+: bad value for 'sharpness'")
+  message(FATAL_ERROR "expected exit 2 with file:line for sharpness 9, got ${rc}:\n${out}${err}")
+endif()
+message(STATUS "out-of-tree plugin built against the installed SDK and loaded through YAML")
