@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# The main job on the embedded default config: installs what is needed, builds, then runs.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install_deps.sh
+bash scripts/build.sh
+./build/bin/densereward plugins list
+./build/bin/densereward config check configs/default.yaml
