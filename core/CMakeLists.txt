@@ -1,13 +1,23 @@
 # The core: plugin loader, config, (later) pipeline, datasets, evaluation; and the CLI over it.
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(assimp REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 add_library(densereward_core SHARED
   plugin_loader/plugin_registry.cpp
   config/param_values.cpp
-  config/pipeline_config.cpp)
+  config/pipeline_config.cpp
+  robot/mesh_loader.cpp
+  robot/robot_loader.cpp
+  kinematics/robot_kinematics.cpp
+  scene/object_library.cpp
+  scene/scene_sampler.cpp
+  scene/world_factory.cpp)
 target_include_directories(densereward_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(densereward_core PUBLIC DenseReward::sdk yaml-cpp ${CMAKE_DL_LIBS})
+target_link_libraries(densereward_core PUBLIC DenseReward::sdk yaml-cpp ${CMAKE_DL_LIBS}
+  PRIVATE urdfdom::urdfdom_model assimp::assimp)
 target_compile_definitions(densereward_core PRIVATE
   DENSEREWARD_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${DENSEREWARD_PLUGIN_SUBDIR}"
   DENSEREWARD_PLUGIN_SUBDIR="${DENSEREWARD_PLUGIN_SUBDIR}")
@@ -16,8 +26,9 @@ densereward_project_warnings(densereward_core)
 add_executable(densereward
   cli/main.cpp
   cli/plugin_commands.cpp
-  cli/config_commands.cpp)
-target_link_libraries(densereward PRIVATE densereward_core CLI11::CLI11)
+  cli/config_commands.cpp
+  cli/scene_commands.cpp)
+target_link_libraries(densereward PRIVATE densereward_core CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)
 target_compile_definitions(densereward PRIVATE DENSEREWARD_VERSION="${PROJECT_VERSION}")
 set_target_properties(densereward PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 densereward_project_warnings(densereward)

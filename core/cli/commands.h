@@ -3,6 +3,7 @@
 // (CLI11 stays in that one translation unit: it is slow to compile).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -17,5 +18,7 @@ int plugins_list(const GlobalOptions& g);
 int plugins_describe(const GlobalOptions& g, const std::string& name);
 int config_check(const GlobalOptions& g, const std::string& file);
 int config_show(const GlobalOptions& g, const std::string& file);
+int scene_render(const GlobalOptions& g, const std::string& file, std::uint64_t seed,
+                 const std::string& out_dir);
 
 }  // namespace densereward::cli

@@ -21,7 +21,7 @@ int config_check(const GlobalOptions& g, const std::string& file) {
   // Creating each plugin once catches what only its constructor can judge (combinations of
   // values, files it must open).
   size_t n = 0;
-  for (const PluginBlock* b : cfg.all_blocks()) {
+  for (const ConfigBlock* b : cfg.plugin_blocks()) {
     try {
       PluginRegistry::check_creatable(*b->factory, b->params);
     } catch (const PluginLoadError& e) {

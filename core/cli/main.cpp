@@ -40,7 +40,8 @@ std::string unknown_command(CLI::App& app, int argc, char** argv) {
     const std::string arg = argv[i];
     if (arg == "--") break;
     if (arg.rfind("-", 0) == 0) {
-      if ((arg == "--plugin-path" || arg == "--set") && i + 1 < argc) ++i;  // skip its value
+      const bool takes_value = arg == "--plugin-path" || arg == "--set" || arg == "--seed" || arg == "--out";
+      if (takes_value && i + 1 < argc) ++i;  // skip its value
       continue;
     }
     const auto subs = current->get_subcommands([](CLI::App*) { return true; });
@@ -100,6 +101,18 @@ int main(int argc, char** argv) {
   show->add_option("FILE", file, "pipeline YAML")->required();
   add_override_option(*show, g);
   show->callback([&] { code = cli::config_show(g, file); });
+
+  std::uint64_t seed = 1;
+  std::string out_dir = "out/scene";
+  CLI::App* scene = app.add_subcommand("scene", "sample and look at scenes");
+  scene->require_subcommand(1);
+  CLI::App* render = scene->add_subcommand(
+      "render", "sample the scene of a seed and write each camera's RGB and depth PNG");
+  render->add_option("CONFIG", file, "pipeline YAML")->required();
+  render->add_option("--seed", seed, "episode seed")->capture_default_str();
+  render->add_option("--out", out_dir, "output directory")->capture_default_str();
+  add_override_option(*render, g);
+  render->callback([&] { code = cli::scene_render(g, file, seed, out_dir); });
 
   if (const std::string err = unknown_command(app, argc, argv); !err.empty()) {
     std::cerr << "error: " << err << "\nRun with --help for more information.\n";

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/config/param_values.h"
+#include "core/config/yaml_location.h"
 
 namespace fs = std::filesystem;
 
@@ -75,9 +76,7 @@ class Locator {
   [[nodiscard]] std::string at(const YAML::Node& node, const std::string& path) const {
     for (const Override& o : overrides_)
       if (path == o.path || path.rfind(o.path + ".", 0) == 0) return "--set " + o.text() + ": ";
-    const YAML::Mark m = node.Mark();
-    if (m.line < 0) return file_ + ": ";
-    return file_ + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1) + ": ";
+    return yaml_location(file_, node);
   }
   [[nodiscard]] const std::string& file() const { return file_; }
 
@@ -171,9 +170,10 @@ class Checker {
   Checker(const Locator& loc, PluginRegistry& registry, std::string base_dir)
       : loc_(loc), registry_(registry), base_dir_(std::move(base_dir)) {}
 
-  PluginBlock block(const YAML::Node& node, const SlotSpec& spec, const std::string& slot,
+  ConfigBlock block(const YAML::Node& node, const SlotSpec& spec, const std::string& slot,
                     const std::string& path) {
-    PluginBlock b;
+    if (spec.kind.empty()) return section(node, spec, slot, path);
+    ConfigBlock b;
     b.key = spec.key;
     b.slot = slot;
     std::vector<Entry> entries;
@@ -214,6 +214,7 @@ class Checker {
       fail(loc_, plugin_node, child_path(path, "plugin"), e.what());
     }
     if (b.params.instance_name.empty()) b.params.instance_name = slot;
+    b.params.base_dir = base_dir_;
     for (const ParamSpec& p : b.factory->params)
       if (std::find(std::begin(kReservedKeys), std::end(kReservedKeys), p.name) !=
               std::end(kReservedKeys) ||
@@ -222,7 +223,6 @@ class Checker {
              "plugin '" + b.plugin + "' (" + b.factory->library_path + ") declares a parameter '" +
                  p.name + "', a key that the '" + spec.key +
                  "' slot reserves for itself; the plugin must rename it");
-    b.params.base_dir = base_dir_;
 
     std::vector<std::string> valid(std::begin(kReservedKeys), std::end(kReservedKeys));
     for (const auto& e : spec.extras) valid.push_back(e.name);
@@ -237,7 +237,7 @@ class Checker {
         continue;
       given.insert(k);
       if (const ParamSpec* e = find_spec(spec.extras, k)) {
-        b.extras[k] = value(v, *e, kp, "'" + slot + "'");
+        b.extras.set(k, value(v, *e, kp, "'" + slot + "'"));
       } else if (const SlotSpec* c = find_child(spec, k)) {
         b.children.push_back(block(v, *c, slot + "." + k, kp));
       } else if (const ParamSpec* p = find_spec(b.factory->params, k)) {
@@ -249,11 +249,39 @@ class Checker {
       }
     }
     for (const ParamSpec& e : spec.extras)
-      if (!given.count(e.name)) b.extras[e.name] = default_value(e, "slot '" + slot + "'");
+      if (!given.count(e.name)) b.extras.set(e.name, default_value(e, "slot '" + slot + "'"));
     for (const ParamSpec& p : b.factory->params)
       if (!given.count(p.name))
         b.params.set(p.name, default_value(p, "plugin '" + b.plugin + "' (" +
                                                   b.factory->library_path + ")"));
+    return b;
+  }
+
+  // A core section: a mapping whose keys are all declared by the schema (no plugin).
+  ConfigBlock section(const YAML::Node& node, const SlotSpec& spec, const std::string& slot,
+                      const std::string& path) {
+    ConfigBlock b;
+    b.key = spec.key;
+    b.slot = slot;
+    b.params.instance_name = slot;
+    b.params.base_dir = base_dir_;
+    std::vector<std::string> valid;
+    for (const auto& e : spec.extras) valid.push_back(e.name);
+    std::set<std::string> given;
+    if (node.IsDefined() && !node.IsNull()) {
+      if (!node.IsMap()) fail(loc_, node, path, "'" + slot + "' must be a mapping of keys");
+      for (const auto& [k, key_node, v] : map_entries(node, path, loc_)) {
+        const ParamSpec* e = find_spec(spec.extras, k);
+        if (e == nullptr)
+          fail(loc_, key_node, child_path(path, k),
+               "unknown key '" + k + "' in '" + slot + "'" + suggestion(k, valid) +
+                   "; valid keys: " + join(valid));
+        b.extras.set(k, value(v, *e, child_path(path, k), "'" + slot + "'"));
+        given.insert(k);
+      }
+    }
+    for (const ParamSpec& e : spec.extras)
+      if (!given.count(e.name)) b.extras.set(e.name, default_value(e, "section '" + slot + "'"));
     return b;
   }
 
@@ -289,18 +317,18 @@ class Checker {
   std::string base_dir_;
 };
 
-void emit_block(YAML::Emitter& e, const PluginBlock& b, bool with_paths) {
+void emit_block(YAML::Emitter& e, const ConfigBlock& b, bool with_paths) {
   e << YAML::BeginMap;
-  e << YAML::Key << "plugin" << YAML::Value << b.plugin;
+  if (!b.plugin.empty()) e << YAML::Key << "plugin" << YAML::Value << b.plugin;
   if (b.params.instance_name != b.slot)
     e << YAML::Key << "name" << YAML::Value << b.params.instance_name;
   if (!b.library.empty())
     e << YAML::Key << "library" << YAML::Value
       << (with_paths && b.factory ? b.factory->library_path : b.library);
-  for (const auto& [k, v] : b.extras) e << YAML::Key << k << YAML::Value << param_value_to_yaml(v);
+  for (const auto& [k, v] : b.extras.values()) e << YAML::Key << k << YAML::Value << param_value_to_yaml(v);
   for (const auto& [k, v] : b.params.values())
     e << YAML::Key << k << YAML::Value << param_value_to_yaml(v);
-  for (const PluginBlock& c : b.children) {
+  for (const ConfigBlock& c : b.children) {
     e << YAML::Key << c.key << YAML::Value;
     emit_block(e, c, with_paths);
   }
@@ -330,18 +358,71 @@ Override parse_override(const std::string& text) {
   return {text.substr(0, eq), text.substr(eq + 1)};
 }
 
-const PluginBlock* PluginBlock::child(const std::string& key) const {
-  for (const PluginBlock& c : children)
+const ConfigBlock* ConfigBlock::child(const std::string& key) const {
+  for (const ConfigBlock& c : children)
     if (c.key == key) return &c;
   return nullptr;
 }
 
 const std::vector<SlotSpec>& pipeline_slots() {
   static const std::vector<SlotSpec> slots = [] {
+    const double pi = 3.14159265358979323846;
     SlotSpec curve{"curve", "reward_curve", false,
                    "reward curve of this mode (default: the curve the mode names)", {}, {}};
+    SlotSpec robot{"robot", "", false, "the robot: URDF, end-effector, gripper, home pose",
+                   {param_string("urdf", "robots/panda.urdf", "robot URDF, relative to this config file"),
+                    param_string("ee_link", "panda_tcp", "tool centre point link"),
+                    param_strings("arm_joints", {},
+                                  "controlled arm joints (empty: every moving joint from base to ee_link)"),
+                    param_strings("finger_joints", {"panda_finger_joint1"},
+                                  "prismatic gripper joints (mimic joints of these follow them)"),
+                    param_doubles("home", {0, -pi / 4, 0, -3 * pi / 4, 0, pi / 2, pi / 4}, {}, {},
+                                  "arm joint positions at the start of an episode (rad)"),
+                    param_doubles("base_position", {0, 0, 0}, {}, {}, "robot base in the world (m)"),
+                    param_double("base_yaw", 0.0, -pi, pi, "robot base rotation about z (rad)")},
+                   {}};
+    robot.default_present = true;
+    SlotSpec scene{"scene", "", false, "the tabletop: objects, containers, placement",
+                   {param_string("object_library", "objects/library.yaml",
+                                 "object and container library, relative to this config file"),
+                    param_strings("objects", {"can", "cup", "lemon", "apple", "ball", "box", "bottle", "mug"},
+                                  "candidate target objects (and distractors)"),
+                    param_strings("containers", {"bowl", "plate", "basket"}, "candidate goal containers"),
+                    param_int("distractors", 0, 0, 6, "extra objects on the table"),
+                    param_doubles("table_size", {1.0, 1.2}, 0.2, 5.0, "table top x, y (m); top at z = 0"),
+                    param_doubles("table_center", {0.45, 0.0}, -5.0, 5.0, "table centre x, y (m)"),
+                    param_doubles("workspace_x", {0.35, 0.65}, -2.0, 2.0, "range of object x (m)"),
+                    param_doubles("workspace_y", {-0.3, 0.3}, -2.0, 2.0, "range of object y (m)"),
+                    param_double("clearance", 0.03, 0.0, 1.0, "free space between objects (m)"),
+                    param_int("placement_tries", 200, 1, 100000, "tries before a scene is refused"),
+                    param_bool("randomize_colors", false, "jitter every colour from the seed"),
+                    param_bool("randomize_light", false, "move and dim the light from the seed"),
+                    param_strings("instruction_templates",
+                                  {"put the {object} {prep} the {container}",
+                                   "place the {object} {prep} the {container}",
+                                   "pick up the {object} and put it {prep} the {container}"},
+                                  "instruction templates: {object}, {container}, {prep}")},
+                   {}};
+    scene.default_present = true;
+    SlotSpec cameras{"cameras", "", true, "the cameras, rendered at every labelled frame",
+                     {param_string("name", "camera", "camera name: images are <name>_image"),
+                      param_int("width", 224, 16, 4096, "image width (px)"),
+                      param_int("height", 224, 16, 4096, "image height (px)"),
+                      param_double("fovy", 45.0, 5.0, 150.0, "vertical field of view (deg)"),
+                      param_string("mount", "world", "'world' or the robot link the camera is fixed to"),
+                      param_doubles("position", {1.2, 0.0, 0.6}, {}, {}, "camera position in the mount frame (m)"),
+                      param_doubles("target", {0.45, 0.0, 0.05}, {}, {}, "point looked at, in the mount frame (m)"),
+                      param_doubles("up", {0, 0, 1}, {}, {}, "image up direction, in the mount frame")},
+                     {}};
     return std::vector<SlotSpec>{
-        {"physics", "physics", false, "the physics backend (simulator source)", {}, {}},
+        {"physics", "physics", false, "the physics backend (simulator source)",
+         {param_double("timestep", 0.002, 1e-4, 0.02, "physics step (s)"),
+          param_double("control_hz", 100.0, 1.0, 2000.0, "rate at which joint commands are sent (Hz)")},
+         {}},
+        robot,
+        scene,
+        cameras,
+        {"renderer", "renderer", false, "the renderer that draws every camera", {}, {}},
         {"grasp", "grasp", false, "the grasp candidate sampler", {}, {}},
         {"planner", "planner", false, "the joint-space motion planner", {}, {}},
         {"modes", "failure_mode", true, "the mix of failure modes to generate",
@@ -419,7 +500,7 @@ PipelineConfig PipelineConfig::parse(const std::string& text, const std::string&
       if (!node.IsSequence())
         fail(loc, node, key, "'" + key + "' must be a list of { plugin: NAME, ... } entries");
       if (node.size() == 0) fail(loc, node, key, "'" + key + "' is an empty list");
-      std::vector<PluginBlock> blocks;
+      std::vector<ConfigBlock> blocks;
       for (size_t i = 0; i < node.size(); ++i)
         blocks.push_back(checker.block(node[i], *spec, key + "[" + std::to_string(i) + "]",
                                        key + "." + std::to_string(i)));
@@ -432,23 +513,26 @@ PipelineConfig PipelineConfig::parse(const std::string& text, const std::string&
     throw ConfigError(name + ": missing 'schema_version: " + std::to_string(kSchemaVersion) +
                       "' at the top of the config");
   for (const SlotSpec& s : pipeline_slots())
+    if (s.default_present && !s.list && !cfg.slots_.count(s.key))
+      cfg.slots_[s.key] = checker.block(YAML::Node(), s, s.key, s.key);
+  for (const SlotSpec& s : pipeline_slots())
     if (cfg.slots_.count(s.key) || cfg.lists_.count(s.key)) cfg.order_.push_back(s.key);
   return cfg;
 }
 
-const PluginBlock* PipelineConfig::slot(const std::string& key) const {
+const ConfigBlock* PipelineConfig::slot(const std::string& key) const {
   auto it = slots_.find(key);
   return it == slots_.end() ? nullptr : &it->second;
 }
 
-const std::vector<PluginBlock>& PipelineConfig::slot_list(const std::string& key) const {
-  static const std::vector<PluginBlock> empty;
+const std::vector<ConfigBlock>& PipelineConfig::slot_list(const std::string& key) const {
+  static const std::vector<ConfigBlock> empty;
   auto it = lists_.find(key);
   return it == lists_.end() ? empty : it->second;
 }
 
-const PluginBlock& PipelineConfig::require(const std::string& key) const {
-  if (const PluginBlock* b = slot(key)) return *b;
+const ConfigBlock& PipelineConfig::require(const std::string& key) const {
+  if (const ConfigBlock* b = slot(key)) return *b;
   for (const SlotSpec& s : pipeline_slots())
     if (s.key == key)
       throw ConfigError(source_ + ": this command needs a '" + key + "' section (" + s.doc +
@@ -456,33 +540,33 @@ const PluginBlock& PipelineConfig::require(const std::string& key) const {
   throw ConfigError(source_ + ": this command needs a '" + key + "' section");
 }
 
-std::vector<const PluginBlock*> PipelineConfig::all_blocks() const {
-  std::vector<const PluginBlock*> out;
-  std::function<void(const PluginBlock&)> add = [&](const PluginBlock& b) {
-    out.push_back(&b);
-    for (const PluginBlock& c : b.children) add(c);
+std::vector<const ConfigBlock*> PipelineConfig::plugin_blocks() const {
+  std::vector<const ConfigBlock*> out;
+  std::function<void(const ConfigBlock&)> add = [&](const ConfigBlock& b) {
+    if (b.factory != nullptr) out.push_back(&b);
+    for (const ConfigBlock& c : b.children) add(c);
   };
   for (const std::string& key : order_) {
-    if (const PluginBlock* b = slot(key)) add(*b);
-    for (const PluginBlock& b : slot_list(key)) add(b);
+    if (const ConfigBlock* b = slot(key)) add(*b);
+    for (const ConfigBlock& b : slot_list(key)) add(b);
   }
   return out;
 }
 
 namespace {
 std::string emit_config(const std::vector<std::string>& order,
-                        const std::function<const PluginBlock*(const std::string&)>& slot,
-                        const std::function<const std::vector<PluginBlock>&(const std::string&)>& list,
+                        const std::function<const ConfigBlock*(const std::string&)>& slot,
+                        const std::function<const std::vector<ConfigBlock>&(const std::string&)>& list,
                         bool with_paths) {
   YAML::Emitter e;
   e << YAML::BeginMap << YAML::Key << "schema_version" << YAML::Value << kSchemaVersion;
   for (const std::string& key : order) {
     e << YAML::Key << key << YAML::Value;
-    if (const PluginBlock* b = slot(key)) {
+    if (const ConfigBlock* b = slot(key)) {
       emit_block(e, *b, with_paths);
     } else {
       e << YAML::BeginSeq;
-      for (const PluginBlock& b : list(key)) emit_block(e, b, with_paths);
+      for (const ConfigBlock& b : list(key)) emit_block(e, b, with_paths);
       e << YAML::EndSeq;
     }
   }
@@ -493,7 +577,7 @@ std::string emit_config(const std::vector<std::string>& order,
 
 std::string PipelineConfig::effective_yaml() const {
   return emit_config(order_, [this](const std::string& k) { return slot(k); },
-                     [this](const std::string& k) -> const std::vector<PluginBlock>& {
+                     [this](const std::string& k) -> const std::vector<ConfigBlock>& {
                        return slot_list(k);
                      },
                      true);
@@ -502,7 +586,7 @@ std::string PipelineConfig::effective_yaml() const {
 std::string PipelineConfig::digest() const {
   // Library paths are left out: the same config gives the same digest on every machine.
   return fnv1a_hex(emit_config(order_, [this](const std::string& k) { return slot(k); },
-                               [this](const std::string& k) -> const std::vector<PluginBlock>& {
+                               [this](const std::string& k) -> const std::vector<ConfigBlock>& {
                                  return slot_list(k);
                                },
                                false));

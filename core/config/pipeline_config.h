@@ -27,27 +27,29 @@ struct Override {
 // Parses "a.b=c"; throws ConfigError for text without '=' or with an empty key.
 Override parse_override(const std::string& text);
 
-// A plugin block of the config, checked and with defaults filled.
-struct PluginBlock {
+// One block of the config, checked and with defaults filled: a plugin block (physics, a mode, a
+// curve) or a core section (robot, scene, a camera), which has no plugin and only `extras`.
+struct ConfigBlock {
   std::string key;     // its key in the schema: "physics", "modes", "curve"
   std::string slot;    // where it sits: "physics", "modes[1]", "modes[1].curve"
-  std::string plugin;  // plugin name
+  std::string plugin;  // plugin name; empty for a core section
   std::string library; // `library:` as written, empty when found by name
-  const FactoryInfo* factory = nullptr;
+  const FactoryInfo* factory = nullptr;  // null for a core section
   Params params;
-  std::map<std::string, ParamValue> extras;  // slot-level keys such as a mode's `weight`
-  std::vector<PluginBlock> children;         // nested plugin blocks such as a mode's `curve`
-  [[nodiscard]] const PluginBlock* child(const std::string& key) const;
+  Params extras;  // slot-level keys (a mode's `weight`), or all the keys of a core section
+  std::vector<ConfigBlock> children;         // nested plugin blocks such as a mode's `curve`
+  [[nodiscard]] const ConfigBlock* child(const std::string& key) const;
 };
 
 // What a slot of the schema accepts.
 struct SlotSpec {
-  std::string key;   // "physics", "modes", "curve"
-  std::string kind;  // plugin kind it takes
-  bool list = false; // a list of blocks (modes) rather than one
+  std::string key;   // "physics", "modes", "curve", "robot"
+  std::string kind;  // plugin kind it takes; empty for a core section (no plugin)
+  bool list = false; // a list of blocks (modes, cameras) rather than one
   std::string doc;
-  ParamList extras;  // slot-level keys besides plugin/library/name
+  ParamList extras;  // slot-level keys besides plugin/library/name; a core section's keys
   std::vector<SlotSpec> children;
+  bool default_present = false;  // a core section filled with defaults when the file omits it
 };
 
 // The top-level slots of schema version 1.
@@ -67,13 +69,14 @@ class PipelineConfig {
   [[nodiscard]] const std::string& source() const { return source_; }
   [[nodiscard]] const std::string& base_dir() const { return base_dir_; }
 
-  [[nodiscard]] const PluginBlock* slot(const std::string& key) const;
-  [[nodiscard]] const std::vector<PluginBlock>& slot_list(const std::string& key) const;
+  [[nodiscard]] const ConfigBlock* slot(const std::string& key) const;
+  // A core section; present whenever its spec has default_present.
+  [[nodiscard]] const std::vector<ConfigBlock>& slot_list(const std::string& key) const;
   // The block of a slot a command needs; ConfigError naming the file and the slot when absent.
-  [[nodiscard]] const PluginBlock& require(const std::string& key) const;
+  [[nodiscard]] const ConfigBlock& require(const std::string& key) const;
 
-  // Every block, nested ones included, in config order.
-  [[nodiscard]] std::vector<const PluginBlock*> all_blocks() const;
+  // Every plugin block, nested ones included, in config order (core sections left out).
+  [[nodiscard]] std::vector<const ConfigBlock*> plugin_blocks() const;
 
   // The config with every default filled in, as YAML text; and a stable digest of it.
   [[nodiscard]] std::string effective_yaml() const;
@@ -81,8 +84,8 @@ class PipelineConfig {
 
  private:
   std::string source_, base_dir_;
-  std::map<std::string, PluginBlock> slots_;
-  std::map<std::string, std::vector<PluginBlock>> lists_;
+  std::map<std::string, ConfigBlock> slots_;
+  std::map<std::string, std::vector<ConfigBlock>> lists_;
   std::vector<std::string> order_;  // top-level keys in schema order
 };
 

@@ -92,8 +92,16 @@ inline ParamSpec param_doubles(std::string name, const std::vector<double>& def,
 }
 inline ParamSpec param_strings(std::string name, const std::vector<std::string>& def,
                                std::string doc) {
+  // Each element double-quoted, so that braces, commas and colons survive as text.
   std::string text = "[";
-  for (size_t i = 0; i < def.size(); ++i) text += (i ? ", " : "") + def[i];
+  for (size_t i = 0; i < def.size(); ++i) {
+    text += i ? ", \"" : "\"";
+    for (char c : def[i]) {
+      if (c == '"' || c == '\\') text += '\\';
+      text += c;
+    }
+    text += '"';
+  }
   text += "]";
   return {std::move(name), DR_PARAM_STRING_LIST, text, {}, {}, {}, std::move(doc)};
 }

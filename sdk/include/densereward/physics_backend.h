@@ -10,8 +10,9 @@
 //    (rad/s, for feed-forward), set_gripper() a finger opening (m) with a force limit. step(n)
 //    advances n physics steps of WorldSpec::timestep. Determinism: the same spec and the same
 //    command sequence give the same trajectory, bit for bit, on the same machine.
-//  - Queries are in the world frame: body_pose() of any body of the spec or robot link; contacts()
-//    lists touching pairs by body name (robot links by link name).
+//  - Queries are in the world frame: body_pose() of any body of the spec or robot link; poses() of
+//    all of them at once in spec order (for the renderer); contacts() lists touching pairs by body
+//    name (robot links by link name).
 //  - State save/restore is an optional capability (state()). MPC requires it: after restore(),
 //    stepping must replay exactly what stepping after save() did.
 //  - Exceptions never leave the plugin: catch engine errors and return Status::error.
@@ -72,7 +73,13 @@ class PhysicsBackend {
   virtual void set_gripper(double opening, double max_force) = 0;
   [[nodiscard]] virtual RobotState robot_state() const = 0;
 
+  // Places the arm at `q` and the fingers at `opening`, at rest (used after build, and to reset).
+  virtual Status set_robot_configuration(const VecX& q, double opening) = 0;
+
   [[nodiscard]] virtual Result<Pose> body_pose(const std::string& name) const = 0;
+  // Every robot link (RobotSpec::links order) and every body (WorldSpec::bodies order), in the
+  // world frame: what the renderer needs to draw this engine's state.
+  virtual void poses(std::vector<Pose>& links, std::vector<Pose>& bodies) const = 0;
   [[nodiscard]] virtual std::vector<Contact> contacts() const = 0;
 
   // Optional capabilities; nullptr when the backend lacks them.

@@ -8,6 +8,7 @@
 #include "densereward/params.h"
 #include "densereward/physics_backend.h"
 #include "densereward/plugin.h"
+#include "densereward/renderer.h"
 #include "densereward/reward_curve.h"
 #include "densereward/scorer.h"
 #include "densereward/status.h"

@@ -40,9 +40,9 @@ TEST_F(PipelineConfigTest, GoodConfigResolvesPluginsAndFillsDefaults) {
   const auto& modes = cfg.slot_list("modes");
   ASSERT_EQ(modes.size(), 1u);
   EXPECT_EQ(modes[0].plugin, "success");
-  EXPECT_DOUBLE_EQ(std::get<double>(modes[0].extras.at("weight")), 3.0);
+  EXPECT_DOUBLE_EQ(modes[0].extras.get_double("weight"), 3.0);
   EXPECT_DOUBLE_EQ(modes[0].params.get_double("min_lift_height"), 0.05);  // default
-  const PluginBlock* curve = modes[0].child("curve");
+  const ConfigBlock* curve = modes[0].child("curve");
   ASSERT_NE(curve, nullptr);
   EXPECT_EQ(curve->slot, "modes[0].curve");
   EXPECT_DOUBLE_EQ(curve->params.get_double("half_life"), 1.5);
@@ -51,7 +51,7 @@ TEST_F(PipelineConfigTest, GoodConfigResolvesPluginsAndFillsDefaults) {
   ASSERT_NE(cfg.slot("scorer"), nullptr);
   EXPECT_DOUBLE_EQ(cfg.slot("scorer")->params.get_double("value"), 0.2);
   EXPECT_EQ(cfg.slot("physics"), nullptr);
-  EXPECT_EQ(cfg.all_blocks().size(), 3u);
+  EXPECT_EQ(cfg.plugin_blocks().size(), 3u);
 }
 
 TEST_F(PipelineConfigTest, EffectiveConfigShowsEveryDefault) {
@@ -106,7 +106,7 @@ TEST_F(PipelineConfigTest, NegativeWeightRefused) {
 TEST_F(PipelineConfigTest, UnknownSectionSuggests) {
   const std::string msg = error_of("schema_version: 1\nphyics: { plugin: mujoco }\n");
   EXPECT_EQ(msg.rfind("test.yaml:2:1: unknown section 'phyics' (did you mean 'physics'?); valid sections: "
-                      "schema_version, physics, grasp, planner, modes, scorer", 0), 0u) << msg;
+                      "schema_version, physics, robot, scene, cameras, renderer, grasp, planner, modes, scorer", 0), 0u) << msg;
 }
 
 TEST_F(PipelineConfigTest, UnknownPluginIsAnErrorAtItsLine) {
@@ -154,7 +154,7 @@ TEST_F(PipelineConfigTest, OverridesChangeValuesAndCreateKeys) {
   PipelineConfig cfg = parse(kGood, {"modes.0.curve.half_life=2.5", "modes.0.weight=7",
                                      "scorer.value=0.9"});
   EXPECT_DOUBLE_EQ(cfg.slot_list("modes")[0].child("curve")->params.get_double("half_life"), 2.5);
-  EXPECT_DOUBLE_EQ(std::get<double>(cfg.slot_list("modes")[0].extras.at("weight")), 7.0);
+  EXPECT_DOUBLE_EQ(cfg.slot_list("modes")[0].extras.get_double("weight"), 7.0);
   EXPECT_DOUBLE_EQ(cfg.slot("scorer")->params.get_double("value"), 0.9);
   // A whole new section from the command line.
   PipelineConfig cfg2 = parse(kGood, {"scorer={plugin: random, seed: 4}"});

@@ -1,0 +1,107 @@
+// `densereward scene render`: one sampled scene, every camera's RGB and metric depth on disk.
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/cli/commands.h"
+#include "core/config/pipeline_config.h"
+#include "core/plugin_loader/plugin_registry.h"
+#include "core/scene/world_factory.h"
+#include "densereward/physics_backend.h"
+#include "densereward/renderer.h"
+
+namespace fs = std::filesystem;
+
+namespace densereward::cli {
+namespace {
+
+void write_png(const fs::path& path, const cv::Mat& image) {
+  bool ok = false;
+  try {
+    ok = cv::imwrite(path.string(), image);
+  } catch (const cv::Exception& e) {
+    throw RunError("cannot write '" + path.string() + "': " + e.what());
+  }
+  if (!ok) throw RunError("cannot write '" + path.string() + "' (is the directory writable?)");
+}
+
+std::string pose_json(const Pose& p) {
+  const Quat q(p.linear());
+  std::ostringstream os;
+  os.precision(6);
+  os << std::fixed << "{\"position\": [" << p.translation().x() << ", " << p.translation().y() << ", "
+     << p.translation().z() << "], \"quaternion_wxyz\": [" << q.w() << ", " << q.x() << ", " << q.y()
+     << ", " << q.z() << "]}";
+  return os.str();
+}
+
+}  // namespace
+
+int scene_render(const GlobalOptions& g, const std::string& file, std::uint64_t seed,
+                 const std::string& out_dir) {
+  PluginRegistry registry(PluginRegistry::default_search_dirs(g.plugin_paths));
+  std::vector<Override> overrides;
+  for (const auto& s : g.overrides) overrides.push_back(parse_override(s));
+  PipelineConfig cfg = PipelineConfig::load(file, overrides, registry);
+  const ConfigBlock& physics_block = cfg.require("physics");
+  const ConfigBlock& renderer_block = cfg.require("renderer");
+  WorldFactory factory(cfg);
+  if (factory.cameras().empty()) throw ConfigError(file + ": 'cameras' lists no camera to render");
+
+  SceneInstance scene;
+  const WorldSpec world = factory.make(seed, scene);
+  auto physics = registry.create<PhysicsBackend>(*physics_block.factory, physics_block.params);
+  if (Status s = physics->build(world); !s) throw RunError(s.message());
+  // Let objects settle on the table for 0.2 s so the picture is a physical state.
+  if (Status s = physics->step(static_cast<int>(0.2 / factory.timestep())); !s) throw RunError(s.message());
+  auto renderer = registry.create<Renderer>(*renderer_block.factory, renderer_block.params);
+  if (Status s = renderer->build(world, factory.cameras()); !s) throw RunError(s.message());
+
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw RunError("cannot create output directory '" + out_dir + "': " + ec.message());
+
+  std::vector<Pose> links, bodies;
+  physics->poses(links, bodies);
+  std::ostringstream json;
+  json << "{\n  \"config\": \"" << file << "\",\n  \"seed\": " << seed << ",\n  \"instruction\": \""
+       << scene.instruction << "\",\n  \"object\": \"" << scene.target_kind << "\",\n  \"container\": \""
+       << scene.container_kind << "\",\n  \"cameras\": [\n";
+  for (size_t c = 0; c < factory.cameras().size(); ++c) {
+    const CameraSpec& cam = factory.cameras()[c];
+    Image rgb;
+    DepthImage depth;
+    if (Status s = renderer->render(links, bodies, static_cast<int>(c), rgb, &depth); !s)
+      throw RunError(s.message());
+    cv::Mat rgb_mat(rgb.height, rgb.width, CV_8UC3, rgb.pixels.data());
+    cv::Mat bgr;
+    cv::cvtColor(rgb_mat, bgr, cv::COLOR_RGB2BGR);
+    write_png(fs::path(out_dir) / (cam.name + "_rgb.png"), bgr);
+    cv::Mat mm(depth.height, depth.width, CV_16UC1);
+    for (int y = 0; y < depth.height; ++y)
+      for (int x = 0; x < depth.width; ++x) {
+        const double m = depth.metres[static_cast<size_t>(y) * depth.width + x] * 1000.0;
+        mm.at<std::uint16_t>(y, x) = static_cast<std::uint16_t>(std::clamp(m, 0.0, 65535.0));
+      }
+    write_png(fs::path(out_dir) / (cam.name + "_depth.png"), mm);
+    const CameraIntrinsics k = renderer->intrinsics(static_cast<int>(c));
+    json << "    {\"name\": \"" << cam.name << "\", \"width\": " << k.width << ", \"height\": " << k.height
+         << ", \"fx\": " << k.fx << ", \"fy\": " << k.fy << ", \"cx\": " << k.cx << ", \"cy\": " << k.cy
+         << ", \"depth_unit\": \"mm\", \"pose\": " << pose_json(renderer->camera_pose(static_cast<int>(c)))
+         << "}" << (c + 1 < factory.cameras().size() ? "," : "") << "\n";
+  }
+  json << "  ],\n  \"bodies\": {\n";
+  for (size_t b = 0; b < world.bodies.size(); ++b)
+    json << "    \"" << world.bodies[b].name << "\": " << pose_json(bodies[b])
+         << (b + 1 < world.bodies.size() ? "," : "") << "\n";
+  json << "  }\n}\n";
+  std::ofstream(fs::path(out_dir) / "scene.json") << json.str();
+  std::cout << "instruction: " << scene.instruction << "\n"
+            << "wrote " << factory.cameras().size() << " camera(s) (RGB + depth in mm) and scene.json to "
+            << out_dir << "\n";
+  return 0;
+}
+
+}  // namespace densereward::cli

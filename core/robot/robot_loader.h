@@ -1,0 +1,25 @@
+// Builds the SDK's RobotSpec from a URDF (urdfdom) and its meshes (assimp), and checks that it
+// fits what the pipeline needs: an end-effector link reachable from the base through the named
+// arm joints, the named finger joints, and a home pose of the right length within limits.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "densereward/world.h"
+
+namespace densereward {
+
+struct RobotOptions {
+  std::string urdf;                        // path to the URDF file
+  std::string ee_link;                     // tool centre point link
+  std::vector<std::string> arm_joints;     // empty: every moving joint from base to ee_link
+  std::vector<std::string> finger_joints;  // prismatic joints of the gripper
+  std::vector<double> home;                // arm joint positions
+  Pose base_pose = Pose::Identity();
+};
+
+// Throws ConfigError naming the file, link or joint.
+RobotSpec load_robot(const RobotOptions& options);
+
+}  // namespace densereward

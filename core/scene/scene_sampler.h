@@ -1,0 +1,47 @@
+// Samples a tabletop scene from the episode's seed: a target object, a goal container and
+// optional distractors at random, non-overlapping, reachable poses with random yaw, an
+// instruction from the templates, and optional colour and light randomisation.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/kinematics/robot_kinematics.h"
+#include "core/scene/object_library.h"
+#include "densereward/world.h"
+
+namespace densereward {
+
+struct SceneOptions {
+  std::vector<std::string> objects;     // candidate targets (and distractors)
+  std::vector<std::string> containers;  // candidate goal containers
+  int distractors = 0;
+  Eigen::Vector2d table_size{1.0, 1.2};  // x, y; the top is at z = 0, the robot base at the origin
+  Eigen::Vector2d table_center{0.45, 0.0};
+  Eigen::Vector2d workspace_x{0.35, 0.65};
+  Eigen::Vector2d workspace_y{-0.3, 0.3};
+  double clearance = 0.03;  // free space between footprints
+  int placement_tries = 200;
+  bool randomize_colors = false;
+  bool randomize_light = false;
+  std::vector<std::string> instruction_templates;  // "{object}", "{container}", "{prep}"
+};
+
+struct SceneInstance {
+  std::vector<BodySpec> bodies;  // table, floor, container, target object, distractors
+  std::vector<LightSpec> lights;
+  std::string target;            // body name of the target object
+  std::string container;         // body name of the goal container
+  std::string target_kind, container_kind;  // library names
+  std::string instruction;
+  double table_height = 0.0;
+  double object_half_height = 0.0;  // resting height of the target's origin above the table
+};
+
+// Throws ConfigError (naming the scene key) when the scene cannot be placed in
+// `placement_tries` tries; `kinematics` checks that the arm reaches above each placement.
+SceneInstance sample_scene(const SceneOptions& options, const ObjectLibrary& library,
+                           const RobotKinematics& kinematics, std::uint64_t seed);
+
+}  // namespace densereward

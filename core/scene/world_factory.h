@@ -1,0 +1,44 @@
+// Turns a checked pipeline config into worlds: loads the robot and the object library once, then
+// makes the WorldSpec of any episode seed (robot + sampled scene + lights + physics step) and the
+// camera specs every renderer gets.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "core/config/pipeline_config.h"
+#include "core/kinematics/robot_kinematics.h"
+#include "core/scene/object_library.h"
+#include "core/scene/scene_sampler.h"
+#include "densereward/renderer.h"
+#include "densereward/world.h"
+
+namespace densereward {
+
+class WorldFactory {
+ public:
+  // Throws ConfigError for a bad robot, library or camera section.
+  explicit WorldFactory(const PipelineConfig& config);
+
+  // The world of one episode; `scene` receives what was sampled.
+  [[nodiscard]] WorldSpec make(std::uint64_t seed, SceneInstance& scene) const;
+
+  [[nodiscard]] const RobotSpec& robot() const { return robot_; }
+  [[nodiscard]] const RobotKinematics& kinematics() const { return *kinematics_; }
+  [[nodiscard]] const ObjectLibrary& library() const { return library_; }
+  [[nodiscard]] const std::vector<CameraSpec>& cameras() const { return cameras_; }
+  [[nodiscard]] double timestep() const { return timestep_; }
+  [[nodiscard]] int steps_per_control() const { return steps_per_control_; }
+
+ private:
+  RobotSpec robot_;
+  std::unique_ptr<RobotKinematics> kinematics_;
+  ObjectLibrary library_;
+  SceneOptions scene_;
+  std::vector<CameraSpec> cameras_;
+  double timestep_ = 0.002;
+  int steps_per_control_ = 5;
+};
+
+}  // namespace densereward
