@@ -6,6 +6,9 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config ccache git
   libeigen3-dev libyaml-cpp-dev libcli11-dev
+  libmujoco-dev libqhull-dev
+  liburdfdom-dev libconsole-bridge-dev libassimp-dev libopencv-dev
+  libegl-dev libgl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

@@ -6,3 +6,4 @@ bash scripts/install_deps.sh
 bash scripts/build.sh
 ./build/bin/densereward plugins list
 ./build/bin/densereward config check configs/default.yaml
+./build/bin/densereward scene render configs/default.yaml --seed 1 --out out/scene

@@ -19,7 +19,8 @@ function(densereward_test name label)
   target_compile_definitions(${name} PRIVATE ${TEST_DEFINITIONS})
   densereward_project_warnings(${name})
   add_dependencies(${name} ${FIXTURE_TARGETS} densereward densereward_monotonic
-    densereward_mountain densereward_success densereward_baselines)
+    densereward_mountain densereward_success densereward_baselines densereward_mujoco
+    densereward_mujoco_gl)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_MODE PRE_TEST)
 endfunction()
 
@@ -29,6 +30,12 @@ densereward_test(pipeline_config_test config
 densereward_test(plugins_test plugins unit/plugins/curves_test.cpp unit/plugins/scorers_test.cpp
   unit/plugins/success_mode_test.cpp)
 densereward_test(cli_test cli integration/cli_test.cpp)
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
+target_link_libraries(cli_test PRIVATE opencv_core opencv_imgcodecs)
+densereward_test(kinematics_test kinematics unit/kinematics/robot_kinematics_test.cpp
+  unit/robot/robot_loader_test.cpp)
+densereward_test(scene_test scene unit/scene/scene_test.cpp)
+densereward_test(mujoco_test mujoco integration/mujoco_backend_test.cpp integration/renderer_test.cpp)
 
 # A plugin built in another directory against an installed SDK, then loaded through YAML.
 add_test(NAME out_of_tree_plugin
@@ -39,3 +46,14 @@ add_test(NAME out_of_tree_plugin
     -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree/build_and_load.cmake)
 set_tests_properties(out_of_tree_plugin PROPERTIES LABELS sdk TIMEOUT 600)
+
+# Benchmarks (not run by ctest): build/bin/mujoco_bench
+find_package(benchmark REQUIRED)
+find_package(OpenGL REQUIRED COMPONENTS EGL)
+add_executable(mujoco_bench bench/mujoco_bench.cpp)
+target_link_libraries(mujoco_bench PRIVATE densereward_core densereward_mujoco_backend_impl
+  densereward_mujoco_common OpenGL::EGL benchmark::benchmark)
+target_include_directories(mujoco_bench PRIVATE ${PROJECT_SOURCE_DIR}/plugins/renderers/mujoco_gl)
+target_compile_definitions(mujoco_bench PRIVATE ${TEST_DEFINITIONS})
+add_dependencies(mujoco_bench densereward_mujoco densereward_mujoco_gl)
+densereward_project_warnings(mujoco_bench)

@@ -28,7 +28,7 @@ INERTIA = [
 
 
 def num(x):
-    s = f"{x:.6g}"
+    s = f"{x:.10g}"
     return "0" if s in ("-0", "0") else s
 
 

@@ -30,7 +30,7 @@ objects:
   banana:     { mass: 0.12, parts: [{ shape: capsule, radius: 0.018, length: 0.12, rpy: [0, 1.5708, 0], rgba: [0.98, 0.85, 0.2, 1] }] }
   marker:     { mass: 0.03, parts: [{ shape: capsule, radius: 0.011, length: 0.12, rpy: [0, 1.5708, 0], rgba: [0.1, 0.1, 0.1, 1] }] }
   hammer:     { mass: 0.3, parts: [{ shape: box, size: [0.16, 0.022, 0.022], rgba: [0.6, 0.4, 0.2, 1] },
-                                   { shape: box, size: [0.03, 0.09, 0.03], pos: [0.08, 0, 0.004], rgba: [0.4, 0.4, 0.45, 1] }] }
+                                   { shape: box, size: [0.03, 0.07, 0.03], pos: [0.08, 0, 0.004], rgba: [0.4, 0.4, 0.45, 1] }] }
   donut:      { mass: 0.08, parts: [{ shape: mesh, file: meshes/donut.obj, rgba: [0.85, 0.55, 0.3, 1] }] }
   pear:       { mass: 0.15, parts: [{ shape: mesh, file: meshes/pear.stl, rgba: [0.7, 0.85, 0.25, 1] }] }
   hex_nut:    { mass: 0.1, display_name: hex nut,

@@ -21,7 +21,7 @@
     <collision name="link0_end1_collision"><origin xyz="0 0 0.2" rpy="0 0 0"/><geometry><sphere radius="0.075"/></geometry></collision>
   </link>
   <link name="panda_link1">
-    <inertial><origin xyz="0.003875 0.002081 -0.175"/><mass value="4.97068"/><inertia ixx="0.70337" iyy="0.70661" izz="0.009117" ixy="-0.000139" ixz="0.006772" iyz="0.019169"/></inertial>
+    <inertial><origin xyz="0.003875 0.002081 -0.175"/><mass value="4.970684"/><inertia ixx="0.70337" iyy="0.70661" izz="0.009117" ixy="-0.000139" ixz="0.006772" iyz="0.019169"/></inertial>
     <visual name="link1_visual"><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.075"/></geometry><material name="panda_white"/></visual>
     <collision name="link1_collision"><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.075"/></geometry></collision>
   </link>
@@ -32,8 +32,8 @@
   </joint>
   <link name="panda_link2">
     <inertial><origin xyz="-0.003141 -0.02872 0.003495"/><mass value="0.646926"/><inertia ixx="0.007962" iyy="0.02811" izz="0.025995" ixy="-0.003925" ixz="0.010254" iyz="0.000704"/></inertial>
-    <visual name="link2_visual"><origin xyz="0 -0.125 0" rpy="1.5708 0 0"/><geometry><cylinder radius="0.065" length="0.25"/></geometry><material name="panda_white"/></visual>
-    <collision name="link2_collision"><origin xyz="0 -0.125 0" rpy="1.5708 0 0"/><geometry><cylinder radius="0.065" length="0.25"/></geometry></collision>
+    <visual name="link2_visual"><origin xyz="0 -0.125 0" rpy="1.570796327 0 0"/><geometry><cylinder radius="0.065" length="0.25"/></geometry><material name="panda_white"/></visual>
+    <collision name="link2_collision"><origin xyz="0 -0.125 0" rpy="1.570796327 0 0"/><geometry><cylinder radius="0.065" length="0.25"/></geometry></collision>
     <visual name="link2_end0_visual"><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.065"/></geometry><material name="panda_white"/></visual>
     <collision name="link2_end0_collision"><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.065"/></geometry></collision>
     <visual name="link2_end1_visual"><origin xyz="0 -0.25 0" rpy="0 0 0"/><geometry><sphere radius="0.065"/></geometry><material name="panda_white"/></visual>
@@ -41,13 +41,13 @@
   </link>
   <joint name="panda_joint2" type="revolute">
     <parent link="panda_link1"/><child link="panda_link2"/>
-    <origin xyz="0 0 0" rpy="-1.5708 0 0"/>
+    <origin xyz="0 0 0" rpy="-1.570796327 0 0"/>
     <axis xyz="0 0 1"/><limit lower="-1.7628" upper="1.7628" velocity="2.175" effort="87"/>
   </joint>
   <link name="panda_link3">
-    <inertial><origin xyz="0.027518 0.039252 -0.066502"/><mass value="3.2286"/><inertia ixx="0.037242" iyy="0.036155" izz="0.01083" ixy="-0.004761" ixz="-0.011396" iyz="-0.012805"/></inertial>
-    <visual name="link3_visual"><origin xyz="0.04125 0 -0.03" rpy="0 0.942 0"/><geometry><cylinder radius="0.06" length="0.102011"/></geometry><material name="panda_white"/></visual>
-    <collision name="link3_collision"><origin xyz="0.04125 0 -0.03" rpy="0 0.942 0"/><geometry><cylinder radius="0.06" length="0.102011"/></geometry></collision>
+    <inertial><origin xyz="0.027518 0.039252 -0.066502"/><mass value="3.228604"/><inertia ixx="0.037242" iyy="0.036155" izz="0.01083" ixy="-0.004761" ixz="-0.011396" iyz="-0.012805"/></inertial>
+    <visual name="link3_visual"><origin xyz="0.04125 0 -0.03" rpy="0 0.9420000404 0"/><geometry><cylinder radius="0.06" length="0.1020110288"/></geometry><material name="panda_white"/></visual>
+    <collision name="link3_collision"><origin xyz="0.04125 0 -0.03" rpy="0 0.9420000404 0"/><geometry><cylinder radius="0.06" length="0.1020110288"/></geometry></collision>
     <visual name="link3_end0_visual"><origin xyz="0 0 -0.06" rpy="0 0 0"/><geometry><sphere radius="0.06"/></geometry><material name="panda_white"/></visual>
     <collision name="link3_end0_collision"><origin xyz="0 0 -0.06" rpy="0 0 0"/><geometry><sphere radius="0.06"/></geometry></collision>
     <visual name="link3_end1_visual"><origin xyz="0.0825 0 0" rpy="0 0 0"/><geometry><sphere radius="0.06"/></geometry><material name="panda_white"/></visual>
@@ -55,13 +55,13 @@
   </link>
   <joint name="panda_joint3" type="revolute">
     <parent link="panda_link2"/><child link="panda_link3"/>
-    <origin xyz="0 -0.316 1.93494e-17" rpy="1.5708 0 0"/>
+    <origin xyz="0 -0.316 1.934941943e-17" rpy="1.570796327 0 0"/>
     <axis xyz="0 0 1"/><limit lower="-2.8973" upper="2.8973" velocity="2.175" effort="87"/>
   </joint>
   <link name="panda_link4">
-    <inertial><origin xyz="-0.05317 0.104419 0.027454"/><mass value="3.5879"/><inertia ixx="0.025853" iyy="0.019552" izz="0.028323" ixy="0.007796" ixz="-0.001332" iyz="0.008641"/></inertial>
-    <visual name="link4_visual"><origin xyz="-0.04125 0.135 0" rpy="-1.5708 -0.296546 0.296546"/><geometry><cylinder radius="0.058" length="0.282323"/></geometry><material name="panda_white"/></visual>
-    <collision name="link4_collision"><origin xyz="-0.04125 0.135 0" rpy="-1.5708 -0.296546 0.296546"/><geometry><cylinder radius="0.058" length="0.282323"/></geometry></collision>
+    <inertial><origin xyz="-0.05317 0.104419 0.027454"/><mass value="3.587895"/><inertia ixx="0.025853" iyy="0.019552" izz="0.028323" ixy="0.007796" ixz="-0.001332" iyz="0.008641"/></inertial>
+    <visual name="link4_visual"><origin xyz="-0.04125 0.135 0" rpy="-1.570796327 -0.2965458091 0.2965458091"/><geometry><cylinder radius="0.058" length="0.2823229534"/></geometry><material name="panda_white"/></visual>
+    <collision name="link4_collision"><origin xyz="-0.04125 0.135 0" rpy="-1.570796327 -0.2965458091 0.2965458091"/><geometry><cylinder radius="0.058" length="0.2823229534"/></geometry></collision>
     <visual name="link4_end0_visual"><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.058"/></geometry><material name="panda_white"/></visual>
     <collision name="link4_end0_collision"><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.058"/></geometry></collision>
     <visual name="link4_end1_visual"><origin xyz="-0.0825 0.27 0" rpy="0 0 0"/><geometry><sphere radius="0.058"/></geometry><material name="panda_white"/></visual>
@@ -69,11 +69,11 @@
   </link>
   <joint name="panda_joint4" type="revolute">
     <parent link="panda_link3"/><child link="panda_link4"/>
-    <origin xyz="0.0825 0 0" rpy="1.5708 0 0"/>
+    <origin xyz="0.0825 0 0" rpy="1.570796327 0 0"/>
     <axis xyz="0 0 1"/><limit lower="-3.0718" upper="-0.0698" velocity="2.175" effort="87"/>
   </joint>
   <link name="panda_link5">
-    <inertial><origin xyz="-0.011953 0.041065 -0.038437"/><mass value="1.22595"/><inertia ixx="0.035549" iyy="0.029474" izz="0.008627" ixy="-0.002117" ixz="-0.004037" iyz="0.000229"/></inertial>
+    <inertial><origin xyz="-0.011953 0.041065 -0.038437"/><mass value="1.225946"/><inertia ixx="0.035549" iyy="0.029474" izz="0.008627" ixy="-0.002117" ixz="-0.004037" iyz="0.000229"/></inertial>
     <visual name="link5_visual"><origin xyz="0 0 -0.075" rpy="0 0 0"/><geometry><cylinder radius="0.055" length="0.15"/></geometry><material name="panda_white"/></visual>
     <collision name="link5_collision"><origin xyz="0 0 -0.075" rpy="0 0 0"/><geometry><cylinder radius="0.055" length="0.15"/></geometry></collision>
     <visual name="link5_end0_visual"><origin xyz="0 0 -0.15" rpy="0 0 0"/><geometry><sphere radius="0.055"/></geometry><material name="panda_white"/></visual>
@@ -83,13 +83,13 @@
   </link>
   <joint name="panda_joint5" type="revolute">
     <parent link="panda_link4"/><child link="panda_link5"/>
-    <origin xyz="-0.0825 0.384 2.35132e-17" rpy="-1.5708 0 0"/>
+    <origin xyz="-0.0825 0.384 2.351321854e-17" rpy="-1.570796327 0 0"/>
     <axis xyz="0 0 1"/><limit lower="-2.8973" upper="2.8973" velocity="2.61" effort="12"/>
   </joint>
   <link name="panda_link6">
-    <inertial><origin xyz="0.060149 -0.014117 -0.010517"/><mass value="1.66656"/><inertia ixx="0.001964" iyy="0.004354" izz="0.005433" ixy="0.000109" ixz="-0.001158" iyz="0.000341"/></inertial>
-    <visual name="link6_visual"><origin xyz="0.044 0 0" rpy="0 1.5708 0"/><geometry><cylinder radius="0.05" length="0.088"/></geometry><material name="panda_white"/></visual>
-    <collision name="link6_collision"><origin xyz="0.044 0 0" rpy="0 1.5708 0"/><geometry><cylinder radius="0.05" length="0.088"/></geometry></collision>
+    <inertial><origin xyz="0.060149 -0.014117 -0.010517"/><mass value="1.666555"/><inertia ixx="0.001964" iyy="0.004354" izz="0.005433" ixy="0.000109" ixz="-0.001158" iyz="0.000341"/></inertial>
+    <visual name="link6_visual"><origin xyz="0.044 0 0" rpy="0 1.570796327 0"/><geometry><cylinder radius="0.05" length="0.088"/></geometry><material name="panda_white"/></visual>
+    <collision name="link6_collision"><origin xyz="0.044 0 0" rpy="0 1.570796327 0"/><geometry><cylinder radius="0.05" length="0.088"/></geometry></collision>
     <visual name="link6_end0_visual"><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.05"/></geometry><material name="panda_white"/></visual>
     <collision name="link6_end0_collision"><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.05"/></geometry></collision>
     <visual name="link6_end1_visual"><origin xyz="0.088 0 0" rpy="0 0 0"/><geometry><sphere radius="0.05"/></geometry><material name="panda_white"/></visual>
@@ -97,7 +97,7 @@
   </link>
   <joint name="panda_joint6" type="revolute">
     <parent link="panda_link5"/><child link="panda_link6"/>
-    <origin xyz="0 0 0" rpy="1.5708 0 0"/>
+    <origin xyz="0 0 0" rpy="1.570796327 0 0"/>
     <axis xyz="0 0 1"/><limit lower="-0.0175" upper="3.7525" velocity="2.61" effort="12"/>
   </joint>
   <link name="panda_link7">
@@ -111,7 +111,7 @@
   </link>
   <joint name="panda_joint7" type="revolute">
     <parent link="panda_link6"/><child link="panda_link7"/>
-    <origin xyz="0.088 0 0" rpy="1.5708 0 0"/>
+    <origin xyz="0.088 0 0" rpy="1.570796327 0 0"/>
     <axis xyz="0 0 1"/><limit lower="-2.8973" upper="2.8973" velocity="2.61" effort="12"/>
   </joint>
   <link name="panda_link8"/>
@@ -121,7 +121,7 @@
     <visual name="hand_visual"><origin xyz="0 0 0.03" rpy="0 0 0"/><geometry><box size="0.05 0.2 0.06"/></geometry><material name="panda_dark"/></visual>
     <collision name="hand_collision"><origin xyz="0 0 0.03" rpy="0 0 0"/><geometry><box size="0.05 0.2 0.06"/></geometry></collision>
   </link>
-  <joint name="panda_hand_joint" type="fixed"><parent link="panda_link8"/><child link="panda_hand"/><origin xyz="0 0 0" rpy="0 0 -0.785398"/></joint>
+  <joint name="panda_hand_joint" type="fixed"><parent link="panda_link8"/><child link="panda_hand"/><origin xyz="0 0 0" rpy="0 0 -0.7853981634"/></joint>
   <link name="panda_finger1">
     <inertial><origin xyz="0 0.006 0.03"/><mass value="0.05"/><inertia ixx="1.2e-05" iyy="1.2e-05" izz="3e-06" ixy="0" ixz="0" iyz="0"/></inertial>
     <visual name="finger1_visual"><origin xyz="0 0.0065 0.0295" rpy="0 0 0"/><geometry><box size="0.02 0.013 0.049"/></geometry><material name="panda_pad"/></visual>

@@ -189,7 +189,9 @@ RobotKinematics::IkResult RobotKinematics::solve_ik(const Pose& target, const Ve
           J.transpose() * (JJt + lambda2 * Eigen::Matrix<double, 6, 6>::Identity()).inverse();
       VecX dq = Jpinv * e;
       // Null-space pull toward the seed posture keeps the redundant arm near where it started.
-      dq += (Eigen::MatrixXd::Identity(n, n) - Jpinv * J) * (0.1 * (rest - q));
+      // The damped inverse makes it leak into the task, so it fades as the error closes.
+      const double pull = 0.1 * std::min(1.0, (ep + 0.1 * er) / 0.01);
+      dq += (Eigen::MatrixXd::Identity(n, n) - Jpinv * J) * (pull * (rest - q));
       const double step = dq.cwiseAbs().maxCoeff();
       if (step > 0.3) dq *= 0.3 / step;  // bounded steps keep the linearisation valid
       q = (q + dq).cwiseMax(lower_).cwiseMin(upper_);

@@ -37,7 +37,7 @@ class RobotKinematics {
 
   struct IkOptions {
     int max_iterations = 150;
-    int restarts = 8;
+    int restarts = 16;
     double position_tolerance = 1e-4;  // metres
     double rotation_tolerance = 1e-3;  // radians
     double damping = 0.02;

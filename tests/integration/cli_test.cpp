@@ -4,6 +4,9 @@
 
 #include <array>
 #include <cstdio>
+#include <filesystem>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <string>
 
 namespace {
@@ -13,8 +16,8 @@ struct CliRun {
   std::string output;  // stdout and stderr together
 };
 
-CliRun run(const std::string& args) {
-  const std::string cmd = std::string(DR_CLI) + " " + args + " 2>&1";
+CliRun run(const std::string& args, const std::string& env = "") {
+  const std::string cmd = env + (env.empty() ? "" : " ") + std::string(DR_CLI) + " " + args + " 2>&1";
   CliRun r;
   FILE* p = ::popen(cmd.c_str(), "r");
   if (p == nullptr) return r;
@@ -118,6 +121,60 @@ TEST(Cli, UsageErrors) {
   EXPECT_EQ(run("plugins list --no-such-flag").code, 2);
   EXPECT_EQ(run("config check").code, 2);
   EXPECT_EQ(run("").code, 2);
+}
+
+}  // namespace
+
+// ---- scene render ----------------------------------------------------------------------------
+
+namespace {
+
+TEST(CliSceneRender, WritesEveryCameraAndPrintsTheInstruction) {
+  const std::string out = ::testing::TempDir() + "scene_render_test";
+  std::filesystem::remove_all(out);
+  CliRun r = run("scene render " + kConfigs + "default.yaml --seed 1 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("instruction: "), std::string::npos) << r.output;
+  for (const char* cam : {"exterior", "wrist"}) {
+    const cv::Mat rgb = cv::imread(out + "/" + cam + "_rgb.png", cv::IMREAD_UNCHANGED);
+    ASSERT_FALSE(rgb.empty()) << cam;
+    EXPECT_EQ(rgb.cols, 224);
+    EXPECT_EQ(rgb.type(), CV_8UC3);
+    cv::Scalar mean, stddev;
+    cv::meanStdDev(rgb, mean, stddev);
+    EXPECT_GT(stddev[0] + stddev[1] + stddev[2], 20.0) << cam << " looks blank";
+    const cv::Mat depth = cv::imread(out + "/" + cam + "_depth.png", cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(depth.type(), CV_16UC1) << cam;
+    double lo = 0, hi = 0;
+    cv::minMaxLoc(depth, &lo, &hi);
+    EXPECT_GT(lo, 10.0) << cam;  // millimetres: nothing touches the lens
+    EXPECT_LT(lo, hi);
+  }
+  EXPECT_TRUE(std::filesystem::exists(out + "/scene.json"));
+  // The same seed renders the same bytes.
+  const std::string out2 = out + "_again";
+  ASSERT_EQ(run("scene render " + kConfigs + "default.yaml --seed 1 --out " + out2).code, 0);
+  const cv::Mat a = cv::imread(out + "/exterior_rgb.png"), b = cv::imread(out2 + "/exterior_rgb.png");
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_L1), 0.0);
+}
+
+TEST(CliSceneRender, BadInputsAreClearErrors) {
+  const std::string out = ::testing::TempDir() + "scene_render_bad";
+  CliRun unknown = run("scene render " + kConfigs + "default.yaml --out " + out + " --set 'scene.objects=[can, unicorn]'");
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_NE(unknown.output.find("scene.objects: no object named 'unicorn'"), std::string::npos) << unknown.output;
+  CliRun crowded = run("scene render " + kConfigs + "default.yaml --out " + out +
+                       " --set 'scene.workspace_x=[0.5, 0.51]' --set 'scene.workspace_y=[0, 0.01]' --set scene.placement_tries=3");
+  EXPECT_EQ(crowded.code, 2);
+  EXPECT_NE(crowded.output.find("(scene.placement_tries)"), std::string::npos) << crowded.output;
+  CliRun robot = run("scene render " + kConfigs + "default.yaml --out " + out + " --set robot.ee_link=nothing");
+  EXPECT_EQ(robot.code, 2);
+  EXPECT_NE(robot.output.find("has no link 'nothing' (robot.ee_link)"), std::string::npos) << robot.output;
+  // No EGL driver: glvnd finds no vendor library.
+  CliRun gl = run("scene render " + kConfigs + "default.yaml --out " + out,
+                  "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json");
+  EXPECT_EQ(gl.code, 1);
+  EXPECT_NE(gl.output.find("cannot create a headless OpenGL context"), std::string::npos) << gl.output;
 }
 
 }  // namespace

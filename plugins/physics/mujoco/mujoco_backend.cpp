@@ -23,18 +23,46 @@ std::string num(double v) {
 constexpr const char* kRobotGeom = "contype=\"2\" conaffinity=\"1\"";
 constexpr const char* kSceneGeom = "contype=\"1\" conaffinity=\"3\"";
 
+// The state that determines the future: time, positions, velocities, actuator activations and
+// controls, applied forces, mocap poses and the solver's warm start. Everything else in mjData is
+// derived and is recomputed by mj_forward on restore. Copying these few arrays costs microseconds,
+// where mj_copyData copies the whole constraint buffer.
 class MujocoSimState final : public SimState {
  public:
-  MujocoSimState(const mjModel* m, const mjData* src, VecX velocities, double force)
-      : d(mj_makeData(m)), target_velocity(std::move(velocities)), grip_force(force) {
-    mj_copyData(d, m, src);
+  MujocoSimState(const mjModel* m, const mjData* d, VecX velocities, double force)
+      : time(d->time),
+        qpos(d->qpos, d->qpos + m->nq),
+        qvel(d->qvel, d->qvel + m->nv),
+        act(d->act, d->act + m->na),
+        ctrl(d->ctrl, d->ctrl + m->nu),
+        qacc_warmstart(d->qacc_warmstart, d->qacc_warmstart + m->nv),
+        qfrc_applied(d->qfrc_applied, d->qfrc_applied + m->nv),
+        xfrc_applied(d->xfrc_applied, d->xfrc_applied + 6 * m->nbody),
+        mocap_pos(d->mocap_pos, d->mocap_pos + 3 * m->nmocap),
+        mocap_quat(d->mocap_quat, d->mocap_quat + 4 * m->nmocap),
+        target_velocity(std::move(velocities)),
+        grip_force(force) {}
+
+  void apply(const mjModel* m, mjData* d) const {
+    d->time = time;
+    auto put = [](const std::vector<mjtNum>& src, mjtNum* dst) { std::copy(src.begin(), src.end(), dst); };
+    put(qpos, d->qpos);
+    put(qvel, d->qvel);
+    put(act, d->act);
+    put(ctrl, d->ctrl);
+    put(qacc_warmstart, d->qacc_warmstart);
+    put(qfrc_applied, d->qfrc_applied);
+    put(xfrc_applied, d->xfrc_applied);
+    put(mocap_pos, d->mocap_pos);
+    put(mocap_quat, d->mocap_quat);
+    mj_forward(m, d);
   }
-  ~MujocoSimState() override { mj_deleteData(d); }
-  MujocoSimState(const MujocoSimState&) = delete;
-  MujocoSimState& operator=(const MujocoSimState&) = delete;
-  mjData* d;
+
+  double time;
+  std::vector<mjtNum> qpos, qvel, act, ctrl, qacc_warmstart, qfrc_applied, xfrc_applied, mocap_pos,
+      mocap_quat;
   VecX target_velocity;
-  double grip_force;  // lives in the model (actuator force range), so it is saved beside mjData
+  double grip_force;  // lives in the model (actuator force range), so it is saved beside the data
 };
 
 }  // namespace
@@ -384,7 +412,13 @@ std::unique_ptr<SimState> MujocoBackend::save() const {
 Status MujocoBackend::restore(const SimState& state) {
   const auto* s = dynamic_cast<const MujocoSimState*>(&state);
   if (s == nullptr) return Status::error("mujoco: restore() got a state saved by another backend");
-  mj_copyData(d_, m_, s->d);
+  if (s->qpos.size() != static_cast<size_t>(m_->nq))
+    return Status::error("mujoco: restore() got a state of another model");
+  try {
+    s->apply(m_, d_);
+  } catch (const std::exception& e) {
+    return Status::error(std::string("mujoco: ") + e.what());
+  }
   target_velocity_ = s->target_velocity;
   for (int a : finger_act_) {
     m_->actuator_forcerange[2 * a] = -s->grip_force;

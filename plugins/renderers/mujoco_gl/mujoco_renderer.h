@@ -1,3 +1,7 @@
+// The class is defined in this header (included by the plugin's entry file and by the benchmark
+// that measures it against MuJoCo's renderer used directly).
+#pragma once
+
 // mujoco_gl: one renderer for every physics backend. It builds a visual twin of the WorldSpec in
 // MuJoCo (every robot link and scene body a mocap body carrying its visual geometry), poses it
 // from whatever engine runs the episode, and draws it with MuJoCo's OpenGL renderer in a headless
@@ -12,21 +16,21 @@
 #include <cstring>
 #include <sstream>
 
-#include "densereward/plugin.h"
+#include "densereward/params.h"
 #include "densereward/renderer.h"
 #include "mjcf_builder.h"
 
 namespace densereward {
-namespace {
+namespace mujoco_gl_detail {
 
-std::string num(double v) {
+inline std::string num(double v) {
   std::ostringstream os;
   os.precision(9);
   os << v;
   return os.str();
 }
 
-std::string egl_error_text() {
+inline std::string egl_error_text() {
   std::ostringstream os;
   os << "EGL error 0x" << std::hex << eglGetError();
   return os.str();
@@ -221,6 +225,13 @@ class MujocoRenderer final : public Renderer {
     return k;
   }
 
+  // For the benchmark that draws the same model with MuJoCo's API directly.
+  [[nodiscard]] const mjModel* model() const { return m_; }
+  [[nodiscard]] mjData* data() const { return d_; }
+  [[nodiscard]] mjrContext* gl_context() { return &con_; }
+  [[nodiscard]] mjvScene* scene() { return &scn_; }
+  [[nodiscard]] mjvOption* options() { return &opt_; }
+
   Pose camera_pose(int camera) const override {
     // MuJoCo cameras look along -z with y up; the pinhole frame has y down and z forward.
     const mjtNum* R = d_->cam_xmat + 9 * camera;
@@ -353,7 +364,7 @@ class MujocoRenderer final : public Renderer {
   std::vector<float> depth_buffer_;
 };
 
-}  // namespace
+}  // namespace mujoco_gl_detail
+using mujoco_gl_detail::EglContext;
+using mujoco_gl_detail::MujocoRenderer;
 }  // namespace densereward
-
-DENSEREWARD_PLUGIN("mujoco_gl", "0.1.0", densereward::MujocoRenderer)

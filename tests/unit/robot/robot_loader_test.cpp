@@ -1,0 +1,90 @@
+// URDF -> RobotSpec: meshes through assimp, and one clear error per kind of bad robot.
+#include "core/robot/robot_loader.h"
+
+#include <gtest/gtest.h>
+
+#include "core/common/errors.h"
+
+namespace densereward {
+namespace {
+
+const std::string kDir = std::string(DR_SOURCE_DIR) + "/tests/fixtures/robots/";
+
+RobotOptions two_link(const std::string& file = "two_link.urdf") {
+  RobotOptions o;
+  o.urdf = kDir + file;
+  o.ee_link = "tip";
+  o.home = {0.1, -0.2};
+  return o;
+}
+
+std::string error_of(const RobotOptions& o) {
+  try {
+    load_robot(o);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected a ConfigError";
+  return "";
+}
+
+TEST(RobotLoader, ReadsLinksJointsAndMeshes) {
+  const RobotSpec s = load_robot(two_link());
+  EXPECT_EQ(s.base_link, "base");
+  ASSERT_EQ(s.links.size(), 4u);
+  EXPECT_EQ(s.arm_joints, (std::vector<std::string>{"j1", "j2"}));
+  const LinkSpec& upper = s.links[1].name == "upper" ? s.links[1] : s.links[2];
+  ASSERT_EQ(upper.visuals.size(), 1u);
+  ASSERT_EQ(upper.visuals[0].type, Geometry::Type::kMesh);
+  EXPECT_EQ(upper.visuals[0].mesh->faces.size(), 12u);
+  // scale="2 2 2" on a 4 cm cube
+  float max_x = 0;
+  for (const auto& v : upper.visuals[0].mesh->vertices) max_x = std::max(max_x, v.x());
+  EXPECT_FLOAT_EQ(max_x, 0.04f);
+  EXPECT_EQ(upper.collisions.at(0).mesh->faces.size(), 12u);
+}
+
+TEST(RobotLoader, DefaultPandaHasSevenArmJointsAndAGripper) {
+  RobotOptions o;
+  o.urdf = std::string(DR_SOURCE_DIR) + "/configs/robots/panda.urdf";
+  o.ee_link = "panda_tcp";
+  o.finger_joints = {"panda_finger_joint1"};
+  o.home = {0, -0.785, 0, -2.356, 0, 1.571, 0.785};
+  const RobotSpec s = load_robot(o);
+  EXPECT_EQ(s.arm_joints.size(), 7u);
+  EXPECT_EQ(s.arm_joints.front(), "panda_joint1");
+  double mass = 0;
+  for (const auto& l : s.links) mass += l.inertial.mass;
+  EXPECT_NEAR(mass, 2.9 + 4.970684 + 0.646926 + 3.228604 + 3.587895 + 1.225946 + 1.666555 + 0.735522 +
+                        0.73 + 0.1, 1e-6);
+}
+
+TEST(RobotLoader, Errors) {
+  EXPECT_NE(error_of(two_link("no_such.urdf")).find("no_such.urdf' does not exist"), std::string::npos);
+  EXPECT_NE(error_of(two_link("truncated.urdf")).find("truncated.urdf' does not parse"), std::string::npos);
+  const std::string missing = error_of(two_link("missing_mesh.urdf"));
+  EXPECT_NE(missing.find("meshes/nope.stl' (link 'upper') does not exist"), std::string::npos) << missing;
+  const std::string bad = error_of(two_link("bad_mesh.urdf"));
+  EXPECT_NE(bad.find("garbage.stl' (link 'upper') cannot be read"), std::string::npos) << bad;
+
+  RobotOptions o = two_link();
+  o.ee_link = "hand";
+  EXPECT_NE(error_of(o).find("has no link 'hand' (robot.ee_link); links: base, upper, side, tip"),
+            std::string::npos) << error_of(o);
+  o = two_link();
+  o.arm_joints = {"j1", "js"};
+  EXPECT_NE(error_of(o).find("joint 'js' is not on the path from 'base' to 'tip'"), std::string::npos);
+  o = two_link();
+  o.home = {0.0};
+  EXPECT_NE(error_of(o).find("robot.home has 1 values but the arm"), std::string::npos);
+  o = two_link();
+  o.home = {0.0, 2.0};
+  EXPECT_NE(error_of(o).find("robot.home[1] = 2.000000 is outside the limits of joint 'j2'"), std::string::npos);
+  o = two_link();
+  o.finger_joints = {"j1"};
+  EXPECT_NE(error_of(o).find("joint 'j1'"), std::string::npos);
+  EXPECT_NE(error_of(o).find("is not prismatic"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace densereward

@@ -1,0 +1,150 @@
+// The object library and scene sampling: enough distinct objects, all graspable; scenes that
+// are reproducible, separated, reachable; clear errors for unknown names and unplaceable scenes.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "core/common/errors.h"
+#include "core/robot/robot_loader.h"
+#include "core/scene/object_library.h"
+#include "core/scene/scene_sampler.h"
+
+namespace densereward {
+namespace {
+
+const std::string kLibrary = std::string(DR_SOURCE_DIR) + "/configs/objects/library.yaml";
+
+const RobotKinematics& panda() {
+  static const RobotKinematics k = [] {
+    RobotOptions o;
+    o.urdf = std::string(DR_SOURCE_DIR) + "/configs/robots/panda.urdf";
+    o.ee_link = "panda_tcp";
+    o.finger_joints = {"panda_finger_joint1"};
+    o.home = {0, -M_PI / 4, 0, -3 * M_PI / 4, 0, M_PI / 2, M_PI / 4};
+    return RobotKinematics(load_robot(o));
+  }();
+  return k;
+}
+
+const ObjectLibrary& library() {
+  static const ObjectLibrary lib = ObjectLibrary::load(kLibrary);
+  return lib;
+}
+
+SceneOptions options() {
+  SceneOptions o;
+  o.objects = {"can", "cup", "lemon", "mug", "banana", "pear", "donut"};
+  o.containers = {"bowl", "plate", "basket"};
+  o.distractors = 2;
+  return o;
+}
+
+TEST(ObjectLibrary, HasTwentyGraspableObjectsIncludingMeshes) {
+  const auto names = library().object_names();
+  EXPECT_GE(names.size(), 20u);
+  int meshes = 0;
+  for (const auto& n : names) {
+    const LibraryItem& item = library().object(n, "test");
+    EXPECT_GT(item.inertial.mass, 0) << n;
+    EXPECT_LT(item.width, 0.075) << n << " does not fit the gripper";
+    EXPECT_GT(item.top, item.bottom) << n;
+    for (const auto& g : item.parts) meshes += g.type == Geometry::Type::kMesh;
+    // Inertia is positive definite.
+    EXPECT_GT(item.inertial.inertia.determinant(), 0) << n;
+  }
+  EXPECT_GE(meshes, 3);
+  EXPECT_EQ(library().container("plate", "test").preposition, "on");
+  EXPECT_EQ(library().object("soup_can", "test").display_name, "soup can");
+}
+
+TEST(ObjectLibrary, UnknownNamesListTheAvailableOnes) {
+  try {
+    (void)library().object("unicorn", "scene.objects");
+    FAIL();
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind("scene.objects: no object named 'unicorn'", 0), 0u) << msg;
+    EXPECT_NE(msg.find("available: apple, ball, banana"), std::string::npos) << msg;
+  }
+}
+
+TEST(ObjectLibrary, BadEntriesNameFileAndLine) {
+  const std::string path = ::testing::TempDir() + "bad_library.yaml";
+  std::ofstream(path) << "objects:\n  thing:\n    mass: 1\n    parts:\n      - { shape: torus, radius: 1 }\n"
+                         "containers:\n  bowl: { parts: [{ shape: box, size: [1, 1, 1] }] }\n";
+  try {
+    ObjectLibrary::load(path);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad_library.yaml:5:18: unknown shape 'torus'"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(SceneSampler, SameSeedSameSceneOtherSeedOtherScene) {
+  const SceneInstance a = sample_scene(options(), library(), panda(), 7);
+  const SceneInstance b = sample_scene(options(), library(), panda(), 7);
+  const SceneInstance c = sample_scene(options(), library(), panda(), 8);
+  ASSERT_EQ(a.bodies.size(), b.bodies.size());
+  for (size_t i = 0; i < a.bodies.size(); ++i)
+    EXPECT_TRUE(a.bodies[i].pose.isApprox(b.bodies[i].pose, 0)) << a.bodies[i].name;
+  EXPECT_EQ(a.instruction, b.instruction);
+  bool differs = a.bodies.size() != c.bodies.size();
+  for (size_t i = 0; !differs && i < a.bodies.size(); ++i)
+    differs = !a.bodies[i].pose.isApprox(c.bodies[i].pose, 1e-9);
+  EXPECT_TRUE(differs);
+}
+
+TEST(SceneSampler, PlacementsAreApartInsideTheWorkspaceAndOnTheTable) {
+  const SceneOptions o = options();
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const SceneInstance s = sample_scene(o, library(), panda(), seed);
+    std::vector<const BodySpec*> items;
+    for (const auto& b : s.bodies)
+      if (b.role == BodySpec::Role::kObject || b.role == BodySpec::Role::kContainer ||
+          b.role == BodySpec::Role::kDistractor)
+        items.push_back(&b);
+    EXPECT_EQ(items.size(), 4u);  // container, target, two distractors
+    for (const BodySpec* b : items) {
+      const Vec3 p = b->pose.translation();
+      EXPECT_GE(p.x(), o.workspace_x.x());
+      EXPECT_LE(p.x(), o.workspace_x.y());
+      EXPECT_GE(p.y(), o.workspace_y.x());
+      EXPECT_LE(p.y(), o.workspace_y.y());
+    }
+    for (size_t i = 0; i < items.size(); ++i)
+      for (size_t j = i + 1; j < items.size(); ++j)
+        EXPECT_GT((items[i]->pose.translation() - items[j]->pose.translation()).head<2>().norm(), 0.05)
+            << "seed " << seed;
+    EXPECT_NE(s.instruction.find(library().object(s.target_kind, "").display_name), std::string::npos);
+    EXPECT_NE(s.instruction.find(library().container(s.container_kind, "").display_name), std::string::npos);
+  }
+}
+
+TEST(SceneSampler, ObjectRestsOnTheTable) {
+  SceneOptions o = options();
+  o.objects = {"lemon"};
+  const SceneInstance s = sample_scene(o, library(), panda(), 3);
+  for (const auto& b : s.bodies) {
+    if (b.name == "object") {
+      EXPECT_NEAR(b.pose.translation().z(), 0.03, 1e-9);
+    }
+  }
+  EXPECT_NEAR(s.object_half_height, 0.03, 1e-9);
+}
+
+TEST(SceneSampler, UnplaceableSceneIsAClearError) {
+  SceneOptions o = options();
+  o.workspace_x = {0.5, 0.52};
+  o.workspace_y = {0.0, 0.02};
+  o.placement_tries = 5;
+  try {
+    sample_scene(o, library(), panda(), 1);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("after 5 tries (scene.placement_tries)"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace densereward
