@@ -4,6 +4,7 @@ find_package(CLI11 REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(assimp REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(fcl REQUIRED)
 
 add_library(densereward_core SHARED
   plugin_loader/plugin_registry.cpp
@@ -14,10 +15,11 @@ add_library(densereward_core SHARED
   kinematics/robot_kinematics.cpp
   scene/object_library.cpp
   scene/scene_sampler.cpp
-  scene/world_factory.cpp)
+  scene/world_factory.cpp
+  planning/collision_scene.cpp)
 target_include_directories(densereward_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(densereward_core PUBLIC DenseReward::sdk yaml-cpp ${CMAKE_DL_LIBS}
-  PRIVATE urdfdom::urdfdom_model assimp::assimp)
+  PRIVATE urdfdom::urdfdom_model assimp::assimp fcl)
 target_compile_definitions(densereward_core PRIVATE
   DENSEREWARD_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${DENSEREWARD_PLUGIN_SUBDIR}"
   DENSEREWARD_PLUGIN_SUBDIR="${DENSEREWARD_PLUGIN_SUBDIR}")

@@ -20,7 +20,7 @@ function(densereward_test name label)
   densereward_project_warnings(${name})
   add_dependencies(${name} ${FIXTURE_TARGETS} densereward densereward_monotonic
     densereward_mountain densereward_success densereward_baselines densereward_mujoco
-    densereward_mujoco_gl)
+    densereward_mujoco_gl densereward_ompl)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_MODE PRE_TEST)
 endfunction()
 
@@ -35,6 +35,7 @@ target_link_libraries(cli_test PRIVATE opencv_core opencv_imgcodecs)
 densereward_test(kinematics_test kinematics unit/kinematics/robot_kinematics_test.cpp
   unit/robot/robot_loader_test.cpp)
 densereward_test(scene_test scene unit/scene/scene_test.cpp)
+densereward_test(planner_test planning unit/planning/planner_test.cpp)
 densereward_test(mujoco_test mujoco integration/mujoco_backend_test.cpp integration/renderer_test.cpp)
 
 # A plugin built in another directory against an installed SDK, then loaded through YAML.
