@@ -14,6 +14,9 @@ cameras:
   - { name: wrist, width: 224, height: 224, fovy: 75, mount: panda_hand,
       position: [0.055, 0.0, 0.04], target: [0.01, 0.0, 0.2], up: [1, 0, 0] }
 renderer: { plugin: mujoco_gl, shadows: false, reflections: false, multisample: 0 }
+grasp: { plugin: antipodal, max_candidates: 50 }
+planner: { plugin: ompl, algorithm: RRTConnect, time_limit: 1.0 }
+episode: { frame_hz: 20, d_place: 0.06 }
 modes:
   - plugin: success
     weight: 1

@@ -3,7 +3,8 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(assimp REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(HDF5 REQUIRED COMPONENTS CXX)
 find_package(fcl REQUIRED)
 
 add_library(densereward_core SHARED
@@ -16,10 +17,17 @@ add_library(densereward_core SHARED
   scene/object_library.cpp
   scene/scene_sampler.cpp
   scene/world_factory.cpp
-  planning/collision_scene.cpp)
+  planning/collision_scene.cpp
+  pipeline/episode_runner.cpp
+  pipeline/generator.cpp
+  dataset/hdf5_writer.cpp
+  dataset/previews.cpp)
 target_include_directories(densereward_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(densereward_core PUBLIC DenseReward::sdk yaml-cpp ${CMAKE_DL_LIBS}
-  PRIVATE urdfdom::urdfdom_model assimp::assimp fcl)
+  PRIVATE urdfdom::urdfdom_model assimp::assimp fcl opencv_core opencv_imgproc opencv_imgcodecs
+  opencv_videoio)
+target_include_directories(densereward_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_link_libraries(densereward_core PUBLIC ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
 target_compile_definitions(densereward_core PRIVATE
   DENSEREWARD_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${DENSEREWARD_PLUGIN_SUBDIR}"
   DENSEREWARD_PLUGIN_SUBDIR="${DENSEREWARD_PLUGIN_SUBDIR}")
@@ -29,7 +37,8 @@ add_executable(densereward
   cli/main.cpp
   cli/plugin_commands.cpp
   cli/config_commands.cpp
-  cli/scene_commands.cpp)
+  cli/scene_commands.cpp
+  cli/generate_commands.cpp)
 target_link_libraries(densereward PRIVATE densereward_core CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)
 target_compile_definitions(densereward PRIVATE DENSEREWARD_VERSION="${PROJECT_VERSION}")
 set_target_properties(densereward PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

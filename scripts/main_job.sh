@@ -6,4 +6,5 @@ bash scripts/install_deps.sh
 bash scripts/build.sh
 ./build/bin/densereward plugins list
 ./build/bin/densereward config check configs/default.yaml
-./build/bin/densereward scene render configs/default.yaml --seed 1 --out out/scene
+./build/bin/densereward generate configs/default.yaml --episodes 5 --out out/dataset
+./build/bin/densereward inspect out/dataset

@@ -20,7 +20,7 @@ function(densereward_test name label)
   densereward_project_warnings(${name})
   add_dependencies(${name} ${FIXTURE_TARGETS} densereward densereward_monotonic
     densereward_mountain densereward_success densereward_baselines densereward_mujoco
-    densereward_mujoco_gl densereward_ompl)
+    densereward_mujoco_gl densereward_ompl densereward_antipodal)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_MODE PRE_TEST)
 endfunction()
 
@@ -36,6 +36,7 @@ densereward_test(kinematics_test kinematics unit/kinematics/robot_kinematics_tes
   unit/robot/robot_loader_test.cpp)
 densereward_test(scene_test scene unit/scene/scene_test.cpp)
 densereward_test(planner_test planning unit/planning/planner_test.cpp)
+densereward_test(episode_test episode integration/episode_test.cpp)
 densereward_test(mujoco_test mujoco integration/mujoco_backend_test.cpp integration/renderer_test.cpp)
 
 # A plugin built in another directory against an installed SDK, then loaded through YAML.
@@ -58,3 +59,8 @@ target_include_directories(mujoco_bench PRIVATE ${PROJECT_SOURCE_DIR}/plugins/re
 target_compile_definitions(mujoco_bench PRIVATE ${TEST_DEFINITIONS})
 add_dependencies(mujoco_bench densereward_mujoco densereward_mujoco_gl)
 densereward_project_warnings(mujoco_bench)
+
+add_test(NAME generate_and_read_with_h5py
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/generate_and_read.sh $<TARGET_FILE:densereward>
+    ${PROJECT_SOURCE_DIR}/configs/default.yaml ${CMAKE_BINARY_DIR}/tests/generated)
+set_tests_properties(generate_and_read_with_h5py PROPERTIES LABELS dataset TIMEOUT 600)

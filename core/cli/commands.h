@@ -5,6 +5,8 @@
 
 #include <cstdint>
 #include <string>
+
+#include "core/pipeline/generator.h"
 #include <vector>
 
 namespace densereward::cli {
@@ -18,6 +20,8 @@ int plugins_list(const GlobalOptions& g);
 int plugins_describe(const GlobalOptions& g, const std::string& name);
 int config_check(const GlobalOptions& g, const std::string& file);
 int config_show(const GlobalOptions& g, const std::string& file);
+int generate(const GlobalOptions& g, const std::string& file, const GenerateOptions& options);
+int inspect(const GlobalOptions& g, const std::string& dir);
 int scene_render(const GlobalOptions& g, const std::string& file, std::uint64_t seed,
                  const std::string& out_dir);
 

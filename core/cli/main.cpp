@@ -40,7 +40,8 @@ std::string unknown_command(CLI::App& app, int argc, char** argv) {
     const std::string arg = argv[i];
     if (arg == "--") break;
     if (arg.rfind("-", 0) == 0) {
-      const bool takes_value = arg == "--plugin-path" || arg == "--set" || arg == "--seed" || arg == "--out";
+      const bool takes_value = arg == "--plugin-path" || arg == "--set" || arg == "--seed" || arg == "--out" ||
+                               arg == "--episodes" || arg == "--episodes-per-shard" || arg == "--max-attempts";
       if (takes_value && i + 1 < argc) ++i;  // skip its value
       continue;
     }
@@ -113,6 +114,29 @@ int main(int argc, char** argv) {
   render->add_option("--out", out_dir, "output directory")->capture_default_str();
   add_override_option(*render, g);
   render->callback([&] { code = cli::scene_render(g, file, seed, out_dir); });
+
+  GenerateOptions gen;
+  bool no_previews = false;
+  CLI::App* generate = app.add_subcommand("generate", "generate labelled episodes into a dataset directory");
+  generate->add_option("CONFIG", file, "pipeline YAML")->required();
+  generate->add_option("--episodes", gen.episodes, "accepted episodes to write")->capture_default_str()
+      ->check(CLI::Range(1, 100000000));
+  generate->add_option("--out", gen.out_dir, "output directory")->capture_default_str();
+  generate->add_option("--seed", gen.seed, "seed of the first attempt (attempt k uses seed + k)")->capture_default_str();
+  generate->add_option("--episodes-per-shard", gen.episodes_per_shard, "episodes per HDF5 file")
+      ->capture_default_str()->check(CLI::Range(1, 100000));
+  generate->add_option("--max-attempts", gen.max_attempts, "stop after this many attempts (0: 5 x episodes + 20)")
+      ->capture_default_str();
+  generate->add_flag("--no-previews", no_previews, "skip the MP4 and PNG previews");
+  add_override_option(*generate, g);
+  generate->callback([&] {
+    gen.previews = !no_previews;
+    code = cli::generate(g, file, gen);
+  });
+  std::string dataset_dir;
+  CLI::App* inspect = app.add_subcommand("inspect", "print a dataset's statistics and shards");
+  inspect->add_option("DIR", dataset_dir, "dataset directory")->required();
+  inspect->callback([&] { code = cli::inspect(g, dataset_dir); });
 
   if (const std::string err = unknown_command(app, argc, argv); !err.empty()) {
     std::cerr << "error: " << err << "\nRun with --help for more information.\n";

@@ -414,6 +414,25 @@ const std::vector<SlotSpec>& pipeline_slots() {
                       param_doubles("target", {0.45, 0.0, 0.05}, {}, {}, "point looked at, in the mount frame (m)"),
                       param_doubles("up", {0, 0, 1}, {}, {}, "image up direction, in the mount frame")},
                      {}};
+    SlotSpec episode{"episode", "", false, "how an episode is executed and labelled",
+                     {param_double("frame_hz", 20.0, 1.0, 200.0, "labelled frames per second"),
+                      param_double("d_place", 0.06, 0.005, 1.0,
+                                   "Place starts when the TCP is this close (horizontally) to the container (m)"),
+                      param_double("pregrasp_distance", 0.10, 0.02, 0.5, "approach stand-off along the grasp axis (m)"),
+                      param_double("lift_height", 0.12, 0.02, 0.5, "lift of the object after the grasp (m)"),
+                      param_double("transport_clearance", 0.10, 0.0, 0.5,
+                                   "object bottom above the container rim while moving (m)"),
+                      param_double("grip_force", 10.0, 0.5, 200.0, "finger force (N)"),
+                      param_double("close_time", 0.6, 0.05, 5.0, "time given to the gripper to close (s)"),
+                      param_double("settle_time", 0.3, 0.0, 5.0, "objects settle this long before the episode (s)"),
+                      param_bool("return_home", false, "end with a return to the home pose"),
+                      param_int("grasp_views", 3, 2, 8, "RGB-D views fused for grasp sampling"),
+                      param_int("grasp_view_size", 128, 32, 1024, "size of those views (px)"),
+                      param_double("collision_padding", 0.005, 0.0, 0.05, "scene inflation for planning (m)"),
+                      param_int("max_candidates_tried", 10, 1, 1000, "grasp candidates tried for IK and planning"),
+                      param_double("max_duration", 30.0, 1.0, 600.0, "longest episode (simulated s)")},
+                     {}};
+    episode.default_present = true;
     return std::vector<SlotSpec>{
         {"physics", "physics", false, "the physics backend (simulator source)",
          {param_double("timestep", 0.002, 1e-4, 0.02, "physics step (s)"),
@@ -422,6 +441,7 @@ const std::vector<SlotSpec>& pipeline_slots() {
         robot,
         scene,
         cameras,
+        episode,
         {"renderer", "renderer", false, "the renderer that draws every camera", {}, {}},
         {"grasp", "grasp", false, "the grasp candidate sampler", {}, {}},
         {"planner", "planner", false, "the joint-space motion planner", {}, {}},

@@ -1,0 +1,184 @@
+#include "core/dataset/hdf5_writer.h"
+
+#include <H5Cpp.h>
+
+#include <sstream>
+
+#include "core/common/errors.h"
+
+namespace densereward {
+namespace {
+
+std::string escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    out += c;
+  }
+  return out;
+}
+
+void string_attr(H5::H5Object& obj, const std::string& name, const std::string& value) {
+  H5::StrType type(H5::PredType::C_S1, value.empty() ? 1 : value.size());
+  H5::Attribute a = obj.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
+  a.write(type, value.empty() ? std::string(" ") : value);
+}
+
+template <class T>
+void scalar_attr(H5::H5Object& obj, const std::string& name, const H5::PredType& type, T value) {
+  H5::Attribute a = obj.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
+  a.write(type, &value);
+}
+
+template <class T>
+void dataset(H5::Group& g, const std::string& name, const H5::PredType& type, const std::vector<T>& data,
+             std::vector<hsize_t> dims, bool compress = false) {
+  H5::DataSpace space(static_cast<int>(dims.size()), dims.data());
+  H5::DSetCreatPropList props;
+  if (compress && dims[0] > 0) {
+    std::vector<hsize_t> chunk = dims;
+    chunk[0] = 1;  // one frame per chunk: readers take frames one by one
+    props.setChunk(static_cast<int>(chunk.size()), chunk.data());
+    props.setDeflate(4);
+  }
+  H5::DataSet d = g.createDataSet(name, type, space, props);
+  if (!data.empty()) d.write(data.data(), type);
+}
+
+}  // namespace
+
+std::string events_json(const EventLog& events) {
+  std::ostringstream os;
+  os << "[";
+  bool first = true;
+  for (const Event& e : events.all()) {
+    os << (first ? "" : ", ") << "{\"type\": \"" << escape(e.type) << "\", \"frame\": " << e.frame
+       << ", \"time\": " << e.time << ", \"detail\": \"" << escape(e.detail) << "\"}";
+    first = false;
+  }
+  os << "]";
+  return os.str();
+}
+
+struct Hdf5ShardWriter::Impl {
+  H5::H5File file;
+  H5::Group data;
+};
+
+Hdf5ShardWriter::Hdf5ShardWriter(const std::string& path, const std::string& env_args)
+    : impl_(std::make_unique<Impl>()), path_(path) {
+  try {
+    H5::Exception::dontPrint();
+    impl_->file = H5::H5File(path, H5F_ACC_TRUNC);
+    impl_->data = impl_->file.createGroup("data");
+    string_attr(impl_->data, "env_args", env_args);
+    string_attr(impl_->data, "densereward_version", "0.1.0");
+    impl_->file.flush(H5F_SCOPE_GLOBAL);
+  } catch (const H5::Exception& e) {
+    throw RunError("cannot create dataset file '" + path + "': " + e.getDetailMsg());
+  }
+}
+
+Hdf5ShardWriter::~Hdf5ShardWriter() {
+  try {
+    if (impl_->data.getId() > 0) {
+      if (impl_->data.attrExists("total")) impl_->data.removeAttr("total");
+      scalar_attr(impl_->data, "total", H5::PredType::NATIVE_INT64, static_cast<long long>(frames_));
+    }
+    impl_->file.close();
+  } catch (const H5::Exception&) {
+    // Destructors must not throw; the episodes themselves were flushed as they were written.
+  }
+}
+
+void Hdf5ShardWriter::write(int index, const EpisodeResult& ep, const std::string& digest) {
+  const EpisodeRecord& r = ep.record;
+  const auto T = static_cast<hsize_t>(r.frames.size());
+  const hsize_t dof = T ? static_cast<hsize_t>(r.frames[0].joint_positions.size()) : 0;
+  try {
+    H5::Group demo = impl_->data.createGroup("demo_" + std::to_string(index));
+    scalar_attr(demo, "num_samples", H5::PredType::NATIVE_INT64, static_cast<long long>(T));
+    string_attr(demo, "instruction", r.instruction);
+    string_attr(demo, "failure_mode", r.failure_mode);
+    string_attr(demo, "source", r.source);
+    scalar_attr(demo, "seed", H5::PredType::NATIVE_UINT64, static_cast<unsigned long long>(r.seed));
+    string_attr(demo, "config_digest", digest);
+    string_attr(demo, "events", events_json(r.events));
+    {
+      std::ostringstream phases;
+      phases << "[";
+      for (int p = 0; p < kPhaseCount; ++p) phases << (p ? ", " : "") << "\"" << phase_name(static_cast<Phase>(p)) << "\"";
+      phases << "]";
+      string_attr(demo, "phases", phases.str());
+    }
+    string_attr(demo, "object", ep.scene.target_kind);
+    string_attr(demo, "container", ep.scene.container_kind);
+
+    H5::Group obs = demo.createGroup("obs");
+    for (size_t c = 0; c < ep.camera_names.size(); ++c) {
+      const auto& imgs = ep.images[c];
+      if (imgs.empty()) continue;
+      const hsize_t h = static_cast<hsize_t>(imgs[0].height), w = static_cast<hsize_t>(imgs[0].width);
+      std::vector<std::uint8_t> pixels;
+      pixels.reserve(static_cast<size_t>(T * h * w * 3));
+      for (const Image& im : imgs) pixels.insert(pixels.end(), im.pixels.begin(), im.pixels.end());
+      dataset(obs, ep.camera_names[c] + "_image", H5::PredType::NATIVE_UINT8, pixels, {T, h, w, 3}, true);
+    }
+    std::vector<float> jp, jv, eef_pos, eef_quat, grip, obj_pos, obj_quat, actions, rewards, progress;
+    std::vector<double> states;
+    std::vector<std::int8_t> phase;
+    std::vector<std::uint8_t> dones, contacts;
+    const hsize_t adim = dof + 1;
+    for (size_t t = 0; t < r.frames.size(); ++t) {
+      const FrameRecord& f = r.frames[t];
+      for (int i = 0; i < f.joint_positions.size(); ++i) jp.push_back(static_cast<float>(f.joint_positions[i]));
+      for (int i = 0; i < f.joint_velocities.size(); ++i) jv.push_back(static_cast<float>(f.joint_velocities[i]));
+      const Quat qe(f.ee_pose.linear()), qo(f.object_pose.linear());
+      for (int i = 0; i < 3; ++i) eef_pos.push_back(static_cast<float>(f.ee_pose.translation()[i]));
+      for (double v : {qe.x(), qe.y(), qe.z(), qe.w()}) eef_quat.push_back(static_cast<float>(v));
+      grip.push_back(static_cast<float>(f.gripper_opening));
+      for (int i = 0; i < 3; ++i) obj_pos.push_back(static_cast<float>(f.object_pose.translation()[i]));
+      for (double v : {qo.x(), qo.y(), qo.z(), qo.w()}) obj_quat.push_back(static_cast<float>(v));
+      for (hsize_t i = 0; i < adim; ++i)
+        actions.push_back(static_cast<float>(static_cast<Eigen::Index>(i) < f.action.size() ? f.action[static_cast<Eigen::Index>(i)] : 0.0));
+      rewards.push_back(static_cast<float>(f.reward));
+      progress.push_back(static_cast<float>(f.progress));
+      phase.push_back(static_cast<std::int8_t>(f.phase));
+      dones.push_back(t + 1 == r.frames.size() ? 1 : 0);
+      contacts.push_back(f.gripper_object_contact);
+      contacts.push_back(f.object_table_contact);
+      contacts.push_back(f.robot_scene_contact);
+      for (int i = 0; i < f.joint_positions.size(); ++i) states.push_back(f.joint_positions[i]);
+      for (int i = 0; i < f.joint_velocities.size(); ++i) states.push_back(f.joint_velocities[i]);
+      states.push_back(f.gripper_opening);
+      for (int i = 0; i < 3; ++i) states.push_back(f.object_pose.translation()[i]);
+      for (double v : {qo.x(), qo.y(), qo.z(), qo.w()}) states.push_back(v);
+    }
+    dataset(obs, "robot0_joint_pos", H5::PredType::NATIVE_FLOAT, jp, {T, dof});
+    dataset(obs, "robot0_joint_vel", H5::PredType::NATIVE_FLOAT, jv, {T, dof});
+    dataset(obs, "robot0_eef_pos", H5::PredType::NATIVE_FLOAT, eef_pos, {T, 3});
+    dataset(obs, "robot0_eef_quat", H5::PredType::NATIVE_FLOAT, eef_quat, {T, 4});
+    dataset(obs, "robot0_gripper_qpos", H5::PredType::NATIVE_FLOAT, grip, {T, 1});
+    dataset(obs, "object_pos", H5::PredType::NATIVE_FLOAT, obj_pos, {T, 3});
+    dataset(obs, "object_quat", H5::PredType::NATIVE_FLOAT, obj_quat, {T, 4});
+    dataset(demo, "actions", H5::PredType::NATIVE_FLOAT, actions, {T, adim});
+    dataset(demo, "rewards", H5::PredType::NATIVE_FLOAT, rewards, {T});
+    dataset(demo, "dones", H5::PredType::NATIVE_UINT8, dones, {T});
+    dataset(demo, "states", H5::PredType::NATIVE_DOUBLE, states, {T, 2 * dof + 8});
+    dataset(demo, "phase", H5::PredType::NATIVE_INT8, phase, {T});
+    dataset(demo, "progress", H5::PredType::NATIVE_FLOAT, progress, {T});
+    dataset(demo, "contacts", H5::PredType::NATIVE_UINT8, contacts, {T, 3});
+    impl_->file.flush(H5F_SCOPE_GLOBAL);
+  } catch (const H5::Exception& e) {
+    throw RunError("cannot write episode demo_" + std::to_string(index) + " to '" + path_ + "': " +
+                   e.getDetailMsg() + " (is the disk full?)");
+  }
+  ++episodes_;
+  frames_ += static_cast<long>(T);
+}
+
+}  // namespace densereward

@@ -1,0 +1,686 @@
+#include "core/pipeline/episode_runner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <set>
+
+#include "core/planning/collision_scene.h"
+
+namespace densereward {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+struct Reject {
+  std::string reason;
+};
+
+bool is_finger_link(const RobotSpec& robot, const std::string& link) {
+  for (const JointSpec& j : robot.joints) {
+    const bool finger = std::find(robot.finger_joints.begin(), robot.finger_joints.end(), j.name) !=
+                            robot.finger_joints.end() ||
+                        (!j.mimic_joint.empty() &&
+                         std::find(robot.finger_joints.begin(), robot.finger_joints.end(), j.mimic_joint) !=
+                             robot.finger_joints.end());
+    if (finger && j.child == link) return true;
+  }
+  return false;
+}
+
+// Top surface height of a static body (container) above its origin, from its geometry.
+double top_of(const BodySpec& b) {
+  double top = 0;
+  for (const Geometry& g : b.geoms) {
+    double half = 0;
+    switch (g.type) {
+      case Geometry::Type::kBox: half = g.size.z() / 2; break;
+      case Geometry::Type::kSphere: half = g.size.x(); break;
+      default: half = g.size.y() / 2; break;
+    }
+    top = std::max(top, g.origin.translation().z() + half);
+  }
+  return top;
+}
+
+class Episode {
+ public:
+  Episode(const WorldFactory& f, const EpisodeOptions& o, EpisodePlugins& p, std::uint64_t seed,
+          const std::string& mode, EpisodeResult& out)
+      : f_(f), o_(o), p_(p), seed_(seed), out_(out), rng_(seed ^ 0x5eedULL) {
+    out_.record.failure_mode = mode;
+    out_.record.seed = seed;
+  }
+
+  void run() {
+    auto t0 = Clock::now();
+    world_ = f_.make(seed_, out_.scene);
+    out_.record.instruction = out_.scene.instruction;
+    out_.times.scene += seconds_since(t0);
+    const RobotSpec& robot = world_.robot;
+    object_ = index_of(out_.scene.target);
+    container_ = index_of(out_.scene.container);
+    for (size_t i = 0; i < world_.bodies.size(); ++i)
+      if (world_.bodies[i].role == BodySpec::Role::kTable) table_ = static_cast<int>(i);
+
+    t0 = Clock::now();
+    if (Status s = p_.physics->build(world_); !s) throw Reject{"physics build failed: " + s.message()};
+    out_.times.physics += seconds_since(t0);
+    ctx_.seed = seed_;
+    ctx_.rng = &rng_;
+    ctx_.control_dt = f_.timestep() * f_.steps_per_control();
+    frame_every_ = std::max(1, static_cast<int>(std::lround(1.0 / (o_.frame_hz * ctx_.control_dt))));
+    out_.record.frame_dt = frame_every_ * ctx_.control_dt;
+    out_.record.source = "";
+    out_.record.table_height = out_.scene.table_height;
+    out_.record.object_half_height = out_.scene.object_half_height;
+
+    // Settle, then take the scene as it rests.
+    q_cmd_ = robot.home;
+    opening_cmd_ = f_.kinematics().max_opening();
+    hold(o_.settle_time, false);
+    read_state();
+    baseline_contacts_ = robot_scene_pairs();
+    out_.record.object_initial_pose = object_pose_;
+    out_.record.container_pose = body_pose(container_);
+    for (size_t i = 0; i < world_.bodies.size(); ++i) world_.bodies[i].pose = body_pose(static_cast<int>(i));
+    ee0_object_distance_ = (ee_pose_.translation() - object_pose_.translation()).norm();
+
+    std::vector<CameraSpec> cams = f_.cameras();
+    for (const auto& c : cams) out_.camera_names.push_back(c.name);
+    const size_t dataset_cams = cams.size();
+    for (const CameraSpec& c : grasp_cameras()) cams.push_back(c);
+    t0 = Clock::now();
+    if (Status s = p_.renderer->build(world_, cams); !s) throw Reject{"renderer: " + s.message()};
+    out_.images.assign(dataset_cams, {});
+    out_.times.rendering += seconds_since(t0);
+
+    p_.mode->on_episode_start(ctx_);
+    const std::vector<GraspCandidate> candidates = sample_grasps(static_cast<int>(dataset_cams));
+    if (candidates.empty()) throw Reject{"no grasp"};
+
+    scene_ = std::make_unique<CollisionScene>(f_.kinematics(), world_.bodies, o_.collision_padding);
+    choose_grasp(candidates);
+
+    capture();  // frame 0
+    run_segment(Segment::kApproach);
+    run_segment(Segment::kDescend);
+    run_segment(Segment::kClose);
+    run_segment(Segment::kLift);
+    run_segment(Segment::kTransport);
+    run_segment(Segment::kRelease);
+    if (o_.return_home) run_segment(Segment::kReturn);
+    hold(0.5, true);
+    if (frames().back().time < now()) capture();
+    label();
+  }
+
+ private:
+  std::vector<FrameRecord>& frames() { return out_.record.frames; }
+  double now() const { return p_.physics->time(); }
+  int index_of(const std::string& name) const {
+    for (size_t i = 0; i < world_.bodies.size(); ++i)
+      if (world_.bodies[i].name == name) return static_cast<int>(i);
+    return -1;
+  }
+  Pose body_pose(int i) const { return poses_bodies_.empty() ? world_.bodies[static_cast<size_t>(i)].pose
+                                                             : poses_bodies_[static_cast<size_t>(i)]; }
+
+  // ---- state and contacts ----------------------------------------------------------------
+  void read_state() {
+    const RobotState s = p_.physics->robot_state();
+    q_ = s.arm_positions;
+    qd_ = s.arm_velocities;
+    opening_ = s.gripper_opening;
+    p_.physics->poses(poses_links_, poses_bodies_);
+    ee_pose_ = f_.kinematics().ee_pose(q_);
+    object_pose_ = poses_bodies_[static_cast<size_t>(object_)];
+    for (int i = 0; i < q_.size(); ++i)
+      if (!std::isfinite(q_[i])) throw Reject{"physics unstable"};
+    contacts_ = p_.physics->contacts();
+    finger_contact_ = 0;
+    finger_links_touching_.clear();
+    object_table_ = robot_scene_ = arm_object_ = false;
+    const std::string& obj = world_.bodies[static_cast<size_t>(object_)].name;
+    const std::string& table = table_ >= 0 ? world_.bodies[static_cast<size_t>(table_)].name : std::string();
+    for (const Contact& c : contacts_) {
+      const bool a_obj = c.body_a == obj, b_obj = c.body_b == obj;
+      const std::string other = a_obj ? c.body_b : c.body_a;
+      if ((a_obj || b_obj) && other == table) object_table_ = true;
+      if ((a_obj || b_obj) && is_robot_link(other)) {
+        if (is_finger_link(world_.robot, other)) finger_links_touching_.insert(other);
+        else if (other != "panda_hand" && other.find("hand") == std::string::npos) arm_object_ = true;
+      }
+    }
+    finger_contact_ = static_cast<int>(finger_links_touching_.size());
+    for (const auto& pair : robot_scene_pairs())
+      if (!baseline_contacts_.count(pair)) robot_scene_ = true;
+  }
+  bool is_robot_link(const std::string& name) const {
+    for (const LinkSpec& l : world_.robot.links)
+      if (l.name == name) return true;
+    return false;
+  }
+  // Robot links touching scene bodies other than the target object.
+  std::set<std::pair<std::string, std::string>> robot_scene_pairs() const {
+    std::set<std::pair<std::string, std::string>> out;
+    const std::string& obj = world_.bodies[static_cast<size_t>(object_)].name;
+    for (const Contact& c : contacts_) {
+      const bool ra = is_robot_link(c.body_a), rb = is_robot_link(c.body_b);
+      if (ra == rb) continue;
+      const std::string link = ra ? c.body_a : c.body_b, body = ra ? c.body_b : c.body_a;
+      if (body == obj) continue;
+      out.insert({link, body});
+    }
+    return out;
+  }
+
+  // ---- grasping ----------------------------------------------------------------------------
+  std::vector<CameraSpec> grasp_cameras() const {
+    std::vector<CameraSpec> out;
+    const Vec3 target = object_pose_.translation();
+    for (int i = 0; i < o_.grasp_views; ++i) {
+      CameraSpec c;
+      c.name = "__grasp" + std::to_string(i);
+      c.width = c.height = o_.grasp_view_size;
+      c.fovy_deg = 45;
+      const double az = 2 * M_PI * i / o_.grasp_views + 0.3;
+      c.position = target + 0.45 * Vec3(std::cos(az) * 0.64, std::sin(az) * 0.64, 0.77);
+      c.target = target;
+      out.push_back(c);
+    }
+    return out;
+  }
+
+  std::vector<GraspCandidate> sample_grasps(int first_view) {
+    auto t0 = Clock::now();
+    GraspRequest req;
+    req.table_height = out_.scene.table_height;
+    req.seed = seed_ ^ 0x9a5bULL;
+    req.gripper.max_opening = f_.kinematics().max_opening();
+    std::vector<Image> rgb(static_cast<size_t>(o_.grasp_views));
+    std::vector<DepthImage> depth(rgb.size()), hidden(rgb.size());
+    std::vector<std::vector<std::uint8_t>> masks(rgb.size());
+    std::vector<Pose> bodies_hidden = poses_bodies_;
+    bodies_hidden[static_cast<size_t>(object_)].translation() += Vec3(0, 0, -50);
+    for (int i = 0; i < o_.grasp_views; ++i) {
+      const int cam = first_view + i;
+      Image scratch;
+      if (!p_.renderer->render(poses_links_, poses_bodies_, cam, rgb[i], &depth[i]) ||
+          !p_.renderer->render(poses_links_, bodies_hidden, cam, scratch, &hidden[i]))
+        throw Reject{"renderer failed on a grasp view"};
+      // The target's pixels: where removing it changes the depth.
+      masks[i].resize(depth[i].metres.size());
+      for (size_t k = 0; k < masks[i].size(); ++k)
+        masks[i][k] = hidden[i].metres[k] - depth[i].metres[k] > 0.002f ? 1 : 0;
+      RgbdView v;
+      v.rgb = rgb[i].view();
+      v.depth = depth[i].metres.data();
+      v.target_mask = masks[i].data();
+      v.intrinsics = p_.renderer->intrinsics(cam);
+      v.camera_pose = p_.renderer->camera_pose(cam);
+      req.views.push_back(v);
+    }
+    out_.times.rendering += seconds_since(t0);
+    t0 = Clock::now();
+    Result<std::vector<GraspCandidate>> r = p_.grasp->sample(req);
+    out_.times.grasp += seconds_since(t0);
+    if (!r) throw Reject{"grasp sampler: " + r.message()};
+    return *r;
+  }
+
+  // First candidate whose pre-grasp and grasp configurations exist and are free.
+  void choose_grasp(const std::vector<GraspCandidate>& candidates) {
+    const auto t0 = Clock::now();
+    int tried = 0;
+    const std::string& obj = world_.bodies[static_cast<size_t>(object_)].name;
+    for (GraspCandidate c : candidates) {
+      if (tried++ >= o_.max_candidates_tried) break;
+      p_.mode->on_grasp_selected(ctx_, c);
+      Pose pre = c.pose;
+      pre.translation() -= o_.pregrasp_distance * c.pose.linear().col(2);
+      const auto qpre = f_.kinematics().solve_ik(pre, world_.robot.home);
+      if (!qpre.ok) continue;
+      const auto qgrasp = f_.kinematics().solve_ik(c.pose, qpre.q);
+      if (!qgrasp.ok) continue;
+      scene_->set_ignored({});
+      scene_->set_gripper_opening(f_.kinematics().max_opening());
+      if (!scene_->is_valid(qpre.q, true)) continue;
+      scene_->set_ignored({obj});
+      if (!scene_->is_valid(qgrasp.q, true)) continue;
+      grasp_ = c;
+      q_pregrasp_ = qpre.q;
+      q_grasp_ = qgrasp.q;
+      out_.times.ik += seconds_since(t0);
+      return;
+    }
+    out_.times.ik += seconds_since(t0);
+    throw Reject{"no feasible grasp"};
+  }
+
+  // ---- segments ----------------------------------------------------------------------------
+  void run_segment(Segment s) {
+    ctx_.segment = s;
+    const std::string& obj = world_.bodies[static_cast<size_t>(object_)].name;
+    // The planning scene sees the bodies where they are now.
+    for (size_t i = 0; i < world_.bodies.size(); ++i)
+      if (world_.bodies[i].dynamic) scene_->set_body_pose(world_.bodies[i].name, poses_bodies_[i]);
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      replan_ = false;
+      switch (s) {
+        case Segment::kClose:
+          close_gripper();
+          return;
+        case Segment::kApproach:
+          scene_->set_ignored({});
+          scene_->set_gripper_opening(opening_cmd_);
+          execute(plan(s, q_, q_pregrasp_, false), s);
+          break;
+        case Segment::kDescend:
+          scene_->set_ignored({obj});
+          execute(plan(s, q_, q_grasp_, true), s);
+          break;
+        case Segment::kLift: {
+          scene_->set_ignored({obj});
+          Pose up = ee_pose_;
+          up.translation().z() += o_.lift_height;
+          execute(plan(s, q_, ik(up, q_), true), s);
+          break;
+        }
+        case Segment::kTransport: {
+          scene_->set_ignored({});
+          scene_->attach(obj, q_);
+          const Pose c = body_pose(container_);
+          const double bottom_below_tcp = ee_pose_.translation().z() - lowest_object_point();
+          Pose above = ee_pose_;
+          above.translation().x() = c.translation().x();
+          above.translation().y() = c.translation().y();
+          above.translation().z() = c.translation().z() + top_of(world_.bodies[static_cast<size_t>(container_)]) +
+                                    o_.transport_clearance + bottom_below_tcp;
+          execute(plan(s, q_, ik(above, q_), false), s);
+          break;
+        }
+        case Segment::kRelease: {
+          scene_->set_ignored({obj, world_.bodies[static_cast<size_t>(container_)].name});
+          const Pose c = body_pose(container_);
+          const double bottom_below_tcp = ee_pose_.translation().z() - lowest_object_point();
+          Pose down = ee_pose_;
+          down.translation().z() = c.translation().z() + top_of(world_.bodies[static_cast<size_t>(container_)]) +
+                                   0.01 + bottom_below_tcp;
+          down.translation().z() = std::min(down.translation().z(), ee_pose_.translation().z());
+          execute(plan(s, q_, ik(down, q_), true), s);
+          if (!replan_) {
+            releasing_ = true;
+            opening_cmd_ = f_.kinematics().max_opening();
+            hold(0.5, true);
+            scene_->detach();
+          }
+          break;
+        }
+        case Segment::kReturn: {
+          scene_->set_ignored({obj});
+          Pose up = ee_pose_;
+          up.translation().z() += 0.08;
+          execute(plan(s, q_, ik(up, q_), true), s);
+          scene_->set_ignored({});
+          execute(plan(s, q_, world_.robot.home, false), s);
+          break;
+        }
+      }
+      if (!replan_) return;
+      out_.record.events.add({events::kReplan, frame_index(), now(), segment_name(s)});
+    }
+  }
+
+  VecX ik(const Pose& target, const VecX& seed) {
+    const auto t0 = Clock::now();
+    const auto r = f_.kinematics().solve_ik(target, seed);
+    out_.times.ik += seconds_since(t0);
+    if (!r.ok) throw Reject{"no IK for the " + std::string(segment_name(ctx_.segment)) + " target"};
+    return r.q;
+  }
+
+  Trajectory plan(Segment s, const VecX& from, const VecX& to, bool line) {
+    PlanRequest r;
+    r.start = from;
+    r.goal = to;
+    r.cartesian_line = line;
+    r.seed = seed_ * 31 + static_cast<std::uint64_t>(s) + 1;
+    r.max_velocity = f_.kinematics().velocity_limits();
+    sync_context();
+    p_.mode->on_plan_request(ctx_, s, r);
+    const auto t0 = Clock::now();
+    Result<Trajectory> t = p_.planner->plan(*scene_, r);
+    const double dt = seconds_since(t0);
+    out_.times.planning += dt;
+    out_.times.plan_seconds.push_back(dt);
+    ++out_.times.plans;
+    if (!t) {
+      std::string why = t.message();
+      if (!scene_->is_valid(to, r.avoid_collisions)) why += " (" + scene_->first_collision(to) + ")";
+      throw Reject{"no plan for " + std::string(segment_name(s)) + ": " + why};
+    }
+    return *t;
+  }
+
+  void execute(const Trajectory& t, Segment s) {
+    (void)s;
+    const double start = now();
+    size_t k = 0;
+    const double end = t.duration();
+    for (double tt = 0; tt <= end + 1e-9 && !replan_; tt = now() - start) {
+      while (k + 1 < t.times.size() && t.times[k + 1] <= tt) ++k;
+      VecX q = t.positions[k], v = t.velocities[k];
+      if (k + 1 < t.times.size()) {
+        const double f = (tt - t.times[k]) / (t.times[k + 1] - t.times[k]);
+        q = t.positions[k] + f * (t.positions[k + 1] - t.positions[k]);
+        v = t.velocities[k] + f * (t.velocities[k + 1] - t.velocities[k]);
+      }
+      control_step(q, v);
+    }
+    if (!replan_) hold(0.1, true);
+  }
+
+  void close_gripper() {
+    opening_cmd_ = 0.0;
+    hold(o_.close_time, true);
+    read_state();
+    if (finger_contact_ < 2)
+      add_event(events::kMissedGrasp, "gripper closed to " + std::to_string(opening_) + " m");
+  }
+
+  void hold(double duration, bool record) {
+    const double end = now() + duration;
+    while (now() < end - 1e-9) {
+      if (record) control_step(q_cmd_, VecX::Zero(q_cmd_.size()));
+      else {
+        p_.physics->set_joint_targets(q_cmd_, VecX::Zero(q_cmd_.size()));
+        p_.physics->set_gripper(opening_cmd_, o_.grip_force);
+        step();
+      }
+    }
+  }
+
+  void step() {
+    const auto t0 = Clock::now();
+    if (Status st = p_.physics->step(f_.steps_per_control()); !st) throw Reject{"physics unstable: " + st.message()};
+    out_.times.physics += seconds_since(t0);
+    if (now() > o_.max_duration) throw Reject{"episode too long"};
+  }
+
+  void control_step(const VecX& q, const VecX& v) {
+    if (steps_ % frame_every_ == 0 && steps_ > 0) capture();
+    JointCommand cmd{q, v, opening_cmd_};
+    sync_context();
+    p_.mode->on_control(ctx_, cmd);
+    q_cmd_ = cmd.positions;
+    if (!frames().empty() && frames().back().action.size() == 0) {
+      VecX a(q_cmd_.size() + 1);
+      a << q_cmd_, cmd.gripper_opening;
+      frames().back().action = a;
+    }
+    p_.physics->set_joint_targets(cmd.positions, cmd.velocities);
+    p_.physics->set_gripper(cmd.gripper_opening, o_.grip_force);
+    step();
+    ++steps_;
+    read_state();
+    detect_events();
+  }
+
+  void sync_context() {
+    ctx_.time = now();
+    ctx_.phase = phase_;
+    ctx_.ee_pose = ee_pose_;
+    ctx_.object_pose = object_pose_;
+    ctx_.container_pose = body_pose(container_);
+    ctx_.scene = scene_.get();
+  }
+
+  // The target's lowest point, from its resting offset (objects are carried upright).
+  double lowest_object_point() const {
+    return object_pose_.translation().z() - out_.scene.object_half_height;
+  }
+
+  // ---- events, phases, progress ------------------------------------------------------------
+  int frame_index() const { return static_cast<int>(out_.record.frames.size()); }
+
+  void add_event(const char* type, const std::string& detail) {
+    Event e{type, frame_index(), now(), detail};
+    out_.record.events.add(e);
+    sync_context();
+    const Reaction r = p_.mode->on_event(ctx_, e);
+    if (r == Reaction::kReplan) replan_ = true;
+    if (r == Reaction::kAbort) throw Reject{"aborted by the failure mode at " + e.type};
+  }
+
+  void detect_events() {
+    const Vec3 obj = object_pose_.translation();
+    const Vec3 start = out_.record.object_initial_pose.translation();
+    const Vec3 cont = body_pose(container_).translation();
+    if (!seen_contact_ && finger_contact_ > 0) {
+      seen_contact_ = true;
+      opening_at_contact_ = opening_;
+      add_event(events::kContact, "");
+      phase_ = std::max(phase_, Phase::kGrasp);
+    }
+    if (seen_contact_ && !seen_lift_ && !object_table_ && obj.z() > start.z() + 0.005 && finger_contact_ > 0) {
+      seen_lift_ = true;
+      lift_xy_ = obj.head<2>();
+      add_event(events::kLiftOff, "");
+      phase_ = std::max(phase_, Phase::kLift);
+    }
+    if (seen_lift_ && !seen_move_ && (obj.head<2>() - lift_xy_).norm() > 0.02) {
+      seen_move_ = true;
+      move_distance_ = std::max((obj.head<2>() - cont.head<2>()).norm(), 1e-3);
+      add_event(events::kMoveStart, "");
+      phase_ = std::max(phase_, Phase::kMove);
+    }
+    if (seen_move_ && !seen_place_ && (ee_pose_.translation().head<2>() - cont.head<2>()).norm() < o_.d_place) {
+      seen_place_ = true;
+      place_height_ = obj.z();
+      add_event(events::kPlaceEnter, "");
+      phase_ = std::max(phase_, Phase::kPlace);
+    }
+    if (releasing_ && !seen_release_ && finger_contact_ == 0) {
+      seen_release_ = true;
+      add_event(events::kRelease, "");
+    }
+    if (seen_lift_ && !releasing_ && !seen_drop_ && finger_contact_ == 0 && !object_held()) {
+      seen_drop_ = true;
+      add_event(events::kDrop, "");
+    }
+    const bool colliding = robot_scene_ || arm_object_;
+    if (colliding && !in_collision_) {
+      in_collision_ = true;
+      add_event(events::kCollision, contact_text());
+    } else if (!colliding && in_collision_) {
+      in_collision_ = false;
+      add_event(events::kCollisionEnd, "");
+    }
+    if (seen_release_ && o_.return_home && ctx_.segment == Segment::kReturn) phase_ = Phase::kReturn;
+    progress_ = progress();
+  }
+
+  bool object_held() const {
+    return (object_pose_.translation() - ee_pose_.translation()).norm() < 0.08;
+  }
+
+  std::string contact_text() const {
+    for (const auto& pair : robot_scene_pairs())
+      if (!baseline_contacts_.count(pair)) return pair.first + " / " + pair.second;
+    return "arm / object";
+  }
+
+  double progress() const {
+    const Vec3 obj = object_pose_.translation();
+    const Vec3 start = out_.record.object_initial_pose.translation();
+    const Vec3 cont = body_pose(container_).translation();
+    auto clamp01 = [](double x) { return std::clamp(x, 0.0, 1.0); };
+    switch (phase_) {
+      case Phase::kReach: {
+        const double d = (ee_pose_.translation() - obj).norm();
+        return 0.2 * clamp01(1.0 - d / std::max(ee0_object_distance_, 1e-3));
+      }
+      case Phase::kGrasp: {
+        const double target = std::max(grasp_.width - 0.01, 0.0);
+        const double span = std::max(opening_at_contact_ - target, 1e-3);
+        const double closed = clamp01((opening_at_contact_ - opening_) / span);
+        return 0.2 + 0.1 * (0.5 * closed + 0.25 * finger_contact_);
+      }
+      case Phase::kLift:
+        return 0.3 + 0.15 * clamp01((obj.z() - start.z()) / o_.lift_height);
+      case Phase::kMove:
+        return 0.45 + 0.4 * clamp01(1.0 - (obj.head<2>() - cont.head<2>()).norm() / move_distance_);
+      case Phase::kPlace:
+      case Phase::kReturn: {
+        const double rest = cont.z() + out_.scene.object_half_height;
+        const double span = std::max(place_height_ - rest, 1e-3);
+        double f = 0.8 * clamp01((place_height_ - obj.z()) / span);
+        if (seen_release_) f = 0.9 + 0.1 * (in_container() ? 1.0 : 0.0);
+        return 0.85 + 0.15 * f;
+      }
+    }
+    return 0.0;
+  }
+
+  bool in_container() const {
+    const Vec3 obj = object_pose_.translation();
+    const Vec3 cont = body_pose(container_).translation();
+    return (obj - cont).head<2>().norm() < 0.08 && obj.z() < cont.z() + 0.12 && finger_contact_ == 0;
+  }
+
+  void capture() {
+    const auto t0 = Clock::now();
+    FrameRecord f;
+    f.time = now();
+    f.phase = phase_;
+    f.progress = progress_;
+    f.joint_positions = q_;
+    f.joint_velocities = qd_;
+    f.ee_pose = ee_pose_;
+    f.object_pose = object_pose_;
+    f.gripper_opening = opening_;
+    f.gripper_object_contact = finger_contact_ > 0;
+    f.object_table_contact = object_table_;
+    f.robot_scene_contact = robot_scene_;
+    frames().push_back(std::move(f));
+    for (size_t c = 0; c < out_.images.size(); ++c) {
+      Image img;
+      if (Status s = p_.renderer->render(poses_links_, poses_bodies_, static_cast<int>(c), img, nullptr); !s)
+        throw Reject{"renderer: " + s.message()};
+      out_.images[c].push_back(std::move(img));
+    }
+    out_.times.rendering += seconds_since(t0);
+  }
+
+  void label() {
+    const auto t0 = Clock::now();
+    if (!frames().empty() && frames().back().action.size() == 0) {
+      VecX a(q_cmd_.size() + 1);
+      a << q_cmd_, opening_cmd_;
+      frames().back().action = a;
+    }
+    // Events detected after the last frame point at it.
+    const int last = static_cast<int>(frames().size()) - 1;
+    EventLog clamped;
+    for (Event e : out_.record.events.all()) {
+      e.frame = std::min(e.frame, last);
+      clamped.add(e);
+    }
+    out_.record.events = clamped;
+    completed_ = in_container() && seen_release_;
+    const Verdict v = p_.mode->validate(out_.record);
+    out_.accepted = v.accepted;
+    out_.reject_reason = v.reason;
+    if (!v.accepted) {
+      out_.times.labelling += seconds_since(t0);
+      return;
+    }
+    const CurveRequest req = p_.mode->curve(out_.record);
+    RewardCurve* curve = p_.curve;
+    if (curve == nullptr) throw Reject{"no reward curve for mode " + out_.record.failure_mode};
+    std::vector<double> progress;
+    for (const FrameRecord& f : frames()) progress.push_back(f.progress);
+    CurveInput in;
+    in.progress = progress;
+    in.events = &out_.record.events;
+    in.anchors = req.anchors;
+    in.values = req.values;
+    in.frame_dt = out_.record.frame_dt;
+    in.task_completed = completed_;
+    Result<std::vector<double>> labels = curve->label(in);
+    if (!labels) throw Reject{"reward curve: " + labels.message()};
+    if (labels->size() != frames().size()) throw Reject{"reward curve returned the wrong number of labels"};
+    for (size_t i = 0; i < frames().size(); ++i)
+      frames()[i].reward = std::round(std::clamp((*labels)[i], 0.0, 1.0) * 1000.0) / 1000.0;
+    out_.times.labelling += seconds_since(t0);
+  }
+
+  const WorldFactory& f_;
+  const EpisodeOptions& o_;
+  EpisodePlugins& p_;
+  std::uint64_t seed_;
+  EpisodeResult& out_;
+  std::mt19937_64 rng_;
+  EpisodeContext ctx_;
+  WorldSpec world_;
+  std::unique_ptr<CollisionScene> scene_;
+  int object_ = -1, container_ = -1, table_ = -1;
+  int frame_every_ = 5;
+  long steps_ = 0;
+  VecX q_, qd_, q_cmd_, q_pregrasp_, q_grasp_;
+  double opening_ = 0, opening_cmd_ = 0;
+  Pose ee_pose_ = Pose::Identity(), object_pose_ = Pose::Identity();
+  std::vector<Pose> poses_links_, poses_bodies_;
+  std::vector<Contact> contacts_;
+  std::set<std::string> finger_links_touching_;
+  std::set<std::pair<std::string, std::string>> baseline_contacts_;
+  int finger_contact_ = 0;
+  bool object_table_ = false, robot_scene_ = false, arm_object_ = false;
+  GraspCandidate grasp_;
+  Phase phase_ = Phase::kReach;
+  double progress_ = 0, ee0_object_distance_ = 1, opening_at_contact_ = 0.08, move_distance_ = 1, place_height_ = 0;
+  Eigen::Vector2d lift_xy_ = Eigen::Vector2d::Zero();
+  bool seen_contact_ = false, seen_lift_ = false, seen_move_ = false, seen_place_ = false, seen_release_ = false,
+       seen_drop_ = false, in_collision_ = false, releasing_ = false, replan_ = false, completed_ = false;
+};
+
+}  // namespace
+
+EpisodeResult EpisodeRunner::run(std::uint64_t seed, const std::string& mode_name,
+                                 EpisodePlugins& plugins) const {
+  EpisodeResult out;
+  try {
+    Episode e(factory_, o_, plugins, seed, mode_name, out);
+    e.run();
+  } catch (const Reject& r) {
+    out.accepted = false;
+    out.reject_reason = r.reason;
+  }
+  return out;
+}
+
+EpisodeOptions episode_options(const Params& s) {
+  EpisodeOptions o;
+  o.frame_hz = s.get_double("frame_hz");
+  o.d_place = s.get_double("d_place");
+  o.pregrasp_distance = s.get_double("pregrasp_distance");
+  o.lift_height = s.get_double("lift_height");
+  o.transport_clearance = s.get_double("transport_clearance");
+  o.grip_force = s.get_double("grip_force");
+  o.close_time = s.get_double("close_time");
+  o.settle_time = s.get_double("settle_time");
+  o.return_home = s.get_bool("return_home");
+  o.grasp_views = static_cast<int>(s.get_int("grasp_views"));
+  o.grasp_view_size = static_cast<int>(s.get_int("grasp_view_size"));
+  o.collision_padding = s.get_double("collision_padding");
+  o.max_candidates_tried = static_cast<int>(s.get_int("max_candidates_tried"));
+  o.max_duration = s.get_double("max_duration");
+  return o;
+}
+
+}  // namespace densereward

@@ -1,0 +1,86 @@
+// EpisodeRunner: one pick-and-place episode from a seed, end to end.
+//
+// seed -> scene -> physics build -> multi-view RGB-D of the target -> grasp candidates ->
+// IK + plan for the first feasible candidate -> six segments (approach, descend, close, lift,
+// transport, release; optional return) executed by joint control while frames are rendered ->
+// phases and events measured from simulation state -> progress -> reward curve -> validity.
+//
+// The failure mode's hooks are called at their points: on_episode_start, on_grasp_selected,
+// on_plan_request per segment, on_control per command, on_event per detected event (a kReplan
+// answer replans the rest of the episode from the current state).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/scene/world_factory.h"
+#include "densereward/failure_mode.h"
+#include "densereward/grasp_sampler.h"
+#include "densereward/motion_planner.h"
+#include "densereward/physics_backend.h"
+#include "densereward/renderer.h"
+#include "densereward/reward_curve.h"
+
+namespace densereward {
+
+struct EpisodeOptions {
+  double frame_hz = 20.0;             // labelled frames per second
+  double d_place = 0.06;              // Place starts when the TCP is this close (horizontally) to the container
+  double pregrasp_distance = 0.10;    // approach stand-off along the grasp axis (m)
+  double lift_height = 0.12;          // lift of the TCP after the grasp (m)
+  double transport_clearance = 0.10;  // object bottom above the container's rim while moving (m)
+  double grip_force = 10.0;           // N per finger
+  double close_time = 0.6;            // s
+  double settle_time = 0.3;           // s before the episode starts, objects at rest
+  bool return_home = false;
+  int grasp_views = 3;
+  int grasp_view_size = 128;
+  double collision_padding = 0.005;   // inflation of scene geometry for planning (m)
+  int max_candidates_tried = 10;
+  double max_duration = 30.0;         // s of simulated time before the episode is cut
+};
+
+struct EpisodePlugins {
+  PhysicsBackend* physics = nullptr;
+  Renderer* renderer = nullptr;
+  GraspSampler* grasp = nullptr;
+  MotionPlanner* planner = nullptr;
+  FailureMode* mode = nullptr;
+  RewardCurve* curve = nullptr;  // the mode's curve (its default or the config's choice)
+};
+
+struct StageTimes {
+  double scene = 0, grasp = 0, ik = 0, planning = 0, physics = 0, rendering = 0, labelling = 0;
+  int plans = 0;
+  std::vector<double> plan_seconds;  // one per planning request
+};
+
+struct EpisodeResult {
+  bool accepted = false;
+  std::string reject_reason;  // "no grasp", "no plan", "object not lifted", ...
+  EpisodeRecord record;
+  std::vector<std::string> camera_names;
+  std::vector<std::vector<Image>> images;  // [camera][frame]
+  SceneInstance scene;
+  StageTimes times;
+};
+
+class EpisodeRunner {
+ public:
+  EpisodeRunner(const WorldFactory& factory, EpisodeOptions options)
+      : factory_(factory), o_(options) {}
+
+  // Runs one attempt. Never throws for what the episode itself can cause (no grasp, no plan,
+  // physics blow-up): those come back as a rejected result with a reason.
+  EpisodeResult run(std::uint64_t seed, const std::string& mode_name, EpisodePlugins& plugins) const;
+
+ private:
+  const WorldFactory& factory_;
+  EpisodeOptions o_;
+};
+
+// Reads the `episode:` section of a config.
+EpisodeOptions episode_options(const Params& section);
+
+}  // namespace densereward

@@ -1,0 +1,265 @@
+#include "core/pipeline/generator.h"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/config/param_values.h"
+#include "core/dataset/hdf5_writer.h"
+#include "core/dataset/previews.h"
+#include "core/scene/world_factory.h"
+
+namespace fs = std::filesystem;
+
+namespace densereward {
+namespace {
+
+Params defaults_of(const FactoryInfo& f) {
+  Params p;
+  for (const ParamSpec& s : f.params) {
+    ParamValue v;
+    std::string why;
+    if (!default_param_value(s, v, why))
+      throw ConfigError("plugin '" + f.name + "' declares an unusable default for '" + s.name + "': " + why);
+    p.set(s.name, v);
+  }
+  return p;
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << text;
+    if (!out) throw RunError("cannot write '" + path.string() + "' (is the disk full?)");
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);  // readers never see a half-written file
+  if (ec) throw RunError("cannot write '" + path.string() + "': " + ec.message());
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+struct Generator::Impl {
+  struct Mode {
+    std::string name;
+    double weight = 1;
+    PluginPtr<FailureMode> mode;
+    PluginPtr<RewardCurve> curve;
+  };
+  const PipelineConfig& config;
+  WorldFactory factory;
+  EpisodeOptions episode;
+  std::string source;
+  PluginPtr<PhysicsBackend> physics;
+  PluginPtr<Renderer> renderer;
+  PluginPtr<GraspSampler> grasp;
+  PluginPtr<MotionPlanner> planner;
+  std::vector<Mode> modes;
+
+  Impl(const PipelineConfig& cfg, PluginRegistry& registry)
+      : config(cfg), factory(cfg), episode(episode_options(cfg.require("episode").extras)) {
+    auto make = [&](const std::string& key, auto tag) {
+      using I = typename decltype(tag)::type;
+      const ConfigBlock& b = cfg.require(key);
+      return registry.create<I>(*b.factory, b.params);
+    };
+    physics = make("physics", std::type_identity<PhysicsBackend>{});
+    source = cfg.require("physics").plugin;
+    renderer = make("renderer", std::type_identity<Renderer>{});
+    grasp = make("grasp", std::type_identity<GraspSampler>{});
+    planner = make("planner", std::type_identity<MotionPlanner>{});
+    if (cfg.slot_list("modes").empty())
+      throw ConfigError(cfg.source() + ": generate needs a 'modes' list, e.g. 'modes: [{ plugin: success }]'");
+    double total = 0;
+    for (const ConfigBlock& b : cfg.slot_list("modes")) {
+      Mode m;
+      m.name = b.plugin;
+      m.weight = b.extras.get_double("weight");
+      total += m.weight;
+      m.mode = registry.create<FailureMode>(*b.factory, b.params);
+      if (const ConfigBlock* c = b.child("curve")) {
+        m.curve = registry.create<RewardCurve>(*c->factory, c->params);
+      } else {
+        const std::string name = m.mode->curve(EpisodeRecord{}).curve;
+        const FactoryInfo& f = registry.resolve(RewardCurve::kKind, name, "", "", b.slot + " (default curve)");
+        m.curve = registry.create<RewardCurve>(f, defaults_of(f));
+      }
+      modes.push_back(std::move(m));
+    }
+    if (total <= 0)
+      throw ConfigError(cfg.source() + ": the weights of 'modes' sum to zero; give at least one mode a weight > 0");
+  }
+
+  // The mode of the next accepted episode: the one furthest behind its share.
+  size_t next_mode(const GenerationStats& s) const {
+    size_t best = 0;
+    double best_key = 1e300;
+    for (size_t i = 0; i < modes.size(); ++i) {
+      if (modes[i].weight <= 0) continue;
+      auto it = s.modes.find(modes[i].name);
+      const int done = it == s.modes.end() ? 0 : it->second.accepted;
+      const double key = (done + 1) / modes[i].weight;
+      if (key < best_key) {
+        best_key = key;
+        best = i;
+      }
+    }
+    return best;
+  }
+};
+
+Generator::Generator(const PipelineConfig& config, PluginRegistry& registry)
+    : impl_(std::make_unique<Impl>(config, registry)) {}
+Generator::~Generator() = default;
+
+GenerationStats Generator::run(const GenerateOptions& o, const std::function<void(const Progress&)>& progress) {
+  Impl& im = *impl_;
+  GenerationStats stats;
+  stats.source = im.source;
+  std::error_code ec;
+  fs::create_directories(fs::path(o.out_dir) / "previews", ec);
+  if (ec) throw RunError("cannot create output directory '" + o.out_dir + "': " + ec.message());
+  write_text(fs::path(o.out_dir) / "config.yaml", im.config.effective_yaml());
+  const std::string digest = im.config.digest();
+  const std::string env_args = "{\"config_digest\": \"" + digest + "\", \"source\": \"" + im.source + "\"}";
+
+  const int max_attempts = o.max_attempts > 0 ? o.max_attempts : 5 * o.episodes + 20;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::unique_ptr<Hdf5ShardWriter> shard;
+  int shard_index = 0;
+  EpisodeRunner runner(im.factory, im.episode);
+  for (int attempt = 0; stats.accepted < o.episodes; ++attempt) {
+    if (attempt >= max_attempts) {
+      std::string top;
+      int count = 0;
+      for (const auto& [reason, n] : stats.rejections)
+        if (n > count) {
+          count = n;
+          top = reason;
+        }
+      write_text(fs::path(o.out_dir) / "stats.json", stats_json(stats));
+      write_text(fs::path(o.out_dir) / "stats.md", stats_markdown(stats));
+      throw RunError("stopped after " + std::to_string(attempt) + " attempts with " + std::to_string(stats.accepted) +
+                     " of " + std::to_string(o.episodes) + " episodes accepted; most common rejection: '" + top +
+                     "' (" + std::to_string(count) + "x)");
+    }
+    const size_t mi = im.next_mode(stats);
+    Impl::Mode& mode = im.modes[mi];
+    EpisodePlugins plugins{im.physics.get(), im.renderer.get(), im.grasp.get(), im.planner.get(), mode.mode.get(),
+                           mode.curve.get()};
+    const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(attempt);
+    EpisodeResult ep = runner.run(seed, mode.name, plugins);
+    ep.record.source = im.source;
+    ModeStats& ms = stats.modes[mode.name];
+    ++ms.attempts;
+    ++stats.attempts;
+    auto add = [](StageTimes& a, const StageTimes& b) {
+      a.scene += b.scene; a.grasp += b.grasp; a.ik += b.ik; a.planning += b.planning;
+      a.physics += b.physics; a.rendering += b.rendering; a.labelling += b.labelling; a.plans += b.plans;
+      a.plan_seconds.insert(a.plan_seconds.end(), b.plan_seconds.begin(), b.plan_seconds.end());
+    };
+    add(stats.times, ep.times);
+    std::string line;
+    if (ep.accepted) {
+      const auto tw = std::chrono::steady_clock::now();
+      if (!shard || shard->episodes() >= o.episodes_per_shard) {
+        shard.reset();
+        char name[32];
+        std::snprintf(name, sizeof(name), "data_%03d.hdf5", shard_index++);
+        shard = std::make_unique<Hdf5ShardWriter>((fs::path(o.out_dir) / name).string(), env_args);
+      }
+      shard->write(stats.accepted, ep, digest);
+      if (o.previews) {
+        const std::string base = (fs::path(o.out_dir) / "previews" / ("demo_" + std::to_string(stats.accepted))).string();
+        write_reward_plot(base + "_reward.png", ep);
+        write_preview_video(base + ".mp4", ep, im.episode.frame_hz);
+      }
+      stats.times.labelling += std::chrono::duration<double>(std::chrono::steady_clock::now() - tw).count();
+      ++ms.accepted;
+      ++stats.accepted;
+      ms.frames += static_cast<long>(ep.record.frames.size());
+      stats.frames += static_cast<long>(ep.record.frames.size());
+      line = "seed " + std::to_string(seed) + " " + mode.name + ": accepted, " +
+             std::to_string(ep.record.frames.size()) + " frames, \"" + ep.record.instruction + "\"";
+    } else {
+      ++ms.rejections[ep.reject_reason];
+      ++stats.rejections[ep.reject_reason];
+      line = "seed " + std::to_string(seed) + " " + mode.name + ": rejected (" + ep.reject_reason + ")";
+    }
+    stats.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (progress) progress({stats.accepted, o.episodes, stats.attempts, stats.attempts - stats.accepted, stats.wall_seconds, line});
+  }
+  shard.reset();
+  write_text(fs::path(o.out_dir) / "stats.json", stats_json(stats));
+  write_text(fs::path(o.out_dir) / "stats.md", stats_markdown(stats));
+  return stats;
+}
+
+std::string stats_json(const GenerationStats& s) {
+  std::ostringstream os;
+  os.precision(6);
+  os << "{\n  \"source\": \"" << s.source << "\",\n  \"episodes\": " << s.accepted << ",\n  \"attempts\": " << s.attempts
+     << ",\n  \"frames\": " << s.frames << ",\n  \"acceptance_rate\": " << (s.attempts ? double(s.accepted) / s.attempts : 0.0)
+     << ",\n  \"wall_seconds\": " << s.wall_seconds
+     << ",\n  \"accepted_per_second\": " << (s.wall_seconds > 0 ? s.accepted / s.wall_seconds : 0.0) << ",\n  \"modes\": {";
+  bool first = true;
+  for (const auto& [name, m] : s.modes) {
+    os << (first ? "" : ",") << "\n    \"" << name << "\": {\"episodes\": " << m.accepted << ", \"attempts\": " << m.attempts
+       << ", \"frames\": " << m.frames << ", \"mean_length\": " << (m.accepted ? double(m.frames) / m.accepted : 0.0)
+       << ", \"rejections\": {";
+    bool f2 = true;
+    for (const auto& [r, n] : m.rejections) {
+      os << (f2 ? "" : ", ") << "\"" << r << "\": " << n;
+      f2 = false;
+    }
+    os << "}}";
+    first = false;
+  }
+  os << "\n  },\n  \"rejections\": {";
+  first = true;
+  for (const auto& [r, n] : s.rejections) {
+    os << (first ? "" : ", ") << "\"" << r << "\": " << n;
+    first = false;
+  }
+  const StageTimes& t = s.times;
+  os << "},\n  \"seconds\": {\"scene\": " << t.scene << ", \"grasp\": " << t.grasp << ", \"ik\": " << t.ik
+     << ", \"planning\": " << t.planning << ", \"physics\": " << t.physics << ", \"rendering\": " << t.rendering
+     << ", \"labelling_and_writing\": " << t.labelling << "},\n  \"plans\": " << t.plans
+     << ",\n  \"median_plan_ms\": " << 1000 * median(t.plan_seconds) << "\n}\n";
+  return os.str();
+}
+
+std::string stats_markdown(const GenerationStats& s) {
+  std::ostringstream os;
+  os.precision(3);
+  os << "# Dataset statistics\n\n| source | mode | episodes | frames | mean length | attempts | acceptance |\n"
+        "|---|---|---|---|---|---|---|\n";
+  for (const auto& [name, m] : s.modes)
+    os << "| " << s.source << " | " << name << " | " << m.accepted << " | " << m.frames << " | "
+       << (m.accepted ? double(m.frames) / m.accepted : 0.0) << " | " << m.attempts << " | "
+       << (m.attempts ? 100.0 * m.accepted / m.attempts : 0.0) << "% |\n";
+  os << "| " << s.source << " | **all** | " << s.accepted << " | " << s.frames << " | "
+     << (s.accepted ? double(s.frames) / s.accepted : 0.0) << " | " << s.attempts << " | "
+     << (s.attempts ? 100.0 * s.accepted / s.attempts : 0.0) << "% |\n\n";
+  os << "## Rejections\n\n| reason | count |\n|---|---|\n";
+  for (const auto& [r, n] : s.rejections) os << "| " << r << " | " << n << " |\n";
+  if (s.rejections.empty()) os << "| (none) | 0 |\n";
+  const StageTimes& t = s.times;
+  os << "\n## Time per stage (s, all attempts)\n\n| scene | grasp | IK | planning | physics | rendering | labels + writing | wall |\n"
+        "|---|---|---|---|---|---|---|---|\n| "
+     << t.scene << " | " << t.grasp << " | " << t.ik << " | " << t.planning << " | " << t.physics << " | " << t.rendering
+     << " | " << t.labelling << " | " << s.wall_seconds << " |\n\nMedian planning time per request: "
+     << 1000 * median(t.plan_seconds) << " ms over " << t.plans << " requests.\n";
+  return os.str();
+}
+
+}  // namespace densereward

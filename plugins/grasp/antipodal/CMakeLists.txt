@@ -1,0 +1,1 @@
+densereward_add_plugin(antipodal SOURCES antipodal_sampler.cpp)

@@ -1,0 +1,83 @@
+#!/usr/bin/python3
+"""Independent reader of a generated dataset: h5py (Debian's python3-h5py), not our code.
+Checks the robomimic/LIBERO layout, shapes, types, per-episode attributes and the success labels.
+Usage: read_dataset.py DATASET_DIR EXPECTED_EPISODES"""
+import glob
+import json
+import os
+import sys
+
+import h5py
+import numpy as np
+
+
+def fail(msg):
+    print("FAIL:", msg)
+    sys.exit(1)
+
+
+def main():
+    root, expected = sys.argv[1], int(sys.argv[2])
+    shards = sorted(glob.glob(os.path.join(root, "data_*.hdf5")))
+    if not shards:
+        fail("no data_*.hdf5 in " + root)
+    episodes = 0
+    for path in shards:
+        with h5py.File(path, "r") as f:
+            data = f["data"]
+            total = 0
+            for name in data:
+                demo = data[name]
+                episodes += 1
+                T = int(demo.attrs["num_samples"])
+                total += T
+                for key in ("instruction", "failure_mode", "source", "seed", "config_digest", "events"):
+                    if key not in demo.attrs:
+                        fail(f"{name} lacks attribute {key}")
+                if demo.attrs["source"] != b"mujoco" and demo.attrs["source"] != "mujoco":
+                    fail(f"{name} source is {demo.attrs['source']}")
+                events = json.loads(demo.attrs["events"])
+                types = [e["type"] for e in events]
+                for t in ("contact", "lift_off", "move_start", "place_enter", "release"):
+                    if t not in types:
+                        fail(f"{name} lacks event {t}: {types}")
+                for cam in ("exterior", "wrist"):
+                    img = demo["obs"][cam + "_image"]
+                    if img.shape != (T, 224, 224, 3) or img.dtype != np.uint8:
+                        fail(f"{name} {cam}_image is {img.shape} {img.dtype}")
+                    if img.chunks is None or img.compression != "gzip":
+                        fail(f"{name} {cam}_image is not chunked and compressed")
+                actions, rewards, dones, states = demo["actions"], demo["rewards"], demo["dones"], demo["states"]
+                if actions.shape != (T, 8) or rewards.shape != (T,) or dones.shape != (T,) or states.shape[0] != T:
+                    fail(f"{name} shapes: actions {actions.shape} rewards {rewards.shape} dones {dones.shape}")
+                r = rewards[()]
+                if np.any(np.diff(r) < -1e-6):
+                    fail(f"{name}: success rewards fall")
+                if abs(r[-1] - 1.0) > 1e-6:
+                    fail(f"{name}: last reward {r[-1]}")
+                if np.any(np.abs(r * 1000 - np.round(r * 1000)) > 1e-3):
+                    fail(f"{name}: rewards are not 3 decimals")
+                if dones[-1] != 1 or dones[:-1].sum() != 0:
+                    fail(f"{name}: dones")
+                for key in ("robot0_joint_pos", "robot0_eef_pos", "robot0_gripper_qpos", "object_pos"):
+                    if demo["obs"][key].shape[0] != T:
+                        fail(f"{name} obs/{key}")
+                phase = demo["phase"][()]
+                if np.any(np.diff(phase.astype(int)) < 0):
+                    fail(f"{name}: phases go backwards in a success")
+            if int(data.attrs["total"]) != total:
+                fail(f"{path}: total {data.attrs['total']} != {total}")
+    if episodes != expected:
+        fail(f"{episodes} episodes, expected {expected}")
+    stats = json.load(open(os.path.join(root, "stats.json")))
+    if stats["episodes"] != expected:
+        fail("stats.json episodes")
+    for i in range(expected):
+        for suffix in (".mp4", "_reward.png"):
+            p = os.path.join(root, "previews", f"demo_{i}{suffix}")
+            if not os.path.getsize(p) > 1000:
+                fail("missing preview " + p)
+    print(f"ok: {episodes} episodes in {len(shards)} shard(s) read with h5py")
+
+
+main()
