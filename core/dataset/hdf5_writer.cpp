@@ -43,7 +43,7 @@ void dataset(H5::Group& g, const std::string& name, const H5::PredType& type, co
     std::vector<hsize_t> chunk = dims;
     chunk[0] = 1;  // one frame per chunk: readers take frames one by one
     props.setChunk(static_cast<int>(chunk.size()), chunk.data());
-    props.setDeflate(4);
+    props.setDeflate(1);  // level 1: several times faster than 4 for camera frames, nearly as small
   }
   H5::DataSet d = g.createDataSet(name, type, space, props);
   if (!data.empty()) d.write(data.data(), type);

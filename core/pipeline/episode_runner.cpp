@@ -568,11 +568,23 @@ class Episode {
     f.object_table_contact = object_table_;
     f.robot_scene_contact = robot_scene_;
     frames().push_back(std::move(f));
+    // Images are a pure function of the poses: keep the poses now and render only episodes that
+    // pass the validity check.
+    frame_links_.push_back(poses_links_);
+    frame_bodies_.push_back(poses_bodies_);
+    out_.times.labelling += seconds_since(t0);
+  }
+
+  void render_frames() {
+    const auto t0 = Clock::now();
     for (size_t c = 0; c < out_.images.size(); ++c) {
-      Image img;
-      if (Status s = p_.renderer->render(poses_links_, poses_bodies_, static_cast<int>(c), img, nullptr); !s)
-        throw Reject{"renderer: " + s.message()};
-      out_.images[c].push_back(std::move(img));
+      out_.images[c].reserve(frame_links_.size());
+      for (size_t t = 0; t < frame_links_.size(); ++t) {
+        Image img;
+        if (Status s = p_.renderer->render(frame_links_[t], frame_bodies_[t], static_cast<int>(c), img, nullptr); !s)
+          throw Reject{"renderer: " + s.message()};
+        out_.images[c].push_back(std::move(img));
+      }
     }
     out_.times.rendering += seconds_since(t0);
   }
@@ -618,6 +630,7 @@ class Episode {
     for (size_t i = 0; i < frames().size(); ++i)
       frames()[i].reward = std::round(std::clamp((*labels)[i], 0.0, 1.0) * 1000.0) / 1000.0;
     out_.times.labelling += seconds_since(t0);
+    render_frames();
   }
 
   const WorldFactory& f_;
@@ -636,6 +649,7 @@ class Episode {
   double opening_ = 0, opening_cmd_ = 0;
   Pose ee_pose_ = Pose::Identity(), object_pose_ = Pose::Identity();
   std::vector<Pose> poses_links_, poses_bodies_;
+  std::vector<std::vector<Pose>> frame_links_, frame_bodies_;  // per labelled frame
   std::vector<Contact> contacts_;
   std::set<std::string> finger_links_touching_;
   std::set<std::pair<std::string, std::string>> baseline_contacts_;

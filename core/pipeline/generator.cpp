@@ -2,6 +2,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -45,6 +50,107 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
 }
+
+// Writes accepted episodes (HDF5 shard, previews) on its own thread, in order, so that encoding
+// overlaps the next episode's simulation. At most `depth` episodes wait; a write error is kept and
+// rethrown to the generating thread.
+class EpisodeWriter {
+ public:
+  EpisodeWriter(std::string out_dir, int per_shard, bool previews, double fps, std::string env_args, std::string digest)
+      : out_(std::move(out_dir)), per_shard_(per_shard), previews_(previews), fps_(fps),
+        env_args_(std::move(env_args)), digest_(std::move(digest)), thread_([this] { loop(); }) {}
+  ~EpisodeWriter() {
+    try {
+      finish();
+    } catch (...) {  // the error was reported by finish() when it mattered
+    }
+  }
+
+  void push(int index, EpisodeResult&& episode) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    rethrow_locked();
+    room_.wait(lock, [this] { return queue_.size() < kDepth || error_; });
+    rethrow_locked();
+    queue_.emplace_back(index, std::move(episode));
+    ready_.notify_one();
+  }
+  // Waits for every queued episode to be written; rethrows a write error.
+  void finish() {
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      done_ = true;
+      ready_.notify_one();
+    }
+    if (thread_.joinable()) thread_.join();
+    std::lock_guard<std::mutex> lock(mutex_);
+    rethrow_locked();
+  }
+  double seconds() const { return seconds_; }
+
+ private:
+  static constexpr size_t kDepth = 2;
+  void rethrow_locked() {
+    if (error_) {
+      auto e = error_;
+      error_ = nullptr;
+      std::rethrow_exception(e);
+    }
+  }
+  void loop() {
+    for (;;) {
+      std::pair<int, EpisodeResult> item;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        ready_.wait(lock, [this] { return !queue_.empty() || done_; });
+        if (queue_.empty()) break;
+        item = std::move(queue_.front());
+        queue_.pop_front();
+        room_.notify_one();
+      }
+      const auto t0 = std::chrono::steady_clock::now();
+      try {
+        write(item.first, item.second);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        error_ = std::current_exception();
+        queue_.clear();
+        room_.notify_all();
+        break;
+      }
+      seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    shard_.reset();
+  }
+  void write(int index, const EpisodeResult& ep) {
+    if (!shard_ || shard_->episodes() >= per_shard_) {
+      shard_.reset();
+      char name[32];
+      std::snprintf(name, sizeof(name), "data_%03d.hdf5", shard_index_++);
+      shard_ = std::make_unique<Hdf5ShardWriter>((fs::path(out_) / name).string(), env_args_);
+    }
+    shard_->write(index, ep, digest_);
+    if (previews_) {
+      const std::string base = (fs::path(out_) / "previews" / ("demo_" + std::to_string(index))).string();
+      write_reward_plot(base + "_reward.png", ep);
+      write_preview_video(base + ".mp4", ep, fps_);
+    }
+  }
+
+  std::string out_;
+  int per_shard_;
+  bool previews_;
+  double fps_;
+  std::string env_args_, digest_;
+  std::unique_ptr<Hdf5ShardWriter> shard_;
+  int shard_index_ = 0;
+  double seconds_ = 0;
+  std::mutex mutex_;
+  std::condition_variable ready_, room_;
+  std::deque<std::pair<int, EpisodeResult>> queue_;
+  bool done_ = false;
+  std::exception_ptr error_;
+  std::thread thread_;  // last: starts after every member above exists
+};
 
 }  // namespace
 
@@ -134,8 +240,7 @@ GenerationStats Generator::run(const GenerateOptions& o, const std::function<voi
 
   const int max_attempts = o.max_attempts > 0 ? o.max_attempts : 5 * o.episodes + 20;
   const auto t0 = std::chrono::steady_clock::now();
-  std::unique_ptr<Hdf5ShardWriter> shard;
-  int shard_index = 0;
+  EpisodeWriter writer(o.out_dir, o.episodes_per_shard, o.previews, im.episode.frame_hz, env_args, digest);
   EpisodeRunner runner(im.factory, im.episode);
   for (int attempt = 0; stats.accepted < o.episodes; ++attempt) {
     if (attempt >= max_attempts) {
@@ -146,6 +251,7 @@ GenerationStats Generator::run(const GenerateOptions& o, const std::function<voi
           count = n;
           top = reason;
         }
+      writer.finish();  // what was accepted is on disk before we stop
       write_text(fs::path(o.out_dir) / "stats.json", stats_json(stats));
       write_text(fs::path(o.out_dir) / "stats.md", stats_markdown(stats));
       throw RunError("stopped after " + std::to_string(attempt) + " attempts with " + std::to_string(stats.accepted) +
@@ -170,26 +276,14 @@ GenerationStats Generator::run(const GenerateOptions& o, const std::function<voi
     add(stats.times, ep.times);
     std::string line;
     if (ep.accepted) {
-      const auto tw = std::chrono::steady_clock::now();
-      if (!shard || shard->episodes() >= o.episodes_per_shard) {
-        shard.reset();
-        char name[32];
-        std::snprintf(name, sizeof(name), "data_%03d.hdf5", shard_index++);
-        shard = std::make_unique<Hdf5ShardWriter>((fs::path(o.out_dir) / name).string(), env_args);
-      }
-      shard->write(stats.accepted, ep, digest);
-      if (o.previews) {
-        const std::string base = (fs::path(o.out_dir) / "previews" / ("demo_" + std::to_string(stats.accepted))).string();
-        write_reward_plot(base + "_reward.png", ep);
-        write_preview_video(base + ".mp4", ep, im.episode.frame_hz);
-      }
-      stats.times.labelling += std::chrono::duration<double>(std::chrono::steady_clock::now() - tw).count();
+      const long n = static_cast<long>(ep.record.frames.size());
+      line = "seed " + std::to_string(seed) + " " + mode.name + ": accepted, " + std::to_string(n) + " frames, \"" +
+             ep.record.instruction + "\"";
+      writer.push(stats.accepted, std::move(ep));
       ++ms.accepted;
       ++stats.accepted;
-      ms.frames += static_cast<long>(ep.record.frames.size());
-      stats.frames += static_cast<long>(ep.record.frames.size());
-      line = "seed " + std::to_string(seed) + " " + mode.name + ": accepted, " +
-             std::to_string(ep.record.frames.size()) + " frames, \"" + ep.record.instruction + "\"";
+      ms.frames += n;
+      stats.frames += n;
     } else {
       ++ms.rejections[ep.reject_reason];
       ++stats.rejections[ep.reject_reason];
@@ -198,7 +292,9 @@ GenerationStats Generator::run(const GenerateOptions& o, const std::function<voi
     stats.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (progress) progress({stats.accepted, o.episodes, stats.attempts, stats.attempts - stats.accepted, stats.wall_seconds, line});
   }
-  shard.reset();
+  writer.finish();
+  stats.writing_seconds = writer.seconds();
+  stats.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_text(fs::path(o.out_dir) / "stats.json", stats_json(stats));
   write_text(fs::path(o.out_dir) / "stats.md", stats_markdown(stats));
   return stats;
@@ -233,7 +329,7 @@ std::string stats_json(const GenerationStats& s) {
   const StageTimes& t = s.times;
   os << "},\n  \"seconds\": {\"scene\": " << t.scene << ", \"grasp\": " << t.grasp << ", \"ik\": " << t.ik
      << ", \"planning\": " << t.planning << ", \"physics\": " << t.physics << ", \"rendering\": " << t.rendering
-     << ", \"labelling_and_writing\": " << t.labelling << "},\n  \"plans\": " << t.plans
+     << ", \"labelling\": " << t.labelling << ", \"writing\": " << s.writing_seconds << "},\n  \"plans\": " << t.plans
      << ",\n  \"median_plan_ms\": " << 1000 * median(t.plan_seconds) << "\n}\n";
   return os.str();
 }
@@ -254,10 +350,11 @@ std::string stats_markdown(const GenerationStats& s) {
   for (const auto& [r, n] : s.rejections) os << "| " << r << " | " << n << " |\n";
   if (s.rejections.empty()) os << "| (none) | 0 |\n";
   const StageTimes& t = s.times;
-  os << "\n## Time per stage (s, all attempts)\n\n| scene | grasp | IK | planning | physics | rendering | labels + writing | wall |\n"
-        "|---|---|---|---|---|---|---|---|\n| "
+  os << "\n## Time per stage (s, all attempts)\n\n| scene | grasp | IK | planning | physics | rendering | labels | "
+        "writing (own thread) | wall |\n|---|---|---|---|---|---|---|---|---|\n| "
      << t.scene << " | " << t.grasp << " | " << t.ik << " | " << t.planning << " | " << t.physics << " | " << t.rendering
-     << " | " << t.labelling << " | " << s.wall_seconds << " |\n\nMedian planning time per request: "
+     << " | " << t.labelling << " | " << s.writing_seconds << " | " << s.wall_seconds
+     << " |\n\nMedian planning time per request: "
      << 1000 * median(t.plan_seconds) << " ms over " << t.plans << " requests.\n";
   return os.str();
 }

@@ -35,6 +35,7 @@ struct GenerationStats {
   int accepted = 0, attempts = 0;
   long frames = 0;
   double wall_seconds = 0;
+  double writing_seconds = 0;  // HDF5 and previews, on the writer thread
   std::map<std::string, ModeStats> modes;  // by mode name
   std::map<std::string, int> rejections;   // by reason, all modes
   StageTimes times;                        // summed over attempts
