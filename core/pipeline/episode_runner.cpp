@@ -278,17 +278,17 @@ class Episode {
         case Segment::kApproach:
           scene_->set_ignored({});
           scene_->set_gripper_opening(opening_cmd_);
-          execute(plan(s, q_, q_pregrasp_, false), s);
+          execute(plan(s, q_cmd_, q_pregrasp_, false), s);
           break;
         case Segment::kDescend:
           scene_->set_ignored({obj});
-          execute(plan(s, q_, q_grasp_, true), s);
+          execute(plan(s, q_cmd_, q_grasp_, true), s);
           break;
         case Segment::kLift: {
           scene_->set_ignored({obj});
-          Pose up = ee_pose_;
+          Pose up = f_.kinematics().ee_pose(q_cmd_);
           up.translation().z() += o_.lift_height;
-          execute(plan(s, q_, ik(up, q_), true), s);
+          execute(plan(s, q_cmd_, ik(up, q_cmd_), true), s);
           break;
         }
         case Segment::kTransport: {
@@ -296,23 +296,23 @@ class Episode {
           scene_->attach(obj, q_);
           const Pose c = body_pose(container_);
           const double bottom_below_tcp = ee_pose_.translation().z() - lowest_object_point();
-          Pose above = ee_pose_;
+          Pose above = f_.kinematics().ee_pose(q_cmd_);
           above.translation().x() = c.translation().x();
           above.translation().y() = c.translation().y();
           above.translation().z() = c.translation().z() + top_of(world_.bodies[static_cast<size_t>(container_)]) +
                                     o_.transport_clearance + bottom_below_tcp;
-          execute(plan(s, q_, ik(above, q_), false), s);
+          execute(plan(s, q_cmd_, ik(above, q_cmd_), false), s);
           break;
         }
         case Segment::kRelease: {
           scene_->set_ignored({obj, world_.bodies[static_cast<size_t>(container_)].name});
           const Pose c = body_pose(container_);
           const double bottom_below_tcp = ee_pose_.translation().z() - lowest_object_point();
-          Pose down = ee_pose_;
+          Pose down = f_.kinematics().ee_pose(q_cmd_);
           down.translation().z() = c.translation().z() + top_of(world_.bodies[static_cast<size_t>(container_)]) +
                                    0.01 + bottom_below_tcp;
-          down.translation().z() = std::min(down.translation().z(), ee_pose_.translation().z());
-          execute(plan(s, q_, ik(down, q_), true), s);
+          down.translation().z() = std::min(down.translation().z(), f_.kinematics().ee_pose(q_cmd_).translation().z());
+          execute(plan(s, q_cmd_, ik(down, q_cmd_), true), s);
           if (!replan_) {
             releasing_ = true;
             opening_cmd_ = f_.kinematics().max_opening();
@@ -323,11 +323,11 @@ class Episode {
         }
         case Segment::kReturn: {
           scene_->set_ignored({obj});
-          Pose up = ee_pose_;
+          Pose up = f_.kinematics().ee_pose(q_cmd_);
           up.translation().z() += 0.08;
-          execute(plan(s, q_, ik(up, q_), true), s);
+          execute(plan(s, q_cmd_, ik(up, q_cmd_), true), s);
           scene_->set_ignored({});
-          execute(plan(s, q_, world_.robot.home, false), s);
+          execute(plan(s, q_cmd_, world_.robot.home, false), s);
           break;
         }
       }

@@ -20,4 +20,13 @@ set +e
 "$cli" generate "$config" --episodes 1 --out /proc/densereward_cannot_write > "$work/bad.txt" 2>&1; rc=$?
 set -e
 [ "$rc" = 1 ] && grep -q "cannot create output directory '/proc/densereward_cannot_write'" "$work/bad.txt"
+# A write error in the middle of a run (the second shard's file name is taken by a directory):
+# exit 1 naming the file, and the first shard's episodes stay readable.
+mkdir -p "$work/partial/data_001.hdf5"
+set +e
+"$cli" generate "$config" --episodes 3 --episodes-per-shard 2 --no-previews --out "$work/partial" > "$work/partial.txt" 2>&1; rc=$?
+set -e
+[ "$rc" = 1 ] || { cat "$work/partial.txt"; echo "expected exit 1, got $rc"; exit 1; }
+grep -q "cannot create dataset file '.*data_001.hdf5'" "$work/partial.txt" || { cat "$work/partial.txt"; exit 1; }
+/usr/bin/python3 -c "import h5py,sys; f=h5py.File(sys.argv[1]); n=len(f['data']); assert n == 2, n; print('first shard intact:', n, 'episodes')" "$work/partial/data_000.hdf5"
 echo "generate_and_read: ok"
