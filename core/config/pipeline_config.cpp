@@ -430,7 +430,9 @@ const std::vector<SlotSpec>& pipeline_slots() {
                       param_int("grasp_view_size", 128, 32, 1024, "size of those views (px)"),
                       param_double("collision_padding", 0.005, 0.0, 0.05, "scene inflation for planning (m)"),
                       param_int("max_candidates_tried", 10, 1, 1000, "grasp candidates tried for IK and planning"),
-                      param_double("max_duration", 30.0, 1.0, 600.0, "longest episode (simulated s)")},
+                      param_double("max_duration", 30.0, 1.0, 600.0, "longest episode (simulated s)"),
+                      param_double("impact_force", 40.0, 1.0, 10000.0,
+                                   "a finger pushing the object harder than this (N) counts as a collision")},
                      {}};
     episode.default_present = true;
     return std::vector<SlotSpec>{

@@ -107,14 +107,15 @@ class Episode {
     choose_grasp(candidates);
 
     capture();  // frame 0
-    run_segment(Segment::kApproach);
-    run_segment(Segment::kDescend);
-    run_segment(Segment::kClose);
-    run_segment(Segment::kLift);
-    run_segment(Segment::kTransport);
-    run_segment(Segment::kRelease);
-    if (o_.return_home) run_segment(Segment::kReturn);
-    hold(0.5, true);
+    std::vector<Segment> segments{Segment::kApproach, Segment::kDescend, Segment::kClose, Segment::kLift,
+                                  Segment::kTransport, Segment::kRelease};
+    if (o_.return_home) segments.push_back(Segment::kReturn);
+    for (Segment s : segments) {
+      if (end_) break;
+      run_segment(s);
+    }
+    // After an early end the scene is shown for a second: the failure's consequence is recorded.
+    hold(end_ ? 1.0 : 0.5, true);
     if (frames().back().time < now()) capture();
     label();
   }
@@ -152,8 +153,13 @@ class Episode {
       const std::string other = a_obj ? c.body_b : c.body_a;
       if ((a_obj || b_obj) && other == table) object_table_ = true;
       if ((a_obj || b_obj) && is_robot_link(other)) {
-        if (is_finger_link(world_.robot, other)) finger_links_touching_.insert(other);
-        else if (other != "panda_hand" && other.find("hand") == std::string::npos) arm_object_ = true;
+        if (is_finger_link(world_.robot, other)) {
+          finger_links_touching_.insert(other);
+          // A finger striking the object (pushing far harder than it can squeeze) is a collision.
+          if (c.normal_force > o_.impact_force) arm_object_ = true;
+        } else {
+          arm_object_ = true;  // the arm or the palm on the object
+        }
       }
     }
     finger_contact_ = static_cast<int>(finger_links_touching_.size());
@@ -269,7 +275,8 @@ class Episode {
     // The planning scene sees the bodies where they are now.
     for (size_t i = 0; i < world_.bodies.size(); ++i)
       if (world_.bodies[i].dynamic) scene_->set_body_pose(world_.bodies[i].name, poses_bodies_[i]);
-    for (int attempt = 0; attempt < 3; ++attempt) {
+    for (int attempt = 0; attempt < 3 && !end_; ++attempt) {
+      if (attempt > 0) back_off();
       replan_ = false;
       switch (s) {
         case Segment::kClose:
@@ -313,7 +320,7 @@ class Episode {
                                    0.01 + bottom_below_tcp;
           down.translation().z() = std::min(down.translation().z(), f_.kinematics().ee_pose(q_cmd_).translation().z());
           execute(plan(s, q_cmd_, ik(down, q_cmd_), true), s);
-          if (!replan_) {
+          if (!replan_ && !end_) {
             releasing_ = true;
             opening_cmd_ = f_.kinematics().max_opening();
             hold(0.5, true);
@@ -331,9 +338,32 @@ class Episode {
           break;
         }
       }
-      if (!replan_) return;
-      out_.record.events.add({events::kReplan, frame_index(), now(), segment_name(s)});
+      if (!replan_) {
+        if (attempt > 0) add_event(events::kRecovered, segment_name(s));
+        return;
+      }
+      add_event(events::kReplan, segment_name(s));
     }
+    if (replan_) throw Reject{"replanning did not clear the " + std::string(segment_name(s))};
+  }
+
+  // Before a replan: lift the hand 5 cm straight up from where it is, whatever it touches.
+  void back_off() {
+    q_cmd_ = q_;
+    Pose up = f_.kinematics().ee_pose(q_);
+    up.translation().z() += 0.05;
+    PlanRequest r;
+    r.start = q_;
+    r.goal = ik(up, q_);
+    r.cartesian_line = true;
+    r.avoid_collisions = false;
+    r.max_velocity = f_.kinematics().velocity_limits();
+    const auto t0 = Clock::now();
+    Result<Trajectory> t = p_.planner->plan(*scene_, r);
+    out_.times.planning += seconds_since(t0);
+    if (!t) throw Reject{"no plan to back off after a collision: " + t.message()};
+    replan_ = false;
+    execute(*t, ctx_.segment);
   }
 
   VecX ik(const Pose& target, const VecX& seed) {
@@ -382,10 +412,11 @@ class Episode {
       }
       control_step(q, v);
     }
-    if (!replan_) hold(0.1, true);
+    if (!replan_ && !end_) hold(0.1, true);
   }
 
   void close_gripper() {
+    if (end_) return;
     opening_cmd_ = 0.0;
     hold(o_.close_time, true);
     read_state();
@@ -436,6 +467,8 @@ class Episode {
     ctx_.phase = phase_;
     ctx_.ee_pose = ee_pose_;
     ctx_.object_pose = object_pose_;
+    ctx_.gripper_opening = opening_;
+    ctx_.table_height = out_.scene.table_height;
     ctx_.container_pose = body_pose(container_);
     ctx_.scene = scene_.get();
   }
@@ -454,7 +487,7 @@ class Episode {
     sync_context();
     const Reaction r = p_.mode->on_event(ctx_, e);
     if (r == Reaction::kReplan) replan_ = true;
-    if (r == Reaction::kAbort) throw Reject{"aborted by the failure mode at " + e.type};
+    if (r == Reaction::kEnd) end_ = true;
   }
 
   void detect_events() {
@@ -660,7 +693,8 @@ class Episode {
   double progress_ = 0, ee0_object_distance_ = 1, opening_at_contact_ = 0.08, move_distance_ = 1, place_height_ = 0;
   Eigen::Vector2d lift_xy_ = Eigen::Vector2d::Zero();
   bool seen_contact_ = false, seen_lift_ = false, seen_move_ = false, seen_place_ = false, seen_release_ = false,
-       seen_drop_ = false, in_collision_ = false, releasing_ = false, replan_ = false, completed_ = false;
+       seen_drop_ = false, in_collision_ = false, releasing_ = false, replan_ = false, completed_ = false,
+       end_ = false;
 };
 
 }  // namespace
@@ -694,6 +728,7 @@ EpisodeOptions episode_options(const Params& s) {
   o.collision_padding = s.get_double("collision_padding");
   o.max_candidates_tried = static_cast<int>(s.get_int("max_candidates_tried"));
   o.max_duration = s.get_double("max_duration");
+  o.impact_force = s.get_double("impact_force");
   return o;
 }
 

@@ -39,6 +39,7 @@ struct EpisodeOptions {
   double collision_padding = 0.005;   // inflation of scene geometry for planning (m)
   int max_candidates_tried = 10;
   double max_duration = 30.0;         // s of simulated time before the episode is cut
+  double impact_force = 40.0;         // N: a finger pushing the object harder than this collides
 };
 
 struct EpisodePlugins {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "densereward/curve_math.h"
 #include "densereward/plugin.h"
 #include "densereward/reward_curve.h"
 
@@ -24,16 +25,8 @@ class MonotonicCurve final : public RewardCurve {
   explicit MonotonicCurve(const Params& p) : exponent_(p.get_double("exponent")) {}
 
   Result<std::vector<double>> label(const CurveInput& in) const override {
-    std::vector<double> out(in.progress.size());
-    double best = 0.0;
-    for (size_t t = 0; t < in.progress.size(); ++t) {
-      best = std::max(best, std::clamp(in.progress[t], 0.0, 1.0));
-      out[t] = std::pow(best, exponent_);
-    }
-    if (in.task_completed && !out.empty() && out.back() > 0.0) {
-      const double last = out.back();
-      for (double& v : out) v /= last;
-    }
+    std::vector<double> out = curve_math::success_curve(in.progress, in.task_completed);
+    for (double& v : out) v = std::pow(v, exponent_);
     return out;
   }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "densereward/curve_math.h"
 #include "densereward/plugin.h"
 #include "densereward/reward_curve.h"
 
@@ -35,12 +36,8 @@ class MountainCurve final : public RewardCurve {
       return Status::error("mountain curve needs the anchor 'failure' (the failure event's frame)");
     const long n = static_cast<long>(in.progress.size());
     const long f = std::clamp<long>(it->second, 0, std::max<long>(n - 1, 0));
-    std::vector<double> out(in.progress.size());
-    double best = 0.0;
-    for (long t = 0; t <= f && t < n; ++t) {
-      best = std::max(best, std::clamp(in.progress[t], 0.0, 1.0));
-      out[t] = std::min(best, max_peak_);
-    }
+    std::vector<double> out = curve_math::running_max(in.progress);
+    for (long t = 0; t <= f && t < n; ++t) out[t] = std::min(out[t], max_peak_);
     const double peak = n > 0 ? out[f] : 0.0;
     const double low = std::min(floor_, peak);
     for (long t = f + 1; t < n; ++t) {

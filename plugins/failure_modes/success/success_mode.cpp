@@ -3,6 +3,7 @@
 // after the grasp, and the object ends within a distance of the container.
 #include <algorithm>
 
+#include "densereward/episode_checks.h"
 #include "densereward/failure_mode.h"
 #include "densereward/plugin.h"
 
@@ -26,16 +27,10 @@ class SuccessMode final : public FailureMode {
 
   Verdict validate(const EpisodeRecord& r) const override {
     if (r.frames.empty()) return Verdict::reject("empty episode");
-    const auto contact = r.events.first(events::kContact);
+    const auto contact = checks::frame_of(r, events::kContact);
     if (!contact) return Verdict::reject("no gripper-object contact");
-    const double start_z = r.object_initial_pose.translation().z();
-    double top = -1e9;
-    for (size_t t = static_cast<size_t>(std::max(contact->frame, 0)); t < r.frames.size(); ++t)
-      top = std::max(top, r.frames[t].object_pose.translation().z());
-    if (top - start_z < min_lift_) return Verdict::reject("object not lifted");
-    const Vec3 end = r.frames.back().object_pose.translation();
-    const Vec3 goal = r.container_pose.translation();
-    if ((end - goal).head<2>().norm() > tolerance_) return Verdict::reject("object not in container");
+    if (checks::max_rise(r, *contact) < min_lift_) return Verdict::reject("object not lifted");
+    if (checks::final_distance_to_container(r) > tolerance_) return Verdict::reject("object not in container");
     return Verdict::accept();
   }
 

@@ -3,6 +3,7 @@
 // applied `sharpness` times, so the reward moves slowly at the start and the end of a task.
 #include <algorithm>
 
+#include <densereward/curve_math.h>
 #include <densereward/plugin.h>
 #include <densereward/reward_curve.h>
 
@@ -21,15 +22,9 @@ class SmoothstepCurve final : public RewardCurve {
   explicit SmoothstepCurve(const Params& p) : sharpness_(static_cast<int>(p.get_int("sharpness"))) {}
 
   Result<std::vector<double>> label(const CurveInput& in) const override {
-    std::vector<double> out;
-    out.reserve(in.progress.size());
-    double best = 0.0;
-    for (double p : in.progress) {
-      best = std::max(best, std::clamp(p, 0.0, 1.0));
-      double v = best;
+    std::vector<double> out = curve_math::running_max(in.progress);
+    for (double& v : out)
       for (int i = 0; i < sharpness_; ++i) v = v * v * (3.0 - 2.0 * v);
-      out.push_back(v);
-    }
     return out;
   }
 

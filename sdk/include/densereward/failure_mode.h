@@ -61,6 +61,8 @@ struct EpisodeContext {
   Segment segment = Segment::kApproach;
   Pose ee_pose = Pose::Identity();
   Pose object_pose = Pose::Identity();
+  double gripper_opening = 0.0;  // measured, metres between the fingers
+  double table_height = 0.0;     // z of the table top
   Pose container_pose = Pose::Identity();
   const PlanningScene* scene = nullptr;
   std::map<std::string, double> notes;  // values a mode wants recorded with the episode
@@ -73,7 +75,11 @@ struct JointCommand {
   double gripper_opening = 0.0;
 };
 
-enum class Reaction { kContinue, kReplan, kAbort };
+// What the runner does after an event: go on; replan the current segment from the current state
+// (after backing the hand off what it touched); or end the episode once the current motion is
+// done, keeping the record for validate() (a failure mode ends its episode once the failure has
+// been shown).
+enum class Reaction { kContinue, kReplan, kEnd };
 
 struct Verdict {
   bool accepted = true;

@@ -1,7 +1,9 @@
 // Everything a plugin author needs, in one include.
 #pragma once
 
+#include "densereward/curve_math.h"
 #include "densereward/episode.h"
+#include "densereward/episode_checks.h"
 #include "densereward/failure_mode.h"
 #include "densereward/grasp_sampler.h"
 #include "densereward/motion_planner.h"

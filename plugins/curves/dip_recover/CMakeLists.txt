@@ -1,0 +1,1 @@
+densereward_add_plugin(dip_recover SOURCES dip_recover_curve.cpp)

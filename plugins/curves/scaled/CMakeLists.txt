@@ -1,0 +1,1 @@
+densereward_add_plugin(scaled SOURCES scaled_curve.cpp)

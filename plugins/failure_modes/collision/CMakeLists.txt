@@ -1,0 +1,1 @@
+densereward_add_plugin(collision SOURCES collision_mode.cpp)

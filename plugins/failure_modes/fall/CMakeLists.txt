@@ -1,0 +1,1 @@
+densereward_add_plugin(fall SOURCES fall_mode.cpp)

@@ -1,0 +1,1 @@
+densereward_add_plugin(miss SOURCES miss_mode.cpp)

@@ -1,0 +1,1 @@
+densereward_add_plugin(recover SOURCES recover_mode.cpp)

@@ -1,0 +1,1 @@
+densereward_add_plugin(smooth SOURCES smooth_mode.cpp)
