@@ -20,7 +20,8 @@ function(densereward_test name label)
   densereward_project_warnings(${name})
   add_dependencies(${name} ${FIXTURE_TARGETS} densereward densereward_monotonic
     densereward_mountain densereward_success densereward_baselines densereward_mujoco
-    densereward_mujoco_gl densereward_ompl densereward_antipodal)
+    densereward_mujoco_gl densereward_ompl densereward_antipodal densereward_scaled densereward_dip_recover
+    densereward_collision densereward_miss densereward_fall densereward_smooth densereward_recover)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_MODE PRE_TEST)
 endfunction()
 
@@ -37,6 +38,7 @@ densereward_test(kinematics_test kinematics unit/kinematics/robot_kinematics_tes
 densereward_test(scene_test scene unit/scene/scene_test.cpp)
 densereward_test(planner_test planning unit/planning/planner_test.cpp)
 densereward_test(episode_test episode integration/episode_test.cpp)
+densereward_test(failure_modes_test modes integration/failure_modes_test.cpp)
 densereward_test(mujoco_test mujoco integration/mujoco_backend_test.cpp integration/renderer_test.cpp)
 
 # A plugin built in another directory against an installed SDK, then loaded through YAML.

@@ -39,7 +39,15 @@ int generate(const GlobalOptions& g, const std::string& file, const GenerateOpti
                    rate, eta, p.last.c_str());
     }
   };
-  const GenerationStats stats = generator.run(options, progress);
+  GenerationStats stats;
+  try {
+    stats = generator.run(options, progress);
+  } catch (const RunError&) {
+    if (tty) std::fprintf(stderr, "\n");
+    std::ifstream md(fs::path(options.out_dir) / "stats.md");
+    if (md) std::cout << md.rdbuf();
+    throw;
+  }
   if (tty) std::fprintf(stderr, "\n");
   std::cout << "wrote " << stats.accepted << " episodes (" << stats.frames << " frames) from " << stats.attempts
             << " attempts to " << options.out_dir << " in " << stats.wall_seconds << " s\n"

@@ -41,7 +41,8 @@ std::string unknown_command(CLI::App& app, int argc, char** argv) {
     if (arg == "--") break;
     if (arg.rfind("-", 0) == 0) {
       const bool takes_value = arg == "--plugin-path" || arg == "--set" || arg == "--seed" || arg == "--out" ||
-                               arg == "--episodes" || arg == "--episodes-per-shard" || arg == "--max-attempts";
+                               arg == "--episodes" || arg == "--episodes-per-shard" || arg == "--max-attempts" ||
+                               arg == "--episodes-per-mode";
       if (takes_value && i + 1 < argc) ++i;  // skip its value
       continue;
     }
@@ -121,11 +122,15 @@ int main(int argc, char** argv) {
   generate->add_option("CONFIG", file, "pipeline YAML")->required();
   generate->add_option("--episodes", gen.episodes, "accepted episodes to write")->capture_default_str()
       ->check(CLI::Range(1, 100000000));
+  generate->add_option("--episodes-per-mode", gen.episodes_per_mode,
+                       "accepted episodes of every mode (overrides --episodes and the weights)")
+      ->check(CLI::Range(0, 100000000));
   generate->add_option("--out", gen.out_dir, "output directory")->capture_default_str();
   generate->add_option("--seed", gen.seed, "seed of the first attempt (attempt k uses seed + k)")->capture_default_str();
   generate->add_option("--episodes-per-shard", gen.episodes_per_shard, "episodes per HDF5 file")
       ->capture_default_str()->check(CLI::Range(1, 100000));
-  generate->add_option("--max-attempts", gen.max_attempts, "stop after this many attempts (0: 5 x episodes + 20)")
+  generate->add_option("--max-attempts", gen.max_attempts,
+                       "attempts after which a mode is stopped (0: 5 x its target + 20)")
       ->capture_default_str();
   generate->add_flag("--no-previews", no_previews, "skip the MP4 and PNG previews");
   add_override_option(*generate, g);

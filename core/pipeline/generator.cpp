@@ -205,21 +205,27 @@ struct Generator::Impl {
       throw ConfigError(cfg.source() + ": the weights of 'modes' sum to zero; give at least one mode a weight > 0");
   }
 
-  // The mode of the next accepted episode: the one furthest behind its share.
-  size_t next_mode(const GenerationStats& s) const {
-    size_t best = 0;
-    double best_key = 1e300;
-    for (size_t i = 0; i < modes.size(); ++i) {
-      if (modes[i].weight <= 0) continue;
-      auto it = s.modes.find(modes[i].name);
-      const int done = it == s.modes.end() ? 0 : it->second.accepted;
-      const double key = (done + 1) / modes[i].weight;
-      if (key < best_key) {
-        best_key = key;
-        best = i;
-      }
+  // Accepted episodes wanted per mode: `per_mode` each, or `total` split by weight (largest
+  // remainders, ties to the earlier mode).
+  std::vector<int> targets(int total, int per_mode) const {
+    std::vector<int> out(modes.size(), 0);
+    if (per_mode > 0) {
+      for (size_t i = 0; i < modes.size(); ++i) out[i] = modes[i].weight > 0 ? per_mode : 0;
+      return out;
     }
-    return best;
+    double sum = 0;
+    for (const Mode& m : modes) sum += m.weight;
+    std::vector<std::pair<double, size_t>> remainders;
+    int given = 0;
+    for (size_t i = 0; i < modes.size(); ++i) {
+      const double share = total * modes[i].weight / sum;
+      out[i] = static_cast<int>(share);
+      given += out[i];
+      remainders.push_back({-(share - out[i]), i});
+    }
+    std::stable_sort(remainders.begin(), remainders.end());
+    for (size_t k = 0; given < total; ++k, ++given) ++out[remainders[k % remainders.size()].second];
+    return out;
   }
 };
 
@@ -238,34 +244,55 @@ GenerationStats Generator::run(const GenerateOptions& o, const std::function<voi
   const std::string digest = im.config.digest();
   const std::string env_args = "{\"config_digest\": \"" + digest + "\", \"source\": \"" + im.source + "\"}";
 
-  const int max_attempts = o.max_attempts > 0 ? o.max_attempts : 5 * o.episodes + 20;
+  const std::vector<int> target = im.targets(o.episodes, o.episodes_per_mode);
+  std::vector<bool> stopped(im.modes.size(), false);
+  std::vector<std::string> stop_messages;
   const auto t0 = std::chrono::steady_clock::now();
   EpisodeWriter writer(o.out_dir, o.episodes_per_shard, o.previews, im.episode.frame_hz, env_args, digest);
   EpisodeRunner runner(im.factory, im.episode);
-  for (int attempt = 0; stats.accepted < o.episodes; ++attempt) {
-    if (attempt >= max_attempts) {
+  int wanted = 0;
+  for (int t : target) wanted += t;
+  for (size_t i = 0; i < im.modes.size(); ++i) stats.modes[im.modes[i].name].target = target[i];
+  for (int attempt = 0;; ++attempt) {
+    // The unfinished mode furthest behind its target.
+    size_t mi = im.modes.size();
+    double best_key = 1e300;
+    for (size_t i = 0; i < im.modes.size(); ++i) {
+      const ModeStats& m = stats.modes[im.modes[i].name];
+      if (stopped[i] || m.accepted >= target[i]) continue;
+      const double key = (m.accepted + 1.0) / target[i];
+      if (key < best_key) {
+        best_key = key;
+        mi = i;
+      }
+    }
+    if (mi == im.modes.size()) break;
+    Impl::Mode& mode = im.modes[mi];
+    ModeStats& ms = stats.modes[mode.name];
+    const int bound = o.max_attempts > 0 ? o.max_attempts : 5 * target[mi] + 20;
+    if (ms.attempts >= bound) {
+      // This mode cannot reach its target within the bound: stop it, let the others go on.
       std::string top;
       int count = 0;
-      for (const auto& [reason, n] : stats.rejections)
+      for (const auto& [reason, n] : ms.rejections)
         if (n > count) {
           count = n;
           top = reason;
         }
-      writer.finish();  // what was accepted is on disk before we stop
-      write_text(fs::path(o.out_dir) / "stats.json", stats_json(stats));
-      write_text(fs::path(o.out_dir) / "stats.md", stats_markdown(stats));
-      throw RunError("stopped after " + std::to_string(attempt) + " attempts with " + std::to_string(stats.accepted) +
-                     " of " + std::to_string(o.episodes) + " episodes accepted; most common rejection: '" + top +
-                     "' (" + std::to_string(count) + "x)");
+      stopped[mi] = true;
+      ms.stopped = "stopped after " + std::to_string(ms.attempts) + " attempts with " + std::to_string(ms.accepted) +
+                   " of " + std::to_string(target[mi]) + " accepted; most common rejection: '" + top + "' (" +
+                   std::to_string(count) + "x)";
+      stop_messages.push_back("mode '" + mode.name + "' " + ms.stopped);
+      if (progress) progress({stats.accepted, wanted, stats.attempts, stats.attempts - stats.accepted, stats.wall_seconds,
+                              "mode " + mode.name + " " + ms.stopped});
+      continue;
     }
-    const size_t mi = im.next_mode(stats);
-    Impl::Mode& mode = im.modes[mi];
     EpisodePlugins plugins{im.physics.get(), im.renderer.get(), im.grasp.get(), im.planner.get(), mode.mode.get(),
                            mode.curve.get()};
-    const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(attempt);
+    const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(stats.attempts);
     EpisodeResult ep = runner.run(seed, mode.name, plugins);
     ep.record.source = im.source;
-    ModeStats& ms = stats.modes[mode.name];
     ++ms.attempts;
     ++stats.attempts;
     auto add = [](StageTimes& a, const StageTimes& b) {
@@ -290,13 +317,19 @@ GenerationStats Generator::run(const GenerateOptions& o, const std::function<voi
       line = "seed " + std::to_string(seed) + " " + mode.name + ": rejected (" + ep.reject_reason + ")";
     }
     stats.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (progress) progress({stats.accepted, o.episodes, stats.attempts, stats.attempts - stats.accepted, stats.wall_seconds, line});
+    if (progress) progress({stats.accepted, wanted, stats.attempts, stats.attempts - stats.accepted, stats.wall_seconds, line});
   }
   writer.finish();
   stats.writing_seconds = writer.seconds();
   stats.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_text(fs::path(o.out_dir) / "stats.json", stats_json(stats));
   write_text(fs::path(o.out_dir) / "stats.md", stats_markdown(stats));
+  if (!stop_messages.empty()) {
+    std::string text;
+    for (const auto& m : stop_messages) text += (text.empty() ? "" : "; ") + m;
+    throw RunError("the dataset is incomplete (" + std::to_string(stats.accepted) + " of " + std::to_string(wanted) +
+                   " episodes written, every one readable): " + text);
+  }
   return stats;
 }
 
@@ -311,7 +344,7 @@ std::string stats_json(const GenerationStats& s) {
   for (const auto& [name, m] : s.modes) {
     os << (first ? "" : ",") << "\n    \"" << name << "\": {\"episodes\": " << m.accepted << ", \"attempts\": " << m.attempts
        << ", \"frames\": " << m.frames << ", \"mean_length\": " << (m.accepted ? double(m.frames) / m.accepted : 0.0)
-       << ", \"rejections\": {";
+       << ", \"target\": " << m.target << ", \"stopped\": \"" << m.stopped << "\", \"rejections\": {";
     bool f2 = true;
     for (const auto& [r, n] : m.rejections) {
       os << (f2 ? "" : ", ") << "\"" << r << "\": " << n;

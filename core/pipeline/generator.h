@@ -16,16 +16,18 @@
 namespace densereward {
 
 struct GenerateOptions {
-  int episodes = 10;
+  int episodes = 10;        // accepted episodes in all, split over the modes by weight
+  int episodes_per_mode = 0; // when > 0: this many accepted episodes of every mode instead
   std::uint64_t seed = 1;
   std::string out_dir = "out";
   int episodes_per_shard = 50;
   bool previews = true;
-  int max_attempts = 0;  // 0: 5 x episodes + 20
+  int max_attempts = 0;  // per mode; 0: 5 x its target + 20
 };
 
 struct ModeStats {
-  int accepted = 0, attempts = 0;
+  int target = 0, accepted = 0, attempts = 0;
+  std::string stopped;  // why the mode was stopped before its target, empty otherwise
   long frames = 0;
   std::map<std::string, int> rejections;
 };

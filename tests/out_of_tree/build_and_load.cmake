@@ -47,4 +47,16 @@ execute_process(COMMAND "${prefix}/bin/densereward" config check "${WORK_DIR}/ba
 if(NOT rc EQUAL 2 OR NOT err MATCHES "bad.yaml:4:[0-9]+: bad value for 'sharpness'")
   message(FATAL_ERROR "expected exit 2 with file:line for sharpness 9, got ${rc}:\n${out}${err}")
 endif()
-message(STATUS "out-of-tree plugin built against the installed SDK and loaded through YAML")
+# A seventh failure mode from outside the tree: built the same way, selected by YAML alone, and
+# generating a real episode with its own perturbation, validity check and curve.
+set(slip_build "${WORK_DIR}/slip_build")
+run_step("configure slip" ${CMAKE_COMMAND} -S "${prefix}/share/densereward/examples/slip_mode"
+  -B "${slip_build}" -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_CXX_COMPILER=${CXX_COMPILER} -DCMAKE_BUILD_TYPE=Release)
+run_step("build slip" ${CMAKE_COMMAND} --build "${slip_build}")
+set(slip "${slip_build}/densereward_slip.so")
+run_step("generate slip" "${prefix}/bin/densereward" generate "${prefix}/share/densereward/configs/default.yaml"
+  --set "modes=[{plugin: slip, library: ${slip}}]" --episodes 1 --no-previews --out "${WORK_DIR}/slip_dataset")
+if(NOT step_output MATCHES "\\| slip \\| 1 \\|")
+  message(FATAL_ERROR "the slip mode did not produce its episode:\n${step_output}")
+endif()
+message(STATUS "out-of-tree plugins built against the installed SDK and loaded through YAML")
