@@ -29,4 +29,19 @@ set -e
 [ "$rc" = 1 ] || { cat "$work/partial.txt"; echo "expected exit 1, got $rc"; exit 1; }
 grep -q "cannot create dataset file '.*data_001.hdf5'" "$work/partial.txt" || { cat "$work/partial.txt"; exit 1; }
 /usr/bin/python3 -c "import h5py,sys; f=h5py.File(sys.argv[1]); n=len(f['data']); assert n == 2, n; print('first shard intact:', n, 'episodes')" "$work/partial/data_000.hdf5"
+# Weights that sum to zero: a config error.
+set +e
+"$cli" generate "$config" --episodes 1 --out "$work/zero" --set 'modes=[{plugin: success, weight: 0}]' > "$work/zero.txt" 2>&1; rc=$?
+set -e
+[ "$rc" = 2 ] && grep -q "the weights of 'modes' sum to zero" "$work/zero.txt" || { cat "$work/zero.txt"; exit 1; }
+# A mode that can never be accepted is stopped with its most common rejection; the other mode
+# still gets its episode, and the run exits 1.
+set +e
+"$cli" generate "$config" --episodes-per-mode 1 --max-attempts 2 --no-previews --out "$work/stuck" \
+  --set 'modes=[{plugin: success}, {plugin: miss, offset_min: 0.0, offset_max: 0.0}]' > "$work/stuck.txt" 2>&1; rc=$?
+set -e
+[ "$rc" = 1 ] || { cat "$work/stuck.txt"; echo "expected exit 1, got $rc"; exit 1; }
+grep -q "mode 'miss' stopped after 2 attempts with 0 of 1 accepted; most common rejection: 'gripper closed on the object'" "$work/stuck.txt" \
+  || { cat "$work/stuck.txt"; exit 1; }
+grep -q "| mujoco | success | 1 |" "$work/stuck/stats.md" || { cat "$work/stuck/stats.md"; exit 1; }
 echo "generate_and_read: ok"
