@@ -69,9 +69,8 @@ void BM_Restore(benchmark::State& state) {
 }
 BENCHMARK(BM_Restore);
 
-// The project's renderer: visual twin posed from the backend, one camera, RGB or RGB-D.
-void render_bench(benchmark::State& state, bool with_depth) {
-  Setup& s = setup();
+// Shadows, reflections, MSAA and skybox off: the settings the speed target is stated for.
+Params fast_renderer_params() {
   Params p;
   p.set("shadows", false);
   p.set("reflections", false);
@@ -79,7 +78,13 @@ void render_bench(benchmark::State& state, bool with_depth) {
   p.set("skybox", false);
   p.set("shadow_size", std::int64_t{1024});
   p.set("background", std::vector<double>{0.55, 0.6, 0.68});
-  MujocoRenderer r(p);
+  return p;
+}
+
+// The project's renderer: visual twin posed from the backend, one camera, RGB or RGB-D.
+void render_bench(benchmark::State& state, bool with_depth) {
+  Setup& s = setup();
+  MujocoRenderer r(fast_renderer_params());
   if (!r.build(s.world, s.factory.cameras())) std::abort();
   std::vector<Pose> links, bodies;
   Image rgb;
@@ -99,14 +104,7 @@ BENCHMARK(BM_RenderRgbd)->Unit(benchmark::kMillisecond)->UseRealTime();
 // the difference from BM_RenderRgb.
 void BM_MujocoRenderTwinDirect(benchmark::State& state) {
   Setup& s = setup();
-  Params p;
-  p.set("shadows", false);
-  p.set("reflections", false);
-  p.set("multisample", std::int64_t{0});
-  p.set("skybox", false);
-  p.set("shadow_size", std::int64_t{1024});
-  p.set("background", std::vector<double>{0.55, 0.6, 0.68});
-  MujocoRenderer r(p);
+  MujocoRenderer r(fast_renderer_params());
   if (!r.build(s.world, s.factory.cameras())) std::abort();
   std::vector<Pose> links, bodies;
   Image warm;

@@ -65,10 +65,7 @@ class CollisionMode final : public FailureMode {
   }
 
   CurveRequest curve(const EpisodeRecord& r) const override {
-    CurveRequest c;
-    c.curve = "mountain";
-    if (auto f = checks::frame_of(r, events::kCollision)) c.anchors["failure"] = *f;
-    return c;
+    return CurveRequest::at_event("mountain", r.events, events::kCollision);
   }
 
  private:

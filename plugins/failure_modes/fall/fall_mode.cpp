@@ -70,10 +70,7 @@ class FallMode final : public FailureMode {
   }
 
   CurveRequest curve(const EpisodeRecord& r) const override {
-    CurveRequest c;
-    c.curve = "mountain";
-    if (auto f = checks::frame_of(r, events::kDrop)) c.anchors["failure"] = *f;
-    return c;
+    return CurveRequest::at_event("mountain", r.events, events::kDrop);
   }
 
  private:

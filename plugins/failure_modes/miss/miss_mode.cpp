@@ -46,10 +46,7 @@ class MissMode final : public FailureMode {
   }
 
   CurveRequest curve(const EpisodeRecord& r) const override {
-    CurveRequest c;
-    c.curve = "mountain";
-    if (auto f = checks::frame_of(r, events::kMissedGrasp)) c.anchors["failure"] = *f;
-    return c;
+    return CurveRequest::at_event("mountain", r.events, events::kMissedGrasp);
   }
 
  private:

@@ -64,11 +64,8 @@ class RecoverMode final : public FailureMode {
     const auto replan = checks::frame_of(r, events::kReplan);
     if (!replan || *replan < *hit) return Verdict::reject("no replan after the collision");
     if (!checks::frame_of(r, events::kRecovered)) return Verdict::reject("replanned execution did not complete");
-    const auto contact = checks::frame_of(r, events::kContact);
-    if (!contact) return Verdict::reject("no gripper-object contact");
-    if (checks::max_rise(r, *contact) < min_lift_) return Verdict::reject("object not lifted");
-    if (checks::final_distance_to_container(r) > tolerance_) return Verdict::reject("object not in container");
-    return Verdict::accept();
+    const std::string why = checks::unplaced_reason(r, min_lift_, tolerance_);
+    return why.empty() ? Verdict::accept() : Verdict::reject(why);
   }
 
   CurveRequest curve(const EpisodeRecord& r) const override {

@@ -26,12 +26,8 @@ class SuccessMode final : public FailureMode {
       : min_lift_(p.get_double("min_lift_height")), tolerance_(p.get_double("place_tolerance")) {}
 
   Verdict validate(const EpisodeRecord& r) const override {
-    if (r.frames.empty()) return Verdict::reject("empty episode");
-    const auto contact = checks::frame_of(r, events::kContact);
-    if (!contact) return Verdict::reject("no gripper-object contact");
-    if (checks::max_rise(r, *contact) < min_lift_) return Verdict::reject("object not lifted");
-    if (checks::final_distance_to_container(r) > tolerance_) return Verdict::reject("object not in container");
-    return Verdict::accept();
+    const std::string why = checks::unplaced_reason(r, min_lift_, tolerance_);
+    return why.empty() ? Verdict::accept() : Verdict::reject(why);
   }
 
   CurveRequest curve(const EpisodeRecord&) const override {

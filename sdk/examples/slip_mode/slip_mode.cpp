@@ -50,10 +50,7 @@ class SlipMode final : public FailureMode {
     return Verdict::accept();
   }
   CurveRequest curve(const EpisodeRecord& r) const override {
-    CurveRequest c;
-    c.curve = "cliff";
-    if (auto f = checks::frame_of(r, events::kDrop)) c.anchors["failure"] = *f;
-    return c;
+    return CurveRequest::at_event("cliff", r.events, events::kDrop);
   }
 
  private:

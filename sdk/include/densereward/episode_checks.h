@@ -43,4 +43,16 @@ inline std::optional<int> frame_of(const EpisodeRecord& r, std::string_view type
   return e->frame;
 }
 
+// The success conditions of the paper's appendix B: the gripper touched the object, lifted it at
+// least `min_lift` after the first contact, and it ends within `tolerance` of the container.
+// Returns the rejection reason, or an empty string when they hold.
+inline const char* unplaced_reason(const EpisodeRecord& r, double min_lift, double tolerance) {
+  if (r.frames.empty()) return "empty episode";
+  const auto contact = frame_of(r, events::kContact);
+  if (!contact) return "no gripper-object contact";
+  if (max_rise(r, *contact) < min_lift) return "object not lifted";
+  if (final_distance_to_container(r) > tolerance) return "object not in container";
+  return "";
+}
+
 }  // namespace densereward::checks

@@ -19,6 +19,7 @@
 #include <map>
 #include <random>
 #include <string>
+#include <string_view>
 
 #include "densereward/episode.h"
 #include "densereward/motion_planner.h"
@@ -92,6 +93,14 @@ struct CurveRequest {
   std::string curve;                   // default reward-curve plugin name
   std::map<std::string, int> anchors;    // frames the curve needs, e.g. {"failure", 57}
   std::map<std::string, double> values;  // numbers the curve needs, e.g. {"scale", 0.8}
+
+  // `curve` with the anchor "failure" at the first event of `type` (when there is one).
+  static CurveRequest at_event(std::string curve, const EventLog& events, std::string_view type) {
+    CurveRequest c;
+    c.curve = std::move(curve);
+    if (auto e = events.first(type)) c.anchors["failure"] = e->frame;
+    return c;
+  }
 };
 
 class FailureMode {
