@@ -21,7 +21,10 @@ add_library(densereward_core SHARED
   pipeline/episode_runner.cpp
   pipeline/generator.cpp
   dataset/hdf5_writer.cpp
-  dataset/previews.cpp)
+  dataset/previews.cpp
+  dataset/hdf5_reader.cpp
+  dataset/swift_export.cpp
+  evaluation/evaluator.cpp)
 target_include_directories(densereward_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(densereward_core PUBLIC DenseReward::sdk yaml-cpp ${CMAKE_DL_LIBS}
   PRIVATE urdfdom::urdfdom_model assimp::assimp fcl opencv_core opencv_imgproc opencv_imgcodecs
@@ -38,9 +41,11 @@ add_executable(densereward
   cli/plugin_commands.cpp
   cli/config_commands.cpp
   cli/scene_commands.cpp
-  cli/generate_commands.cpp)
+  cli/generate_commands.cpp
+  cli/eval_commands.cpp)
 target_link_libraries(densereward PRIVATE densereward_core CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)
-target_compile_definitions(densereward PRIVATE DENSEREWARD_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(densereward PRIVATE DENSEREWARD_VERSION="${PROJECT_VERSION}"
+  DENSEREWARD_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs")
 set_target_properties(densereward PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 densereward_project_warnings(densereward)
 

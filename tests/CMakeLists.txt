@@ -9,6 +9,7 @@ set(TEST_DEFINITIONS
   DR_PLUGIN_DIR="${DENSEREWARD_PLUGIN_OUTPUT_DIR}"
   DR_FIXTURE_BROKEN_DIR="${FIXTURE_BROKEN_DIR}"
   DR_FIXTURE_DUP_DIR="${FIXTURE_DUP_DIR}"
+  DR_FIXTURE_SCORER_DIR="${FIXTURE_SCORER_DIR}"
   DR_FIXTURE_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures/configs"
   DR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DR_CLI="$<TARGET_FILE:densereward>")
@@ -21,7 +22,8 @@ function(densereward_test name label)
   add_dependencies(${name} ${FIXTURE_TARGETS} densereward densereward_monotonic
     densereward_mountain densereward_success densereward_baselines densereward_mujoco
     densereward_mujoco_gl densereward_ompl densereward_antipodal densereward_scaled densereward_dip_recover
-    densereward_collision densereward_miss densereward_fall densereward_smooth densereward_recover)
+    densereward_collision densereward_miss densereward_fall densereward_smooth densereward_recover
+    densereward_oracle)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_MODE PRE_TEST)
 endfunction()
 
@@ -39,6 +41,7 @@ densereward_test(scene_test scene unit/scene/scene_test.cpp)
 densereward_test(planner_test planning unit/planning/planner_test.cpp)
 densereward_test(episode_test episode integration/episode_test.cpp)
 densereward_test(failure_modes_test modes integration/failure_modes_test.cpp)
+densereward_test(evaluation_test evaluation unit/evaluation/evaluator_test.cpp)
 densereward_test(mujoco_test mujoco integration/mujoco_backend_test.cpp integration/renderer_test.cpp)
 
 # A plugin built in another directory against an installed SDK, then loaded through YAML.

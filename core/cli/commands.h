@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 
+#include "core/dataset/swift_export.h"
 #include "core/pipeline/generator.h"
 #include <vector>
 
@@ -22,6 +23,17 @@ int config_check(const GlobalOptions& g, const std::string& file);
 int config_show(const GlobalOptions& g, const std::string& file);
 int generate(const GlobalOptions& g, const std::string& file, const GenerateOptions& options);
 int inspect(const GlobalOptions& g, const std::string& dir);
+
+struct EvalCommandOptions {
+  std::string camera = "exterior";
+  std::string split = "all";
+  std::uint64_t split_seed = 0;
+  std::string out_dir;  // default: DATASET/eval_<scorer>
+  int plots_per_mode = 3;
+};
+int eval(const GlobalOptions& g, const std::string& dataset, const std::string& scorer, const EvalCommandOptions& o);
+int export_swift_command(const GlobalOptions& g, const std::string& dataset, const SwiftOptions& o,
+                         const std::string& out);
 int scene_render(const GlobalOptions& g, const std::string& file, std::uint64_t seed,
                  const std::string& out_dir);
 

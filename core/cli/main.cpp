@@ -2,12 +2,16 @@
 // lives in its own file behind core/cli/commands.h.
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <iostream>
 
 #include "core/cli/commands.h"
 #include "core/common/errors.h"
 #include "densereward/plugin_abi.h"
 
+#ifndef DENSEREWARD_CONFIG_DIR
+#define DENSEREWARD_CONFIG_DIR "configs"
+#endif
 #ifndef DENSEREWARD_VERSION
 #define DENSEREWARD_VERSION "0.0.0"
 #endif
@@ -42,7 +46,9 @@ std::string unknown_command(CLI::App& app, int argc, char** argv) {
     if (arg.rfind("-", 0) == 0) {
       const bool takes_value = arg == "--plugin-path" || arg == "--set" || arg == "--seed" || arg == "--out" ||
                                arg == "--episodes" || arg == "--episodes-per-shard" || arg == "--max-attempts" ||
-                               arg == "--episodes-per-mode";
+                               arg == "--episodes-per-mode" || arg == "--scorer" || arg == "--camera" || arg == "--split" ||
+                               arg == "--split-seed" || arg == "--plots-per-mode" || arg == "--history" ||
+                               arg == "--stride" || arg == "--every" || arg == "--prompt";
       if (takes_value && i + 1 < argc) ++i;  // skip its value
       continue;
     }
@@ -80,7 +86,7 @@ int main(int argc, char** argv) {
   add_global_options(app, g);
 
   int code = 0;
-  std::string name, file;
+  std::string name, file, dataset_dir;
 
   CLI::App* plugins = app.add_subcommand("plugins", "list and describe the available plugins");
   plugins->require_subcommand(1);
@@ -138,10 +144,41 @@ int main(int argc, char** argv) {
     gen.previews = !no_previews;
     code = cli::generate(g, file, gen);
   });
-  std::string dataset_dir;
   CLI::App* inspect = app.add_subcommand("inspect", "print a dataset's statistics and shards");
   inspect->add_option("DIR", dataset_dir, "dataset directory")->required();
   inspect->callback([&] { code = cli::inspect(g, dataset_dir); });
+
+  std::string scorer_name;
+  cli::EvalCommandOptions eval_options;
+  CLI::App* eval = app.add_subcommand("eval", "score a dataset with a scorer: MAE per source and mode, VOC, plots");
+  eval->add_option("DATASET", dataset_dir, "dataset directory")->required();
+  eval->add_option("--scorer", scorer_name, "scorer plugin (its keys: --set scorer.KEY=VALUE)")->required();
+  eval->add_option("--camera", eval_options.camera, "camera the scorer sees")->capture_default_str();
+  eval->add_option("--split", eval_options.split, "all, train or test (split.json, fixed by --split-seed)")
+      ->capture_default_str();
+  eval->add_option("--split-seed", eval_options.split_seed, "seed of the train/test split")->capture_default_str();
+  eval->add_option("--out", eval_options.out_dir, "output directory (default DATASET/eval_SCORER)");
+  eval->add_option("--plots-per-mode", eval_options.plots_per_mode, "episodes plotted per mode")->capture_default_str();
+  add_override_option(*eval, g);
+  eval->callback([&] { code = cli::eval(g, dataset_dir, scorer_name, eval_options); });
+
+  SwiftOptions swift;
+  swift.prompt_file = (std::filesystem::path(DENSEREWARD_CONFIG_DIR) / "prompts" / "reward_prompt.txt").string();
+  std::string swift_out;
+  CLI::App* exporter = app.add_subcommand("export", "export a dataset for training stacks");
+  exporter->require_subcommand(1);
+  CLI::App* to_swift = exporter->add_subcommand("swift", "ms-swift JSONL for VLM fine-tuning, one sample per frame");
+  to_swift->add_option("DATASET", dataset_dir, "dataset directory")->required();
+  to_swift->add_option("--out", swift_out, "JSONL file (images go to <name>_images/ beside it)")->required();
+  to_swift->add_option("--history", swift.history, "history frames before the current one (0..3)")
+      ->capture_default_str()->check(CLI::Range(0, 3));
+  to_swift->add_option("--stride", swift.stride, "labelled frames between history frames")->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  to_swift->add_option("--every", swift.every, "one sample every N frames")->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  to_swift->add_option("--camera", swift.camera, "camera of the images")->capture_default_str();
+  to_swift->add_option("--prompt", swift.prompt_file, "system prompt file")->capture_default_str();
+  to_swift->callback([&] { code = cli::export_swift_command(g, dataset_dir, swift, swift_out); });
 
   if (const std::string err = unknown_command(app, argc, argv); !err.empty()) {
     std::cerr << "error: " << err << "\nRun with --help for more information.\n";

@@ -1,0 +1,111 @@
+#include "core/dataset/hdf5_reader.h"
+
+#include <H5Cpp.h>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "core/common/errors.h"
+
+namespace fs = std::filesystem;
+
+namespace densereward {
+namespace {
+
+std::string string_attr(const H5::Group& g, const std::string& name) {
+  if (!g.attrExists(name)) return "";
+  H5::Attribute a = g.openAttribute(name);
+  std::string out;
+  a.read(a.getStrType(), out);
+  return out;
+}
+
+template <class T>
+std::vector<T> read_all(const H5::Group& g, const std::string& name, const H5::PredType& type) {
+  H5::DataSet d = g.openDataSet(name);
+  const hssize_t n = d.getSpace().getSimpleExtentNpoints();
+  std::vector<T> out(static_cast<size_t>(n));
+  if (n > 0) d.read(out.data(), type);
+  return out;
+}
+
+}  // namespace
+
+DatasetReader::DatasetReader(const std::string& dir) : dir_(dir) {
+  std::vector<fs::path> shards;
+  std::error_code ec;
+  if (fs::is_directory(dir, ec))
+    for (const auto& e : fs::directory_iterator(dir, ec))
+      if (e.path().extension() == ".hdf5") shards.push_back(e.path());
+  std::sort(shards.begin(), shards.end());
+  if (shards.empty()) throw ConfigError("'" + dir + "' is not a DenseReward dataset (no data_*.hdf5 shards)");
+  H5::Exception::dontPrint();
+  for (const fs::path& p : shards) {
+    try {
+      H5::H5File f(p.string(), H5F_ACC_RDONLY);
+      H5::Group data = f.openGroup("data");
+      for (hsize_t i = 0; i < data.getNumObjs(); ++i) {
+        EpisodeSummary e;
+        e.shard = p.string();
+        e.group = data.getObjnameByIdx(i);
+        e.index = std::stoi(e.group.substr(e.group.find('_') + 1));
+        H5::Group demo = data.openGroup(e.group);
+        e.instruction = string_attr(demo, "instruction");
+        e.failure_mode = string_attr(demo, "failure_mode");
+        e.source = string_attr(demo, "source");
+        unsigned long long seed = 0;
+        demo.openAttribute("seed").read(H5::PredType::NATIVE_UINT64, &seed);
+        e.seed = seed;
+        e.rewards = read_all<float>(demo, "rewards", H5::PredType::NATIVE_FLOAT);
+        e.progress = read_all<float>(demo, "progress", H5::PredType::NATIVE_FLOAT);
+        e.phases = read_all<std::int8_t>(demo, "phase", H5::PredType::NATIVE_INT8);
+        e.frames = static_cast<int>(e.rewards.size());
+        H5::Group obs = demo.openGroup("obs");
+        const auto ee = read_all<float>(obs, "robot0_eef_pos", H5::PredType::NATIVE_FLOAT);
+        const auto obj = read_all<float>(obs, "object_pos", H5::PredType::NATIVE_FLOAT);
+        for (size_t k = 0; k + 2 < ee.size(); k += 3) e.ee_positions.emplace_back(ee[k], ee[k + 1], ee[k + 2]);
+        for (size_t k = 0; k + 2 < obj.size(); k += 3) e.object_positions.emplace_back(obj[k], obj[k + 1], obj[k + 2]);
+        for (hsize_t k = 0; k < obs.getNumObjs(); ++k) {
+          const std::string n = obs.getObjnameByIdx(k);
+          const std::string suffix = "_image";
+          if (n.size() > suffix.size() && n.compare(n.size() - suffix.size(), suffix.size(), suffix) == 0)
+            e.cameras.push_back(n.substr(0, n.size() - suffix.size()));
+        }
+        episodes_.push_back(std::move(e));
+      }
+    } catch (const H5::Exception& ex) {
+      throw RunError("cannot read dataset shard '" + p.string() + "': " + ex.getDetailMsg());
+    }
+  }
+  std::sort(episodes_.begin(), episodes_.end(),
+            [](const EpisodeSummary& a, const EpisodeSummary& b) { return a.index < b.index; });
+}
+
+DatasetReader::~DatasetReader() = default;
+
+std::vector<Image> DatasetReader::images(const EpisodeSummary& e, const std::string& camera) const {
+  std::vector<Image> out;
+  try {
+    H5::H5File f(e.shard, H5F_ACC_RDONLY);
+    H5::DataSet d = f.openDataSet("data/" + e.group + "/obs/" + camera + "_image");
+    hsize_t dims[4] = {0, 0, 0, 0};
+    if (d.getSpace().getSimpleExtentNdims() != 4) throw RunError("'" + camera + "_image' is not (T, H, W, 3)");
+    d.getSpace().getSimpleExtentDims(dims);
+    std::vector<std::uint8_t> all(static_cast<size_t>(dims[0] * dims[1] * dims[2] * dims[3]));
+    d.read(all.data(), H5::PredType::NATIVE_UINT8);
+    const size_t frame = static_cast<size_t>(dims[1] * dims[2] * dims[3]);
+    for (hsize_t t = 0; t < dims[0]; ++t) {
+      Image im;
+      im.height = static_cast<int>(dims[1]);
+      im.width = static_cast<int>(dims[2]);
+      im.channels = static_cast<int>(dims[3]);
+      im.pixels.assign(all.begin() + static_cast<long>(t * frame), all.begin() + static_cast<long>((t + 1) * frame));
+      out.push_back(std::move(im));
+    }
+  } catch (const H5::Exception& ex) {
+    throw RunError("cannot read " + camera + " frames of " + e.group + " in '" + e.shard + "': " + ex.getDetailMsg());
+  }
+  return out;
+}
+
+}  // namespace densereward

@@ -1,0 +1,42 @@
+// Reads datasets written by Hdf5ShardWriter: the episodes of every data_*.hdf5 shard in a
+// directory, their attributes and labels, and their camera frames on demand.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "densereward/episode.h"
+#include "densereward/types.h"
+
+namespace densereward {
+
+struct EpisodeSummary {
+  std::string shard;  // file path
+  std::string group;  // "demo_N"
+  int index = 0;      // N
+  std::string instruction, failure_mode, source;
+  std::uint64_t seed = 0;
+  int frames = 0;
+  std::vector<float> rewards, progress;
+  std::vector<std::int8_t> phases;
+  std::vector<Vec3> ee_positions, object_positions;
+  std::vector<std::string> cameras;  // names with an <name>_image dataset
+};
+
+class DatasetReader {
+ public:
+  // Throws ConfigError when `dir` holds no shard, RunError for an unreadable shard.
+  explicit DatasetReader(const std::string& dir);
+  ~DatasetReader();
+  [[nodiscard]] const std::vector<EpisodeSummary>& episodes() const { return episodes_; }
+  [[nodiscard]] const std::string& dir() const { return dir_; }
+  // All frames of one camera of an episode, in order.
+  [[nodiscard]] std::vector<Image> images(const EpisodeSummary& episode, const std::string& camera) const;
+
+ private:
+  std::string dir_;
+  std::vector<EpisodeSummary> episodes_;
+};
+
+}  // namespace densereward

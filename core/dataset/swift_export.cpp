@@ -1,0 +1,105 @@
+#include "core/dataset/swift_export.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <set>
+#include <sstream>
+
+#include "core/common/errors.h"
+
+namespace fs = std::filesystem;
+
+namespace densereward {
+
+std::string json_escape(const std::string& s) {
+  std::string out;
+  for (unsigned char c : s) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\r': out += "\\r"; break;
+      case '\t': out += "\\t"; break;
+      default:
+        if (c < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof(buf), "\\u%04x", c);
+          out += buf;
+        } else {
+          out += static_cast<char>(c);
+        }
+    }
+  }
+  return out;
+}
+
+long export_swift(const DatasetReader& data, const SwiftOptions& o, const std::string& jsonl) {
+  if (o.history < 0 || o.history > 3) throw ConfigError("--history must be 0..3, not " + std::to_string(o.history));
+  if (o.stride < 1 || o.every < 1) throw ConfigError("--stride and --every must be at least 1");
+  std::ifstream pin(o.prompt_file);
+  if (!pin) throw ConfigError("prompt file '" + o.prompt_file + "' cannot be read (--prompt)");
+  std::stringstream ps;
+  ps << pin.rdbuf();
+  std::string prompt = ps.str();
+  while (!prompt.empty() && (prompt.back() == '\n' || prompt.back() == ' ')) prompt.pop_back();
+
+  const fs::path out = fs::absolute(jsonl);
+  const fs::path image_dir = out.parent_path() / (out.stem().string() + "_images");
+  std::error_code ec;
+  fs::create_directories(image_dir, ec);
+  if (ec) throw RunError("cannot create '" + image_dir.string() + "': " + ec.message());
+  const fs::path tmp = out.string() + ".tmp";
+  std::ofstream f(tmp);
+  if (!f) throw RunError("cannot write '" + out.string() + "'");
+  long samples = 0;
+  for (const EpisodeSummary& e : data.episodes()) {
+    if (std::find(e.cameras.begin(), e.cameras.end(), o.camera) == e.cameras.end())
+      throw ConfigError("episode " + e.group + " has no camera '" + o.camera + "' (--camera)");
+    const std::vector<Image> frames = data.images(e, o.camera);
+    const fs::path dir = image_dir / e.group;
+    fs::create_directories(dir, ec);
+    std::set<size_t> written;
+    auto frame_path = [&](size_t t) {
+      char name[64];
+      std::snprintf(name, sizeof(name), "%s_%06zu.jpg", o.camera.c_str(), t);
+      const fs::path p = dir / name;
+      if (!written.count(t)) {
+        const Image& im = frames[t];
+        cv::Mat rgb(im.height, im.width, CV_8UC3, const_cast<std::uint8_t*>(im.pixels.data()));
+        cv::Mat bgr;
+        cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+        if (!cv::imwrite(p.string(), bgr, {cv::IMWRITE_JPEG_QUALITY, 92}))
+          throw RunError("cannot write '" + p.string() + "' (is the disk full?)");
+        written.insert(t);
+      }
+      return p.string();
+    };
+    for (size_t t = 0; t < frames.size(); t += static_cast<size_t>(o.every)) {
+      std::vector<std::string> images;
+      for (int k = o.history; k >= 1; --k)
+        images.push_back(frame_path(static_cast<size_t>(std::max<long>(0, static_cast<long>(t) - k * o.stride))));
+      images.push_back(frame_path(t));
+      std::string user;
+      for (size_t i = 0; i < images.size(); ++i) user += "<image>";
+      user += "Task: " + e.instruction + ". Output the reward of the last frame.";
+      char answer[16];
+      std::snprintf(answer, sizeof(answer), "%.3f", static_cast<double>(e.rewards[t]));
+      f << "{\"messages\": [{\"role\": \"system\", \"content\": \"" << json_escape(prompt)
+        << "\"}, {\"role\": \"user\", \"content\": \"" << json_escape(user)
+        << "\"}, {\"role\": \"assistant\", \"content\": \"" << answer << "\"}], \"images\": [";
+      for (size_t i = 0; i < images.size(); ++i) f << (i ? ", " : "") << "\"" << json_escape(images[i]) << "\"";
+      f << "]}\n";
+      ++samples;
+    }
+  }
+  f.close();
+  if (!f) throw RunError("cannot write '" + out.string() + "' (is the disk full?)");
+  fs::rename(tmp, out, ec);
+  if (ec) throw RunError("cannot write '" + out.string() + "': " + ec.message());
+  return samples;
+}
+
+}  // namespace densereward

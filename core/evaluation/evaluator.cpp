@@ -1,0 +1,280 @@
+#include "core/evaluation/evaluator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <set>
+#include <sstream>
+
+#include "core/common/errors.h"
+
+namespace fs = std::filesystem;
+
+namespace densereward {
+namespace {
+
+std::vector<double> ranks(const std::vector<double>& v) {
+  std::vector<size_t> order(v.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return v[a] < v[b]; });
+  std::vector<double> r(v.size());
+  for (size_t i = 0; i < order.size();) {
+    size_t j = i;
+    while (j + 1 < order.size() && v[order[j + 1]] == v[order[i]]) ++j;
+    const double avg = 0.5 * static_cast<double>(i + j);  // ties share the average rank
+    for (size_t k = i; k <= j; ++k) r[order[k]] = avg;
+    i = j + 1;
+  }
+  return r;
+}
+
+// splitmix64: a stable hash for the seeded split.
+std::uint64_t mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+}  // namespace
+
+double pearson(const std::vector<double>& a, const std::vector<double>& b) {
+  const size_t n = std::min(a.size(), b.size());
+  if (n < 2) return 0;
+  const double ma = std::accumulate(a.begin(), a.begin() + static_cast<long>(n), 0.0) / n;
+  const double mb = std::accumulate(b.begin(), b.begin() + static_cast<long>(n), 0.0) / n;
+  double sab = 0, saa = 0, sbb = 0;
+  for (size_t i = 0; i < n; ++i) {
+    sab += (a[i] - ma) * (b[i] - mb);
+    saa += (a[i] - ma) * (a[i] - ma);
+    sbb += (b[i] - mb) * (b[i] - mb);
+  }
+  if (saa <= 0 || sbb <= 0) return 0;
+  return sab / std::sqrt(saa * sbb);
+}
+
+double spearman(const std::vector<double>& a, const std::vector<double>& b) { return pearson(ranks(a), ranks(b)); }
+
+double value_order_correlation(const std::vector<double>& p) {
+  std::vector<double> time(p.size());
+  std::iota(time.begin(), time.end(), 0.0);
+  return spearman(p, time);
+}
+
+std::vector<int> split_indices(const DatasetReader& data, const EvalOptions& o) {
+  std::vector<int> all;
+  for (const auto& e : data.episodes()) all.push_back(e.index);
+  if (o.split == "all") return all;
+  const fs::path path = fs::path(data.dir()) / "split.json";
+  std::set<int> test;
+  if (fs::exists(path)) {
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string text = ss.str();
+    const auto open = text.find('[', text.find("\"test\""));
+    const auto close = text.find(']', open);
+    std::stringstream list(text.substr(open + 1, close - open - 1));
+    std::string item;
+    while (std::getline(list, item, ','))
+      if (item.find_first_of("0123456789") != std::string::npos) test.insert(std::stoi(item));
+  } else {
+    const auto threshold = static_cast<std::uint64_t>(o.test_fraction * 1e6);
+    for (int i : all)
+      if (mix(o.split_seed * 1000003ULL + static_cast<std::uint64_t>(i)) % 1000000 < threshold) test.insert(i);
+    std::ofstream out(path);
+    out << "{\"seed\": " << o.split_seed << ", \"test_fraction\": " << o.test_fraction << ", \"test\": [";
+    bool first = true;
+    for (int i : test) {
+      out << (first ? "" : ", ") << i;
+      first = false;
+    }
+    out << "]}\n";
+  }
+  std::vector<int> out;
+  for (int i : all)
+    if ((o.split == "test") == (test.count(i) > 0)) out.push_back(i);
+  return out;
+}
+
+EvalReport evaluate(const DatasetReader& data, Scorer& scorer, const std::string& name, const EvalOptions& o) {
+  if (o.split != "all" && o.split != "train" && o.split != "test")
+    throw ConfigError("--split must be all, train or test, not '" + o.split + "'");
+  EvalReport report;
+  report.scorer = name;
+  const std::vector<int> chosen = split_indices(data, o);
+  const std::set<int> wanted(chosen.begin(), chosen.end());
+  const int H = std::max(0, scorer.history_length()), stride = std::max(1, scorer.frame_stride());
+  std::map<std::string, std::map<std::string, double>> sum;
+  double voc_sum = 0, pearson_sum = 0;
+  for (const EpisodeSummary& e : data.episodes()) {
+    if (!wanted.count(e.index)) continue;
+    if (std::find(e.cameras.begin(), e.cameras.end(), o.camera) == e.cameras.end())
+      throw ConfigError("episode " + e.group + " has no camera '" + o.camera + "' (--camera); it has: " +
+                        [&] { std::string s; for (const auto& c : e.cameras) s += (s.empty() ? "" : ", ") + c; return s; }());
+    const std::vector<Image> frames = data.images(e, o.camera);
+    std::vector<PrivilegedFrame> privileged(frames.size());
+    std::vector<ScoreInput> inputs(frames.size());
+    for (size_t t = 0; t < frames.size(); ++t) {
+      PrivilegedFrame& p = privileged[t];
+      p.reward_label = e.rewards[t];
+      p.progress = e.progress[t];
+      if (t < e.ee_positions.size() && t < e.object_positions.size())
+        p.ee_object_distance = (e.ee_positions[t] - e.object_positions[t]).norm();
+      ScoreInput& in = inputs[t];
+      in.instruction = e.instruction;
+      for (int k = H; k >= 1; --k)
+        in.history.push_back(frames[static_cast<size_t>(std::max<long>(0, static_cast<long>(t) - k * stride))].view());
+      in.current = frames[t].view();
+      in.frame_index = static_cast<int>(t);
+      in.episode_length = static_cast<int>(frames.size());
+      in.privileged = &p;
+    }
+    const std::vector<Result<double>> scores = scorer.score_batch(inputs);
+    EpisodeScore s;
+    s.index = e.index;
+    s.mode = e.failure_mode;
+    s.source = e.source;
+    std::vector<double> good_pred, good_label;
+    double abs_sum = 0;
+    for (size_t t = 0; t < scores.size(); ++t) {
+      s.labels.push_back(e.rewards[t]);
+      if (!scores[t]) {
+        ++s.errors;
+        ++report.error_reasons[scores[t].message()];
+        s.predicted.push_back(std::nan(""));
+        continue;
+      }
+      const double v = *scores[t];
+      s.predicted.push_back(v);
+      good_pred.push_back(v);
+      good_label.push_back(e.rewards[t]);
+      abs_sum += std::abs(v - e.rewards[t]);
+    }
+    const long n = static_cast<long>(good_pred.size());
+    s.mae = n ? abs_sum / static_cast<double>(n) : 0.0;
+    s.pearson = pearson(good_pred, good_label);
+    if (e.failure_mode == "success" && n > 1) {
+      s.voc = value_order_correlation(good_pred);
+      voc_sum += s.voc;
+      ++report.voc_episodes;
+    }
+    pearson_sum += s.pearson;
+    report.errors += s.errors;
+    for (const std::string& src : {e.source, std::string("all")})
+      for (const std::string& mode : {e.failure_mode, std::string("all")}) {
+        sum[src][mode] += abs_sum;
+        report.frames[src][mode] += n;
+      }
+    report.episodes.push_back(std::move(s));
+  }
+  for (const auto& [src, modes] : sum)
+    for (const auto& [mode, total] : modes) {
+      const long n = report.frames[src][mode];
+      report.mae[src][mode] = n ? total / static_cast<double>(n) : 0.0;
+    }
+  report.voc = report.voc_episodes ? voc_sum / report.voc_episodes : 0.0;
+  report.pearson = report.episodes.empty() ? 0.0 : pearson_sum / static_cast<double>(report.episodes.size());
+  return report;
+}
+
+std::string eval_markdown(const EvalReport& r) {
+  std::set<std::string> modes;
+  for (const auto& [src, m] : r.mae)
+    for (const auto& [mode, v] : m)
+      if (mode != "all") modes.insert(mode);
+  std::ostringstream os;
+  os.setf(std::ios::fixed);
+  os.precision(3);
+  os << "# Evaluation: " << r.scorer << "\n\nMAE per failure mode (lower is better), VOC on successful episodes "
+     << "(higher is better).\n\n| scorer | source | overall";
+  for (const auto& m : modes) os << " | " << m;
+  os << " | VOC | frames | errors |\n|---|---|---";
+  for (size_t i = 0; i < modes.size(); ++i) os << "|---";
+  os << "|---|---|---|\n";
+  for (const auto& [src, m] : r.mae) {
+    if (src == "all" && r.mae.size() == 2) continue;  // one source: its row is the overall row
+    os << "| " << r.scorer << " | " << src << " | " << m.at("all");
+    for (const auto& mode : modes) {
+      auto it = m.find(mode);
+      if (it == m.end()) os << " | –";
+      else os << " | " << it->second;
+    }
+    long errors = 0;
+    for (const auto& e : r.episodes)
+      if (src == "all" || e.source == src) errors += e.errors;
+    os << " | " << r.voc << " | " << r.frames.at(src).at("all") << " | " << errors << " |\n";
+  }
+  os << "\nMean Pearson r per episode: " << r.pearson << " over " << r.episodes.size() << " episodes; VOC over "
+     << r.voc_episodes << " successful episodes.\n";
+  if (r.errors) {
+    os << "\n" << r.errors << " frames were not scored and are left out of the MAE:\n\n";
+    for (const auto& [why, n] : r.error_reasons) os << "- " << n << "x " << why << "\n";
+  }
+  return os.str();
+}
+
+std::string eval_csv(const EvalReport& r) {
+  std::ostringstream os;
+  os << "episode,source,failure_mode,frames,errors,mae,pearson,voc\n";
+  for (const auto& e : r.episodes)
+    os << e.index << "," << e.source << "," << e.mode << "," << e.labels.size() << "," << e.errors << "," << e.mae
+       << "," << e.pearson << "," << (e.mode == "success" ? std::to_string(e.voc) : "") << "\n";
+  return os.str();
+}
+
+std::string eval_json(const EvalReport& r) {
+  std::ostringstream os;
+  os << "{\n  \"scorer\": \"" << r.scorer << "\",\n  \"voc\": " << r.voc << ",\n  \"pearson\": " << r.pearson
+     << ",\n  \"errors\": " << r.errors << ",\n  \"mae\": {";
+  bool first = true;
+  for (const auto& [src, m] : r.mae) {
+    os << (first ? "" : ",") << "\n    \"" << src << "\": {";
+    bool f2 = true;
+    for (const auto& [mode, v] : m) {
+      os << (f2 ? "" : ", ") << "\"" << mode << "\": " << v;
+      f2 = false;
+    }
+    os << "}";
+    first = false;
+  }
+  os << "\n  },\n  \"episodes\": [";
+  first = true;
+  for (const auto& e : r.episodes) {
+    os << (first ? "" : ",") << "\n    {\"episode\": " << e.index << ", \"source\": \"" << e.source
+       << "\", \"failure_mode\": \"" << e.mode << "\", \"mae\": " << e.mae << ", \"pearson\": " << e.pearson
+       << ", \"errors\": " << e.errors << "}";
+    first = false;
+  }
+  os << "\n  ]\n}\n";
+  return os.str();
+}
+
+void write_eval_plot(const std::string& path, const EpisodeScore& e, const std::string& scorer) {
+  cv::Mat c(220, 640, CV_8UC3, cv::Scalar(255, 255, 255));
+  const int left = 34, right = 8, top = 18, bottom = 18;
+  const int n = std::max<int>(static_cast<int>(e.labels.size()), 2);
+  auto X = [&](double i) { return left + static_cast<int>((c.cols - left - right) * i / (n - 1)); };
+  auto Y = [&](double v) { return top + static_cast<int>((c.rows - top - bottom) * (1.0 - v)); };
+  for (double v : {0.0, 0.5, 1.0}) {
+    cv::line(c, cv::Point(left, Y(v)), cv::Point(c.cols - right, Y(v)), cv::Scalar(210, 210, 210), 1);
+    cv::putText(c, cv::format("%.1f", v), cv::Point(4, Y(v) + 4), cv::FONT_HERSHEY_PLAIN, 0.8, cv::Scalar(80, 80, 80), 1);
+  }
+  for (size_t t = 1; t < e.labels.size(); ++t) {
+    cv::line(c, cv::Point(X(t - 1.0), Y(e.labels[t - 1])), cv::Point(X(static_cast<double>(t)), Y(e.labels[t])),
+             cv::Scalar(140, 60, 20), 2, cv::LINE_AA);
+    if (!std::isnan(e.predicted[t - 1]) && !std::isnan(e.predicted[t]))
+      cv::line(c, cv::Point(X(t - 1.0), Y(e.predicted[t - 1])), cv::Point(X(static_cast<double>(t)), Y(e.predicted[t])),
+               cv::Scalar(40, 140, 240), 1, cv::LINE_AA);
+  }
+  cv::putText(c, cv::format("demo_%d %s: label (blue, thick), %s (orange); MAE %.3f", e.index, e.mode.c_str(),
+                            scorer.c_str(), e.mae),
+              cv::Point(left, 12), cv::FONT_HERSHEY_PLAIN, 0.8, cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
+  if (!cv::imwrite(path, c)) throw RunError("cannot write '" + path + "'");
+}
+
+}  // namespace densereward

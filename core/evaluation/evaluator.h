@@ -1,0 +1,66 @@
+// Scores a dataset with a scorer and measures it: MAE overall, per source and per failure mode
+// (the paper's Table 1 shape), VOC (Spearman correlation of predictions with time on successful
+// episodes) and Pearson r per episode. Frames a scorer fails on are counted and left out of the
+// means, never turned into zeros.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/dataset/hdf5_reader.h"
+#include "densereward/scorer.h"
+
+namespace densereward {
+
+struct EvalOptions {
+  std::string camera = "exterior";
+  std::string split = "all";  // all | train | test
+  std::uint64_t split_seed = 0;
+  double test_fraction = 0.2;
+};
+
+struct EpisodeScore {
+  int index = 0;
+  std::string mode, source;
+  std::vector<double> predicted;  // NaN where the scorer failed
+  std::vector<double> labels;
+  int errors = 0;
+  double mae = 0, pearson = 0, voc = 0;  // voc only for success episodes
+};
+
+struct EvalReport {
+  std::string scorer;
+  std::vector<EpisodeScore> episodes;
+  // MAE by source then by mode ("all" for the overall column/row).
+  std::map<std::string, std::map<std::string, double>> mae;
+  std::map<std::string, std::map<std::string, long>> frames;
+  long errors = 0;
+  double voc = 0;  // mean over success episodes
+  int voc_episodes = 0;
+  double pearson = 0;  // mean over episodes
+  std::map<std::string, int> error_reasons;
+};
+
+// Spearman rank correlation (average ranks for ties) and Pearson correlation; 0 when undefined.
+double spearman(const std::vector<double>& a, const std::vector<double>& b);
+// Value-order correlation: the Spearman correlation of predictions with time (ties share their
+// average rank, so a constant prediction scores 0 and a plateau in a rising one costs a little).
+double value_order_correlation(const std::vector<double>& predictions);
+double pearson(const std::vector<double>& a, const std::vector<double>& b);
+
+// The episodes of a split: a fixed, seeded assignment by episode index, written to split.json
+// in the dataset directory the first time (later calls read it back).
+std::vector<int> split_indices(const DatasetReader& data, const EvalOptions& options);
+
+EvalReport evaluate(const DatasetReader& data, Scorer& scorer, const std::string& scorer_name,
+                    const EvalOptions& options);
+
+// Table 1 shaped Markdown, a per-episode CSV and JSON.
+std::string eval_markdown(const EvalReport& r);
+std::string eval_csv(const EvalReport& r);
+std::string eval_json(const EvalReport& r);
+// PNG of predicted vs labelled reward of one episode.
+void write_eval_plot(const std::string& path, const EpisodeScore& e, const std::string& scorer);
+
+}  // namespace densereward

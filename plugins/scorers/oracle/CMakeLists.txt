@@ -1,0 +1,1 @@
+densereward_add_plugin(oracle SOURCES oracle_scorer.cpp)

@@ -1,0 +1,154 @@
+// Evaluation metrics against hand-computed values on a tiny synthetic dataset; the oracle's MAE
+// is 0; failures are counted, not scored as zero; the ms-swift export's exact shape.
+#include "core/evaluation/evaluator.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include "core/dataset/hdf5_writer.h"
+#include "core/dataset/swift_export.h"
+#include "core/plugin_loader/plugin_registry.h"
+
+namespace densereward {
+namespace {
+
+namespace fs = std::filesystem;
+
+EpisodeResult synthetic(const std::string& mode, const std::vector<double>& labels) {
+  EpisodeResult r;
+  r.accepted = true;
+  r.record.failure_mode = mode;
+  r.record.source = "mujoco";
+  r.record.instruction = "put the lemon in the bowl";
+  r.camera_names = {"exterior"};
+  r.images.resize(1);
+  for (size_t t = 0; t < labels.size(); ++t) {
+    FrameRecord f;
+    f.reward = labels[t];
+    f.progress = labels[t];
+    f.joint_positions = VecX::Zero(7);
+    f.joint_velocities = VecX::Zero(7);
+    f.action = VecX::Zero(8);
+    r.record.frames.push_back(f);
+    Image im;
+    im.width = im.height = 8;
+    im.pixels.assign(8 * 8 * 3, static_cast<std::uint8_t>(30 * t));
+    r.images[0].push_back(im);
+  }
+  return r;
+}
+
+std::string tiny_dataset() {
+  const std::string dir = ::testing::TempDir() + "eval_tiny";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  Hdf5ShardWriter w(dir + "/data_000.hdf5", "{}");
+  w.write(0, synthetic("success", {0.0, 0.2, 0.6, 1.0}), "d");
+  w.write(1, synthetic("collision", {0.0, 0.5, 0.2}), "d");
+  return dir;
+}
+
+PluginPtr<Scorer> scorer(PluginRegistry& reg, const std::string& name, double value = 0.5) {
+  const FactoryInfo& f = reg.resolve("scorer", name);
+  Params p;
+  if (name == "constant") p.set("value", value);
+  return reg.create<Scorer>(f, p);
+}
+
+TEST(Metrics, HandComputed) {
+  EXPECT_NEAR(pearson({1, 2, 3}, {2, 4, 6}), 1.0, 1e-12);
+  EXPECT_NEAR(pearson({1, 2, 3}, {3, 2, 1}), -1.0, 1e-12);
+  EXPECT_NEAR(spearman({1, 3, 2}, {1, 2, 3}), 0.5, 1e-12);
+  EXPECT_NEAR(value_order_correlation({0, 0.5, 0.5, 1}), 4.5 / std::sqrt(22.5), 1e-12);
+  EXPECT_EQ(value_order_correlation({0.3, 0.3, 0.3}), 0.0);
+  EXPECT_NEAR(value_order_correlation({0.1, 0.2, 0.9}), 1.0, 1e-12);
+}
+
+TEST(Evaluator, MaePerModeAndVocMatchHandComputation) {
+  const std::string dir = tiny_dataset();
+  DatasetReader data(dir);
+  ASSERT_EQ(data.episodes().size(), 2u);
+  PluginRegistry reg({DR_PLUGIN_DIR});
+  auto constant = scorer(reg, "constant", 0.5);
+  const EvalReport r = evaluate(data, *constant, "constant", EvalOptions{});
+  EXPECT_NEAR(r.mae.at("mujoco").at("success"), (0.5 + 0.3 + 0.1 + 0.5) / 4, 1e-6);
+  EXPECT_NEAR(r.mae.at("mujoco").at("collision"), (0.5 + 0.0 + 0.3) / 3, 1e-6);
+  EXPECT_NEAR(r.mae.at("all").at("all"), (1.4 + 0.8) / 7, 1e-6);
+  EXPECT_EQ(r.voc, 0.0);  // constant predictions carry no order
+  auto oracle = scorer(reg, "oracle");
+  const EvalReport o = evaluate(data, *oracle, "oracle", EvalOptions{});
+  EXPECT_NEAR(o.mae.at("all").at("all"), 0.0, 1e-7);
+  EXPECT_NEAR(o.voc, 1.0, 1e-12);
+  auto linear = scorer(reg, "time_linear");
+  const EvalReport l = evaluate(data, *linear, "time_linear", EvalOptions{});
+  EXPECT_NEAR(l.mae.at("mujoco").at("success"), (0 + std::abs(1.0 / 3 - 0.2) + std::abs(2.0 / 3 - 0.6) + 0) / 4, 1e-6);
+  const std::string md = eval_markdown(l);
+  EXPECT_NE(md.find("| scorer | source | overall | collision | success | VOC |"), std::string::npos) << md;
+}
+
+TEST(Evaluator, FailuresAreCountedAndLeftOutOfTheMae) {
+  DatasetReader data(tiny_dataset());
+  PluginRegistry reg({DR_PLUGIN_DIR, DR_FIXTURE_SCORER_DIR});
+  auto flaky = scorer(reg, "flaky");
+  const EvalReport r = evaluate(data, *flaky, "flaky", EvalOptions{});
+  EXPECT_EQ(r.errors, 2 + 1);  // frames 1 and 3 of the first episode, frame 1 of the second
+  // Even frames only: success {0, 0.6} and collision {0, 0.2} against 0.5.
+  EXPECT_NEAR(r.mae.at("mujoco").at("success"), (0.5 + 0.1) / 2, 1e-6);
+  EXPECT_NEAR(r.mae.at("mujoco").at("collision"), (0.5 + 0.3) / 2, 1e-6);
+  EXPECT_NE(eval_markdown(r).find("3 frames were not scored"), std::string::npos);
+  EXPECT_TRUE(std::isnan(r.episodes[0].predicted[1]));
+}
+
+TEST(Evaluator, SplitIsFixedBySeedAndWrittenIntoTheDataset) {
+  const std::string dir = tiny_dataset();
+  DatasetReader data(dir);
+  EvalOptions o;
+  o.split = "test";
+  o.test_fraction = 0.5;
+  const auto a = split_indices(data, o);
+  EXPECT_TRUE(fs::exists(dir + "/split.json"));
+  const auto b = split_indices(data, o);
+  EXPECT_EQ(a, b);
+  o.split = "train";
+  const auto train = split_indices(data, o);
+  EXPECT_EQ(a.size() + train.size(), 2u);
+}
+
+TEST(SwiftExport, HasTheMsSwiftKeysAndOneImageTagPerImage) {
+  DatasetReader data(tiny_dataset());
+  for (int history : {0, 2, 3}) {
+    SwiftOptions o;
+    o.history = history;
+    o.prompt_file = std::string(DR_SOURCE_DIR) + "/configs/prompts/reward_prompt.txt";
+    const std::string out = ::testing::TempDir() + "swift_" + std::to_string(history) + ".jsonl";
+    EXPECT_EQ(export_swift(data, o, out), 7);
+    std::ifstream in(out);
+    std::string line;
+    int lines = 0;
+    const std::regex shape(
+        R"re(^\{"messages": \[\{"role": "system", "content": "You are a robot manipulation evaluator\..*"\}, )re"
+        R"re(\{"role": "user", "content": "((<image>)+)Task: put the lemon in the bowl\..*"\}, )re"
+        R"re(\{"role": "assistant", "content": "([01]\.\d{3})"\}\], "images": \[(.*)\]\}$)re");
+    while (std::getline(in, line)) {
+      std::smatch m;
+      ASSERT_TRUE(std::regex_match(line, m, shape)) << line.substr(0, 300);
+      const size_t tags = m[1].str().size() / std::string("<image>").size();
+      EXPECT_EQ(tags, static_cast<size_t>(history + 1));
+      const std::string images = m[4].str();
+      EXPECT_EQ(static_cast<size_t>(std::count(images.begin(), images.end(), ',')) + 1, tags);
+      const std::string first = images.substr(1, images.find('"', 1) - 1);
+      EXPECT_TRUE(fs::exists(first)) << first;
+      ++lines;
+    }
+    EXPECT_EQ(lines, 7);
+  }
+  SwiftOptions bad;
+  bad.history = 4;
+  EXPECT_THROW(export_swift(data, bad, ::testing::TempDir() + "x.jsonl"), ConfigError);
+}
+
+}  // namespace
+}  // namespace densereward
