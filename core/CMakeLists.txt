@@ -24,7 +24,8 @@ add_library(densereward_core SHARED
   dataset/previews.cpp
   dataset/hdf5_reader.cpp
   dataset/swift_export.cpp
-  evaluation/evaluator.cpp)
+  evaluation/evaluator.cpp
+  rl/reward_shaping.cpp)
 target_include_directories(densereward_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(densereward_core PUBLIC DenseReward::sdk yaml-cpp ${CMAKE_DL_LIBS}
   PRIVATE urdfdom::urdfdom_model assimp::assimp fcl opencv_core opencv_imgproc opencv_imgcodecs

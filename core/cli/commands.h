@@ -32,6 +32,14 @@ struct EvalCommandOptions {
   int plots_per_mode = 3;
 };
 int eval(const GlobalOptions& g, const std::string& dataset, const std::string& scorer, const EvalCommandOptions& o);
+struct ShapeCommandOptions {
+  std::string rule = "ppo";
+  std::string camera = "exterior";
+  std::string out;
+  int chunk = 5;
+  int max_steps = 100;
+};
+int shape(const GlobalOptions& g, const std::string& dataset, const std::string& scorer, const ShapeCommandOptions& o);
 int export_swift_command(const GlobalOptions& g, const std::string& dataset, const SwiftOptions& o,
                          const std::string& out);
 int scene_render(const GlobalOptions& g, const std::string& file, std::uint64_t seed,

@@ -1,4 +1,5 @@
 // `densereward eval` and `densereward export swift`.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -10,6 +11,7 @@
 #include "core/dataset/swift_export.h"
 #include "core/evaluation/evaluator.h"
 #include "core/plugin_loader/plugin_registry.h"
+#include "core/rl/reward_shaping.h"
 
 namespace fs = std::filesystem;
 
@@ -24,16 +26,21 @@ void write_file(const fs::path& p, const std::string& text) {
 
 }  // namespace
 
+// The scorer named on the command line, its block checked like any config block (so
+// `--set scorer.value=0.3` reaches it).
+PluginPtr<Scorer> make_scorer(const GlobalOptions& g, PluginRegistry& registry, const std::string& name) {
+  std::vector<Override> overrides{{"scorer.plugin", name}};
+  for (const auto& s : g.overrides) overrides.push_back(parse_override(s));
+  PipelineConfig cfg =
+      PipelineConfig::parse("schema_version: 1\n", "--scorer " + name, fs::current_path().string(), overrides, registry);
+  const ConfigBlock& b = cfg.require("scorer");
+  return registry.create<Scorer>(*b.factory, b.params);
+}
+
 int eval(const GlobalOptions& g, const std::string& dataset, const std::string& scorer_name,
          const EvalCommandOptions& o) {
   PluginRegistry registry(PluginRegistry::default_search_dirs(g.plugin_paths));
-  // The scorer block is checked like any config block: `--set scorer.value=0.3` reaches it.
-  std::vector<Override> overrides{{"scorer.plugin", scorer_name}};
-  for (const auto& s : g.overrides) overrides.push_back(parse_override(s));
-  PipelineConfig cfg = PipelineConfig::parse("schema_version: 1\n", "--scorer " + scorer_name, fs::current_path().string(),
-                                             overrides, registry);
-  const ConfigBlock& b = cfg.require("scorer");
-  auto scorer = registry.create<Scorer>(*b.factory, b.params);
+  auto scorer = make_scorer(g, registry, scorer_name);
   DatasetReader data(dataset);
   EvalOptions eo;
   eo.camera = o.camera;
@@ -52,6 +59,45 @@ int eval(const GlobalOptions& g, const std::string& dataset, const std::string& 
     if (plotted[e.mode]++ < o.plots_per_mode)
       write_eval_plot((out / "plots" / ("demo_" + std::to_string(e.index) + ".png")).string(), e, scorer_name);
   std::cout << eval_markdown(report) << "\nwrote eval.md, eval.csv, eval.json and plots/ to " << out.string() << "\n";
+  return 0;
+}
+
+int shape(const GlobalOptions& g, const std::string& dataset, const std::string& scorer_name,
+          const ShapeCommandOptions& o) {
+  if (o.rule != "ppo" && o.rule != "dsrl") throw ConfigError("--rule must be ppo or dsrl, not '" + o.rule + "'");
+  PluginRegistry registry(PluginRegistry::default_search_dirs(g.plugin_paths));
+  auto scorer = make_scorer(g, registry, scorer_name);
+  DatasetReader data(dataset);
+  EvalOptions eo;
+  eo.camera = o.camera;
+  const EvalReport report = evaluate(data, *scorer, scorer_name, eo);
+  std::ofstream out(o.out);
+  if (!out) throw RunError("cannot write '" + o.out + "'");
+  out << "episode,failure_mode,step,r_sim,r_model,r_shaped\n";
+  PpoShaping ppo;
+  ppo.chunk = o.chunk;
+  ppo.max_steps = o.max_steps;
+  long rows = 0;
+  for (const EpisodeScore& e : report.episodes) {
+    const size_t T = e.predicted.size();
+    // The simulator's sparse reward: 1 on the last step of a completed task.
+    std::vector<double> r_sim(T, 0.0), r_model(T);
+    const bool success = e.mode == "success";
+    if (success && T) r_sim.back() = 1.0;
+    for (size_t t = 0; t < T; ++t) r_model[t] = std::isnan(e.predicted[t]) ? 0.0 : e.predicted[t];
+    std::vector<double> shaped;
+    if (o.rule == "ppo") {
+      std::vector<double> at_ends;
+      for (int t : chunk_ends(static_cast<int>(T), ppo.chunk)) at_ends.push_back(r_model[static_cast<size_t>(t)]);
+      shaped = shape_ppo(r_sim, at_ends, ppo);
+    } else {
+      shaped = shape_dsrl(r_model, success);
+    }
+    for (size_t t = 0; t < T; ++t, ++rows)
+      out << e.index << "," << e.mode << "," << t << "," << r_sim[t] << "," << r_model[t] << "," << shaped[t] << "\n";
+  }
+  if (!out) throw RunError("cannot write '" + o.out + "' (is the disk full?)");
+  std::cout << "wrote " << rows << " shaped rewards (" << o.rule << ", scorer " << scorer_name << ") to " << o.out << "\n";
   return 0;
 }
 

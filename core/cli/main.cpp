@@ -48,7 +48,8 @@ std::string unknown_command(CLI::App& app, int argc, char** argv) {
                                arg == "--episodes" || arg == "--episodes-per-shard" || arg == "--max-attempts" ||
                                arg == "--episodes-per-mode" || arg == "--scorer" || arg == "--camera" || arg == "--split" ||
                                arg == "--split-seed" || arg == "--plots-per-mode" || arg == "--history" ||
-                               arg == "--stride" || arg == "--every" || arg == "--prompt";
+                               arg == "--stride" || arg == "--every" || arg == "--prompt" || arg == "--rule" ||
+                               arg == "--chunk" || arg == "--max-steps";
       if (takes_value && i + 1 < argc) ++i;  // skip its value
       continue;
     }
@@ -161,6 +162,20 @@ int main(int argc, char** argv) {
   eval->add_option("--plots-per-mode", eval_options.plots_per_mode, "episodes plotted per mode")->capture_default_str();
   add_override_option(*eval, g);
   eval->callback([&] { code = cli::eval(g, dataset_dir, scorer_name, eval_options); });
+
+  cli::ShapeCommandOptions shape_options;
+  CLI::App* shape = app.add_subcommand("shape", "RL reward shaping over a dataset with a scorer (PPO- or DSRL-style)");
+  shape->add_option("DATASET", dataset_dir, "dataset directory")->required();
+  shape->add_option("--scorer", scorer_name, "scorer plugin")->required();
+  shape->add_option("--rule", shape_options.rule, "ppo: alpha r_sim + beta r_model per chunk; dsrl: -1 + r_model")
+      ->capture_default_str();
+  shape->add_option("--chunk", shape_options.chunk, "action chunk C (ppo)")->capture_default_str()->check(CLI::Range(1, 10000));
+  shape->add_option("--max-steps", shape_options.max_steps, "T_max (ppo: beta = C / T_max)")->capture_default_str()
+      ->check(CLI::Range(1, 100000000));
+  shape->add_option("--camera", shape_options.camera, "camera the scorer sees")->capture_default_str();
+  shape->add_option("--out", shape_options.out, "CSV of episode, step, r_sim, r_model, r_shaped")->required();
+  add_override_option(*shape, g);
+  shape->callback([&] { code = cli::shape(g, dataset_dir, scorer_name, shape_options); });
 
   SwiftOptions swift;
   swift.prompt_file = (std::filesystem::path(DENSEREWARD_CONFIG_DIR) / "prompts" / "reward_prompt.txt").string();
