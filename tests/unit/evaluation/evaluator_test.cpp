@@ -41,8 +41,10 @@ EpisodeResult synthetic(const std::string& mode, const std::vector<double>& labe
   return r;
 }
 
+// One directory per test: ctest runs the tests of this binary in parallel processes.
 std::string tiny_dataset() {
-  const std::string dir = ::testing::TempDir() + "eval_tiny";
+  const std::string dir = ::testing::TempDir() + "eval_tiny_" +
+                          ::testing::UnitTest::GetInstance()->current_test_info()->name();
   fs::remove_all(dir);
   fs::create_directories(dir);
   Hdf5ShardWriter w(dir + "/data_000.hdf5", "{}");
@@ -123,7 +125,7 @@ TEST(SwiftExport, HasTheMsSwiftKeysAndOneImageTagPerImage) {
     SwiftOptions o;
     o.history = history;
     o.prompt_file = std::string(DR_SOURCE_DIR) + "/configs/prompts/reward_prompt.txt";
-    const std::string out = ::testing::TempDir() + "swift_" + std::to_string(history) + ".jsonl";
+    const std::string out = ::testing::TempDir() + "swift_test_" + std::to_string(history) + ".jsonl";
     EXPECT_EQ(export_swift(data, o, out), 7);
     std::ifstream in(out);
     std::string line;
