@@ -5,6 +5,9 @@ find_package(urdfdom REQUIRED)
 find_package(assimp REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(HDF5 REQUIRED COMPONENTS CXX)
+find_package(nlohmann_json REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(fcl REQUIRED)
 
 add_library(densereward_core SHARED
@@ -25,11 +28,12 @@ add_library(densereward_core SHARED
   dataset/hdf5_reader.cpp
   dataset/swift_export.cpp
   evaluation/evaluator.cpp
-  rl/reward_shaping.cpp)
+  rl/reward_shaping.cpp
+  service/reward_service.cpp)
 target_include_directories(densereward_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(densereward_core PUBLIC DenseReward::sdk yaml-cpp ${CMAKE_DL_LIBS}
   PRIVATE urdfdom::urdfdom_model assimp::assimp fcl opencv_core opencv_imgproc opencv_imgcodecs
-  opencv_videoio)
+  opencv_videoio nlohmann_json::nlohmann_json PkgConfig::HTTPLIB)
 target_include_directories(densereward_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(densereward_core PUBLIC ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
 target_compile_definitions(densereward_core PRIVATE
@@ -43,7 +47,8 @@ add_executable(densereward
   cli/config_commands.cpp
   cli/scene_commands.cpp
   cli/generate_commands.cpp
-  cli/eval_commands.cpp)
+  cli/eval_commands.cpp
+  cli/serve_command.cpp)
 target_link_libraries(densereward PRIVATE densereward_core CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)
 target_compile_definitions(densereward PRIVATE DENSEREWARD_VERSION="${PROJECT_VERSION}"
   DENSEREWARD_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs")

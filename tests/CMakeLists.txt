@@ -69,3 +69,8 @@ add_test(NAME generate_and_read_with_h5py
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/generate_and_read.sh $<TARGET_FILE:densereward>
     ${PROJECT_SOURCE_DIR}/configs/default.yaml ${CMAKE_BINARY_DIR}/tests/generated)
 set_tests_properties(generate_and_read_with_h5py PROPERTIES LABELS dataset TIMEOUT 600)
+
+add_test(NAME reward_service
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/service_test.py $<TARGET_FILE:densereward>
+    ${PROJECT_SOURCE_DIR}/sdk/examples/reward_service_client)
+set_tests_properties(reward_service PROPERTIES LABELS service TIMEOUT 120)

@@ -8,6 +8,7 @@
 
 #include "core/dataset/swift_export.h"
 #include "core/pipeline/generator.h"
+#include "core/service/reward_service.h"
 #include <vector>
 
 namespace densereward::cli {
@@ -40,6 +41,7 @@ struct ShapeCommandOptions {
   int max_steps = 100;
 };
 int shape(const GlobalOptions& g, const std::string& dataset, const std::string& scorer, const ShapeCommandOptions& o);
+int serve(const GlobalOptions& g, const std::string& scorer, const ServiceOptions& options);
 int export_swift_command(const GlobalOptions& g, const std::string& dataset, const SwiftOptions& o,
                          const std::string& out);
 int scene_render(const GlobalOptions& g, const std::string& file, std::uint64_t seed,

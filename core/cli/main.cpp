@@ -49,7 +49,8 @@ std::string unknown_command(CLI::App& app, int argc, char** argv) {
                                arg == "--episodes-per-mode" || arg == "--scorer" || arg == "--camera" || arg == "--split" ||
                                arg == "--split-seed" || arg == "--plots-per-mode" || arg == "--history" ||
                                arg == "--stride" || arg == "--every" || arg == "--prompt" || arg == "--rule" ||
-                               arg == "--chunk" || arg == "--max-steps";
+                               arg == "--chunk" || arg == "--max-steps" || arg == "--port" || arg == "--host" ||
+                               arg == "--max-batch" || arg == "--max-image-side";
       if (takes_value && i + 1 < argc) ++i;  // skip its value
       continue;
     }
@@ -176,6 +177,17 @@ int main(int argc, char** argv) {
   shape->add_option("--out", shape_options.out, "CSV of episode, step, r_sim, r_model, r_shaped")->required();
   add_override_option(*shape, g);
   shape->callback([&] { code = cli::shape(g, dataset_dir, scorer_name, shape_options); });
+
+  ServiceOptions service;
+  CLI::App* serve = app.add_subcommand("serve", "serve a scorer over HTTP (JSON; binds 127.0.0.1 unless told otherwise)");
+  serve->add_option("--scorer", scorer_name, "scorer plugin")->required();
+  serve->add_option("--port", service.port, "TCP port (0: any free port, printed)")->capture_default_str()
+      ->check(CLI::Range(0, 65535));
+  serve->add_option("--host", service.host, "address to bind")->capture_default_str();
+  serve->add_option("--max-batch", service.max_batch, "most items per /score_batch")->capture_default_str();
+  serve->add_option("--max-image-side", service.max_image_side, "largest image side accepted (px)")->capture_default_str();
+  add_override_option(*serve, g);
+  serve->callback([&] { code = cli::serve(g, scorer_name, service); });
 
   SwiftOptions swift;
   swift.prompt_file = (std::filesystem::path(DENSEREWARD_CONFIG_DIR) / "prompts" / "reward_prompt.txt").string();

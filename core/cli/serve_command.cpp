@@ -1,0 +1,39 @@
+// `densereward serve`: a scorer behind the HTTP reward service until SIGINT or SIGTERM.
+#include <csignal>
+#include <iostream>
+#include <thread>
+
+#include "core/cli/commands.h"
+#include "core/plugin_loader/plugin_registry.h"
+#include "core/service/reward_service.h"
+
+namespace densereward::cli {
+
+PluginPtr<Scorer> make_scorer(const GlobalOptions& g, PluginRegistry& registry, const std::string& name);
+
+int serve(const GlobalOptions& g, const std::string& scorer_name, const ServiceOptions& options) {
+  PluginRegistry registry(PluginRegistry::default_search_dirs(g.plugin_paths));
+  auto scorer = make_scorer(g, registry, scorer_name);
+  // Signals are taken by one thread with sigwait, which then stops the server: nothing unsafe
+  // runs inside a signal handler.
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  RewardService service(*scorer, scorer_name, options);
+  const int port = service.bind();
+  std::cout << "serving " << scorer_name << " on http://" << options.host << ":" << port << std::endl;
+  std::thread waiter([&] {
+    int sig = 0;
+    sigwait(&set, &sig);
+    service.stop();
+  });
+  service.listen();
+  pthread_kill(waiter.native_handle(), SIGTERM);  // wake it if the server stopped by itself
+  waiter.join();
+  std::cout << "stopped" << std::endl;
+  return 0;
+}
+
+}  // namespace densereward::cli

@@ -1,0 +1,203 @@
+#include "core/service/reward_service.h"
+
+#include <httplib.h>
+
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/common/errors.h"
+
+namespace densereward {
+namespace {
+
+using nlohmann::json;
+
+struct BadRequest {
+  std::string message;
+};
+
+// One decoded request item; owns the pixels the ScoreInput views point at.
+struct Item {
+  std::vector<Image> frames;
+  ScoreInput input;
+};
+
+Image decode_image(const std::string& b64, int max_side, const std::string& where) {
+  std::string bytes;
+  if (!base64_decode(b64, bytes)) throw BadRequest{where + " is not valid base64"};
+  std::vector<std::uint8_t> buf(bytes.begin(), bytes.end());
+  cv::Mat bgr;
+  try {
+    bgr = cv::imdecode(buf, cv::IMREAD_COLOR);
+  } catch (const cv::Exception&) {
+  }
+  if (bgr.empty()) throw BadRequest{where + " is not a PNG or JPEG image"};
+  if (bgr.cols > max_side || bgr.rows > max_side)
+    throw BadRequest{where + " is " + std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) +
+                     ", larger than the limit of " + std::to_string(max_side) + " px per side"};
+  cv::Mat rgb;
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  Image im;
+  im.width = rgb.cols;
+  im.height = rgb.rows;
+  im.pixels.assign(rgb.data, rgb.data + rgb.total() * 3);
+  return im;
+}
+
+void parse_item(const json& j, int history, int max_side, const std::string& where, Item& item) {
+  if (!j.is_object()) throw BadRequest{where + " must be a JSON object"};
+  if (!j.contains("instruction") || !j["instruction"].is_string())
+    throw BadRequest{where + ": missing string field 'instruction'"};
+  if (!j.contains("frames") || !j["frames"].is_array() || j["frames"].empty())
+    throw BadRequest{where + ": missing field 'frames' (a non-empty list of base64 images, current last)"};
+  for (size_t k = 0; k < j["frames"].size(); ++k) {
+    if (!j["frames"][k].is_string()) throw BadRequest{where + ".frames[" + std::to_string(k) + "] must be a string"};
+    item.frames.push_back(decode_image(j["frames"][k].get<std::string>(), max_side,
+                                       where + ".frames[" + std::to_string(k) + "]"));
+  }
+  item.input.instruction = j["instruction"].get<std::string>();
+  item.input.current = item.frames.back().view();
+  // History: the frames before the current one, the earliest repeated when fewer were sent.
+  const int given = static_cast<int>(item.frames.size()) - 1;
+  for (int k = history; k >= 1; --k) item.input.history.push_back(item.frames[static_cast<size_t>(std::max(0, given - k))].view());
+  if (j.contains("frame_index")) {
+    if (!j["frame_index"].is_number_integer()) throw BadRequest{where + ".frame_index must be an integer"};
+    item.input.frame_index = j["frame_index"].get<int>();
+  }
+  if (j.contains("episode_length")) {
+    if (!j["episode_length"].is_number_integer()) throw BadRequest{where + ".episode_length must be an integer"};
+    item.input.episode_length = j["episode_length"].get<int>();
+  }
+}
+
+void reply(httplib::Response& res, int status, const json& body) {
+  res.status = status;
+  res.set_content(body.dump(), "application/json");
+}
+
+}  // namespace
+
+bool base64_decode(const std::string& in, std::string& out) {
+  // Written here because neither OpenCV nor nlohmann_json decodes base64, and a 20-line
+  // decoder is simpler than another dependency.
+  static const auto table = [] {
+    std::array<int, 256> t{};
+    t.fill(-1);
+    const std::string a = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    for (size_t i = 0; i < a.size(); ++i) t[static_cast<unsigned char>(a[i])] = static_cast<int>(i);
+    return t;
+  }();
+  out.clear();
+  unsigned value = 0;
+  int bits = 0;
+  size_t padding = 0;
+  for (unsigned char c : in) {
+    if (c == '=') {
+      ++padding;
+      continue;
+    }
+    if (c == '\n' || c == '\r') continue;
+    if (padding > 0 || table[c] < 0) return false;  // data after padding, or not in the alphabet
+    value = (value << 6) | static_cast<unsigned>(table[c]);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out.push_back(static_cast<char>((value >> bits) & 0xFF));
+    }
+  }
+  return padding <= 2;
+}
+
+struct RewardService::Impl {
+  Scorer& scorer;
+  std::string name;
+  ServiceOptions o;
+  httplib::Server server;
+  std::mutex scorer_mutex;  // a scorer serves one thread at a time
+  Impl(Scorer& s, std::string n, ServiceOptions opt) : scorer(s), name(std::move(n)), o(std::move(opt)) {}
+};
+
+RewardService::RewardService(Scorer& scorer, std::string name, ServiceOptions options)
+    : impl_(std::make_unique<Impl>(scorer, std::move(name), std::move(options))) {
+  Impl& im = *impl_;
+  im.server.set_payload_max_length(im.o.max_body_bytes);
+  const int threads = im.o.threads;
+  im.server.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
+  im.server.Get("/health", [&im](const httplib::Request&, httplib::Response& res) {
+    reply(res, 200, {{"status", "ok"}, {"scorer", im.name}});
+  });
+  im.server.Get("/describe", [&im](const httplib::Request&, httplib::Response& res) {
+    reply(res, 200,
+          {{"scorer", im.name},
+           {"history_length", im.scorer.history_length()},
+           {"frame_stride", im.scorer.frame_stride()},
+           {"limits", {{"max_body_bytes", im.o.max_body_bytes}, {"max_batch", im.o.max_batch},
+                       {"max_image_side", im.o.max_image_side}}}});
+  });
+  auto handle = [&im](const httplib::Request& req, httplib::Response& res, bool batch) {
+    try {
+      json body;
+      try {
+        body = json::parse(req.body);
+      } catch (const json::parse_error& e) {
+        throw BadRequest{std::string("the body is not JSON: ") + e.what()};
+      }
+      std::vector<json> raw;
+      if (batch) {
+        if (!body.is_object() || !body.contains("items") || !body["items"].is_array())
+          throw BadRequest{"missing field 'items' (a list of score requests)"};
+        if (body["items"].size() > static_cast<size_t>(im.o.max_batch))
+          throw BadRequest{"the batch has " + std::to_string(body["items"].size()) + " items, more than the limit of " +
+                           std::to_string(im.o.max_batch)};
+        for (const json& j : body["items"]) raw.push_back(j);
+      } else {
+        raw.push_back(body);
+      }
+      std::vector<Item> items(raw.size());
+      const int history = im.scorer.history_length();
+      for (size_t i = 0; i < raw.size(); ++i)
+        parse_item(raw[i], history, im.o.max_image_side, batch ? "items[" + std::to_string(i) + "]" : "request", items[i]);
+      std::vector<ScoreInput> inputs;
+      for (const Item& it : items) inputs.push_back(it.input);
+      std::vector<Result<double>> scores;
+      {
+        std::lock_guard<std::mutex> lock(im.scorer_mutex);
+        scores = im.scorer.score_batch(inputs);
+      }
+      if (!batch) {
+        if (!scores[0]) return reply(res, 422, {{"error", "the scorer failed: " + scores[0].message()}});
+        return reply(res, 200, {{"reward", *scores[0]}});
+      }
+      json rewards = json::array(), errors = json::array();
+      for (const auto& s : scores) {
+        rewards.push_back(s ? json(*s) : json(nullptr));
+        errors.push_back(s ? json(nullptr) : json(s.message()));
+      }
+      reply(res, 200, {{"rewards", rewards}, {"errors", errors}});
+    } catch (const BadRequest& e) {
+      reply(res, 400, {{"error", e.message}});
+    } catch (const std::exception& e) {
+      reply(res, 500, {{"error", e.what()}});
+    }
+  };
+  im.server.Post("/score", [handle](const httplib::Request& q, httplib::Response& r) { handle(q, r, false); });
+  im.server.Post("/score_batch", [handle](const httplib::Request& q, httplib::Response& r) { handle(q, r, true); });
+}
+
+RewardService::~RewardService() { stop(); }
+
+int RewardService::bind() {
+  Impl& im = *impl_;
+  const int port = im.o.port == 0 ? im.server.bind_to_any_port(im.o.host.c_str())
+                                  : (im.server.bind_to_port(im.o.host.c_str(), im.o.port) ? im.o.port : -1);
+  if (port <= 0)
+    throw RunError("cannot listen on " + im.o.host + ":" + std::to_string(im.o.port) + " (in use, or not an address of this machine)");
+  return port;
+}
+
+void RewardService::listen() { impl_->server.listen_after_bind(); }
+void RewardService::stop() { impl_->server.stop(); }
+
+}  // namespace densereward

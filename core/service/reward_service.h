@@ -1,0 +1,53 @@
+// The reward service: any scorer over HTTP on loopback, for Python RL stacks (RLinf, DSRL,
+// LeRobot). JSON in and out:
+//
+//   GET  /health       {"status": "ok", "scorer": NAME}
+//   GET  /describe     {"scorer": NAME, "history_length": H, "frame_stride": S, "limits": {...}}
+//   POST /score        {"instruction": TEXT, "frames": [BASE64_IMAGE, ...], "frame_index": T,
+//                       "episode_length": N}        -> {"reward": R}
+//                      frames: history first, current last (PNG or JPEG, base64)
+//   POST /score_batch  {"items": [ITEM, ...]}        -> {"rewards": [R or null], "errors": [null or TEXT]}
+//
+// Bad requests (not JSON, missing fields, bad base64, undecodable or oversized images, too many
+// items) get HTTP 400 with {"error": TEXT}; a body over the size limit gets 413. The server binds
+// 127.0.0.1 unless told otherwise and keeps serving after any bad request.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "densereward/scorer.h"
+
+namespace densereward {
+
+struct ServiceOptions {
+  std::string host = "127.0.0.1";
+  int port = 8000;              // 0: any free port
+  size_t max_body_bytes = 64u << 20;
+  int max_batch = 256;
+  int max_image_side = 2048;
+  int threads = 4;
+};
+
+class RewardService {
+ public:
+  RewardService(Scorer& scorer, std::string scorer_name, ServiceOptions options);
+  ~RewardService();
+  RewardService(const RewardService&) = delete;
+  RewardService& operator=(const RewardService&) = delete;
+
+  // Binds; returns the port (the chosen one when options.port is 0). Throws RunError.
+  int bind();
+  // Serves until stop() (from a signal handler or another thread).
+  void listen();
+  void stop();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Standard base64 (RFC 4648, padding optional). Returns false on a character outside the alphabet.
+bool base64_decode(const std::string& text, std::string& bytes);
+
+}  // namespace densereward
