@@ -23,7 +23,7 @@ function(densereward_test name label)
     densereward_mountain densereward_success densereward_baselines densereward_mujoco
     densereward_mujoco_gl densereward_ompl densereward_antipodal densereward_scaled densereward_dip_recover
     densereward_collision densereward_miss densereward_fall densereward_smooth densereward_recover
-    densereward_oracle)
+    densereward_oracle densereward_openai_vlm)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_MODE PRE_TEST)
 endfunction()
 
@@ -41,7 +41,8 @@ densereward_test(scene_test scene unit/scene/scene_test.cpp)
 densereward_test(planner_test planning unit/planning/planner_test.cpp)
 densereward_test(episode_test episode integration/episode_test.cpp)
 densereward_test(failure_modes_test modes integration/failure_modes_test.cpp)
-densereward_test(evaluation_test evaluation unit/evaluation/evaluator_test.cpp unit/rl/reward_shaping_test.cpp)
+densereward_test(evaluation_test evaluation unit/evaluation/evaluator_test.cpp unit/rl/reward_shaping_test.cpp
+  unit/scorers/openai_vlm_test.cpp)
 densereward_test(mujoco_test mujoco integration/mujoco_backend_test.cpp integration/renderer_test.cpp)
 
 # A plugin built in another directory against an installed SDK, then loaded through YAML.
