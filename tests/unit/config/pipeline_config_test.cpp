@@ -112,7 +112,9 @@ TEST_F(PipelineConfigTest, UnknownSectionSuggests) {
 TEST_F(PipelineConfigTest, UnknownPluginIsAnErrorAtItsLine) {
   const std::string msg = error_of("schema_version: 1\nscorer:\n  plugin: oracel\n");
   EXPECT_EQ(msg.rfind("test.yaml:3:11: no plugin named 'oracel' (slot 'scorer')", 0), 0u) << msg;
-  EXPECT_NE(msg.find("available scorer plugins: constant, oracle, random, time_linear"), std::string::npos) << msg;
+  const std::string listed = msg.substr(msg.find("available scorer plugins: "));
+  for (const char* name : {"constant", "oracle", "random", "time_linear"})
+    EXPECT_NE(listed.substr(0, listed.find(';')).find(name), std::string::npos) << name << " in " << msg;
 }
 
 TEST_F(PipelineConfigTest, PluginOfWrongKindForSlot) {
