@@ -10,6 +10,28 @@ grep -q "wrote 3 episodes" "$work/log.txt"
 ls "$work/ds/data_000.hdf5" "$work/ds/data_001.hdf5" > /dev/null  # two shards of at most 2
 /usr/bin/python3 "$(dirname "$0")/read_dataset.py" "$work/ds" 3
 "$cli" inspect "$work/ds" | grep -q "| data_001.hdf5 | 1 |"
+# The CLI's evaluation and export on the generated dataset.
+"$cli" eval "$work/ds" --scorer oracle --out "$work/eval_oracle" > "$work/eval.txt"
+grep -q "| oracle | mujoco | 0.000 |" "$work/eval.txt" || { cat "$work/eval.txt"; exit 1; }
+ls "$work/eval_oracle/eval.csv" "$work/eval_oracle/eval.json" "$work/eval_oracle/plots/demo_0.png" > /dev/null
+"$cli" export swift "$work/ds" --history 2 --every 10 --out "$work/swift/train.jsonl" | grep -q "samples to"
+/usr/bin/python3 -c "
+import json, os, sys
+rows = [json.loads(l) for l in open(sys.argv[1])]
+assert rows, 'no samples'
+for r in rows:
+    assert set(r) == {'messages', 'images'}, r.keys()
+    roles = [m['role'] for m in r['messages']]
+    assert roles == ['system', 'user', 'assistant'], roles
+    assert r['messages'][1]['content'].count('<image>') == len(r['images']) == 3
+    assert all(os.path.exists(p) for p in r['images'])
+    float(r['messages'][2]['content'])
+print('swift export: ok,', len(rows), 'samples')
+" "$work/swift/train.jsonl"
+set +e
+"$cli" eval "$work" --scorer oracle > "$work/eval_bad.txt" 2>&1; rc=$?
+set -e
+[ "$rc" = 2 ] && grep -q "is not a DenseReward dataset" "$work/eval_bad.txt" || { cat "$work/eval_bad.txt"; exit 1; }
 # Not a dataset: exit 2 with a message.
 set +e
 "$cli" inspect "$work" > "$work/inspect.txt" 2>&1; rc=$?
