@@ -70,6 +70,18 @@ std::string unknown_command(CLI::App& app, int argc, char** argv) {
   return "";
 }
 
+// The shipped system prompt: next to an installed executable, else in the source tree it was
+// built from.
+std::string default_prompt_file() {
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const auto installed = exe.parent_path() / ".." / "share" / "densereward" / "configs" / "prompts" / "reward_prompt.txt";
+    if (std::filesystem::exists(installed, ec)) return installed.lexically_normal().string();
+  }
+  return (std::filesystem::path(DENSEREWARD_CONFIG_DIR) / "prompts" / "reward_prompt.txt").string();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -190,7 +202,7 @@ int main(int argc, char** argv) {
   serve->callback([&] { code = cli::serve(g, scorer_name, service); });
 
   SwiftOptions swift;
-  swift.prompt_file = (std::filesystem::path(DENSEREWARD_CONFIG_DIR) / "prompts" / "reward_prompt.txt").string();
+  swift.prompt_file = default_prompt_file();
   std::string swift_out;
   CLI::App* exporter = app.add_subcommand("export", "export a dataset for training stacks");
   exporter->require_subcommand(1);
