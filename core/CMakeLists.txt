@@ -29,7 +29,8 @@ add_library(densereward_core SHARED
   dataset/swift_export.cpp
   evaluation/evaluator.cpp
   rl/reward_shaping.cpp
-  service/reward_service.cpp)
+  service/reward_service.cpp
+  mpc/mpc_runner.cpp)
 target_include_directories(densereward_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(densereward_core PUBLIC DenseReward::sdk yaml-cpp ${CMAKE_DL_LIBS}
   PRIVATE urdfdom::urdfdom_model assimp::assimp fcl opencv_core opencv_imgproc opencv_imgcodecs
@@ -48,8 +49,10 @@ add_executable(densereward
   cli/scene_commands.cpp
   cli/generate_commands.cpp
   cli/eval_commands.cpp
-  cli/serve_command.cpp)
-target_link_libraries(densereward PRIVATE densereward_core CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)
+  cli/serve_command.cpp
+  cli/mpc_command.cpp)
+target_link_libraries(densereward PRIVATE densereward_core CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs
+  opencv_videoio)
 target_compile_definitions(densereward PRIVATE DENSEREWARD_VERSION="${PROJECT_VERSION}"
   DENSEREWARD_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs")
 set_target_properties(densereward PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

@@ -41,6 +41,7 @@ densereward_test(scene_test scene unit/scene/scene_test.cpp)
 densereward_test(planner_test planning unit/planning/planner_test.cpp)
 densereward_test(episode_test episode integration/episode_test.cpp)
 densereward_test(failure_modes_test modes integration/failure_modes_test.cpp)
+densereward_test(mpc_test mpc integration/mpc_test.cpp)
 densereward_test(evaluation_test evaluation unit/evaluation/evaluator_test.cpp unit/rl/reward_shaping_test.cpp
   unit/scorers/openai_vlm_test.cpp)
 densereward_test(mujoco_test mujoco integration/mujoco_backend_test.cpp integration/renderer_test.cpp)

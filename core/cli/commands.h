@@ -8,6 +8,8 @@
 
 #include "core/dataset/swift_export.h"
 #include "core/pipeline/generator.h"
+#include "core/plugin_loader/plugin_registry.h"
+#include "densereward/scorer.h"
 #include "core/service/reward_service.h"
 #include <vector>
 
@@ -42,6 +44,10 @@ struct ShapeCommandOptions {
 };
 int shape(const GlobalOptions& g, const std::string& dataset, const std::string& scorer, const ShapeCommandOptions& o);
 int serve(const GlobalOptions& g, const std::string& scorer, const ServiceOptions& options);
+int mpc(const GlobalOptions& g, const std::string& file, const std::vector<std::string>& scorers, const std::string& out_dir,
+        bool videos);
+// A scorer plugin by name with its keys from `--set scorer.KEY=VALUE`, checked like a config block.
+PluginPtr<Scorer> make_scorer(const GlobalOptions& g, PluginRegistry& registry, const std::string& name);
 int export_swift_command(const GlobalOptions& g, const std::string& dataset, const SwiftOptions& o,
                          const std::string& out);
 int scene_render(const GlobalOptions& g, const std::string& file, std::uint64_t seed,

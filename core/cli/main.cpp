@@ -50,7 +50,8 @@ std::string unknown_command(CLI::App& app, int argc, char** argv) {
                                arg == "--split-seed" || arg == "--plots-per-mode" || arg == "--history" ||
                                arg == "--stride" || arg == "--every" || arg == "--prompt" || arg == "--rule" ||
                                arg == "--chunk" || arg == "--max-steps" || arg == "--port" || arg == "--host" ||
-                               arg == "--max-batch" || arg == "--max-image-side";
+                               arg == "--max-batch" || arg == "--max-image-side" || arg == "--scorer-a" ||
+                               arg == "--scorer-b";
       if (takes_value && i + 1 < argc) ++i;  // skip its value
       continue;
     }
@@ -200,6 +201,23 @@ int main(int argc, char** argv) {
   serve->add_option("--max-image-side", service.max_image_side, "largest image side accepted (px)")->capture_default_str();
   add_override_option(*serve, g);
   serve->callback([&] { code = cli::serve(g, scorer_name, service); });
+
+  std::vector<std::string> mpc_scorers;
+  std::string scorer_a, scorer_b, mpc_out = "out/mpc";
+  bool no_videos = false;
+  CLI::App* mpc = app.add_subcommand("mpc", "model-predictive control with scorers: the paper's Table 2 (d_min)");
+  mpc->add_option("CONFIG", file, "pipeline YAML with an mpc: section")->required();
+  mpc->add_option("--scorer", mpc_scorers, "scorer plugin, or 'ideal' (repeatable: one row each)");
+  mpc->add_option("--scorer-a", scorer_a, "first scorer of a comparison on identical seeds");
+  mpc->add_option("--scorer-b", scorer_b, "second scorer of the comparison");
+  mpc->add_option("--out", mpc_out, "output directory")->capture_default_str();
+  mpc->add_flag("--no-videos", no_videos, "skip the MP4 of each episode");
+  add_override_option(*mpc, g);
+  mpc->callback([&] {
+    if (!scorer_a.empty()) mpc_scorers.push_back(scorer_a);
+    if (!scorer_b.empty()) mpc_scorers.push_back(scorer_b);
+    code = cli::mpc(g, file, mpc_scorers, mpc_out, !no_videos);
+  });
 
   SwiftOptions swift;
   swift.prompt_file = default_prompt_file();

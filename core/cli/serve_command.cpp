@@ -9,8 +9,6 @@
 
 namespace densereward::cli {
 
-PluginPtr<Scorer> make_scorer(const GlobalOptions& g, PluginRegistry& registry, const std::string& name);
-
 int serve(const GlobalOptions& g, const std::string& scorer_name, const ServiceOptions& options) {
   PluginRegistry registry(PluginRegistry::default_search_dirs(g.plugin_paths));
   auto scorer = make_scorer(g, registry, scorer_name);

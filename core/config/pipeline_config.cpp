@@ -435,6 +435,17 @@ const std::vector<SlotSpec>& pipeline_slots() {
                                    "a finger pushing the object harder than this (N) counts as a collision")},
                      {}};
     episode.default_present = true;
+    SlotSpec mpc{"mpc", "", false, "model-predictive control with a scorer (the paper's section 4.2)",
+                 {param_int("episodes", 10, 1, 100000, "episodes per task"),
+                  param_int("steps", 15, 1, 10000, "decision steps per episode"),
+                  param_double("d", 0.05, 0.001, 0.5, "end-effector translation of a candidate per axis (m)"),
+                  param_strings("tasks", {"can", "cup", "lemon"}, "target objects, one task each"),
+                  param_string("container", "plate", "the container on the table"),
+                  param_double("action_time", 0.4, 0.02, 10.0, "how long each candidate runs (s)"),
+                  param_string("camera", "exterior", "camera whose image is scored"),
+                  param_int("seed", 1, 0, {}, "seed of the first episode (episode k uses seed + k)")},
+                 {}};
+    mpc.default_present = true;
     return std::vector<SlotSpec>{
         {"physics", "physics", false, "the physics backend (simulator source)",
          {param_double("timestep", 0.002, 1e-4, 0.02, "physics step (s)"),
@@ -444,6 +455,7 @@ const std::vector<SlotSpec>& pipeline_slots() {
         scene,
         cameras,
         episode,
+        mpc,
         {"renderer", "renderer", false, "the renderer that draws every camera", {}, {}},
         {"grasp", "grasp", false, "the grasp candidate sampler", {}, {}},
         {"planner", "planner", false, "the joint-space motion planner", {}, {}},

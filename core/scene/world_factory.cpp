@@ -101,8 +101,23 @@ WorldFactory::WorldFactory(const PipelineConfig& config) : library_(load_library
   }
 }
 
+WorldSpec WorldFactory::make_for(std::uint64_t seed, const std::string& object, const std::string& container,
+                                 SceneInstance& scene) const {
+  SceneOptions o = scene_;
+  o.objects = {object};
+  o.containers = {container};
+  (void)library_.object(object, "mpc.tasks");
+  (void)library_.container(container, "mpc.container");
+  scene = sample_scene(o, library_, *kinematics_, seed);
+  return world_of(scene);
+}
+
 WorldSpec WorldFactory::make(std::uint64_t seed, SceneInstance& scene) const {
   scene = sample_scene(scene_, library_, *kinematics_, seed);
+  return world_of(scene);
+}
+
+WorldSpec WorldFactory::world_of(const SceneInstance& scene) const {
   WorldSpec w;
   w.robot = robot_;
   w.bodies = scene.bodies;

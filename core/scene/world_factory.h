@@ -23,6 +23,9 @@ class WorldFactory {
 
   // The world of one episode; `scene` receives what was sampled.
   [[nodiscard]] WorldSpec make(std::uint64_t seed, SceneInstance& scene) const;
+  // The same with the target object and the container fixed (MPC tasks).
+  [[nodiscard]] WorldSpec make_for(std::uint64_t seed, const std::string& object, const std::string& container,
+                                   SceneInstance& scene) const;
 
   [[nodiscard]] const RobotSpec& robot() const { return robot_; }
   [[nodiscard]] const RobotKinematics& kinematics() const { return *kinematics_; }
@@ -32,6 +35,8 @@ class WorldFactory {
   [[nodiscard]] int steps_per_control() const { return steps_per_control_; }
 
  private:
+  [[nodiscard]] WorldSpec world_of(const SceneInstance& scene) const;
+
   RobotSpec robot_;
   std::unique_ptr<RobotKinematics> kinematics_;
   ObjectLibrary library_;

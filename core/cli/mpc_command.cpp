@@ -1,0 +1,141 @@
+// `densereward mpc`: the paper's MPC evaluation (Table 2 shape) for one or more scorers, on
+// identical starting states and seeds.
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "core/cli/commands.h"
+#include "core/config/pipeline_config.h"
+#include "core/mpc/mpc_runner.h"
+#include "core/plugin_loader/plugin_registry.h"
+
+namespace fs = std::filesystem;
+
+namespace densereward::cli {
+namespace {
+
+// The executed steps with the 28 candidate scores as bars below the image (chosen one marked).
+void write_mpc_video(const fs::path& path, const MpcEpisode& ep, const std::string& scorer) {
+  if (ep.frames.empty()) return;
+  const int w = ep.frames[0].width, h = ep.frames[0].height, bars = 90;
+  cv::VideoWriter video(path.string(), cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), 4,
+                        cv::Size(w + w % 2, h + bars));
+  if (!video.isOpened()) throw RunError("cannot open video writer for '" + path.string() + "'");
+  for (size_t t = 0; t < ep.frames.size(); ++t) {
+    cv::Mat canvas(h + bars, w + w % 2, CV_8UC3, cv::Scalar(255, 255, 255));
+    cv::Mat rgb(h, w, CV_8UC3, const_cast<std::uint8_t*>(ep.frames[t].pixels.data()));
+    cv::Mat bgr;
+    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+    bgr.copyTo(canvas(cv::Rect(0, 0, w, h)));
+    cv::putText(canvas, cv::format("%s step %zu", scorer.c_str(), t), cv::Point(4, 14), cv::FONT_HERSHEY_PLAIN, 1.0,
+                cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+    if (t < ep.steps.size()) {  // the decision taken from this frame
+      const MpcStep& s = ep.steps[t];
+      double lo = 1e9, hi = -1e9;
+      for (const auto& c : s.candidates)
+        if (c.scored) {
+          lo = std::min(lo, c.score);
+          hi = std::max(hi, c.score);
+        }
+      const int n = static_cast<int>(s.candidates.size());
+      const double bw = static_cast<double>(w - 8) / n;
+      for (int i = 0; i < n; ++i) {
+        const auto& c = s.candidates[static_cast<size_t>(i)];
+        const double v = !c.scored ? 0.0 : hi > lo ? (c.score - lo) / (hi - lo) : 1.0;
+        const int x = 4 + static_cast<int>(i * bw);
+        cv::rectangle(canvas, cv::Point(x, h + bars - 14 - static_cast<int>(v * (bars - 28))),
+                      cv::Point(x + std::max(1, static_cast<int>(bw) - 1), h + bars - 14),
+                      i == s.chosen ? cv::Scalar(30, 30, 220) : cv::Scalar(160, 120, 60), cv::FILLED);
+      }
+      cv::putText(canvas, cv::format("chose %d, d=%.3f m", s.chosen, s.distance), cv::Point(4, h + bars - 2),
+                  cv::FONT_HERSHEY_PLAIN, 0.8, cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
+    }
+    video.write(canvas);
+  }
+}
+
+}  // namespace
+
+int mpc(const GlobalOptions& g, const std::string& file, const std::vector<std::string>& scorers, const std::string& out_dir,
+        bool videos) {
+  if (scorers.empty()) throw ConfigError("mpc needs --scorer NAME (repeatable, 'ideal' included) or --scorer-a/--scorer-b");
+  PluginRegistry registry(PluginRegistry::default_search_dirs(g.plugin_paths));
+  std::vector<Override> overrides;
+  for (const auto& s : g.overrides)
+    if (s.rfind("scorer.", 0) != 0) overrides.push_back(parse_override(s));
+  PipelineConfig cfg = PipelineConfig::load(file, overrides, registry);
+  WorldFactory factory(cfg);
+  const MpcOptions o = mpc_options(cfg.require("mpc").extras);
+  const ConfigBlock& pb = cfg.require("physics");
+  const ConfigBlock& rb = cfg.require("renderer");
+  auto physics = registry.create<PhysicsBackend>(*pb.factory, pb.params);
+  auto renderer = registry.create<Renderer>(*rb.factory, rb.params);
+  MpcRunner runner(factory, o, *physics, *renderer, pb.plugin);
+  std::error_code ec;
+  fs::create_directories(fs::path(out_dir) / "videos", ec);
+  if (ec) throw RunError("cannot create '" + out_dir + "': " + ec.message());
+  std::ofstream log(fs::path(out_dir) / "mpc_log.csv");
+  log << "scorer,task,episode,seed,step,chosen,score,distance,failed_candidates\n";
+  std::map<std::string, std::map<std::string, double>> table;
+  for (const std::string& name : scorers) {
+    PluginPtr<Scorer> scorer;
+    if (name != "ideal") scorer = make_scorer(g, registry, name);
+    for (const std::string& task : o.tasks) {
+      double sum = 0;
+      for (int e = 0; e < o.episodes; ++e) {
+        const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(e);
+        const MpcEpisode ep = runner.run(task, seed, scorer.get(), name);
+        sum += ep.d_min;
+        for (size_t k = 0; k < ep.steps.size(); ++k) {
+          const MpcStep& s = ep.steps[k];
+          log << name << "," << task << "," << e << "," << seed << "," << k << "," << s.chosen << ","
+              << (s.chosen >= 0 ? s.candidates[static_cast<size_t>(s.chosen)].score : 0.0) << "," << s.distance << ","
+              << ep.failed_candidates << "\n";
+        }
+        if (videos) write_mpc_video(fs::path(out_dir) / "videos" / (name + "_" + task + "_" + std::to_string(e) + ".mp4"), ep, name);
+        std::cerr << name << " " << task << " episode " << e << ": d_min " << std::fixed << std::setprecision(3) << ep.d_min
+                  << " m (start " << ep.start_distance << " m)" << (ep.stopped.empty() ? "" : "; " + ep.stopped) << "\n";
+      }
+      table[name][task] = sum / o.episodes;
+    }
+  }
+  std::ostringstream md;
+  md << std::fixed << std::setprecision(3) << "# MPC: mean d_min (m), lower is better\n\n| scorer";
+  for (const auto& t : o.tasks) md << " | " << t;
+  md << " | Avg |\n|---";
+  for (size_t i = 0; i <= o.tasks.size(); ++i) md << "|---";
+  md << "|\n";
+  std::ostringstream json;
+  json << "{\"episodes\": " << o.episodes << ", \"steps\": " << o.steps << ", \"rows\": {";
+  bool first = true;
+  for (const std::string& name : scorers) {
+    md << "| " << name;
+    double avg = 0;
+    json << (first ? "" : ", ") << "\"" << name << "\": {";
+    bool f2 = true;
+    for (const auto& t : o.tasks) {
+      md << " | " << table[name][t];
+      avg += table[name][t];
+      json << (f2 ? "" : ", ") << "\"" << t << "\": " << table[name][t];
+      f2 = false;
+    }
+    md << " | " << avg / o.tasks.size() << " |\n";
+    json << "}";
+    first = false;
+  }
+  json << "}}\n";
+  const MpcTimes& t = runner.times();
+  const double per = t.decisions ? 1000.0 / t.decisions : 0.0;
+  md << "\nPer decision step (28 candidates), excluding the scorer: " << per * (t.restore + t.ik + t.physics + t.render)
+     << " ms (restore " << per * t.restore << ", IK " << per * t.ik << ", physics " << per * t.physics << ", render "
+     << per * t.render << "); scorer " << per * t.scorer << " ms.\n";
+  std::ofstream(fs::path(out_dir) / "mpc.md") << md.str();
+  std::ofstream(fs::path(out_dir) / "mpc.json") << json.str();
+  std::cout << md.str();
+  return 0;
+}
+
+}  // namespace densereward::cli
