@@ -87,7 +87,7 @@ int mpc(const GlobalOptions& g, const std::string& file, const std::vector<std::
       double sum = 0;
       for (int e = 0; e < o.episodes; ++e) {
         const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(e);
-        const MpcEpisode ep = runner.run(task, seed, scorer.get(), name);
+        const MpcEpisode ep = runner.run(task, seed, scorer.get());
         sum += ep.d_min;
         for (size_t k = 0; k < ep.steps.size(); ++k) {
           const MpcStep& s = ep.steps[k];

@@ -85,7 +85,7 @@ CandidateOutcome MpcRunner::execute(const Candidate& c, const WorldSpec& world, 
   return out;
 }
 
-MpcEpisode MpcRunner::run(const std::string& task, std::uint64_t seed, Scorer* scorer, const std::string& name) {
+MpcEpisode MpcRunner::run(const std::string& task, std::uint64_t seed, Scorer* scorer) {
   MpcEpisode ep;
   ep.task = task;
   ep.seed = seed;
@@ -190,7 +190,6 @@ MpcEpisode MpcRunner::run(const std::string& task, std::uint64_t seed, Scorer* s
     ep.steps.push_back(std::move(s));
     ++times_.decisions;
   }
-  (void)name;
   return ep;
 }
 

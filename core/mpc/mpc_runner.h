@@ -4,7 +4,7 @@
 // translations of {-d, 0, +d}^3 with the orientation fixed, and one zero-motion gripper toggle) is
 // executed from that state through IK and joint control, rendered and scored (one batch call);
 // the state is restored and the best candidate executed. The metric is d_min = min_t |p_ee - p_obj|.
-// The scorer name "ideal" chooses by the true end-effector-object distance instead (the lower
+// Without a scorer (the CLI's "ideal" row) it chooses by the true end-effector-object distance (the lower
 // bound the metric allows).
 #pragma once
 
@@ -76,8 +76,8 @@ class MpcRunner {
   MpcRunner(const WorldFactory& factory, const MpcOptions& options, PhysicsBackend& physics, Renderer& renderer,
             const std::string& physics_name);
 
-  // One episode of `task` with `scorer` (nullptr with name "ideal").
-  MpcEpisode run(const std::string& task, std::uint64_t seed, Scorer* scorer, const std::string& scorer_name);
+  // One episode of `task` with `scorer`; nullptr chooses by the true distance ("ideal").
+  MpcEpisode run(const std::string& task, std::uint64_t seed, Scorer* scorer);
   [[nodiscard]] const MpcTimes& times() const { return times_; }
 
  private:

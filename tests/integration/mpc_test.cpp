@@ -48,13 +48,13 @@ TEST(Mpc, TwentyEightCandidates) {
 TEST(Mpc, IdealIsTheLowerBoundAndTheOracleSteersTowardTheObject) {
   Mpc m;
   MpcRunner runner(m.factory, m.options, *m.physics, *m.renderer, "mujoco");
-  const MpcEpisode ideal = runner.run("can", 1, nullptr, "ideal");
+  const MpcEpisode ideal = runner.run("can", 1, nullptr);
   auto oracle = m.scorer("oracle");
-  const MpcEpisode o = runner.run("can", 1, oracle.get(), "oracle");
+  const MpcEpisode o = runner.run("can", 1, oracle.get());
   auto random = m.scorer("random");
-  const MpcEpisode r = runner.run("can", 1, random.get(), "random");
+  const MpcEpisode r = runner.run("can", 1, random.get());
   auto linear = m.scorer("time_linear");
-  const MpcEpisode l = runner.run("can", 1, linear.get(), "time_linear");
+  const MpcEpisode l = runner.run("can", 1, linear.get());
   EXPECT_EQ(ideal.start_distance, o.start_distance);  // identical starting states
   EXPECT_EQ(ideal.start_distance, r.start_distance);
   for (const MpcEpisode* e : {&o, &r, &l}) EXPECT_LE(ideal.d_min, e->d_min + 1e-9);
@@ -66,7 +66,7 @@ TEST(Mpc, IdealIsTheLowerBoundAndTheOracleSteersTowardTheObject) {
 TEST(Mpc, GripperToggleChangesTheGripperAndNothingElse) {
   Mpc m;
   MpcRunner runner(m.factory, m.options, *m.physics, *m.renderer, "mujoco");
-  const MpcEpisode ep = runner.run("cup", 2, nullptr, "ideal");
+  const MpcEpisode ep = runner.run("cup", 2, nullptr);
   ASSERT_FALSE(ep.steps.empty());
   const MpcStep& first = ep.steps[0];
   const CandidateOutcome& still = first.candidates[13];  // zero translation
@@ -79,8 +79,8 @@ TEST(Mpc, SameSeedSameEpisode) {
   Mpc m;
   MpcRunner runner(m.factory, m.options, *m.physics, *m.renderer, "mujoco");
   auto oracle = m.scorer("oracle");
-  const MpcEpisode a = runner.run("lemon", 4, oracle.get(), "oracle");
-  const MpcEpisode b = runner.run("lemon", 4, oracle.get(), "oracle");
+  const MpcEpisode a = runner.run("lemon", 4, oracle.get());
+  const MpcEpisode b = runner.run("lemon", 4, oracle.get());
   ASSERT_EQ(a.steps.size(), b.steps.size());
   for (size_t i = 0; i < a.steps.size(); ++i) {
     EXPECT_EQ(a.steps[i].chosen, b.steps[i].chosen);
