@@ -91,3 +91,21 @@ TEST(Mpc, SameSeedSameEpisode) {
 
 }  // namespace
 }  // namespace densereward
+
+namespace densereward {
+namespace {
+
+TEST(Mpc, AStepWhoseCandidatesAllFailEndsTheEpisodeWithAReason) {
+  Mpc m;
+  PluginRegistry fixtures({DR_FIXTURE_SCORER_DIR});
+  auto flaky = fixtures.create<Scorer>(fixtures.resolve("scorer", "flaky"), Params{});  // fails on odd frames
+  MpcRunner runner(m.factory, m.options, *m.physics, *m.renderer, "mujoco");
+  const MpcEpisode ep = runner.run("can", 1, flaky.get());
+  EXPECT_EQ(ep.failed_candidates, 28);
+  ASSERT_EQ(ep.steps.size(), 1u);
+  EXPECT_EQ(ep.steps[0].chosen, -1);
+  EXPECT_EQ(ep.stopped, "every candidate of step 0 failed to score");
+}
+
+}  // namespace
+}  // namespace densereward
