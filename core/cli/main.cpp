@@ -44,14 +44,11 @@ std::string unknown_command(CLI::App& app, int argc, char** argv) {
     const std::string arg = argv[i];
     if (arg == "--") break;
     if (arg.rfind("-", 0) == 0) {
-      const bool takes_value = arg == "--plugin-path" || arg == "--set" || arg == "--seed" || arg == "--out" ||
-                               arg == "--episodes" || arg == "--episodes-per-shard" || arg == "--max-attempts" ||
-                               arg == "--episodes-per-mode" || arg == "--scorer" || arg == "--camera" || arg == "--split" ||
-                               arg == "--split-seed" || arg == "--plots-per-mode" || arg == "--history" ||
-                               arg == "--stride" || arg == "--every" || arg == "--prompt" || arg == "--rule" ||
-                               arg == "--chunk" || arg == "--max-steps" || arg == "--port" || arg == "--host" ||
-                               arg == "--max-batch" || arg == "--max-image-side" || arg == "--scorer-a" ||
-                               arg == "--scorer-b";
+      // An option of this command or of one above it (they fall through) that takes a value.
+      bool takes_value = false;
+      if (arg.find('=') == std::string::npos)
+        for (CLI::App* a = current; a != nullptr && !takes_value; a = a->get_parent())
+          if (const CLI::Option* opt = a->get_option_no_throw(arg)) takes_value = opt->get_type_size_min() > 0;
       if (takes_value && i + 1 < argc) ++i;  // skip its value
       continue;
     }

@@ -285,17 +285,17 @@ class Episode {
         case Segment::kApproach:
           scene_->set_ignored({});
           scene_->set_gripper_opening(opening_cmd_);
-          execute(plan(s, q_cmd_, q_pregrasp_, false), s);
+          execute(plan(s, q_cmd_, q_pregrasp_, false));
           break;
         case Segment::kDescend:
           scene_->set_ignored({obj});
-          execute(plan(s, q_cmd_, q_grasp_, true), s);
+          execute(plan(s, q_cmd_, q_grasp_, true));
           break;
         case Segment::kLift: {
           scene_->set_ignored({obj});
           Pose up = f_.kinematics().ee_pose(q_cmd_);
           up.translation().z() += o_.lift_height;
-          execute(plan(s, q_cmd_, ik(up, q_cmd_), true), s);
+          execute(plan(s, q_cmd_, ik(up, q_cmd_), true));
           break;
         }
         case Segment::kTransport: {
@@ -308,7 +308,7 @@ class Episode {
           above.translation().y() = c.translation().y();
           above.translation().z() = c.translation().z() + top_of(world_.bodies[static_cast<size_t>(container_)]) +
                                     o_.transport_clearance + bottom_below_tcp;
-          execute(plan(s, q_cmd_, ik(above, q_cmd_), false), s);
+          execute(plan(s, q_cmd_, ik(above, q_cmd_), false));
           break;
         }
         case Segment::kRelease: {
@@ -319,7 +319,7 @@ class Episode {
           down.translation().z() = c.translation().z() + top_of(world_.bodies[static_cast<size_t>(container_)]) +
                                    0.01 + bottom_below_tcp;
           down.translation().z() = std::min(down.translation().z(), f_.kinematics().ee_pose(q_cmd_).translation().z());
-          execute(plan(s, q_cmd_, ik(down, q_cmd_), true), s);
+          execute(plan(s, q_cmd_, ik(down, q_cmd_), true));
           if (!replan_ && !end_) {
             releasing_ = true;
             opening_cmd_ = f_.kinematics().max_opening();
@@ -332,9 +332,9 @@ class Episode {
           scene_->set_ignored({obj});
           Pose up = f_.kinematics().ee_pose(q_cmd_);
           up.translation().z() += 0.08;
-          execute(plan(s, q_cmd_, ik(up, q_cmd_), true), s);
+          execute(plan(s, q_cmd_, ik(up, q_cmd_), true));
           scene_->set_ignored({});
-          execute(plan(s, q_cmd_, world_.robot.home, false), s);
+          execute(plan(s, q_cmd_, world_.robot.home, false));
           break;
         }
       }
@@ -363,7 +363,7 @@ class Episode {
     out_.times.planning += seconds_since(t0);
     if (!t) throw Reject{"no plan to back off after a collision: " + t.message()};
     replan_ = false;
-    execute(*t, ctx_.segment);
+    execute(*t);
   }
 
   VecX ik(const Pose& target, const VecX& seed) {
@@ -397,8 +397,7 @@ class Episode {
     return *t;
   }
 
-  void execute(const Trajectory& t, Segment s) {
-    (void)s;
+  void execute(const Trajectory& t) {
     const double start = now();
     size_t k = 0;
     const double end = t.duration();
