@@ -30,7 +30,18 @@ add_library(densereward_core SHARED
   evaluation/evaluator.cpp
   rl/reward_shaping.cpp
   service/reward_service.cpp
-  mpc/mpc_runner.cpp)
+  mpc/mpc_runner.cpp
+  report/html_report.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp)
+
+# The report's CSS and JS are files in the tree, embedded into the library at build time.
+set(REPORT_ASSETS "kCss=${CMAKE_CURRENT_SOURCE_DIR}/report/assets/report.css|kJs=${CMAKE_CURRENT_SOURCE_DIR}/report/assets/report.js")
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp "-DASSETS=${REPORT_ASSETS}"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/report/embed_assets.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/report/assets/report.css ${CMAKE_CURRENT_SOURCE_DIR}/report/assets/report.js
+    ${CMAKE_CURRENT_SOURCE_DIR}/report/embed_assets.cmake
+  COMMENT "Embedding the report's CSS and JS" VERBATIM)
 target_include_directories(densereward_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(densereward_core PUBLIC DenseReward::sdk yaml-cpp ${CMAKE_DL_LIBS}
   PRIVATE urdfdom::urdfdom_model assimp::assimp fcl opencv_core opencv_imgproc opencv_imgcodecs
@@ -50,7 +61,8 @@ add_executable(densereward
   cli/generate_commands.cpp
   cli/eval_commands.cpp
   cli/serve_command.cpp
-  cli/mpc_command.cpp)
+  cli/mpc_command.cpp
+  cli/report_command.cpp)
 target_link_libraries(densereward PRIVATE densereward_core CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs
   opencv_videoio)
 target_compile_definitions(densereward PRIVATE DENSEREWARD_VERSION="${PROJECT_VERSION}"

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages DenseReward needs to build, run and test. Safe to rerun: when
-# every package is already installed it touches nothing (and needs no network).
+# Installs the Debian 12 packages DenseReward needs to build and run (with --test: and to test).
+# Safe to rerun: when every package is already installed it touches nothing (and needs no network).
 set -euo pipefail
 
 packages=(
@@ -13,6 +13,10 @@ packages=(
   libfcl-dev libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
+# With --test: what only the test suite needs (the HTML report is checked in headless Chromium).
+if [ "${1:-}" = "--test" ]; then
+  packages+=(chromium chromium-driver python3-selenium python3-pil)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -3,7 +3,7 @@
 # loader and config tests with AddressSanitizer + UndefinedBehaviorSanitizer and runs them again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/install_deps.sh
+bash scripts/install_deps.sh --test
 bash scripts/build.sh
 (cd build && ctest --output-on-failure -j "$(nproc)")
 

@@ -1,4 +1,4 @@
-# GoogleTest suites run by ctest. Labels: loader, config, plugins, cli, sdk (CI runs the loader
+# GoogleTest suites run by ctest. Labels: loader, config, plugins, cli, sdk, report, ... (CI runs the loader
 # and config labels again under ASan+UBSan).
 find_package(GTest REQUIRED)
 include(GoogleTest)
@@ -44,6 +44,7 @@ densereward_test(failure_modes_test modes integration/failure_modes_test.cpp)
 densereward_test(mpc_test mpc integration/mpc_test.cpp)
 densereward_test(evaluation_test evaluation unit/evaluation/evaluator_test.cpp unit/rl/reward_shaping_test.cpp
   unit/scorers/openai_vlm_test.cpp)
+densereward_test(report_test report unit/report/html_report_test.cpp)
 densereward_test(mujoco_test mujoco integration/mujoco_backend_test.cpp integration/renderer_test.cpp)
 
 # A plugin built in another directory against an installed SDK, then loaded through YAML.
@@ -76,3 +77,10 @@ add_test(NAME reward_service
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/service_test.py $<TARGET_FILE:densereward>
     ${PROJECT_SOURCE_DIR}/sdk/examples/reward_service_client)
 set_tests_properties(reward_service PROPERTIES LABELS service TIMEOUT 120)
+
+# The HTML report opened from file:// in headless Chromium (Debian's chromium + chromedriver,
+# driven by python3-selenium).
+add_test(NAME report_in_chromium
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/report_test.py $<TARGET_FILE:densereward>
+    ${PROJECT_SOURCE_DIR}/configs/all_modes.yaml ${CMAKE_BINARY_DIR}/tests/report)
+set_tests_properties(report_in_chromium PROPERTIES LABELS report TIMEOUT 600)

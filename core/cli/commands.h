@@ -50,6 +50,8 @@ int mpc(const GlobalOptions& g, const std::string& file, const std::vector<std::
 PluginPtr<Scorer> make_scorer(const GlobalOptions& g, PluginRegistry& registry, const std::string& name);
 int export_swift_command(const GlobalOptions& g, const std::string& dataset, const SwiftOptions& o,
                          const std::string& out);
+int report(const GlobalOptions& g, const std::string& dataset, const std::vector<std::string>& eval_dirs,
+           const std::string& out, int page_size);
 int scene_render(const GlobalOptions& g, const std::string& file, std::uint64_t seed,
                  const std::string& out_dir);
 

@@ -234,6 +234,19 @@ int main(int argc, char** argv) {
   to_swift->add_option("--prompt", swift.prompt_file, "system prompt file")->capture_default_str();
   to_swift->callback([&] { code = cli::export_swift_command(g, dataset_dir, swift, swift_out); });
 
+  std::vector<std::string> report_evals;
+  std::string report_out = "report";
+  int page_size = 50;
+  CLI::App* report = app.add_subcommand(
+      "report", "write a static HTML report of a dataset (and its evaluations) that opens from file://");
+  report->add_option("DIR", dataset_dir, "dataset directory")->required();
+  report->add_option("--eval", report_evals, "an `eval` output directory on this dataset (repeatable: one per scorer)")
+      ->type_name("EVAL_DIR");
+  report->add_option("--out", report_out, "report directory (index.html inside)")->capture_default_str();
+  report->add_option("--page-size", page_size, "gallery episodes per page")->capture_default_str()
+      ->check(CLI::Range(1, 10000));
+  report->callback([&] { code = cli::report(g, dataset_dir, report_evals, report_out, page_size); });
+
   if (const std::string err = unknown_command(app, argc, argv); !err.empty()) {
     std::cerr << "error: " << err << "\nRun with --help for more information.\n";
     return kExitUsage;

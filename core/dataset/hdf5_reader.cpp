@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <filesystem>
 
+#include <nlohmann/json.hpp>
+
 #include "core/common/errors.h"
 
 namespace fs = std::filesystem;
@@ -26,6 +28,25 @@ std::vector<T> read_all(const H5::Group& g, const std::string& name, const H5::P
   const hssize_t n = d.getSpace().getSimpleExtentNpoints();
   std::vector<T> out(static_cast<size_t>(n));
   if (n > 0) d.read(out.data(), type);
+  return out;
+}
+
+// The "events" attribute: a JSON list of {type, frame, time, detail}.
+std::vector<Event> parse_events(const std::string& text, const std::string& where) {
+  std::vector<Event> out;
+  if (text.empty()) return out;
+  try {
+    for (const auto& j : nlohmann::json::parse(text)) {
+      Event e;
+      e.type = j.at("type").get<std::string>();
+      e.frame = j.at("frame").get<int>();
+      e.time = j.value("time", 0.0);
+      e.detail = j.value("detail", std::string());
+      out.push_back(std::move(e));
+    }
+  } catch (const nlohmann::json::exception& ex) {
+    throw RunError("cannot read the events of " + where + ": " + ex.what());
+  }
   return out;
 }
 
@@ -53,6 +74,9 @@ DatasetReader::DatasetReader(const std::string& dir) : dir_(dir) {
         e.instruction = string_attr(demo, "instruction");
         e.failure_mode = string_attr(demo, "failure_mode");
         e.source = string_attr(demo, "source");
+        e.object = string_attr(demo, "object");
+        e.container = string_attr(demo, "container");
+        e.events = parse_events(string_attr(demo, "events"), p.string() + ":" + e.group);
         unsigned long long seed = 0;
         demo.openAttribute("seed").read(H5::PredType::NATIVE_UINT64, &seed);
         e.seed = seed;

@@ -22,6 +22,8 @@ struct EpisodeSummary {
   std::vector<std::int8_t> phases;
   std::vector<Vec3> ee_positions, object_positions;
   std::vector<std::string> cameras;  // names with an <name>_image dataset
+  std::string object, container;     // library kinds of the target and the container
+  std::vector<Event> events;         // from the "events" attribute, in order
 };
 
 class DatasetReader {

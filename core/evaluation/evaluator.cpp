@@ -247,7 +247,18 @@ std::string eval_json(const EvalReport& r) {
   for (const auto& e : r.episodes) {
     os << (first ? "" : ",") << "\n    {\"episode\": " << e.index << ", \"source\": \"" << e.source
        << "\", \"failure_mode\": \"" << e.mode << "\", \"mae\": " << e.mae << ", \"pearson\": " << e.pearson
-       << ", \"errors\": " << e.errors << "}";
+       << ", \"errors\": " << e.errors << ", \"voc\": " << e.voc << ", \"predicted\": [";
+    // Per-frame predictions (4 decimals; null where the scorer failed) for reports and plots.
+    char buf[16];
+    for (size_t t = 0; t < e.predicted.size(); ++t) {
+      if (std::isnan(e.predicted[t])) {
+        os << (t ? ",null" : "null");
+        continue;
+      }
+      std::snprintf(buf, sizeof(buf), "%s%.4f", t ? "," : "", e.predicted[t]);
+      os << buf;
+    }
+    os << "]}";
     first = false;
   }
   os << "\n  ]\n}\n";

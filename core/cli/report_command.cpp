@@ -1,0 +1,24 @@
+// `densereward report`.
+#include <iostream>
+
+#include "core/cli/commands.h"
+#include "core/report/html_report.h"
+
+namespace densereward::cli {
+
+int report(const GlobalOptions&, const std::string& dataset, const std::vector<std::string>& eval_dirs,
+           const std::string& out, int page_size) {
+  ReportOptions o;
+  o.dataset = dataset;
+  o.eval_dirs = eval_dirs;
+  o.out = out;
+  o.page_size = page_size;
+  const ReportSummary s = write_report(o, [](int done, int total) {
+    std::cerr << "\rreport: " << done << "/" << total << " episodes" << (done == total ? "\n" : "") << std::flush;
+  });
+  std::cout << "wrote " << out << "/index.html: " << s.episodes << " episodes, " << s.videos << " videos, " << s.curves
+            << " curves, " << s.scorers << " scorers in " << s.seconds << " s\n";
+  return 0;
+}
+
+}  // namespace densereward::cli
