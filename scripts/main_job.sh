@@ -8,3 +8,4 @@ bash scripts/build.sh
 ./build/bin/densereward config check configs/default.yaml
 ./build/bin/densereward generate configs/default.yaml --episodes 5 --out out/dataset
 ./build/bin/densereward inspect out/dataset
+./build/bin/densereward report out/dataset --out out/report  # open out/report/index.html in a browser
