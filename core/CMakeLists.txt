@@ -11,6 +11,7 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(fcl REQUIRED)
 
 add_library(densereward_core SHARED
+  common/files.cpp
   plugin_loader/plugin_registry.cpp
   config/param_values.cpp
   config/pipeline_config.cpp
@@ -23,7 +24,10 @@ add_library(densereward_core SHARED
   planning/collision_scene.cpp
   pipeline/episode_runner.cpp
   pipeline/generator.cpp
+  pipeline/run_directory.cpp
+  pipeline/merge.cpp
   dataset/hdf5_writer.cpp
+  dataset/hdf5_shards.cpp
   dataset/previews.cpp
   dataset/hdf5_reader.cpp
   dataset/swift_export.cpp

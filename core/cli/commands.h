@@ -24,8 +24,13 @@ int plugins_list(const GlobalOptions& g);
 int plugins_describe(const GlobalOptions& g, const std::string& name);
 int config_check(const GlobalOptions& g, const std::string& file);
 int config_show(const GlobalOptions& g, const std::string& file);
-int generate(const GlobalOptions& g, const std::string& file, const GenerateOptions& options);
+// `shard`: "", "K/N", "mpi" or "slurm"; `resume`: a run directory to continue, or "".
+int generate(const GlobalOptions& g, const std::string& file, GenerateOptions options, const std::string& shard,
+             const std::string& resume);
+// The shard a launcher gave this process: "K/N", or "mpi"/"slurm" read from the environment.
+std::pair<int, int> parse_shard(const std::string& spec);
 int inspect(const GlobalOptions& g, const std::string& dir);
+int merge(const GlobalOptions& g, const std::vector<std::string>& shards, const std::string& out, bool overwrite);
 
 struct EvalCommandOptions {
   std::string camera = "exterior";

@@ -6,6 +6,7 @@
 #include <map>
 
 #include "core/cli/commands.h"
+#include "core/common/files.h"
 #include "core/config/pipeline_config.h"
 #include "core/dataset/hdf5_reader.h"
 #include "core/dataset/swift_export.h"
@@ -16,16 +17,6 @@
 namespace fs = std::filesystem;
 
 namespace densereward::cli {
-namespace {
-
-void write_file(const fs::path& p, const std::string& text) {
-  std::ofstream out(p);
-  out << text;
-  if (!out) throw RunError("cannot write '" + p.string() + "'");
-}
-
-}  // namespace
-
 // The scorer named on the command line, its block checked like any config block (so
 // `--set scorer.value=0.3` reaches it).
 PluginPtr<Scorer> make_scorer(const GlobalOptions& g, PluginRegistry& registry, const std::string& name) {
@@ -51,9 +42,9 @@ int eval(const GlobalOptions& g, const std::string& dataset, const std::string& 
   std::error_code ec;
   fs::create_directories(out / "plots", ec);
   if (ec) throw RunError("cannot create '" + out.string() + "': " + ec.message());
-  write_file(out / "eval.md", eval_markdown(report));
-  write_file(out / "eval.csv", eval_csv(report));
-  write_file(out / "eval.json", eval_json(report));
+  write_file_atomic((out / "eval.md").string(), eval_markdown(report));
+  write_file_atomic((out / "eval.csv").string(), eval_csv(report));
+  write_file_atomic((out / "eval.json").string(), eval_json(report));
   std::map<std::string, int> plotted;
   for (const EpisodeScore& e : report.episodes)
     if (plotted[e.mode]++ < o.plots_per_mode)

@@ -1,8 +1,12 @@
-// `densereward generate` and `densereward inspect`.
+// `densereward generate`, `merge` and `inspect`.
 #include <H5Cpp.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <tuple>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -11,13 +15,92 @@
 #include "core/cli/commands.h"
 #include "core/config/pipeline_config.h"
 #include "core/pipeline/generator.h"
+#include "core/pipeline/merge.h"
 #include "core/plugin_loader/plugin_registry.h"
 
 namespace fs = std::filesystem;
 
 namespace densereward::cli {
 
-int generate(const GlobalOptions& g, const std::string& file, const GenerateOptions& options) {
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+// First Ctrl-C: finish the episodes in flight, commit them and stop. A second one: stop now (what
+// was committed stays; the episodes in flight are redone by --resume).
+void on_interrupt(int) {
+  if (g_stop.exchange(true)) {
+    std::signal(SIGINT, SIG_DFL);
+    std::raise(SIGINT);
+  }
+}
+
+const char* env(const char* name) {
+  const char* v = std::getenv(name);
+  return v && *v ? v : nullptr;
+}
+
+int to_int(const std::string& s, const std::string& what) {
+  size_t used = 0;
+  int v = 0;
+  try {
+    v = std::stoi(s, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != s.size() || s.empty()) throw ConfigError(what + ": '" + s + "' is not an integer");
+  return v;
+}
+
+}  // namespace
+
+std::pair<int, int> parse_shard(const std::string& spec) {
+  int k = 0, n = 1;
+  if (spec.empty()) return {0, 1};
+  if (spec == "mpi") {
+    // Set by the MPI launchers: Open MPI, then PMI (MPICH, Slurm's srun), then PMIx.
+    const char* r = env("OMPI_COMM_WORLD_RANK");
+    const char* c = env("OMPI_COMM_WORLD_SIZE");
+    if (!r) { r = env("PMI_RANK"); c = env("PMI_SIZE"); }
+    if (!r) { r = env("PMIX_RANK"); c = env("PMIX_SIZE") ? env("PMIX_SIZE") : env("OMPI_UNIVERSE_SIZE"); }
+    if (!r || !c)
+      throw ConfigError("--shard mpi: no MPI rank in the environment (OMPI_COMM_WORLD_RANK/SIZE, PMI_RANK/SIZE or "
+                        "PMIX_RANK/SIZE); start it with mpirun");
+    k = to_int(r, "--shard mpi: the rank");
+    n = to_int(c, "--shard mpi: the world size");
+  } else if (spec == "slurm") {
+    const char* id = env("SLURM_ARRAY_TASK_ID");
+    const char* count = env("SLURM_ARRAY_TASK_COUNT");
+    if (!id || !count)
+      throw ConfigError("--shard slurm: SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT are not set; submit it as a job "
+                        "array (sbatch --array=0-N)");
+    const char* min = env("SLURM_ARRAY_TASK_MIN");
+    k = to_int(id, "--shard slurm: SLURM_ARRAY_TASK_ID") - (min ? to_int(min, "--shard slurm: SLURM_ARRAY_TASK_MIN") : 0);
+    n = to_int(count, "--shard slurm: SLURM_ARRAY_TASK_COUNT");
+  } else {
+    const size_t slash = spec.find('/');
+    if (slash == std::string::npos)
+      throw ConfigError("--shard '" + spec + "': expected K/N (e.g. 0/4), 'mpi' or 'slurm'");
+    k = to_int(spec.substr(0, slash), "--shard K/N: K");
+    n = to_int(spec.substr(slash + 1), "--shard K/N: N");
+  }
+  if (n < 1) throw ConfigError("--shard " + spec + ": N must be at least 1, not " + std::to_string(n));
+  if (k < 0 || k >= n)
+    throw ConfigError("--shard " + spec + ": K = " + std::to_string(k) + " is out of range 0.." + std::to_string(n - 1));
+  return {k, n};
+}
+
+int generate(const GlobalOptions& g, const std::string& file, GenerateOptions options, const std::string& shard,
+             const std::string& resume) {
+  std::tie(options.shard_index, options.shard_count) = parse_shard(shard);
+  if (!resume.empty()) {
+    options.out_dir = resume;
+    options.resume = true;
+  }
+  if (options.resume && options.overwrite) throw ConfigError("--resume and --overwrite exclude each other");
+  if (options.shard_count > 1)
+    options.out_dir = (fs::path(options.out_dir) / ("shard-" + std::to_string(options.shard_index) + "-of-" +
+                                                    std::to_string(options.shard_count))).string();
   PluginRegistry registry(PluginRegistry::default_search_dirs(g.plugin_paths));
   std::vector<Override> overrides;
   for (const auto& s : g.overrides) overrides.push_back(parse_override(s));
@@ -39,19 +122,39 @@ int generate(const GlobalOptions& g, const std::string& file, const GenerateOpti
                    rate, eta, p.last.c_str());
     }
   };
+  g_stop = false;
+  options.stop = &g_stop;
+  auto* previous = std::signal(SIGINT, on_interrupt);
   GenerationStats stats;
   try {
     stats = generator.run(options, progress);
   } catch (const RunError&) {
+    std::signal(SIGINT, previous);
     if (tty) std::fprintf(stderr, "\n");
     std::ifstream md(fs::path(options.out_dir) / "stats.md");
     if (md) std::cout << md.rdbuf();
     throw;
   }
+  std::signal(SIGINT, previous);
   if (tty) std::fprintf(stderr, "\n");
+  if (stats.interrupted) {
+    std::cout << "interrupted: " << stats.accepted << " episodes committed to " << options.out_dir
+              << "; the episodes in flight were finished or dropped. Continue with:\n  densereward generate " << file
+              << " --resume " << (resume.empty() ? options.out_dir : resume) << "\n"
+              << stats_markdown(stats);
+    return 130;
+  }
   std::cout << "wrote " << stats.accepted << " episodes (" << stats.frames << " frames) from " << stats.attempts
-            << " attempts to " << options.out_dir << " in " << stats.wall_seconds << " s\n"
-            << stats_markdown(stats);
+            << " attempts to " << options.out_dir << " in " << stats.wall_seconds << " s";
+  if (stats.resumed_slots > 0) std::cout << " (" << stats.resumed_slots << " were already done)";
+  std::cout << "\n" << stats_markdown(stats);
+  return 0;
+}
+
+int merge(const GlobalOptions&, const std::vector<std::string>& shards, const std::string& out, bool overwrite) {
+  const MergeSummary m = merge_shards(shards, out, overwrite);
+  std::cout << "merged " << m.shards << " shards: " << m.episodes << " episodes (" << m.stats.frames << " frames) into "
+            << out << "\n" << stats_markdown(m.stats);
   return 0;
 }
 

@@ -144,18 +144,36 @@ int main(int argc, char** argv) {
                        "accepted episodes of every mode (overrides --episodes and the weights)")
       ->check(CLI::Range(0, 100000000));
   generate->add_option("--out", gen.out_dir, "output directory")->capture_default_str();
-  generate->add_option("--seed", gen.seed, "seed of the first attempt (attempt k uses seed + k)")->capture_default_str();
+  generate->add_option("--seed", gen.seed, "base seed (episode s tries seed + 1000 s, seed + 1000 s + 1, ...)")->capture_default_str();
   generate->add_option("--episodes-per-shard", gen.episodes_per_shard, "episodes per HDF5 file")
       ->capture_default_str()->check(CLI::Range(1, 100000));
   generate->add_option("--max-attempts", gen.max_attempts,
-                       "attempts after which a mode is stopped (0: 5 x its target + 20)")
-      ->capture_default_str();
+                       "attempts per episode (seeds tried) after which its mode is stopped")
+      ->capture_default_str()->check(CLI::Range(1, 1000));
   generate->add_flag("--no-previews", no_previews, "skip the MP4 and PNG previews");
+  std::string shard, resume_dir;
+  generate->add_option("--workers", gen.workers, "episodes run at once (threads, each with its own plugins)")
+      ->capture_default_str()->check(CLI::Range(1, 1024));
+  generate->add_option("--shard", shard,
+                       "make shard K of N (K/N), or take K and N from the launcher: 'mpi' (mpirun) or 'slurm' "
+                       "(a job array); the shard is written to OUT/shard-K-of-N")
+      ->type_name("K/N|mpi|slurm");
+  generate->add_option("--resume", resume_dir, "continue the run in DIR (killed or interrupted) where it stopped")
+      ->type_name("DIR");
+  generate->add_flag("--overwrite", gen.overwrite, "replace a run or dataset already in the output directory");
   add_override_option(*generate, g);
   generate->callback([&] {
     gen.previews = !no_previews;
-    code = cli::generate(g, file, gen);
+    code = cli::generate(g, file, gen, shard, resume_dir);
   });
+  std::vector<std::string> merge_inputs;
+  std::string merge_out;
+  bool merge_overwrite = false;
+  CLI::App* merge = app.add_subcommand("merge", "join the shards of a sharded run into one dataset");
+  merge->add_option("SHARDS", merge_inputs, "shard directories, or a directory holding shard-K-of-N ones")->required();
+  merge->add_option("--out", merge_out, "output dataset directory")->required();
+  merge->add_flag("--overwrite", merge_overwrite, "replace a dataset already in --out");
+  merge->callback([&] { code = cli::merge(g, merge_inputs, merge_out, merge_overwrite); });
   CLI::App* inspect = app.add_subcommand("inspect", "print a dataset's statistics and shards");
   inspect->add_option("DIR", dataset_dir, "dataset directory")->required();
   inspect->callback([&] { code = cli::inspect(g, dataset_dir); });

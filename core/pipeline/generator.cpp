@@ -3,16 +3,21 @@
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
+#include <cstdlib>
 #include <deque>
 #include <exception>
 #include <mutex>
 #include <thread>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
+#include "core/common/files.h"
 #include "core/config/param_values.h"
+#include "core/dataset/hdf5_shards.h"
 #include "core/dataset/hdf5_writer.h"
+#include "core/pipeline/run_directory.h"
 #include "core/dataset/previews.h"
 #include "core/scene/world_factory.h"
 
@@ -33,123 +38,19 @@ Params defaults_of(const FactoryInfo& f) {
   return p;
 }
 
-void write_text(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out) throw RunError("cannot write '" + path.string() + "' (is the disk full?)");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);  // readers never see a half-written file
-  if (ec) throw RunError("cannot write '" + path.string() + "': " + ec.message());
-}
-
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
 }
 
-// Writes accepted episodes (HDF5 shard, previews) on its own thread, in order, so that encoding
-// overlaps the next episode's simulation. At most `depth` episodes wait; a write error is kept and
-// rethrown to the generating thread.
-class EpisodeWriter {
- public:
-  EpisodeWriter(std::string out_dir, int per_shard, bool previews, double fps, std::string env_args, std::string digest)
-      : out_(std::move(out_dir)), per_shard_(per_shard), previews_(previews), fps_(fps),
-        env_args_(std::move(env_args)), digest_(std::move(digest)), thread_([this] { loop(); }) {}
-  ~EpisodeWriter() {
-    try {
-      finish();
-    } catch (...) {  // the error was reported by finish() when it mattered
-    }
-  }
+// Episode-slot seeds: slot s tries seed + s * kSeedStride + r, r < kSeedStride.
+constexpr std::uint64_t kSeedStride = 1000;
 
-  void push(int index, EpisodeResult&& episode) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    rethrow_locked();
-    room_.wait(lock, [this] { return queue_.size() < kDepth || error_; });
-    rethrow_locked();
-    queue_.emplace_back(index, std::move(episode));
-    ready_.notify_one();
-  }
-  // Waits for every queued episode to be written; rethrows a write error.
-  void finish() {
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      done_ = true;
-      ready_.notify_one();
-    }
-    if (thread_.joinable()) thread_.join();
-    std::lock_guard<std::mutex> lock(mutex_);
-    rethrow_locked();
-  }
-  double seconds() const { return seconds_; }
-
- private:
-  static constexpr size_t kDepth = 2;
-  void rethrow_locked() {
-    if (error_) {
-      auto e = error_;
-      error_ = nullptr;
-      std::rethrow_exception(e);
-    }
-  }
-  void loop() {
-    for (;;) {
-      std::pair<int, EpisodeResult> item;
-      {
-        std::unique_lock<std::mutex> lock(mutex_);
-        ready_.wait(lock, [this] { return !queue_.empty() || done_; });
-        if (queue_.empty()) break;
-        item = std::move(queue_.front());
-        queue_.pop_front();
-        room_.notify_one();
-      }
-      const auto t0 = std::chrono::steady_clock::now();
-      try {
-        write(item.first, item.second);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        error_ = std::current_exception();
-        queue_.clear();
-        room_.notify_all();
-        break;
-      }
-      seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    }
-    shard_.reset();
-  }
-  void write(int index, const EpisodeResult& ep) {
-    if (!shard_ || shard_->episodes() >= per_shard_) {
-      shard_.reset();
-      char name[32];
-      std::snprintf(name, sizeof(name), "data_%03d.hdf5", shard_index_++);
-      shard_ = std::make_unique<Hdf5ShardWriter>((fs::path(out_) / name).string(), env_args_);
-    }
-    shard_->write(index, ep, digest_);
-    if (previews_) {
-      const std::string base = (fs::path(out_) / "previews" / ("demo_" + std::to_string(index))).string();
-      write_reward_plot(base + "_reward.png", ep);
-      write_preview_video(base + ".mp4", ep, fps_);
-    }
-  }
-
-  std::string out_;
-  int per_shard_;
-  bool previews_;
-  double fps_;
-  std::string env_args_, digest_;
-  std::unique_ptr<Hdf5ShardWriter> shard_;
-  int shard_index_ = 0;
-  double seconds_ = 0;
-  std::mutex mutex_;
-  std::condition_variable ready_, room_;
-  std::deque<std::pair<int, EpisodeResult>> queue_;
-  bool done_ = false;
-  std::exception_ptr error_;
-  std::thread thread_;  // last: starts after every member above exists
+// What a worker hands the writer: a finished slot, with its episode when accepted.
+struct Finished {
+  SlotRecord record;
+  EpisodeResult episode;
 };
 
 }  // namespace
@@ -161,36 +62,56 @@ struct Generator::Impl {
     PluginPtr<FailureMode> mode;
     PluginPtr<RewardCurve> curve;
   };
+  // One worker's plugin instances: nothing is shared between workers.
+  struct PluginSet {
+    PluginPtr<PhysicsBackend> physics;
+    PluginPtr<Renderer> renderer;
+    PluginPtr<GraspSampler> grasp;
+    PluginPtr<MotionPlanner> planner;
+    std::vector<Mode> modes;
+  };
   const PipelineConfig& config;
+  PluginRegistry& registry;
   WorldFactory factory;
   EpisodeOptions episode;
   std::string source;
-  PluginPtr<PhysicsBackend> physics;
-  PluginPtr<Renderer> renderer;
-  PluginPtr<GraspSampler> grasp;
-  PluginPtr<MotionPlanner> planner;
-  std::vector<Mode> modes;
+  std::vector<std::string> mode_names;
+  std::vector<double> weights;
+  std::unique_ptr<PluginSet> first;  // made by the constructor (it checks the config); worker 0 uses it
+  std::mutex create_mutex;
 
-  Impl(const PipelineConfig& cfg, PluginRegistry& registry)
-      : config(cfg), factory(cfg), episode(episode_options(cfg.require("episode").extras)) {
-    auto make = [&](const std::string& key, auto tag) {
-      using I = typename decltype(tag)::type;
-      const ConfigBlock& b = cfg.require(key);
-      return registry.create<I>(*b.factory, b.params);
-    };
-    physics = make("physics", std::type_identity<PhysicsBackend>{});
+  Impl(const PipelineConfig& cfg, PluginRegistry& reg)
+      : config(cfg), registry(reg), factory(cfg), episode(episode_options(cfg.require("episode").extras)) {
     source = cfg.require("physics").plugin;
-    renderer = make("renderer", std::type_identity<Renderer>{});
-    grasp = make("grasp", std::type_identity<GraspSampler>{});
-    planner = make("planner", std::type_identity<MotionPlanner>{});
     if (cfg.slot_list("modes").empty())
       throw ConfigError(cfg.source() + ": generate needs a 'modes' list, e.g. 'modes: [{ plugin: success }]'");
     double total = 0;
     for (const ConfigBlock& b : cfg.slot_list("modes")) {
+      mode_names.push_back(b.plugin);
+      weights.push_back(b.extras.get_double("weight"));
+      total += weights.back();
+    }
+    if (total <= 0)
+      throw ConfigError(cfg.source() + ": the weights of 'modes' sum to zero; give at least one mode a weight > 0");
+    first = make_set();
+  }
+
+  std::unique_ptr<PluginSet> make_set() {
+    std::lock_guard<std::mutex> lock(create_mutex);
+    auto set = std::make_unique<PluginSet>();
+    auto make = [&](const std::string& key, auto tag) {
+      using I = typename decltype(tag)::type;
+      const ConfigBlock& b = config.require(key);
+      return registry.create<I>(*b.factory, b.params);
+    };
+    set->physics = make("physics", std::type_identity<PhysicsBackend>{});
+    set->renderer = make("renderer", std::type_identity<Renderer>{});
+    set->grasp = make("grasp", std::type_identity<GraspSampler>{});
+    set->planner = make("planner", std::type_identity<MotionPlanner>{});
+    for (const ConfigBlock& b : config.slot_list("modes")) {
       Mode m;
       m.name = b.plugin;
       m.weight = b.extras.get_double("weight");
-      total += m.weight;
       m.mode = registry.create<FailureMode>(*b.factory, b.params);
       if (const ConfigBlock* c = b.child("curve")) {
         m.curve = registry.create<RewardCurve>(*c->factory, c->params);
@@ -199,26 +120,25 @@ struct Generator::Impl {
         const FactoryInfo& f = registry.resolve(RewardCurve::kKind, name, "", "", b.slot + " (default curve)");
         m.curve = registry.create<RewardCurve>(f, defaults_of(f));
       }
-      modes.push_back(std::move(m));
+      set->modes.push_back(std::move(m));
     }
-    if (total <= 0)
-      throw ConfigError(cfg.source() + ": the weights of 'modes' sum to zero; give at least one mode a weight > 0");
+    return set;
   }
 
   // Accepted episodes wanted per mode: `per_mode` each, or `total` split by weight (largest
   // remainders, ties to the earlier mode).
   std::vector<int> targets(int total, int per_mode) const {
-    std::vector<int> out(modes.size(), 0);
+    std::vector<int> out(weights.size(), 0);
     if (per_mode > 0) {
-      for (size_t i = 0; i < modes.size(); ++i) out[i] = modes[i].weight > 0 ? per_mode : 0;
+      for (size_t i = 0; i < weights.size(); ++i) out[i] = weights[i] > 0 ? per_mode : 0;
       return out;
     }
     double sum = 0;
-    for (const Mode& m : modes) sum += m.weight;
+    for (double w : weights) sum += w;
     std::vector<std::pair<double, size_t>> remainders;
     int given = 0;
-    for (size_t i = 0; i < modes.size(); ++i) {
-      const double share = total * modes[i].weight / sum;
+    for (size_t i = 0; i < weights.size(); ++i) {
+      const double share = total * weights[i] / sum;
       out[i] = static_cast<int>(share);
       given += out[i];
       remainders.push_back({-(share - out[i]), i});
@@ -227,106 +147,383 @@ struct Generator::Impl {
     for (size_t k = 0; given < total; ++k, ++given) ++out[remainders[k % remainders.size()].second];
     return out;
   }
+
+  // The mode of every slot: each next slot goes to the mode furthest behind its target, so the
+  // modes are interleaved evenly whatever their shares.
+  static std::vector<int> slot_modes(const std::vector<int>& target) {
+    std::vector<int> out, given(target.size(), 0);
+    int total = 0;
+    for (int t : target) total += t;
+    for (int s = 0; s < total; ++s) {
+      size_t best = target.size();
+      double key = 1e300;
+      for (size_t i = 0; i < target.size(); ++i) {
+        if (given[i] >= target[i]) continue;
+        const double k = (given[i] + 1.0) / target[i];
+        if (k < key) {
+          key = k;
+          best = i;
+        }
+      }
+      ++given[best];
+      out.push_back(static_cast<int>(best));
+    }
+    return out;
+  }
 };
 
 Generator::Generator(const PipelineConfig& config, PluginRegistry& registry)
     : impl_(std::make_unique<Impl>(config, registry)) {}
 Generator::~Generator() = default;
 
+namespace {
+
+void add_times(StageTimes& a, const StageTimes& b) {
+  a.scene += b.scene; a.grasp += b.grasp; a.ik += b.ik; a.planning += b.planning;
+  a.physics += b.physics; a.rendering += b.rendering; a.labelling += b.labelling; a.plans += b.plans;
+  a.plan_seconds.insert(a.plan_seconds.end(), b.plan_seconds.begin(), b.plan_seconds.end());
+}
+
+// Previews are written under temporary names and renamed, like every other output.
+void write_previews(const fs::path& dir, int slot, const EpisodeResult& ep, double fps) {
+  const fs::path base = dir / ("demo_" + std::to_string(slot));
+  write_reward_plot(base.string() + ".part.png", ep);
+  write_preview_video(base.string() + ".part.mp4", ep, fps);
+  std::error_code ec;
+  fs::rename(base.string() + ".part.png", base.string() + "_reward.png", ec);
+  if (!ec && fs::exists(base.string() + ".part.mp4")) fs::rename(base.string() + ".part.mp4", base.string() + ".mp4", ec);
+  if (ec) throw RunError("cannot write the previews of demo_" + std::to_string(slot) + " in '" + dir.string() + "': " + ec.message());
+}
+
+}  // namespace
+
+void add_slot(GenerationStats& stats, const SlotRecord& r) {
+  ModeStats& ms = stats.modes[r.mode];
+  ms.attempts += r.attempts;
+  stats.attempts += r.attempts;
+  for (const auto& [reason, n] : r.rejections) {
+    ms.rejections[reason] += n;
+    stats.rejections[reason] += n;
+  }
+  add_times(stats.times, r.times);
+  if (r.accepted) {
+    ++ms.accepted;
+    ++stats.accepted;
+    ms.frames += r.frames;
+    stats.frames += r.frames;
+    return;
+  }
+  std::string top;
+  int count = 0;
+  for (const auto& [reason, n] : r.rejections)
+    if (n > count) {
+      count = n;
+      top = reason;
+    }
+  ms.stopped = "stopped: episode slot " + std::to_string(r.slot) + " was rejected " + std::to_string(r.attempts) +
+               " times; most common rejection: '" + top + "' (" + std::to_string(count) + "x)";
+}
+
 GenerationStats Generator::run(const GenerateOptions& o, const std::function<void(const Progress&)>& progress) {
   Impl& im = *impl_;
-  GenerationStats stats;
-  stats.source = im.source;
+  if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count)
+    throw ConfigError("--shard " + std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count) +
+                      ": K must be in 0.." + std::to_string(o.shard_count - 1) + " for N = " + std::to_string(o.shard_count));
+  if (o.max_attempts < 1 || static_cast<std::uint64_t>(o.max_attempts) > kSeedStride)
+    throw ConfigError("--max-attempts must be in 1.." + std::to_string(kSeedStride));
+  if (o.workers < 1) throw ConfigError("--workers must be at least 1");
+
+  // The slots: the whole run's, then this shard's.
+  const std::vector<int> target_all = im.targets(o.episodes, o.episodes_per_mode);
+  const std::vector<int> mode_of = Impl::slot_modes(target_all);
+  std::vector<int> slots;  // this shard's, in order; position in it = position in the shard files
+  for (int s = 0; s < static_cast<int>(mode_of.size()); ++s)
+    if (s % o.shard_count == o.shard_index) slots.push_back(s);
+
+  RunSettings settings;
+  settings.config_digest = im.config.digest();
+  settings.source = im.source;
+  settings.episodes = o.episodes_per_mode > 0 ? 0 : o.episodes;
+  settings.episodes_per_mode = o.episodes_per_mode;
+  settings.seed = o.seed;
+  settings.episodes_per_shard = o.episodes_per_shard;
+  settings.previews = o.previews;
+  settings.max_attempts = o.max_attempts;
+  settings.shard_index = o.shard_index;
+  settings.shard_count = o.shard_count;
+  settings.slots = static_cast<int>(mode_of.size());
+
+  RunDirectory dir(o.out_dir);
+  const fs::path out(o.out_dir);
+  std::vector<SlotRecord> journal;
+  if (o.resume) {
+    const RunSettings before = dir.read_settings();
+    std::vector<std::string> diff = settings_differences(before, settings);
+    if (before.config_digest != settings.config_digest) {
+      std::ifstream in(out / "config.yaml");
+      std::stringstream old_yaml;
+      old_yaml << in.rdbuf();
+      for (const auto& d : config_differences(old_yaml.str(), im.config.effective_yaml())) diff.push_back(d);
+      if (diff.empty()) diff.push_back("config digest " + before.config_digest + " -> " + settings.config_digest);
+    }
+    if (!diff.empty()) {
+      std::string text;
+      for (const auto& d : diff) text += "\n  " + d;
+      throw ConfigError("cannot resume '" + o.out_dir + "': it was made with other settings (run -> now):" + text);
+    }
+    dir.remove_temporaries();
+    journal = dir.read_journal();
+  } else if (dir.holds_run()) {
+    if (!o.overwrite)
+      throw ConfigError("'" + o.out_dir + "' already holds a run or dataset; continue it with --resume, replace it "
+                        "with --overwrite, or choose another --out");
+    dir.clear();
+  }
   std::error_code ec;
-  fs::create_directories(fs::path(o.out_dir) / "previews", ec);
+  fs::create_directories(out / "previews", ec);
+  fs::create_directories(out / "pending", ec);
   if (ec) throw RunError("cannot create output directory '" + o.out_dir + "': " + ec.message());
-  write_text(fs::path(o.out_dir) / "config.yaml", im.config.effective_yaml());
-  const std::string digest = im.config.digest();
+  write_file_atomic((out / "config.yaml").string(), im.config.effective_yaml());
+  settings.status = "running";
+  dir.write_settings(settings);
+  const std::string digest = settings.config_digest;
   const std::string env_args = "{\"config_digest\": \"" + digest + "\", \"source\": \"" + im.source + "\"}";
 
-  const std::vector<int> target = im.targets(o.episodes, o.episodes_per_mode);
-  std::vector<bool> stopped(im.modes.size(), false);
-  std::vector<std::string> stop_messages;
-  const auto t0 = std::chrono::steady_clock::now();
-  EpisodeWriter writer(o.out_dir, o.episodes_per_shard, o.previews, im.episode.frame_hz, env_args, digest);
-  EpisodeRunner runner(im.factory, im.episode);
-  int wanted = 0;
-  for (int t : target) wanted += t;
-  for (size_t i = 0; i < im.modes.size(); ++i) stats.modes[im.modes[i].name].target = target[i];
-  for (int attempt = 0;; ++attempt) {
-    // The unfinished mode furthest behind its target.
-    size_t mi = im.modes.size();
-    double best_key = 1e300;
-    for (size_t i = 0; i < im.modes.size(); ++i) {
-      const ModeStats& m = stats.modes[im.modes[i].name];
-      if (stopped[i] || m.accepted >= target[i]) continue;
-      const double key = (m.accepted + 1.0) / target[i];
-      if (key < best_key) {
-        best_key = key;
-        mi = i;
-      }
-    }
-    if (mi == im.modes.size()) break;
-    Impl::Mode& mode = im.modes[mi];
-    ModeStats& ms = stats.modes[mode.name];
-    const int bound = o.max_attempts > 0 ? o.max_attempts : 5 * target[mi] + 20;
-    if (ms.attempts >= bound) {
-      // This mode cannot reach its target within the bound: stop it, let the others go on.
-      std::string top;
-      int count = 0;
-      for (const auto& [reason, n] : ms.rejections)
-        if (n > count) {
-          count = n;
-          top = reason;
-        }
-      stopped[mi] = true;
-      ms.stopped = "stopped after " + std::to_string(ms.attempts) + " attempts with " + std::to_string(ms.accepted) +
-                   " of " + std::to_string(target[mi]) + " accepted; most common rejection: '" + top + "' (" +
-                   std::to_string(count) + "x)";
-      stop_messages.push_back("mode '" + mode.name + "' " + ms.stopped);
-      if (progress) progress({stats.accepted, wanted, stats.attempts, stats.attempts - stats.accepted, stats.wall_seconds,
-                              "mode " + mode.name + " " + ms.stopped});
-      continue;
-    }
-    EpisodePlugins plugins{im.physics.get(), im.renderer.get(), im.grasp.get(), im.planner.get(), mode.mode.get(),
-                           mode.curve.get()};
-    const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(stats.attempts);
-    EpisodeResult ep = runner.run(seed, mode.name, plugins);
-    ep.record.source = im.source;
-    ++ms.attempts;
-    ++stats.attempts;
-    auto add = [](StageTimes& a, const StageTimes& b) {
-      a.scene += b.scene; a.grasp += b.grasp; a.ik += b.ik; a.planning += b.planning;
-      a.physics += b.physics; a.rendering += b.rendering; a.labelling += b.labelling; a.plans += b.plans;
-      a.plan_seconds.insert(a.plan_seconds.end(), b.plan_seconds.begin(), b.plan_seconds.end());
-    };
-    add(stats.times, ep.times);
-    std::string line;
-    if (ep.accepted) {
-      const long n = static_cast<long>(ep.record.frames.size());
-      line = "seed " + std::to_string(seed) + " " + mode.name + ": accepted, " + std::to_string(n) + " frames, \"" +
-             ep.record.instruction + "\"";
-      writer.push(stats.accepted, std::move(ep));
-      ++ms.accepted;
-      ++stats.accepted;
-      ms.frames += n;
-      stats.frames += n;
-    } else {
-      ++ms.rejections[ep.reject_reason];
-      ++stats.rejections[ep.reject_reason];
-      line = "seed " + std::to_string(seed) + " " + mode.name + ": rejected (" + ep.reject_reason + ")";
-    }
-    stats.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (progress) progress({stats.accepted, wanted, stats.attempts, stats.attempts - stats.accepted, stats.wall_seconds, line});
+  // What is already done: journal lines whose episode is in a pending file or a shard.
+  const int per_shard = o.episodes_per_shard;
+  std::map<int, int> position;  // slot -> position in this shard's list
+  for (size_t k = 0; k < slots.size(); ++k) position[slots[k]] = static_cast<int>(k);
+  const int shard_files = static_cast<int>((slots.size() + static_cast<size_t>(per_shard) - 1) / static_cast<size_t>(per_shard));
+  std::vector<bool> shard_written(static_cast<size_t>(shard_files), false);
+  for (int f = 0; f < shard_files; ++f) shard_written[static_cast<size_t>(f)] = fs::exists(dir.shard_file(f));
+  std::map<int, SlotRecord> done;  // slot -> record
+  for (SlotRecord& r : journal) {
+    const auto it = position.find(r.slot);
+    if (it == position.end()) continue;
+    const bool stored = !r.accepted || fs::exists(dir.pending_file(r.slot)) ||
+                        shard_written[static_cast<size_t>(it->second / per_shard)];
+    if (stored) done[r.slot] = std::move(r);
   }
-  writer.finish();
-  stats.writing_seconds = writer.seconds();
-  stats.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  write_text(fs::path(o.out_dir) / "stats.json", stats_json(stats));
-  write_text(fs::path(o.out_dir) / "stats.md", stats_markdown(stats));
-  if (!stop_messages.empty()) {
+
+  GenerationStats stats;
+  stats.source = im.source;
+  stats.resumed_slots = static_cast<int>(done.size());
+  std::vector<bool> stopped(im.mode_names.size(), false);
+  for (const int s : slots) ++stats.modes[im.mode_names[static_cast<size_t>(mode_of[static_cast<size_t>(s)])]].target;
+  for (const std::string& m : im.mode_names) stats.modes[m];  // every mode has a row
+  auto account = [&](const SlotRecord& r) {
+    add_slot(stats, r);
+    if (!r.accepted) {
+      const auto it = std::find(im.mode_names.begin(), im.mode_names.end(), r.mode);
+      if (it != im.mode_names.end()) stopped[static_cast<size_t>(it - im.mode_names.begin())] = true;
+    }
+  };
+  for (const auto& [s, r] : done) account(r);
+  const int wanted = static_cast<int>(slots.size());
+
+  // Shard f is written once every slot of it is done.
+  auto shard_ready = [&](int f) {
+    for (int k = f * per_shard; k < std::min<int>((f + 1) * per_shard, wanted); ++k)
+      if (!done.count(slots[static_cast<size_t>(k)])) return false;
+    return true;
+  };
+  auto write_shard = [&](int f) {
+    std::vector<EpisodeSource> sources;
+    for (int k = f * per_shard; k < std::min<int>((f + 1) * per_shard, wanted); ++k) {
+      const int s = slots[static_cast<size_t>(k)];
+      const auto it = done.find(s);
+      if (it != done.end() && it->second.accepted) sources.push_back({dir.pending_file(s), "demo_" + std::to_string(s)});
+    }
+    assemble_shard(dir.shard_file(f), sources, env_args);
+    shard_written[static_cast<size_t>(f)] = true;
+    for (const EpisodeSource& e : sources) fs::remove(e.file, ec);
+  };
+  for (int f = 0; f < shard_files; ++f)  // a kill between a shard's last slot and its writing
+    if (!shard_written[static_cast<size_t>(f)] && shard_ready(f)) write_shard(f);
+
+  // Work: the slots not done, in order; workers take the next one whose mode is not stopped.
+  std::mutex mutex;
+  std::condition_variable ready, room;
+  std::deque<Finished> queue;
+  size_t next = 0;
+  std::vector<int> todo;
+  for (const int s : slots)
+    if (!done.count(s)) todo.push_back(s);
+  bool writer_failed = false;
+  std::exception_ptr error;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  const size_t depth = static_cast<size_t>(o.workers) + 1;
+  const bool previews = o.previews;
+  const double fps = im.episode.frame_hz;
+  auto stop_requested = [&] { return o.stop != nullptr && o.stop->load(); };
+
+  auto worker = [&](Impl::PluginSet* set) {
+    EpisodeRunner runner(im.factory, im.episode);
+    for (;;) {
+      int slot = -1;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        while (next < todo.size() && stopped[static_cast<size_t>(mode_of[static_cast<size_t>(todo[next])])]) ++next;
+        if (next >= todo.size() || writer_failed || error || stop_requested()) return;
+        slot = todo[next++];
+      }
+      const int mi = mode_of[static_cast<size_t>(slot)];
+      Impl::Mode& mode = set->modes[static_cast<size_t>(mi)];
+      EpisodePlugins plugins{set->physics.get(), set->renderer.get(), set->grasp.get(), set->planner.get(),
+                             mode.mode.get(), mode.curve.get()};
+      Finished fin;
+      fin.record.slot = slot;
+      fin.record.mode = mode.name;
+      bool abandoned = false;
+      for (int r = 0; r < o.max_attempts; ++r) {
+        if (r > 0 && stop_requested()) {
+          abandoned = true;  // the slot is redone from its first seed on resume
+          break;
+        }
+        const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(slot) * kSeedStride + static_cast<std::uint64_t>(r);
+        EpisodeResult ep = runner.run(seed, mode.name, plugins);
+        ep.record.source = im.source;
+        ++fin.record.attempts;
+        fin.record.seed = seed;
+        add_times(fin.record.times, ep.times);
+        if (ep.accepted) {
+          fin.record.accepted = true;
+          fin.record.frames = static_cast<long>(ep.record.frames.size());
+          if (previews) write_previews(out / "previews", slot, ep, fps);
+          fin.episode = std::move(ep);
+          break;
+        }
+        ++fin.record.rejections[ep.reject_reason];
+      }
+      if (abandoned) continue;
+      std::unique_lock<std::mutex> lock(mutex);
+      room.wait(lock, [&] { return queue.size() < depth || writer_failed; });
+      if (writer_failed) return;
+      queue.push_back(std::move(fin));
+      ready.notify_one();
+    }
+  };
+  auto guarded = [&](Impl::PluginSet* set) {
+    try {
+      worker(set);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!error) error = std::current_exception();
+      ready.notify_all();
+    }
+  };
+
+  // The writer: commits each finished slot (pending file, then journal line), writes shards as
+  // they fill, reports progress.
+  int running = o.workers;
+  double writing = 0;
+  std::thread writer([&] {
+    try {
+      for (;;) {
+        Finished fin;
+        {
+          std::unique_lock<std::mutex> lock(mutex);
+          ready.wait(lock, [&] { return !queue.empty() || running == 0; });
+          if (queue.empty()) break;
+          fin = std::move(queue.front());
+          queue.pop_front();
+          room.notify_all();
+        }
+        const auto w0 = std::chrono::steady_clock::now();
+        std::string line;
+        const SlotRecord& r = fin.record;
+        if (r.accepted) {
+          const std::string file = dir.pending_file(r.slot);
+          {
+            Hdf5ShardWriter w(file + ".tmp", env_args);
+            w.write(r.slot, fin.episode, digest);
+          }
+          sync_file(file + ".tmp");
+          fs::rename(file + ".tmp", file, ec);
+          if (ec) throw RunError("cannot write '" + file + "': " + ec.message());
+          line = "slot " + std::to_string(r.slot) + " seed " + std::to_string(r.seed) + " " + r.mode + ": accepted, " +
+                 std::to_string(r.frames) + " frames, \"" + fin.episode.record.instruction + "\"";
+        } else {
+          line = "slot " + std::to_string(r.slot) + " " + r.mode + ": given up after " + std::to_string(r.attempts) + " attempts";
+        }
+        dir.append(r);
+        {
+          std::lock_guard<std::mutex> lock(mutex);
+          account(r);
+          done[r.slot] = r;
+        }
+        const int f = position.at(r.slot) / per_shard;
+        if (shard_ready(f)) write_shard(f);
+        writing += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+        stats.wall_seconds = elapsed();
+        if (progress)
+          progress({stats.accepted, wanted, stats.attempts, stats.attempts - stats.accepted, stats.wall_seconds, line});
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!error) error = std::current_exception();
+      writer_failed = true;
+      room.notify_all();
+    }
+  });
+
+  if (o.workers > 1 && !std::getenv("LP_NUM_THREADS")) {
+    // llvmpipe (Mesa's CPU rasteriser) starts a thread per core for every context; with a worker
+    // per core those threads only contend. Read when the first context of a worker is made.
+    ::setenv("LP_NUM_THREADS", "1", 0);
+  }
+  std::vector<std::thread> threads;
+  for (int w = 1; w < o.workers; ++w)
+    threads.emplace_back([&] {
+      std::unique_ptr<Impl::PluginSet> set;
+      try {
+        set = im.make_set();  // made, used and destroyed in this thread (GL contexts are per thread)
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!error) error = std::current_exception();
+      }
+      if (set) guarded(set.get());
+      set.reset();
+      std::lock_guard<std::mutex> lock(mutex);
+      --running;
+      ready.notify_all();
+    });
+  guarded(im.first.get());
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    --running;
+    ready.notify_all();
+  }
+  for (auto& t : threads) t.join();
+  writer.join();
+  stats.writing_seconds = writing;
+  stats.wall_seconds = elapsed();
+  if (error) {
+    settings.status = "incomplete";
+    dir.write_settings(settings);
+    std::rethrow_exception(error);
+  }
+
+  const bool all_done = done.size() == slots.size();
+  bool any_stopped = false;
+  for (bool b : stopped) any_stopped = any_stopped || b;
+  stats.interrupted = !all_done && !any_stopped;
+  if (!stats.interrupted) {
+    // Every slot that will ever be done is done: write the shards still open (a stopped mode
+    // leaves gaps in them).
+    for (int f = 0; f < shard_files; ++f)
+      if (!shard_written[static_cast<size_t>(f)]) write_shard(f);
+    fs::remove(out / "pending", ec);
+  }
+  settings.status = all_done ? "complete" : stats.interrupted ? "interrupted" : "incomplete";
+  dir.write_settings(settings);
+  write_file_atomic((out / "stats.json").string(), stats_json(stats));
+  write_file_atomic((out / "stats.md").string(), stats_markdown(stats));
+  if (any_stopped) {
     std::string text;
-    for (const auto& m : stop_messages) text += (text.empty() ? "" : "; ") + m;
+    for (const auto& [name, m] : stats.modes)
+      if (!m.stopped.empty()) text += (text.empty() ? "" : "; ") + ("mode '" + name + "' " + m.stopped);
     throw RunError("the dataset is incomplete (" + std::to_string(stats.accepted) + " of " + std::to_string(wanted) +
                    " episodes written, every one readable): " + text);
   }

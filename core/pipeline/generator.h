@@ -1,8 +1,13 @@
-// Generator: the `generate` job. Creates the configured plugins once, runs episodes until the
-// requested number is accepted (mixing modes by weight, retrying rejected attempts with new
-// seeds), and writes HDF5 shards, previews and statistics.
+// Generator: the `generate` job. The dataset is a list of episode slots fixed before anything
+// runs: slot s has a mode (modes interleaved by their targets) and tries seeds
+// seed + s * 1000 + r for r = 0, 1, ... until one is accepted. A slot's episode thus depends on
+// nothing but s, so the dataset is the same whatever the number of workers, however the slots are
+// split into shards (`--shard K/N` takes the slots with s % N == K), and after any number of
+// kills and resumes. Each worker owns its plugin instances; one writer thread commits finished
+// slots (see run_directory.h) and joins them into HDF5 shards in slot order.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -11,6 +16,7 @@
 
 #include "core/config/pipeline_config.h"
 #include "core/pipeline/episode_runner.h"
+#include "core/pipeline/run_directory.h"
 #include "core/plugin_loader/plugin_registry.h"
 
 namespace densereward {
@@ -22,7 +28,12 @@ struct GenerateOptions {
   std::string out_dir = "out";
   int episodes_per_shard = 50;
   bool previews = true;
-  int max_attempts = 0;  // per mode; 0: 5 x its target + 20
+  int max_attempts = 20;    // per episode slot; a slot that reaches it stops its mode
+  int workers = 1;          // episodes run at once, each worker with its own plugin instances
+  int shard_index = 0, shard_count = 1;  // this run makes the slots s with s % count == index
+  bool resume = false;      // continue the run in out_dir (its settings and config must match)
+  bool overwrite = false;   // replace a run or dataset already in out_dir
+  const std::atomic<bool>* stop = nullptr;  // set (e.g. by SIGINT): finish the episodes in flight, then end
 };
 
 struct ModeStats {
@@ -34,6 +45,8 @@ struct ModeStats {
 
 struct GenerationStats {
   std::string source;
+  bool interrupted = false;  // ended by `stop` before every slot was done
+  int resumed_slots = 0;     // slots found done in the directory when the run started
   int accepted = 0, attempts = 0;
   long frames = 0;
   double wall_seconds = 0;
@@ -63,6 +76,9 @@ class Generator {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// Adds a finished slot to the statistics; a slot given up marks its mode stopped.
+void add_slot(GenerationStats& stats, const SlotRecord& record);
 
 // stats.json and stats.md text.
 std::string stats_json(const GenerationStats& s);

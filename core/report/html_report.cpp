@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/common/errors.h"
+#include "core/common/files.h"
 #include "core/dataset/hdf5_reader.h"
 #include "core/report/report_assets.h"
 #include "densereward/episode.h"
@@ -60,28 +61,6 @@ std::string safe_name(const std::string& s) {
   std::string out;
   for (char c : s) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') ? c : '_';
   return out.empty() ? "scorer" : out;
-}
-
-void write_file(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out) throw RunError("cannot write '" + path.string() + "' (is the disk full?)");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw RunError("cannot write '" + path.string() + "': " + ec.message());
-}
-
-// A hard link when source and report share a file system (instant, no space), a copy otherwise.
-void link_or_copy(const fs::path& from, const fs::path& to) {
-  std::error_code ec;
-  fs::remove(to, ec);
-  fs::create_hard_link(from, to, ec);
-  if (!ec) return;
-  fs::copy_file(from, to, fs::copy_options::overwrite_existing, ec);
-  if (ec) throw RunError("cannot copy '" + from.string() + "' to '" + to.string() + "': " + ec.message());
 }
 
 json read_json(const fs::path& path, const std::string& what) {
@@ -472,12 +451,12 @@ ReportSummary write_report(const ReportOptions& o, const std::function<void(int,
     for (const Event& ev : e.events) curve.events.push_back({ev.type, ev.frame});
     curve.fps = fps;
     curve.title = demo + " (" + e.failure_mode + ")";
-    write_file(out / "curves" / (demo + ".svg"), curve_svg(curve));
+    write_file_atomic((out / "curves" / (demo + ".svg")).string(), curve_svg(curve));
     ++summary.curves;
     const fs::path video = dataset / "previews" / (demo + ".mp4");
     const bool has_video = fs::exists(video);
     if (has_video) {
-      link_or_copy(video, out / "videos" / (demo + ".mp4"));
+      link_or_copy(video.string(), (out / "videos" / (demo + ".mp4")).string());
       ++summary.videos;
     }
     json rec;
@@ -512,7 +491,7 @@ ReportSummary write_report(const ReportOptions& o, const std::function<void(int,
       if (it == ev.predicted.end()) continue;  // not in that evaluation's split
       CurveData c = curve;
       c.title = demo + " (" + e.failure_mode + "), " + ev.folder;
-      write_file(out / "curves" / ev.folder / (demo + ".svg"), curve_svg(c, &it->second, ev.folder));
+      write_file_atomic((out / "curves" / ev.folder / (demo + ".svg")).string(), curve_svg(c, &it->second, ev.folder));
       ++summary.curves;
       const auto [mae, r] = ev.scores.at(e.index);
       scores[ev.folder] = {std::isfinite(mae) ? json(mae) : json(), std::isfinite(r) ? json(r) : json()};
@@ -539,10 +518,10 @@ ReportSummary write_report(const ReportOptions& o, const std::function<void(int,
                  {"episodes", std::move(episodes)},
                  {"scorers", std::move(scorers)}};
   // A script, not a .json file: browsers refuse fetch() from file:// pages but run <script src>.
-  write_file(out / "data" / "report.js", "window.DR_REPORT = " + report.dump() + ";\n");
-  write_file(out / "report.css", report_assets::kCss);
-  write_file(out / "report.js", report_assets::kJs);
-  write_file(out / "index.html", index_html(overview, evaluation, title));
+  write_file_atomic((out / "data" / "report.js").string(), "window.DR_REPORT = " + report.dump() + ";\n");
+  write_file_atomic((out / "report.css").string(), report_assets::kCss);
+  write_file_atomic((out / "report.js").string(), report_assets::kJs);
+  write_file_atomic((out / "index.html").string(), index_html(overview, evaluation, title));
   summary.episodes = total;
   summary.scorers = static_cast<int>(evals.size());
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -63,7 +63,7 @@ set +e
   --set 'modes=[{plugin: success}, {plugin: miss, offset_min: 0.0, offset_max: 0.0}]' > "$work/stuck.txt" 2>&1; rc=$?
 set -e
 [ "$rc" = 1 ] || { cat "$work/stuck.txt"; echo "expected exit 1, got $rc"; exit 1; }
-grep -q "mode 'miss' stopped after 2 attempts with 0 of 1 accepted; most common rejection: 'gripper closed on the object'" "$work/stuck.txt" \
+grep -q "mode 'miss' stopped: episode slot 1 was rejected 2 times; most common rejection: 'gripper closed on the object'" "$work/stuck.txt" \
   || { cat "$work/stuck.txt"; exit 1; }
 grep -q "| mujoco | success | 1 |" "$work/stuck/stats.md" || { cat "$work/stuck/stats.md"; exit 1; }
 echo "generate_and_read: ok"

@@ -76,8 +76,9 @@ coll = [e for e in report["episodes"] if e["mode"] == "collision"][0]
 assert coll["fault"] and coll["fault"]["type"] == "collision", coll
 svg = open(os.path.join(rep, "curves", f"demo_{coll['i']}.svg")).read()
 assert "collision (fault)" in svg and f"collision at frame {coll['fault']['frame']}" in svg
-for phase in ("reach", "grasp"):
-    assert f">{phase}</text>" in svg, f"phase {phase} is not named in the collision curve"
+for phase, start in coll["phases"]:
+    assert f"<title>phase {phase}, frames {start}-" in svg, f"phase {phase} has no named band in the collision curve"
+assert ">reach</text>" in svg, "the first phase's band is not labelled"
 
 # ---- the browser ----
 opts = webdriver.ChromeOptions()

@@ -1,0 +1,20 @@
+// Small file helpers the core shares: whole-file writes that readers never see half done, and
+// links that fall back to copies.
+#pragma once
+
+#include <string>
+
+namespace densereward {
+
+// Writes `text` to `path` through `path`.tmp and a rename; with `durable`, fsyncs before the
+// rename so the file survives a power cut too. Throws RunError naming the file.
+void write_file_atomic(const std::string& path, const std::string& text, bool durable = false);
+
+// Flushes a file's data to disk (fsync). Throws RunError naming the file.
+void sync_file(const std::string& path);
+
+// A hard link when both paths share a file system (instant, no space), a copy otherwise; an
+// existing `to` is replaced. Throws RunError naming both.
+void link_or_copy(const std::string& from, const std::string& to);
+
+}  // namespace densereward
