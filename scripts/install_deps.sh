@@ -13,9 +13,10 @@ packages=(
   libfcl-dev libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
-# With --test: what only the test suite needs (the HTML report is checked in headless Chromium).
+# With --test: what only the test suite needs (the HTML report is checked in headless Chromium;
+# sharded runs are started with mpirun).
 if [ "${1:-}" = "--test" ]; then
-  packages+=(chromium chromium-driver python3-selenium python3-pil)
+  packages+=(chromium chromium-driver python3-selenium python3-pil openmpi-bin)
 fi
 
 missing=()

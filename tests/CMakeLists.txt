@@ -84,3 +84,10 @@ add_test(NAME report_in_chromium
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/report_test.py $<TARGET_FILE:densereward>
     ${PROJECT_SOURCE_DIR}/configs/all_modes.yaml ${CMAKE_BINARY_DIR}/tests/report)
 set_tests_properties(report_in_chromium PROPERTIES LABELS report TIMEOUT 600)
+
+# Workers, shards (by hand, mpirun, a Slurm array), merge, and resume after SIGKILL and SIGINT
+# all give the dataset of one plain run.
+add_test(NAME scale_workers_shards_resume
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/scale_test.sh $<TARGET_FILE:densereward>
+    ${PROJECT_SOURCE_DIR}/configs/all_modes.yaml ${CMAKE_BINARY_DIR}/tests/scale)
+set_tests_properties(scale_workers_shards_resume PROPERTIES LABELS scale TIMEOUT 900)
