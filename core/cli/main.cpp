@@ -161,6 +161,8 @@ int main(int argc, char** argv) {
   generate->add_option("--resume", resume_dir, "continue the run in DIR (killed or interrupted) where it stopped")
       ->type_name("DIR");
   generate->add_flag("--overwrite", gen.overwrite, "replace a run or dataset already in the output directory");
+  generate->add_option("--modes", gen.modes, "only these of the config's modes (comma-separated)")
+      ->delimiter(',')->type_name("MODE,...");
   add_override_option(*generate, g);
   generate->callback([&] {
     gen.previews = !no_previews;

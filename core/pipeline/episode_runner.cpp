@@ -216,6 +216,7 @@ class Episode {
     for (int i = 0; i < o_.grasp_views; ++i) {
       const int cam = first_view + i;
       Image scratch;
+      out_.times.renders += 2;
       if (!p_.renderer->render(poses_links_, poses_bodies_, cam, rgb[i], &depth[i]) ||
           !p_.renderer->render(poses_links_, bodies_hidden, cam, scratch, &hidden[i]))
         throw Reject{"renderer failed on a grasp view"};
@@ -437,6 +438,7 @@ class Episode {
 
   void step() {
     const auto t0 = Clock::now();
+    out_.times.steps += f_.steps_per_control();
     if (Status st = p_.physics->step(f_.steps_per_control()); !st) throw Reject{"physics unstable: " + st.message()};
     out_.times.physics += seconds_since(t0);
     if (now() > o_.max_duration) throw Reject{"episode too long"};
@@ -613,6 +615,7 @@ class Episode {
       out_.images[c].reserve(frame_links_.size());
       for (size_t t = 0; t < frame_links_.size(); ++t) {
         Image img;
+        ++out_.times.renders;
         if (Status s = p_.renderer->render(frame_links_[t], frame_bodies_[t], static_cast<int>(c), img, nullptr); !s)
           throw Reject{"renderer: " + s.message()};
         out_.images[c].push_back(std::move(img));

@@ -55,6 +55,8 @@ struct StageTimes {
   double scene = 0, grasp = 0, ik = 0, planning = 0, physics = 0, rendering = 0, labelling = 0;
   int plans = 0;
   std::vector<double> plan_seconds;  // one per planning request
+  long steps = 0;    // physics steps (of the engine's timestep)
+  long renders = 0;  // camera images rendered (dataset frames and grasp views)
 };
 
 struct EpisodeResult {

@@ -1,5 +1,8 @@
 #include "core/pipeline/generator.h"
 
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
@@ -127,7 +130,17 @@ struct Generator::Impl {
 
   // Accepted episodes wanted per mode: `per_mode` each, or `total` split by weight (largest
   // remainders, ties to the earlier mode).
-  std::vector<int> targets(int total, int per_mode) const {
+  std::vector<int> targets(int total, int per_mode, const std::vector<std::string>& only) const {
+    std::vector<double> weights = this->weights;
+    for (const std::string& m : only)
+      if (std::find(mode_names.begin(), mode_names.end(), m) == mode_names.end()) {
+        std::string names;
+        for (const auto& n : mode_names) names += (names.empty() ? "" : ", ") + n;
+        throw ConfigError("--modes: '" + m + "' is not a mode of " + config.source() + " (its modes: " + names + ")");
+      }
+    if (!only.empty())
+      for (size_t i = 0; i < weights.size(); ++i)
+        if (std::find(only.begin(), only.end(), mode_names[i]) == only.end()) weights[i] = 0;
     std::vector<int> out(weights.size(), 0);
     if (per_mode > 0) {
       for (size_t i = 0; i < weights.size(); ++i) out[i] = weights[i] > 0 ? per_mode : 0;
@@ -182,6 +195,16 @@ void add_times(StageTimes& a, const StageTimes& b) {
   a.scene += b.scene; a.grasp += b.grasp; a.ik += b.ik; a.planning += b.planning;
   a.physics += b.physics; a.rendering += b.rendering; a.labelling += b.labelling; a.plans += b.plans;
   a.plan_seconds.insert(a.plan_seconds.end(), b.plan_seconds.begin(), b.plan_seconds.end());
+  a.steps += b.steps;
+  a.renders += b.renders;
+}
+
+// The process's resident memory now, from /proc/self/statm.
+double resident_mb() {
+  std::ifstream in("/proc/self/statm");
+  long size = 0, resident = 0;
+  in >> size >> resident;
+  return static_cast<double>(resident) * static_cast<double>(::sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
 }
 
 // Previews are written under temporary names and renamed, like every other output.
@@ -234,7 +257,7 @@ GenerationStats Generator::run(const GenerateOptions& o, const std::function<voi
   if (o.workers < 1) throw ConfigError("--workers must be at least 1");
 
   // The slots: the whole run's, then this shard's.
-  const std::vector<int> target_all = im.targets(o.episodes, o.episodes_per_mode);
+  const std::vector<int> target_all = im.targets(o.episodes, o.episodes_per_mode, o.modes);
   const std::vector<int> mode_of = Impl::slot_modes(target_all);
   std::vector<int> slots;  // this shard's, in order; position in it = position in the shard files
   for (int s = 0; s < static_cast<int>(mode_of.size()); ++s)
@@ -252,6 +275,7 @@ GenerationStats Generator::run(const GenerateOptions& o, const std::function<voi
   settings.shard_index = o.shard_index;
   settings.shard_count = o.shard_count;
   settings.slots = static_cast<int>(mode_of.size());
+  for (const std::string& m : o.modes) settings.modes += (settings.modes.empty() ? "" : ",") + m;
 
   RunDirectory dir(o.out_dir);
   const fs::path out(o.out_dir);
@@ -456,6 +480,8 @@ GenerationStats Generator::run(const GenerateOptions& o, const std::function<voi
         const int f = position.at(r.slot) / per_shard;
         if (shard_ready(f)) write_shard(f);
         writing += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+        stats.rss_last_mb = resident_mb();
+        if (stats.rss_first_mb == 0) stats.rss_first_mb = stats.rss_last_mb;
         stats.wall_seconds = elapsed();
         if (progress)
           progress({stats.accepted, wanted, stats.attempts, stats.attempts - stats.accepted, stats.wall_seconds, line});
@@ -499,6 +525,9 @@ GenerationStats Generator::run(const GenerateOptions& o, const std::function<voi
   writer.join();
   stats.writing_seconds = writing;
   stats.wall_seconds = elapsed();
+  rusage usage{};
+  if (::getrusage(RUSAGE_SELF, &usage) == 0)
+    stats.rss_peak_mb = std::max(stats.rss_last_mb, static_cast<double>(usage.ru_maxrss) / 1024.0);
   if (error) {
     settings.status = "incomplete";
     dir.write_settings(settings);
@@ -560,7 +589,9 @@ std::string stats_json(const GenerationStats& s) {
   os << "},\n  \"seconds\": {\"scene\": " << t.scene << ", \"grasp\": " << t.grasp << ", \"ik\": " << t.ik
      << ", \"planning\": " << t.planning << ", \"physics\": " << t.physics << ", \"rendering\": " << t.rendering
      << ", \"labelling\": " << t.labelling << ", \"writing\": " << s.writing_seconds << "},\n  \"plans\": " << t.plans
-     << ",\n  \"median_plan_ms\": " << 1000 * median(t.plan_seconds) << "\n}\n";
+     << ",\n  \"median_plan_ms\": " << 1000 * median(t.plan_seconds) << ",\n  \"steps\": " << t.steps
+     << ",\n  \"renders\": " << t.renders << ",\n  \"memory_mb\": {\"after_first_episode\": " << s.rss_first_mb
+     << ", \"after_last_episode\": " << s.rss_last_mb << ", \"peak\": " << s.rss_peak_mb << "}\n}\n";
   return os.str();
 }
 
@@ -585,7 +616,11 @@ std::string stats_markdown(const GenerationStats& s) {
      << t.scene << " | " << t.grasp << " | " << t.ik << " | " << t.planning << " | " << t.physics << " | " << t.rendering
      << " | " << t.labelling << " | " << s.writing_seconds << " | " << s.wall_seconds
      << " |\n\nMedian planning time per request: "
-     << 1000 * median(t.plan_seconds) << " ms over " << t.plans << " requests.\n";
+     << 1000 * median(t.plan_seconds) << " ms over " << t.plans << " requests. Stage times are summed over "
+        "workers; " << t.steps << " physics steps, " << t.renders << " images rendered.\n";
+  if (s.rss_peak_mb > 0)
+    os << "\nResident memory: " << s.rss_first_mb << " MB after the first episode, " << s.rss_last_mb
+       << " MB after the last, peak " << s.rss_peak_mb << " MB.\n";
   return os.str();
 }
 

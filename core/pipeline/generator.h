@@ -13,6 +13,7 @@
 #include <map>
 #include <string>
 #include <vector>
+#include <vector>
 
 #include "core/config/pipeline_config.h"
 #include "core/pipeline/episode_runner.h"
@@ -33,6 +34,7 @@ struct GenerateOptions {
   int shard_index = 0, shard_count = 1;  // this run makes the slots s with s % count == index
   bool resume = false;      // continue the run in out_dir (its settings and config must match)
   bool overwrite = false;   // replace a run or dataset already in out_dir
+  std::vector<std::string> modes;  // only these of the config's modes (empty: all)
   const std::atomic<bool>* stop = nullptr;  // set (e.g. by SIGINT): finish the episodes in flight, then end
 };
 
@@ -54,6 +56,9 @@ struct GenerationStats {
   std::map<std::string, ModeStats> modes;  // by mode name
   std::map<std::string, int> rejections;   // by reason, all modes
   StageTimes times;                        // summed over attempts
+  // Resident memory of the process (MB): after the first committed episode, after the last, and
+  // its peak; a steady last/first ratio over a long run means nothing accumulates per episode.
+  double rss_first_mb = 0, rss_last_mb = 0, rss_peak_mb = 0;
 };
 
 struct Progress {

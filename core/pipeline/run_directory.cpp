@@ -24,7 +24,8 @@ namespace {
 json times_json(const StageTimes& t) {
   return {{"scene", t.scene},         {"grasp", t.grasp},         {"ik", t.ik},
           {"planning", t.planning},   {"physics", t.physics},     {"rendering", t.rendering},
-          {"labelling", t.labelling}, {"plans", t.plans},         {"plan_seconds", t.plan_seconds}};
+          {"labelling", t.labelling}, {"plans", t.plans},         {"plan_seconds", t.plan_seconds},
+          {"steps", t.steps},         {"renders", t.renders}};
 }
 
 StageTimes times_from(const json& j) {
@@ -38,6 +39,8 @@ StageTimes times_from(const json& j) {
   t.labelling = j.value("labelling", 0.0);
   t.plans = j.value("plans", 0);
   t.plan_seconds = j.value("plan_seconds", std::vector<double>{});
+  t.steps = j.value("steps", 0L);
+  t.renders = j.value("renders", 0L);
   return t;
 }
 
@@ -197,6 +200,7 @@ std::vector<std::string> settings_differences(const RunSettings& a, const RunSet
   cmp("--episodes-per-shard", a.episodes_per_shard, b.episodes_per_shard);
   cmp("--no-previews", !a.previews, !b.previews);
   cmp("--max-attempts", a.max_attempts, b.max_attempts);
+  cmp("--modes", a.modes.empty() ? std::string("(all)") : a.modes, b.modes.empty() ? std::string("(all)") : b.modes);
   cmp("--shard", std::to_string(a.shard_index) + "/" + std::to_string(a.shard_count),
       std::to_string(b.shard_index) + "/" + std::to_string(b.shard_count));
   return out;
@@ -207,7 +211,7 @@ std::string settings_json(const RunSettings& s) {
                   {"episodes_per_mode", s.episodes_per_mode}, {"seed", s.seed},
                   {"episodes_per_shard", s.episodes_per_shard}, {"previews", s.previews},
                   {"max_attempts", s.max_attempts}, {"shard", {s.shard_index, s.shard_count}},
-                  {"slots", s.slots}, {"status", s.status}};
+                  {"modes", s.modes}, {"slots", s.slots}, {"status", s.status}};
   return j.dump(2) + "\n";
 }
 
@@ -226,6 +230,7 @@ RunSettings settings_from_json(const std::string& text, const std::string& where
     s.shard_index = j.at("shard").at(0).get<int>();
     s.shard_count = j.at("shard").at(1).get<int>();
     s.slots = j.at("slots").get<int>();
+    s.modes = j.value("modes", std::string());
     s.status = j.value("status", std::string("running"));
     return s;
   } catch (const json::exception& e) {

@@ -30,6 +30,7 @@ struct RunSettings {
   bool previews = true;
   int max_attempts = 20;
   int shard_index = 0, shard_count = 1;
+  std::string modes;  // --modes, comma-separated ("" = all)
   int slots = 0;  // episode slots of the whole (unsharded) run
   std::string status = "running";  // running | complete | incomplete | interrupted
 };
