@@ -66,7 +66,8 @@ add_executable(densereward
   cli/eval_commands.cpp
   cli/serve_command.cpp
   cli/mpc_command.cpp
-  cli/report_command.cpp)
+  cli/report_command.cpp
+  cli/bench_command.cpp)
 target_link_libraries(densereward PRIVATE densereward_core CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs
   opencv_videoio)
 target_compile_definitions(densereward PRIVATE DENSEREWARD_VERSION="${PROJECT_VERSION}"

@@ -30,6 +30,15 @@ int generate(const GlobalOptions& g, const std::string& file, GenerateOptions op
 // The shard a launcher gave this process: "K/N", or "mpi"/"slurm" read from the environment.
 std::pair<int, int> parse_shard(const std::string& spec);
 int inspect(const GlobalOptions& g, const std::string& dir);
+struct BenchOptions {
+  int episodes_per_mode = 2;
+  std::vector<int> workers{1, 2};
+  int steps = 5000;   // physics steps timed alone
+  int renders = 200;  // images timed alone
+  bool previews = false;
+  std::string out_dir = "out/bench";
+};
+int bench(const GlobalOptions& g, const std::string& file, const BenchOptions& o);
 int merge(const GlobalOptions& g, const std::vector<std::string>& shards, const std::string& out, bool overwrite);
 
 struct EvalCommandOptions {

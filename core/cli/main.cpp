@@ -168,6 +168,23 @@ int main(int argc, char** argv) {
     gen.previews = !no_previews;
     code = cli::generate(g, file, gen, shard, resume_dir);
   });
+  cli::BenchOptions bench_options;
+  CLI::App* bench = app.add_subcommand(
+      "bench", "measure engine, renderer, the pipeline per mode and generate with 1..N workers, side by side");
+  bench->add_option("CONFIG", file, "pipeline YAML")->required();
+  bench->add_option("--episodes-per-mode", bench_options.episodes_per_mode, "accepted episodes per mode and run")
+      ->capture_default_str()->check(CLI::Range(1, 100000));
+  bench->add_option("--workers", bench_options.workers, "worker counts to compare (comma-separated)")
+      ->delimiter(',')->capture_default_str()->check(CLI::Range(1, 1024));
+  bench->add_option("--steps", bench_options.steps, "physics steps timed alone")->capture_default_str()
+      ->check(CLI::Range(1, 100000000));
+  bench->add_option("--renders", bench_options.renders, "images rendered alone")->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  bench->add_flag("--previews", bench_options.previews, "write MP4 and PNG previews in the pipeline runs");
+  bench->add_option("--out", bench_options.out_dir, "output directory (bench.md, bench.json)")->capture_default_str();
+  add_override_option(*bench, g);
+  bench->callback([&] { code = cli::bench(g, file, bench_options); });
+
   std::vector<std::string> merge_inputs;
   std::string merge_out;
   bool merge_overwrite = false;

@@ -2,6 +2,9 @@
 // metric depth that back-projects onto the table, cameras that ride on their link.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <thread>
+
 #include "world_fixture.h"
 
 namespace densereward {
@@ -126,6 +129,63 @@ TEST(Renderer, RefusesACameraOnAnUnknownLink) {
   const Status s = renderer->build(pl.world(1), {cam});
   ASSERT_FALSE(s.is_ok());
   EXPECT_NE(s.message().find("mounted on 'no_such_link'"), std::string::npos) << s.message();
+}
+
+long resident_kb() {
+  std::ifstream in("/proc/self/status");
+  std::string key;
+  long value = 0;
+  while (in >> key) {
+    if (key == "VmRSS:") {
+      in >> value;
+      return value;
+    }
+    in.ignore(1 << 20, '\n');
+  }
+  return 0;
+}
+
+// The generator rebuilds the renderer for every episode; each build must free the last one's
+// model, scene and GL objects (they once stayed, about 17 MB an episode).
+TEST(Renderer, RebuildingForEveryEpisodeKeepsMemoryFlat) {
+  Rendered r = make(15);
+  Image img;
+  auto rebuild = [&](int times) {
+    for (int i = 0; i < times; ++i) {
+      ASSERT_TRUE(r.renderer->build(r.world, pipeline().factory.cameras()).is_ok());
+      ASSERT_TRUE(r.renderer->render(r.links, r.bodies, 0, img, nullptr).is_ok());
+    }
+  };
+  rebuild(5);
+  const long before = resident_kb();
+  rebuild(40);
+  const long grown_mb = (resident_kb() - before) / 1024;
+  EXPECT_LT(grown_mb, 40) << "40 rebuilds grew resident memory by " << grown_mb << " MB";
+}
+
+// Workers each own a renderer in their own thread: both draw the bytes one renderer draws.
+TEST(Renderer, RenderersInTwoThreadsDrawTheSameImages) {
+  Rendered ref = make(16);
+  Image expected;
+  ASSERT_TRUE(ref.renderer->render(ref.links, ref.bodies, 0, expected, nullptr).is_ok());
+  std::vector<Image> got(2);
+  std::vector<std::string> errors(2);
+  std::vector<PluginPtr<Renderer>> renderers;
+  for (int k = 0; k < 2; ++k) renderers.push_back(pipeline().renderer());
+  std::vector<std::thread> threads;
+  for (int k = 0; k < 2; ++k)
+    threads.emplace_back([&, k] {
+      for (int i = 0; i < 3; ++i) {
+        Status s = renderers[static_cast<size_t>(k)]->build(ref.world, pipeline().factory.cameras());
+        if (s) s = renderers[static_cast<size_t>(k)]->render(ref.links, ref.bodies, 0, got[static_cast<size_t>(k)], nullptr);
+        if (!s) errors[static_cast<size_t>(k)] = s.message();
+      }
+    });
+  for (auto& t : threads) t.join();
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_EQ(errors[static_cast<size_t>(k)], "") << k;
+    EXPECT_EQ(got[static_cast<size_t>(k)].pixels, expected.pixels) << "thread " << k;
+  }
 }
 
 }  // namespace

@@ -43,7 +43,8 @@ class EglContext {
     if (display_ != EGL_NO_DISPLAY) {
       eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
       if (context_ != EGL_NO_CONTEXT) eglDestroyContext(display_, context_);
-      eglTerminate(display_);
+      // No eglTerminate: the surfaceless display is one per process, shared by every renderer
+      // (one per worker); terminating it would pull the contexts from under the others.
     }
   }
 
@@ -121,15 +122,7 @@ class MujocoRenderer final : public Renderer {
     if (background_.size() != 3) throw std::invalid_argument("background needs 3 values (RGB)");
     mjcf::install_error_handlers();
   }
-  ~MujocoRenderer() override {
-    if (context_ready_) {
-      egl_.make_current();
-      mjr_freeContext(&con_);
-      mjv_freeScene(&scn_);
-    }
-    if (d_) mj_deleteData(d_);
-    if (m_) mj_deleteModel(m_);
-  }
+  ~MujocoRenderer() override { release(); }
 
   Status build(const WorldSpec& world, const std::vector<CameraSpec>& cameras) override {
     try {
@@ -256,8 +249,24 @@ class MujocoRenderer final : public Renderer {
            mjcf::vec_text(right) + " " + mjcf::vec_text(up) + "\" fovy=\"" + num(c.fovy_deg) + "\"/>";
   }
 
+  // Frees the previous episode's model, data, scene and GL objects (the EGL context stays: one
+  // per renderer, made on the first build). Without this every build() kept ~17 MB.
+  void release() {
+    if (context_ready_) {
+      egl_.make_current();
+      mjr_freeContext(&con_);
+      mjv_freeScene(&scn_);
+      context_ready_ = false;
+    }
+    if (d_) mj_deleteData(d_);
+    if (m_) mj_deleteModel(m_);
+    d_ = nullptr;
+    m_ = nullptr;
+  }
+
   Status build_impl(const WorldSpec& world, const std::vector<CameraSpec>& cameras) {
     if (cameras.empty()) return Status::error("mujoco_gl: no cameras configured");
+    release();
     cameras_ = cameras;
     mjcf::MeshAssets assets;
     std::ostringstream bodies;
@@ -332,7 +341,11 @@ class MujocoRenderer final : public Renderer {
       camera_body_mocap_.push_back(
           m_->body_mocapid[mj_name2id(m_, mjOBJ_BODY, ("__camera" + std::to_string(i)).c_str())]);
 
-    if (Status s = egl_.create(); !s) return s;
+    if (!egl_ready_) {
+      if (Status s = egl_.create(); !s) return s;
+      egl_ready_ = true;
+    }
+    egl_.make_current();
     mjv_defaultOption(&opt_);
     mjv_defaultScene(&scn_);
     mjv_makeScene(m_, &scn_, 2000);
@@ -360,6 +373,7 @@ class MujocoRenderer final : public Renderer {
   mjvScene scn_{};
   mjrContext con_{};
   bool context_ready_ = false;
+  bool egl_ready_ = false;
   std::vector<unsigned char> rgb_buffer_;
   std::vector<float> depth_buffer_;
 };

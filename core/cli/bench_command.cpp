@@ -1,0 +1,221 @@
+// `densereward bench`: one run that measures, side by side, the engine's stepping and the
+// renderer alone, the whole pipeline per mode against the physics steps and renders its episodes
+// needed, and `generate` with 1..N workers (scaling and peak memory). Each pipeline figure comes
+// from a child `densereward generate` process, so its peak memory is its own; the engine and
+// renderer figures come from this process, on the scene of seed 1.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "core/cli/commands.h"
+#include "core/common/errors.h"
+#include "core/common/files.h"
+#include "core/config/pipeline_config.h"
+#include "core/scene/world_factory.h"
+
+extern char** environ;
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace densereward::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+struct Child {
+  int code = 0;
+  double wall = 0, peak_mb = 0;
+  json stats;
+};
+
+// Runs `densereward ARGS...` (this executable) with its output in `log`; reads its stats.json.
+Child run_child(const std::vector<std::string>& args, const fs::path& out_dir, const fs::path& log) {
+  std::vector<std::string> argv{"/proc/self/exe"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  std::vector<char*> c;
+  for (auto& a : argv) c.push_back(a.data());
+  c.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  pid_t pid = 0;
+  const auto t0 = Clock::now();
+  const int rc = posix_spawn(&pid, "/proc/self/exe", &actions, nullptr, c.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) throw RunError("cannot start a child densereward process: " + std::string(std::strerror(rc)));
+  int status = 0;
+  rusage usage{};
+  if (::wait4(pid, &status, 0, &usage) < 0) throw RunError("cannot wait for the child densereward process");
+  Child out;
+  out.wall = since(t0);
+  out.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  out.peak_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;
+  if (out.code != 0) throw RunError("benchmark run failed (exit " + std::to_string(out.code) + "); see '" + log.string() + "'");
+  std::ifstream in(out_dir / "stats.json");
+  out.stats = json::parse(in);
+  return out;
+}
+
+std::string fmt(double v, int digits = 2) {
+  std::ostringstream os;
+  os.setf(std::ios::fixed);
+  os.precision(digits);
+  os << v;
+  return os.str();
+}
+
+}  // namespace
+
+int bench(const GlobalOptions& g, const std::string& file, const BenchOptions& o) {
+  // One rasteriser thread per renderer, here and in every child run (unless the caller chose):
+  // llvmpipe would otherwise spread one worker's rendering over every core, and "per worker" and
+  // "alone" would not mean one core.
+  ::setenv("LP_NUM_THREADS", "1", 0);
+  PluginRegistry registry(PluginRegistry::default_search_dirs(g.plugin_paths));
+  std::vector<Override> overrides;
+  for (const auto& s : g.overrides) overrides.push_back(parse_override(s));
+  PipelineConfig cfg = PipelineConfig::load(file, overrides, registry);
+  const fs::path out(o.out_dir);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw RunError("cannot create '" + o.out_dir + "': " + ec.message());
+  json report;
+  report["config"] = file;
+  report["source"] = cfg.require("physics").plugin;
+  report["cpu_cores"] = std::thread::hardware_concurrency();
+  report["lp_num_threads"] = std::getenv("LP_NUM_THREADS");
+
+  // Engine and renderer alone, on the scene of seed 1.
+  WorldFactory factory(cfg);
+  const ConfigBlock& pb = cfg.require("physics");
+  const ConfigBlock& rb = cfg.require("renderer");
+  auto physics = registry.create<PhysicsBackend>(*pb.factory, pb.params);
+  auto renderer = registry.create<Renderer>(*rb.factory, rb.params);
+  SceneInstance scene;
+  const WorldSpec world = factory.make(1, scene);
+  if (Status s = physics->build(world); !s) throw RunError("physics build: " + s.message());
+  physics->set_joint_targets(world.robot.home, VecX::Zero(world.robot.home.size()));
+  physics->set_gripper(factory.kinematics().max_opening(), 10.0);
+  const int per_control = factory.steps_per_control();
+  const int controls = std::max(1, o.steps / per_control);
+  auto t0 = Clock::now();
+  for (int i = 0; i < controls; ++i)
+    if (Status s = physics->step(per_control); !s) throw RunError("physics step: " + s.message());
+  const double step_s = since(t0) / (controls * per_control);
+  std::vector<Pose> links, bodies;
+  physics->poses(links, bodies);
+  if (Status s = renderer->build(world, factory.cameras()); !s) throw RunError("renderer build: " + s.message());
+  Image image;
+  const int cams = static_cast<int>(factory.cameras().size());
+  for (int c = 0; c < cams; ++c) (void)renderer->render(links, bodies, c, image, nullptr);  // warm up
+  t0 = Clock::now();
+  for (int i = 0; i < o.renders; ++i)
+    if (Status s = renderer->render(links, bodies, i % cams, image, nullptr); !s) throw RunError("render: " + s.message());
+  const double render_s = since(t0) / o.renders;
+  report["engine"] = {{"physics_step_us", 1e6 * step_s}, {"steps_per_second", 1.0 / step_s}};
+  report["renderer"] = {{"image_ms", 1e3 * render_s}, {"images_per_second", 1.0 / render_s},
+                        {"width", factory.cameras().front().width}, {"height", factory.cameras().front().height}};
+  std::cerr << "bench: engine " << fmt(1e6 * step_s) << " us/step, renderer " << fmt(1e3 * render_s) << " ms/image\n";
+
+  std::vector<std::string> common{"generate", file, "--overwrite"};
+  if (!o.previews) common.push_back("--no-previews");
+  for (const auto& p : g.plugin_paths) common.insert(common.end(), {"--plugin-path", p});
+  for (const auto& s : g.overrides) common.insert(common.end(), {"--set", s});
+
+  // The pipeline per mode, one worker, against the steps and renders its episodes needed.
+  std::vector<std::string> modes;
+  for (const ConfigBlock& b : cfg.slot_list("modes")) modes.push_back(b.plugin);
+  json per_mode = json::array();
+  for (const std::string& m : modes) {
+    const fs::path dir = out / ("mode_" + m);
+    std::vector<std::string> args = common;
+    args.insert(args.end(), {"--modes", m, "--episodes-per-mode", std::to_string(o.episodes_per_mode), "--workers", "1",
+                             "--out", dir.string()});
+    std::cerr << "bench: pipeline, mode " << m << " ...\n";
+    const Child c = run_child(args, dir, out / ("mode_" + m + ".log"));
+    const json& s = c.stats;
+    const double wall = s.at("wall_seconds").get<double>();
+    const double raw = s.at("steps").get<double>() * step_s + s.at("renders").get<double>() * render_s;
+    per_mode.push_back({{"mode", m},
+                        {"accepted", s.at("episodes")},
+                        {"attempts", s.at("attempts")},
+                        {"wall_seconds", wall},
+                        {"accepted_per_second", s.at("episodes").get<double>() / wall},
+                        {"steps", s.at("steps")},
+                        {"renders", s.at("renders")},
+                        {"steps_and_renders_alone_seconds", raw},
+                        {"wall_over_alone", raw > 0 ? wall / raw : 0.0},
+                        {"peak_mb", c.peak_mb}});
+  }
+  report["modes"] = per_mode;
+
+  // `generate` over every mode with 1..N workers.
+  json scaling = json::array();
+  double base = 0;
+  for (const int w : o.workers) {
+    const fs::path dir = out / ("workers_" + std::to_string(w));
+    std::vector<std::string> args = common;
+    args.insert(args.end(), {"--episodes-per-mode", std::to_string(o.episodes_per_mode), "--workers", std::to_string(w),
+                             "--out", dir.string()});
+    std::cerr << "bench: generate, " << w << " worker(s) ...\n";
+    const Child c = run_child(args, dir, out / ("workers_" + std::to_string(w) + ".log"));
+    const double wall = c.stats.at("wall_seconds").get<double>();
+    const double rate = c.stats.at("episodes").get<double>() / wall;
+    if (base == 0) base = rate;
+    const double raw = c.stats.at("steps").get<double>() * step_s + c.stats.at("renders").get<double>() * render_s;
+    scaling.push_back({{"workers", w},
+                       {"accepted", c.stats.at("episodes")},
+                       {"wall_seconds", wall},
+                       {"accepted_per_second", rate},
+                       {"speedup", rate / base},
+                       {"wall_over_alone", raw > 0 ? wall * w / raw : 0.0},
+                       {"peak_mb", c.peak_mb},
+                       {"peak_mb_per_worker", c.peak_mb / w}});
+  }
+  report["workers"] = scaling;
+
+  std::ostringstream md;
+  md << "# densereward bench: " << file << " (" << report["source"].get<std::string>() << ", "
+     << report["cpu_cores"].get<unsigned>() << " cores, LP_NUM_THREADS=" << report["lp_num_threads"].get<std::string>()
+     << ")\n\n"
+     << "| engine and renderer alone | figure |\n|---|---|\n"
+     << "| physics step, scene of seed 1 | " << fmt(1e6 * step_s) << " us (" << fmt(1.0 / step_s, 0) << " steps/s) |\n"
+     << "| render one " << factory.cameras().front().width << "x" << factory.cameras().front().height << " image | "
+     << fmt(1e3 * render_s) << " ms (" << fmt(1.0 / render_s, 0) << " images/s) |\n\n"
+     << "| mode (1 worker) | accepted | attempts | wall (s) | accepted/s | steps | renders | steps + renders alone (s) | "
+        "wall / alone | peak MB |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const json& r : per_mode)
+    md << "| " << r["mode"].get<std::string>() << " | " << r["accepted"] << " | " << r["attempts"] << " | "
+       << fmt(r["wall_seconds"]) << " | " << fmt(r["accepted_per_second"], 3) << " | " << r["steps"] << " | "
+       << r["renders"] << " | " << fmt(r["steps_and_renders_alone_seconds"]) << " | " << fmt(r["wall_over_alone"]) << "x | "
+       << fmt(r["peak_mb"], 0) << " |\n";
+  md << "\n| generate, all modes | accepted | wall (s) | accepted/s | speedup | wall x workers / alone | peak MB | "
+        "peak MB per worker |\n|---|---|---|---|---|---|---|---|\n";
+  for (const json& r : scaling)
+    md << "| " << r["workers"] << " worker(s) | " << r["accepted"] << " | " << fmt(r["wall_seconds"]) << " | "
+       << fmt(r["accepted_per_second"], 3) << " | " << fmt(r["speedup"]) << "x | " << fmt(r["wall_over_alone"]) << "x | "
+       << fmt(r["peak_mb"], 0) << " | " << fmt(r["peak_mb_per_worker"], 0) << " |\n";
+  md << "\n`wall / alone`: the run's wall time over the time its physics steps and renders take alone (the engine "
+        "and renderer figures above times the counts the run reports). Pipeline runs write HDF5"
+     << (o.previews ? " and previews" : " (no previews)") << ".\n";
+  write_file_atomic((out / "bench.md").string(), md.str());
+  write_file_atomic((out / "bench.json").string(), report.dump(2) + "\n");
+  std::cout << md.str() << "\nwrote bench.md and bench.json to " << o.out_dir << "\n";
+  return 0;
+}
+
+}  // namespace densereward::cli
