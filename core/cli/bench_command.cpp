@@ -4,6 +4,7 @@
 // from a child `densereward generate` process, so its peak memory is its own; the engine and
 // renderer figures come from this process, on the scene of seed 1.
 #include <fcntl.h>
+#include <sched.h>
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -41,8 +42,21 @@ struct Child {
   json stats;
 };
 
-// Runs `densereward ARGS...` (this executable) with its output in `log`; reads its stats.json.
-Child run_child(const std::vector<std::string>& args, const fs::path& out_dir, const fs::path& log) {
+// Runs `densereward ARGS...` (this executable) with its output in `log`, on the first `cores`
+// CPUs (0: wherever the system puts it); reads its stats.json.
+Child run_child(const std::vector<std::string>& args, const fs::path& out_dir, const fs::path& log, int cores) {
+  // The child inherits this process's CPU affinity: narrow it for the spawn, then restore.
+  cpu_set_t saved, pinned;
+  const bool pin = cores > 0 && ::sched_getaffinity(0, sizeof(saved), &saved) == 0 && cores <= CPU_COUNT(&saved);
+  if (pin) {
+    CPU_ZERO(&pinned);
+    for (int cpu = 0, taken = 0; cpu < CPU_SETSIZE && taken < cores; ++cpu)
+      if (CPU_ISSET(cpu, &saved)) {
+        CPU_SET(cpu, &pinned);
+        ++taken;
+      }
+    ::sched_setaffinity(0, sizeof(pinned), &pinned);
+  }
   std::vector<std::string> argv{"/proc/self/exe"};
   argv.insert(argv.end(), args.begin(), args.end());
   std::vector<char*> c;
@@ -56,6 +70,7 @@ Child run_child(const std::vector<std::string>& args, const fs::path& out_dir, c
   const auto t0 = Clock::now();
   const int rc = posix_spawn(&pid, "/proc/self/exe", &actions, nullptr, c.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
+  if (pin) ::sched_setaffinity(0, sizeof(saved), &saved);
   if (rc != 0) throw RunError("cannot start a child densereward process: " + std::string(std::strerror(rc)));
   int status = 0;
   rusage usage{};
@@ -146,7 +161,7 @@ int bench(const GlobalOptions& g, const std::string& file, const BenchOptions& o
     args.insert(args.end(), {"--modes", m, "--episodes-per-mode", std::to_string(o.episodes_per_mode), "--workers", "1",
                              "--out", dir.string()});
     std::cerr << "bench: pipeline, mode " << m << " ...\n";
-    const Child c = run_child(args, dir, out / ("mode_" + m + ".log"));
+    const Child c = run_child(args, dir, out / ("mode_" + m + ".log"), 1);
     const json& s = c.stats;
     const double wall = s.at("wall_seconds").get<double>();
     const double raw = s.at("steps").get<double>() * step_s + s.at("renders").get<double>() * render_s;
@@ -172,7 +187,7 @@ int bench(const GlobalOptions& g, const std::string& file, const BenchOptions& o
     args.insert(args.end(), {"--episodes-per-mode", std::to_string(o.episodes_per_mode), "--workers", std::to_string(w),
                              "--out", dir.string()});
     std::cerr << "bench: generate, " << w << " worker(s) ...\n";
-    const Child c = run_child(args, dir, out / ("workers_" + std::to_string(w) + ".log"));
+    const Child c = run_child(args, dir, out / ("workers_" + std::to_string(w) + ".log"), o.pin ? w : 0);
     const double wall = c.stats.at("wall_seconds").get<double>();
     const double rate = c.stats.at("episodes").get<double>() / wall;
     if (base == 0) base = rate;
@@ -203,7 +218,7 @@ int bench(const GlobalOptions& g, const std::string& file, const BenchOptions& o
        << fmt(r["wall_seconds"]) << " | " << fmt(r["accepted_per_second"], 3) << " | " << r["steps"] << " | "
        << r["renders"] << " | " << fmt(r["steps_and_renders_alone_seconds"]) << " | " << fmt(r["wall_over_alone"]) << "x | "
        << fmt(r["peak_mb"], 0) << " |\n";
-  md << "\n| generate, all modes | accepted | wall (s) | accepted/s | speedup | wall x workers / alone | peak MB | "
+  md << "\n| generate, all modes" << (o.pin ? ", N workers on N cores" : "") << " | accepted | wall (s) | accepted/s | speedup | wall x workers / alone | peak MB | "
         "peak MB per worker |\n|---|---|---|---|---|---|---|---|\n";
   for (const json& r : scaling)
     md << "| " << r["workers"] << " worker(s) | " << r["accepted"] << " | " << fmt(r["wall_seconds"]) << " | "
@@ -211,7 +226,8 @@ int bench(const GlobalOptions& g, const std::string& file, const BenchOptions& o
        << fmt(r["peak_mb"], 0) << " | " << fmt(r["peak_mb_per_worker"], 0) << " |\n";
   md << "\n`wall / alone`: the run's wall time over the time its physics steps and renders take alone (the engine "
         "and renderer figures above times the counts the run reports). Pipeline runs write HDF5"
-     << (o.previews ? " and previews" : " (no previews)") << ".\n";
+     << (o.previews ? " and previews" : " (no previews)") << "; each per-mode run is pinned to one core"
+     << (o.pin ? ", each N-worker run to N cores (its writer thread shares them)" : "") << ".\n";
   write_file_atomic((out / "bench.md").string(), md.str());
   write_file_atomic((out / "bench.json").string(), report.dump(2) + "\n");
   std::cout << md.str() << "\nwrote bench.md and bench.json to " << o.out_dir << "\n";

@@ -36,6 +36,7 @@ struct BenchOptions {
   int steps = 5000;   // physics steps timed alone
   int renders = 200;  // images timed alone
   bool previews = false;
+  bool pin = true;  // run N workers on N cores (sched_setaffinity)
   std::string out_dir = "out/bench";
 };
 int bench(const GlobalOptions& g, const std::string& file, const BenchOptions& o);

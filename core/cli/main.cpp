@@ -181,9 +181,14 @@ int main(int argc, char** argv) {
   bench->add_option("--renders", bench_options.renders, "images rendered alone")->capture_default_str()
       ->check(CLI::Range(1, 1000000));
   bench->add_flag("--previews", bench_options.previews, "write MP4 and PNG previews in the pipeline runs");
+  bool no_pin = false;
+  bench->add_flag("--no-pin", no_pin, "let N-worker runs use every core instead of N of them");
   bench->add_option("--out", bench_options.out_dir, "output directory (bench.md, bench.json)")->capture_default_str();
   add_override_option(*bench, g);
-  bench->callback([&] { code = cli::bench(g, file, bench_options); });
+  bench->callback([&] {
+    bench_options.pin = !no_pin;
+    code = cli::bench(g, file, bench_options);
+  });
 
   std::vector<std::string> merge_inputs;
   std::string merge_out;
