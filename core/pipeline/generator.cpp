@@ -478,7 +478,7 @@ GenerationStats Generator::run(const GenerateOptions& o, const std::function<voi
           done[r.slot] = r;
         }
         const int f = position.at(r.slot) / per_shard;
-        if (shard_ready(f)) write_shard(f);
+        if (!shard_written[static_cast<size_t>(f)] && shard_ready(f)) write_shard(f);
         writing += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
         stats.rss_last_mb = resident_mb();
         if (stats.rss_first_mb == 0) stats.rss_first_mb = stats.rss_last_mb;
@@ -537,8 +537,12 @@ GenerationStats Generator::run(const GenerateOptions& o, const std::function<voi
   const bool all_done = done.size() == slots.size();
   bool any_stopped = false;
   for (bool b : stopped) any_stopped = any_stopped || b;
-  stats.interrupted = !all_done && !any_stopped;
-  if (!stats.interrupted) {
+  // Final: every slot is done or belongs to a stopped mode, so no later resume can add to a shard.
+  bool final = true;
+  for (const int s : slots)
+    if (!done.count(s) && !stopped[static_cast<size_t>(mode_of[static_cast<size_t>(s)])]) final = false;
+  stats.interrupted = !final;
+  if (final) {
     // Every slot that will ever be done is done: write the shards still open (a stopped mode
     // leaves gaps in them).
     for (int f = 0; f < shard_files; ++f)
@@ -549,7 +553,7 @@ GenerationStats Generator::run(const GenerateOptions& o, const std::function<voi
   dir.write_settings(settings);
   write_file_atomic((out / "stats.json").string(), stats_json(stats));
   write_file_atomic((out / "stats.md").string(), stats_markdown(stats));
-  if (any_stopped) {
+  if (any_stopped && final) {
     std::string text;
     for (const auto& [name, m] : stats.modes)
       if (!m.stopped.empty()) text += (text.empty() ? "" : "; ") + ("mode '" + name + "' " + m.stopped);

@@ -9,6 +9,13 @@ digest() { /usr/bin/python3 "$here/dataset_digest.py" "$@"; }
 rm -rf "$work" && mkdir -p "$work"
 args=(--episodes 6 --episodes-per-shard 2 --no-previews --seed 11)
 fail() { echo "FAIL: $*"; exit 1; }
+# Waits (at most a minute) until a run in DIR has committed N slots.
+wait_for_slots() {
+  for _ in $(seq 600); do
+    [ -f "$1/journal.jsonl" ] && [ "$(wc -l < "$1/journal.jsonl")" -ge "$2" ] && return
+    sleep 0.1
+  done
+}
 
 "$cli" generate "$config" "${args[@]}" --out "$work/plain" > "$work/plain.txt" 2>&1 || { cat "$work/plain.txt"; exit 1; }
 grep -q '"status": "complete"' "$work/plain/run.json"
@@ -53,10 +60,7 @@ digest "$work/sh/shard-1-of-2" "$work/slurm/shard-1-of-2"
 # visible in between: shards are complete files, episodes wait whole in pending/.
 "$cli" generate "$config" "${args[@]}" --out "$work/killed" > "$work/killed.txt" 2>&1 &
 pid=$!
-for _ in $(seq 600); do
-  [ -f "$work/killed/journal.jsonl" ] && [ "$(wc -l < "$work/killed/journal.jsonl")" -ge 3 ] && break
-  sleep 0.1
-done
+wait_for_slots "$work/killed" 3
 kill -9 "$pid"; wait "$pid" 2>/dev/null || true
 grep -q '"status": "running"' "$work/killed/run.json" || fail "the killed run finished before the kill"
 digest "$work/killed" > /dev/null  # what is visible reads cleanly
@@ -79,10 +83,7 @@ EOF
 # SIGINT: the episodes in flight are finished or dropped, exit 130 with a summary; resume.
 "$cli" generate "$config" "${args[@]}" --out "$work/int" > "$work/int.txt" 2>&1 &
 pid=$!
-for _ in $(seq 600); do
-  [ -f "$work/int/journal.jsonl" ] && [ "$(wc -l < "$work/int/journal.jsonl")" -ge 1 ] && break
-  sleep 0.1
-done
+wait_for_slots "$work/int" 1
 kill -INT "$pid"
 set +e
 wait "$pid"; rc=$?
