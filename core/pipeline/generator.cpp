@@ -319,7 +319,7 @@ GenerationStats Generator::run(const GenerateOptions& o, const std::function<voi
   for (size_t k = 0; k < slots.size(); ++k) position[slots[k]] = static_cast<int>(k);
   const int shard_files = static_cast<int>((slots.size() + static_cast<size_t>(per_shard) - 1) / static_cast<size_t>(per_shard));
   std::vector<bool> shard_written(static_cast<size_t>(shard_files), false);
-  for (int f = 0; f < shard_files; ++f) shard_written[static_cast<size_t>(f)] = fs::exists(dir.shard_file(f));
+  for (int f = 0; f < shard_files; ++f) shard_written[static_cast<size_t>(f)] = fs::is_regular_file(dir.shard_file(f));
   std::map<int, SlotRecord> done;  // slot -> record
   for (SlotRecord& r : journal) {
     const auto it = position.find(r.slot);
