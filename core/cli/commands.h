@@ -58,7 +58,8 @@ struct ShapeCommandOptions {
   int max_steps = 100;
 };
 int shape(const GlobalOptions& g, const std::string& dataset, const std::string& scorer, const ShapeCommandOptions& o);
-int serve(const GlobalOptions& g, const std::string& scorer, const ServiceOptions& options);
+// The bearer token comes from `token_file` or $DENSEREWARD_SERVICE_TOKEN, never from an argument.
+int serve(const GlobalOptions& g, const std::string& scorer, ServiceOptions options, const std::string& token_file);
 int mpc(const GlobalOptions& g, const std::string& file, const std::vector<std::string>& scorers, const std::string& out_dir,
         bool videos);
 // A scorer plugin by name with its keys from `--set scorer.KEY=VALUE`, checked like a config block.

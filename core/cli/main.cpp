@@ -238,8 +238,15 @@ int main(int argc, char** argv) {
   serve->add_option("--host", service.host, "address to bind")->capture_default_str();
   serve->add_option("--max-batch", service.max_batch, "most items per /score_batch")->capture_default_str();
   serve->add_option("--max-image-side", service.max_image_side, "largest image side accepted (px)")->capture_default_str();
+  serve->add_option("--max-in-flight", service.threads, "score requests served at once (more get 429)")
+      ->capture_default_str()->check(CLI::Range(1, 1024));
+  std::string token_file;
+  serve->add_option("--token-file", token_file,
+                    "require 'Authorization: Bearer TOKEN' on every request, TOKEN read from this file "
+                    "(or from $DENSEREWARD_SERVICE_TOKEN; never from the command line)")
+      ->type_name("FILE");
   add_override_option(*serve, g);
-  serve->callback([&] { code = cli::serve(g, scorer_name, service); });
+  serve->callback([&] { code = cli::serve(g, scorer_name, service, token_file); });
 
   std::vector<std::string> mpc_scorers;
   std::string scorer_a, scorer_b, mpc_out = "out/mpc";

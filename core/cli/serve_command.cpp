@@ -1,15 +1,28 @@
 // `densereward serve`: a scorer behind the HTTP reward service until SIGINT or SIGTERM.
+#include <cctype>
 #include <csignal>
+#include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <thread>
 
 #include "core/cli/commands.h"
+#include "core/common/errors.h"
 #include "core/plugin_loader/plugin_registry.h"
 #include "core/service/reward_service.h"
 
 namespace densereward::cli {
 
-int serve(const GlobalOptions& g, const std::string& scorer_name, const ServiceOptions& options) {
+int serve(const GlobalOptions& g, const std::string& scorer_name, ServiceOptions options, const std::string& token_file) {
+  if (!token_file.empty()) {
+    std::ifstream in(token_file);
+    if (!in) throw ConfigError("--token-file '" + token_file + "' cannot be read");
+    std::getline(in, options.token);
+    while (!options.token.empty() && std::isspace(static_cast<unsigned char>(options.token.back()))) options.token.pop_back();
+    if (options.token.empty()) throw ConfigError("--token-file '" + token_file + "' holds no token on its first line");
+  } else if (const char* t = std::getenv("DENSEREWARD_SERVICE_TOKEN"); t && *t) {
+    options.token = t;
+  }
   PluginRegistry registry(PluginRegistry::default_search_dirs(g.plugin_paths));
   auto scorer = make_scorer(g, registry, scorer_name);
   // Signals are taken by one thread with sigwait, which then stops the server: nothing unsafe
@@ -21,7 +34,8 @@ int serve(const GlobalOptions& g, const std::string& scorer_name, const ServiceO
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
   RewardService service(*scorer, scorer_name, options);
   const int port = service.bind();
-  std::cout << "serving " << scorer_name << " on http://" << options.host << ":" << port << std::endl;
+  std::cout << "serving " << scorer_name << " on http://" << options.host << ":" << port
+            << (options.token.empty() ? "" : " (bearer token required)") << std::endl;
   std::thread waiter([&] {
     int sig = 0;
     sigwait(&set, &sig);

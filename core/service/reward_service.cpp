@@ -2,6 +2,7 @@
 
 #include <httplib.h>
 
+#include <atomic>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -116,6 +117,7 @@ struct RewardService::Impl {
   ServiceOptions o;
   httplib::Server server;
   std::mutex scorer_mutex;  // a scorer serves one thread at a time
+  std::atomic<int> in_flight{0};
   Impl(Scorer& s, std::string n, ServiceOptions opt) : scorer(s), name(std::move(n)), o(std::move(opt)) {}
 };
 
@@ -123,8 +125,23 @@ RewardService::RewardService(Scorer& scorer, std::string name, ServiceOptions op
     : impl_(std::make_unique<Impl>(scorer, std::move(name), std::move(options))) {
   Impl& im = *impl_;
   im.server.set_payload_max_length(im.o.max_body_bytes);
-  const int threads = im.o.threads;
+  // A few threads more than the scoring limit, so that requests beyond it are answered (429)
+  // rather than left waiting in the accept queue.
+  const int threads = im.o.threads + 4;
   im.server.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
+  if (!im.o.token.empty())
+    im.server.set_pre_routing_handler([&im](const httplib::Request& req, httplib::Response& res) {
+      const std::string expected = "Bearer " + im.o.token;
+      const std::string given = req.get_header_value("Authorization");
+      // Compared in time that depends only on the lengths, not on where they first differ.
+      unsigned diff = given.size() == expected.size() ? 0u : 1u;
+      for (size_t i = 0; i < given.size() && i < expected.size(); ++i)
+        diff |= static_cast<unsigned>(given[i] ^ expected[i]);
+      if (diff == 0) return httplib::Server::HandlerResponse::Unhandled;
+      res.set_header("WWW-Authenticate", "Bearer");
+      reply(res, 401, {{"error", "this service needs 'Authorization: Bearer <token>'"}});
+      return httplib::Server::HandlerResponse::Handled;
+    });
   im.server.Get("/health", [&im](const httplib::Request&, httplib::Response& res) {
     reply(res, 200, {{"status", "ok"}, {"scorer", im.name}});
   });
@@ -134,9 +151,19 @@ RewardService::RewardService(Scorer& scorer, std::string name, ServiceOptions op
            {"history_length", im.scorer.history_length()},
            {"frame_stride", im.scorer.frame_stride()},
            {"limits", {{"max_body_bytes", im.o.max_body_bytes}, {"max_batch", im.o.max_batch},
-                       {"max_image_side", im.o.max_image_side}}}});
+                       {"max_image_side", im.o.max_image_side}, {"max_in_flight", im.o.threads}}},
+           {"auth", im.o.token.empty() ? "none" : "bearer"}});
   });
   auto handle = [&im](const httplib::Request& req, httplib::Response& res, bool batch) {
+    struct InFlight {
+      std::atomic<int>& n;
+      const int now;
+      explicit InFlight(std::atomic<int>& c) : n(c), now(++c) {}
+      ~InFlight() { --n; }
+    } guard(im.in_flight);
+    if (guard.now > im.o.threads)
+      return reply(res, 429, {{"error", "more than " + std::to_string(im.o.threads) +
+                                            " requests in flight; retry shortly"}});
     try {
       json body;
       try {

@@ -9,8 +9,10 @@
 //   POST /score_batch  {"items": [ITEM, ...]}        -> {"rewards": [R or null], "errors": [null or TEXT]}
 //
 // Bad requests (not JSON, missing fields, bad base64, undecodable or oversized images, too many
-// items) get HTTP 400 with {"error": TEXT}; a body over the size limit gets 413. The server binds
-// 127.0.0.1 unless told otherwise and keeps serving after any bad request.
+// items) get HTTP 400 with {"error": TEXT}; a body over the size limit gets 413; a request without
+// the bearer token (when one is set) 401; a score request beyond `threads` in flight 429. The
+// server binds 127.0.0.1 unless told otherwise, takes no file path from a client, and keeps
+// serving after any bad request.
 #pragma once
 
 #include <memory>
@@ -26,7 +28,8 @@ struct ServiceOptions {
   size_t max_body_bytes = 64u << 20;
   int max_batch = 256;
   int max_image_side = 2048;
-  int threads = 4;
+  int threads = 4;          // requests scored at once; more in flight get 429
+  std::string token;        // when set, every request needs "Authorization: Bearer <token>" (else 401)
 };
 
 class RewardService {

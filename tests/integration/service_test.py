@@ -2,8 +2,10 @@
 """The reward service against a live server on loopback, through the stdlib example client:
 scores one and a batch of 28, refuses bad requests with 400 and keeps serving, reports latency.
 Usage: service_test.py DENSEREWARD_BINARY CLIENT_DIR"""
+import os
 import subprocess
 import sys
+import threading
 import time
 import urllib.error
 import urllib.request
@@ -76,7 +78,85 @@ try:
             client.score_batch(batch)
         dt = (time.perf_counter() - t0) / rounds
         print(f"batch of {n}: {1000 * dt:.2f} ms per request, {n / dt:.0f} frames/s")
+    # Sustained load: 8 client threads x 60 requests (batches of 4), then report latency; every
+    # answer must be a reward (the in-flight limit, 16, is above the clients).
+    latencies, failures = [], []
+    lock = threading.Lock()
+
+    def load():
+        c = RewardClient(client.url, timeout=30)
+        for k in range(60):
+            t0 = time.perf_counter()
+            try:
+                c.score_batch(items[k % 24:k % 24 + 4])
+            except Exception as e:  # noqa: BLE001 - every failure is counted
+                with lock:
+                    failures.append(repr(e))
+            with lock:
+                latencies.append(time.perf_counter() - t0)
+
+    t0 = time.perf_counter()
+    workers = [threading.Thread(target=load) for _ in range(8)]
+    for w in workers:
+        w.start()
+    for w in workers:
+        w.join()
+    wall = time.perf_counter() - t0
+    latencies.sort()
+    if failures:
+        fail(f"{len(failures)} of {len(latencies)} requests failed under load: {failures[:3]}")
+    print(f"load: {len(latencies)} requests from 8 threads in {wall:.2f} s, {len(latencies) / wall:.0f} requests/s, "
+          f"0 errors, latency p50 {1000 * latencies[len(latencies) // 2]:.2f} ms, "
+          f"p99 {1000 * latencies[int(len(latencies) * 0.99)]:.2f} ms")
     print("reward service: ok")
+finally:
+    server.terminate()
+    server.wait(timeout=10)
+
+# A bearer token (from the environment here; --token-file reads a file): every request needs it,
+# health included; and more requests in flight than --max-in-flight get 429, never a 5xx.
+env = dict(os.environ, DENSEREWARD_SERVICE_TOKEN="s3cret-token")
+server = subprocess.Popen([sys.argv[1], "serve", "--scorer", "time_linear", "--port", "0", "--max-in-flight", "1"],
+                          stdout=subprocess.PIPE, text=True, env=env)
+try:
+    line = server.stdout.readline()
+    if "(bearer token required)" not in line:
+        fail("server did not start with a token: " + line)
+    url = line.split()[-4]
+    for token in (None, "wrong", "s3cret-toke", "s3cret-token-"):
+        try:
+            RewardClient(url, token=token).health()
+            fail(f"token {token!r} was let in")
+        except ServiceError as e:
+            if e.status != 401:
+                fail(f"token {token!r}: HTTP {e.status}, expected 401")
+    authed = RewardClient(url, token="s3cret-token")
+    if authed.health()["status"] != "ok" or authed.describe()["auth"] != "bearer":
+        fail("the right token was refused")
+    statuses = []
+
+    def burst():
+        c = RewardClient(url, token="s3cret-token")
+        for _ in range(20):
+            try:
+                c.score_batch(items)
+                code = 200
+            except ServiceError as e:
+                code = e.status
+            with lock:
+                statuses.append(code)
+
+    threads = [threading.Thread(target=burst) for _ in range(6)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    if set(statuses) - {200, 429}:
+        fail(f"answers under a burst beyond the in-flight limit: {sorted(set(statuses))}")
+    print(f"burst beyond --max-in-flight 1: {statuses.count(200)} scored, {statuses.count(429)} answered 429")
+    if authed.health()["status"] != "ok":
+        fail("the server stopped serving after the burst")
+    print("reward service with token and limits: ok")
 finally:
     server.terminate()
     server.wait(timeout=10)

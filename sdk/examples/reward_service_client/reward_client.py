@@ -34,14 +34,18 @@ class ServiceError(Exception):
 
 
 class RewardClient:
-    def __init__(self, url, timeout=30.0):
+    def __init__(self, url, timeout=30.0, token=None):
+        """token: the service's bearer token (`serve --token-file`), or None."""
         self.url = url.rstrip("/")
         self.timeout = timeout
+        self.token = token
 
     def _call(self, path, body=None):
         data = None if body is None else json.dumps(body).encode()
-        request = urllib.request.Request(self.url + path, data=data,
-                                         headers={"Content-Type": "application/json"})
+        headers = {"Content-Type": "application/json"}
+        if self.token:
+            headers["Authorization"] = "Bearer " + self.token
+        request = urllib.request.Request(self.url + path, data=data, headers=headers)
         try:
             with urllib.request.urlopen(request, timeout=self.timeout) as response:
                 return json.loads(response.read())
