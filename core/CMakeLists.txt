@@ -9,6 +9,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(fcl REQUIRED)
+find_package(ZLIB REQUIRED)
 
 add_library(densereward_core SHARED
   common/files.cpp
@@ -28,6 +29,8 @@ add_library(densereward_core SHARED
   pipeline/merge.cpp
   dataset/hdf5_writer.cpp
   dataset/hdf5_shards.cpp
+  dataset/episode_checksum.cpp
+  dataset/dataset_verify.cpp
   dataset/previews.cpp
   dataset/hdf5_reader.cpp
   dataset/swift_export.cpp
@@ -49,7 +52,7 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp
 target_include_directories(densereward_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(densereward_core PUBLIC DenseReward::sdk yaml-cpp ${CMAKE_DL_LIBS}
   PRIVATE urdfdom::urdfdom_model assimp::assimp fcl opencv_core opencv_imgproc opencv_imgcodecs
-  opencv_videoio nlohmann_json::nlohmann_json PkgConfig::HTTPLIB)
+  opencv_videoio nlohmann_json::nlohmann_json PkgConfig::HTTPLIB ZLIB::ZLIB)
 target_include_directories(densereward_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(densereward_core PUBLIC ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
 target_compile_definitions(densereward_core PRIVATE

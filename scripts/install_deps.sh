@@ -9,7 +9,7 @@ packages=(
   libmujoco-dev libqhull-dev
   liburdfdom-dev libconsole-bridge-dev libassimp-dev libopencv-dev
   libegl-dev libgl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri
-  libhdf5-dev python3-h5py nlohmann-json3-dev libcpp-httplib-dev
+  libhdf5-dev zlib1g-dev python3-h5py nlohmann-json3-dev libcpp-httplib-dev
   libfcl-dev libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )

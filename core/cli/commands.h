@@ -40,6 +40,7 @@ struct BenchOptions {
   std::string out_dir = "out/bench";
 };
 int bench(const GlobalOptions& g, const std::string& file, const BenchOptions& o);
+int verify(const GlobalOptions& g, const std::string& dir);
 int merge(const GlobalOptions& g, const std::vector<std::string>& shards, const std::string& out, bool overwrite);
 
 struct EvalCommandOptions {

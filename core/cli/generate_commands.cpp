@@ -1,4 +1,4 @@
-// `densereward generate`, `merge` and `inspect`.
+// `densereward generate`, `merge`, `verify` and `inspect`.
 #include <H5Cpp.h>
 #include <unistd.h>
 
@@ -14,6 +14,7 @@
 
 #include "core/cli/commands.h"
 #include "core/config/pipeline_config.h"
+#include "core/dataset/dataset_verify.h"
 #include "core/pipeline/generator.h"
 #include "core/pipeline/merge.h"
 #include "core/plugin_loader/plugin_registry.h"
@@ -156,6 +157,18 @@ int merge(const GlobalOptions&, const std::vector<std::string>& shards, const st
   std::cout << "merged " << m.shards << " shards: " << m.episodes << " episodes (" << m.stats.frames << " frames) into "
             << out << "\n" << stats_markdown(m.stats);
   return 0;
+}
+
+int verify(const GlobalOptions&, const std::string& dir) {
+  const VerifyReport r = verify_dataset(dir);
+  std::cout << "| shards | episodes | ok | corrupt | missing | without checksum |\n|---|---|---|---|---|---|\n| " << r.shards
+            << " | " << r.episodes << " | " << r.ok << " | " << r.corrupt.size() << " | " << r.missing.size() << " | "
+            << r.unchecked << " |\n";
+  for (const auto& p : r.corrupt) std::cout << "corrupt: " << p.where << ": " << p.what << "\n";
+  for (const auto& p : r.missing) std::cout << "missing: " << p.where << ": " << p.what << "\n";
+  const bool good = r.corrupt.empty() && r.missing.empty();
+  std::cout << (good ? "verify: ok\n" : "verify: FAILED\n");
+  return good ? 0 : 1;
 }
 
 int inspect(const GlobalOptions&, const std::string& dir) {

@@ -198,6 +198,9 @@ int main(int argc, char** argv) {
   merge->add_option("--out", merge_out, "output dataset directory")->required();
   merge->add_flag("--overwrite", merge_overwrite, "replace a dataset already in --out");
   merge->callback([&] { code = cli::merge(g, merge_inputs, merge_out, merge_overwrite); });
+  CLI::App* verify = app.add_subcommand("verify", "check every episode against its checksum; name corrupt and missing ones");
+  verify->add_option("DIR", dataset_dir, "dataset directory")->required();
+  verify->callback([&] { code = cli::verify(g, dataset_dir); });
   CLI::App* inspect = app.add_subcommand("inspect", "print a dataset's statistics and shards");
   inspect->add_option("DIR", dataset_dir, "dataset directory")->required();
   inspect->callback([&] { code = cli::inspect(g, dataset_dir); });

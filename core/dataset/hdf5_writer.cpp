@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/common/errors.h"
+#include "core/dataset/episode_checksum.h"
 
 namespace densereward {
 namespace {
@@ -35,8 +36,9 @@ void scalar_attr(H5::H5Object& obj, const std::string& name, const H5::PredType&
 }
 
 template <class T>
-void dataset(H5::Group& g, const std::string& name, const H5::PredType& type, const std::vector<T>& data,
-             std::vector<hsize_t> dims, bool compress = false) {
+void dataset(EpisodeChecksum& sum, const std::string& prefix, H5::Group& g, const std::string& name,
+             const H5::PredType& type, const std::vector<T>& data, std::vector<hsize_t> dims, bool compress = false) {
+  sum.add(prefix + name, data.data(), data.size() * sizeof(T));
   H5::DataSpace space(static_cast<int>(dims.size()), dims.data());
   H5::DSetCreatPropList props;
   if (compress && dims[0] > 0) {
@@ -101,6 +103,7 @@ void Hdf5ShardWriter::write(int index, const EpisodeResult& ep, const std::strin
   const hsize_t dof = T ? static_cast<hsize_t>(r.frames[0].joint_positions.size()) : 0;
   try {
     H5::Group demo = impl_->data.createGroup("demo_" + std::to_string(index));
+    EpisodeChecksum sum;
     scalar_attr(demo, "num_samples", H5::PredType::NATIVE_INT64, static_cast<long long>(T));
     string_attr(demo, "instruction", r.instruction);
     string_attr(demo, "failure_mode", r.failure_mode);
@@ -126,7 +129,7 @@ void Hdf5ShardWriter::write(int index, const EpisodeResult& ep, const std::strin
       std::vector<std::uint8_t> pixels;
       pixels.reserve(static_cast<size_t>(T * h * w * 3));
       for (const Image& im : imgs) pixels.insert(pixels.end(), im.pixels.begin(), im.pixels.end());
-      dataset(obs, ep.camera_names[c] + "_image", H5::PredType::NATIVE_UINT8, pixels, {T, h, w, 3}, true);
+      dataset(sum, "obs/", obs, ep.camera_names[c] + "_image", H5::PredType::NATIVE_UINT8, pixels, {T, h, w, 3}, true);
     }
     std::vector<float> jp, jv, eef_pos, eef_quat, grip, obj_pos, obj_quat, actions, rewards, progress;
     std::vector<double> states;
@@ -158,20 +161,32 @@ void Hdf5ShardWriter::write(int index, const EpisodeResult& ep, const std::strin
       for (int i = 0; i < 3; ++i) states.push_back(f.object_pose.translation()[i]);
       for (double v : {qo.x(), qo.y(), qo.z(), qo.w()}) states.push_back(v);
     }
-    dataset(obs, "robot0_joint_pos", H5::PredType::NATIVE_FLOAT, jp, {T, dof});
-    dataset(obs, "robot0_joint_vel", H5::PredType::NATIVE_FLOAT, jv, {T, dof});
-    dataset(obs, "robot0_eef_pos", H5::PredType::NATIVE_FLOAT, eef_pos, {T, 3});
-    dataset(obs, "robot0_eef_quat", H5::PredType::NATIVE_FLOAT, eef_quat, {T, 4});
-    dataset(obs, "robot0_gripper_qpos", H5::PredType::NATIVE_FLOAT, grip, {T, 1});
-    dataset(obs, "object_pos", H5::PredType::NATIVE_FLOAT, obj_pos, {T, 3});
-    dataset(obs, "object_quat", H5::PredType::NATIVE_FLOAT, obj_quat, {T, 4});
-    dataset(demo, "actions", H5::PredType::NATIVE_FLOAT, actions, {T, adim});
-    dataset(demo, "rewards", H5::PredType::NATIVE_FLOAT, rewards, {T});
-    dataset(demo, "dones", H5::PredType::NATIVE_UINT8, dones, {T});
-    dataset(demo, "states", H5::PredType::NATIVE_DOUBLE, states, {T, 2 * dof + 8});
-    dataset(demo, "phase", H5::PredType::NATIVE_INT8, phase, {T});
-    dataset(demo, "progress", H5::PredType::NATIVE_FLOAT, progress, {T});
-    dataset(demo, "contacts", H5::PredType::NATIVE_UINT8, contacts, {T, 3});
+    dataset(sum, "obs/", obs, "robot0_joint_pos", H5::PredType::NATIVE_FLOAT, jp, {T, dof});
+    dataset(sum, "obs/", obs, "robot0_joint_vel", H5::PredType::NATIVE_FLOAT, jv, {T, dof});
+    dataset(sum, "obs/", obs, "robot0_eef_pos", H5::PredType::NATIVE_FLOAT, eef_pos, {T, 3});
+    dataset(sum, "obs/", obs, "robot0_eef_quat", H5::PredType::NATIVE_FLOAT, eef_quat, {T, 4});
+    dataset(sum, "obs/", obs, "robot0_gripper_qpos", H5::PredType::NATIVE_FLOAT, grip, {T, 1});
+    dataset(sum, "obs/", obs, "object_pos", H5::PredType::NATIVE_FLOAT, obj_pos, {T, 3});
+    dataset(sum, "obs/", obs, "object_quat", H5::PredType::NATIVE_FLOAT, obj_quat, {T, 4});
+    dataset(sum, "", demo, "actions", H5::PredType::NATIVE_FLOAT, actions, {T, adim});
+    dataset(sum, "", demo, "rewards", H5::PredType::NATIVE_FLOAT, rewards, {T});
+    dataset(sum, "", demo, "dones", H5::PredType::NATIVE_UINT8, dones, {T});
+    dataset(sum, "", demo, "states", H5::PredType::NATIVE_DOUBLE, states, {T, 2 * dof + 8});
+    dataset(sum, "", demo, "phase", H5::PredType::NATIVE_INT8, phase, {T});
+    dataset(sum, "", demo, "progress", H5::PredType::NATIVE_FLOAT, progress, {T});
+    dataset(sum, "", demo, "contacts", H5::PredType::NATIVE_UINT8, contacts, {T, 3});
+    // What a reader gets back for each attribute the checksum covers (an empty string is stored
+    // as one space).
+    auto stored = [](const std::string& v) { return v.empty() ? std::string(" ") : v; };
+    const std::string events = events_json(r.events);
+    for (const auto& [name, value] : {std::pair<const char*, std::string>{"@instruction", stored(r.instruction)},
+                                      {"@failure_mode", stored(r.failure_mode)},
+                                      {"@source", stored(r.source)},
+                                      {"@events", stored(events)}})
+      sum.add(name, value.data(), value.size());
+    const unsigned long long seed = r.seed;
+    sum.add("@seed", &seed, sizeof(seed));
+    string_attr(demo, "checksum", sum.text());
     impl_->file.flush(H5F_SCOPE_GLOBAL);
   } catch (const H5::Exception& e) {
     throw RunError("cannot write episode demo_" + std::to_string(index) + " to '" + path_ + "': " +

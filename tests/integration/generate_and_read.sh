@@ -10,6 +10,25 @@ grep -q "wrote 3 episodes" "$work/log.txt"
 ls "$work/ds/data_000.hdf5" "$work/ds/data_001.hdf5" > /dev/null  # two shards of at most 2
 /usr/bin/python3 "$(dirname "$0")/read_dataset.py" "$work/ds" 3
 "$cli" inspect "$work/ds" | grep -q "| data_001.hdf5 | 1 |"
+# Checksums: verify passes; flipped bytes in a shard and a truncated shard are named, not a crash.
+"$cli" verify "$work/ds" | grep -q "| 2 | 3 | 3 | 0 | 0 | 0 |"
+cp -r "$work/ds" "$work/flipped" && cp -r "$work/ds" "$work/truncated"
+/usr/bin/python3 -c "
+import os, sys
+p = sys.argv[1]; n = os.path.getsize(p)
+with open(p, 'r+b') as f:
+    f.seek(n // 2); b = f.read(64); f.seek(n // 2); f.write(bytes(x ^ 0xFF for x in b))
+" "$work/flipped/data_000.hdf5"
+truncate -s 100000 "$work/truncated/data_001.hdf5"
+set +e
+"$cli" verify "$work/flipped" > "$work/verify1.txt" 2>&1; rc1=$?
+"$cli" verify "$work/truncated" > "$work/verify2.txt" 2>&1; rc2=$?
+set -e
+[ "$rc1" = 1 ] && grep -Eq "^corrupt: data_000.hdf5 demo_[01]: (checksum mismatch|unreadable)" "$work/verify1.txt" \
+  || { cat "$work/verify1.txt"; echo "flipped bytes not found"; exit 1; }
+[ "$rc2" = 1 ] && grep -q "^corrupt: data_001.hdf5: unreadable shard" "$work/verify2.txt" \
+  && grep -q "^missing: demo_2: accepted in journal.jsonl but in no shard" "$work/verify2.txt" \
+  || { cat "$work/verify2.txt"; echo "truncated shard not found"; exit 1; }
 # The CLI's evaluation and export on the generated dataset.
 "$cli" eval "$work/ds" --scorer oracle --out "$work/eval_oracle" > "$work/eval.txt"
 grep -q "| oracle | mujoco | 0.000 |" "$work/eval.txt" || { cat "$work/eval.txt"; exit 1; }

@@ -1,0 +1,83 @@
+#include "core/dataset/episode_checksum.h"
+
+#include <zlib.h>
+
+#include <cstdio>
+#include <vector>
+
+namespace densereward {
+namespace {
+
+const char* const kAttributes[] = {"instruction", "failure_mode", "source", "events"};
+
+std::string string_attr(const H5::Group& g, const char* name) {
+  if (!g.attrExists(name)) return "";
+  H5::Attribute a = g.openAttribute(name);
+  std::string out;
+  a.read(a.getStrType(), out);
+  return out;
+}
+
+void add_datasets(const H5::Group& g, const std::string& prefix, EpisodeChecksum& sum) {
+  for (hsize_t i = 0; i < g.getNumObjs(); ++i) {
+    const std::string name = g.getObjnameByIdx(i);
+    if (g.getObjTypeByIdx(i) == H5G_GROUP) {
+      add_datasets(g.openGroup(name), prefix + name + "/", sum);
+      continue;
+    }
+    H5::DataSet d = g.openDataSet(name);
+    // Read in the native type of the stored one: the bytes the writer had in memory.
+    const hid_t stored = H5Dget_type(d.getId());
+    const hid_t native = H5Tget_native_type(stored, H5T_DIR_ASCEND);
+    H5Tclose(stored);
+    const size_t n = static_cast<size_t>(d.getSpace().getSimpleExtentNpoints());
+    std::vector<unsigned char> bytes(n * H5Tget_size(native));
+    herr_t rc = 0;
+    if (n > 0) rc = H5Dread(d.getId(), native, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data());
+    H5Tclose(native);
+    if (rc < 0) throw H5::DataSetIException("recompute_checksum", "cannot read '" + prefix + name + "'");
+    sum.add(prefix + name, bytes.data(), bytes.size());
+  }
+}
+
+}  // namespace
+
+void EpisodeChecksum::add(const std::string& name, const void* data, size_t bytes) {
+  uLong crc = crc32(0L, Z_NULL, 0);
+  const auto* p = static_cast<const Bytef*>(data);
+  while (bytes > 0) {  // crc32 takes a uInt length
+    const uInt chunk = static_cast<uInt>(std::min<size_t>(bytes, 1u << 30));
+    crc = crc32(crc, p, chunk);
+    p += chunk;
+    bytes -= chunk;
+  }
+  parts_[name] = static_cast<std::uint32_t>(crc);
+}
+
+std::string EpisodeChecksum::text() const {
+  uLong crc = crc32(0L, Z_NULL, 0);
+  for (const auto& [name, part] : parts_) {
+    crc = crc32(crc, reinterpret_cast<const Bytef*>(name.data()), static_cast<uInt>(name.size()));
+    const unsigned char b[4] = {static_cast<unsigned char>(part >> 24), static_cast<unsigned char>(part >> 16),
+                                static_cast<unsigned char>(part >> 8), static_cast<unsigned char>(part)};
+    crc = crc32(crc, b, 4);
+  }
+  char buf[16];
+  std::snprintf(buf, sizeof(buf), "%08lx", crc & 0xffffffffUL);
+  return std::string("crc32:") + buf;
+}
+
+std::string recompute_checksum(const H5::Group& demo) {
+  EpisodeChecksum sum;
+  add_datasets(demo, "", sum);
+  for (const char* a : kAttributes) {
+    const std::string v = string_attr(demo, a);
+    sum.add(std::string("@") + a, v.data(), v.size());
+  }
+  unsigned long long seed = 0;
+  demo.openAttribute("seed").read(H5::PredType::NATIVE_UINT64, &seed);
+  sum.add("@seed", &seed, sizeof(seed));
+  return sum.text();
+}
+
+}  // namespace densereward
