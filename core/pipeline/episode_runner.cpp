@@ -132,6 +132,22 @@ class Episode {
                                                              : poses_bodies_[static_cast<size_t>(i)]; }
 
   // ---- state and contacts ----------------------------------------------------------------
+  // An object whose centre is below the table top while over the table went through it: an
+  // engine fault (too fast for its contacts), never data. Falling off the table's edge is not.
+  void check_tunnelling() const {
+    if (table_ < 0) return;
+    const BodySpec& t = world_.bodies[static_cast<size_t>(table_)];
+    const Vec3 p = object_pose_.translation();
+    for (const Geometry& g : t.geoms) {
+      if (g.type != Geometry::Type::kBox) continue;
+      const Vec3 local = (t.pose * g.origin).inverse() * p;
+      const bool over = std::abs(local.x()) < 0.5 * g.size.x() - 0.01 && std::abs(local.y()) < 0.5 * g.size.y() - 0.01;
+      if (over && p.z() < out_.scene.table_height - 0.01)
+        throw Reject{"physics fault: the object went through the table (centre " +
+                     std::to_string(out_.scene.table_height - p.z()) + " m below its top)"};
+    }
+  }
+
   void read_state() {
     const RobotState s = p_.physics->robot_state();
     q_ = s.arm_positions;
@@ -142,6 +158,8 @@ class Episode {
     object_pose_ = poses_bodies_[static_cast<size_t>(object_)];
     for (int i = 0; i < q_.size(); ++i)
       if (!std::isfinite(q_[i])) throw Reject{"physics unstable"};
+    if (!object_pose_.matrix().allFinite()) throw Reject{"physics unstable: the object's pose is not finite"};
+    check_tunnelling();
     contacts_ = p_.physics->contacts();
     finger_contact_ = 0;
     finger_links_touching_.clear();
