@@ -334,7 +334,6 @@ GenerationStats Generator::run(const GenerateOptions& o, const std::function<voi
   stats.resumed_slots = static_cast<int>(done.size());
   std::vector<bool> stopped(im.mode_names.size(), false);
   for (const int s : slots) ++stats.modes[im.mode_names[static_cast<size_t>(mode_of[static_cast<size_t>(s)])]].target;
-  for (const std::string& m : im.mode_names) stats.modes[m];  // every mode has a row
   auto account = [&](const SlotRecord& r) {
     add_slot(stats, r);
     if (!r.accepted) {

@@ -177,10 +177,12 @@ MergeSummary merge_shards(const std::vector<std::string>& inputs, const std::str
   summary.episodes = episodes;
   GenerationStats& stats = summary.stats;
   stats.source = first.settings.source;
-  std::vector<SlotRecord> all;
-  for (const Shard& s : shards) all.insert(all.end(), s.journal.begin(), s.journal.end());
-  std::sort(all.begin(), all.end(), [](const SlotRecord& a, const SlotRecord& b) { return a.slot < b.slot; });
-  for (const SlotRecord& r : all) {
+  // A slot redone on resume (its episode file had gone) has two journal lines; the last one is
+  // what the shard holds.
+  std::map<int, SlotRecord> all;
+  for (const Shard& s : shards)
+    for (const SlotRecord& r : s.journal) all[r.slot] = r;
+  for (const auto& [slot, r] : all) {
     ++stats.modes[r.mode].target;
     add_slot(stats, r);
     out.append(r);
