@@ -139,9 +139,25 @@ int generate(const GlobalOptions& g, const std::string& file, GenerateOptions op
   std::signal(SIGINT, previous);
   if (tty) std::fprintf(stderr, "\n");
   if (stats.interrupted) {
+    // The command that continues this run: the same settings, which --resume checks.
+    const GenerateOptions defaults;
+    std::ostringstream again;
+    // --resume takes the directory given to --out; a shard's own directory is below it.
+    const std::string base = options.shard_count > 1 ? fs::path(options.out_dir).parent_path().string() : options.out_dir;
+    again << "densereward generate " << file << " --resume " << (resume.empty() ? base : resume);
+    if (options.episodes_per_mode > 0) again << " --episodes-per-mode " << options.episodes_per_mode;
+    else if (options.episodes != defaults.episodes) again << " --episodes " << options.episodes;
+    if (options.seed != defaults.seed) again << " --seed " << options.seed;
+    if (options.episodes_per_shard != defaults.episodes_per_shard) again << " --episodes-per-shard " << options.episodes_per_shard;
+    if (options.max_attempts != defaults.max_attempts) again << " --max-attempts " << options.max_attempts;
+    if (!options.previews) again << " --no-previews";
+    if (!shard.empty()) again << " --shard " << shard;
+    if (options.workers != defaults.workers) again << " --workers " << options.workers;
+    for (size_t i = 0; i < options.modes.size(); ++i) again << (i ? "," : " --modes ") << options.modes[i];
+    for (const auto& p : g.plugin_paths) again << " --plugin-path " << p;
+    for (const auto& o : g.overrides) again << " --set '" << o << "'";
     std::cout << "interrupted: " << stats.accepted << " episodes committed to " << options.out_dir
-              << "; the episodes in flight were finished or dropped. Continue with:\n  densereward generate " << file
-              << " --resume " << (resume.empty() ? options.out_dir : resume) << "\n"
+              << "; the episodes in flight were finished or dropped. Continue with:\n  " << again.str() << "\n"
               << stats_markdown(stats);
     return 130;
   }

@@ -90,6 +90,8 @@ wait "$pid"; rc=$?
 set -e
 [ "$rc" = 130 ] && grep -q "^interrupted: .* committed" "$work/int.txt" || { cat "$work/int.txt"; fail "SIGINT: exit $rc"; }
 grep -q '"status": "interrupted"' "$work/int/run.json"
+grep -q -- "--resume $work/int --episodes 6 --seed 11 --episodes-per-shard 2 --no-previews$" "$work/int.txt" \
+  || { cat "$work/int.txt"; fail "the printed resume command lacks the run's settings"; }
 "$cli" generate "$config" "${args[@]}" --resume "$work/int" > /dev/null 2>&1
 digest "$work/plain" "$work/int"
 
