@@ -12,6 +12,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -383,17 +384,21 @@ std::string curve_svg(const CurveData& c, const std::vector<double>* predicted, 
   polyline([&](size_t i) { return static_cast<double>(c.rewards[i]); }, c.rewards.size(), "#1f4e9c", 2.5, "", "reward");
   if (predicted)
     polyline([&](size_t i) { return (*predicted)[i]; }, predicted->size(), "#d35400", 2, "6 3", "predicted");
-  // Legend, top right: line samples with their names.
-  double lx = W - R - (predicted ? 250 : 150);
-  auto legend = [&](const char* stroke, double width, const char* dash, const std::string& name) {
-    os << "<line x1=\"" << lx << "\" y1=\"" << T - 22 << "\" x2=\"" << lx + 16 << "\" y2=\"" << T - 22 << "\" stroke=\"" << stroke
+  // Legend inside the plot's top-left corner (every curve starts low, so it hides nothing there;
+  // above the plot it collided with event labels), on a white box.
+  std::vector<std::tuple<const char*, double, const char*, std::string>> entries{
+      {"#1f4e9c", 2.5, "", predicted ? "label" : "reward"}, {"#888", 1, "4 3", "progress"}};
+  if (predicted) entries.emplace_back("#d35400", 2, "6 3", predicted_name);
+  double lx = L + 6, box = 0;
+  for (const auto& e : entries) box += 21 + 6.0 * static_cast<double>(std::get<3>(e).size()) + 8;
+  os << "<rect x=\"" << L + 2 << "\" y=\"" << T + 2 << "\" width=\"" << box << "\" height=\"14\" fill=\"#fff\" "
+     << "fill-opacity=\"0.85\"/>\n";
+  for (const auto& [stroke, width, dash, name] : entries) {
+    os << "<line x1=\"" << lx << "\" y1=\"" << T + 9 << "\" x2=\"" << lx + 16 << "\" y2=\"" << T + 9 << "\" stroke=\"" << stroke
        << "\" stroke-width=\"" << width << "\"" << (dash[0] ? std::string(" stroke-dasharray=\"") + dash + "\"" : "")
-       << "/><text x=\"" << lx + 19 << "\" y=\"" << T - 19 << "\" font-size=\"9\" fill=\"#222\">" << html(name) << "</text>\n";
+       << "/><text x=\"" << lx + 19 << "\" y=\"" << T + 12 << "\" font-size=\"9\" fill=\"#222\">" << html(name) << "</text>\n";
     lx += 21 + 6.0 * static_cast<double>(name.size()) + 8;
-  };
-  legend("#1f4e9c", 2.5, "", predicted ? "label" : "reward");
-  legend("#888", 1, "4 3", "progress");
-  if (predicted) legend("#d35400", 2, "6 3", predicted_name);
+  }
   os << "</svg>\n";
   return os.str();
 }
