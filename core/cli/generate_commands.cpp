@@ -15,6 +15,7 @@
 #include "core/cli/commands.h"
 #include "core/config/pipeline_config.h"
 #include "core/dataset/dataset_verify.h"
+#include "core/dataset/hdf5_reader.h"
 #include "core/pipeline/generator.h"
 #include "core/pipeline/merge.h"
 #include "core/plugin_loader/plugin_registry.h"
@@ -189,11 +190,7 @@ int verify(const GlobalOptions&, const std::string& dir) {
 
 int inspect(const GlobalOptions&, const std::string& dir) {
   std::vector<fs::path> shards;
-  std::error_code ec;
-  if (fs::is_directory(dir, ec))
-    for (const auto& e : fs::directory_iterator(dir, ec))
-      if (e.path().extension() == ".hdf5") shards.push_back(e.path());
-  std::sort(shards.begin(), shards.end());
+  for (const std::string& f : shard_files(dir)) shards.push_back(f);
   const fs::path stats = fs::path(dir) / "stats.md";
   if (shards.empty() && !fs::exists(stats))
     throw ConfigError("'" + dir + "' is not a DenseReward dataset (no data_*.hdf5 and no stats.md)");

@@ -10,6 +10,7 @@
 
 #include "core/common/errors.h"
 #include "core/dataset/episode_checksum.h"
+#include "core/dataset/hdf5_reader.h"
 
 namespace fs = std::filesystem;
 
@@ -17,11 +18,7 @@ namespace densereward {
 
 VerifyReport verify_dataset(const std::string& dir) {
   std::vector<fs::path> shards;
-  std::error_code ec;
-  if (fs::is_directory(dir, ec))
-    for (const auto& e : fs::directory_iterator(dir, ec))
-      if (e.path().extension() == ".hdf5" && e.is_regular_file()) shards.push_back(e.path());
-  std::sort(shards.begin(), shards.end());
+  for (const std::string& f : shard_files(dir)) shards.push_back(f);
   const fs::path journal = fs::path(dir) / "journal.jsonl";
   if (shards.empty() && !fs::exists(journal))
     throw ConfigError("'" + dir + "' is not a DenseReward dataset (no data_*.hdf5 shards, no journal.jsonl)");

@@ -52,13 +52,19 @@ std::vector<Event> parse_events(const std::string& text, const std::string& wher
 
 }  // namespace
 
-DatasetReader::DatasetReader(const std::string& dir) : dir_(dir) {
-  std::vector<fs::path> shards;
+std::vector<std::string> shard_files(const std::string& dir) {
+  std::vector<std::string> out;
   std::error_code ec;
   if (fs::is_directory(dir, ec))
     for (const auto& e : fs::directory_iterator(dir, ec))
-      if (e.path().extension() == ".hdf5") shards.push_back(e.path());
-  std::sort(shards.begin(), shards.end());
+      if (e.path().extension() == ".hdf5" && e.is_regular_file(ec)) out.push_back(e.path().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+DatasetReader::DatasetReader(const std::string& dir) : dir_(dir) {
+  std::vector<fs::path> shards;
+  for (const std::string& f : shard_files(dir)) shards.push_back(f);
   if (shards.empty()) throw ConfigError("'" + dir + "' is not a DenseReward dataset (no data_*.hdf5 shards)");
   H5::Exception::dontPrint();
   for (const fs::path& p : shards) {

@@ -26,6 +26,10 @@ struct EpisodeSummary {
   std::vector<Event> events;         // from the "events" attribute, in order
 };
 
+// The shard files of a dataset directory: regular files named *.hdf5, sorted (a directory of that
+// name, or pending/ and *.tmp files of a run in progress, are not shards). Empty when none.
+std::vector<std::string> shard_files(const std::string& dir);
+
 class DatasetReader {
  public:
   // Throws ConfigError when `dir` holds no shard, RunError for an unreadable shard.

@@ -369,9 +369,9 @@ GenerationStats Generator::run(const GenerateOptions& o, const std::function<voi
   std::condition_variable ready, room;
   std::deque<Finished> queue;
   size_t next = 0;
-  std::vector<int> todo;
+  std::vector<int> remaining;
   for (const int s : slots)
-    if (!done.count(s)) todo.push_back(s);
+    if (!done.count(s)) remaining.push_back(s);
   bool writer_failed = false;
   std::exception_ptr error;
   const auto t0 = std::chrono::steady_clock::now();
@@ -387,9 +387,9 @@ GenerationStats Generator::run(const GenerateOptions& o, const std::function<voi
       int slot = -1;
       {
         std::lock_guard<std::mutex> lock(mutex);
-        while (next < todo.size() && stopped[static_cast<size_t>(mode_of[static_cast<size_t>(todo[next])])]) ++next;
-        if (next >= todo.size() || writer_failed || error || stop_requested()) return;
-        slot = todo[next++];
+        while (next < remaining.size() && stopped[static_cast<size_t>(mode_of[static_cast<size_t>(remaining[next])])]) ++next;
+        if (next >= remaining.size() || writer_failed || error || stop_requested()) return;
+        slot = remaining[next++];
       }
       const int mi = mode_of[static_cast<size_t>(slot)];
       Impl::Mode& mode = set->modes[static_cast<size_t>(mi)];

@@ -10,6 +10,7 @@
 
 #include "core/common/errors.h"
 #include "core/common/files.h"
+#include "core/dataset/hdf5_reader.h"
 #include "core/dataset/hdf5_shards.h"
 
 namespace fs = std::filesystem;
@@ -72,10 +73,10 @@ Shard read_shard(const std::string& dir) {
     }
   }
   H5::Exception::dontPrint();
-  for (const auto& e : fs::directory_iterator(dir)) {
-    if (e.path().extension() != ".hdf5") continue;
+  for (const std::string& file : shard_files(dir)) {
+    const fs::path e(file);
     try {
-      H5::H5File f(e.path().string(), H5F_ACC_RDONLY);
+      H5::H5File f(e.string(), H5F_ACC_RDONLY);
       H5::Group data = f.openGroup("data");
       for (hsize_t i = 0; i < data.getNumObjs(); ++i) {
         const std::string name = data.getObjnameByIdx(i);
@@ -84,12 +85,12 @@ Shard read_shard(const std::string& dir) {
         data.openGroup(name).openAttribute("seed").read(H5::PredType::NATIVE_UINT64, &seed);
         if (s.episodes.count(slot))
           throw ConfigError("shard '" + dir + "' holds " + name + " twice ('" + s.episodes[slot].file + "' and '" +
-                            e.path().string() + "')");
-        s.episodes[slot] = {e.path().string(), name};
+                            e.string() + "')");
+        s.episodes[slot] = {e.string(), name};
         s.seeds[slot] = seed;
       }
     } catch (const H5::Exception& ex) {
-      throw RunError("cannot read '" + e.path().string() + "': " + ex.getDetailMsg());
+      throw RunError("cannot read '" + e.string() + "': " + ex.getDetailMsg());
     }
   }
   return s;

@@ -14,6 +14,7 @@
 
 #include "core/common/errors.h"
 #include "core/common/files.h"
+#include "core/dataset/hdf5_reader.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -85,9 +86,7 @@ RunDirectory::~RunDirectory() {
 bool RunDirectory::holds_run() const {
   std::error_code ec;
   if (fs::exists(fs::path(dir_) / "run.json", ec) || fs::exists(fs::path(dir_) / "journal.jsonl", ec)) return true;
-  for (const auto& e : fs::directory_iterator(dir_, ec))
-    if (e.path().extension() == ".hdf5" && e.is_regular_file()) return true;
-  return false;
+  return !shard_files(dir_).empty();
 }
 
 void RunDirectory::clear() {
