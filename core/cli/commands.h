@@ -30,6 +30,8 @@ int generate(const GlobalOptions& g, const std::string& file, GenerateOptions op
 // The shard a launcher gave this process: "K/N", or "mpi"/"slurm" read from the environment.
 std::pair<int, int> parse_shard(const std::string& spec);
 int inspect(const GlobalOptions& g, const std::string& dir);
+// A worker process of `generate --isolation process`: serves attempts on fds 3 (in) and 4 (out).
+int worker(const GlobalOptions& g, const std::string& file);
 struct BenchOptions {
   int episodes_per_mode = 2;
   std::vector<int> workers{1, 2};

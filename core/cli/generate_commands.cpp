@@ -56,6 +56,22 @@ int to_int(const std::string& s, const std::string& what) {
 
 }  // namespace
 
+int worker(const GlobalOptions& g, const std::string& file) {
+  PluginRegistry registry(PluginRegistry::default_search_dirs(g.plugin_paths));
+  std::vector<Override> overrides;
+  for (const auto& s : g.overrides) overrides.push_back(parse_override(s));
+  try {
+    PipelineConfig cfg = PipelineConfig::load(file, overrides, registry);
+    Generator generator(cfg, registry);
+    return generator.serve(3, 4);
+  } catch (const std::exception& e) {
+    // The supervisor shows this as the reason the worker could not start.
+    const std::string line = std::string("error\t") + e.what() + "\n";
+    if (::write(4, line.data(), line.size()) < 0) std::perror("worker");
+    return 2;
+  }
+}
+
 std::pair<int, int> parse_shard(const std::string& spec) {
   int k = 0, n = 1;
   if (spec.empty()) return {0, 1};
@@ -108,6 +124,22 @@ int generate(const GlobalOptions& g, const std::string& file, GenerateOptions op
   for (const auto& s : g.overrides) overrides.push_back(parse_override(s));
   PipelineConfig cfg = PipelineConfig::load(file, overrides, registry);
   Generator generator(cfg, registry);
+  // Worker processes run this executable's `worker` command on the same config and plugin paths.
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    options.worker_command = {self.string()};
+    for (const std::string& p : g.plugin_paths) {
+      options.worker_command.push_back("--plugin-path");
+      options.worker_command.push_back(fs::absolute(p).string());
+    }
+    options.worker_command.push_back("worker");
+    options.worker_command.push_back(fs::absolute(file).string());
+    for (const std::string& s : g.overrides) {
+      options.worker_command.push_back("--set");
+      options.worker_command.push_back(s);
+    }
+  }
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   auto progress = [&](const Progress& p) {
     const double rate = p.elapsed > 0 ? p.accepted / p.elapsed : 0.0;

@@ -163,6 +163,18 @@ int main(int argc, char** argv) {
   generate->add_flag("--overwrite", gen.overwrite, "replace a run or dataset already in the output directory");
   generate->add_option("--modes", gen.modes, "only these of the config's modes (comma-separated)")
       ->delimiter(',')->type_name("MODE,...");
+  generate->add_option("--isolation", gen.isolation,
+                       "where plugins run: 'process' (a child process per worker: a crash, hang or memory blow-up "
+                       "costs one attempt; the default with more than one worker) or 'thread'")
+      ->check(CLI::IsMember({"thread", "process"}))->type_name("thread|process");
+  generate->add_option("--attempt-timeout", gen.limits.attempt_timeout_s,
+                       "seconds one attempt may take in a worker process before it is killed")
+      ->capture_default_str()->check(CLI::Range(1.0, 1e6));
+  generate->add_option("--worker-memory", gen.limits.memory_mb, "resident memory (MB) a worker process may use")
+      ->capture_default_str()->check(CLI::Range(64.0, 1e7));
+  generate->add_option("--max-crashes", gen.max_crashes,
+                       "attempts in a row a plugin may lose to worker faults before it is stopped")
+      ->capture_default_str()->check(CLI::Range(1, 1000));
   add_override_option(*generate, g);
   generate->callback([&] {
     gen.previews = !no_previews;
@@ -297,6 +309,13 @@ int main(int argc, char** argv) {
   report->add_option("--out", report_out, "report directory (index.html inside)")->capture_default_str();
   report->add_option("--page-size", page_size, "gallery episodes per page")->capture_default_str()
       ->check(CLI::Range(1, 10000));
+  // The worker process of `generate --isolation process`; started by generate, not by people.
+  CLI::App* worker = app.add_subcommand("worker", "");
+  worker->group("");
+  std::string worker_config;
+  worker->add_option("CONFIG", worker_config, "pipeline YAML")->required();
+  add_override_option(*worker, g);
+  worker->callback([&] { code = cli::worker(g, worker_config); });
   report->callback([&] { code = cli::report(g, dataset_dir, report_evals, report_out, page_size); });
 
   if (const std::string err = unknown_command(app, argc, argv); !err.empty()) {

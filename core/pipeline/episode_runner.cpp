@@ -467,6 +467,8 @@ class Episode {
     JointCommand cmd{q, v, opening_cmd_};
     sync_context();
     p_.mode->on_control(ctx_, cmd);
+    if (!cmd.positions.allFinite() || !cmd.velocities.allFinite() || !std::isfinite(cmd.gripper_opening))
+      throw Reject{"physics fault: a joint command is not finite (after the failure mode's on_control)"};
     q_cmd_ = cmd.positions;
     if (!frames().empty() && frames().back().action.size() == 0) {
       VecX a(q_cmd_.size() + 1);

@@ -4,7 +4,11 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
+#include <functional>
+#include <optional>
 #include <condition_variable>
 #include <cstdlib>
 #include <deque>
@@ -53,7 +57,9 @@ constexpr std::uint64_t kSeedStride = 1000;
 // What a worker hands the writer: a finished slot, with its episode when accepted.
 struct Finished {
   SlotRecord record;
-  EpisodeResult episode;
+  EpisodeResult episode;     // thread isolation
+  std::string instruction;
+  bool prewritten = false;   // process isolation: the worker wrote pending_file(slot).tmp
 };
 
 }  // namespace
@@ -72,6 +78,7 @@ struct Generator::Impl {
     PluginPtr<GraspSampler> grasp;
     PluginPtr<MotionPlanner> planner;
     std::vector<Mode> modes;
+    std::vector<PluginLibrary> libraries;  // every plugin's library, for naming one that faults
   };
   const PipelineConfig& config;
   PluginRegistry& registry;
@@ -105,6 +112,7 @@ struct Generator::Impl {
     auto make = [&](const std::string& key, auto tag) {
       using I = typename decltype(tag)::type;
       const ConfigBlock& b = config.require(key);
+      set->libraries.push_back({b.factory->library_path, b.factory->kind, b.factory->name});
       return registry.create<I>(*b.factory, b.params);
     };
     set->physics = make("physics", std::type_identity<PhysicsBackend>{});
@@ -115,18 +123,31 @@ struct Generator::Impl {
       Mode m;
       m.name = b.plugin;
       m.weight = b.extras.get_double("weight");
+      set->libraries.push_back({b.factory->library_path, b.factory->kind, b.factory->name});
       m.mode = registry.create<FailureMode>(*b.factory, b.params);
       if (const ConfigBlock* c = b.child("curve")) {
+        set->libraries.push_back({c->factory->library_path, c->factory->kind, c->factory->name});
         m.curve = registry.create<RewardCurve>(*c->factory, c->params);
       } else {
         const std::string name = m.mode->curve(EpisodeRecord{}).curve;
         const FactoryInfo& f = registry.resolve(RewardCurve::kKind, name, "", "", b.slot + " (default curve)");
+        set->libraries.push_back({f.library_path, f.kind, f.name});
         m.curve = registry.create<RewardCurve>(f, defaults_of(f));
       }
       set->modes.push_back(std::move(m));
     }
     return set;
   }
+
+  // The file attributes every shard of this config carries.
+  std::string env_args() const {
+    return "{\"config_digest\": \"" + config.digest() + "\", \"source\": \"" + source + "\"}";
+  }
+
+  // One attempt of `slot` with mode `mi` in this thread; an accepted episode's previews are
+  // written to `previews_dir` unless it is empty.
+  EpisodeResult attempt(PluginSet& set, const EpisodeRunner& runner, int slot, int mi, std::uint64_t seed,
+                        const std::string& previews_dir);
 
   // Accepted episodes wanted per mode: `per_mode` each, or `total` split by weight (largest
   // remainders, ties to the earlier mode).
@@ -218,7 +239,159 @@ void write_previews(const fs::path& dir, int slot, const EpisodeResult& ep, doub
   if (ec) throw RunError("cannot write the previews of demo_" + std::to_string(slot) + " in '" + dir.string() + "': " + ec.message());
 }
 
+// One attempt as a worker hands it to the slot loop.
+struct Attempt {
+  EpisodeResult episode;     // thread isolation: the episode itself
+  SlotRecord record;         // this attempt alone: accepted, frames, rejections, times
+  std::string instruction;
+  bool prewritten = false;   // process isolation: the worker wrote the pending file's .tmp itself
+  std::optional<WorkerFault> fault;  // the worker process died, timed out or ran out of memory
+};
+
+std::string one_line(std::string s) {
+  std::replace(s.begin(), s.end(), '\n', ' ');
+  std::replace(s.begin(), s.end(), '\t', ' ');
+  return s;
+}
+
+std::vector<std::string> split_tabs(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  for (std::string f; std::getline(ss, f, '\t');) out.push_back(f);
+  return out;
+}
+
+void write_all(int fd, const std::string& text) {
+  size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw RunError(std::string("worker: cannot write to the supervisor: ") + std::strerror(errno));
+    done += static_cast<size_t>(n);
+  }
+}
+
+// The supervisor's end of one worker process: started on first use and again after a fault.
+class ProcessAttempts {
+ public:
+  ProcessAttempts(std::vector<std::string> argv, WorkerLimits limits, std::string digest, std::atomic<int>& restarts)
+      : argv_(std::move(argv)), limits_(limits), digest_(std::move(digest)), restarts_(restarts) {}
+
+  Attempt run(int slot, int mi, std::uint64_t seed, const std::string& file, const std::string& previews_dir) {
+    if (!process_) start();
+    Attempt a;
+    process_->send("attempt\t" + std::to_string(slot) + "\t" + std::to_string(mi) + "\t" + std::to_string(seed) + "\t" +
+                   file + "\t" + (previews_dir.empty() ? "-" : previews_dir));
+    WorkerFault fault;
+    const std::optional<std::string> line = process_->receive(fault);
+    if (!line) {
+      process_.reset();
+      a.fault = fault;
+      a.record.seed = seed;
+      return a;
+    }
+    const std::vector<std::string> f = split_tabs(*line);
+    if (f.size() >= 2 && f[0] == "error") throw RunError(f[1]);
+    if (f.size() < 2 || f[0] != "result") throw RunError("worker process: unexpected answer '" + one_line(*line) + "'");
+    a.record = slot_from_json(f[1]);
+    a.instruction = f.size() > 2 ? f[2] : "";
+    a.prewritten = a.record.accepted;
+    return a;
+  }
+
+ private:
+  void start() {
+    if (started_) restarts_.fetch_add(1);
+    started_ = true;
+    process_ = std::make_unique<WorkerProcess>(argv_, limits_);
+    WorkerFault fault;
+    const std::optional<std::string> line = process_->receive(fault);
+    std::string command;
+    for (const std::string& a : argv_) command += (command.empty() ? "" : " ") + a;
+    if (!line) throw RunError("a worker process died while starting (" + fault.text(limits_) + "); command: " + command);
+    const std::vector<std::string> f = split_tabs(*line);
+    if (f.size() >= 2 && f[0] == "error") throw RunError(f[1]);
+    if (f.size() < 2 || f[0] != "ready") throw RunError("a worker process answered '" + one_line(*line) + "' when starting; command: " + command);
+    if (f[1] != digest_)
+      throw RunError("a worker process loaded a different configuration (digest " + f[1] + ", expected " + digest_ +
+                     "); command: " + command);
+  }
+
+  std::vector<std::string> argv_;
+  WorkerLimits limits_;
+  std::string digest_;
+  std::atomic<int>& restarts_;
+  std::unique_ptr<WorkerProcess> process_;
+  bool started_ = false;
+};
+
 }  // namespace
+
+EpisodeResult Generator::Impl::attempt(PluginSet& set, const EpisodeRunner& runner, int slot, int mi,
+                                       std::uint64_t seed, const std::string& previews_dir) {
+  Mode& mode = set.modes[static_cast<size_t>(mi)];
+  EpisodePlugins plugins{set.physics.get(), set.renderer.get(), set.grasp.get(), set.planner.get(),
+                         mode.mode.get(), mode.curve.get()};
+  EpisodeResult ep = runner.run(seed, mode.name, plugins);
+  ep.record.source = source;
+  if (ep.accepted && !previews_dir.empty()) write_previews(previews_dir, slot, ep, episode.frame_hz);
+  return ep;
+}
+
+int Generator::serve(int in_fd, int out_fd) {
+  Impl& im = *impl_;
+  if (!im.first) im.first = im.make_set();
+  install_fault_reporter(out_fd, im.first->libraries);
+  FILE* in = ::fdopen(in_fd, "r");
+  if (!in) throw RunError(std::string("worker: cannot read the supervisor's pipe: ") + std::strerror(errno));
+  const std::string digest = im.config.digest(), env_args = im.env_args();
+  write_all(out_fd, "ready\t" + digest + "\n");
+  EpisodeRunner runner(im.factory, im.episode);
+  char* buf = nullptr;
+  size_t cap = 0;
+  int code = 0;
+  for (ssize_t n; (n = ::getline(&buf, &cap, in)) > 0;) {
+    std::string line(buf, static_cast<size_t>(n));
+    if (!line.empty() && line.back() == '\n') line.pop_back();
+    const std::vector<std::string> f = split_tabs(line);
+    try {
+      if (f.size() != 6 || f[0] != "attempt") throw RunError("worker: unexpected request '" + one_line(line) + "'");
+      const int slot = std::stoi(f[1]), mi = std::stoi(f[2]);
+      const std::uint64_t seed = std::stoull(f[3]);
+      if (mi < 0 || mi >= static_cast<int>(im.first->modes.size())) throw RunError("worker: no mode " + f[2]);
+      EpisodeResult ep = im.attempt(*im.first, runner, slot, mi, seed, f[5] == "-" ? "" : f[5]);
+      SlotRecord r;
+      r.slot = slot;
+      r.mode = im.first->modes[static_cast<size_t>(mi)].name;
+      r.accepted = ep.accepted;
+      r.seed = seed;
+      r.attempts = 1;
+      r.times = ep.times;
+      if (ep.accepted) {
+        r.frames = static_cast<long>(ep.record.frames.size());
+        {
+          Hdf5ShardWriter w(f[4], env_args);
+          w.write(slot, ep, digest);
+        }
+        sync_file(f[4]);
+      } else {
+        r.rejections[ep.reject_reason] = 1;
+      }
+      write_all(out_fd, "result\t" + slot_json(r) + "\t" + one_line(ep.record.instruction) + "\n");
+    } catch (const std::bad_alloc&) {
+      report_fault("memory");
+      code = 3;
+      break;
+    } catch (const std::exception& e) {
+      write_all(out_fd, "error\t" + one_line(e.what()) + "\n");
+      code = 1;
+      break;
+    }
+  }
+  std::free(buf);
+  std::fclose(in);
+  return code;
+}
 
 void add_slot(GenerationStats& stats, const SlotRecord& r) {
   ModeStats& ms = stats.modes[r.mode];
@@ -234,6 +407,10 @@ void add_slot(GenerationStats& stats, const SlotRecord& r) {
     ++stats.accepted;
     ms.frames += r.frames;
     stats.frames += r.frames;
+    return;
+  }
+  if (!r.stopped.empty()) {
+    ms.stopped = r.stopped;
     return;
   }
   std::string top;
@@ -255,6 +432,14 @@ GenerationStats Generator::run(const GenerateOptions& o, const std::function<voi
   if (o.max_attempts < 1 || static_cast<std::uint64_t>(o.max_attempts) > kSeedStride)
     throw ConfigError("--max-attempts must be in 1.." + std::to_string(kSeedStride));
   if (o.workers < 1) throw ConfigError("--workers must be at least 1");
+  const std::string isolation =
+      !o.isolation.empty() ? o.isolation : o.workers > 1 && !o.worker_command.empty() ? "process" : "thread";
+  if (isolation != "thread" && isolation != "process")
+    throw ConfigError("--isolation: '" + isolation + "' is neither 'thread' nor 'process'");
+  if (isolation == "process" && o.worker_command.empty())
+    throw ConfigError("--isolation process: no command to start worker processes with (the densereward CLI sets it)");
+  if (o.max_crashes < 1) throw ConfigError("--max-crashes must be at least 1");
+  const bool process = isolation == "process";
 
   // The slots: the whole run's, then this shard's.
   const std::vector<int> target_all = im.targets(o.episodes, o.episodes_per_mode, o.modes);
@@ -311,7 +496,7 @@ GenerationStats Generator::run(const GenerateOptions& o, const std::function<voi
   settings.status = "running";
   dir.write_settings(settings);
   const std::string digest = settings.config_digest;
-  const std::string env_args = "{\"config_digest\": \"" + digest + "\", \"source\": \"" + im.source + "\"}";
+  const std::string env_args = im.env_args();
 
   // What is already done: journal lines whose episode is in a pending file or a shard.
   const int per_shard = o.episodes_per_shard;
@@ -331,6 +516,8 @@ GenerationStats Generator::run(const GenerateOptions& o, const std::function<voi
 
   GenerationStats stats;
   stats.source = im.source;
+  stats.isolation = isolation;
+  if (process) im.first.reset();  // the workers' plugins live in their processes
   stats.resumed_slots = static_cast<int>(done.size());
   std::vector<bool> stopped(im.mode_names.size(), false);
   for (const int s : slots) ++stats.modes[im.mode_names[static_cast<size_t>(mode_of[static_cast<size_t>(s)])]].target;
@@ -378,11 +565,12 @@ GenerationStats Generator::run(const GenerateOptions& o, const std::function<voi
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   const size_t depth = static_cast<size_t>(o.workers) + 1;
   const bool previews = o.previews;
-  const double fps = im.episode.frame_hz;
   auto stop_requested = [&] { return o.stop != nullptr && o.stop->load(); };
 
-  auto worker = [&](Impl::PluginSet* set) {
-    EpisodeRunner runner(im.factory, im.episode);
+  // Consecutive worker faults per plugin ("kind:name", and "@mode" for a mode's own plugins):
+  // reset by an attempt that finishes, a plugin reaching o.max_crashes is stopped.
+  std::map<std::string, int> faults;
+  auto worker = [&](const std::function<Attempt(int slot, int mi, std::uint64_t seed)>& attempt) {
     for (;;) {
       int slot = -1;
       {
@@ -392,12 +580,10 @@ GenerationStats Generator::run(const GenerateOptions& o, const std::function<voi
         slot = remaining[next++];
       }
       const int mi = mode_of[static_cast<size_t>(slot)];
-      Impl::Mode& mode = set->modes[static_cast<size_t>(mi)];
-      EpisodePlugins plugins{set->physics.get(), set->renderer.get(), set->grasp.get(), set->planner.get(),
-                             mode.mode.get(), mode.curve.get()};
+      const std::string& mode = im.mode_names[static_cast<size_t>(mi)];
       Finished fin;
       fin.record.slot = slot;
-      fin.record.mode = mode.name;
+      fin.record.mode = mode;
       bool abandoned = false;
       for (int r = 0; r < o.max_attempts; ++r) {
         if (r > 0 && stop_requested()) {
@@ -405,19 +591,57 @@ GenerationStats Generator::run(const GenerateOptions& o, const std::function<voi
           break;
         }
         const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(slot) * kSeedStride + static_cast<std::uint64_t>(r);
-        EpisodeResult ep = runner.run(seed, mode.name, plugins);
-        ep.record.source = im.source;
+        Attempt a = attempt(slot, mi, seed);
         ++fin.record.attempts;
         fin.record.seed = seed;
-        add_times(fin.record.times, ep.times);
-        if (ep.accepted) {
-          fin.record.accepted = true;
-          fin.record.frames = static_cast<long>(ep.record.frames.size());
-          if (previews) write_previews(out / "previews", slot, ep, fps);
-          fin.episode = std::move(ep);
+        if (a.fault) {
+          const WorkerFault& wf = *a.fault;
+          const std::string reason = wf.text(o.limits);
+          ++fin.record.rejections[reason];
+          // A mode's own plugins (or an unknown one) stop the mode; the shared ones stop the run.
+          const bool of_mode = wf.plugin.empty() || wf.plugin_kind == FailureMode::kKind || wf.plugin_kind == RewardCurve::kKind;
+          const std::string key = (wf.plugin.empty() ? "?" : wf.plugin_kind + ":" + wf.plugin) + (of_mode ? "@" + mode : "");
+          int n = 0;
+          {
+            std::lock_guard<std::mutex> lock(mutex);
+            n = ++faults[key];
+          }
+          if (n < o.max_crashes) continue;
+          const std::string who = wf.plugin.empty() ? "a plugin of mode '" + mode + "' (not on the stack)"
+                                                    : "plugin '" + wf.plugin + "' (" + wf.plugin_kind + ", " + wf.library + ")";
+          const std::string text = who + " failed " + std::to_string(n) + " attempts in a row, the last in episode slot " +
+                                   std::to_string(slot) + " (seed " + std::to_string(seed) + "): " + reason;
+          if (!of_mode) {
+            std::lock_guard<std::mutex> lock(mutex);
+            if (!error)
+              error = std::make_exception_ptr(RunError(text + "; the run is stopped (every episode committed so far is kept; "
+                                                              "--resume continues once the plugin is fixed)"));
+            ready.notify_all();
+            return;
+          }
+          fin.record.stopped = "stopped: " + text;
+          std::lock_guard<std::mutex> lock(mutex);
+          stopped[static_cast<size_t>(mi)] = true;
           break;
         }
-        ++fin.record.rejections[ep.reject_reason];
+        {
+          std::lock_guard<std::mutex> lock(mutex);
+          for (auto it = faults.begin(); it != faults.end();) {
+            const size_t at = it->first.find('@');
+            if (at == std::string::npos || it->first.compare(at + 1, std::string::npos, mode) == 0) it = faults.erase(it);
+            else ++it;
+          }
+        }
+        add_times(fin.record.times, a.record.times);
+        if (a.record.accepted) {
+          fin.record.accepted = true;
+          fin.record.frames = a.record.frames;
+          fin.instruction = a.instruction;
+          fin.prewritten = a.prewritten;
+          fin.episode = std::move(a.episode);
+          break;
+        }
+        for (const auto& [why, k] : a.record.rejections) fin.record.rejections[why] += k;
       }
       if (abandoned) continue;
       std::unique_lock<std::mutex> lock(mutex);
@@ -427,14 +651,53 @@ GenerationStats Generator::run(const GenerateOptions& o, const std::function<voi
       ready.notify_one();
     }
   };
-  auto guarded = [&](Impl::PluginSet* set) {
+  auto guarded = [&](const std::function<Attempt(int, int, std::uint64_t)>& attempt) {
     try {
-      worker(set);
+      worker(attempt);
     } catch (...) {
       std::lock_guard<std::mutex> lock(mutex);
       if (!error) error = std::current_exception();
       ready.notify_all();
     }
+  };
+  const std::string previews_dir = previews ? (out / "previews").string() : "";
+  // Thread isolation: plugin sets made, used and destroyed in the worker's thread (GL contexts
+  // are per thread); worker 0 uses the one the constructor made.
+  auto thread_worker = [&](int w) {
+    std::unique_ptr<Impl::PluginSet> own;
+    Impl::PluginSet* set = nullptr;
+    try {
+      if (w == 0) {
+        if (!im.first) im.first = im.make_set();
+        set = im.first.get();
+      } else {
+        own = im.make_set();
+        set = own.get();
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!error) error = std::current_exception();
+      return;
+    }
+    const EpisodeRunner runner(im.factory, im.episode);
+    guarded([&](int slot, int mi, std::uint64_t seed) {
+      Attempt a;
+      a.episode = im.attempt(*set, runner, slot, mi, seed, previews_dir);
+      a.record.accepted = a.episode.accepted;
+      a.record.frames = static_cast<long>(a.episode.record.frames.size());
+      a.record.times = a.episode.times;
+      if (!a.episode.accepted) a.record.rejections[a.episode.reject_reason] = 1;
+      a.instruction = a.episode.record.instruction;
+      return a;
+    });
+  };
+  // Process isolation: this thread supervises one worker process.
+  std::atomic<int> restarts{0};
+  auto process_worker = [&](int) {
+    ProcessAttempts p(o.worker_command, o.limits, settings.config_digest, restarts);
+    guarded([&](int slot, int mi, std::uint64_t seed) {
+      return p.run(slot, mi, seed, dir.pending_file(slot) + ".tmp", previews_dir);
+    });
   };
 
   // The writer: commits each finished slot (pending file, then journal line), writes shards as
@@ -458,17 +721,20 @@ GenerationStats Generator::run(const GenerateOptions& o, const std::function<voi
         const SlotRecord& r = fin.record;
         if (r.accepted) {
           const std::string file = dir.pending_file(r.slot);
-          {
-            Hdf5ShardWriter w(file + ".tmp", env_args);
-            w.write(r.slot, fin.episode, digest);
+          if (!fin.prewritten) {
+            {
+              Hdf5ShardWriter w(file + ".tmp", env_args);
+              w.write(r.slot, fin.episode, digest);
+            }
+            sync_file(file + ".tmp");
           }
-          sync_file(file + ".tmp");
           fs::rename(file + ".tmp", file, ec);
           if (ec) throw RunError("cannot write '" + file + "': " + ec.message());
           line = "slot " + std::to_string(r.slot) + " seed " + std::to_string(r.seed) + " " + r.mode + ": accepted, " +
-                 std::to_string(r.frames) + " frames, \"" + fin.episode.record.instruction + "\"";
+                 std::to_string(r.frames) + " frames, \"" + fin.instruction + "\"";
         } else {
-          line = "slot " + std::to_string(r.slot) + " " + r.mode + ": given up after " + std::to_string(r.attempts) + " attempts";
+          line = "slot " + std::to_string(r.slot) + " " + r.mode + ": given up after " + std::to_string(r.attempts) +
+                 " attempts" + (r.stopped.empty() ? "" : "; mode " + r.stopped);
         }
         dir.append(r);
         {
@@ -493,28 +759,22 @@ GenerationStats Generator::run(const GenerateOptions& o, const std::function<voi
     }
   });
 
-  if (o.workers > 1 && !std::getenv("LP_NUM_THREADS")) {
+  if (o.workers > 1 && !std::getenv("LP_NUM_THREADS")) {  // (read by the worker processes too)
     // llvmpipe (Mesa's CPU rasteriser) starts a thread per core for every context; with a worker
     // per core those threads only contend. Read when the first context of a worker is made.
     ::setenv("LP_NUM_THREADS", "1", 0);
   }
   std::vector<std::thread> threads;
   for (int w = 1; w < o.workers; ++w)
-    threads.emplace_back([&] {
-      std::unique_ptr<Impl::PluginSet> set;
-      try {
-        set = im.make_set();  // made, used and destroyed in this thread (GL contexts are per thread)
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!error) error = std::current_exception();
-      }
-      if (set) guarded(set.get());
-      set.reset();
+    threads.emplace_back([&, w] {
+      if (process) process_worker(w);
+      else thread_worker(w);
       std::lock_guard<std::mutex> lock(mutex);
       --running;
       ready.notify_all();
     });
-  guarded(im.first.get());
+  if (process) process_worker(0);
+  else thread_worker(0);
   {
     std::lock_guard<std::mutex> lock(mutex);
     --running;
@@ -524,9 +784,11 @@ GenerationStats Generator::run(const GenerateOptions& o, const std::function<voi
   writer.join();
   stats.writing_seconds = writing;
   stats.wall_seconds = elapsed();
+  stats.worker_restarts = restarts.load();
   rusage usage{};
   if (::getrusage(RUSAGE_SELF, &usage) == 0)
     stats.rss_peak_mb = std::max(stats.rss_last_mb, static_cast<double>(usage.ru_maxrss) / 1024.0);
+  if (process && ::getrusage(RUSAGE_CHILDREN, &usage) == 0) stats.worker_peak_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;
   if (error) {
     settings.status = "incomplete";
     dir.write_settings(settings);
@@ -594,7 +856,9 @@ std::string stats_json(const GenerationStats& s) {
      << ", \"labelling\": " << t.labelling << ", \"writing\": " << s.writing_seconds << "},\n  \"plans\": " << t.plans
      << ",\n  \"median_plan_ms\": " << 1000 * median(t.plan_seconds) << ",\n  \"steps\": " << t.steps
      << ",\n  \"renders\": " << t.renders << ",\n  \"memory_mb\": {\"after_first_episode\": " << s.rss_first_mb
-     << ", \"after_last_episode\": " << s.rss_last_mb << ", \"peak\": " << s.rss_peak_mb << "}\n}\n";
+     << ", \"after_last_episode\": " << s.rss_last_mb << ", \"peak\": " << s.rss_peak_mb
+     << ", \"worker_process_peak\": " << s.worker_peak_mb << "},\n  \"isolation\": \"" << s.isolation
+     << "\",\n  \"worker_restarts\": " << s.worker_restarts << "\n}\n";
   return os.str();
 }
 
@@ -624,6 +888,9 @@ std::string stats_markdown(const GenerationStats& s) {
   if (s.rss_peak_mb > 0)
     os << "\nResident memory: " << s.rss_first_mb << " MB after the first episode, " << s.rss_last_mb
        << " MB after the last, peak " << s.rss_peak_mb << " MB.\n";
+  if (s.isolation == "process")
+    os << "\nWorkers ran as processes: the largest peaked at " << s.worker_peak_mb << " MB; " << s.worker_restarts
+       << " were started again after a fault.\n";
   return os.str();
 }
 

@@ -13,11 +13,11 @@
 #include <map>
 #include <string>
 #include <vector>
-#include <vector>
 
 #include "core/config/pipeline_config.h"
 #include "core/pipeline/episode_runner.h"
 #include "core/pipeline/run_directory.h"
+#include "core/pipeline/worker_process.h"
 #include "core/plugin_loader/plugin_registry.h"
 
 namespace densereward {
@@ -36,6 +36,12 @@ struct GenerateOptions {
   bool overwrite = false;   // replace a run or dataset already in out_dir
   std::vector<std::string> modes;  // only these of the config's modes (empty: all)
   const std::atomic<bool>* stop = nullptr;  // set (e.g. by SIGINT): finish the episodes in flight, then end
+  // Where the workers' plugins run: "thread" (in this process), "process" (a child process per
+  // worker, see worker_process.h), or "" for process when workers > 1 and worker_command is set.
+  std::string isolation;
+  std::vector<std::string> worker_command;  // argv starting `densereward worker` on this config
+  WorkerLimits limits;                      // per worker process
+  int max_crashes = 3;  // a plugin whose worker dies this many attempts in a row is stopped
 };
 
 struct ModeStats {
@@ -59,6 +65,9 @@ struct GenerationStats {
   // Resident memory of the process (MB): after the first committed episode, after the last, and
   // its peak; a steady last/first ratio over a long run means nothing accumulates per episode.
   double rss_first_mb = 0, rss_last_mb = 0, rss_peak_mb = 0;
+  double worker_peak_mb = 0;  // the largest worker process's peak (process isolation)
+  std::string isolation;      // "thread" or "process"
+  int worker_restarts = 0;    // worker processes started again after a fault
 };
 
 struct Progress {
@@ -76,6 +85,10 @@ class Generator {
   // Throws RunError on a write error (what was written stays readable) or when the retry bound is
   // reached.
   GenerationStats run(const GenerateOptions& options, const std::function<void(const Progress&)>& progress);
+
+  // The worker side of process isolation: answers the supervisor's attempt requests read from
+  // `in_fd` on `out_fd` until the supervisor closes the pipe. Returns the exit code.
+  int serve(int in_fd, int out_fd);
 
  private:
   struct Impl;

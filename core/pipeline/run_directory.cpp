@@ -241,7 +241,10 @@ std::string slot_json(const SlotRecord& r) {
   const json j = {{"slot", r.slot},       {"mode", r.mode},         {"accepted", r.accepted},
                   {"seed", r.seed},       {"attempts", r.attempts}, {"frames", r.frames},
                   {"rejections", r.rejections}, {"times", times_json(r.times)}};
-  return j.dump();
+  if (r.stopped.empty()) return j.dump();
+  json with = j;
+  with["stopped"] = r.stopped;
+  return with.dump();
 }
 
 SlotRecord slot_from_json(const std::string& line) {
@@ -255,6 +258,7 @@ SlotRecord slot_from_json(const std::string& line) {
   r.frames = j.at("frames").get<long>();
   r.rejections = j.at("rejections").get<std::map<std::string, int>>();
   r.times = times_from(j.value("times", json::object()));
+  r.stopped = j.value("stopped", std::string());
   return r;
 }
 

@@ -45,6 +45,8 @@ struct SlotRecord {
   long frames = 0;
   std::map<std::string, int> rejections;
   StageTimes times;
+  std::string stopped;  // set when this slot stopped its mode for another reason than its attempts
+                        // (a plugin that kept crashing its worker process)
 };
 
 class RunDirectory {

@@ -2,6 +2,8 @@
 // determinism, refusal of what it cannot represent.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "world_fixture.h"
 
 namespace densereward {
@@ -70,6 +72,22 @@ TEST(MujocoBackend, SameCommandsSameTrajectory) {
   drive(*a, world.robot.home, 50);
   drive(*b, world.robot.home, 50);
   expect_bitwise_equal(snapshot(*a), snapshot(*b));
+}
+
+// A NaN command is an error on the very next step (MuJoCo would zero it and carry on with a
+// different robot motion), not a silently different episode.
+TEST(MujocoBackend, NonFiniteCommandFailsTheNextStep) {
+  auto& pl = pipeline();
+  const WorldSpec world = pl.world(3);
+  auto physics = pl.physics();
+  ASSERT_TRUE(physics->build(world).is_ok());
+  drive(*physics, world.robot.home, 5);
+  VecX q = world.robot.home;
+  q[2] = std::numeric_limits<double>::quiet_NaN();
+  physics->set_joint_targets(q, VecX::Zero(7));
+  const Status st = physics->step(1);
+  ASSERT_FALSE(st.is_ok());
+  EXPECT_NE(st.message().find("not finite"), std::string::npos) << st.message();
 }
 
 TEST(MujocoBackend, ArmHoldsItsHomePose) {

@@ -310,7 +310,7 @@ void MujocoBackend::apply_feedforward() {
 
 Status MujocoBackend::step(int n) {
   if (!m_) return Status::error("mujoco: build() first");
-  const int bad_before = d_->warning[mjWARN_BADQACC].number;
+  const int bad_before = d_->warning[mjWARN_BADQACC].number, bad_ctrl_before = d_->warning[mjWARN_BADCTRL].number;
   try {
     for (int i = 0; i < n; ++i) {
       mj_step1(m_, d_);  // positions and velocities: fills qfrc_bias for this state
@@ -320,6 +320,8 @@ Status MujocoBackend::step(int n) {
   } catch (const std::exception& e) {
     return Status::error(std::string("mujoco: ") + e.what());
   }
+  if (d_->warning[mjWARN_BADCTRL].number != bad_ctrl_before)  // MuJoCo zeroes such controls and goes on
+    return Status::error("mujoco: a control is not finite or too large at t=" + num(d_->time) + " s");
   if (d_->warning[mjWARN_BADQACC].number != bad_before)
     return Status::error("mujoco: the simulation became unstable (bad accelerations) at t=" +
                          num(d_->time) + " s");
