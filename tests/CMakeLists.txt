@@ -91,3 +91,10 @@ add_test(NAME scale_workers_shards_resume
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/scale_test.sh $<TARGET_FILE:densereward>
     ${PROJECT_SOURCE_DIR}/configs/all_modes.yaml ${CMAKE_BINARY_DIR}/tests/scale)
 set_tests_properties(scale_workers_shards_resume PROPERTIES LABELS scale TIMEOUT 900)
+
+# Crash isolation and fault injection (a segfaulting, aborting, hanging, memory-eating and NaN
+# plugin fixture, a worker killed from outside, a full disk): only the attempt in flight is lost.
+add_test(NAME isolation_fault_injection
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/isolation_test.sh $<TARGET_FILE:densereward>
+    ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/configs/fault_mix.yaml ${FIXTURE_FAULTS_DIR} ${CMAKE_BINARY_DIR}/tests/isolation)
+set_tests_properties(isolation_fault_injection PROPERTIES LABELS isolation TIMEOUT 600)

@@ -1,6 +1,11 @@
 #include "core/dataset/hdf5_shards.h"
 
 #include <H5Cpp.h>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <map>
 
@@ -10,6 +15,33 @@
 namespace fs = std::filesystem;
 
 namespace densereward {
+namespace {
+
+// Reserves the disk blocks the copies will need before H5Ocopy writes any of them. HDF5 1.10
+// crashes (in H5T_close_real) when a write fails inside H5Ocopy, so a full disk must be found
+// here, as an error naming the file, not there. The copies take about what their sources take
+// (chunks are copied as they are, compressed); HDF5 truncates the file to its content on close.
+void reserve_space(const std::string& tmp, const std::string& path, const std::vector<EpisodeSource>& episodes) {
+  std::map<std::string, bool> seen;
+  std::uintmax_t need = 1u << 20;
+  for (const EpisodeSource& e : episodes)
+    if (!seen[e.file]) {
+      seen[e.file] = true;
+      std::error_code ec;
+      const std::uintmax_t size = fs::file_size(e.file, ec);
+      if (!ec) need += size + size / 16;
+    }
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CLOEXEC);
+  if (fd < 0) throw RunError("cannot write shard '" + path + "': " + std::strerror(errno));
+  const int r = ::fallocate(fd, 0, 0, static_cast<off_t>(need));
+  const int e = errno;
+  ::close(fd);
+  if (r != 0 && e != EOPNOTSUPP && e != ENOSYS)
+    throw RunError("cannot write shard '" + path + "': no room for its " + std::to_string(need >> 20) + " MB (" +
+                   std::strerror(e) + "; is the disk full?)");
+}
+
+}  // namespace
 
 void assemble_shard(const std::string& path, const std::vector<EpisodeSource>& episodes, const std::string& env_args) {
   const std::string tmp = path + ".tmp";
@@ -18,6 +50,7 @@ void assemble_shard(const std::string& path, const std::vector<EpisodeSource>& e
     long long total = 0;
     {
       H5::H5File out(tmp, H5F_ACC_TRUNC);
+      reserve_space(tmp, path, episodes);
       H5::Group data = out.createGroup("data");
       std::map<std::string, H5::H5File> open;  // each source file opened once
       for (const EpisodeSource& e : episodes) {
