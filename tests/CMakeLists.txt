@@ -4,6 +4,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_subdirectory(fixtures/plugins)
+add_subdirectory(fuzz)
 
 set(TEST_DEFINITIONS
   DR_PLUGIN_DIR="${DENSEREWARD_PLUGIN_OUTPUT_DIR}"

@@ -22,12 +22,24 @@ std::string string_attr(const H5::Group& g, const std::string& name) {
   return out;
 }
 
+// The elements a dataset claims, refused when the claim cannot be true: more bytes than deflate's
+// best ratio (1032:1) of what the file stores for it. A damaged dimension would otherwise ask for
+// terabytes before the read could fail.
+size_t element_count(const H5::DataSet& d, size_t element_size, const std::string& where) {
+  const hssize_t n = d.getSpace().getSimpleExtentNpoints();
+  const double claimed = static_cast<double>(n) * static_cast<double>(element_size);
+  const double stored = static_cast<double>(d.getStorageSize());
+  if (n < 0 || claimed > 1032.0 * stored + 1e6)
+    throw RunError(where + " claims " + std::to_string(n) + " elements but stores only " +
+                   std::to_string(static_cast<long long>(stored)) + " bytes (the file is damaged)");
+  return static_cast<size_t>(n);
+}
+
 template <class T>
 std::vector<T> read_all(const H5::Group& g, const std::string& name, const H5::PredType& type) {
   H5::DataSet d = g.openDataSet(name);
-  const hssize_t n = d.getSpace().getSimpleExtentNpoints();
-  std::vector<T> out(static_cast<size_t>(n));
-  if (n > 0) d.read(out.data(), type);
+  std::vector<T> out(element_count(d, sizeof(T), "'" + name + "'"));
+  if (!out.empty()) d.read(out.data(), type);
   return out;
 }
 
@@ -75,7 +87,11 @@ DatasetReader::DatasetReader(const std::string& dir) : dir_(dir) {
         EpisodeSummary e;
         e.shard = p.string();
         e.group = data.getObjnameByIdx(i);
-        e.index = std::stoi(e.group.substr(e.group.find('_') + 1));
+        const std::string digits = e.group.rfind("demo_", 0) == 0 ? e.group.substr(5) : "";
+        if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos)
+          throw RunError("cannot read dataset shard '" + p.string() + "': its group data/" + e.group +
+                         " is not named demo_N");
+        e.index = std::stoi(digits);
         H5::Group demo = data.openGroup(e.group);
         e.instruction = string_attr(demo, "instruction");
         e.failure_mode = string_attr(demo, "failure_mode");
@@ -90,6 +106,10 @@ DatasetReader::DatasetReader(const std::string& dir) : dir_(dir) {
         e.progress = read_all<float>(demo, "progress", H5::PredType::NATIVE_FLOAT);
         e.phases = read_all<std::int8_t>(demo, "phase", H5::PredType::NATIVE_INT8);
         e.frames = static_cast<int>(e.rewards.size());
+        if (e.progress.size() != e.rewards.size() || e.phases.size() != e.rewards.size())
+          throw RunError("cannot read dataset shard '" + p.string() + "': " + e.group + " has " +
+                         std::to_string(e.rewards.size()) + " rewards but " + std::to_string(e.progress.size()) +
+                         " progress values and " + std::to_string(e.phases.size()) + " phases");
         H5::Group obs = demo.openGroup("obs");
         const auto ee = read_all<float>(obs, "robot0_eef_pos", H5::PredType::NATIVE_FLOAT);
         const auto obj = read_all<float>(obs, "object_pos", H5::PredType::NATIVE_FLOAT);
@@ -121,7 +141,9 @@ std::vector<Image> DatasetReader::images(const EpisodeSummary& e, const std::str
     hsize_t dims[4] = {0, 0, 0, 0};
     if (d.getSpace().getSimpleExtentNdims() != 4) throw RunError("'" + camera + "_image' is not (T, H, W, 3)");
     d.getSpace().getSimpleExtentDims(dims);
-    std::vector<std::uint8_t> all(static_cast<size_t>(dims[0] * dims[1] * dims[2] * dims[3]));
+    if (dims[3] != 3 || dims[1] < 1 || dims[1] > 65536 || dims[2] < 1 || dims[2] > 65536)
+      throw RunError("'" + camera + "_image' of " + e.group + " in '" + e.shard + "' is not (T, H, W, 3) with sides of 1..65536");
+    std::vector<std::uint8_t> all(element_count(d, 1, "'" + camera + "_image' of " + e.group + " in '" + e.shard + "'"));
     d.read(all.data(), H5::PredType::NATIVE_UINT8);
     const size_t frame = static_cast<size_t>(dims[1] * dims[2] * dims[3]);
     for (hsize_t t = 0; t < dims[0]; ++t) {

@@ -3,6 +3,7 @@
 #include <httplib.h>
 
 #include <atomic>
+#include <cstdlib>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -19,11 +20,7 @@ struct BadRequest {
   std::string message;
 };
 
-// One decoded request item; owns the pixels the ScoreInput views point at.
-struct Item {
-  std::vector<Image> frames;
-  ScoreInput input;
-};
+using Item = ScoreRequestItem;
 
 Image decode_image(const std::string& b64, int max_side, const std::string& where) {
   std::string bytes;
@@ -80,6 +77,35 @@ void reply(httplib::Response& res, int status, const json& body) {
 
 }  // namespace
 
+std::vector<ScoreRequestItem> parse_score_request(const std::string& text, bool batch, int history,
+                                                 const ServiceOptions& o) {
+  try {
+    json body;
+    try {
+      body = json::parse(text);
+    } catch (const json::exception& e) {  // parse_error, and out_of_range for a number like 1E400
+      throw BadRequest{std::string("the body is not JSON: ") + e.what()};
+    }
+    std::vector<json> raw;
+    if (batch) {
+      if (!body.is_object() || !body.contains("items") || !body["items"].is_array())
+        throw BadRequest{"missing field 'items' (a list of score requests)"};
+      if (body["items"].size() > static_cast<size_t>(o.max_batch))
+        throw BadRequest{"the batch has " + std::to_string(body["items"].size()) + " items, more than the limit of " +
+                         std::to_string(o.max_batch)};
+      for (const json& j : body["items"]) raw.push_back(j);
+    } else {
+      raw.push_back(body);
+    }
+    std::vector<Item> items(raw.size());
+    for (size_t i = 0; i < raw.size(); ++i)
+      parse_item(raw[i], history, o.max_image_side, batch ? "items[" + std::to_string(i) + "]" : "request", items[i]);
+    return items;
+  } catch (const BadRequest& e) {
+    throw BadScoreRequest(e.message);
+  }
+}
+
 bool base64_decode(const std::string& in, std::string& out) {
   // Written here because neither OpenCV nor nlohmann_json decodes base64, and a 20-line
   // decoder is simpler than another dependency.
@@ -125,6 +151,10 @@ RewardService::RewardService(Scorer& scorer, std::string name, ServiceOptions op
     : impl_(std::make_unique<Impl>(scorer, std::move(name), std::move(options))) {
   Impl& im = *impl_;
   im.server.set_payload_max_length(im.o.max_body_bytes);
+  // OpenCV refuses to decode images of more pixels than this (it reads the header first), so a
+  // small PNG claiming 60000 x 60000 pixels is refused before the side check, not decoded.
+  const std::string pixels = std::to_string(static_cast<long long>(im.o.max_image_side) * im.o.max_image_side);
+  ::setenv("OPENCV_IO_MAX_IMAGE_PIXELS", pixels.c_str(), 0);
   // A few threads more than the scoring limit, so that requests beyond it are answered (429)
   // rather than left waiting in the accept queue.
   const int threads = im.o.threads + 4;
@@ -165,27 +195,12 @@ RewardService::RewardService(Scorer& scorer, std::string name, ServiceOptions op
       return reply(res, 429, {{"error", "more than " + std::to_string(im.o.threads) +
                                             " requests in flight; retry shortly"}});
     try {
-      json body;
+      std::vector<Item> items;
       try {
-        body = json::parse(req.body);
-      } catch (const json::parse_error& e) {
-        throw BadRequest{std::string("the body is not JSON: ") + e.what()};
+        items = parse_score_request(req.body, batch, im.scorer.history_length(), im.o);
+      } catch (const BadScoreRequest& e) {
+        throw BadRequest{e.what()};
       }
-      std::vector<json> raw;
-      if (batch) {
-        if (!body.is_object() || !body.contains("items") || !body["items"].is_array())
-          throw BadRequest{"missing field 'items' (a list of score requests)"};
-        if (body["items"].size() > static_cast<size_t>(im.o.max_batch))
-          throw BadRequest{"the batch has " + std::to_string(body["items"].size()) + " items, more than the limit of " +
-                           std::to_string(im.o.max_batch)};
-        for (const json& j : body["items"]) raw.push_back(j);
-      } else {
-        raw.push_back(body);
-      }
-      std::vector<Item> items(raw.size());
-      const int history = im.scorer.history_length();
-      for (size_t i = 0; i < raw.size(); ++i)
-        parse_item(raw[i], history, im.o.max_image_side, batch ? "items[" + std::to_string(i) + "]" : "request", items[i]);
       std::vector<ScoreInput> inputs;
       for (const Item& it : items) inputs.push_back(it.input);
       std::vector<Result<double>> scores;

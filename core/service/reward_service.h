@@ -16,7 +16,9 @@
 #pragma once
 
 #include <memory>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "densereward/scorer.h"
 
@@ -49,6 +51,22 @@ class RewardService {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// One item of a score request, decoded; owns the pixels `input`'s views point at.
+struct ScoreRequestItem {
+  std::vector<Image> frames;
+  ScoreInput input;
+};
+
+// A bad request: its text is the 400 answer's "error".
+struct BadScoreRequest : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Parses the body of /score (batch false: one item) or /score_batch, within the options' limits,
+// giving each item `history` history frames. Throws BadScoreRequest.
+std::vector<ScoreRequestItem> parse_score_request(const std::string& body, bool batch, int history,
+                                                 const ServiceOptions& options);
 
 // Standard base64 (RFC 4648, padding optional). Returns false on a character outside the alphabet.
 bool base64_decode(const std::string& text, std::string& bytes);

@@ -15,7 +15,9 @@ function(densereward_add_plugin NAME)
     PREFIX ""
     CXX_VISIBILITY_PRESET hidden
     VISIBILITY_INLINES_HIDDEN ON)
-  target_link_options(${target} PRIVATE -Wl,--no-undefined)
+  if(NOT DENSEREWARD_FUZZ)  # (clang's static sanitizer runtimes live in the fuzz executables)
+    target_link_options(${target} PRIVATE -Wl,--no-undefined)
+  endif()
   if(DENSEREWARD_WARNINGS_AS_ERRORS)
     target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
   endif()

@@ -60,13 +60,15 @@ try:
     big = png_from_rgb(3000, 1, b"\x10" * 9000)
     expect_400(lambda: client.score("x", [big]), "larger than the limit")
     expect_400(lambda: client.score_batch([items[0]] * 65), "more than the limit of 64")
-    request = urllib.request.Request(client.url + "/score", data=b"{not json", headers={"Content-Type": "application/json"})
-    try:
-        urllib.request.urlopen(request, timeout=10)
-        fail("a body that is not JSON was accepted")
-    except urllib.error.HTTPError as e:
-        if e.code != 400 or b"not JSON" not in e.read():
-            fail(f"not JSON: HTTP {e.code}")
+    # Not JSON, and (found by fuzzing, once a 500) a number beyond double's range.
+    for body in (b"{not json", b'{"instruction": "x", "frames": [], "frame_index": 25E2225}'):
+        request = urllib.request.Request(client.url + "/score", data=body, headers={"Content-Type": "application/json"})
+        try:
+            urllib.request.urlopen(request, timeout=10)
+            fail(f"the body {body!r} was accepted")
+        except urllib.error.HTTPError as e:
+            if e.code != 400 or b"not JSON" not in e.read():
+                fail(f"{body!r}: HTTP {e.code}")
     if client.health()["status"] != "ok":
         fail("the server stopped serving after bad requests")
     # Latency on loopback (reported, not asserted).

@@ -1,0 +1,5 @@
+schema_version: 1
+modes:
+  - plugin: success
+    curve: { plugin: mountain
+scorer: constant

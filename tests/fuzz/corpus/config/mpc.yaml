@@ -1,0 +1,13 @@
+# The paper's MPC evaluation: tasks can, cup and lemon on a table with a plate; 10 episodes of 15
+# decision steps; 28 candidates per step (27 end-effector translations of +-d, one gripper toggle).
+#   densereward mpc configs/mpc.yaml --scorer oracle --scorer random --scorer time_linear --scorer ideal
+schema_version: 1
+physics: { plugin: mujoco, timestep: 0.002, control_hz: 100 }
+robot:
+  urdf: robots/panda.urdf
+  ee_link: panda_tcp
+  finger_joints: [panda_finger_joint1]
+cameras:
+  - { name: exterior, width: 224, height: 224, fovy: 50, position: [1.3, 0.55, 0.95], target: [0.38, 0.0, 0.18] }
+renderer: { plugin: mujoco_gl }
+mpc: { episodes: 10, steps: 15, d: 0.05, tasks: [can, cup, lemon], container: plate, action_time: 0.4, camera: exterior }
