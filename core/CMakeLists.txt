@@ -34,6 +34,7 @@ add_library(densereward_core SHARED
   dataset/dataset_verify.cpp
   dataset/previews.cpp
   dataset/hdf5_reader.cpp
+  dataset/hdf5_safe_read.cpp
   dataset/swift_export.cpp
   evaluation/evaluator.cpp
   rl/reward_shaping.cpp

@@ -99,3 +99,10 @@ add_test(NAME isolation_fault_injection
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/isolation_test.sh $<TARGET_FILE:densereward>
     ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/configs/fault_mix.yaml ${FIXTURE_FAULTS_DIR} ${CMAKE_BINARY_DIR}/tests/isolation)
 set_tests_properties(isolation_fault_injection PROPERTIES LABELS isolation TIMEOUT 600)
+
+# Shards that once crashed a fuzz harness, and those that crash libhdf5 itself: `verify` reports
+# each as corrupt (it reads every shard in a child process) and never crashes.
+add_test(NAME verify_damaged_shards
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/verify_damaged.sh $<TARGET_FILE:densereward>
+    ${CMAKE_CURRENT_SOURCE_DIR}/fuzz ${CMAKE_BINARY_DIR}/tests/verify_damaged)
+set_tests_properties(verify_damaged_shards PROPERTIES LABELS dataset TIMEOUT 300)

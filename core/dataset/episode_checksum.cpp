@@ -1,5 +1,7 @@
 #include "core/dataset/episode_checksum.h"
 
+#include "core/dataset/hdf5_safe_read.h"
+
 #include <zlib.h>
 
 #include <cstdio>
@@ -30,12 +32,14 @@ void add_datasets(const H5::Group& g, const std::string& prefix, EpisodeChecksum
     const hid_t stored = H5Dget_type(d.getId());
     const hid_t native = H5Tget_native_type(stored, H5T_DIR_ASCEND);
     H5Tclose(stored);
-    const size_t n = static_cast<size_t>(d.getSpace().getSimpleExtentNpoints());
-    std::vector<unsigned char> bytes(n * H5Tget_size(native));
-    herr_t rc = 0;
-    if (n > 0) rc = H5Dread(d.getId(), native, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data());
+    std::vector<unsigned char> bytes;
+    try {
+      bytes = read_checked(d, native, "'" + prefix + name + "'");
+    } catch (...) {
+      H5Tclose(native);
+      throw;
+    }
     H5Tclose(native);
-    if (rc < 0) throw H5::DataSetIException("recompute_checksum", "cannot read '" + prefix + name + "'");
     sum.add(prefix + name, bytes.data(), bytes.size());
   }
 }

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/common/errors.h"
+#include "core/dataset/hdf5_safe_read.h"
 
 namespace fs = std::filesystem;
 
@@ -22,24 +23,12 @@ std::string string_attr(const H5::Group& g, const std::string& name) {
   return out;
 }
 
-// The elements a dataset claims, refused when the claim cannot be true: more bytes than deflate's
-// best ratio (1032:1) of what the file stores for it. A damaged dimension would otherwise ask for
-// terabytes before the read could fail.
-size_t element_count(const H5::DataSet& d, size_t element_size, const std::string& where) {
-  const hssize_t n = d.getSpace().getSimpleExtentNpoints();
-  const double claimed = static_cast<double>(n) * static_cast<double>(element_size);
-  const double stored = static_cast<double>(d.getStorageSize());
-  if (n < 0 || claimed > 1032.0 * stored + 1e6)
-    throw RunError(where + " claims " + std::to_string(n) + " elements but stores only " +
-                   std::to_string(static_cast<long long>(stored)) + " bytes (the file is damaged)");
-  return static_cast<size_t>(n);
-}
-
 template <class T>
 std::vector<T> read_all(const H5::Group& g, const std::string& name, const H5::PredType& type) {
   H5::DataSet d = g.openDataSet(name);
-  std::vector<T> out(element_count(d, sizeof(T), "'" + name + "'"));
-  if (!out.empty()) d.read(out.data(), type);
+  const std::vector<unsigned char> bytes = read_checked(d, type.getId(), "'" + name + "'");
+  std::vector<T> out(bytes.size() / sizeof(T));
+  std::copy(bytes.begin(), bytes.end(), reinterpret_cast<unsigned char*>(out.data()));
   return out;
 }
 
@@ -143,8 +132,8 @@ std::vector<Image> DatasetReader::images(const EpisodeSummary& e, const std::str
     d.getSpace().getSimpleExtentDims(dims);
     if (dims[3] != 3 || dims[1] < 1 || dims[1] > 65536 || dims[2] < 1 || dims[2] > 65536)
       throw RunError("'" + camera + "_image' of " + e.group + " in '" + e.shard + "' is not (T, H, W, 3) with sides of 1..65536");
-    std::vector<std::uint8_t> all(element_count(d, 1, "'" + camera + "_image' of " + e.group + " in '" + e.shard + "'"));
-    d.read(all.data(), H5::PredType::NATIVE_UINT8);
+    const std::vector<unsigned char> all =
+        read_checked(d, H5T_NATIVE_UINT8, "'" + camera + "_image' of " + e.group + " in '" + e.shard + "'");
     const size_t frame = static_cast<size_t>(dims[1] * dims[2] * dims[3]);
     for (hsize_t t = 0; t < dims[0]; ++t) {
       Image im;

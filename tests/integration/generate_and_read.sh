@@ -24,7 +24,7 @@ set +e
 "$cli" verify "$work/flipped" > "$work/verify1.txt" 2>&1; rc1=$?
 "$cli" verify "$work/truncated" > "$work/verify2.txt" 2>&1; rc2=$?
 set -e
-[ "$rc1" = 1 ] && grep -Eq "^corrupt: data_000.hdf5 demo_[01]: (checksum mismatch|unreadable)" "$work/verify1.txt" \
+[ "$rc1" = 1 ] && grep -Eq "^corrupt: data_000.hdf5 demo_[01]: (checksum mismatch|unreadable|damaged)" "$work/verify1.txt" \
   || { cat "$work/verify1.txt"; echo "flipped bytes not found"; exit 1; }
 [ "$rc2" = 1 ] && grep -q "^corrupt: data_001.hdf5: unreadable shard" "$work/verify2.txt" \
   && grep -q "^missing: demo_2: accepted in journal.jsonl but in no shard" "$work/verify2.txt" \
