@@ -145,7 +145,7 @@ ShardCheck check_shard_isolated(const fs::path& p) {
 
 }  // namespace
 
-VerifyReport verify_dataset(const std::string& dir) {
+VerifyReport verify_dataset(const std::string& dir, bool isolate_shards) {
   std::vector<fs::path> shards;
   for (const std::string& f : shard_files(dir)) shards.push_back(f);
   const fs::path journal = fs::path(dir) / "journal.jsonl";
@@ -156,7 +156,7 @@ VerifyReport verify_dataset(const std::string& dir) {
   H5::Exception::dontPrint();
   for (const fs::path& p : shards) {
     ++r.shards;
-    const ShardCheck c = check_shard_isolated(p);
+    const ShardCheck c = isolate_shards ? check_shard_isolated(p) : check_shard(p);
     r.episodes += c.episodes;
     r.ok += c.ok;
     r.unchecked += c.unchecked;

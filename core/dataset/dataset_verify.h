@@ -18,6 +18,8 @@ struct VerifyReport {
 };
 
 // Throws ConfigError when `dir` holds no shard and no journal.
-VerifyReport verify_dataset(const std::string& dir);
+// Each shard is checked in a child process unless `isolate_shards` is false (the fuzz harness,
+// which must see the checks run in its own process).
+VerifyReport verify_dataset(const std::string& dir, bool isolate_shards = true);
 
 }  // namespace densereward

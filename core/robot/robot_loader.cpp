@@ -108,6 +108,23 @@ JointSpec::Type to_joint_type(int t) {
   }
 }
 
+// The offset of the first byte that is not valid UTF-8 (or is NUL), or npos. TinyXML, which
+// urdfdom parses with, steps over a UTF-8 lead byte by its declared length even past the end of
+// the text (a heap over-read found by tests/fuzz/fuzz_urdf), so the text is checked first. Written
+// here because no library of the build exposes a UTF-8 check.
+size_t invalid_utf8(const std::string& s) {
+  size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    if (c == 0 || len == 0 || (len == 2 && c < 0xC2) || i + len > s.size()) return i;
+    for (size_t k = 1; k < len; ++k)
+      if ((static_cast<unsigned char>(s[i + k]) & 0xC0) != 0x80) return i;
+    i += len;
+  }
+  return std::string::npos;
+}
+
 }  // namespace
 
 RobotSpec load_robot(const RobotOptions& o) {
@@ -116,6 +133,8 @@ RobotSpec load_robot(const RobotOptions& o) {
   if (!in) throw ConfigError("robot URDF '" + file + "' does not exist or cannot be read");
   std::stringstream ss;
   ss << in.rdbuf();
+  if (const size_t bad = invalid_utf8(ss.str()); bad != std::string::npos)
+    throw ConfigError("robot URDF '" + file + "' is not UTF-8 text (byte " + std::to_string(bad) + ")");
 
   urdf::ModelInterfaceSharedPtr model;
   {

@@ -31,7 +31,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   } catch (const RunError&) {
   }
   try {
-    (void)verify_dataset(dir.string());
+    (void)verify_dataset(dir.string(), false);
   } catch (const ConfigError&) {
   } catch (const RunError&) {
   }

@@ -62,6 +62,10 @@ TEST(RobotLoader, DefaultPandaHasSevenArmJointsAndAGripper) {
 TEST(RobotLoader, Errors) {
   EXPECT_NE(error_of(two_link("no_such.urdf")).find("no_such.urdf' does not exist"), std::string::npos);
   EXPECT_NE(error_of(two_link("truncated.urdf")).find("truncated.urdf' does not parse"), std::string::npos);
+  // A lead byte of UTF-8 without its continuation (TinyXML would read past the text's end).
+  RobotOptions bytes = two_link();
+  bytes.urdf = std::string(DR_SOURCE_DIR) + "/tests/fuzz/regressions/urdf/invalid_utf8_overread.urdf";
+  EXPECT_NE(error_of(bytes).find("is not UTF-8 text (byte "), std::string::npos) << error_of(bytes);
   const std::string missing = error_of(two_link("missing_mesh.urdf"));
   EXPECT_NE(missing.find("meshes/nope.stl' (link 'upper') does not exist"), std::string::npos) << missing;
   const std::string bad = error_of(two_link("bad_mesh.urdf"));

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# The test suite under sanitizers, as CI runs it:
+#   asan  every test in build-asan/ (ASan + UBSan, gcc) but the three long scripted runs, which
+#         drive the same code through the CLI for minutes (scale, the report in Chromium, the
+#         fault-injection run, whose fixture crashes on purpose);
+#   tsan  the worker pool in build-tsan/ (TSan, gcc): `generate` with worker threads and with
+#         worker processes, and the reward service under concurrent load; any report fails.
+# Usage: scripts/sanitizers.sh asan|tsan
+set -euo pipefail
+cd "$(dirname "$0")/.."
+here=$PWD
+case "${1:-}" in
+  asan)
+    BUILD_DIR=build-asan BUILD_TYPE=RelWithDebInfo bash scripts/build.sh -DDENSEREWARD_SANITIZE=ON -DDENSEREWARD_TSAN=OFF
+    cd build-asan
+    ASAN_OPTIONS="detect_leaks=1:strict_init_order=1" \
+      LSAN_OPTIONS="suppressions=$here/tests/sanitizers/lsan.supp:print_suppressions=0" \
+      UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" LP_NUM_THREADS=1 \
+      ctest --output-on-failure -j "$(nproc)" -E "scale_workers_shards_resume|report_in_chromium|isolation_fault_injection"
+    ;;
+  tsan)
+    BUILD_DIR=build-tsan BUILD_TYPE=RelWithDebInfo \
+      BUILD_TARGETS="densereward fixture_fault densereward_mujoco densereward_mujoco_gl densereward_ompl densereward_antipodal densereward_success densereward_monotonic densereward_baselines" \
+      bash scripts/build.sh -DDENSEREWARD_TSAN=ON -DDENSEREWARD_SANITIZE=OFF
+    work=build-tsan/tsan-runs
+    rm -rf "$work" && mkdir -p "$work"
+    export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$here/tests/sanitizers/tsan.supp"
+    cli=build-tsan/bin/densereward
+    common=(--plugin-path build-tsan/tests/fixtures/faults generate tests/fixtures/configs/fault_mix.yaml
+            --episodes 4 --no-previews --set cameras.0.width=32 --set cameras.0.height=32)
+    echo "== generate, 2 worker threads =="
+    "$cli" "${common[@]}" --workers 2 --isolation thread --set modes.1.fault=none --out "$work/threads"
+    echo "== generate, 2 worker processes, a segfaulting plugin in the mix =="
+    "$cli" "${common[@]}" --workers 2 --isolation process --set modes.1.fault=segv --set modes.1.every=3 --out "$work/processes"
+    echo "== the reward service under load =="
+    /usr/bin/python3 tests/integration/service_test.py "$cli" sdk/examples/reward_service_client
+    ;;
+  *)
+    echo "usage: scripts/sanitizers.sh asan|tsan" >&2
+    exit 2
+    ;;
+esac
