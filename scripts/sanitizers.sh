@@ -11,7 +11,9 @@ cd "$(dirname "$0")/.."
 here=$PWD
 case "${1:-}" in
   asan)
-    BUILD_DIR=build-asan BUILD_TYPE=RelWithDebInfo bash scripts/build.sh -DDENSEREWARD_SANITIZE=ON -DDENSEREWARD_TSAN=OFF
+    # -O1 -g1: a third of RelWithDebInfo's compile time on two cores, and Eigen still inlined.
+    BUILD_DIR=build-asan BUILD_TYPE=Debug bash scripts/build.sh -DDENSEREWARD_SANITIZE=ON -DDENSEREWARD_TSAN=OFF \
+      "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" "-DCMAKE_C_FLAGS_DEBUG=-O1 -g1"
     cd build-asan
     ASAN_OPTIONS="detect_leaks=1:strict_init_order=1" \
       LSAN_OPTIONS="suppressions=$here/tests/sanitizers/lsan.supp:print_suppressions=0" \
@@ -19,9 +21,10 @@ case "${1:-}" in
       ctest --output-on-failure -j "$(nproc)" -E "scale_workers_shards_resume|report_in_chromium|isolation_fault_injection"
     ;;
   tsan)
-    BUILD_DIR=build-tsan BUILD_TYPE=RelWithDebInfo \
+    BUILD_DIR=build-tsan BUILD_TYPE=Debug \
       BUILD_TARGETS="densereward fixture_fault densereward_mujoco densereward_mujoco_gl densereward_ompl densereward_antipodal densereward_success densereward_monotonic densereward_baselines" \
-      bash scripts/build.sh -DDENSEREWARD_TSAN=ON -DDENSEREWARD_SANITIZE=OFF
+      bash scripts/build.sh -DDENSEREWARD_TSAN=ON -DDENSEREWARD_SANITIZE=OFF "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" \
+      "-DCMAKE_C_FLAGS_DEBUG=-O1 -g1"
     work=build-tsan/tsan-runs
     rm -rf "$work" && mkdir -p "$work"
     export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$here/tests/sanitizers/tsan.supp"

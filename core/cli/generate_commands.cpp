@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "core/cli/commands.h"
+#include "core/common/tab_lines.h"
 #include "core/config/pipeline_config.h"
 #include "core/dataset/dataset_verify.h"
 #include "core/dataset/hdf5_reader.h"
@@ -66,7 +67,7 @@ int worker(const GlobalOptions& g, const std::string& file) {
     return generator.serve(3, 4);
   } catch (const std::exception& e) {
     // The supervisor shows this as the reason the worker could not start.
-    const std::string line = std::string("error\t") + e.what() + "\n";
+    const std::string line = "error\t" + one_field(e.what()) + "\n";
     if (::write(4, line.data(), line.size()) < 0) std::perror("worker");
     return 2;
   }

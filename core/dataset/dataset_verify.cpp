@@ -18,6 +18,7 @@
 #include <set>
 
 #include "core/common/errors.h"
+#include "core/common/tab_lines.h"
 #include "core/dataset/episode_checksum.h"
 #include "core/dataset/hdf5_reader.h"
 
@@ -73,12 +74,6 @@ ShardCheck check_shard(const fs::path& p) {
   return r;
 }
 
-std::string one_line(std::string s) {
-  std::replace(s.begin(), s.end(), '\n', ' ');
-  std::replace(s.begin(), s.end(), '\t', ' ');
-  return s;
-}
-
 // check_shard() in a child process: HDF5 1.10 itself can crash on a damaged file (its object
 // header parser over-reads; tests/fuzz/hdf5_library/), and `verify` is what people run on
 // damaged files, so such a shard is reported as corrupt instead of taking verify down.
@@ -98,7 +93,7 @@ ShardCheck check_shard_isolated(const fs::path& p) {
     std::string out = "counts\t" + std::to_string(r.episodes) + "\t" + std::to_string(r.ok) + "\t" +
                       std::to_string(r.unchecked) + "\n";
     for (int i : r.present) out += "present\t" + std::to_string(i) + "\n";
-    for (const VerifyProblem& c : r.corrupt) out += "corrupt\t" + one_line(c.where) + "\t" + one_line(c.what) + "\n";
+    for (const VerifyProblem& c : r.corrupt) out += "corrupt\t" + one_field(c.where) + "\t" + one_field(c.what) + "\n";
     for (size_t done = 0; done < out.size();) {
       const ssize_t n = ::write(fds[1], out.data() + done, out.size() - done);
       if (n <= 0) ::_exit(3);
@@ -127,9 +122,7 @@ ShardCheck check_shard_isolated(const fs::path& p) {
   }
   std::istringstream in(text);
   for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> f;
-    std::istringstream ls(line);
-    for (std::string x; std::getline(ls, x, '\t');) f.push_back(x);
+    const std::vector<std::string> f = split_tabs(line);
     if (f.size() == 4 && f[0] == "counts") {
       r.episodes = std::stoi(f[1]);
       r.ok = std::stoi(f[2]);

@@ -21,6 +21,7 @@
 #include <sstream>
 
 #include "core/common/files.h"
+#include "core/common/tab_lines.h"
 #include "core/config/param_values.h"
 #include "core/dataset/hdf5_shards.h"
 #include "core/dataset/hdf5_writer.h"
@@ -248,19 +249,6 @@ struct Attempt {
   std::optional<WorkerFault> fault;  // the worker process died, timed out or ran out of memory
 };
 
-std::string one_line(std::string s) {
-  std::replace(s.begin(), s.end(), '\n', ' ');
-  std::replace(s.begin(), s.end(), '\t', ' ');
-  return s;
-}
-
-std::vector<std::string> split_tabs(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  for (std::string f; std::getline(ss, f, '\t');) out.push_back(f);
-  return out;
-}
-
 void write_all(int fd, const std::string& text) {
   size_t done = 0;
   while (done < text.size()) {
@@ -292,7 +280,7 @@ class ProcessAttempts {
     }
     const std::vector<std::string> f = split_tabs(*line);
     if (f.size() >= 2 && f[0] == "error") throw RunError(f[1]);
-    if (f.size() < 2 || f[0] != "result") throw RunError("worker process: unexpected answer '" + one_line(*line) + "'");
+    if (f.size() < 2 || f[0] != "result") throw RunError("worker process: unexpected answer '" + one_field(*line) + "'");
     a.record = slot_from_json(f[1]);
     a.instruction = f.size() > 2 ? f[2] : "";
     a.prewritten = a.record.accepted;
@@ -311,7 +299,7 @@ class ProcessAttempts {
     if (!line) throw RunError("a worker process died while starting (" + fault.text(limits_) + "); command: " + command);
     const std::vector<std::string> f = split_tabs(*line);
     if (f.size() >= 2 && f[0] == "error") throw RunError(f[1]);
-    if (f.size() < 2 || f[0] != "ready") throw RunError("a worker process answered '" + one_line(*line) + "' when starting; command: " + command);
+    if (f.size() < 2 || f[0] != "ready") throw RunError("a worker process answered '" + one_field(*line) + "' when starting; command: " + command);
     if (f[1] != digest_)
       throw RunError("a worker process loaded a different configuration (digest " + f[1] + ", expected " + digest_ +
                      "); command: " + command);
@@ -355,7 +343,7 @@ int Generator::serve(int in_fd, int out_fd) {
     if (!line.empty() && line.back() == '\n') line.pop_back();
     const std::vector<std::string> f = split_tabs(line);
     try {
-      if (f.size() != 6 || f[0] != "attempt") throw RunError("worker: unexpected request '" + one_line(line) + "'");
+      if (f.size() != 6 || f[0] != "attempt") throw RunError("worker: unexpected request '" + one_field(line) + "'");
       const int slot = std::stoi(f[1]), mi = std::stoi(f[2]);
       const std::uint64_t seed = std::stoull(f[3]);
       if (mi < 0 || mi >= static_cast<int>(im.first->modes.size())) throw RunError("worker: no mode " + f[2]);
@@ -377,13 +365,13 @@ int Generator::serve(int in_fd, int out_fd) {
       } else {
         r.rejections[ep.reject_reason] = 1;
       }
-      write_all(out_fd, "result\t" + slot_json(r) + "\t" + one_line(ep.record.instruction) + "\n");
+      write_all(out_fd, "result\t" + slot_json(r) + "\t" + one_field(ep.record.instruction) + "\n");
     } catch (const std::bad_alloc&) {
       report_fault("memory");
       code = 3;
       break;
     } catch (const std::exception& e) {
-      write_all(out_fd, "error\t" + one_line(e.what()) + "\n");
+      write_all(out_fd, "error\t" + one_field(e.what()) + "\n");
       code = 1;
       break;
     }

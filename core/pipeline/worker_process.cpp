@@ -18,6 +18,7 @@
 #include <fstream>
 
 #include "core/common/errors.h"
+#include "core/common/tab_lines.h"
 
 namespace densereward {
 namespace {
@@ -34,17 +35,6 @@ double resident_mb_of(pid_t pid) {
   long size = 0, resident = 0;
   in >> size >> resident;
   return static_cast<double>(resident) * static_cast<double>(::sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
-}
-
-std::vector<std::string> split_tabs(const std::string& line) {
-  std::vector<std::string> out;
-  size_t start = 0;
-  for (;;) {
-    const size_t tab = line.find('\t', start);
-    out.push_back(line.substr(start, tab == std::string::npos ? std::string::npos : tab - start));
-    if (tab == std::string::npos) return out;
-    start = tab + 1;
-  }
 }
 
 // Moves `fd` to a number of at least 10 so that dup2() onto 3 and 4 cannot clobber it.
