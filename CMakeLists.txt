@@ -23,6 +23,11 @@ if(DENSEREWARD_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# GCC 12's maybe-uninitialized analysis misfires inside libstdc++ (<regex>, <functional>) once
+# sanitizers instrument the code; the ordinary build keeps the warning.
+if(DENSEREWARD_TSAN OR DENSEREWARD_SANITIZE)
+  add_compile_options(-Wno-maybe-uninitialized)
+endif()
 if(DENSEREWARD_TSAN)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)

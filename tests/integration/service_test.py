@@ -29,7 +29,8 @@ def expect_400(call, text):
     fail(f"expected 400 with '{text}', got success")
 
 
-server = subprocess.Popen([sys.argv[1], "serve", "--scorer", "time_linear", "--port", "0", "--max-batch", "64"],
+server = subprocess.Popen([sys.argv[1], "serve", "--scorer", "time_linear", "--port", "0", "--max-batch", "64",
+                           "--max-in-flight", "16"],
                           stdout=subprocess.PIPE, text=True)
 try:
     line = server.stdout.readline()
