@@ -14,9 +14,10 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 # With --test: what only the test suite needs (the HTML report is checked in headless Chromium;
-# sharded runs are started with mpirun; the fuzz harnesses are built with clang and libFuzzer).
+# sharded runs are started with mpirun; the fuzz harnesses are built with clang and libFuzzer;
+# the fault-injection test finds worker processes with pgrep).
 if [ "${1:-}" = "--test" ]; then
-  packages+=(chromium chromium-driver python3-selenium python3-pil openmpi-bin clang libclang-rt-14-dev)
+  packages+=(chromium chromium-driver python3-selenium python3-pil openmpi-bin clang libclang-rt-14-dev procps)
 fi
 
 missing=()
