@@ -1,5 +1,6 @@
 #include "core/dataset/episode_checksum.h"
 
+#include "core/common/errors.h"
 #include "core/dataset/hdf5_safe_read.h"
 
 #include <zlib.h>
@@ -20,11 +21,17 @@ std::string string_attr(const H5::Group& g, const char* name) {
   return out;
 }
 
-void add_datasets(const H5::Group& g, const std::string& prefix, EpisodeChecksum& sum) {
+// An episode's groups nest two deep (demo_N/obs/...); a damaged file can link a group into
+// itself, which would recurse until the stack overflows (found by fuzz_hdf5_reader).
+constexpr int kMaxDepth = 8;
+
+void add_datasets(const H5::Group& g, const std::string& prefix, EpisodeChecksum& sum, int depth = 0) {
+  if (depth > kMaxDepth)
+    throw RunError("'" + prefix + "' nests groups deeper than " + std::to_string(kMaxDepth) + " (the file is damaged)");
   for (hsize_t i = 0; i < g.getNumObjs(); ++i) {
     const std::string name = g.getObjnameByIdx(i);
     if (g.getObjTypeByIdx(i) == H5G_GROUP) {
-      add_datasets(g.openGroup(name), prefix + name + "/", sum);
+      add_datasets(g.openGroup(name), prefix + name + "/", sum, depth + 1);
       continue;
     }
     H5::DataSet d = g.openDataSet(name);

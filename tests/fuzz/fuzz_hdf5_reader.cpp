@@ -1,5 +1,7 @@
 // The dataset reader and `verify` on an arbitrary shard file: a ConfigError or RunError naming
 // the file, or episodes whose arrays have the lengths they claim; never a crash.
+#include <H5Cpp.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -35,5 +37,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   } catch (const ConfigError&) {
   } catch (const RunError&) {
   }
+  H5garbage_collect();  // HDF5's free lists, so that one run's memory does not carry into the next
   return 0;
 }

@@ -1,6 +1,8 @@
 // The ms-swift exporter's input: an arbitrary shard file read and exported (every 25th frame);
 // every line written must be JSON that names only images that exist. And json_escape on the raw
 // bytes: what it writes parses back to the same text whenever the text is valid UTF-8.
+#include <H5Cpp.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -56,5 +58,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   } catch (const ConfigError&) {
   } catch (const RunError&) {
   }
+  H5garbage_collect();  // HDF5's free lists, so that one run's memory does not carry into the next
   return 0;
 }
