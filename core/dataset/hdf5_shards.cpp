@@ -17,11 +17,13 @@ namespace fs = std::filesystem;
 namespace densereward {
 namespace {
 
-// Reserves the disk blocks the copies will need before H5Ocopy writes any of them. HDF5 1.10
+// Checks that the disk has room for the copies before H5Ocopy writes any of them: HDF5 1.10
 // crashes (in H5T_close_real) when a write fails inside H5Ocopy, so a full disk must be found
-// here, as an error naming the file, not there. The copies take about what their sources take
-// (chunks are copied as they are, compressed); HDF5 truncates the file to its content on close.
-void reserve_space(const std::string& tmp, const std::string& path, const std::vector<EpisodeSource>& episodes) {
+// here, as an error naming the file. The copies take about what their sources take (chunks are
+// copied as they are, compressed). The room is taken by a placeholder file beside the shard and
+// given back at once (reserving it in the shard itself would leave the shard that much larger:
+// HDF5 does not truncate on close).
+void check_room(const std::string& tmp, const std::string& path, const std::vector<EpisodeSource>& episodes) {
   std::map<std::string, bool> seen;
   std::uintmax_t need = 1u << 20;
   for (const EpisodeSource& e : episodes)
@@ -31,11 +33,13 @@ void reserve_space(const std::string& tmp, const std::string& path, const std::v
       const std::uintmax_t size = fs::file_size(e.file, ec);
       if (!ec) need += size + size / 16;
     }
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CLOEXEC);
+  const std::string placeholder = tmp + ".room";
+  const int fd = ::open(placeholder.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw RunError("cannot write shard '" + path + "': " + std::strerror(errno));
   const int r = ::fallocate(fd, 0, 0, static_cast<off_t>(need));
   const int e = errno;
   ::close(fd);
+  ::unlink(placeholder.c_str());
   if (r != 0 && e != EOPNOTSUPP && e != ENOSYS)
     throw RunError("cannot write shard '" + path + "': no room for its " + std::to_string(need >> 20) + " MB (" +
                    std::strerror(e) + "; is the disk full?)");
@@ -49,8 +53,8 @@ void assemble_shard(const std::string& path, const std::vector<EpisodeSource>& e
   try {
     long long total = 0;
     {
+      check_room(tmp, path, episodes);
       H5::H5File out(tmp, H5F_ACC_TRUNC);
-      reserve_space(tmp, path, episodes);
       H5::Group data = out.createGroup("data");
       std::map<std::string, H5::H5File> open;  // each source file opened once
       for (const EpisodeSource& e : episodes) {

@@ -108,7 +108,8 @@ void RunDirectory::remove_temporaries() {
     if (!fs::is_directory(d, ec)) continue;
     for (const auto& e : fs::directory_iterator(d, ec)) {
       const std::string name = e.path().filename().string();
-      if (name.ends_with(".tmp") || name.ends_with(".part.mp4") || name.ends_with(".part.png")) fs::remove(e.path(), ec);
+      if (name.ends_with(".tmp") || name.ends_with(".tmp.room") || name.ends_with(".part.mp4") || name.ends_with(".part.png"))
+        fs::remove(e.path(), ec);
     }
   }
 }
