@@ -1,5 +1,5 @@
-// Small file helpers the core shares: whole-file writes that readers never see half done, and
-// links that fall back to copies.
+// Small file helpers the core shares: whole-file writes that readers never see half done, links
+// that fall back to copies, and the pieces the pipes to child processes need.
 #pragma once
 
 #include <string>
@@ -16,5 +16,14 @@ void sync_file(const std::string& path);
 // A hard link when both paths share a file system (instant, no space), a copy otherwise; an
 // existing `to` is replaced. Throws RunError naming both.
 void link_or_copy(const std::string& from, const std::string& to);
+
+// Writes all of `text` to the descriptor (retrying short writes and EINTR); false on an error.
+bool write_all(int fd, const std::string& text);
+
+// Resident memory (MB) of process `pid` (0: this one) now, from /proc; 0 when it is gone.
+double resident_mb(int pid = 0);
+
+// "SIGSEGV" for SIGSEGV, "signal N" for a number without a name.
+std::string signal_name(int sig);
 
 }  // namespace densereward

@@ -18,6 +18,7 @@
 #include <set>
 
 #include "core/common/errors.h"
+#include "core/common/files.h"
 #include "core/common/tab_lines.h"
 #include "core/dataset/episode_checksum.h"
 #include "core/dataset/hdf5_reader.h"
@@ -94,12 +95,7 @@ ShardCheck check_shard_isolated(const fs::path& p) {
                       std::to_string(r.unchecked) + "\n";
     for (int i : r.present) out += "present\t" + std::to_string(i) + "\n";
     for (const VerifyProblem& c : r.corrupt) out += "corrupt\t" + one_field(c.where) + "\t" + one_field(c.what) + "\n";
-    for (size_t done = 0; done < out.size();) {
-      const ssize_t n = ::write(fds[1], out.data() + done, out.size() - done);
-      if (n <= 0) ::_exit(3);
-      done += static_cast<size_t>(n);
-    }
-    ::_exit(0);
+    ::_exit(write_all(fds[1], out) ? 0 : 3);
   }
   ::close(fds[1]);
   std::string text;
@@ -115,8 +111,8 @@ ShardCheck check_shard_isolated(const fs::path& p) {
   }
   ShardCheck r;
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    const std::string how = WIFSIGNALED(status) ? std::string("SIG") + (::sigabbrev_np(WTERMSIG(status)) ? ::sigabbrev_np(WTERMSIG(status)) : "?")
-                                                : "exit " + std::to_string(WEXITSTATUS(status));
+    const std::string how =
+        WIFSIGNALED(status) ? signal_name(WTERMSIG(status)) : "exit " + std::to_string(WEXITSTATUS(status));
     r.corrupt.push_back({p.filename().string(), "unreadable shard: the HDF5 library crashed reading it (" + how + ")"});
     return r;
   }

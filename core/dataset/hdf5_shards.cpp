@@ -20,7 +20,7 @@ namespace {
 // Checks that the disk has room for the copies before H5Ocopy writes any of them: HDF5 1.10
 // crashes (in H5T_close_real) when a write fails inside H5Ocopy, so a full disk must be found
 // here, as an error naming the file. The copies take about what their sources take (chunks are
-// copied as they are, compressed). The room is taken by a placeholder file beside the shard and
+// copied as they are, compressed). The room is taken by a file of that size beside the shard and
 // given back at once (reserving it in the shard itself would leave the shard that much larger:
 // HDF5 does not truncate on close).
 void check_room(const std::string& tmp, const std::string& path, const std::vector<EpisodeSource>& episodes) {
@@ -33,13 +33,13 @@ void check_room(const std::string& tmp, const std::string& path, const std::vect
       const std::uintmax_t size = fs::file_size(e.file, ec);
       if (!ec) need += size + size / 16;
     }
-  const std::string placeholder = tmp + ".room";
-  const int fd = ::open(placeholder.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const std::string room = tmp + ".room";
+  const int fd = ::open(room.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw RunError("cannot write shard '" + path + "': " + std::strerror(errno));
   const int r = ::fallocate(fd, 0, 0, static_cast<off_t>(need));
   const int e = errno;
   ::close(fd);
-  ::unlink(placeholder.c_str());
+  ::unlink(room.c_str());
   if (r != 0 && e != EOPNOTSUPP && e != ENOSYS)
     throw RunError("cannot write shard '" + path + "': no room for its " + std::to_string(need >> 20) + " MB (" +
                    std::strerror(e) + "; is the disk full?)");

@@ -221,14 +221,6 @@ void add_times(StageTimes& a, const StageTimes& b) {
   a.renders += b.renders;
 }
 
-// The process's resident memory now, from /proc/self/statm.
-double resident_mb() {
-  std::ifstream in("/proc/self/statm");
-  long size = 0, resident = 0;
-  in >> size >> resident;
-  return static_cast<double>(resident) * static_cast<double>(::sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
-}
-
 // Previews are written under temporary names and renamed, like every other output.
 void write_previews(const fs::path& dir, int slot, const EpisodeResult& ep, double fps) {
   const fs::path base = dir / ("demo_" + std::to_string(slot));
@@ -249,14 +241,23 @@ struct Attempt {
   std::optional<WorkerFault> fault;  // the worker process died, timed out or ran out of memory
 };
 
-void write_all(int fd, const std::string& text) {
-  size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) throw RunError(std::string("worker: cannot write to the supervisor: ") + std::strerror(errno));
-    done += static_cast<size_t>(n);
-  }
+// The record of one attempt, which the slot loop adds up into its slot's.
+SlotRecord attempt_record(int slot, const std::string& mode, std::uint64_t seed, const EpisodeResult& ep) {
+  SlotRecord r;
+  r.slot = slot;
+  r.mode = mode;
+  r.accepted = ep.accepted;
+  r.seed = seed;
+  r.attempts = 1;
+  r.times = ep.times;
+  if (ep.accepted) r.frames = static_cast<long>(ep.record.frames.size());
+  else r.rejections[ep.reject_reason] = 1;
+  return r;
+}
+
+// An answer to the supervisor; throws when it is gone.
+void answer(int fd, const std::string& line) {
+  if (!write_all(fd, line + "\n")) throw RunError(std::string("worker: cannot write to the supervisor: ") + std::strerror(errno));
 }
 
 // The supervisor's end of one worker process: started on first use and again after a fault.
@@ -333,7 +334,7 @@ int Generator::serve(int in_fd, int out_fd) {
   FILE* in = ::fdopen(in_fd, "r");
   if (!in) throw RunError(std::string("worker: cannot read the supervisor's pipe: ") + std::strerror(errno));
   const std::string digest = im.config.digest(), env_args = im.env_args();
-  write_all(out_fd, "ready\t" + digest + "\n");
+  answer(out_fd, "ready\t" + digest);
   EpisodeRunner runner(im.factory, im.episode);
   char* buf = nullptr;
   size_t cap = 0;
@@ -348,30 +349,21 @@ int Generator::serve(int in_fd, int out_fd) {
       const std::uint64_t seed = std::stoull(f[3]);
       if (mi < 0 || mi >= static_cast<int>(im.first->modes.size())) throw RunError("worker: no mode " + f[2]);
       EpisodeResult ep = im.attempt(*im.first, runner, slot, mi, seed, f[5] == "-" ? "" : f[5]);
-      SlotRecord r;
-      r.slot = slot;
-      r.mode = im.first->modes[static_cast<size_t>(mi)].name;
-      r.accepted = ep.accepted;
-      r.seed = seed;
-      r.attempts = 1;
-      r.times = ep.times;
+      const SlotRecord r = attempt_record(slot, im.mode_names[static_cast<size_t>(mi)], seed, ep);
       if (ep.accepted) {
-        r.frames = static_cast<long>(ep.record.frames.size());
         {
           Hdf5ShardWriter w(f[4], env_args);
           w.write(slot, ep, digest);
         }
         sync_file(f[4]);
-      } else {
-        r.rejections[ep.reject_reason] = 1;
       }
-      write_all(out_fd, "result\t" + slot_json(r) + "\t" + one_field(ep.record.instruction) + "\n");
+      answer(out_fd, "result\t" + slot_json(r) + "\t" + one_field(ep.record.instruction));
     } catch (const std::bad_alloc&) {
       report_fault("memory");
       code = 3;
       break;
     } catch (const std::exception& e) {
-      write_all(out_fd, "error\t" + one_field(e.what()) + "\n");
+      answer(out_fd, "error\t" + one_field(e.what()));
       code = 1;
       break;
     }
@@ -671,10 +663,7 @@ GenerationStats Generator::run(const GenerateOptions& o, const std::function<voi
     guarded([&](int slot, int mi, std::uint64_t seed) {
       Attempt a;
       a.episode = im.attempt(*set, runner, slot, mi, seed, previews_dir);
-      a.record.accepted = a.episode.accepted;
-      a.record.frames = static_cast<long>(a.episode.record.frames.size());
-      a.record.times = a.episode.times;
-      if (!a.episode.accepted) a.record.rejections[a.episode.reject_reason] = 1;
+      a.record = attempt_record(slot, im.mode_names[static_cast<size_t>(mi)], seed, a.episode);
       a.instruction = a.episode.record.instruction;
       return a;
     });

@@ -63,7 +63,7 @@ class RunDirectory {
   // Removes what a run writes here (shards, pending, previews, journal, run.json, stats).
   void clear();
   // Removes the temporary files of a run that was killed (*.tmp, pending/*.tmp, *.part.mp4, the
-  // placeholder *.tmp.room of a shard being joined).
+  // *.tmp.room file that checks the room for a shard being joined).
   void remove_temporaries();
 
   [[nodiscard]] RunSettings read_settings() const;  // ConfigError naming run.json when unreadable

@@ -18,24 +18,13 @@
 #include <fstream>
 
 #include "core/common/errors.h"
+#include "core/common/files.h"
 #include "core/common/tab_lines.h"
 
 namespace densereward {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::string signal_name(int sig) {
-  const char* abbrev = ::sigabbrev_np(sig);
-  return abbrev ? std::string("SIG") + abbrev : "signal " + std::to_string(sig);
-}
-
-double resident_mb_of(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/statm");
-  long size = 0, resident = 0;
-  in >> size >> resident;
-  return static_cast<double>(resident) * static_cast<double>(::sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
-}
 
 // Moves `fd` to a number of at least 10 so that dup2() onto 3 and 4 cannot clobber it.
 int high_fd(int fd) { return ::fcntl(fd, F_DUPFD_CLOEXEC, 10); }
@@ -190,7 +179,7 @@ std::optional<std::string> WorkerProcess::receive(WorkerFault& fault) {
     }
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
     std::string why;
-    if (resident_mb_of(pid_) > limits_.memory_mb) why = "memory";
+    if (resident_mb(pid_) > limits_.memory_mb) why = "memory";
     else if (seconds > limits_.attempt_timeout_s) why = "timeout";
     if (!why.empty()) {
       finish(fault, why);
