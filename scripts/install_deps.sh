@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config ccache git
   libeigen3-dev libyaml-cpp-dev libcli11-dev
-  libmujoco-dev libqhull-dev
+  libmujoco-dev libqhull-dev libbullet-dev libsimbody-dev
   liburdfdom-dev libconsole-bridge-dev libassimp-dev libopencv-dev
   libegl-dev libgl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri
   libhdf5-dev zlib1g-dev python3-h5py nlohmann-json3-dev libcpp-httplib-dev

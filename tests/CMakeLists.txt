@@ -24,7 +24,7 @@ function(densereward_test name label)
     densereward_mountain densereward_success densereward_baselines densereward_mujoco
     densereward_mujoco_gl densereward_ompl densereward_antipodal densereward_scaled densereward_dip_recover
     densereward_collision densereward_miss densereward_fall densereward_smooth densereward_recover
-    densereward_oracle densereward_openai_vlm)
+    densereward_oracle densereward_openai_vlm densereward_bullet)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_MODE PRE_TEST)
 endfunction()
 
@@ -46,7 +46,8 @@ densereward_test(mpc_test mpc integration/mpc_test.cpp)
 densereward_test(evaluation_test evaluation unit/evaluation/evaluator_test.cpp unit/rl/reward_shaping_test.cpp
   unit/scorers/openai_vlm_test.cpp)
 densereward_test(report_test report unit/report/html_report_test.cpp)
-densereward_test(mujoco_test mujoco integration/mujoco_backend_test.cpp integration/renderer_test.cpp)
+densereward_test(physics_test physics integration/physics_backend_test.cpp)
+densereward_test(renderer_test renderer integration/renderer_test.cpp)
 
 # A plugin built in another directory against an installed SDK, then loaded through YAML.
 add_test(NAME out_of_tree_plugin

@@ -34,15 +34,7 @@ struct AllModes {
     return nullptr;
   }
   PluginPtr<RewardCurve> curve(const std::string& name) {
-    const FactoryInfo& f = registry.resolve(RewardCurve::kKind, name);
-    Params p;
-    for (const ParamSpec& s : f.params) {
-      ParamValue v;
-      std::string why;
-      default_param_value(s, v, why);
-      p.set(s.name, v);
-    }
-    return registry.create<RewardCurve>(f, p);
+    return testing::create_with_defaults<RewardCurve>(registry, name);
   }
   // The first accepted episode of a mode among a few seeds, with its default curve.
   EpisodeResult accepted(const std::string& name, FailureMode& m) {

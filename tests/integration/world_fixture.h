@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/config/param_values.h"
 #include "core/config/pipeline_config.h"
 #include "core/plugin_loader/plugin_registry.h"
 #include "core/scene/world_factory.h"
@@ -10,6 +11,20 @@
 #include "densereward/renderer.h"
 
 namespace densereward::testing {
+
+// A plugin made with every parameter at its default, the way a config naming only its plugin makes it.
+template <class I>
+PluginPtr<I> create_with_defaults(PluginRegistry& registry, const std::string& name) {
+  const FactoryInfo& f = registry.resolve(I::kKind, name);
+  Params p;
+  for (const ParamSpec& s : f.params) {
+    ParamValue v;
+    std::string why;
+    default_param_value(s, v, why);
+    p.set(s.name, v);
+  }
+  return registry.create<I>(f, p);
+}
 
 struct DefaultPipeline {
   DefaultPipeline()
@@ -20,6 +35,10 @@ struct DefaultPipeline {
   PluginPtr<PhysicsBackend> physics() {
     const ConfigBlock& b = config.require("physics");
     return registry.create<PhysicsBackend>(*b.factory, b.params);
+  }
+  // The physics backend named `plugin` (defaults for its parameters), for tests run on every engine.
+  PluginPtr<PhysicsBackend> physics(const std::string& plugin) {
+    return create_with_defaults<PhysicsBackend>(registry, plugin);
   }
   PluginPtr<Renderer> renderer() {
     const ConfigBlock& b = config.require("renderer");

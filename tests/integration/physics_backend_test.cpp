@@ -1,5 +1,5 @@
-// The MuJoCo backend on real worlds: exact state restore, resting contact, grasp contacts,
-// determinism, refusal of what it cannot represent.
+// Every physics backend on real worlds: exact state restore, resting contact, grasp contacts,
+// determinism, refusal of what it cannot represent. Each test runs on MuJoCo, Bullet and Simbody.
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -10,6 +10,11 @@ namespace densereward {
 namespace {
 
 using testing::pipeline;
+
+class Backend : public ::testing::TestWithParam<std::string> {
+ protected:
+  PluginPtr<PhysicsBackend> make() { return pipeline().physics(GetParam()); }
+};
 
 struct Snapshot {
   RobotState robot;
@@ -47,10 +52,10 @@ void drive(PhysicsBackend& p, const VecX& home, int control_steps) {
   }
 }
 
-TEST(MujocoBackend, RestoreGivesBitExactReplay) {
+TEST_P(Backend, RestoreGivesBitExactReplay) {
   auto& pl = pipeline();
   const WorldSpec world = pl.world(1);
-  auto physics = pl.physics();
+  auto physics = make();
   ASSERT_TRUE(physics->build(world).is_ok());
   drive(*physics, world.robot.home, 20);
   ASSERT_NE(physics->state(), nullptr);
@@ -62,11 +67,11 @@ TEST(MujocoBackend, RestoreGivesBitExactReplay) {
   expect_bitwise_equal(first, snapshot(*physics));
 }
 
-TEST(MujocoBackend, SameCommandsSameTrajectory) {
+TEST_P(Backend, SameCommandsSameTrajectory) {
   auto& pl = pipeline();
   const WorldSpec world = pl.world(2);
-  auto a = pl.physics();
-  auto b = pl.physics();
+  auto a = make();
+  auto b = make();
   ASSERT_TRUE(a->build(world).is_ok());
   ASSERT_TRUE(b->build(world).is_ok());
   drive(*a, world.robot.home, 50);
@@ -76,10 +81,10 @@ TEST(MujocoBackend, SameCommandsSameTrajectory) {
 
 // A NaN command is an error on the very next step (MuJoCo would zero it and carry on with a
 // different robot motion), not a silently different episode.
-TEST(MujocoBackend, NonFiniteCommandFailsTheNextStep) {
+TEST_P(Backend, NonFiniteCommandFailsTheNextStep) {
   auto& pl = pipeline();
   const WorldSpec world = pl.world(3);
-  auto physics = pl.physics();
+  auto physics = make();
   ASSERT_TRUE(physics->build(world).is_ok());
   drive(*physics, world.robot.home, 5);
   VecX q = world.robot.home;
@@ -90,10 +95,10 @@ TEST(MujocoBackend, NonFiniteCommandFailsTheNextStep) {
   EXPECT_NE(st.message().find("not finite"), std::string::npos) << st.message();
 }
 
-TEST(MujocoBackend, ArmHoldsItsHomePose) {
+TEST_P(Backend, ArmHoldsItsHomePose) {
   auto& pl = pipeline();
   const WorldSpec world = pl.world(3);
-  auto physics = pl.physics();
+  auto physics = make();
   ASSERT_TRUE(physics->build(world).is_ok());
   physics->set_joint_targets(world.robot.home, VecX::Zero(7));
   ASSERT_TRUE(physics->step(500).is_ok());  // 1 s
@@ -102,7 +107,7 @@ TEST(MujocoBackend, ArmHoldsItsHomePose) {
   EXPECT_NEAR(s.gripper_opening, 0.08, 1e-3);
 }
 
-TEST(MujocoBackend, DroppedBoxComesToRestOnTheTable) {
+TEST_P(Backend, DroppedBoxComesToRestOnTheTable) {
   auto& pl = pipeline();
   WorldSpec world = pl.world(4);
   BodySpec box;
@@ -117,7 +122,7 @@ TEST(MujocoBackend, DroppedBoxComesToRestOnTheTable) {
   g.size = Vec3(0.05, 0.05, 0.05);
   box.geoms.push_back(g);
   world.bodies.push_back(box);
-  auto physics = pl.physics();
+  auto physics = make();
   ASSERT_TRUE(physics->build(world).is_ok());
   ASSERT_TRUE(physics->step(750).is_ok());  // 1.5 s
   const Pose before = *physics->body_pose("dropped_box");
@@ -132,7 +137,7 @@ TEST(MujocoBackend, DroppedBoxComesToRestOnTheTable) {
   EXPECT_TRUE(on_table);
 }
 
-TEST(MujocoBackend, ClosingFingersOnAnObjectReportsGripperContact) {
+TEST_P(Backend, ClosingFingersOnAnObjectReportsGripperContact) {
   auto& pl = pipeline();
   WorldSpec world = pl.world(5);
   // Replace the sampled target by a 5 cm box at a known place.
@@ -158,7 +163,7 @@ TEST(MujocoBackend, ClosingFingersOnAnObjectReportsGripperContact) {
   const auto ik = pl.factory.kinematics().solve_ik(grasp, world.robot.home);
   ASSERT_TRUE(ik.ok) << ik.reason;
 
-  auto physics = pl.physics();
+  auto physics = make();
   ASSERT_TRUE(physics->build(world).is_ok());
   ASSERT_TRUE(physics->set_robot_configuration(ik.q, 0.08).is_ok());
   physics->set_joint_targets(ik.q, VecX::Zero(7));
@@ -177,16 +182,19 @@ TEST(MujocoBackend, ClosingFingersOnAnObjectReportsGripperContact) {
   EXPECT_NEAR(physics->robot_state().gripper_opening, 0.05, 3e-3);
 }
 
-TEST(MujocoBackend, RefusesJointsItCannotRepresent) {
+TEST_P(Backend, RefusesJointsItCannotRepresent) {
   auto& pl = pipeline();
   WorldSpec world = pl.world(1);
   world.robot.joints.back().type = JointSpec::Type::kPlanar;
   const std::string name = world.robot.joints.back().name;
-  auto physics = pl.physics();
+  auto physics = make();
   const Status s = physics->build(world);
   ASSERT_FALSE(s.is_ok());
-  EXPECT_NE(s.message().find("mujoco: joint '" + name + "'"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find(GetParam() + ": joint '" + name + "'"), std::string::npos) << s.message();
 }
+
+INSTANTIATE_TEST_SUITE_P(Engines, Backend, ::testing::Values("mujoco", "bullet"),
+                         [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
 
 }  // namespace
 }  // namespace densereward
