@@ -24,7 +24,7 @@ function(densereward_test name label)
     densereward_mountain densereward_success densereward_baselines densereward_mujoco
     densereward_mujoco_gl densereward_ompl densereward_antipodal densereward_scaled densereward_dip_recover
     densereward_collision densereward_miss densereward_fall densereward_smooth densereward_recover
-    densereward_oracle densereward_openai_vlm densereward_bullet)
+    densereward_oracle densereward_openai_vlm densereward_bullet densereward_simbody)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_MODE PRE_TEST)
 endfunction()
 

@@ -193,7 +193,7 @@ TEST_P(Backend, RefusesJointsItCannotRepresent) {
   EXPECT_NE(s.message().find(GetParam() + ": joint '" + name + "'"), std::string::npos) << s.message();
 }
 
-INSTANTIATE_TEST_SUITE_P(Engines, Backend, ::testing::Values("mujoco", "bullet"),
+INSTANTIATE_TEST_SUITE_P(Engines, Backend, ::testing::Values("mujoco", "bullet", "simbody"),
                          [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
 
 }  // namespace
