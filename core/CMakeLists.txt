@@ -25,6 +25,7 @@ add_library(densereward_core SHARED
   planning/collision_scene.cpp
   pipeline/episode_runner.cpp
   pipeline/generator.cpp
+  pipeline/source_comparison.cpp
   pipeline/worker_process.cpp
   pipeline/run_directory.cpp
   pipeline/merge.cpp

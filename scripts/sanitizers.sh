@@ -12,13 +12,16 @@ here=$PWD
 case "${1:-}" in
   asan)
     # -O1 -g1: a third of RelWithDebInfo's compile time on two cores, and Eigen still inlined.
+    # Simbody's six failure-mode episodes (minutes: its integrator runs at about real time) are
+    # left to the ordinary run; its backend tests run here.
     BUILD_DIR=build-asan BUILD_TYPE=Debug bash scripts/build.sh -DDENSEREWARD_SANITIZE=ON -DDENSEREWARD_TSAN=OFF \
       "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" "-DCMAKE_C_FLAGS_DEBUG=-O1 -g1"
     cd build-asan
     ASAN_OPTIONS="detect_leaks=1:strict_init_order=1" \
       LSAN_OPTIONS="suppressions=$here/tests/sanitizers/lsan.supp:print_suppressions=0" \
       UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" LP_NUM_THREADS=1 \
-      ctest --output-on-failure -j "$(nproc)" -E "scale_workers_shards_resume|report_in_chromium|isolation_fault_injection"
+      ctest --output-on-failure -j "$(nproc)" \
+        -E "scale_workers_shards_resume|report_in_chromium|isolation_fault_injection|FailureModes.*/simbody"
     ;;
   tsan)
     BUILD_DIR=build-tsan BUILD_TYPE=Debug \

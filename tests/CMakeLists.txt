@@ -46,6 +46,7 @@ densereward_test(mpc_test mpc integration/mpc_test.cpp)
 densereward_test(evaluation_test evaluation unit/evaluation/evaluator_test.cpp unit/rl/reward_shaping_test.cpp
   unit/scorers/openai_vlm_test.cpp)
 densereward_test(report_test report unit/report/html_report_test.cpp)
+densereward_test(comparison_test pipeline unit/pipeline/source_comparison_test.cpp)
 densereward_test(physics_test physics integration/physics_backend_test.cpp)
 densereward_test(renderer_test renderer integration/renderer_test.cpp)
 
@@ -69,6 +70,12 @@ target_include_directories(mujoco_bench PRIVATE ${PROJECT_SOURCE_DIR}/plugins/re
 target_compile_definitions(mujoco_bench PRIVATE ${TEST_DEFINITIONS})
 add_dependencies(mujoco_bench densereward_mujoco densereward_mujoco_gl)
 densereward_project_warnings(mujoco_bench)
+# The three physics backends side by side: build/bin/physics_bench
+add_executable(physics_bench bench/physics_bench.cpp)
+target_link_libraries(physics_bench PRIVATE densereward_core densereward_mujoco_backend_impl
+  densereward_bullet_backend_impl densereward_simbody_backend_impl benchmark::benchmark)
+target_compile_definitions(physics_bench PRIVATE ${TEST_DEFINITIONS})
+densereward_project_warnings(physics_bench)
 
 add_test(NAME generate_and_read_with_h5py
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/generate_and_read.sh $<TARGET_FILE:densereward>

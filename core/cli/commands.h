@@ -43,6 +43,7 @@ struct BenchOptions {
 };
 int bench(const GlobalOptions& g, const std::string& file, const BenchOptions& o);
 int verify(const GlobalOptions& g, const std::string& dir);
+int compare(const GlobalOptions& g, const std::vector<std::string>& runs, const std::string& out);
 int merge(const GlobalOptions& g, const std::vector<std::string>& shards, const std::string& out, bool overwrite);
 
 struct EvalCommandOptions {

@@ -13,12 +13,14 @@
 #include <sstream>
 
 #include "core/cli/commands.h"
+#include "core/common/files.h"
 #include "core/common/tab_lines.h"
 #include "core/config/pipeline_config.h"
 #include "core/dataset/dataset_verify.h"
 #include "core/dataset/hdf5_reader.h"
 #include "core/pipeline/generator.h"
 #include "core/pipeline/merge.h"
+#include "core/pipeline/source_comparison.h"
 #include "core/plugin_loader/plugin_registry.h"
 
 namespace fs = std::filesystem;
@@ -219,6 +221,13 @@ int verify(const GlobalOptions&, const std::string& dir) {
   const bool good = r.corrupt.empty() && r.missing.empty();
   std::cout << (good ? "verify: ok\n" : "verify: FAILED\n");
   return good ? 0 : 1;
+}
+
+int compare(const GlobalOptions&, const std::vector<std::string>& runs, const std::string& out) {
+  const std::string text = compare_runs_markdown(runs);
+  std::cout << text;
+  if (!out.empty()) write_file_atomic(out, text);
+  return 0;
 }
 
 int inspect(const GlobalOptions&, const std::string& dir) {

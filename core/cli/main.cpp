@@ -210,6 +210,13 @@ int main(int argc, char** argv) {
   merge->add_option("--out", merge_out, "output dataset directory")->required();
   merge->add_flag("--overwrite", merge_overwrite, "replace a dataset already in --out");
   merge->callback([&] { code = cli::merge(g, merge_inputs, merge_out, merge_overwrite); });
+  std::vector<std::string> compare_runs;
+  std::string compare_out;
+  CLI::App* compare = app.add_subcommand(
+      "compare", "runs of one config on several sources side by side: outcomes per mode, one column per source");
+  compare->add_option("RUNS", compare_runs, "run directories (each with its stats.json)")->required();
+  compare->add_option("--out", compare_out, "also write the tables to this Markdown file");
+  compare->callback([&] { code = cli::compare(g, compare_runs, compare_out); });
   CLI::App* verify = app.add_subcommand("verify", "check every episode against its checksum; name corrupt and missing ones");
   verify->add_option("DIR", dataset_dir, "dataset directory")->required();
   verify->callback([&] { code = cli::verify(g, dataset_dir); });

@@ -382,6 +382,9 @@ void add_slot(GenerationStats& stats, const SlotRecord& r) {
     stats.rejections[reason] += n;
   }
   add_times(stats.times, r.times);
+  const StageTimes& t = r.times;
+  ms.seconds += t.scene + t.grasp + t.ik + t.planning + t.physics + t.rendering + t.labelling;
+  ms.physics_seconds += t.physics;
   if (r.accepted) {
     ++ms.accepted;
     ++stats.accepted;
@@ -812,7 +815,8 @@ std::string stats_json(const GenerationStats& s) {
   for (const auto& [name, m] : s.modes) {
     os << (first ? "" : ",") << "\n    \"" << name << "\": {\"episodes\": " << m.accepted << ", \"attempts\": " << m.attempts
        << ", \"frames\": " << m.frames << ", \"mean_length\": " << (m.accepted ? double(m.frames) / m.accepted : 0.0)
-       << ", \"target\": " << m.target << ", \"stopped\": \"" << m.stopped << "\", \"rejections\": {";
+       << ", \"target\": " << m.target << ", \"seconds\": " << m.seconds
+       << ", \"physics_seconds\": " << m.physics_seconds << ", \"stopped\": \"" << m.stopped << "\", \"rejections\": {";
     bool f2 = true;
     for (const auto& [r, n] : m.rejections) {
       os << (f2 ? "" : ", ") << "\"" << r << "\": " << n;

@@ -49,6 +49,8 @@ struct ModeStats {
   std::string stopped;  // why the mode was stopped before its target, empty otherwise
   long frames = 0;
   std::map<std::string, int> rejections;
+  double seconds = 0;          // every stage of its attempts (summed over workers)
+  double physics_seconds = 0;  // the physics stage of its attempts
 };
 
 struct GenerationStats {

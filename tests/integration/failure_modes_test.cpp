@@ -1,7 +1,10 @@
-// Every failure mode on real MuJoCo episodes: the perturbation happened, the validity check
-// accepts the episode and rejects a deliberately wrong one, and the reward curve has its shape at
-// the right frames.
+// Every failure mode on real episodes of every physics backend (MuJoCo, Bullet, Simbody): the
+// perturbation happened, the validity check accepts the episode and rejects a deliberately wrong
+// one, and the reward curve has its shape at the right frames.
 #include <gtest/gtest.h>
+
+#include <map>
+#include <memory>
 
 #include "core/config/param_values.h"
 #include "core/pipeline/episode_runner.h"
@@ -13,9 +16,10 @@ namespace densereward {
 namespace {
 
 struct AllModes {
-  AllModes()
+  explicit AllModes(const std::string& physics_plugin)
       : registry({DR_PLUGIN_DIR}),
-        config(PipelineConfig::load(std::string(DR_SOURCE_DIR) + "/configs/all_modes.yaml", {}, registry)),
+        config(PipelineConfig::load(std::string(DR_SOURCE_DIR) + "/configs/all_modes.yaml",
+                                    {{"physics.plugin", physics_plugin}}, registry)),
         factory(config) {
     auto make = [&](const std::string& key, auto tag) {
       using I = typename decltype(tag)::type;
@@ -36,8 +40,13 @@ struct AllModes {
   PluginPtr<RewardCurve> curve(const std::string& name) {
     return testing::create_with_defaults<RewardCurve>(registry, name);
   }
-  // The first accepted episode of a mode among a few seeds, with its default curve.
-  EpisodeResult accepted(const std::string& name, FailureMode& m) {
+  // The first accepted episode of a mode among a few seeds, with its default curve (run once per
+  // mode: episodes are deterministic, and several tests look at the same one).
+  const EpisodeResult& accepted(const std::string& name, FailureMode& m) {
+    if (auto it = found.find(name); it != found.end()) return it->second;
+    return found[name] = first_accepted(name, m);
+  }
+  EpisodeResult first_accepted(const std::string& name, FailureMode& m) {
     auto c = curve(m.curve(EpisodeRecord{}).curve);
     EpisodeRunner runner(factory, episode_options(config.require("episode").extras));
     for (std::uint64_t seed = 1; seed <= 8; ++seed) {
@@ -55,12 +64,18 @@ struct AllModes {
   PluginPtr<Renderer> renderer;
   PluginPtr<GraspSampler> grasp;
   PluginPtr<MotionPlanner> planner;
+  std::map<std::string, EpisodeResult> found;
 };
 
-AllModes& modes() {
-  static AllModes m;
-  return m;
-}
+class FailureModes : public ::testing::TestWithParam<std::string> {
+ protected:
+  static AllModes& modes() {
+    static std::map<std::string, std::unique_ptr<AllModes>> by_backend;
+    auto& m = by_backend[GetParam()];
+    if (!m) m = std::make_unique<AllModes>(GetParam());
+    return *m;
+  }
+};
 
 std::vector<double> rewards(const EpisodeRecord& r) {
   std::vector<double> out;
@@ -79,9 +94,9 @@ void expect_mountain(const EpisodeRecord& r, int failure) {
   EXPECT_LT(v.back(), 1.0);
 }
 
-TEST(FailureModes, CollisionHitsTheSceneAndPeaksAtTheCollision) {
+TEST_P(FailureModes, CollisionHitsTheSceneAndPeaksAtTheCollision) {
   auto mode = modes().mode("collision");
-  const EpisodeResult r = modes().accepted("collision", *mode);
+  const EpisodeResult& r = modes().accepted("collision", *mode);
   const auto hit = checks::frame_of(r.record, events::kCollision);
   ASSERT_TRUE(hit);
   bool scene = false;
@@ -91,13 +106,17 @@ TEST(FailureModes, CollisionHitsTheSceneAndPeaksAtTheCollision) {
   expect_mountain(r.record, *hit);
   // A success episode is not a collision.
   auto success = modes().mode("success");
-  const EpisodeResult ok = modes().accepted("success", *success);
-  EXPECT_EQ(mode->validate(ok.record).reason, "object lifted");
+  const EpisodeResult& ok = modes().accepted("success", *success);
+  // (Whether the success episode brushed the scene on its way depends on the engine: either it
+  // has no collision, or its collision lifted the object.)
+  const Verdict v = mode->validate(ok.record);
+  EXPECT_FALSE(v.accepted);
+  EXPECT_TRUE(v.reason == "object lifted" || v.reason == "no collision") << v.reason;
 }
 
-TEST(FailureModes, MissClosesOnNothingAndLeavesTheObject) {
+TEST_P(FailureModes, MissClosesOnNothingAndLeavesTheObject) {
   auto mode = modes().mode("miss");
-  const EpisodeResult r = modes().accepted("miss", *mode);
+  const EpisodeResult& r = modes().accepted("miss", *mode);
   const auto missed = checks::frame_of(r.record, events::kMissedGrasp);
   ASSERT_TRUE(missed);
   EXPECT_LT(r.record.frames.back().gripper_opening, 0.01) << "the gripper should have closed fully";
@@ -108,9 +127,9 @@ TEST(FailureModes, MissClosesOnNothingAndLeavesTheObject) {
   EXPECT_EQ(mode->validate(moved).reason, "object moved");
 }
 
-TEST(FailureModes, FallDropsAHeldObjectAndPeaksAtTheDrop) {
+TEST_P(FailureModes, FallDropsAHeldObjectAndPeaksAtTheDrop) {
   auto mode = modes().mode("fall");
-  const EpisodeResult r = modes().accepted("fall", *mode);
+  const EpisodeResult& r = modes().accepted("fall", *mode);
   const auto drop = checks::frame_of(r.record, events::kDrop);
   const auto move = checks::frame_of(r.record, events::kMoveStart);
   ASSERT_TRUE(drop && move);
@@ -123,11 +142,11 @@ TEST(FailureModes, FallDropsAHeldObjectAndPeaksAtTheDrop) {
   EXPECT_EQ(mode->validate(no_drop).reason, "object not dropped");
 }
 
-TEST(FailureModes, SmoothIsJitteryCompletesAndIsTheScaledSuccessCurve) {
+TEST_P(FailureModes, SmoothIsJitteryCompletesAndIsTheScaledSuccessCurve) {
   auto mode = modes().mode("smooth");
-  const EpisodeResult r = modes().accepted("smooth", *mode);
+  const EpisodeResult& r = modes().accepted("smooth", *mode);
   auto success = modes().mode("success");
-  const EpisodeResult ok = modes().accepted("success", *success);
+  const EpisodeResult& ok = modes().accepted("success", *success);
   auto jitter = [](const EpisodeRecord& e) {  // mean |second difference| of the joint commands
     double s = 0;
     int n = 0;
@@ -152,9 +171,9 @@ TEST(FailureModes, SmoothIsJitteryCompletesAndIsTheScaledSuccessCurve) {
   EXPECT_EQ(mode->validate(untouched).reason, "no gripper-object contact");
 }
 
-TEST(FailureModes, RecoverCollidesReplansAndDipsInsideTheCollision) {
+TEST_P(FailureModes, RecoverCollidesReplansAndDipsInsideTheCollision) {
   auto mode = modes().mode("recover");
-  const EpisodeResult r = modes().accepted("recover", *mode);
+  const EpisodeResult& r = modes().accepted("recover", *mode);
   const auto hit = checks::frame_of(r.record, events::kCollision);
   const auto replan = checks::frame_of(r.record, events::kReplan);
   ASSERT_TRUE(hit && replan && checks::frame_of(r.record, events::kRecovered));
@@ -179,15 +198,18 @@ TEST(FailureModes, RecoverCollidesReplansAndDipsInsideTheCollision) {
   EXPECT_EQ(mode->validate(no_replan).reason, "no replan after the collision");
 }
 
-TEST(FailureModes, OnlySuccessEndsAtOne) {
+TEST_P(FailureModes, OnlySuccessEndsAtOne) {
   for (const char* name : {"success", "collision", "miss", "fall", "smooth", "recover"}) {
     auto mode = modes().mode(name);
-    const EpisodeResult r = modes().accepted(name, *mode);
+    const EpisodeResult& r = modes().accepted(name, *mode);
     ASSERT_FALSE(r.record.frames.empty()) << name;
     if (std::string(name) == "success") EXPECT_EQ(r.record.frames.back().reward, 1.0);
     else EXPECT_LT(r.record.frames.back().reward, 1.0) << name;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Engines, FailureModes, ::testing::Values("mujoco", "bullet", "simbody"),
+                         [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
 
 }  // namespace
 }  // namespace densereward
