@@ -45,6 +45,7 @@ Result<RobotTree> make_robot_tree(const RobotSpec& robot, const std::string& bac
     if (!link_index.emplace(robot.links[i].name, static_cast<int>(i)).second)
       return Status::error(backend + ": duplicate link name '" + robot.links[i].name + "'");
   }
+  t.link_index = link_index;
   if (!link_index.count(robot.base_link))
     return Status::error(backend + ": the base link '" + robot.base_link + "' is not a link of the robot");
 
@@ -129,6 +130,18 @@ Result<RobotTree> make_robot_tree(const RobotSpec& robot, const std::string& bac
     }
   }
   return t;
+}
+
+Result<std::map<std::string, int>> index_bodies(const WorldSpec& world, const std::string& backend) {
+  std::set<std::string> names;
+  for (const LinkSpec& l : world.robot.links) names.insert(l.name);
+  std::map<std::string, int> index;
+  for (size_t b = 0; b < world.bodies.size(); ++b) {
+    if (!names.insert(world.bodies[b].name).second)
+      return Status::error(backend + ": body '" + world.bodies[b].name + "' has the name of another body or robot link");
+    index[world.bodies[b].name] = static_cast<int>(b);
+  }
+  return index;
 }
 
 }  // namespace densereward::multibody

@@ -10,6 +10,7 @@
 // Plugin-side code: depends on the SDK only.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -45,7 +46,11 @@ struct RobotTree {
   std::vector<int> arm_joints;          // RobotSpec::joints indices in RobotSpec::arm_joints order
   std::vector<int> finger_joints;       // finger joints (primaries and mimics), in joint order
   double finger_travel = 0.04;          // upper limit of a finger joint
+  std::map<std::string, int> link_index;  // RobotSpec::links index by link name
 };
+
+// WorldSpec::bodies index by body name; refuses a body named like another body or a robot link.
+Result<std::map<std::string, int>> index_bodies(const WorldSpec& world, const std::string& backend);
 
 // Builds the tree. `backend` names the engine in messages. Refuses floating and planar joints
 // (neither engine's robot builder represents them), a mimic of a joint that is not a finger, and

@@ -219,16 +219,10 @@ Status BulletBackend::build(const WorldSpec& spec) try {
   const multibody::RobotTree& t = w->tree;
   w->link_group = t.link_group;
   w->link_in_group = t.link_in_group;
-  std::set<std::string> names;
-  for (size_t l = 0; l < robot.links.size(); ++l) {
-    w->link_index[robot.links[l].name] = static_cast<int>(l);
-    names.insert(robot.links[l].name);
-  }
-  for (size_t b = 0; b < spec.bodies.size(); ++b) {
-    if (!names.insert(spec.bodies[b].name).second)
-      return Status::error("bullet: body '" + spec.bodies[b].name + "' has the name of another body or robot link");
-    w->body_index[spec.bodies[b].name] = static_cast<int>(b);
-  }
+  Result<std::map<std::string, int>> bodies = multibody::index_bodies(spec, "bullet");
+  if (!bodies) return bodies.status();
+  w->body_index = std::move(*bodies);
+  w->link_index = w->tree.link_index;
 
   w->config = std::make_unique<btDefaultCollisionConfiguration>();
   w->dispatcher = std::make_unique<btCollisionDispatcher>(w->config.get());

@@ -247,16 +247,10 @@ Status SimbodyBackend::build(const WorldSpec& spec) try {
   const multibody::RobotTree& t = w->tree;
   w->dt = spec.timestep;
   w->gravity = spec.gravity;
-  std::set<std::string> names;
-  for (size_t l = 0; l < robot.links.size(); ++l) {
-    w->link_index[robot.links[l].name] = static_cast<int>(l);
-    names.insert(robot.links[l].name);
-  }
-  for (size_t b = 0; b < spec.bodies.size(); ++b) {
-    if (!names.insert(spec.bodies[b].name).second)
-      return Status::error("simbody: body '" + spec.bodies[b].name + "' has the name of another body or robot link");
-    w->body_index[spec.bodies[b].name] = static_cast<int>(b);
-  }
+  Result<std::map<std::string, int>> bodies = multibody::index_bodies(spec, "simbody");
+  if (!bodies) return bodies.status();
+  w->body_index = std::move(*bodies);
+  w->link_index = w->tree.link_index;
   sb::Force::UniformGravity(w->forces, w->matter, sv(spec.gravity));
   w->contact.setTransitionVelocity(o_.transition_velocity);
 
