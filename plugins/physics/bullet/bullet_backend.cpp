@@ -56,12 +56,13 @@ struct ComFrame {
   Vec3 moments = Vec3::Zero();
 };
 
-ComFrame com_frame(const Inertial& in, double min_mass, double min_moment) {
+// Moments below `min_moment` (massless or point-like links) are raised to it: Bullet divides by them.
+ComFrame com_frame(const Inertial& in, double min_moment) {
   ComFrame f;
   const multibody::Principal p = multibody::principal_axes(in.inertia);
   f.in_body.linear() = p.axes;
   f.in_body.translation() = in.com;
-  f.moments = p.moments.cwiseMax(in.mass >= min_mass ? min_moment : min_moment);
+  f.moments = p.moments.cwiseMax(min_moment);
   return f;
 }
 
@@ -276,7 +277,7 @@ Status BulletBackend::build(const WorldSpec& spec) try {
   // The robot: groups are btMultiBody links (group g is link g - 1; group 0 is the base).
   const size_t ng = t.groups.size();
   std::vector<ComFrame> frames(ng);
-  for (size_t g = 0; g < ng; ++g) frames[g] = com_frame(t.groups[g].inertial, 1e-3, 1e-7);
+  for (size_t g = 0; g < ng; ++g) frames[g] = com_frame(t.groups[g].inertial, 1e-7);
   w->group_com.resize(ng);
   for (size_t g = 0; g < ng; ++g) w->group_com[g] = frames[g].in_body;
   const double base_mass = std::max(t.groups[0].inertial.mass, 1e-3);
@@ -421,7 +422,7 @@ Status BulletBackend::build(const WorldSpec& spec) try {
       shape = w->shapes.back().get();
       w->child_names.push_back({bs.name});
     } else {
-      if (bs.dynamic) frame = com_frame(bs.inertial, 1e-3, 1e-7);
+      if (bs.dynamic) frame = com_frame(bs.inertial, 1e-7);
       Result<btCollisionShape*> s =
           make_compound(bs.geoms, frame.in_body, bs.name, std::vector<std::string>(bs.geoms.size(), bs.name));
       if (!s) return s.status();

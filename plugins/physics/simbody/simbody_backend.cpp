@@ -138,6 +138,8 @@ struct SimbodyBackend::World {
       k.body_b = surface_name[static_cast<size_t>(b)];
       k.position = ev(f.getContactPoint());
       const Vec3 force = ev(f.getForceOnSurface2()[1]);
+      // Simbody reports the resultant (normal and friction together): its size and direction
+      // stand for the normal force and normal, which they are for a contact that does not slide.
       k.normal_force = force.norm();
       if (k.normal_force > 0) k.normal = force / k.normal_force;  // on b, away from a
       recent[{a, b}] = std::move(k);
@@ -292,12 +294,11 @@ Status SimbodyBackend::build(const WorldSpec& spec) try {
     }
     return Status::error("simbody: unknown geometry type of '" + owner + "'");
   };
-  const sb::ContactMaterial material(o_.stiffness, o_.dissipation, o_.friction, o_.friction, 0.0);
   auto surface = [&](const Geometry& g, const std::string& owner, double friction) -> Result<sb::ContactSurface> {
     Result<sb::ContactGeometry> geo = geometry(g, owner);
     if (!geo) return geo.status();
-    const sb::ContactMaterial m(o_.stiffness, o_.dissipation, o_.friction * friction, o_.friction * friction, 0.0);
-    return sb::ContactSurface(*geo, friction == 1.0 ? material : m, o_.thickness);
+    const double mu = o_.friction * friction;  // static and dynamic; no viscous friction
+    return sb::ContactSurface(*geo, sb::ContactMaterial(o_.stiffness, o_.dissipation, mu, mu, 0.0), o_.thickness);
   };
   // A HalfSpace occupies its local x > 0: turn it so that it fills z < 0 of the plane's frame.
   const Pose halfspace_turn(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitY()));
