@@ -166,6 +166,7 @@ TEST_P(FailureModes, SmoothIsJitteryCompletesAndIsTheScaledSuccessCurve) {
   for (size_t t = 0; t < base.size(); ++t)
     EXPECT_NEAR(r.record.frames[t].reward, std::round(base[t] * scale * 1000) / 1000, 1e-9) << t;
   EXPECT_NEAR(r.record.frames.back().reward, std::round(scale * 1000) / 1000, 1e-9);
+  EXPECT_LT(r.record.frames.back().reward, 1.0);
   EpisodeRecord untouched = r.record;
   untouched.events = EventLog();
   EXPECT_EQ(mode->validate(untouched).reason, "no gripper-object contact");
@@ -198,14 +199,14 @@ TEST_P(FailureModes, RecoverCollidesReplansAndDipsInsideTheCollision) {
   EXPECT_EQ(mode->validate(no_replan).reason, "no replan after the collision");
 }
 
-TEST_P(FailureModes, OnlySuccessEndsAtOne) {
-  for (const char* name : {"success", "collision", "miss", "fall", "smooth", "recover"}) {
-    auto mode = modes().mode(name);
-    const EpisodeResult& r = modes().accepted(name, *mode);
-    ASSERT_FALSE(r.record.frames.empty()) << name;
-    if (std::string(name) == "success") EXPECT_EQ(r.record.frames.back().reward, 1.0);
-    else EXPECT_LT(r.record.frames.back().reward, 1.0) << name;
-  }
+// Only success reaches 1: every failure mode's test above asserts its episode ends below 1
+// (mountains, the scaled curve, the recovery penalty), so this one runs the success episode alone.
+TEST_P(FailureModes, SuccessEndsAtOne) {
+  auto mode = modes().mode("success");
+  const EpisodeResult& r = modes().accepted("success", *mode);
+  ASSERT_FALSE(r.record.frames.empty());
+  EXPECT_EQ(r.record.frames.back().reward, 1.0);
+  EXPECT_TRUE(mode->validate(r.record).accepted);
 }
 
 INSTANTIATE_TEST_SUITE_P(Engines, FailureModes, ::testing::Values("mujoco", "bullet", "simbody"),
