@@ -52,6 +52,28 @@ function(densereward_project_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
 endfunction()
 
+# The image reward models are optional parts: the learned scorer and trainer need libtorch
+# (Debian's libtorch-dev) and ONNX's protobuf classes (libonnx-dev), the ONNX scorer the latter.
+# Each is built when its libraries are found, unless switched off here.
+option(DENSEREWARD_WITH_LEARNED "build the learned reward model when libtorch is installed" ON)
+option(DENSEREWARD_WITH_ONNX "build the ONNX scorer when libonnx-dev is installed" ON)
+set(DENSEREWARD_LEARNED OFF)
+set(DENSEREWARD_ONNX OFF)
+if(DENSEREWARD_WITH_LEARNED OR DENSEREWARD_WITH_ONNX)
+  find_package(ONNX QUIET CONFIG)
+  find_package(Protobuf QUIET)
+endif()
+if(DENSEREWARD_WITH_ONNX AND ONNX_FOUND)
+  set(DENSEREWARD_ONNX ON)
+endif()
+if(DENSEREWARD_WITH_LEARNED AND ONNX_FOUND)
+  find_package(Torch QUIET CONFIG)
+  if(Torch_FOUND)
+    set(DENSEREWARD_LEARNED ON)
+  endif()
+endif()
+message(STATUS "DenseReward: learned reward model ${DENSEREWARD_LEARNED}, ONNX scorer ${DENSEREWARD_ONNX}")
+
 add_subdirectory(sdk)
 add_subdirectory(core)
 add_subdirectory(plugins)

@@ -38,6 +38,8 @@ add_library(densereward_core SHARED
   dataset/hdf5_safe_read.cpp
   dataset/swift_export.cpp
   evaluation/evaluator.cpp
+  training/training_data.cpp
+  evaluation/ablation.cpp
   rl/reward_shaping.cpp
   service/reward_service.cpp
   mpc/mpc_runner.cpp
@@ -73,7 +75,9 @@ add_executable(densereward
   cli/serve_command.cpp
   cli/mpc_command.cpp
   cli/report_command.cpp
-  cli/bench_command.cpp)
+  cli/bench_command.cpp
+  cli/train_commands.cpp
+  cli/ablate_command.cpp)
 target_link_libraries(densereward PRIVATE densereward_core CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs
   opencv_videoio)
 target_compile_definitions(densereward PRIVATE DENSEREWARD_VERSION="${PROJECT_VERSION}"

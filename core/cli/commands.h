@@ -11,6 +11,8 @@
 #include "core/plugin_loader/plugin_registry.h"
 #include "densereward/scorer.h"
 #include "core/service/reward_service.h"
+#include "core/training/training_data.h"
+#include "densereward/reward_trainer.h"
 #include <vector>
 
 namespace densereward::cli {
@@ -72,6 +74,35 @@ int export_swift_command(const GlobalOptions& g, const std::string& dataset, con
                          const std::string& out);
 int report(const GlobalOptions& g, const std::string& dataset, const std::vector<std::string>& eval_dirs,
            const std::string& out, int page_size);
+// A trainer plugin by name with its keys from `--set trainer.KEY=VALUE` and `extra`.
+PluginPtr<RewardTrainer> make_trainer(const GlobalOptions& g, PluginRegistry& registry, const std::string& name,
+                                      const std::vector<Override>& extra);
+struct TrainOutcome {
+  TrainingDataSummary data;
+  TrainingResult result;
+  double peak_rss_mb = 0;
+};
+// Feeds `dataset` to the trainer and trains, with a progress bar on stderr (one line per epoch when
+// `quiet`). SIGINT stops after the current batch (result.stopped). Throws RunError when training fails.
+TrainOutcome train_model(RewardTrainer& trainer, const std::string& dataset, const TrainingSelection& selection,
+                         const std::string& model, const std::string& checkpoints, bool resume, bool quiet);
+// OUT.json beside a model: what it was trained on and how training went; read back by `ablate`.
+void write_training_record(const std::string& path, const std::string& dataset, const std::string& trainer_name,
+                           const RewardTrainer& trainer, const TrainOutcome& outcome);
+TrainOutcome read_training_record(const std::string& path);
+struct TrainCommandOptions {
+  std::string out;
+  std::string trainer = "learned_trainer";
+  int history = -1;  // -1: the trainer's default
+  int epochs = 0;    // 0: the trainer's default
+  std::string checkpoints;  // default OUT.checkpoints
+  bool resume = false;
+  TrainingSelection selection;
+};
+int train(const GlobalOptions& g, const std::string& dataset, const TrainCommandOptions& o);
+int export_model(const GlobalOptions& g, const std::string& model, const std::string& format, const std::string& trainer,
+                 const std::string& out);
+int ablate(const GlobalOptions& g, const std::string& file);
 int scene_render(const GlobalOptions& g, const std::string& file, std::uint64_t seed,
                  const std::string& out_dir);
 

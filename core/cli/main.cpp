@@ -305,6 +305,45 @@ int main(int argc, char** argv) {
   to_swift->add_option("--prompt", swift.prompt_file, "system prompt file")->capture_default_str();
   to_swift->callback([&] { code = cli::export_swift_command(g, dataset_dir, swift, swift_out); });
 
+  std::string model_file, onnx_out, export_trainer = "learned_trainer";
+  CLI::App* to_onnx = exporter->add_subcommand("onnx", "a trained reward model as ONNX, for the `onnx` scorer and other runtimes");
+  to_onnx->add_option("MODEL", model_file, "model file written by `densereward train`")->required();
+  to_onnx->add_option("--out", onnx_out, "the .onnx file")->required();
+  to_onnx->add_option("--trainer", export_trainer, "trainer plugin that wrote the model")->capture_default_str();
+  to_onnx->callback([&] { code = cli::export_model(g, model_file, "onnx", export_trainer, onnx_out); });
+
+  cli::TrainCommandOptions train_options;
+  std::string train_modes;
+  CLI::App* train = app.add_subcommand("train", "train a reward model on a dataset (CPU), with checkpoints and resume");
+  train->add_option("DATASET", dataset_dir, "dataset directory")->required();
+  train->add_option("--out", train_options.out, "model file to write (OUT.json gets the training record)")->required();
+  train->add_option("--history", train_options.history, "history frames before the current one (trainer.history)")
+      ->check(CLI::Range(0, 16));
+  train->add_option("--epochs", train_options.epochs, "epochs (trainer.epochs)")->check(CLI::Range(1, 100000));
+  train->add_option("--modes", train_options.selection.modes, "train only on these failure modes (comma-separated)")
+      ->delimiter(',')->type_name("MODE,...");
+  train->add_option("--trainer", train_options.trainer, "trainer plugin (its keys: --set trainer.KEY=VALUE)")
+      ->capture_default_str();
+  train->add_option("--camera", train_options.selection.camera, "camera the model sees")->capture_default_str();
+  train->add_option("--split", train_options.selection.split,
+                    "train: the train side of split.json (what `eval --split test` leaves out); all: every episode")
+      ->capture_default_str()->check(CLI::IsMember({"train", "all"}));
+  train->add_option("--split-seed", train_options.selection.split_seed, "seed of the train/test split")
+      ->capture_default_str();
+  train->add_option("--validation", train_options.selection.validation_fraction,
+                    "share of each mode's episodes held out for validation")->capture_default_str()
+      ->check(CLI::Range(0.0, 0.9));
+  train->add_option("--checkpoints", train_options.checkpoints, "checkpoint directory (default OUT.checkpoints)");
+  train->add_flag("--resume", train_options.resume, "continue from the last checkpoint");
+  add_override_option(*train, g);
+  train->callback([&] { code = cli::train(g, dataset_dir, train_options); });
+
+  CLI::App* ablate = app.add_subcommand(
+      "ablate", "the learned scorer's ablations: failure data, history frames, cross-source (generates what is missing)");
+  ablate->add_option("CONFIG", file, "YAML with an ablate: section and a trainer: block")->required();
+  add_override_option(*ablate, g);
+  ablate->callback([&] { code = cli::ablate(g, file); });
+
   std::vector<std::string> report_evals;
   std::string report_out = "report";
   int page_size = 50;

@@ -446,6 +446,24 @@ const std::vector<SlotSpec>& pipeline_slots() {
                   param_int("seed", 1, 0, {}, "seed of the first episode (episode k uses seed + k)")},
                  {}};
     mpc.default_present = true;
+    SlotSpec ablate{"ablate", "", false, "the learned scorer's ablations (`densereward ablate`; the paper's section 4.4)",
+                    {param_string("out", "out/ablate", "output directory: datasets, models, evaluations, tables"),
+                     param_string("train_config", "all_modes.yaml", "pipeline config of the training dataset"),
+                     param_int("train_episodes_per_mode", 20, 1, 100000, "training episodes of every mode"),
+                     param_int("seed", 1, 0, {}, "generation seed of the training dataset"),
+                     param_strings("test_configs", {"all_modes.yaml", "bullet.yaml", "simbody.yaml"},
+                                   "pipeline configs of the test datasets, one per source; the first is in-source"),
+                     param_doubles("test_episodes_per_mode", {4, 4, 2}, 1, 100000,
+                                   "test episodes of every mode, per test config (the last repeats)"),
+                     param_int("test_seed", 100001, 0, {}, "generation seed of every test dataset (the same scenes on each engine)"),
+                     param_doubles("history", {0, 1, 2, 3}, 0, 3, "history lengths of the history ablation"),
+                     param_int("default_history", 2, 0, 3, "history of the failure-data and cross-source runs"),
+                     param_int("workers", 2, 1, 1024, "generation workers"),
+                     param_string("camera", "exterior", "camera the model sees"),
+                     param_string("scorer", "learned", "scorer plugin that reads the trained models (its `model` key)"),
+                     param_strings("baselines", {"oracle", "time_linear", "constant"}, "scorers in the eval table beside the learned one")},
+                    {}};
+    ablate.default_present = true;
     return std::vector<SlotSpec>{
         {"physics", "physics", false, "the physics backend (simulator source)",
          {param_double("timestep", 0.002, 1e-4, 0.02, "physics step (s)"),
@@ -463,6 +481,8 @@ const std::vector<SlotSpec>& pipeline_slots() {
          {param_double("weight", 1.0, 0.0, {}, "relative share of this mode in the mix")},
          {curve}},
         {"scorer", "scorer", false, "the reward model used by eval, mpc and serve", {}, {}},
+        {"trainer", "trainer", false, "the reward-model trainer used by train and ablate", {}, {}},
+        ablate,
     };
   }();
   return slots;

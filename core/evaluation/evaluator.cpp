@@ -182,33 +182,44 @@ EvalReport evaluate(const DatasetReader& data, Scorer& scorer, const std::string
   return report;
 }
 
-std::string eval_markdown(const EvalReport& r) {
+std::string eval_table_markdown(const std::vector<const EvalReport*>& reports) {
   std::set<std::string> modes;
-  for (const auto& [src, m] : r.mae)
-    for (const auto& [mode, v] : m)
-      if (mode != "all") modes.insert(mode);
+  for (const EvalReport* r : reports)
+    for (const auto& [src, m] : r->mae)
+      for (const auto& [mode, v] : m)
+        if (mode != "all") modes.insert(mode);
   std::ostringstream os;
   os.setf(std::ios::fixed);
   os.precision(3);
-  os << "# Evaluation: " << r.scorer << "\n\nMAE per failure mode (lower is better), VOC on successful episodes "
-     << "(higher is better).\n\n| scorer | source | overall";
+  os << "| scorer | source | overall";
   for (const auto& m : modes) os << " | " << m;
   os << " | VOC | frames | errors |\n|---|---|---";
   for (size_t i = 0; i < modes.size(); ++i) os << "|---";
   os << "|---|---|---|\n";
-  for (const auto& [src, m] : r.mae) {
-    if (src == "all" && r.mae.size() == 2) continue;  // one source: its row is the overall row
-    os << "| " << r.scorer << " | " << src << " | " << m.at("all");
-    for (const auto& mode : modes) {
-      auto it = m.find(mode);
-      if (it == m.end()) os << " | –";
-      else os << " | " << it->second;
+  for (const EvalReport* r : reports)
+    for (const auto& [src, m] : r->mae) {
+      if (src == "all" && r->mae.size() == 2) continue;  // one source: its row is the overall row
+      os << "| " << r->scorer << " | " << src << " | " << m.at("all");
+      for (const auto& mode : modes) {
+        auto it = m.find(mode);
+        if (it == m.end()) os << " | –";
+        else os << " | " << it->second;
+      }
+      long errors = 0;
+      for (const auto& e : r->episodes)
+        if (src == "all" || e.source == src) errors += e.errors;
+      os << " | " << r->voc << " | " << r->frames.at(src).at("all") << " | " << errors << " |\n";
     }
-    long errors = 0;
-    for (const auto& e : r.episodes)
-      if (src == "all" || e.source == src) errors += e.errors;
-    os << " | " << r.voc << " | " << r.frames.at(src).at("all") << " | " << errors << " |\n";
-  }
+  return os.str();
+}
+
+std::string eval_markdown(const EvalReport& r) {
+  std::ostringstream os;
+  os.setf(std::ios::fixed);
+  os.precision(3);
+  os << "# Evaluation: " << r.scorer << "\n\nMAE per failure mode (lower is better), VOC on successful episodes "
+     << "(higher is better).\n\n"
+     << eval_table_markdown({&r});
   os << "\nMean Pearson r per episode: " << r.pearson << " over " << r.episodes.size() << " episodes; VOC over "
      << r.voc_episodes << " successful episodes.\n";
   if (r.errors) {

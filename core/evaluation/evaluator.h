@@ -59,6 +59,9 @@ EvalReport evaluate(const DatasetReader& data, Scorer& scorer, const std::string
 // Table 1 shaped Markdown, a per-episode CSV and JSON.
 std::string eval_markdown(const EvalReport& r);
 std::string eval_csv(const EvalReport& r);
+// One Markdown table over several evaluations (scorers, datasets): a row per report and source,
+// MAE overall and per failure mode, VOC, frames and errors.
+std::string eval_table_markdown(const std::vector<const EvalReport*>& reports);
 std::string eval_json(const EvalReport& r);
 // PNG of predicted vs labelled reward of one episode.
 void write_eval_plot(const std::string& path, const EpisodeScore& e, const std::string& scorer);

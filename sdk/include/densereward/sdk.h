@@ -12,6 +12,7 @@
 #include "densereward/plugin.h"
 #include "densereward/renderer.h"
 #include "densereward/reward_curve.h"
+#include "densereward/reward_trainer.h"
 #include "densereward/scorer.h"
 #include "densereward/status.h"
 #include "densereward/types.h"

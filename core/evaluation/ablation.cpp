@@ -1,0 +1,179 @@
+#include "core/evaluation/ablation.h"
+
+#include <iomanip>
+#include <set>
+#include <sstream>
+
+namespace densereward {
+namespace {
+
+// The paper's figures (its Tables 4 and 5), printed beside the product's.
+constexpr double kPaperWithFailures = 0.0809, kPaperWithoutFailures = 0.1312;
+constexpr double kPaperHistory[] = {0.096, 0.088, 0.081, 0.086};
+
+const AblationRun* find_run(const Ablation& a, int history, bool failures) {
+  for (const AblationRun& r : a.runs)
+    if (r.history == history && r.failures == failures) return &r;
+  return nullptr;
+}
+
+std::string number(double v, int digits = 4) {
+  if (v < 0) return "–";
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(digits) << v;
+  return os.str();
+}
+
+std::set<std::string> modes_of(const Ablation& a) {
+  std::set<std::string> modes;
+  for (const AblationRun& r : a.runs)
+    for (const auto& [src, report] : r.tests)
+      for (const auto& [s, m] : report.mae)
+        for (const auto& [mode, v] : m)
+          if (mode != "all") modes.insert(mode);
+  return modes;
+}
+
+}  // namespace
+
+double ablation_mae(const AblationRun& run, const std::string& source, const std::string& mode) {
+  auto t = run.tests.find(source);
+  if (t == run.tests.end()) return -1;
+  auto all = t->second.mae.find("all");
+  if (all == t->second.mae.end()) return -1;
+  auto m = all->second.find(mode);
+  return m == all->second.end() ? -1 : m->second;
+}
+
+std::string ablation_markdown(const Ablation& a) {
+  std::ostringstream os;
+  const std::string in = a.test_sources.empty() ? a.train_source : a.test_sources.front();
+  os << "# Ablations of the learned reward model\n\n"
+     << "Trained on `" << a.train_dataset << "` (source " << a.train_source << "); tested on datasets generated with seed "
+     << a.test_seed << " on each engine (the same scenes and modes on each): ";
+  for (size_t i = 0; i < a.test_sources.size(); ++i)
+    os << (i ? ", " : "") << a.test_sources[i] << " `" << a.test_datasets.at(a.test_sources[i]) << "`";
+  os << ". MAE over every frame of the test set (lower is better); the in-source test set (" << in
+     << ") holds all the modes, failures included. Paper figures are for its 4B-parameter VLM on its own benchmark: "
+        "the directions are comparable, the numbers are not.\n\n";
+
+  const std::set<std::string> modes = modes_of(a);
+  os << "## Failure data (the paper's Table 4)\n\n| w/ Failure Data | training episodes | MAE | paper MAE";
+  for (const auto& m : modes) os << " | " << m;
+  os << " |\n|---|---|---|---";
+  for (size_t i = 0; i < modes.size(); ++i) os << "|---";
+  os << "|\n";
+  for (bool failures : {false, true}) {
+    const AblationRun* r = find_run(a, a.default_history, failures);
+    if (!r) continue;
+    os << "| " << (failures ? "✓" : "✗ (success only)") << " | " << r->data.train_episodes << " | "
+       << number(ablation_mae(*r, in)) << " | " << number(failures ? kPaperWithFailures : kPaperWithoutFailures);
+    for (const auto& m : modes) os << " | " << number(ablation_mae(*r, in, m), 3);
+    os << " |\n";
+  }
+
+  os << "\n## History frames (the paper's Table 5)\n\n| # History Frames";
+  std::vector<const AblationRun*> hist;
+  for (int h = 0; h <= 3; ++h)
+    if (const AblationRun* r = find_run(a, h, true)) hist.push_back(r);
+  for (const AblationRun* r : hist) os << " | " << r->history;
+  os << " |\n|---";
+  for (size_t i = 0; i < hist.size(); ++i) os << "|---";
+  os << "|\n| MAE (this product)";
+  for (const AblationRun* r : hist) os << " | " << number(ablation_mae(*r, in));
+  os << " |\n| MAE (paper)";
+  for (const AblationRun* r : hist) os << " | " << number(kPaperHistory[r->history], 3);
+  os << " |\n| VOC (this product)";
+  for (const AblationRun* r : hist) os << " | " << number(r->tests.count(in) ? r->tests.at(in).voc : -1, 3);
+  os << " |\n";
+
+  os << "\n## Cross-source (not in the paper: it has one simulator)\n\n| scorer, trained on | ";
+  for (size_t i = 0; i < a.test_sources.size(); ++i)
+    os << (i ? " | " : "") << a.test_sources[i] << (i == 0 ? " (in-source)" : "");
+  os << " |\n|---";
+  for (size_t i = 0; i < a.test_sources.size(); ++i) os << "|---";
+  os << "|\n";
+  if (const AblationRun* r = find_run(a, a.default_history, true)) {
+    os << "| learned (H=" << r->history << "), " << a.train_source;
+    for (const auto& s : a.test_sources) os << " | " << number(ablation_mae(*r, s));
+    os << " |\n";
+  }
+  for (const auto& [name, by_source] : a.baselines) {
+    os << "| " << name << " (no training)";
+    for (const auto& s : a.test_sources) {
+      auto it = by_source.find(s);
+      os << " | " << number(it == by_source.end() ? -1 : it->second.mae.at("all").at("all"));
+    }
+    os << " |\n";
+  }
+
+  os << "\n## The learned scorer beside the oracle and the baselines, per mode and source\n\n";
+  std::vector<const EvalReport*> rows;
+  std::vector<EvalReport> renamed;  // the learned rows under one name per run
+  renamed.reserve(a.runs.size() * a.test_sources.size());
+  if (const AblationRun* r = find_run(a, a.default_history, true))
+    for (const auto& s : a.test_sources)
+      if (r->tests.count(s)) {
+        renamed.push_back(r->tests.at(s));
+        renamed.back().scorer = "learned (H=" + std::to_string(r->history) + ")";
+        rows.push_back(&renamed.back());
+      }
+  for (const auto& [name, by_source] : a.baselines)
+    for (const auto& s : a.test_sources)
+      if (by_source.count(s)) rows.push_back(&by_source.at(s));
+  os << eval_table_markdown(rows);
+
+  os << "\n## Training runs\n\n| run | history | modes | train episodes | train frames | validation frames | epochs | "
+        "final loss | validation MAE | samples/s | minutes | peak MB |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const AblationRun& r : a.runs)
+    os << "| " << r.name << " | " << r.history << " | " << (r.failures ? "all" : "success") << " | "
+       << r.data.train_episodes << " | " << r.data.train_frames << " | " << r.data.validation_frames << " | "
+       << r.training.epochs_done << " | " << number(r.training.epoch_loss.empty() ? -1 : r.training.epoch_loss.back(), 5)
+       << " | " << number(r.training.epoch_val_mae.empty() ? -1 : r.training.epoch_val_mae.back()) << " | "
+       << static_cast<long>(r.training.samples_per_second) << " | " << number(r.training.seconds / 60.0, 1) << " | "
+       << static_cast<long>(r.peak_rss_mb) << " |\n";
+  return os.str();
+}
+
+std::string ablation_json(const Ablation& a) {
+  std::ostringstream os;
+  os.precision(6);
+  os << "{\n  \"train_dataset\": \"" << a.train_dataset << "\",\n  \"train_source\": \"" << a.train_source
+     << "\",\n  \"test_seed\": " << a.test_seed << ",\n  \"runs\": [";
+  for (size_t i = 0; i < a.runs.size(); ++i) {
+    const AblationRun& r = a.runs[i];
+    os << (i ? "," : "") << "\n    {\"name\": \"" << r.name << "\", \"history\": " << r.history
+       << ", \"failures\": " << (r.failures ? "true" : "false") << ", \"train_episodes\": " << r.data.train_episodes
+       << ", \"train_frames\": " << r.data.train_frames << ", \"epochs\": " << r.training.epochs_done
+       << ", \"samples_per_second\": " << r.training.samples_per_second << ", \"seconds\": " << r.training.seconds
+       << ", \"peak_rss_mb\": " << r.peak_rss_mb << ", \"mae\": {";
+    bool first = true;
+    for (const auto& [src, report] : r.tests) {
+      os << (first ? "" : ", ") << "\"" << src << "\": {";
+      bool f2 = true;
+      for (const auto& [mode, v] : report.mae.at("all")) {
+        os << (f2 ? "" : ", ") << "\"" << mode << "\": " << v;
+        f2 = false;
+      }
+      os << "}";
+      first = false;
+    }
+    os << "}}";
+  }
+  os << "\n  ],\n  \"baselines\": {";
+  bool first = true;
+  for (const auto& [name, by_source] : a.baselines) {
+    os << (first ? "" : ",") << "\n    \"" << name << "\": {";
+    bool f2 = true;
+    for (const auto& [src, report] : by_source) {
+      os << (f2 ? "" : ", ") << "\"" << src << "\": " << report.mae.at("all").at("all");
+      f2 = false;
+    }
+    os << "}";
+    first = false;
+  }
+  os << "\n  }\n}\n";
+  return os.str();
+}
+
+}  // namespace densereward

@@ -1,0 +1,104 @@
+#include "core/training/training_data.h"
+
+#include <algorithm>
+#include <set>
+
+#include "core/common/errors.h"
+#include "core/evaluation/evaluator.h"
+
+namespace densereward {
+namespace {
+
+std::string joined(const std::set<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s.empty() ? "none" : s;
+}
+
+// A stable per-episode number for the validation draw (splitmix64 of seed and index).
+std::uint64_t draw(std::uint64_t seed, int index) {
+  std::uint64_t x = seed * 0x9e3779b97f4a7c15ULL + static_cast<std::uint64_t>(index) + 0x632be59bd9b4e019ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+}  // namespace
+
+TrainingDataSummary feed_trainer(const DatasetReader& data, RewardTrainer& trainer, const TrainingSelection& sel,
+                                 const std::function<void(int, int)>& loaded) {
+  if (sel.split != "train" && sel.split != "all")
+    throw ConfigError("--split must be train or all for training, not '" + sel.split + "'");
+  EvalOptions eo;
+  eo.split = sel.split;
+  eo.split_seed = sel.split_seed;
+  eo.test_fraction = sel.test_fraction;
+  const std::vector<int> chosen = split_indices(data, eo);
+  const std::set<int> on_side(chosen.begin(), chosen.end());
+
+  std::set<std::string> in_dataset, on_train_side;
+  for (const EpisodeSummary& e : data.episodes()) {
+    in_dataset.insert(e.failure_mode);
+    if (on_side.count(e.index)) on_train_side.insert(e.failure_mode);
+  }
+  for (const std::string& m : sel.modes) {
+    if (!in_dataset.count(m))
+      throw ConfigError(data.dir() + ": the dataset has no episodes of mode '" + m + "' (--modes); it has: " +
+                        joined(in_dataset));
+    if (!on_train_side.count(m))
+      throw ConfigError(data.dir() + ": every episode of mode '" + m + "' is on the test side of split.json; " +
+                        "generate more episodes of it or train with --split all");
+  }
+  const std::set<std::string> wanted(sel.modes.begin(), sel.modes.end());
+
+  // Per mode, the episodes in their draw order; the first share of each goes to validation.
+  std::map<std::string, std::vector<const EpisodeSummary*>> by_mode;
+  for (const EpisodeSummary& e : data.episodes())
+    if (on_side.count(e.index) && (wanted.empty() || wanted.count(e.failure_mode))) by_mode[e.failure_mode].push_back(&e);
+  std::set<int> validation;
+  for (auto& [mode, list] : by_mode) {
+    std::sort(list.begin(), list.end(), [&](const EpisodeSummary* a, const EpisodeSummary* b) {
+      return draw(sel.split_seed, a->index) < draw(sel.split_seed, b->index);
+    });
+    size_t n = static_cast<size_t>(sel.validation_fraction * static_cast<double>(list.size()));
+    if (n == 0 && list.size() >= 5 && sel.validation_fraction > 0) n = 1;
+    for (size_t i = 0; i < n; ++i) validation.insert(list[i]->index);
+  }
+
+  std::vector<const EpisodeSummary*> feed;
+  for (const auto& [mode, list] : by_mode) feed.insert(feed.end(), list.begin(), list.end());
+  std::sort(feed.begin(), feed.end(), [](const EpisodeSummary* a, const EpisodeSummary* b) { return a->index < b->index; });
+  if (feed.empty()) throw ConfigError(data.dir() + ": no episodes to train on (split '" + sel.split + "')");
+
+  TrainingDataSummary summary;
+  int k = 0;
+  for (const EpisodeSummary* e : feed) {
+    if (std::find(e->cameras.begin(), e->cameras.end(), sel.camera) == e->cameras.end())
+      throw ConfigError(data.dir() + ": episode " + e->group + " has no camera '" + sel.camera + "' (--camera)");
+    const std::vector<Image> frames = data.images(*e, sel.camera);
+    std::vector<ImageView> views;
+    views.reserve(frames.size());
+    for (const Image& f : frames) views.push_back(f.view());
+    TrainingEpisode te;
+    te.instruction = e->instruction;
+    te.failure_mode = e->failure_mode;
+    te.source = e->source;
+    te.frames = views;
+    te.rewards = e->rewards;
+    te.validation = validation.count(e->index) > 0;
+    const Status s = trainer.add_episode(te);
+    if (!s) throw RunError(e->shard + " " + e->group + ": the trainer refuses the episode: " + s.message());
+    if (te.validation) {
+      ++summary.validation_episodes;
+      summary.validation_frames += static_cast<long>(frames.size());
+    } else {
+      ++summary.train_episodes;
+      summary.train_frames += static_cast<long>(frames.size());
+      ++summary.episodes_per_mode[e->failure_mode];
+    }
+    if (loaded) loaded(++k, static_cast<int>(feed.size()));
+  }
+  return summary;
+}
+
+}  // namespace densereward

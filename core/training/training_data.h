@@ -1,0 +1,38 @@
+// Hands a dataset's episodes to a reward-model trainer: the episodes of the chosen split (the
+// same split.json `eval` uses, so a model is never trained on the frames it is tested on) and
+// modes, with a seeded, per-mode share held out for validation.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/dataset/hdf5_reader.h"
+#include "densereward/reward_trainer.h"
+
+namespace densereward {
+
+struct TrainingSelection {
+  std::string camera = "exterior";
+  std::vector<std::string> modes;  // only these failure modes (empty: all)
+  std::string split = "train";     // "train": the train side of split.json; "all": every episode
+  std::uint64_t split_seed = 0;
+  double test_fraction = 0.2;
+  double validation_fraction = 0.1;  // of each mode's episodes (at least one where a mode has 5)
+};
+
+struct TrainingDataSummary {
+  int train_episodes = 0, validation_episodes = 0;
+  long train_frames = 0, validation_frames = 0;
+  std::map<std::string, int> episodes_per_mode;  // trained on
+};
+
+// Throws ConfigError naming the dataset when a mode asked for has no episode there (or none on the
+// train side), or the camera is missing; RunError when the trainer refuses an episode.
+// `loaded(k, n)` is called after each of the n episodes is handed over.
+TrainingDataSummary feed_trainer(const DatasetReader& data, RewardTrainer& trainer, const TrainingSelection& selection,
+                                 const std::function<void(int, int)>& loaded = {});
+
+}  // namespace densereward

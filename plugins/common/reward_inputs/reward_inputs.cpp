@@ -1,0 +1,150 @@
+#include "reward_inputs.h"
+
+#include <cctype>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+namespace densereward::reward_inputs {
+namespace {
+
+constexpr const char* kKeys[] = {"densereward.history", "densereward.stride", "densereward.size",
+                                 "densereward.text_dim"};
+
+int read_int(const std::map<std::string, std::string>& meta, const char* key, int lo, int hi,
+             const std::string& where) {
+  auto it = meta.find(key);
+  if (it == meta.end())
+    throw std::runtime_error(where + ": no metadata '" + key +
+                             "'; it is not a DenseReward reward model (see plugins/common/reward_inputs/reward_inputs.h)");
+  size_t used = 0;
+  int v = 0;
+  try {
+    v = std::stoi(it->second, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != it->second.size() || v < lo || v > hi)
+    throw std::runtime_error(where + ": metadata '" + key + "' is '" + it->second + "', expected an integer in [" +
+                             std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return v;
+}
+
+}  // namespace
+
+std::map<std::string, std::string> to_metadata(const InputSpec& s) {
+  const int values[] = {s.history, s.stride, s.size, s.text_dim};
+  std::map<std::string, std::string> m;
+  for (size_t i = 0; i < 4; ++i) m[kKeys[i]] = std::to_string(values[i]);
+  return m;
+}
+
+InputSpec from_metadata(const std::map<std::string, std::string>& meta, const std::string& where) {
+  InputSpec s;
+  s.history = read_int(meta, kKeys[0], 0, 16, where);
+  s.stride = read_int(meta, kKeys[1], 1, 10000, where);
+  s.size = read_int(meta, kKeys[2], 8, 1024, where);
+  s.text_dim = read_int(meta, kKeys[3], 1, 65536, where);
+  return s;
+}
+
+std::vector<std::uint8_t> resize_frame(const ImageView& frame, int size) {
+  std::vector<std::uint8_t> out(static_cast<size_t>(size) * size * 3);
+  const cv::Mat src(frame.height, frame.width, CV_8UC3, const_cast<std::uint8_t*>(frame.data), frame.stride());
+  cv::Mat dst(size, size, CV_8UC3, out.data());
+  cv::resize(src, dst, dst.size(), 0, 0, cv::INTER_AREA);
+  return out;
+}
+
+void planes_from_resized(const std::uint8_t* px, int size, float* out) {
+  const long n = static_cast<long>(size) * size;
+  for (long i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) out[c * n + i] = static_cast<float>(px[i * 3 + c]) / 255.0f - 0.5f;
+}
+
+Status stack_frames(const ScoreInput& input, const InputSpec& spec, float* out) {
+  if (static_cast<int>(input.history.size()) != spec.history)
+    return Status::error("the model takes " + std::to_string(spec.history) + " history frames, the input has " +
+                         std::to_string(input.history.size()));
+  const long per = 3L * spec.size * spec.size;
+  for (int k = 0; k <= spec.history; ++k) {
+    const ImageView& f = k < spec.history ? input.history[static_cast<size_t>(k)] : input.current;
+    if (f.empty() || f.channels != 3)
+      return Status::error("frame " + std::to_string(k) + " of the input is " +
+                           (f.empty() ? std::string("empty") : std::to_string(f.channels) + "-channel") +
+                           "; the model takes RGB frames");
+    planes_from_resized(resize_frame(f, spec.size).data(), spec.size, out + k * per);
+  }
+  return Status::ok();
+}
+
+std::vector<float> instruction_features(const std::string& text, int dim) {
+  std::vector<float> v(static_cast<size_t>(dim), 0.0f);
+  std::uint32_t h = 2166136261u;
+  bool in_word = false;
+  auto finish = [&] {
+    if (in_word) v[h % static_cast<std::uint32_t>(dim)] += 1.0f;
+    h = 2166136261u;
+    in_word = false;
+  };
+  for (char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (std::isalnum(c)) {
+      h = (h ^ static_cast<std::uint32_t>(std::tolower(c))) * 16777619u;
+      in_word = true;
+    } else {
+      finish();
+    }
+  }
+  finish();
+  double norm = 0;
+  for (float x : v) norm += static_cast<double>(x) * x;
+  if (norm > 0)
+    for (float& x : v) x = static_cast<float>(x / std::sqrt(norm));
+  return v;
+}
+
+std::vector<Result<double>> score_in_batches(std::span<const ScoreInput> inputs, const InputSpec& spec, int batch,
+                                             const BatchRun& run) {
+  std::vector<double> value(inputs.size(), 0.0);
+  std::vector<std::string> error(inputs.size());
+  std::map<std::string, std::vector<float>> text_of;  // instruction features, once per instruction
+  for (size_t b = 0; b < inputs.size(); b += static_cast<size_t>(batch)) {
+    const size_t e = std::min(inputs.size(), b + static_cast<size_t>(batch));
+    std::vector<float> frames(static_cast<size_t>(spec.frame_floats()) * (e - b));
+    std::vector<float> text(static_cast<size_t>(spec.text_dim) * (e - b));
+    std::vector<size_t> rows;  // the inputs stacked, in row order
+    for (size_t i = b; i < e; ++i) {
+      const Status s = stack_frames(inputs[i], spec, frames.data() + rows.size() * spec.frame_floats());
+      if (!s) {
+        error[i] = s.message();
+        continue;
+      }
+      auto it = text_of.find(inputs[i].instruction);
+      if (it == text_of.end())
+        it = text_of.emplace(inputs[i].instruction, instruction_features(inputs[i].instruction, spec.text_dim)).first;
+      std::copy(it->second.begin(), it->second.end(), text.begin() + static_cast<long>(rows.size()) * spec.text_dim);
+      rows.push_back(i);
+    }
+    if (rows.empty()) continue;
+    const int n = static_cast<int>(rows.size());
+    frames.resize(static_cast<size_t>(spec.frame_floats()) * rows.size());
+    text.resize(static_cast<size_t>(spec.text_dim) * rows.size());
+    try {
+      const std::vector<float> r = run(frames, text, n);
+      if (static_cast<int>(r.size()) != n)
+        throw std::runtime_error("the model returned " + std::to_string(r.size()) + " values for " + std::to_string(n) +
+                                 " inputs; a reward model returns one per input");
+      for (int k = 0; k < n; ++k) value[rows[static_cast<size_t>(k)]] = static_cast<double>(r[static_cast<size_t>(k)]);
+    } catch (const std::exception& ex) {
+      for (size_t i : rows) error[i] = ex.what();
+    }
+  }
+  std::vector<Result<double>> out;
+  out.reserve(inputs.size());
+  for (size_t i = 0; i < inputs.size(); ++i)
+    out.push_back(error[i].empty() ? Result<double>(value[i]) : Result<double>(Status::error(error[i])));
+  return out;
+}
+
+}  // namespace densereward::reward_inputs

@@ -1,0 +1,71 @@
+// The `learned` plugin: the learned visual reward model's scorer and its trainer (libtorch, CPU).
+//   scorer  learned   scores frames with a model file written by the trainer
+//   trainer learned_trainer   fits the model to a dataset (`densereward train`)
+#include <filesystem>
+
+#include "densereward/plugin.h"
+#include "densereward/scorer.h"
+#include "learned_trainer.h"
+#include "reward_net.h"
+
+namespace {
+
+using namespace densereward;
+using densereward::learned::LearnedTrainer;
+using densereward::learned::RewardNet;
+
+std::string resolve(const std::string& path, const std::string& base_dir) {
+  if (path.empty() || base_dir.empty() || std::filesystem::path(path).is_absolute()) return path;
+  return (std::filesystem::path(base_dir) / path).lexically_normal().string();
+}
+
+class LearnedScorer final : public Scorer {
+ public:
+  using Interface = Scorer;
+  static constexpr const char* kName = "learned";
+  static constexpr const char* kDoc = "the learned visual reward model (libtorch, CPU); `densereward train` makes its model";
+  static ParamList declare_params() {
+    return {param_string("model", "", "model file written by `densereward train`"),
+            param_int("history", -1, -1, 3, "history frames the model must take (-1: whatever it was trained with)"),
+            param_int("threads", 1, 1, 256, "CPU threads libtorch may use"),
+            param_int("batch", 64, 1, 4096, "frames per forward pass in a batch call")};
+  }
+
+  explicit LearnedScorer(const Params& p)
+      : path_(resolve(p.get_string("model"), p.base_dir)), batch_(static_cast<int>(p.get_int("batch"))) {
+    if (path_.empty())
+      throw std::invalid_argument("scorer.model: the learned scorer needs a model file (make one with `densereward train`)");
+    net_ = learned::load_model(path_);
+    const int wanted = static_cast<int>(p.get_int("history"));
+    if (wanted >= 0 && wanted != net_->spec.history)
+      throw std::invalid_argument("scorer.history is " + std::to_string(wanted) + " but " + path_ + " was trained with " +
+                                  std::to_string(net_->spec.history) +
+                                  " history frames (leave scorer.history at -1 to take the model's)");
+    torch::set_num_threads(static_cast<int>(p.get_int("threads")));
+  }
+
+  [[nodiscard]] int history_length() const override { return net_->spec.history; }
+  [[nodiscard]] int frame_stride() const override { return net_->spec.stride; }
+
+  Result<double> score(const ScoreInput& input) override { return score_batch({&input, 1}).front(); }
+
+  std::vector<Result<double>> score_batch(std::span<const ScoreInput> inputs) override {
+    const auto& spec = net_->spec;
+    return reward_inputs::score_in_batches(inputs, spec, batch_, [&](std::vector<float>& frames, std::vector<float>& text, int n) {
+      torch::InferenceMode inference;
+      const torch::Tensor f = torch::from_blob(frames.data(), {n, spec.channels(), spec.size, spec.size});
+      const torch::Tensor t = torch::from_blob(text.data(), {n, spec.text_dim});
+      const torch::Tensor r = net_->forward(f, t).contiguous();
+      return std::vector<float>(r.data_ptr<float>(), r.data_ptr<float>() + n);
+    });
+  }
+
+ private:
+  std::string path_;
+  int batch_;
+  RewardNet net_{nullptr};
+};
+
+}  // namespace
+
+DENSEREWARD_PLUGIN("learned", "0.1.0", LearnedScorer, LearnedTrainer)

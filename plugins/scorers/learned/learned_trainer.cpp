@@ -1,0 +1,318 @@
+#include "learned_trainer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <random>
+#include <regex>
+#include <sstream>
+
+#include "reward_net.h"
+
+namespace fs = std::filesystem;
+
+namespace densereward::learned {
+namespace {
+
+std::string join(const std::vector<double>& v) {
+  std::ostringstream os;
+  os.precision(17);
+  for (size_t i = 0; i < v.size(); ++i) os << (i ? "," : "") << v[i];
+  return os.str();
+}
+
+std::vector<double> split_doubles(const std::string& s) {
+  std::vector<double> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(std::stod(item));
+  return out;
+}
+
+// Fisher-Yates with the generator's raw output, so the order is the same with any standard library
+// (std::shuffle's and the distributions' algorithms are implementation-defined).
+void shuffle(std::vector<std::size_t>& v, std::mt19937_64& rng) {
+  for (size_t i = v.size(); i > 1; --i) std::swap(v[i - 1], v[rng() % i]);
+}
+
+// The checkpoints of a directory, by epoch.
+std::map<int, fs::path> checkpoints(const std::string& dir) {
+  std::map<int, fs::path> out;
+  std::error_code ec;
+  if (dir.empty() || !fs::is_directory(dir, ec)) return out;
+  static const std::regex name(R"(epoch_(\d+)\.pt)");
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    std::smatch m;
+    const std::string file = entry.path().filename().string();
+    if (std::regex_match(file, m, name)) out[std::stoi(m[1].str())] = entry.path();
+  }
+  return out;
+}
+
+}  // namespace
+
+ParamList LearnedTrainer::declare_params() {
+  return {param_int("history", 2, 0, 3, "history frames before the current one (the paper's H)"),
+          param_int("stride", 4, 1, 1000, "labelled frames between history frames"),
+          param_int("size", 64, 16, 256, "side of the square input frames (px; a multiple of 16)"),
+          param_int("text_dim", 64, 8, 4096, "hashed instruction features"),
+          param_int("epochs", 8, 1, 10000, "passes over the training samples"),
+          param_int("batch", 64, 1, 4096, "samples per optimiser step"),
+          param_double("learning_rate", 1e-3, 1e-6, 1.0, "Adam's step size"),
+          param_int("epoch_samples", 0, 0, {}, "samples drawn per epoch (0: every training frame once)"),
+          param_int("seed", 0, 0, {}, "seed of the initial weights and of the sample order"),
+          param_int("threads", 1, 1, 256, "CPU threads libtorch may use")};
+}
+
+LearnedTrainer::LearnedTrainer(const Params& p)
+    : epochs_(static_cast<int>(p.get_int("epochs"))),
+      batch_(static_cast<int>(p.get_int("batch"))),
+      threads_(static_cast<int>(p.get_int("threads"))),
+      epoch_samples_(static_cast<long>(p.get_int("epoch_samples"))),
+      learning_rate_(p.get_double("learning_rate")),
+      seed_(static_cast<std::uint64_t>(p.get_int("seed"))) {
+  spec_.history = static_cast<int>(p.get_int("history"));
+  spec_.stride = static_cast<int>(p.get_int("stride"));
+  spec_.size = static_cast<int>(p.get_int("size"));
+  spec_.text_dim = static_cast<int>(p.get_int("text_dim"));
+  try {
+    check_spec(spec_);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(std::string("trainer.size: ") + e.what());
+  }
+}
+
+LearnedTrainer::~LearnedTrainer() = default;
+
+Status LearnedTrainer::add_episode(const TrainingEpisode& e) {
+  if (e.frames.size() != e.rewards.size())
+    return Status::error("episode has " + std::to_string(e.frames.size()) + " frames but " +
+                         std::to_string(e.rewards.size()) + " reward labels");
+  if (e.frames.empty()) return Status::error("episode has no frames");
+  Episode ep;
+  ep.validation = e.validation;
+  ep.rewards.assign(e.rewards.begin(), e.rewards.end());
+  ep.text = reward_inputs::instruction_features(e.instruction, spec_.text_dim);
+  const size_t per = static_cast<size_t>(spec_.size) * spec_.size * 3;
+  ep.pixels.resize(per * e.frames.size());
+  for (size_t t = 0; t < e.frames.size(); ++t) {
+    const ImageView& f = e.frames[t];
+    if (f.empty() || f.channels != 3) return Status::error("frame " + std::to_string(t) + " is not an RGB image");
+    const auto small = reward_inputs::resize_frame(f, spec_.size);
+    std::copy(small.begin(), small.end(), ep.pixels.begin() + static_cast<long>(t * per));
+  }
+  const int index = static_cast<int>(episodes_.size());
+  for (int t = 0; t < static_cast<int>(e.frames.size()); ++t) (e.validation ? validation_ : train_).push_back({index, t});
+  episodes_.push_back(std::move(ep));
+  return Status::ok();
+}
+
+void LearnedTrainer::fill(const std::vector<Sample>& samples, size_t begin, size_t end, float* frames, float* text,
+                          float* labels) const {
+  const long plane = 3L * spec_.size * spec_.size;
+  const size_t per = static_cast<size_t>(plane);
+  for (size_t i = begin; i < end; ++i) {
+    const Sample& s = samples[i];
+    const Episode& ep = episodes_[static_cast<size_t>(s.episode)];
+    float* out = frames + static_cast<long>(i - begin) * spec_.channels() * spec_.size * spec_.size;
+    for (int k = spec_.history; k >= 0; --k) {
+      const int t = std::max(0, s.frame - k * spec_.stride);
+      reward_inputs::planes_from_resized(ep.pixels.data() + static_cast<size_t>(t) * per, spec_.size,
+                                         out + (spec_.history - k) * plane);
+    }
+    std::copy(ep.text.begin(), ep.text.end(), text + static_cast<long>(i - begin) * spec_.text_dim);
+    labels[i - begin] = ep.rewards[static_cast<size_t>(s.frame)];
+  }
+}
+
+std::string LearnedTrainer::fingerprint() const {
+  std::ostringstream os;
+  os.precision(10);
+  double label_sum = 0;
+  for (const Episode& e : episodes_)
+    for (float r : e.rewards) label_sum += r;
+  os << "history " << spec_.history << ", stride " << spec_.stride << ", size " << spec_.size << ", text_dim "
+     << spec_.text_dim << ", batch " << batch_ << ", learning_rate " << learning_rate_ << ", epoch_samples "
+     << epoch_samples_ << ", seed " << seed_ << "; " << episodes_.size() << " episodes, " << train_.size()
+     << " training and " << validation_.size() << " validation frames, label sum " << label_sum;
+  return os.str();
+}
+
+Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
+  if (train_.empty()) return Status::error("no training frames: every episode given is a validation episode");
+  torch::set_num_threads(threads_);
+  torch::manual_seed(seed_);
+  RewardNet net(spec_);
+  auto make_optimizer = [&](RewardNet& n) {
+    return std::make_unique<torch::optim::Adam>(n->parameters(), torch::optim::AdamOptions(learning_rate_));
+  };
+  std::unique_ptr<torch::optim::Adam> optimizer = make_optimizer(net);
+  TrainingResult result;
+  result.train_samples = epoch_samples_ > 0 ? epoch_samples_ : static_cast<long>(train_.size());
+  result.validation_samples = static_cast<long>(validation_.size());
+  const std::string print = fingerprint();
+
+  std::error_code ec;
+  if (!job.checkpoint_dir.empty()) {
+    fs::create_directories(job.checkpoint_dir, ec);
+    if (ec) return Status::error("cannot create checkpoint directory '" + job.checkpoint_dir + "': " + ec.message());
+  }
+  const auto found = checkpoints(job.checkpoint_dir);
+  if (job.resume && found.empty())
+    return Status::error("nothing to resume: no checkpoint (epoch_N.pt) in '" + job.checkpoint_dir + "'");
+  if (!job.resume && !found.empty())
+    return Status::error("'" + job.checkpoint_dir + "' holds checkpoints of another run (up to " +
+                         found.rbegin()->second.filename().string() +
+                         "); resume it, or give another checkpoint directory");
+  if (job.resume) {
+    const fs::path& last = found.rbegin()->second;
+    torch::serialize::InputArchive archive;
+    try {
+      archive.load_from(last.string());
+    } catch (const c10::Error& e) {
+      return Status::error(last.string() + ": cannot read the checkpoint: " + e.what_without_backtrace());
+    }
+    const auto meta = read_strings(archive, {"train.epoch", "train.fingerprint", "train.loss", "train.val_mae"});
+    if (meta.size() != 4) return Status::error(last.string() + ": not a checkpoint of the learned trainer");
+    if (meta.at("train.fingerprint") != print)
+      return Status::error(last.string() + " was made by another run:\n  it: " + meta.at("train.fingerprint") +
+                           "\n  this run: " + print);
+    net = read_model(archive, last.string());
+    optimizer = make_optimizer(net);
+    torch::serialize::InputArchive optimizer_archive;
+    archive.read("optimizer", optimizer_archive);
+    optimizer->load(optimizer_archive);
+    result.resumed_at_epoch = std::stoi(meta.at("train.epoch"));
+    result.epoch_loss = split_doubles(meta.at("train.loss"));
+    result.epoch_val_mae = split_doubles(meta.at("train.val_mae"));
+  }
+  net->train();
+
+  const int C = spec_.channels(), S = spec_.size, D = spec_.text_dim;
+  const auto start = std::chrono::steady_clock::now();
+  long trained = 0;
+  double train_seconds = 0;
+  for (int epoch = result.resumed_at_epoch + 1; epoch <= epochs_; ++epoch) {
+    // This epoch's samples: every training frame in a seeded order, or a seeded draw of epoch_samples.
+    std::mt19937_64 rng(seed_ * 1000003ULL + static_cast<std::uint64_t>(epoch));
+    std::vector<std::size_t> order(train_.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    shuffle(order, rng);
+    std::vector<Sample> samples;
+    const long n = result.train_samples;
+    samples.reserve(static_cast<size_t>(n));
+    for (long i = 0; i < n; ++i)
+      samples.push_back(train_[i < static_cast<long>(order.size()) ? order[static_cast<size_t>(i)]
+                                                                   : static_cast<size_t>(rng() % train_.size())]);
+    TrainingProgress pr;
+    pr.epoch = epoch;
+    pr.epochs = epochs_;
+    pr.samples_per_epoch = n;
+    pr.val_mae = result.epoch_val_mae.empty() ? -1.0 : result.epoch_val_mae.back();
+    const auto epoch_start = std::chrono::steady_clock::now();
+    double loss_sum = 0;
+    long done = 0;
+    int batches = 0;
+    for (size_t b = 0; b < samples.size(); b += static_cast<size_t>(batch_)) {
+      if (job.stop != nullptr && job.stop->load()) {
+        result.stopped = true;
+        break;
+      }
+      const size_t e = std::min(samples.size(), b + static_cast<size_t>(batch_));
+      const long B = static_cast<long>(e - b);
+      torch::Tensor frames = torch::empty({B, C, S, S});
+      torch::Tensor text = torch::empty({B, D});
+      torch::Tensor labels = torch::empty({B, 1});
+      fill(samples, b, e, frames.data_ptr<float>(), text.data_ptr<float>(), labels.data_ptr<float>());
+      optimizer->zero_grad();
+      torch::Tensor loss = torch::mse_loss(net->forward(frames, text), labels);
+      loss.backward();
+      optimizer->step();
+      loss_sum += loss.item<double>() * static_cast<double>(B);
+      done += B;
+      if (++batches % 16 == 0 && job.progress) {
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_start).count();
+        pr.samples = done;
+        pr.loss = loss_sum / static_cast<double>(done);
+        pr.samples_per_second = s > 0 ? static_cast<double>(done) / s : 0.0;
+        job.progress(pr);
+      }
+    }
+    if (result.stopped) break;
+    const double epoch_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_start).count();
+    train_seconds += epoch_seconds;
+    trained += done;
+    result.epoch_loss.push_back(loss_sum / static_cast<double>(std::max(1L, done)));
+
+    double abs_sum = 0;
+    if (!validation_.empty()) {
+      torch::NoGradGuard no_grad;
+      net->eval();
+      constexpr size_t kChunk = 256;
+      for (size_t b = 0; b < validation_.size(); b += kChunk) {
+        const size_t e = std::min(validation_.size(), b + kChunk);
+        const long B = static_cast<long>(e - b);
+        torch::Tensor frames = torch::empty({B, C, S, S});
+        torch::Tensor text = torch::empty({B, D});
+        torch::Tensor labels = torch::empty({B, 1});
+        fill(validation_, b, e, frames.data_ptr<float>(), text.data_ptr<float>(), labels.data_ptr<float>());
+        abs_sum += (net->forward(frames, text) - labels).abs().sum().item<double>();
+      }
+      net->train();
+    }
+    result.epoch_val_mae.push_back(validation_.empty() ? -1.0 : abs_sum / static_cast<double>(validation_.size()));
+    result.epochs_done = epoch;
+
+    if (!job.checkpoint_dir.empty()) {
+      torch::serialize::OutputArchive archive;
+      write_model(archive, net,
+                  {{"train.epoch", std::to_string(epoch)},
+                   {"train.fingerprint", print},
+                   {"train.loss", join(result.epoch_loss)},
+                   {"train.val_mae", join(result.epoch_val_mae)}});
+      torch::serialize::OutputArchive optimizer_archive;
+      optimizer->save(optimizer_archive);
+      archive.write("optimizer", optimizer_archive);
+      char name[32];
+      std::snprintf(name, sizeof(name), "epoch_%04d.pt", epoch);
+      const fs::path path = fs::path(job.checkpoint_dir) / name;
+      archive.save_to(path.string() + ".tmp");
+      fs::rename(path.string() + ".tmp", path, ec);
+      if (ec) return Status::error("cannot write checkpoint '" + path.string() + "': " + ec.message());
+      // Two checkpoints are kept: the newest, and the one before in case the newest is damaged.
+      for (const auto& [k, old] : checkpoints(job.checkpoint_dir))
+        if (k < epoch - 1) fs::remove(old, ec);
+    }
+    if (job.progress) {
+      pr.samples = done;
+      pr.loss = result.epoch_loss.back();
+      pr.val_mae = result.epoch_val_mae.back();
+      pr.samples_per_second = epoch_seconds > 0 ? static_cast<double>(done) / epoch_seconds : 0.0;
+      pr.epoch_done = true;
+      job.progress(pr);
+    }
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.samples_per_second = train_seconds > 0 ? static_cast<double>(trained) / train_seconds : 0.0;
+  if (result.epochs_done == 0) result.epochs_done = result.resumed_at_epoch;
+  if (!result.stopped) save_model(job.model_path, net);
+  return result;
+} catch (const c10::Error& e) {
+  return Status::error(e.what_without_backtrace());
+} catch (const std::exception& e) {
+  return Status::error(e.what());
+}
+
+Status LearnedTrainer::export_model(const std::string& model_path, const std::string& format,
+                                    const std::string& out_path) try {
+  if (format != "onnx") return Status::error("the learned trainer exports to 'onnx' only, not '" + format + "'");
+  RewardNet net = load_model(model_path);
+  export_onnx(net, out_path);
+  return Status::ok();
+} catch (const std::exception& e) {
+  return Status::error(e.what());
+}
+
+}  // namespace densereward::learned

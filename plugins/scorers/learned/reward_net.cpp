@@ -1,0 +1,233 @@
+#include "reward_net.h"
+
+#include <onnx/checker.h>
+#include <onnx/onnx_pb.h>
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+namespace fs = std::filesystem;
+
+namespace densereward::learned {
+namespace {
+
+torch::nn::Conv2dOptions conv(int in, int out, int kernel) {
+  return torch::nn::Conv2dOptions(in, out, kernel).stride(2).padding(kernel / 2);
+}
+
+int flat_features(const InputSpec& s) { return 128 * (s.size / 16) * (s.size / 16); }
+
+std::vector<std::string> metadata_keys() {
+  std::vector<std::string> keys{kFormatKey};
+  for (const auto& [k, v] : reward_inputs::to_metadata(InputSpec{})) keys.push_back(k);
+  return keys;
+}
+
+}  // namespace
+
+void check_spec(const InputSpec& s) {
+  if (s.size < 16 || s.size % 16 != 0)
+    throw std::runtime_error("the model's input size must be a multiple of 16 (four stride-2 layers), not " +
+                             std::to_string(s.size));
+}
+
+RewardNetImpl::RewardNetImpl(const InputSpec& s) : spec(s) {
+  check_spec(s);
+  c1 = register_module("c1", torch::nn::Conv2d(conv(s.channels(), 16, 5)));
+  c2 = register_module("c2", torch::nn::Conv2d(conv(16, 32, 3)));
+  c3 = register_module("c3", torch::nn::Conv2d(conv(32, 64, 3)));
+  c4 = register_module("c4", torch::nn::Conv2d(conv(64, 128, 3)));
+  text = register_module("text", torch::nn::Linear(s.text_dim, 32));
+  fc1 = register_module("fc1", torch::nn::Linear(flat_features(s) + 32, 128));
+  fc2 = register_module("fc2", torch::nn::Linear(128, 1));
+}
+
+torch::Tensor RewardNetImpl::forward(const torch::Tensor& frames, const torch::Tensor& instruction) {
+  torch::Tensor x = torch::relu(c1(frames));
+  x = torch::relu(c2(x));
+  x = torch::relu(c3(x));
+  x = torch::relu(c4(x)).flatten(1);
+  const torch::Tensor t = torch::relu(text(instruction));
+  return torch::sigmoid(fc2(torch::relu(fc1(torch::cat({x, t}, 1)))));
+}
+
+void write_model(torch::serialize::OutputArchive& archive, RewardNet& net,
+                 const std::map<std::string, std::string>& extra) {
+  archive.write(kFormatKey, c10::IValue(std::string(kFormat)));
+  for (const auto& [k, v] : reward_inputs::to_metadata(net->spec)) archive.write(k, c10::IValue(v));
+  for (const auto& [k, v] : extra) archive.write(k, c10::IValue(v));
+  net->save(archive);
+}
+
+std::map<std::string, std::string> read_strings(torch::serialize::InputArchive& archive,
+                                                const std::vector<std::string>& keys) {
+  std::map<std::string, std::string> out;
+  for (const std::string& k : keys) {
+    c10::IValue v;
+    if (archive.try_read(k, v) && v.isString()) out[k] = v.toStringRef();
+  }
+  return out;
+}
+
+RewardNet read_model(torch::serialize::InputArchive& archive, const std::string& where) {
+  const auto meta = read_strings(archive, metadata_keys());
+  auto format = meta.find(kFormatKey);
+  if (format == meta.end())
+    throw std::runtime_error(where + ": not a DenseReward reward model (no '" + std::string(kFormatKey) +
+                             "' entry; an ONNX model goes to the 'onnx' scorer)");
+  if (format->second != kFormat)
+    throw std::runtime_error(where + ": model format '" + format->second + "', this plugin reads '" + kFormat + "'");
+  const InputSpec spec = reward_inputs::from_metadata(meta, where);
+  RewardNet net(spec);
+  // libtorch's Module::load replaces each parameter with the stored tensor whatever its shape, so
+  // the shapes are checked here against the architecture the metadata describes.
+  std::map<std::string, std::vector<std::int64_t>> expected;
+  for (const auto& p : net->named_parameters()) expected[p.key()] = p.value().sizes().vec();
+  try {
+    net->load(archive);
+  } catch (const c10::Error& e) {
+    throw std::runtime_error(where + ": the parameters do not load: " + e.what_without_backtrace());
+  }
+  for (const auto& p : net->named_parameters()) {
+    const auto got = p.value().sizes().vec();
+    if (got != expected[p.key()])
+      throw std::runtime_error(where + ": parameter '" + p.key() + "' has shape " + c10::str(p.value().sizes()) +
+                               ", the model's metadata (history " + std::to_string(spec.history) + ", size " +
+                               std::to_string(spec.size) + ", text_dim " + std::to_string(spec.text_dim) +
+                               ") needs " + c10::str(c10::IntArrayRef(expected[p.key()])));
+  }
+  net->eval();
+  return net;
+}
+
+RewardNet load_model(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw std::runtime_error(path + ": model file does not exist");
+  torch::serialize::InputArchive archive;
+  try {
+    archive.load_from(path);
+  } catch (const c10::Error& e) {
+    throw std::runtime_error(path + ": cannot read the model file (truncated or not a libtorch archive): " +
+                             e.what_without_backtrace());
+  }
+  return read_model(archive, path);
+}
+
+void save_model(const std::string& path, RewardNet& net) {
+  torch::serialize::OutputArchive archive;
+  write_model(archive, net);
+  const std::string tmp = path + ".tmp";
+  archive.save_to(tmp);
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw std::runtime_error("cannot write '" + path + "': " + ec.message());
+}
+
+namespace {
+
+void add_tensor(onnx::GraphProto& g, const std::string& name, const torch::Tensor& value) {
+  const torch::Tensor t = value.detach().contiguous().to(torch::kFloat32);
+  onnx::TensorProto* p = g.add_initializer();
+  p->set_name(name);
+  p->set_data_type(onnx::TensorProto::FLOAT);
+  for (const std::int64_t d : t.sizes()) p->add_dims(d);
+  p->set_raw_data(std::string(static_cast<const char*>(t.data_ptr()), t.numel() * sizeof(float)));
+}
+
+onnx::NodeProto& add_node(onnx::GraphProto& g, const std::string& op, std::vector<std::string> in,
+                          const std::string& out) {
+  onnx::NodeProto* n = g.add_node();
+  n->set_op_type(op);
+  n->set_name(out);
+  for (auto& i : in) n->add_input(i);
+  n->add_output(out);
+  return *n;
+}
+
+void ints_attribute(onnx::NodeProto& n, const std::string& name, const std::vector<std::int64_t>& v) {
+  onnx::AttributeProto* a = n.add_attribute();
+  a->set_name(name);
+  a->set_type(onnx::AttributeProto::INTS);
+  for (auto x : v) a->add_ints(x);
+}
+
+void int_attribute(onnx::NodeProto& n, const std::string& name, std::int64_t v) {
+  onnx::AttributeProto* a = n.add_attribute();
+  a->set_name(name);
+  a->set_type(onnx::AttributeProto::INT);
+  a->set_i(v);
+}
+
+void value_info(onnx::ValueInfoProto* vi, const std::string& name, const std::vector<std::int64_t>& dims) {
+  vi->set_name(name);
+  auto* tt = vi->mutable_type()->mutable_tensor_type();
+  tt->set_elem_type(onnx::TensorProto::FLOAT);
+  auto* shape = tt->mutable_shape();
+  shape->add_dim()->set_dim_param("batch");
+  for (auto d : dims) shape->add_dim()->set_dim_value(d);
+}
+
+}  // namespace
+
+void export_onnx(RewardNet& net, const std::string& out_path) {
+  const InputSpec& s = net->spec;
+  onnx::ModelProto m;
+  m.set_ir_version(7);
+  m.set_producer_name("densereward");
+  m.set_model_version(1);
+  auto* opset = m.add_opset_import();
+  opset->set_domain("");
+  opset->set_version(11);
+  for (const auto& [k, v] : reward_inputs::to_metadata(s)) {
+    auto* p = m.add_metadata_props();
+    p->set_key(k);
+    p->set_value(v);
+  }
+  onnx::GraphProto& g = *m.mutable_graph();
+  g.set_name("densereward_reward_net");
+  value_info(g.add_input(), "frames", {s.channels(), s.size, s.size});
+  value_info(g.add_input(), "instruction", {s.text_dim});
+  value_info(g.add_output(), "reward", {1});
+  for (const auto& p : net->named_parameters()) add_tensor(g, p.key(), p.value());
+
+  std::string x = "frames";
+  const std::pair<const char*, torch::nn::Conv2d*> convs[] = {{"c1", &net->c1}, {"c2", &net->c2}, {"c3", &net->c3}, {"c4", &net->c4}};
+  for (const auto& [name, c] : convs) {
+    const std::string n = name;
+    const auto k = (*c)->options.kernel_size()->at(0);
+    onnx::NodeProto& node = add_node(g, "Conv", {x, n + ".weight", n + ".bias"}, n);
+    ints_attribute(node, "kernel_shape", {k, k});
+    ints_attribute(node, "strides", {2, 2});
+    ints_attribute(node, "pads", {k / 2, k / 2, k / 2, k / 2});
+    add_node(g, "Relu", {n}, n + ".relu");
+    x = n + ".relu";
+  }
+  int_attribute(add_node(g, "Flatten", {x}, "flat"), "axis", 1);
+  auto gemm = [&](const std::string& in, const std::string& layer) {
+    int_attribute(add_node(g, "Gemm", {in, layer + ".weight", layer + ".bias"}, layer), "transB", 1);
+  };
+  gemm("instruction", "text");
+  add_node(g, "Relu", {"text"}, "text.relu");
+  int_attribute(add_node(g, "Concat", {"flat", "text.relu"}, "joined"), "axis", 1);
+  gemm("joined", "fc1");
+  add_node(g, "Relu", {"fc1"}, "fc1.relu");
+  gemm("fc1.relu", "fc2");
+  add_node(g, "Sigmoid", {"fc2"}, "reward");
+  try {
+    onnx::checker::check_model(m);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string("the exported ONNX graph does not pass ONNX's checker: ") + e.what());
+  }
+  const std::string tmp = out_path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out || !m.SerializeToOstream(&out) || !out.flush())
+      throw std::runtime_error("cannot write '" + out_path + "'");
+  }
+  std::error_code ec;
+  fs::rename(tmp, out_path, ec);
+  if (ec) throw std::runtime_error("cannot write '" + out_path + "': " + ec.message());
+}
+
+}  // namespace densereward::learned

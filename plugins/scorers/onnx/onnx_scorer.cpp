@@ -1,0 +1,153 @@
+// The `onnx` scorer: runs a reward model trained anywhere (PyTorch, or exported by
+// `densereward export onnx`) with OpenCV's DNN module, on the inputs of reward_inputs.h.
+//
+// The model needs a 4-D input "frames" [N, 3(H+1), S, S] and a 2-D input "instruction" [N, D]
+// (any names: the first 4-D and the first 2-D input), and one output holding the reward. H, S and
+// D come from the input shapes; the stride between history frames from the metadata entry
+// "densereward.stride" that `densereward export onnx` writes (else the `stride` key). The graph is
+// read once with ONNX's protobuf classes for those shapes and metadata, then handed to OpenCV.
+#include <onnx/onnx_pb.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <opencv2/dnn.hpp>
+
+#include "densereward/plugin.h"
+#include "densereward/scorer.h"
+#include "reward_inputs.h"
+
+namespace {
+
+using namespace densereward;
+namespace fs = std::filesystem;
+
+struct GraphInputs {
+  std::string frames, instruction;
+  std::string for_opencv;  // the model with every free input dimension set to 1
+  reward_inputs::InputSpec spec;
+  std::map<std::string, std::string> metadata;
+};
+
+std::int64_t dim(const onnx::TensorShapeProto& shape, int i) {
+  const auto& d = shape.dim(i);
+  return d.has_dim_value() ? d.dim_value() : -1;
+}
+
+GraphInputs read_graph(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw std::invalid_argument(path + ": model file does not exist");
+  std::ifstream in(path, std::ios::binary);
+  onnx::ModelProto model;
+  if (!in || !model.ParseFromIstream(&in))
+    throw std::invalid_argument(path + ": not an ONNX model (the protobuf does not parse: truncated or another format)");
+  if (!model.has_graph() || model.graph().node_size() == 0)
+    throw std::invalid_argument(path + ": the ONNX model has no graph");
+  GraphInputs g;
+  for (const auto& p : model.metadata_props()) g.metadata[p.key()] = p.value();
+  std::set<std::string> initialisers;
+  for (const auto& t : model.graph().initializer()) initialisers.insert(t.name());
+  std::string seen;
+  for (const auto& input : model.graph().input()) {
+    if (initialisers.count(input.name())) continue;  // older exporters list weights as inputs
+    const auto& shape = input.type().tensor_type().shape();
+    seen += (seen.empty() ? "" : ", ") + input.name() + " (" + std::to_string(shape.dim_size()) + "-D)";
+    if (shape.dim_size() == 4 && g.frames.empty()) {
+      const std::int64_t c = dim(shape, 1), h = dim(shape, 2), w = dim(shape, 3);
+      if (c <= 0 || c % 3 != 0 || h <= 0 || h != w)
+        throw std::invalid_argument(path + ": input '" + input.name() + "' has shape [N, " + std::to_string(c) + ", " +
+                                    std::to_string(h) + ", " + std::to_string(w) +
+                                    "]; a reward model takes [N, 3(H+1), S, S] with fixed C and S");
+      g.frames = input.name();
+      g.spec.history = static_cast<int>(c / 3 - 1);
+      g.spec.size = static_cast<int>(h);
+    } else if (shape.dim_size() == 2 && g.instruction.empty()) {
+      if (dim(shape, 1) <= 0)
+        throw std::invalid_argument(path + ": input '" + input.name() + "' needs a fixed feature size [N, D]");
+      g.instruction = input.name();
+      g.spec.text_dim = static_cast<int>(dim(shape, 1));
+    }
+  }
+  // OpenCV 4.6's importer infers shapes from the declared input shapes and fails on a free
+  // (named) batch dimension, in Concat at import and in Flatten at run time; the batch given to
+  // setInput() replaces the declared one anyway, so the model it gets declares 1.
+  for (auto& input : *model.mutable_graph()->mutable_input())
+    for (auto& d : *input.mutable_type()->mutable_tensor_type()->mutable_shape()->mutable_dim())
+      if (!d.has_dim_value()) d.set_dim_value(1);
+  g.for_opencv = model.SerializeAsString();
+  if (g.frames.empty() || g.instruction.empty())
+    throw std::invalid_argument(path + ": a reward model needs a 4-D frames input and a 2-D instruction input; it has: " +
+                                (seen.empty() ? std::string("none") : seen));
+  return g;
+}
+
+class OnnxScorer final : public Scorer {
+ public:
+  using Interface = Scorer;
+  static constexpr const char* kName = "onnx";
+  static constexpr const char* kDoc = "a reward model in ONNX format, run with OpenCV's DNN module";
+  static ParamList declare_params() {
+    return {param_string("model", "", "the .onnx file"),
+            param_int("history", -1, -1, 16, "history frames the model must take (-1: whatever its input shape says)"),
+            param_int("stride", 0, 0, 1000,
+                      "labelled frames between history frames (0: the model's densereward.stride entry, else 1)"),
+            param_int("batch", 64, 1, 4096, "frames per forward pass in a batch call")};
+  }
+
+  explicit OnnxScorer(const Params& p) : batch_(static_cast<int>(p.get_int("batch"))) {
+    std::string path = p.get_string("model");
+    if (path.empty()) throw std::invalid_argument("scorer.model: the onnx scorer needs an .onnx file");
+    if (!p.base_dir.empty() && !fs::path(path).is_absolute()) path = (fs::path(p.base_dir) / path).lexically_normal().string();
+    GraphInputs g = read_graph(path);
+    spec_ = g.spec;
+    frames_name_ = g.frames;
+    text_name_ = g.instruction;
+    const int wanted = static_cast<int>(p.get_int("history"));
+    if (wanted >= 0 && wanted != spec_.history)
+      throw std::invalid_argument("scorer.history is " + std::to_string(wanted) + " but " + path + " takes " +
+                                  std::to_string(spec_.history) + " history frames (its input has " +
+                                  std::to_string(spec_.channels()) + " channels)");
+    const int stride = static_cast<int>(p.get_int("stride"));
+    auto it = g.metadata.find("densereward.stride");
+    spec_.stride = stride > 0 ? stride : it != g.metadata.end() ? std::max(1, std::atoi(it->second.c_str())) : 1;
+    try {
+      net_ = cv::dnn::readNetFromONNX(g.for_opencv.data(), g.for_opencv.size());
+    } catch (const cv::Exception& e) {
+      throw std::invalid_argument(path + ": OpenCV's DNN module cannot load it: " + e.err);
+    }
+    net_.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
+    net_.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
+  }
+
+  [[nodiscard]] int history_length() const override { return spec_.history; }
+  [[nodiscard]] int frame_stride() const override { return spec_.stride; }
+
+  Result<double> score(const ScoreInput& input) override { return score_batch({&input, 1}).front(); }
+
+  std::vector<Result<double>> score_batch(std::span<const ScoreInput> inputs) override {
+    return reward_inputs::score_in_batches(inputs, spec_, batch_, [&](std::vector<float>& frames, std::vector<float>& text, int n) {
+      const int fshape[] = {n, spec_.channels(), spec_.size, spec_.size};
+      const int tshape[] = {n, spec_.text_dim};
+      cv::Mat r;
+      try {
+        net_.setInput(cv::Mat(4, fshape, CV_32F, frames.data()), frames_name_);
+        net_.setInput(cv::Mat(2, tshape, CV_32F, text.data()), text_name_);
+        r = net_.forward();
+      } catch (const cv::Exception& ex) {
+        throw std::runtime_error("OpenCV DNN: " + ex.err);
+      }
+      return std::vector<float>(r.ptr<float>(), r.ptr<float>() + r.total());
+    });
+  }
+
+ private:
+  reward_inputs::InputSpec spec_;
+  std::string frames_name_, text_name_;
+  int batch_;
+  cv::dnn::Net net_;
+};
+
+}  // namespace
+
+DENSEREWARD_PLUGIN("onnx", "0.1.0", OnnxScorer)

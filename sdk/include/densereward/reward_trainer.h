@@ -1,0 +1,90 @@
+// RewardTrainer: fits a reward model to labelled episodes and writes a model file that a scorer
+// of the same plugin loads (`scorer: { plugin: learned, model: FILE }`).
+//
+// Contract for a plugin author:
+//  - The core reads the dataset and hands every episode over once through add_episode(), frames
+//    of one camera in order with one reward label each. The trainer copies what it keeps (at its
+//    own resolution); the views are valid only during the call.
+//  - Episodes marked `validation` are held out: never trained on, measured after every epoch.
+//  - train() runs the epochs, calls `progress` at least every few hundred samples and at the end of
+//    each epoch, writes a checkpoint after every epoch (so a killed run loses at most one epoch)
+//    and resumes from the last checkpoint in `checkpoint_dir` when `resume` is set. The same
+//    episodes, parameters and seed give the same model.
+//  - export_model() converts a model file this trainer wrote into another format ("onnx") for
+//    scorers that run models trained elsewhere; the default says the format is not supported.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "densereward/status.h"
+#include "densereward/types.h"
+
+namespace densereward {
+
+struct TrainingEpisode {
+  std::string instruction, failure_mode, source;
+  std::span<const ImageView> frames;  // one camera, in order
+  std::span<const float> rewards;     // the label of each frame
+  bool validation = false;            // held out: measured every epoch, never trained on
+};
+
+struct TrainingProgress {
+  int epoch = 0, epochs = 0;             // the epoch in progress, 1-based
+  long samples = 0, samples_per_epoch = 0;  // done in this epoch
+  double loss = 0;                       // mean training loss of this epoch so far
+  double val_mae = -1;                   // validation MAE of the last finished epoch; -1 before
+  double samples_per_second = 0;         // training throughput of this epoch
+  bool epoch_done = false;
+};
+
+struct TrainingJob {
+  std::string model_path;      // the model file written at the end
+  std::string checkpoint_dir;  // one checkpoint per epoch goes here
+  bool resume = false;         // continue from the last checkpoint in checkpoint_dir
+  std::function<void(const TrainingProgress&)> progress;
+  // Set (e.g. by SIGINT): stop after the current batch; the last finished epoch's checkpoint
+  // stays for a resume, and no model file is written.
+  const std::atomic<bool>* stop = nullptr;
+};
+
+struct TrainingResult {
+  int epochs_done = 0;
+  int resumed_at_epoch = 0;        // epochs found in the checkpoint (0: a fresh start)
+  std::vector<double> epoch_loss;  // mean training loss per epoch (resumed epochs included)
+  std::vector<double> epoch_val_mae;
+  long train_samples = 0, validation_samples = 0;  // per epoch
+  double seconds = 0;              // spent in this call
+  double samples_per_second = 0;   // training samples per second over this call's epochs
+  bool stopped = false;            // ended early by `stop`
+};
+
+class RewardTrainer {
+ public:
+  static constexpr const char* kKind = "trainer";
+  static constexpr std::uint32_t kInterfaceVersion = 1;
+
+  RewardTrainer() = default;
+  RewardTrainer(const RewardTrainer&) = delete;
+  RewardTrainer& operator=(const RewardTrainer&) = delete;
+  virtual ~RewardTrainer() = default;
+
+  // History frames before the current one in every sample, taken every frame_stride() frames.
+  [[nodiscard]] virtual int history_length() const = 0;
+  [[nodiscard]] virtual int frame_stride() const { return 1; }
+
+  virtual Status add_episode(const TrainingEpisode& episode) = 0;
+  virtual Result<TrainingResult> train(const TrainingJob& job) = 0;
+
+  virtual Status export_model(const std::string& model_path, const std::string& format, const std::string& out_path) {
+    (void)model_path;
+    (void)out_path;
+    return Status::error("this trainer cannot export models to '" + format + "'");
+  }
+};
+
+}  // namespace densereward
