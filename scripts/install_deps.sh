@@ -12,6 +12,7 @@ packages=(
   libhdf5-dev zlib1g-dev python3-h5py nlohmann-json3-dev libcpp-httplib-dev
   libfcl-dev libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libtorch-dev libonnx-dev libprotobuf-dev
 )
 # With --test: what only the test suite needs (the HTML report is checked in headless Chromium;
 # sharded runs are started with mpirun; the fuzz harnesses are built with clang and libFuzzer;

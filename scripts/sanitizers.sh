@@ -13,8 +13,11 @@ case "${1:-}" in
   asan)
     # -O1 -g1: a third of RelWithDebInfo's compile time on two cores, and Eigen still inlined.
     # Simbody's six failure-mode episodes (minutes: its integrator runs at about real time) are
-    # left to the ordinary run; its backend tests run here.
+    # left to the ordinary run; its backend tests run here. The learned reward model is left out
+    # of this build: libtorch is not instrumented, and its three translation units would double
+    # the build on two cores.
     BUILD_DIR=build-asan BUILD_TYPE=Debug bash scripts/build.sh -DDENSEREWARD_SANITIZE=ON -DDENSEREWARD_TSAN=OFF \
+      -DDENSEREWARD_WITH_LEARNED=OFF -DDENSEREWARD_WITH_ONNX=OFF \
       "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" "-DCMAKE_C_FLAGS_DEBUG=-O1 -g1"
     cd build-asan
     ASAN_OPTIONS="detect_leaks=1:strict_init_order=1" \

@@ -114,3 +114,48 @@ add_test(NAME verify_damaged_shards
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/verify_damaged.sh $<TARGET_FILE:densereward>
     ${CMAKE_CURRENT_SOURCE_DIR}/fuzz ${CMAKE_BINARY_DIR}/tests/verify_damaged)
 set_tests_properties(verify_damaged_shards PROPERTIES LABELS dataset TIMEOUT 300)
+
+# The learned reward model (when built): a small generated dataset and a model trained on its train
+# split by the CLI are CTest fixtures the tests share; reward_net_test links the network itself.
+if(DENSEREWARD_LEARNED)
+  set(LEARNED_DIR ${CMAKE_BINARY_DIR}/tests/learned)
+  add_test(NAME learned_dataset
+    COMMAND $<TARGET_FILE:densereward> generate ${PROJECT_SOURCE_DIR}/configs/all_modes.yaml --episodes-per-mode 4
+      --seed 7 --workers 2 --no-previews --overwrite --out ${LEARNED_DIR}/dataset)
+  set_tests_properties(learned_dataset PROPERTIES LABELS learned FIXTURES_SETUP learned_dataset TIMEOUT 900)
+  add_test(NAME learned_train_cli
+    COMMAND bash -c "rm -rf model.pt model.pt.json model_checkpoints && exec \"$0\" \"$@\""
+      $<TARGET_FILE:densereward> train ${LEARNED_DIR}/dataset --out model.pt --split train --epochs 6
+      --checkpoints model_checkpoints --set trainer.threads=2
+    WORKING_DIRECTORY ${LEARNED_DIR})
+  set_tests_properties(learned_train_cli PROPERTIES LABELS learned FIXTURES_REQUIRED learned_dataset
+    FIXTURES_SETUP learned_model TIMEOUT 900)
+
+  add_executable(learned_model_test integration/learned_model_test.cpp)
+  target_link_libraries(learned_model_test PRIVATE densereward_core onnx_proto GTest::gtest GTest::gtest_main)
+  target_compile_definitions(learned_model_test PRIVATE ${TEST_DEFINITIONS} DR_LEARNED_DIR="${LEARNED_DIR}")
+  densereward_project_warnings(learned_model_test)
+  add_dependencies(learned_model_test densereward densereward_learned densereward_onnx densereward_baselines
+    densereward_oracle densereward_mujoco densereward_mujoco_gl densereward_ompl densereward_antipodal
+    densereward_success densereward_collision densereward_miss densereward_fall densereward_smooth
+    densereward_recover densereward_monotonic densereward_mountain densereward_scaled densereward_dip_recover)
+  gtest_discover_tests(learned_model_test PROPERTIES LABELS learned FIXTURES_REQUIRED learned_model
+    DISCOVERY_MODE PRE_TEST)
+
+  add_executable(reward_net_test unit/plugins/reward_net_test.cpp ${PROJECT_SOURCE_DIR}/plugins/scorers/learned/reward_net.cpp)
+  target_include_directories(reward_net_test PRIVATE ${PROJECT_SOURCE_DIR}/plugins/scorers/learned)
+  target_link_libraries(reward_net_test PRIVATE densereward_reward_inputs ${TORCH_LIBRARIES} onnx GTest::gtest
+    GTest::gtest_main)
+  target_compile_options(reward_net_test PRIVATE ${TORCH_CXX_FLAGS})
+  get_target_property(_torch_includes torch INTERFACE_INCLUDE_DIRECTORIES)
+  target_include_directories(reward_net_test SYSTEM PRIVATE ${_torch_includes})
+  densereward_project_warnings(reward_net_test)
+  gtest_discover_tests(reward_net_test PROPERTIES LABELS learned DISCOVERY_MODE PRE_TEST)
+
+  # Benchmark (not run by ctest): build/bin/learned_bench
+  add_executable(learned_bench bench/learned_bench.cpp)
+  target_link_libraries(learned_bench PRIVATE densereward_core benchmark::benchmark)
+  target_compile_definitions(learned_bench PRIVATE ${TEST_DEFINITIONS})
+  add_dependencies(learned_bench densereward_learned densereward_onnx)
+  densereward_project_warnings(learned_bench)
+endif()

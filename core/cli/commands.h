@@ -55,7 +55,9 @@ struct EvalCommandOptions {
   std::string out_dir;  // default: DATASET/eval_<scorer>
   int plots_per_mode = 3;
 };
-int eval(const GlobalOptions& g, const std::string& dataset, const std::string& scorer, const EvalCommandOptions& o);
+// One or more scorers on a dataset; with several, also one table of them all (eval_table.md).
+int eval(const GlobalOptions& g, const std::string& dataset, const std::vector<std::string>& scorers,
+         const EvalCommandOptions& o);
 struct ShapeCommandOptions {
   std::string rule = "ppo";
   std::string camera = "exterior";
@@ -69,7 +71,9 @@ int serve(const GlobalOptions& g, const std::string& scorer, ServiceOptions opti
 int mpc(const GlobalOptions& g, const std::string& file, const std::vector<std::string>& scorers, const std::string& out_dir,
         bool videos);
 // A scorer plugin by name with its keys from `--set scorer.KEY=VALUE`, checked like a config block.
-PluginPtr<Scorer> make_scorer(const GlobalOptions& g, PluginRegistry& registry, const std::string& name);
+// `together`: every scorer of the command; with more than one, each gets only the keys it declares.
+PluginPtr<Scorer> make_scorer(const GlobalOptions& g, PluginRegistry& registry, const std::string& name,
+                              const std::vector<std::string>& together = {});
 int export_swift_command(const GlobalOptions& g, const std::string& dataset, const SwiftOptions& o,
                          const std::string& out);
 int report(const GlobalOptions& g, const std::string& dataset, const std::vector<std::string>& eval_dirs,

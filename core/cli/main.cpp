@@ -228,15 +228,19 @@ int main(int argc, char** argv) {
   cli::EvalCommandOptions eval_options;
   CLI::App* eval = app.add_subcommand("eval", "score a dataset with a scorer: MAE per source and mode, VOC, plots");
   eval->add_option("DATASET", dataset_dir, "dataset directory")->required();
-  eval->add_option("--scorer", scorer_name, "scorer plugin (its keys: --set scorer.KEY=VALUE)")->required();
+  std::vector<std::string> eval_scorers;
+  eval->add_option("--scorer", eval_scorers,
+                   "scorer plugin (repeatable: one table of them all; keys: --set scorer.KEY=VALUE go to the scorers "
+                   "that have them)")->required();
   eval->add_option("--camera", eval_options.camera, "camera the scorer sees")->capture_default_str();
   eval->add_option("--split", eval_options.split, "all, train or test (split.json, fixed by --split-seed)")
       ->capture_default_str();
   eval->add_option("--split-seed", eval_options.split_seed, "seed of the train/test split")->capture_default_str();
-  eval->add_option("--out", eval_options.out_dir, "output directory (default DATASET/eval_SCORER)");
+  eval->add_option("--out", eval_options.out_dir,
+                   "output directory (default DATASET/eval_SCORER; with several scorers, OUT/SCORER each)");
   eval->add_option("--plots-per-mode", eval_options.plots_per_mode, "episodes plotted per mode")->capture_default_str();
   add_override_option(*eval, g);
-  eval->callback([&] { code = cli::eval(g, dataset_dir, scorer_name, eval_options); });
+  eval->callback([&] { code = cli::eval(g, dataset_dir, eval_scorers, eval_options); });
 
   cli::ShapeCommandOptions shape_options;
   CLI::App* shape = app.add_subcommand("shape", "RL reward shaping over a dataset with a scorer (PPO- or DSRL-style)");

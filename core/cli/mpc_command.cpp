@@ -82,7 +82,7 @@ int mpc(const GlobalOptions& g, const std::string& file, const std::vector<std::
   std::map<std::string, std::map<std::string, double>> table;
   for (const std::string& name : scorers) {
     PluginPtr<Scorer> scorer;
-    if (name != "ideal") scorer = make_scorer(g, registry, name);
+    if (name != "ideal") scorer = make_scorer(g, registry, name, scorers);
     for (const std::string& task : o.tasks) {
       double sum = 0;
       for (int e = 0; e < o.episodes; ++e) {

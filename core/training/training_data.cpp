@@ -55,14 +55,26 @@ TrainingDataSummary feed_trainer(const DatasetReader& data, RewardTrainer& train
   std::map<std::string, std::vector<const EpisodeSummary*>> by_mode;
   for (const EpisodeSummary& e : data.episodes())
     if (on_side.count(e.index) && (wanted.empty() || wanted.count(e.failure_mode))) by_mode[e.failure_mode].push_back(&e);
+  // Validation: a share of all the episodes (at least one from five on), drawn from the modes in
+  // turn so that each mode gives its share.
   std::set<int> validation;
+  size_t total = 0;
   for (auto& [mode, list] : by_mode) {
     std::sort(list.begin(), list.end(), [&](const EpisodeSummary* a, const EpisodeSummary* b) {
       return draw(sel.split_seed, a->index) < draw(sel.split_seed, b->index);
     });
-    size_t n = static_cast<size_t>(sel.validation_fraction * static_cast<double>(list.size()));
-    if (n == 0 && list.size() >= 5 && sel.validation_fraction > 0) n = 1;
-    for (size_t i = 0; i < n; ++i) validation.insert(list[i]->index);
+    total += list.size();
+  }
+  size_t n = static_cast<size_t>(sel.validation_fraction * static_cast<double>(total) + 0.5);
+  if (n == 0 && total >= 5 && sel.validation_fraction > 0) n = 1;
+  for (size_t round = 0; validation.size() < n; ++round) {
+    bool any = false;
+    for (auto& [mode, list] : by_mode)
+      if (round + 1 < list.size() && validation.size() < n) {  // a mode keeps one episode to train on
+        validation.insert(list[round]->index);
+        any = true;
+      }
+    if (!any) break;
   }
 
   std::vector<const EpisodeSummary*> feed;

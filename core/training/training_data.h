@@ -20,7 +20,7 @@ struct TrainingSelection {
   std::string split = "train";     // "train": the train side of split.json; "all": every episode
   std::uint64_t split_seed = 0;
   double test_fraction = 0.2;
-  double validation_fraction = 0.1;  // of each mode's episodes (at least one where a mode has 5)
+  double validation_fraction = 0.1;  // of the episodes, from every mode in turn (at least one from 5 on)
 };
 
 struct TrainingDataSummary {

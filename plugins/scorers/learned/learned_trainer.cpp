@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <limits>
 #include <random>
 #include <regex>
 #include <sstream>
@@ -37,6 +39,19 @@ void shuffle(std::vector<std::size_t>& v, std::mt19937_64& rng) {
   for (size_t i = v.size(); i > 1; --i) std::swap(v[i - 1], v[rng() % i]);
 }
 
+// Writes `bytes` to `path` through a temporary file and a rename. Throws std::runtime_error.
+void write_bytes(const std::string& path, const std::string& bytes) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out || !out.write(bytes.data(), static_cast<std::streamsize>(bytes.size())) || !out.flush())
+      throw std::runtime_error("cannot write '" + path + "'");
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw std::runtime_error("cannot write '" + path + "': " + ec.message());
+}
+
 // The checkpoints of a directory, by epoch.
 std::map<int, fs::path> checkpoints(const std::string& dir) {
   std::map<int, fs::path> out;
@@ -60,7 +75,11 @@ ParamList LearnedTrainer::declare_params() {
           param_int("text_dim", 64, 8, 4096, "hashed instruction features"),
           param_int("epochs", 8, 1, 10000, "passes over the training samples"),
           param_int("batch", 64, 1, 4096, "samples per optimiser step"),
-          param_double("learning_rate", 1e-3, 1e-6, 1.0, "Adam's step size"),
+          param_double("learning_rate", 1e-3, 1e-6, 1.0, "AdamW's step size"),
+          param_double("weight_decay", 1e-4, 0.0, 1.0, "AdamW's decoupled weight decay"),
+          param_double("dropout", 0.2, 0.0, 0.9, "dropout on the image features while training"),
+          param_int("shift", 3, 0, 64, "largest random shift of the frames in training (px at the input size)"),
+          param_double("brightness", 0.1, 0.0, 0.9, "largest random brightness change in training (fraction)"),
           param_int("epoch_samples", 0, 0, {}, "samples drawn per epoch (0: every training frame once)"),
           param_int("seed", 0, 0, {}, "seed of the initial weights and of the sample order"),
           param_int("threads", 1, 1, 256, "CPU threads libtorch may use")};
@@ -70,8 +89,12 @@ LearnedTrainer::LearnedTrainer(const Params& p)
     : epochs_(static_cast<int>(p.get_int("epochs"))),
       batch_(static_cast<int>(p.get_int("batch"))),
       threads_(static_cast<int>(p.get_int("threads"))),
+      shift_(static_cast<int>(p.get_int("shift"))),
       epoch_samples_(static_cast<long>(p.get_int("epoch_samples"))),
       learning_rate_(p.get_double("learning_rate")),
+      weight_decay_(p.get_double("weight_decay")),
+      dropout_(p.get_double("dropout")),
+      brightness_(p.get_double("brightness")),
       seed_(static_cast<std::uint64_t>(p.get_int("seed"))) {
   spec_.history = static_cast<int>(p.get_int("history"));
   spec_.stride = static_cast<int>(p.get_int("stride"));
@@ -110,17 +133,40 @@ Status LearnedTrainer::add_episode(const TrainingEpisode& e) {
 }
 
 void LearnedTrainer::fill(const std::vector<Sample>& samples, size_t begin, size_t end, float* frames, float* text,
-                          float* labels) const {
-  const long plane = 3L * spec_.size * spec_.size;
+                          float* labels, std::mt19937_64* augment) const {
+  const int S = spec_.size;
+  const long plane = 3L * S * S;
   const size_t per = static_cast<size_t>(plane);
   for (size_t i = begin; i < end; ++i) {
     const Sample& s = samples[i];
     const Episode& ep = episodes_[static_cast<size_t>(s.episode)];
-    float* out = frames + static_cast<long>(i - begin) * spec_.channels() * spec_.size * spec_.size;
+    float* out = frames + static_cast<long>(i - begin) * spec_.channels() * S * S;
+    int dx = 0, dy = 0;
+    float gain = 1.0f;
+    if (augment != nullptr) {  // the raw generator output, for the same draws with any library
+      const auto span = static_cast<std::uint64_t>(2 * shift_ + 1);
+      dx = static_cast<int>((*augment)() % span) - shift_;
+      dy = static_cast<int>((*augment)() % span) - shift_;
+      gain = static_cast<float>(1.0 + brightness_ * (2.0 * static_cast<double>((*augment)() >> 11) * 0x1.0p-53 - 1.0));
+    }
     for (int k = spec_.history; k >= 0; --k) {
       const int t = std::max(0, s.frame - k * spec_.stride);
-      reward_inputs::planes_from_resized(ep.pixels.data() + static_cast<size_t>(t) * per, spec_.size,
-                                         out + (spec_.history - k) * plane);
+      const std::uint8_t* px = ep.pixels.data() + static_cast<size_t>(t) * per;
+      float* dst = out + (spec_.history - k) * plane;
+      if (dx == 0 && dy == 0 && gain == 1.0f) {
+        reward_inputs::planes_from_resized(px, S, dst);
+        continue;
+      }
+      // The frame moved by (dx, dy), its border pixels repeated, and brightened by `gain`.
+      for (int y = 0; y < S; ++y) {
+        const int sy = std::clamp(y - dy, 0, S - 1);
+        for (int x = 0; x < S; ++x) {
+          const int sx = std::clamp(x - dx, 0, S - 1);
+          const std::uint8_t* p = px + (static_cast<size_t>(sy) * S + static_cast<size_t>(sx)) * 3;
+          for (int c = 0; c < 3; ++c)
+            dst[c * S * S + y * S + x] = std::min(1.0f, gain * static_cast<float>(p[c]) / 255.0f) - 0.5f;
+        }
+      }
     }
     std::copy(ep.text.begin(), ep.text.end(), text + static_cast<long>(i - begin) * spec_.text_dim);
     labels[i - begin] = ep.rewards[static_cast<size_t>(s.frame)];
@@ -134,7 +180,9 @@ std::string LearnedTrainer::fingerprint() const {
   for (const Episode& e : episodes_)
     for (float r : e.rewards) label_sum += r;
   os << "history " << spec_.history << ", stride " << spec_.stride << ", size " << spec_.size << ", text_dim "
-     << spec_.text_dim << ", batch " << batch_ << ", learning_rate " << learning_rate_ << ", epoch_samples "
+     << spec_.text_dim << ", batch " << batch_ << ", learning_rate " << learning_rate_ << ", weight_decay "
+     << weight_decay_ << ", dropout " << dropout_ << ", shift " << shift_ << ", brightness " << brightness_
+     << ", epoch_samples "
      << epoch_samples_ << ", seed " << seed_ << "; " << episodes_.size() << " episodes, " << train_.size()
      << " training and " << validation_.size() << " validation frames, label sum " << label_sum;
   return os.str();
@@ -144,11 +192,22 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
   if (train_.empty()) return Status::error("no training frames: every episode given is a validation episode");
   torch::set_num_threads(threads_);
   torch::manual_seed(seed_);
-  RewardNet net(spec_);
+  RewardNet net(spec_, dropout_);
   auto make_optimizer = [&](RewardNet& n) {
-    return std::make_unique<torch::optim::Adam>(n->parameters(), torch::optim::AdamOptions(learning_rate_));
+    return std::make_unique<torch::optim::AdamW>(
+        n->parameters(), torch::optim::AdamWOptions(learning_rate_).weight_decay(weight_decay_));
   };
-  std::unique_ptr<torch::optim::Adam> optimizer = make_optimizer(net);
+  std::unique_ptr<torch::optim::AdamW> optimizer = make_optimizer(net);
+  // The best epoch's model so far (a model file's bytes), kept as best.pt beside the checkpoints.
+  std::string best_model;
+  double best_mae = std::numeric_limits<double>::infinity();
+  auto model_bytes = [&]() {
+    torch::serialize::OutputArchive archive;
+    write_model(archive, net);
+    std::ostringstream os;
+    archive.save_to(os);
+    return os.str();
+  };
   TrainingResult result;
   result.train_samples = epoch_samples_ > 0 ? epoch_samples_ : static_cast<long>(train_.size());
   result.validation_samples = static_cast<long>(validation_.size());
@@ -174,12 +233,14 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
     } catch (const c10::Error& e) {
       return Status::error(last.string() + ": cannot read the checkpoint: " + e.what_without_backtrace());
     }
-    const auto meta = read_strings(archive, {"train.epoch", "train.fingerprint", "train.loss", "train.val_mae"});
-    if (meta.size() != 4) return Status::error(last.string() + ": not a checkpoint of the learned trainer");
+    const auto meta =
+        read_strings(archive, {"train.epoch", "train.fingerprint", "train.loss", "train.val_mae", "train.best_epoch"});
+    if (meta.size() != 5) return Status::error(last.string() + ": not a checkpoint of the learned trainer");
     if (meta.at("train.fingerprint") != print)
       return Status::error(last.string() + " was made by another run:\n  it: " + meta.at("train.fingerprint") +
                            "\n  this run: " + print);
     net = read_model(archive, last.string());
+    net->drop->options.p(dropout_);
     optimizer = make_optimizer(net);
     torch::serialize::InputArchive optimizer_archive;
     archive.read("optimizer", optimizer_archive);
@@ -187,6 +248,15 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
     result.resumed_at_epoch = std::stoi(meta.at("train.epoch"));
     result.epoch_loss = split_doubles(meta.at("train.loss"));
     result.epoch_val_mae = split_doubles(meta.at("train.val_mae"));
+    result.best_epoch = std::stoi(meta.at("train.best_epoch"));
+    if (result.best_epoch > 0) {
+      const fs::path best = fs::path(job.checkpoint_dir) / "best.pt";
+      std::ifstream in(best, std::ios::binary);
+      best_model.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+      if (best_model.empty())
+        return Status::error(best.string() + ": missing or unreadable; the run cannot be resumed without it");
+      best_mae = result.epoch_val_mae[static_cast<size_t>(result.best_epoch - 1)];
+    }
   }
   net->train();
 
@@ -197,6 +267,8 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
   for (int epoch = result.resumed_at_epoch + 1; epoch <= epochs_; ++epoch) {
     // This epoch's samples: every training frame in a seeded order, or a seeded draw of epoch_samples.
     std::mt19937_64 rng(seed_ * 1000003ULL + static_cast<std::uint64_t>(epoch));
+    std::mt19937_64 augment(seed_ * 1000033ULL + static_cast<std::uint64_t>(epoch) * 7919ULL + 1);
+    torch::manual_seed(seed_ * 1000037ULL + static_cast<std::uint64_t>(epoch));  // this epoch's dropout masks
     std::vector<std::size_t> order(train_.size());
     for (size_t i = 0; i < order.size(); ++i) order[i] = i;
     shuffle(order, rng);
@@ -225,7 +297,8 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
       torch::Tensor frames = torch::empty({B, C, S, S});
       torch::Tensor text = torch::empty({B, D});
       torch::Tensor labels = torch::empty({B, 1});
-      fill(samples, b, e, frames.data_ptr<float>(), text.data_ptr<float>(), labels.data_ptr<float>());
+      fill(samples, b, e, frames.data_ptr<float>(), text.data_ptr<float>(), labels.data_ptr<float>(),
+           shift_ > 0 || brightness_ > 0 ? &augment : nullptr);
       optimizer->zero_grad();
       torch::Tensor loss = torch::mse_loss(net->forward(frames, text), labels);
       loss.backward();
@@ -257,13 +330,21 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
         torch::Tensor frames = torch::empty({B, C, S, S});
         torch::Tensor text = torch::empty({B, D});
         torch::Tensor labels = torch::empty({B, 1});
-        fill(validation_, b, e, frames.data_ptr<float>(), text.data_ptr<float>(), labels.data_ptr<float>());
+        fill(validation_, b, e, frames.data_ptr<float>(), text.data_ptr<float>(), labels.data_ptr<float>(), nullptr);
         abs_sum += (net->forward(frames, text) - labels).abs().sum().item<double>();
       }
       net->train();
     }
     result.epoch_val_mae.push_back(validation_.empty() ? -1.0 : abs_sum / static_cast<double>(validation_.size()));
     result.epochs_done = epoch;
+    const bool best = validation_.empty() || result.epoch_val_mae.back() < best_mae;
+    if (best) {
+      best_mae = result.epoch_val_mae.back();
+      result.best_epoch = epoch;
+      best_model = model_bytes();
+      if (!job.checkpoint_dir.empty())
+        write_bytes((fs::path(job.checkpoint_dir) / "best.pt").string(), best_model);
+    }
 
     if (!job.checkpoint_dir.empty()) {
       torch::serialize::OutputArchive archive;
@@ -271,7 +352,8 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
                   {{"train.epoch", std::to_string(epoch)},
                    {"train.fingerprint", print},
                    {"train.loss", join(result.epoch_loss)},
-                   {"train.val_mae", join(result.epoch_val_mae)}});
+                   {"train.val_mae", join(result.epoch_val_mae)},
+                   {"train.best_epoch", std::to_string(result.best_epoch)}});
       torch::serialize::OutputArchive optimizer_archive;
       optimizer->save(optimizer_archive);
       archive.write("optimizer", optimizer_archive);
@@ -297,7 +379,10 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.samples_per_second = train_seconds > 0 ? static_cast<double>(trained) / train_seconds : 0.0;
   if (result.epochs_done == 0) result.epochs_done = result.resumed_at_epoch;
-  if (!result.stopped) save_model(job.model_path, net);
+  if (!result.stopped) {
+    if (best_model.empty()) best_model = model_bytes();  // resumed after the last epoch
+    write_bytes(job.model_path, best_model);
+  }
   return result;
 } catch (const c10::Error& e) {
   return Status::error(e.what_without_backtrace());

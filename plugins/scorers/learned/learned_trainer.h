@@ -1,11 +1,13 @@
-// The `learned_trainer` trainer: fits RewardNet (reward_net.h) to labelled episodes on the CPU with Adam on
-// the squared error, one sample per labelled frame, and writes the model file the `learned`
-// scorer loads. Deterministic for a seed and thread count: the network's initial weights come from
-// torch's seeded generator and each epoch's sample order from its own seeded shuffle, so a resumed
-// run continues exactly where the killed one stood.
+// The `learned_trainer` trainer: fits RewardNet (reward_net.h) to labelled episodes on the CPU with
+// AdamW on the squared error, one sample per labelled frame, with random shifts and brightness
+// changes of the frames and dropout against over-fitting, and writes the model file the `learned`
+// scorer loads: the epoch with the lowest validation MAE. Deterministic for a seed and thread count: the network's initial weights come from
+// torch's seeded generator, and each epoch's sample order, augmentation and dropout masks from
+// generators seeded by the epoch, so a resumed run continues exactly where the killed one stood.
 #pragma once
 
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -39,15 +41,16 @@ class LearnedTrainer final : public RewardTrainer {
   struct Sample {
     int episode, frame;
   };
-  // Fills `frames` (B x C x S x S) and `text` (B x D) for samples[begin, end).
+  // Fills `frames` (B x C x S x S), `text` (B x D) and `labels` for samples[begin, end); with
+  // `augment`, each sample's frames are shifted and their brightness scaled by draws from it.
   void fill(const std::vector<Sample>& samples, size_t begin, size_t end, float* frames, float* text,
-            float* labels) const;
+            float* labels, std::mt19937_64* augment) const;
   [[nodiscard]] std::string fingerprint() const;
 
   reward_inputs::InputSpec spec_;
-  int epochs_, batch_, threads_;
+  int epochs_, batch_, threads_, shift_;
   long epoch_samples_;
-  double learning_rate_;
+  double learning_rate_, weight_decay_, dropout_, brightness_;
   std::uint64_t seed_;
   std::vector<Episode> episodes_;
   std::vector<Sample> train_, validation_;

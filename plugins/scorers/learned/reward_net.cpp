@@ -32,8 +32,9 @@ void check_spec(const InputSpec& s) {
                              std::to_string(s.size));
 }
 
-RewardNetImpl::RewardNetImpl(const InputSpec& s) : spec(s) {
+RewardNetImpl::RewardNetImpl(const InputSpec& s, double dropout) : spec(s) {
   check_spec(s);
+  drop = register_module("drop", torch::nn::Dropout(dropout));
   c1 = register_module("c1", torch::nn::Conv2d(conv(s.channels(), 16, 5)));
   c2 = register_module("c2", torch::nn::Conv2d(conv(16, 32, 3)));
   c3 = register_module("c3", torch::nn::Conv2d(conv(32, 64, 3)));
@@ -47,7 +48,7 @@ torch::Tensor RewardNetImpl::forward(const torch::Tensor& frames, const torch::T
   torch::Tensor x = torch::relu(c1(frames));
   x = torch::relu(c2(x));
   x = torch::relu(c3(x));
-  x = torch::relu(c4(x)).flatten(1);
+  x = drop(torch::relu(c4(x)).flatten(1));
   const torch::Tensor t = torch::relu(text(instruction));
   return torch::sigmoid(fc2(torch::relu(fc1(torch::cat({x, t}, 1)))));
 }

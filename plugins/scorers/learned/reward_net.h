@@ -6,7 +6,8 @@
 //   frames [N, 3(H+1), S, S] -> conv 5x5/2 (16) -> conv 3x3/2 (32) -> conv 3x3/2 (64)
 //                            -> conv 3x3/2 (128) -> flatten (128 * S/16 * S/16)
 //   instruction [N, D]       -> linear (32)
-//   concat -> linear (128) -> linear (1) -> sigmoid         (ReLU after every hidden layer)
+//   concat -> linear (128) -> linear (1) -> sigmoid         (ReLU after every hidden layer;
+//                                                           dropout on the image features in training)
 //
 // Model files are libtorch archives holding the parameters and the input contract as metadata
 // (reward_inputs.h); export_onnx writes the same network as an ONNX graph for the `onnx` scorer.
@@ -24,10 +25,11 @@ namespace densereward::learned {
 using reward_inputs::InputSpec;
 
 struct RewardNetImpl : torch::nn::Module {
-  explicit RewardNetImpl(const InputSpec& spec);
+  explicit RewardNetImpl(const InputSpec& spec, double dropout = 0.0);
   torch::Tensor forward(const torch::Tensor& frames, const torch::Tensor& instruction);
 
   InputSpec spec;
+  torch::nn::Dropout drop{nullptr};  // on the image features while training; none at inference
   torch::nn::Conv2d c1{nullptr}, c2{nullptr}, c3{nullptr}, c4{nullptr};
   torch::nn::Linear text{nullptr}, fc1{nullptr}, fc2{nullptr};
 };

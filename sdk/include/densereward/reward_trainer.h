@@ -6,7 +6,8 @@
 //    of one camera in order with one reward label each. The trainer copies what it keeps (at its
 //    own resolution); the views are valid only during the call.
 //  - Episodes marked `validation` are held out: never trained on, measured after every epoch.
-//  - train() runs the epochs, calls `progress` at least every few hundred samples and at the end of
+//  - train() runs the epochs and writes the model of the epoch with the lowest validation MAE
+//    (the last epoch's without validation episodes); it calls `progress` at least every few hundred samples and at the end of
 //    each epoch, writes a checkpoint after every epoch (so a killed run loses at most one epoch)
 //    and resumes from the last checkpoint in `checkpoint_dir` when `resume` is set. The same
 //    episodes, parameters and seed give the same model.
@@ -61,6 +62,7 @@ struct TrainingResult {
   double seconds = 0;              // spent in this call
   double samples_per_second = 0;   // training samples per second over this call's epochs
   bool stopped = false;            // ended early by `stop`
+  int best_epoch = 0;              // the epoch whose weights the model file holds
 };
 
 class RewardTrainer {

@@ -1,0 +1,299 @@
+// The learned reward model end to end on a dataset the product generated (CTest fixture
+// learned_dataset) and the model `densereward train` made from its train split (learned_model):
+// training lowers the loss, the model beats time_linear on the test split, loading and ONNX export
+// score the same, training is deterministic and resumes exactly, and bad input gets clear errors.
+#include <gtest/gtest.h>
+#include <onnx/onnx_pb.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/config/pipeline_config.h"
+#include "core/dataset/hdf5_reader.h"
+#include "core/evaluation/evaluator.h"
+#include "core/plugin_loader/plugin_registry.h"
+#include "core/training/training_data.h"
+#include "densereward/reward_trainer.h"
+
+namespace densereward {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kDir = DR_LEARNED_DIR;
+const std::string kDataset = kDir + "/dataset";
+const std::string kModel = kDir + "/model.pt";
+
+std::string scratch(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "learned_" + name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+class LearnedModel : public ::testing::Test {
+ protected:
+  LearnedModel() : registry({DR_PLUGIN_DIR}) {}
+
+  // A plugin from a YAML block, checked like a config file's.
+  template <class Interface>
+  PluginPtr<Interface> make(const std::string& slot, const std::string& block) {
+    const PipelineConfig cfg =
+        PipelineConfig::parse("schema_version: 1\n" + slot + ": " + block + "\n", "test", kDir, {}, registry);
+    const ConfigBlock& b = cfg.require(slot);
+    return registry.create<Interface>(*b.factory, b.params);
+  }
+  PluginPtr<Scorer> scorer(const std::string& block) { return make<Scorer>("scorer", block); }
+  PluginPtr<RewardTrainer> trainer(const std::string& block) { return make<RewardTrainer>("trainer", block); }
+
+  // The error text of creating a scorer, empty when it is created.
+  std::string scorer_error(const std::string& block) {
+    try {
+      scorer(block);
+    } catch (const std::exception& e) {
+      return e.what();
+    }
+    return "";
+  }
+
+  EvalReport eval_test_split(Scorer& s, const std::string& name) {
+    DatasetReader data(kDataset);
+    EvalOptions o;
+    o.split = "test";
+    return evaluate(data, s, name, o);
+  }
+
+  PluginRegistry registry;
+};
+
+std::vector<double> all_predictions(const EvalReport& r) {
+  std::vector<double> v;
+  for (const auto& e : r.episodes) v.insert(v.end(), e.predicted.begin(), e.predicted.end());
+  return v;
+}
+
+TEST_F(LearnedModel, TrainingLowersTheLossAndKeepsTwoCheckpoints) {
+  std::ifstream in(kModel + ".json");
+  ASSERT_TRUE(in) << "the learned_train_cli fixture writes " << kModel << ".json";
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const auto loss = j.at("epoch_loss").get<std::vector<double>>();
+  ASSERT_EQ(loss.size(), 6u);
+  EXPECT_LT(loss.back(), 0.6 * loss.front()) << j.dump();
+  const auto val = j.at("epoch_val_mae").get<std::vector<double>>();
+  ASSERT_EQ(val.size(), 6u);
+  EXPECT_GT(j.at("validation_frames").get<long>(), 0);
+  EXPECT_LT(val.back(), val.front()) << j.dump();
+  EXPECT_TRUE(fs::exists(kDir + "/model_checkpoints/epoch_0006.pt"));
+  EXPECT_TRUE(fs::exists(kDir + "/model_checkpoints/epoch_0005.pt"));
+  EXPECT_FALSE(fs::exists(kDir + "/model_checkpoints/epoch_0004.pt"));
+}
+
+TEST_F(LearnedModel, BeatsTimeLinearOnTheTestSplit) {
+  auto learned = scorer("{ plugin: learned, model: model.pt }");
+  EXPECT_EQ(learned->history_length(), 2);
+  EXPECT_EQ(learned->frame_stride(), 4);
+  auto linear = scorer("{ plugin: time_linear }");
+  const EvalReport l = eval_test_split(*learned, "learned");
+  const EvalReport t = eval_test_split(*linear, "time_linear");
+  ASSERT_GT(l.episodes.size(), 0u);
+  int failures = 0;
+  for (const auto& e : l.episodes) failures += e.mode != "success";
+  EXPECT_GT(failures, 0) << "the test split holds failure episodes";
+  EXPECT_EQ(l.errors, 0);
+  EXPECT_LT(l.mae.at("all").at("all"), t.mae.at("all").at("all")) << eval_markdown(l) << eval_markdown(t);
+  for (double v : all_predictions(l)) {
+    EXPECT_GE(v, 0.0);
+    EXPECT_LE(v, 1.0);
+  }
+}
+
+TEST_F(LearnedModel, LoadingTheFileTwiceGivesIdenticalScores) {
+  auto a = scorer("{ plugin: learned, model: model.pt }");
+  auto b = scorer("{ plugin: learned, model: model.pt }");
+  const auto pa = all_predictions(eval_test_split(*a, "a"));
+  EXPECT_EQ(pa, all_predictions(eval_test_split(*b, "b")));
+  // Other batch boundaries change the kernels' summation order, not the scores beyond float noise.
+  auto c = scorer("{ plugin: learned, model: model.pt, batch: 7 }");
+  const auto pc = all_predictions(eval_test_split(*c, "c"));
+  ASSERT_EQ(pa.size(), pc.size());
+  for (size_t i = 0; i < pa.size(); ++i) EXPECT_NEAR(pa[i], pc[i], 1e-5) << i;
+}
+
+TEST_F(LearnedModel, OnnxExportScoresLikeLibtorch) {
+  const std::string dir = scratch("onnx");
+  auto t = trainer("{ plugin: learned_trainer }");
+  const Status s = t->export_model(kModel, "onnx", dir + "/model.onnx");
+  ASSERT_TRUE(s) << s.message();
+  // A standard graph: free batch dimension, the input contract in its metadata.
+  onnx::ModelProto m;
+  std::ifstream in(dir + "/model.onnx", std::ios::binary);
+  ASSERT_TRUE(m.ParseFromIstream(&in));
+  ASSERT_EQ(m.graph().input_size(), 2);
+  EXPECT_EQ(m.graph().input(0).name(), "frames");
+  EXPECT_EQ(m.graph().input(0).type().tensor_type().shape().dim(0).dim_param(), "batch");
+  EXPECT_EQ(m.graph().input(0).type().tensor_type().shape().dim(1).dim_value(), 9);
+  std::map<std::string, std::string> meta;
+  for (const auto& p : m.metadata_props()) meta[p.key()] = p.value();
+  EXPECT_EQ(meta["densereward.history"], "2");
+  EXPECT_EQ(meta["densereward.stride"], "4");
+
+  auto torch_scorer = scorer("{ plugin: learned, model: model.pt }");
+  auto onnx_scorer = scorer("{ plugin: onnx, model: " + dir + "/model.onnx }");
+  EXPECT_EQ(onnx_scorer->history_length(), 2);
+  EXPECT_EQ(onnx_scorer->frame_stride(), 4);
+  const auto a = all_predictions(eval_test_split(*torch_scorer, "learned"));
+  const auto b = all_predictions(eval_test_split(*onnx_scorer, "onnx"));
+  ASSERT_EQ(a.size(), b.size());
+  double worst = 0;
+  for (size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::abs(a[i] - b[i]));
+  EXPECT_LT(worst, 1e-4) << "over " << a.size() << " frames";
+}
+
+// Trains on the train split with `epochs` epochs of 192 samples into `model`.
+TrainingResult quick_train(PluginPtr<RewardTrainer> t, const std::string& model, const std::string& checkpoints,
+                           bool resume, const std::atomic<bool>* stop = nullptr) {
+  DatasetReader data(kDataset);
+  TrainingSelection sel;
+  feed_trainer(data, *t, sel);
+  TrainingJob job;
+  job.model_path = model;
+  job.checkpoint_dir = checkpoints;
+  job.resume = resume;
+  job.stop = stop;
+  Result<TrainingResult> r = t->train(job);
+  if (!r) ADD_FAILURE() << r.message();
+  return r ? *r : TrainingResult{};
+}
+
+TEST_F(LearnedModel, TrainingIsDeterministicAndResumesExactly) {
+  const std::string dir = scratch("resume");
+  const std::string opts = "plugin: learned_trainer, epoch_samples: 192, batch: 32, seed: 3";
+  // Two epochs straight through, twice.
+  const TrainingResult a = quick_train(trainer("{ " + opts + ", epochs: 2 }"), dir + "/a.pt", dir + "/a", false);
+  const TrainingResult b = quick_train(trainer("{ " + opts + ", epochs: 2 }"), dir + "/b.pt", dir + "/b", false);
+  EXPECT_EQ(a.epoch_loss, b.epoch_loss);
+  // One epoch, then a new process's worth of trainer resuming to two.
+  quick_train(trainer("{ " + opts + ", epochs: 1 }"), dir + "/c1.pt", dir + "/c", false);
+  const TrainingResult c = quick_train(trainer("{ " + opts + ", epochs: 2 }"), dir + "/c.pt", dir + "/c", true);
+  EXPECT_EQ(c.resumed_at_epoch, 1);
+  EXPECT_EQ(c.epoch_loss, a.epoch_loss);
+  EXPECT_EQ(c.epoch_val_mae, a.epoch_val_mae);
+  auto sa = scorer("{ plugin: learned, model: " + dir + "/a.pt }");
+  auto sc = scorer("{ plugin: learned, model: " + dir + "/c.pt }");
+  EXPECT_EQ(all_predictions(eval_test_split(*sa, "a")), all_predictions(eval_test_split(*sc, "c")));
+
+  // Resuming another run's checkpoints is refused; so is starting over on top of them.
+  DatasetReader data(kDataset);
+  auto other = trainer("{ " + opts + ", epochs: 2, learning_rate: 0.01 }");
+  feed_trainer(data, *other, TrainingSelection{});
+  TrainingJob job;
+  job.model_path = dir + "/x.pt";
+  job.checkpoint_dir = dir + "/c";
+  job.resume = true;
+  Result<TrainingResult> r = other->train(job);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.message().find("made by another run"), std::string::npos) << r.message();
+  job.resume = false;
+  r = other->train(job);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.message().find("holds checkpoints of another run"), std::string::npos) << r.message();
+
+  // A stop request: no model file, resumable.
+  std::atomic<bool> stop{true};
+  const TrainingResult s = quick_train(trainer("{ " + opts + ", epochs: 2 }"), dir + "/s.pt", dir + "/s", false, &stop);
+  EXPECT_TRUE(s.stopped);
+  EXPECT_FALSE(fs::exists(dir + "/s.pt"));
+}
+
+TEST_F(LearnedModel, BadModelFilesGetClearErrors) {
+  const std::string dir = scratch("bad");
+  std::string e = scorer_error("{ plugin: learned, model: " + dir + "/missing.pt }");
+  EXPECT_NE(e.find(dir + "/missing.pt: model file does not exist"), std::string::npos) << e;
+  e = scorer_error("{ plugin: learned }");
+  EXPECT_NE(e.find("scorer.model"), std::string::npos) << e;
+  // Truncated: the first half of a real model file.
+  {
+    std::ifstream in(kModel, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(dir + "/half.pt", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  }
+  e = scorer_error("{ plugin: learned, model: " + dir + "/half.pt }");
+  EXPECT_NE(e.find(dir + "/half.pt: cannot read the model file"), std::string::npos) << e;
+  // Not a model at all.
+  e = scorer_error("{ plugin: learned, model: " + kDataset + "/stats.json }");
+  EXPECT_NE(e.find("stats.json: cannot read the model file"), std::string::npos) << e;
+
+  // ONNX: truncated, and graphs of the wrong shape, built here.
+  std::ofstream(dir + "/half.onnx", std::ios::binary) << "\x08\x07\x12\x0b" << "densere";
+  e = scorer_error("{ plugin: onnx, model: " + dir + "/half.onnx }");
+  EXPECT_NE(e.find("not an ONNX model"), std::string::npos) << e;
+  auto graph = [&](const std::string& file, std::vector<std::vector<std::int64_t>> inputs) {
+    onnx::ModelProto m;
+    m.set_ir_version(7);
+    m.add_opset_import()->set_version(11);
+    auto* g = m.mutable_graph();
+    g->set_name("g");
+    for (size_t i = 0; i < inputs.size(); ++i) {
+      auto* vi = g->add_input();
+      vi->set_name("in" + std::to_string(i));
+      auto* tt = vi->mutable_type()->mutable_tensor_type();
+      tt->set_elem_type(onnx::TensorProto::FLOAT);
+      for (auto d : inputs[i]) tt->mutable_shape()->add_dim()->set_dim_value(d);
+    }
+    auto* n = g->add_node();
+    n->set_op_type("Identity");
+    n->add_input("in0");
+    n->add_output("out");
+    g->add_output()->set_name("out");
+    std::ofstream out(dir + "/" + file, std::ios::binary);
+    m.SerializeToOstream(&out);
+  };
+  graph("channels.onnx", {{1, 10, 64, 64}, {1, 64}});
+  e = scorer_error("{ plugin: onnx, model: " + dir + "/channels.onnx }");
+  EXPECT_NE(e.find("has shape [N, 10, 64, 64]"), std::string::npos) << e;
+  graph("no_text.onnx", {{1, 9, 64, 64}});
+  e = scorer_error("{ plugin: onnx, model: " + dir + "/no_text.onnx }");
+  EXPECT_NE(e.find("needs a 4-D frames input and a 2-D instruction input"), std::string::npos) << e;
+}
+
+TEST_F(LearnedModel, HistoryLengthTheModelWasNotTrainedWithIsRefused) {
+  std::string e = scorer_error("{ plugin: learned, model: model.pt, history: 3 }");
+  EXPECT_NE(e.find("trained with 2 history frames"), std::string::npos) << e;
+  EXPECT_EQ(scorer_error("{ plugin: learned, model: model.pt, history: 2 }"), "");
+  // An input with another number of history frames (a service caller) is refused per input.
+  auto s = scorer("{ plugin: learned, model: model.pt }");
+  Image frame;
+  frame.width = frame.height = 32;
+  frame.pixels.assign(32 * 32 * 3, 90);
+  ScoreInput good, bad;
+  good.instruction = bad.instruction = "put the can in the bowl";
+  good.current = bad.current = frame.view();
+  good.history = {frame.view(), frame.view()};
+  bad.history = {frame.view()};
+  const auto r = s->score_batch(std::vector<ScoreInput>{good, bad, good});
+  ASSERT_EQ(r.size(), 3u);
+  EXPECT_TRUE(r[0]);
+  ASSERT_FALSE(r[1]);
+  EXPECT_NE(r[1].message().find("takes 2 history frames, the input has 1"), std::string::npos) << r[1].message();
+  ASSERT_TRUE(r[2]);
+  EXPECT_EQ(*r[0], *r[2]);
+}
+
+TEST_F(LearnedModel, ModesTheDatasetLacksAreRefused) {
+  DatasetReader data(kDataset);
+  auto t = trainer("{ plugin: learned_trainer }");
+  TrainingSelection sel;
+  sel.modes = {"success", "slip"};
+  try {
+    feed_trainer(data, *t, sel);
+    FAIL() << "a mode the dataset lacks was accepted";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("no episodes of mode 'slip'"), std::string::npos) << m;
+    EXPECT_NE(m.find("collision, fall, miss, recover, smooth, success"), std::string::npos) << m;
+  }
+}
+
+}  // namespace
+}  // namespace densereward
