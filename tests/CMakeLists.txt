@@ -43,7 +43,7 @@ densereward_test(planner_test planning unit/planning/planner_test.cpp)
 densereward_test(episode_test episode integration/episode_test.cpp)
 densereward_test(failure_modes_test modes integration/failure_modes_test.cpp)
 densereward_test(mpc_test mpc integration/mpc_test.cpp)
-densereward_test(evaluation_test evaluation unit/evaluation/evaluator_test.cpp unit/rl/reward_shaping_test.cpp
+densereward_test(evaluation_test evaluation unit/evaluation/evaluator_test.cpp unit/evaluation/ablation_test.cpp unit/rl/reward_shaping_test.cpp
   unit/scorers/openai_vlm_test.cpp)
 densereward_test(report_test report unit/report/html_report_test.cpp)
 densereward_test(comparison_test pipeline unit/pipeline/source_comparison_test.cpp)
@@ -120,7 +120,7 @@ set_tests_properties(verify_damaged_shards PROPERTIES LABELS dataset TIMEOUT 300
 if(DENSEREWARD_LEARNED)
   set(LEARNED_DIR ${CMAKE_BINARY_DIR}/tests/learned)
   add_test(NAME learned_dataset
-    COMMAND $<TARGET_FILE:densereward> generate ${PROJECT_SOURCE_DIR}/configs/all_modes.yaml --episodes-per-mode 4
+    COMMAND $<TARGET_FILE:densereward> generate ${PROJECT_SOURCE_DIR}/configs/all_modes.yaml --episodes-per-mode 8
       --seed 7 --workers 2 --no-previews --overwrite --out ${LEARNED_DIR}/dataset)
   set_tests_properties(learned_dataset PROPERTIES LABELS learned FIXTURES_SETUP learned_dataset TIMEOUT 900)
   add_test(NAME learned_train_cli

@@ -2,6 +2,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -49,6 +50,7 @@ void write_training_record(const std::string& path, const std::string& dataset, 
                       {"resumed_at_epoch", r.resumed_at_epoch},
                       {"epoch_loss", r.epoch_loss},
                       {"epoch_val_mae", r.epoch_val_mae},
+                      {"best_epoch", r.best_epoch},
                       {"train_samples_per_epoch", r.train_samples},
                       {"seconds", r.seconds},
                       {"samples_per_second", r.samples_per_second},
@@ -71,6 +73,10 @@ TrainOutcome read_training_record(const std::string& path) {
     t.result.resumed_at_epoch = j.at("resumed_at_epoch");
     t.result.epoch_loss = j.at("epoch_loss").get<std::vector<double>>();
     t.result.epoch_val_mae = j.at("epoch_val_mae").get<std::vector<double>>();
+    // Records written before best_epoch was kept: the trainer chose the lowest validation MAE.
+    const auto& val = t.result.epoch_val_mae;
+    const int lowest = val.empty() ? 0 : static_cast<int>(std::min_element(val.begin(), val.end()) - val.begin()) + 1;
+    t.result.best_epoch = j.value("best_epoch", lowest);
     t.result.train_samples = j.at("train_samples_per_epoch");
     t.result.seconds = j.at("seconds");
     t.result.samples_per_second = j.at("samples_per_second");
@@ -147,8 +153,9 @@ int train(const GlobalOptions& g, const std::string& dataset, const TrainCommand
     return 1;
   }
   write_training_record(o.out + ".json", dataset, o.trainer, *trainer, t);
-  std::cout << "wrote " << o.out << " (" << r.epochs_done << " epochs, final loss " << r.epoch_loss.back()
-            << ", validation MAE " << r.epoch_val_mae.back() << ", " << static_cast<long>(r.samples_per_second)
+  const double best_mae = r.best_epoch > 0 ? r.epoch_val_mae[static_cast<size_t>(r.best_epoch - 1)] : -1.0;
+  std::cout << "wrote " << o.out << " (epoch " << r.best_epoch << " of " << r.epochs_done << ": the lowest validation MAE, "
+            << best_mae << "; final training loss " << r.epoch_loss.back() << "; " << static_cast<long>(r.samples_per_second)
             << " samples/s, peak memory " << static_cast<long>(t.peak_rss_mb) << " MB) and " << o.out << ".json\n";
   return 0;
 }

@@ -123,13 +123,16 @@ std::string ablation_markdown(const Ablation& a) {
       if (by_source.count(s)) rows.push_back(&by_source.at(s));
   os << eval_table_markdown(rows);
 
-  os << "\n## Training runs\n\n| run | history | modes | train episodes | train frames | validation frames | epochs | "
-        "final loss | validation MAE | samples/s | minutes | peak MB |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  os << "\n## Training runs\n\nThe model of each run is the epoch with the lowest validation MAE.\n\n"
+        "| run | history | modes | train episodes | train frames | validation frames | epochs | best epoch | "
+        "final loss | best validation MAE | samples/s | minutes | peak MB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const AblationRun& r : a.runs)
     os << "| " << r.name << " | " << r.history << " | " << (r.failures ? "all" : "success") << " | "
        << r.data.train_episodes << " | " << r.data.train_frames << " | " << r.data.validation_frames << " | "
-       << r.training.epochs_done << " | " << number(r.training.epoch_loss.empty() ? -1 : r.training.epoch_loss.back(), 5)
-       << " | " << number(r.training.epoch_val_mae.empty() ? -1 : r.training.epoch_val_mae.back()) << " | "
+       << r.training.epochs_done << " | " << r.training.best_epoch << " | "
+       << number(r.training.epoch_loss.empty() ? -1 : r.training.epoch_loss.back(), 5) << " | "
+       << number(r.training.best_epoch > 0 ? r.training.epoch_val_mae[static_cast<size_t>(r.training.best_epoch - 1)] : -1)
+       << " | "
        << static_cast<long>(r.training.samples_per_second) << " | " << number(r.training.seconds / 60.0, 1) << " | "
        << static_cast<long>(r.peak_rss_mb) << " |\n";
   return os.str();

@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 #include <onnx/onnx_pb.h>
 
+#include <sys/wait.h>
+
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -83,7 +86,11 @@ TEST_F(LearnedModel, TrainingLowersTheLossAndKeepsTwoCheckpoints) {
   const auto val = j.at("epoch_val_mae").get<std::vector<double>>();
   ASSERT_EQ(val.size(), 6u);
   EXPECT_GT(j.at("validation_frames").get<long>(), 0);
-  EXPECT_LT(val.back(), val.front()) << j.dump();
+  // The model file holds the epoch with the lowest validation MAE.
+  const int best = j.at("best_epoch");
+  ASSERT_GE(best, 1);
+  EXPECT_EQ(val[static_cast<size_t>(best - 1)], *std::min_element(val.begin(), val.end())) << j.dump();
+  EXPECT_TRUE(fs::exists(kDir + "/model_checkpoints/best.pt"));
   EXPECT_TRUE(fs::exists(kDir + "/model_checkpoints/epoch_0006.pt"));
   EXPECT_TRUE(fs::exists(kDir + "/model_checkpoints/epoch_0005.pt"));
   EXPECT_FALSE(fs::exists(kDir + "/model_checkpoints/epoch_0004.pt"));
@@ -293,6 +300,51 @@ TEST_F(LearnedModel, ModesTheDatasetLacksAreRefused) {
     EXPECT_NE(m.find("no episodes of mode 'slip'"), std::string::npos) << m;
     EXPECT_NE(m.find("collision, fall, miss, recover, smooth, success"), std::string::npos) << m;
   }
+}
+
+struct CliRun {
+  int code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+CliRun cli(const std::string& args) {
+  CliRun r;
+  FILE* p = ::popen((std::string(DR_CLI) + " " + args + " 2>&1").c_str(), "r");
+  if (p == nullptr) return r;
+  char buf[4096];
+  size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof(buf), p)) > 0) r.output.append(buf, n);
+  const int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+TEST_F(LearnedModel, CommandLineErrorsNameTheProblemAndKeepWhatWasWritten) {
+  const std::string dir = scratch("cli");
+  const std::string model = dir + "/model.pt";
+  std::ofstream(model) << "an earlier model";
+  CliRun r = cli("train " + kDataset + " --out " + model + " --modes success,slip");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("no episodes of mode 'slip'"), std::string::npos) << r.output;
+  r = cli("train " + kDataset + " --out " + model + " --resume --checkpoints " + dir + "/none");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("nothing to resume"), std::string::npos) << r.output;
+  r = cli("train " + dir + "/no_dataset --out " + model);
+  EXPECT_EQ(r.code, 2) << r.output;
+  std::ifstream in(model);
+  const std::string kept((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(kept, "an earlier model");
+  r = cli("eval " + kDataset + " --scorer learned --set scorer.model=" + dir + "/missing.pt");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find(dir + "/missing.pt: model file does not exist"), std::string::npos) << r.output;
+  r = cli("export onnx " + dir + "/missing.pt --out " + dir + "/m.onnx");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("missing.pt: model file does not exist"), std::string::npos) << r.output;
+  // A key no scorer of the command declares.
+  r = cli("eval " + kDataset + " --scorer time_linear --scorer constant --set scorer.model=x.pt");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("no scorer of this command (time_linear, constant) has the key 'model'"), std::string::npos)
+      << r.output;
 }
 
 }  // namespace

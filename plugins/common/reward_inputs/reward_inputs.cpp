@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
@@ -46,6 +47,13 @@ InputSpec from_metadata(const std::map<std::string, std::string>& meta, const st
   s.size = read_int(meta, kKeys[2], 8, 1024, where);
   s.text_dim = read_int(meta, kKeys[3], 1, 65536, where);
   return s;
+}
+
+std::string model_path(const Params& params, const std::string& what) {
+  const std::string& path = params.get_string("model");
+  if (path.empty()) throw std::invalid_argument("scorer.model: this scorer needs " + what);
+  if (params.base_dir.empty() || std::filesystem::path(path).is_absolute()) return path;
+  return (std::filesystem::path(params.base_dir) / path).lexically_normal().string();
 }
 
 std::vector<std::uint8_t> resize_frame(const ImageView& frame, int size) {

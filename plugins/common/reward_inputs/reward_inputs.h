@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "densereward/params.h"
 #include "densereward/scorer.h"
 #include "densereward/types.h"
 
@@ -38,6 +39,10 @@ struct InputSpec {
 // std::runtime_error naming the missing or malformed key; `where` names the model file.
 std::map<std::string, std::string> to_metadata(const InputSpec& spec);
 InputSpec from_metadata(const std::map<std::string, std::string>& meta, const std::string& where);
+
+// The scorer's `model` key, resolved against the directory of the config it came from. Throws
+// std::invalid_argument when it is empty (`what` says which file the scorer takes).
+std::string model_path(const Params& params, const std::string& what);
 
 // One frame resized to S x S, as 8-bit RGB (S * S * 3, row-major): what the trainer keeps.
 std::vector<std::uint8_t> resize_frame(const ImageView& frame, int size);

@@ -1,7 +1,6 @@
 // The `learned` plugin: the learned visual reward model's scorer and its trainer (libtorch, CPU).
 //   scorer  learned   scores frames with a model file written by the trainer
 //   trainer learned_trainer   fits the model to a dataset (`densereward train`)
-#include <filesystem>
 
 #include "densereward/plugin.h"
 #include "densereward/scorer.h"
@@ -13,11 +12,6 @@ namespace {
 using namespace densereward;
 using densereward::learned::LearnedTrainer;
 using densereward::learned::RewardNet;
-
-std::string resolve(const std::string& path, const std::string& base_dir) {
-  if (path.empty() || base_dir.empty() || std::filesystem::path(path).is_absolute()) return path;
-  return (std::filesystem::path(base_dir) / path).lexically_normal().string();
-}
 
 class LearnedScorer final : public Scorer {
  public:
@@ -32,9 +26,8 @@ class LearnedScorer final : public Scorer {
   }
 
   explicit LearnedScorer(const Params& p)
-      : path_(resolve(p.get_string("model"), p.base_dir)), batch_(static_cast<int>(p.get_int("batch"))) {
-    if (path_.empty())
-      throw std::invalid_argument("scorer.model: the learned scorer needs a model file (make one with `densereward train`)");
+      : path_(reward_inputs::model_path(p, "a model file (make one with `densereward train`)")),
+        batch_(static_cast<int>(p.get_int("batch"))) {
     net_ = learned::load_model(path_);
     const int wanted = static_cast<int>(p.get_int("history"));
     if (wanted >= 0 && wanted != net_->spec.history)

@@ -96,9 +96,7 @@ class OnnxScorer final : public Scorer {
   }
 
   explicit OnnxScorer(const Params& p) : batch_(static_cast<int>(p.get_int("batch"))) {
-    std::string path = p.get_string("model");
-    if (path.empty()) throw std::invalid_argument("scorer.model: the onnx scorer needs an .onnx file");
-    if (!p.base_dir.empty() && !fs::path(path).is_absolute()) path = (fs::path(p.base_dir) / path).lexically_normal().string();
+    const std::string path = reward_inputs::model_path(p, "an .onnx file");
     GraphInputs g = read_graph(path);
     spec_ = g.spec;
     frames_name_ = g.frames;

@@ -1,7 +1,7 @@
 // Writing a plugin library: one macro registers every class the library provides.
 //
 // A plugin class derives from one plugin interface (PhysicsBackend, MotionPlanner, GraspSampler,
-// FailureMode, RewardCurve, Scorer), names it as `Interface`, and provides:
+// FailureMode, RewardCurve, Scorer, RewardTrainer), names it as `Interface`, and provides:
 //
 //   class MountainCurve final : public densereward::RewardCurve {
 //    public:

@@ -1,0 +1,74 @@
+// The ablation tables: the paper's shapes (failure data, history frames) with the product's
+// numbers beside the paper's, and the cross-source table with the in-source column first.
+#include "core/evaluation/ablation.h"
+
+#include <gtest/gtest.h>
+
+namespace densereward {
+namespace {
+
+EvalReport report(const std::string& scorer, const std::string& source, double all, double collision) {
+  EvalReport r;
+  r.scorer = scorer;
+  r.mae["all"] = {{"all", all}, {"collision", collision}};
+  r.mae[source] = r.mae["all"];
+  r.frames["all"]["all"] = r.frames[source]["all"] = 100;
+  r.voc = 0.9;
+  return r;
+}
+
+AblationRun run(const std::string& name, int history, bool failures, std::map<std::string, double> mae) {
+  AblationRun r;
+  r.name = name;
+  r.history = history;
+  r.failures = failures;
+  r.data.train_episodes = failures ? 108 : 18;
+  r.training.epochs_done = 3;
+  r.training.best_epoch = 2;
+  r.training.epoch_loss = {0.05, 0.03, 0.02};
+  r.training.epoch_val_mae = {0.2, 0.1, 0.15};
+  for (const auto& [src, v] : mae) r.tests[src] = report("learned", src, v, v / 2);
+  return r;
+}
+
+TEST(Ablation, TablesHaveThePapersShapesAndTheProductsNumbers) {
+  Ablation a;
+  a.train_dataset = "out/ablate/data/train_mujoco";
+  a.train_source = "mujoco";
+  a.test_sources = {"mujoco", "bullet"};
+  a.test_datasets = {{"mujoco", "out/ablate/data/test_mujoco"}, {"bullet", "out/ablate/data/test_bullet"}};
+  a.runs = {run("h0", 0, true, {{"mujoco", 0.13}}), run("h1", 1, true, {{"mujoco", 0.12}}),
+            run("h2", 2, true, {{"mujoco", 0.11}, {"bullet", 0.16}}), run("h3", 3, true, {{"mujoco", 0.115}}),
+            run("h2_success_only", 2, false, {{"mujoco", 0.19}})};
+  a.baselines["time_linear"] = {{"mujoco", report("time_linear", "mujoco", 0.2, 0.4)},
+                                {"bullet", report("time_linear", "bullet", 0.21, 0.41)}};
+  EXPECT_DOUBLE_EQ(ablation_mae(a.runs[2], "bullet"), 0.16);
+  EXPECT_DOUBLE_EQ(ablation_mae(a.runs[2], "mujoco", "collision"), 0.055);
+  EXPECT_DOUBLE_EQ(ablation_mae(a.runs[0], "bullet"), -1);
+  const std::string md = ablation_markdown(a);
+  // Failure data: without first, then with, each beside the paper's figure.
+  const auto without = md.find("| ✗ (success only) | 18 | 0.1900 | 0.1312 | 0.095 |");
+  const auto with = md.find("| ✓ | 108 | 0.1100 | 0.0809 | 0.055 |");
+  EXPECT_NE(without, std::string::npos) << md;
+  EXPECT_NE(with, std::string::npos) << md;
+  EXPECT_LT(without, with);
+  // History frames 0..3 in columns, the paper's row below.
+  EXPECT_NE(md.find("| # History Frames | 0 | 1 | 2 | 3 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| MAE (this product) | 0.1300 | 0.1200 | 0.1100 | 0.1150 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| MAE (paper) | 0.096 | 0.088 | 0.081 | 0.086 |"), std::string::npos) << md;
+  // Cross-source: the in-source column first; baselines need no training.
+  EXPECT_NE(md.find("| scorer, trained on | mujoco (in-source) | bullet |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| learned (H=2), mujoco | 0.1100 | 0.1600 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| time_linear (no training) | 0.2000 | 0.2100 |"), std::string::npos) << md;
+  // The eval table holds the learned rows under one name, and the baselines.
+  EXPECT_NE(md.find("| learned (H=2) | bullet | 0.160"), std::string::npos) << md;
+  EXPECT_NE(md.find("| time_linear | mujoco | 0.200"), std::string::npos) << md;
+  // Training runs: the best epoch and its validation MAE.
+  EXPECT_NE(md.find("| h0 | 0 | all | 108 | 0 | 0 | 3 | 2 | 0.02000 | 0.1000 |"), std::string::npos) << md;
+  const std::string js = ablation_json(a);
+  EXPECT_NE(js.find("\"name\": \"h2\""), std::string::npos) << js;
+  EXPECT_NE(js.find("\"bullet\": {\"all\": 0.16"), std::string::npos) << js;
+}
+
+}  // namespace
+}  // namespace densereward
