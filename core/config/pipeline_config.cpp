@@ -446,7 +446,7 @@ const std::vector<SlotSpec>& pipeline_slots() {
                   param_int("seed", 1, 0, {}, "seed of the first episode (episode k uses seed + k)")},
                  {}};
     mpc.default_present = true;
-    SlotSpec ablate{"ablate", "", false, "the learned scorer's ablations (`densereward ablate`; the paper's section 4.4)",
+    SlotSpec ablate{"ablate", "", false, "the learned scorer's ablations (`densereward ablate`; the paper's section 4.5)",
                     {param_string("out", "out/ablate", "output directory: datasets, models, evaluations, tables"),
                      param_string("train_config", "all_modes.yaml", "pipeline config of the training dataset"),
                      param_int("train_episodes_per_mode", 20, 1, 100000, "training episodes of every mode"),

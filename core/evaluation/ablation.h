@@ -1,4 +1,4 @@
-// The learned scorer's ablations in the paper's table shapes (its section 4.4): training with and
+// The learned scorer's ablations in the paper's table shapes (its section 4.5): training with and
 // without failure episodes, 0..3 history frames, and (beyond the paper) cross-source: a model
 // trained on one engine's episodes tested on another's, next to the in-source number, together
 // with the learned scorer's evaluation against the oracle and the baselines per mode and source.
