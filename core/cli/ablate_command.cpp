@@ -4,10 +4,12 @@
 //    test dataset per ablate.test_configs entry, all with ablate.test_seed, so every engine plays
 //    the same scenes. A dataset already complete in OUT/data is reused, an interrupted one resumed.
 // 2. Runs: the trainer (the config's trainer: block) on every training episode with each history
-//    length of ablate.history, and once more with the default history on the success episodes only.
+//    length of ablate.history, and with the default history on the success episodes only and on
+//    as few episodes of every mode (the size-matched control).
 //    A model already in OUT/models is reused, a run with checkpoints but no model resumed.
 // 3. Evaluations: every run on the in-source test set, the default run and the baselines on every
 //    test set; OUT/ablation.md and .json get the tables (core/evaluation/ablation.h).
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 
@@ -125,6 +127,7 @@ int ablate(const GlobalOptions& g, const std::string& file) {
     std::string name;
     int history;
     bool failures;
+    int per_mode = 0;
   };
   std::vector<Plan> plans;
   bool default_listed = false;
@@ -134,12 +137,23 @@ int ablate(const GlobalOptions& g, const std::string& file) {
   }
   if (!default_listed) plans.push_back({"h" + std::to_string(default_history), default_history, true});
   plans.push_back({"h" + std::to_string(default_history) + "_success_only", default_history, false});
+  // The size-matched control: every mode, but only as many episodes in all as the success-only
+  // run has, so that "with failures" is not also "with more data".
+  {
+    std::map<std::string, int> per_mode;
+    const DatasetReader train_data(a.train_dataset);
+    for (const EpisodeSummary& e : train_data.episodes()) ++per_mode[e.failure_mode];
+    const int success = per_mode.count("success") ? per_mode.at("success") : 0;
+    const int k = std::max(1, static_cast<int>(std::lround(static_cast<double>(success) / std::max<size_t>(1, per_mode.size()))));
+    plans.push_back({"h" + std::to_string(default_history) + "_size_matched", default_history, true, k});
+  }
 
   for (const Plan& plan : plans) {
     AblationRun run;
     run.name = plan.name;
     run.history = plan.history;
     run.failures = plan.failures;
+    run.per_mode = plan.per_mode;
     const fs::path model = out / "models" / (plan.name + ".pt");
     const std::string record = model.string() + ".json";
     std::error_code ec;
@@ -150,12 +164,16 @@ int ablate(const GlobalOptions& g, const std::string& file) {
       t = read_training_record(record);
     } else {
       std::cerr << "ablate: training " << plan.name << " (history " << plan.history << ", "
-                << (plan.failures ? "all modes" : "success episodes only") << ")\n";
+                << (!plan.failures      ? "success episodes only"
+                    : plan.per_mode > 0 ? "all modes, " + std::to_string(plan.per_mode) + " episodes each"
+                                        : "all modes")
+                << ")\n";
       auto trainer = make_run_trainer(plan.history);
       TrainingSelection sel;
       sel.camera = camera;
       sel.split = "all";  // the test sets are separate datasets
       if (!plan.failures) sel.modes = {"success"};
+      sel.episodes_per_mode = plan.per_mode;
       const std::string checkpoints = model.string() + ".checkpoints";
       const bool resume = fs::exists(checkpoints, ec) && !fs::is_empty(checkpoints, ec);
       t = train_model(*trainer, a.train_dataset, sel, model.string(), checkpoints, resume, true);
@@ -171,7 +189,7 @@ int ablate(const GlobalOptions& g, const std::string& file) {
     GlobalOptions with_model{g.plugin_paths, {"scorer.model=" + fs::absolute(model).string()}};
     auto scorer = make_scorer(with_model, registry, p.get_string("scorer"));
     for (const std::string& source : a.test_sources) {
-      if (source != in_source && !(plan.failures && plan.history == default_history)) continue;
+      if (source != in_source && !(plan.failures && plan.per_mode == 0 && plan.history == default_history)) continue;
       run.tests[source] = evaluate_into(a.test_datasets[source], *scorer, p.get_string("scorer"),
                                         camera, out / "eval" / (plan.name + "_on_" + source));
       std::cerr << "ablate: " << plan.name << " on " << source << ": MAE " << ablation_mae(run, source) << "\n";

@@ -11,9 +11,9 @@ namespace {
 constexpr double kPaperWithFailures = 0.0809, kPaperWithoutFailures = 0.1312;
 constexpr double kPaperHistory[] = {0.096, 0.088, 0.081, 0.086};
 
-const AblationRun* find_run(const Ablation& a, int history, bool failures) {
+const AblationRun* find_run(const Ablation& a, int history, bool failures, bool size_matched = false) {
   for (const AblationRun& r : a.runs)
-    if (r.history == history && r.failures == failures) return &r;
+    if (r.history == history && r.failures == failures && (r.per_mode > 0) == size_matched) return &r;
   return nullptr;
 }
 
@@ -63,11 +63,15 @@ std::string ablation_markdown(const Ablation& a) {
   os << " |\n|---|---|---|---";
   for (size_t i = 0; i < modes.size(); ++i) os << "|---";
   os << "|\n";
-  for (bool failures : {false, true}) {
-    const AblationRun* r = find_run(a, a.default_history, failures);
+  const AblationRun* failure_rows[] = {find_run(a, a.default_history, false), find_run(a, a.default_history, true, true),
+                               find_run(a, a.default_history, true)};
+  for (const AblationRun* r : failure_rows) {
     if (!r) continue;
-    os << "| " << (failures ? "✓" : "✗ (success only)") << " | " << r->data.train_episodes << " | "
-       << number(ablation_mae(*r, in)) << " | " << number(failures ? kPaperWithFailures : kPaperWithoutFailures);
+    const std::string label = !r->failures    ? "✗ (success only)"
+                              : r->per_mode > 0 ? "✓, as few episodes (" + std::to_string(r->per_mode) + " per mode)"
+                                                : "✓";
+    os << "| " << label << " | " << r->data.train_episodes << " | " << number(ablation_mae(*r, in)) << " | "
+       << (r->per_mode > 0 ? "–" : number(r->failures ? kPaperWithFailures : kPaperWithoutFailures));
     for (const auto& m : modes) os << " | " << number(ablation_mae(*r, in, m), 3);
     os << " |\n";
   }
@@ -127,7 +131,9 @@ std::string ablation_markdown(const Ablation& a) {
         "| run | history | modes | train episodes | train frames | validation frames | epochs | best epoch | "
         "final loss | best validation MAE | samples/s | minutes | peak MB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const AblationRun& r : a.runs)
-    os << "| " << r.name << " | " << r.history << " | " << (r.failures ? "all" : "success") << " | "
+    os << "| " << r.name << " | " << r.history << " | "
+       << (r.failures ? (r.per_mode > 0 ? "all, " + std::to_string(r.per_mode) + " per mode" : std::string("all")) : "success")
+       << " | "
        << r.data.train_episodes << " | " << r.data.train_frames << " | " << r.data.validation_frames << " | "
        << r.training.epochs_done << " | " << r.training.best_epoch << " | "
        << number(r.training.epoch_loss.empty() ? -1 : r.training.epoch_loss.back(), 5) << " | "
@@ -146,7 +152,8 @@ std::string ablation_json(const Ablation& a) {
   for (size_t i = 0; i < a.runs.size(); ++i) {
     const AblationRun& r = a.runs[i];
     os << (i ? "," : "") << "\n    {\"name\": \"" << r.name << "\", \"history\": " << r.history
-       << ", \"failures\": " << (r.failures ? "true" : "false") << ", \"train_episodes\": " << r.data.train_episodes
+       << ", \"failures\": " << (r.failures ? "true" : "false") << ", \"per_mode\": " << r.per_mode
+     << ", \"train_episodes\": " << r.data.train_episodes
        << ", \"train_frames\": " << r.data.train_frames << ", \"epochs\": " << r.training.epochs_done
        << ", \"samples_per_second\": " << r.training.samples_per_second << ", \"seconds\": " << r.training.seconds
        << ", \"peak_rss_mb\": " << r.peak_rss_mb << ", \"mae\": {";

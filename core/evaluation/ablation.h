@@ -19,6 +19,7 @@ struct AblationRun {
   std::string name;  // e.g. "h2", "h2_success_only"
   int history = 2;
   bool failures = true;  // trained with the failure modes' episodes
+  int per_mode = 0;      // episodes per mode it was limited to (0: all): the size-matched control
   TrainingDataSummary data;
   TrainingResult training;
   double peak_rss_mb = 0;

@@ -63,6 +63,8 @@ TrainingDataSummary feed_trainer(const DatasetReader& data, RewardTrainer& train
     std::sort(list.begin(), list.end(), [&](const EpisodeSummary* a, const EpisodeSummary* b) {
       return draw(sel.split_seed, a->index) < draw(sel.split_seed, b->index);
     });
+    if (sel.episodes_per_mode > 0 && list.size() > static_cast<size_t>(sel.episodes_per_mode))
+      list.resize(static_cast<size_t>(sel.episodes_per_mode));
     total += list.size();
   }
   size_t n = static_cast<size_t>(sel.validation_fraction * static_cast<double>(total) + 0.5);

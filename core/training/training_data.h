@@ -20,6 +20,7 @@ struct TrainingSelection {
   std::string split = "train";     // "train": the train side of split.json; "all": every episode
   std::uint64_t split_seed = 0;
   double test_fraction = 0.2;
+  int episodes_per_mode = 0;  // at most this many episodes of each mode, a seeded draw (0: all)
   double validation_fraction = 0.1;  // of the episodes, from every mode in turn (at least one from 5 on)
 };
 

@@ -39,7 +39,9 @@ TEST(Ablation, TablesHaveThePapersShapesAndTheProductsNumbers) {
   a.test_datasets = {{"mujoco", "out/ablate/data/test_mujoco"}, {"bullet", "out/ablate/data/test_bullet"}};
   a.runs = {run("h0", 0, true, {{"mujoco", 0.13}}), run("h1", 1, true, {{"mujoco", 0.12}}),
             run("h2", 2, true, {{"mujoco", 0.11}, {"bullet", 0.16}}), run("h3", 3, true, {{"mujoco", 0.115}}),
-            run("h2_success_only", 2, false, {{"mujoco", 0.19}})};
+            run("h2_success_only", 2, false, {{"mujoco", 0.19}}), run("h2_size_matched", 2, true, {{"mujoco", 0.15}})};
+  a.runs.back().per_mode = 3;
+  a.runs.back().data.train_episodes = 16;
   a.baselines["time_linear"] = {{"mujoco", report("time_linear", "mujoco", 0.2, 0.4)},
                                 {"bullet", report("time_linear", "bullet", 0.21, 0.41)}};
   EXPECT_DOUBLE_EQ(ablation_mae(a.runs[2], "bullet"), 0.16);
@@ -49,9 +51,13 @@ TEST(Ablation, TablesHaveThePapersShapesAndTheProductsNumbers) {
   // Failure data: without first, then with, each beside the paper's figure.
   const auto without = md.find("| ✗ (success only) | 18 | 0.1900 | 0.1312 | 0.095 |");
   const auto with = md.find("| ✓ | 108 | 0.1100 | 0.0809 | 0.055 |");
+  const auto matched = md.find("| ✓, as few episodes (3 per mode) | 16 | 0.1500 | – | 0.075 |");
   EXPECT_NE(without, std::string::npos) << md;
   EXPECT_NE(with, std::string::npos) << md;
-  EXPECT_LT(without, with);
+  EXPECT_NE(matched, std::string::npos) << md;
+  EXPECT_LT(without, matched);
+  EXPECT_LT(matched, with);
+
   // History frames 0..3 in columns, the paper's row below.
   EXPECT_NE(md.find("| # History Frames | 0 | 1 | 2 | 3 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| MAE (this product) | 0.1300 | 0.1200 | 0.1100 | 0.1150 |"), std::string::npos) << md;
@@ -65,6 +71,7 @@ TEST(Ablation, TablesHaveThePapersShapesAndTheProductsNumbers) {
   EXPECT_NE(md.find("| time_linear | mujoco | 0.200"), std::string::npos) << md;
   // Training runs: the best epoch and its validation MAE.
   EXPECT_NE(md.find("| h0 | 0 | all | 108 | 0 | 0 | 3 | 2 | 0.02000 | 0.1000 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| h2_size_matched | 2 | all, 3 per mode | 16 |"), std::string::npos) << md;
   const std::string js = ablation_json(a);
   EXPECT_NE(js.find("\"name\": \"h2\""), std::string::npos) << js;
   EXPECT_NE(js.find("\"bullet\": {\"all\": 0.16"), std::string::npos) << js;
