@@ -39,19 +39,6 @@ void shuffle(std::vector<std::size_t>& v, std::mt19937_64& rng) {
   for (size_t i = v.size(); i > 1; --i) std::swap(v[i - 1], v[rng() % i]);
 }
 
-// Writes `bytes` to `path` through a temporary file and a rename. Throws std::runtime_error.
-void write_bytes(const std::string& path, const std::string& bytes) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out || !out.write(bytes.data(), static_cast<std::streamsize>(bytes.size())) || !out.flush())
-      throw std::runtime_error("cannot write '" + path + "'");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error("cannot write '" + path + "': " + ec.message());
-}
-
 // The checkpoints of a directory, by epoch.
 std::map<int, fs::path> checkpoints(const std::string& dir) {
   std::map<int, fs::path> out;
@@ -201,13 +188,6 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
   // The best epoch's model so far (a model file's bytes), kept as best.pt beside the checkpoints.
   std::string best_model;
   double best_mae = std::numeric_limits<double>::infinity();
-  auto model_bytes = [&]() {
-    torch::serialize::OutputArchive archive;
-    write_model(archive, net);
-    std::ostringstream os;
-    archive.save_to(os);
-    return os.str();
-  };
   TrainingResult result;
   result.train_samples = epoch_samples_ > 0 ? epoch_samples_ : static_cast<long>(train_.size());
   result.validation_samples = static_cast<long>(validation_.size());
@@ -341,9 +321,9 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
     if (best) {
       best_mae = result.epoch_val_mae.back();
       result.best_epoch = epoch;
-      best_model = model_bytes();
+      best_model = model_bytes(net);
       if (!job.checkpoint_dir.empty())
-        write_bytes((fs::path(job.checkpoint_dir) / "best.pt").string(), best_model);
+        write_file((fs::path(job.checkpoint_dir) / "best.pt").string(), best_model);
     }
 
     if (!job.checkpoint_dir.empty()) {
@@ -360,9 +340,9 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
       char name[32];
       std::snprintf(name, sizeof(name), "epoch_%04d.pt", epoch);
       const fs::path path = fs::path(job.checkpoint_dir) / name;
-      archive.save_to(path.string() + ".tmp");
-      fs::rename(path.string() + ".tmp", path, ec);
-      if (ec) return Status::error("cannot write checkpoint '" + path.string() + "': " + ec.message());
+      std::ostringstream bytes;
+      archive.save_to(bytes);
+      write_file(path.string(), bytes.str());
       // Two checkpoints are kept: the newest, and the one before in case the newest is damaged.
       for (const auto& [k, old] : checkpoints(job.checkpoint_dir))
         if (k < epoch - 1) fs::remove(old, ec);
@@ -380,8 +360,8 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
   result.samples_per_second = train_seconds > 0 ? static_cast<double>(trained) / train_seconds : 0.0;
   if (result.epochs_done == 0) result.epochs_done = result.resumed_at_epoch;
   if (!result.stopped) {
-    if (best_model.empty()) best_model = model_bytes();  // resumed after the last epoch
-    write_bytes(job.model_path, best_model);
+    if (best_model.empty()) best_model = model_bytes(net);  // resumed after the last epoch
+    write_file(job.model_path, best_model);
   }
   return result;
 } catch (const c10::Error& e) {

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 namespace fs = std::filesystem;
@@ -115,11 +116,23 @@ RewardNet load_model(const std::string& path) {
   return read_model(archive, path);
 }
 
-void save_model(const std::string& path, RewardNet& net) {
+std::string model_bytes(RewardNet& net) {
   torch::serialize::OutputArchive archive;
   write_model(archive, net);
+  std::ostringstream os;
+  archive.save_to(os);
+  return os.str();
+}
+
+void save_model(const std::string& path, RewardNet& net) { write_file(path, model_bytes(net)); }
+
+void write_file(const std::string& path, const std::string& bytes) {
   const std::string tmp = path + ".tmp";
-  archive.save_to(tmp);
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out || !out.write(bytes.data(), static_cast<std::streamsize>(bytes.size())) || !out.flush())
+      throw std::runtime_error("cannot write '" + path + "'");
+  }
   std::error_code ec;
   fs::rename(tmp, path, ec);
   if (ec) throw std::runtime_error("cannot write '" + path + "': " + ec.message());
@@ -220,15 +233,7 @@ void export_onnx(RewardNet& net, const std::string& out_path) {
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string("the exported ONNX graph does not pass ONNX's checker: ") + e.what());
   }
-  const std::string tmp = out_path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out || !m.SerializeToOstream(&out) || !out.flush())
-      throw std::runtime_error("cannot write '" + out_path + "'");
-  }
-  std::error_code ec;
-  fs::rename(tmp, out_path, ec);
-  if (ec) throw std::runtime_error("cannot write '" + out_path + "': " + ec.message());
+  write_file(out_path, m.SerializeAsString());
 }
 
 }  // namespace densereward::learned

@@ -50,7 +50,12 @@ void write_model(torch::serialize::OutputArchive& archive, RewardNet& net,
 // match the architecture its metadata describes.
 RewardNet load_model(const std::string& path);
 RewardNet read_model(torch::serialize::InputArchive& archive, const std::string& where);
+// A model file's bytes (what save_model writes), e.g. to keep the best epoch's model in memory.
+std::string model_bytes(RewardNet& net);
 void save_model(const std::string& path, RewardNet& net);
+// Writes `bytes` to `path` through `path`.tmp and a rename, so a reader never sees half a file and
+// a failed write leaves an earlier file as it was. Throws std::runtime_error naming the file.
+void write_file(const std::string& path, const std::string& bytes);
 // String entries of an archive (metadata); missing keys are absent from the map.
 std::map<std::string, std::string> read_strings(torch::serialize::InputArchive& archive,
                                                 const std::vector<std::string>& keys);
