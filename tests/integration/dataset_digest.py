@@ -6,6 +6,7 @@ mode, instruction, events and a SHA-256 of every array (labels, states, actions,
   dataset_digest.py DIR_A DIR_B       exit 1 unless both datasets hold the same episodes
 """
 import hashlib
+import json
 import os
 import sys
 
@@ -19,6 +20,12 @@ def arrays(group, prefix=""):
             yield from arrays(item, prefix + name + "/")
         else:
             yield prefix + name, item[()]
+
+
+def events_text(raw):
+    """The events attribute by content: each event's type, frame, time to 6 significant digits
+    (what the first writer stored) and detail, whatever the JSON's spacing or number format."""
+    return json.dumps([[e["type"], int(e["frame"]), f'{float(e["time"]):.6g}', e["detail"]] for e in json.loads(raw)])
 
 
 def digest(directory):
@@ -40,7 +47,7 @@ def digest(directory):
                     sys.exit(f"{directory}: {name} appears twice")
                 lines[index] = (f"{name} seed={int(a['seed'])} mode={a['failure_mode'].decode()} "
                                 f"frames={int(a['num_samples'])} instruction={a['instruction'].decode()!r} "
-                                f"events={a['events'].decode()} sha256={h.hexdigest()[:16]}")
+                                f"events={events_text(a['events'].decode())} sha256={h.hexdigest()[:16]}")
     return [lines[k] for k in sorted(lines)]
 
 
