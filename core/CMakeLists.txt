@@ -23,8 +23,15 @@ add_library(densereward_core SHARED
   scene/scene_sampler.cpp
   scene/world_factory.cpp
   planning/collision_scene.cpp
-  pipeline/episode_runner.cpp
+  episode/episode_tracker.cpp
+  episode/episode_runner.cpp
   pipeline/generator.cpp
+  pipeline/generation_stats.cpp
+  pipeline/slot_plan.cpp
+  pipeline/plugin_set.cpp
+  pipeline/attempt_source.cpp
+  pipeline/fault_policy.cpp
+  pipeline/committer.cpp
   pipeline/source_comparison.cpp
   pipeline/worker_process.cpp
   pipeline/run_directory.cpp
@@ -37,9 +44,10 @@ add_library(densereward_core SHARED
   dataset/hdf5_reader.cpp
   dataset/hdf5_safe_read.cpp
   dataset/swift_export.cpp
+  dataset/episode_split.cpp
   evaluation/evaluator.cpp
   training/training_data.cpp
-  evaluation/ablation.cpp
+  workflows/ablation.cpp
   rl/reward_shaping.cpp
   service/reward_service.cpp
   mpc/mpc_runner.cpp

@@ -47,6 +47,7 @@ densereward_test(evaluation_test evaluation unit/evaluation/evaluator_test.cpp u
   unit/scorers/openai_vlm_test.cpp)
 densereward_test(report_test report unit/report/html_report_test.cpp)
 densereward_test(comparison_test pipeline unit/pipeline/source_comparison_test.cpp)
+densereward_test(episode_tracker_test episode unit/episode/episode_tracker_test.cpp)
 densereward_test(physics_test physics integration/physics_backend_test.cpp)
 densereward_test(renderer_test renderer integration/renderer_test.cpp)
 
@@ -65,8 +66,7 @@ find_package(benchmark REQUIRED)
 find_package(OpenGL REQUIRED COMPONENTS EGL)
 add_executable(mujoco_bench bench/mujoco_bench.cpp)
 target_link_libraries(mujoco_bench PRIVATE densereward_core densereward_mujoco_backend_impl
-  densereward_mujoco_common OpenGL::EGL benchmark::benchmark)
-target_include_directories(mujoco_bench PRIVATE ${PROJECT_SOURCE_DIR}/plugins/renderers/mujoco_gl)
+  densereward_mujoco_gl_impl benchmark::benchmark)
 target_compile_definitions(mujoco_bench PRIVATE ${TEST_DEFINITIONS})
 add_dependencies(mujoco_bench densereward_mujoco densereward_mujoco_gl)
 densereward_project_warnings(mujoco_bench)
@@ -103,6 +103,13 @@ set_tests_properties(scale_workers_shards_resume PROPERTIES LABELS scale TIMEOUT
 
 # Crash isolation and fault injection (a segfaulting, aborting, hanging, memory-eating and NaN
 # plugin fixture, a worker killed from outside, a full disk): only the attempt in flight is lost.
+# The datasets of fixed configs and seeds equal the digests recorded in tests/fixtures/digests/
+# (every engine, all six modes, workers, processes, shards, resume): a refactoring changes none.
+add_test(NAME behaviour_digests
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/behaviour_digests.sh $<TARGET_FILE:densereward>
+    ${CMAKE_BINARY_DIR}/tests/behaviour_digests)
+set_tests_properties(behaviour_digests PROPERTIES LABELS dataset TIMEOUT 900)
+
 add_test(NAME isolation_fault_injection
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/isolation_test.sh $<TARGET_FILE:densereward>
     ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/configs/fault_mix.yaml ${FIXTURE_FAULTS_DIR} ${CMAKE_BINARY_DIR}/tests/isolation)

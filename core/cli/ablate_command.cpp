@@ -8,7 +8,7 @@
 //    as few episodes of every mode (the size-matched control).
 //    A model already in OUT/models is reused, a run with checkpoints but no model resumed.
 // 3. Evaluations: every run on the in-source test set, the default run and the baselines on every
-//    test set; OUT/ablation.md and .json get the tables (core/evaluation/ablation.h).
+//    test set; OUT/ablation.md and .json get the tables (core/workflows/ablation.h).
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -17,7 +17,7 @@
 #include "core/common/files.h"
 #include "core/config/pipeline_config.h"
 #include "core/dataset/hdf5_reader.h"
-#include "core/evaluation/ablation.h"
+#include "core/workflows/ablation.h"
 #include "core/plugin_loader/plugin_registry.h"
 
 namespace fs = std::filesystem;

@@ -2,26 +2,12 @@
 
 #include <H5Cpp.h>
 
-#include <sstream>
-
 #include "core/common/errors.h"
+#include "core/common/json.h"
 #include "core/dataset/episode_checksum.h"
 
 namespace densereward {
 namespace {
-
-std::string escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (c == '\n') {
-      out += "\\n";
-      continue;
-    }
-    out += c;
-  }
-  return out;
-}
 
 void string_attr(H5::H5Object& obj, const std::string& name, const std::string& value) {
   H5::StrType type(H5::PredType::C_S1, value.empty() ? 1 : value.size());
@@ -54,16 +40,14 @@ void dataset(EpisodeChecksum& sum, const std::string& prefix, H5::Group& g, cons
 }  // namespace
 
 std::string events_json(const EventLog& events) {
-  std::ostringstream os;
-  os << "[";
-  bool first = true;
-  for (const Event& e : events.all()) {
-    os << (first ? "" : ", ") << "{\"type\": \"" << escape(e.type) << "\", \"frame\": " << e.frame
-       << ", \"time\": " << e.time << ", \"detail\": \"" << escape(e.detail) << "\"}";
-    first = false;
-  }
-  os << "]";
-  return os.str();
+  Json list = Json::array();
+  for (const Event& e : events.all())
+    list.push_back(Json{{"type", e.type}, {"frame", e.frame}, {"time", e.time}, {"detail", e.detail}});
+  return json_text(list);
+}
+
+std::string env_args_json(const std::string& config_digest, const std::string& source) {
+  return json_text(Json{{"config_digest", config_digest}, {"source", source}});
 }
 
 struct Hdf5ShardWriter::Impl {
@@ -112,11 +96,9 @@ void Hdf5ShardWriter::write(int index, const EpisodeResult& ep, const std::strin
     string_attr(demo, "config_digest", digest);
     string_attr(demo, "events", events_json(r.events));
     {
-      std::ostringstream phases;
-      phases << "[";
-      for (int p = 0; p < kPhaseCount; ++p) phases << (p ? ", " : "") << "\"" << phase_name(static_cast<Phase>(p)) << "\"";
-      phases << "]";
-      string_attr(demo, "phases", phases.str());
+      Json phases = Json::array();
+      for (int p = 0; p < kPhaseCount; ++p) phases.push_back(phase_name(static_cast<Phase>(p)));
+      string_attr(demo, "phases", json_text(phases));
     }
     string_attr(demo, "object", ep.scene.target_kind);
     string_attr(demo, "container", ep.scene.container_kind);

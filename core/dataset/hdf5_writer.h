@@ -22,7 +22,7 @@
 #include <memory>
 #include <string>
 
-#include "core/pipeline/episode_runner.h"
+#include "core/episode/episode_result.h"
 
 namespace densereward {
 
@@ -49,5 +49,8 @@ class Hdf5ShardWriter {
 
 // JSON of an episode's events: [{"type": ..., "frame": ..., "time": ..., "detail": ...}, ...].
 std::string events_json(const EventLog& events);
+
+// The shards' env_args attribute: {"config_digest": ..., "source": ...}.
+std::string env_args_json(const std::string& config_digest, const std::string& source);
 
 }  // namespace densereward

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "core/pipeline/episode_runner.h"
+#include "core/episode/episode_result.h"
 
 namespace densereward {
 

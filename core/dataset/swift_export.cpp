@@ -1,5 +1,6 @@
 #include "core/dataset/swift_export.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -9,32 +10,11 @@
 #include <sstream>
 
 #include "core/common/errors.h"
+#include "core/common/json.h"
 
 namespace fs = std::filesystem;
 
 namespace densereward {
-
-std::string json_escape(const std::string& s) {
-  std::string out;
-  for (unsigned char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (c < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof(buf), "\\u%04x", c);
-          out += buf;
-        } else {
-          out += static_cast<char>(c);
-        }
-    }
-  }
-  return out;
-}
 
 long export_swift(const DatasetReader& data, const SwiftOptions& o, const std::string& jsonl) {
   if (o.history < 0 || o.history > 3) throw ConfigError("--history must be 0..3, not " + std::to_string(o.history));
@@ -87,11 +67,12 @@ long export_swift(const DatasetReader& data, const SwiftOptions& o, const std::s
       user += "Task: " + e.instruction + ". Output the reward of the last frame.";
       char answer[16];
       std::snprintf(answer, sizeof(answer), "%.3f", static_cast<double>(e.rewards[t]));
-      f << "{\"messages\": [{\"role\": \"system\", \"content\": \"" << json_escape(prompt)
-        << "\"}, {\"role\": \"user\", \"content\": \"" << json_escape(user)
-        << "\"}, {\"role\": \"assistant\", \"content\": \"" << answer << "\"}], \"images\": [";
-      for (size_t i = 0; i < images.size(); ++i) f << (i ? ", " : "") << "\"" << json_escape(images[i]) << "\"";
-      f << "]}\n";
+      Json sample;
+      sample["messages"] = Json::array({Json{{"role", "system"}, {"content", prompt}},
+                                        Json{{"role", "user"}, {"content", user}},
+                                        Json{{"role", "assistant"}, {"content", answer}}});
+      sample["images"] = images;
+      f << json_text(sample) << "\n";
       ++samples;
     }
   }

@@ -24,7 +24,4 @@ struct SwiftOptions {
 // Returns the number of samples written; throws ConfigError / RunError naming the file.
 long export_swift(const DatasetReader& data, const SwiftOptions& options, const std::string& jsonl_path);
 
-// JSON string escaping (quotes, backslashes, control characters).
-std::string json_escape(const std::string& s);
-
 }  // namespace densereward

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/common/errors.h"
+#include "core/common/json.h"
 
 namespace fs = std::filesystem;
 
@@ -30,14 +31,6 @@ std::vector<double> ranks(const std::vector<double>& v) {
     i = j + 1;
   }
   return r;
-}
-
-// splitmix64: a stable hash for the seeded split.
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
 }
 
 }  // namespace
@@ -65,48 +58,10 @@ double value_order_correlation(const std::vector<double>& p) {
   return spearman(p, time);
 }
 
-std::vector<int> split_indices(const DatasetReader& data, const EvalOptions& o) {
-  std::vector<int> all;
-  for (const auto& e : data.episodes()) all.push_back(e.index);
-  if (o.split == "all") return all;
-  const fs::path path = fs::path(data.dir()) / "split.json";
-  std::set<int> test;
-  if (fs::exists(path)) {
-    std::ifstream in(path);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    const std::string text = ss.str();
-    const auto open = text.find('[', text.find("\"test\""));
-    const auto close = text.find(']', open);
-    std::stringstream list(text.substr(open + 1, close - open - 1));
-    std::string item;
-    while (std::getline(list, item, ','))
-      if (item.find_first_of("0123456789") != std::string::npos) test.insert(std::stoi(item));
-  } else {
-    const auto threshold = static_cast<std::uint64_t>(o.test_fraction * 1e6);
-    for (int i : all)
-      if (mix(o.split_seed * 1000003ULL + static_cast<std::uint64_t>(i)) % 1000000 < threshold) test.insert(i);
-    std::ofstream out(path);
-    out << "{\"seed\": " << o.split_seed << ", \"test_fraction\": " << o.test_fraction << ", \"test\": [";
-    bool first = true;
-    for (int i : test) {
-      out << (first ? "" : ", ") << i;
-      first = false;
-    }
-    out << "]}\n";
-  }
-  std::vector<int> out;
-  for (int i : all)
-    if ((o.split == "test") == (test.count(i) > 0)) out.push_back(i);
-  return out;
-}
-
 EvalReport evaluate(const DatasetReader& data, Scorer& scorer, const std::string& name, const EvalOptions& o) {
-  if (o.split != "all" && o.split != "train" && o.split != "test")
-    throw ConfigError("--split must be all, train or test, not '" + o.split + "'");
   EvalReport report;
   report.scorer = name;
-  const std::vector<int> chosen = split_indices(data, o);
+  const std::vector<int> chosen = split_indices(data, o.split_options());
   const std::set<int> wanted(chosen.begin(), chosen.end());
   const int H = std::max(0, scorer.history_length()), stride = std::max(1, scorer.frame_stride());
   std::map<std::string, std::map<std::string, double>> sum;
@@ -239,41 +194,22 @@ std::string eval_csv(const EvalReport& r) {
 }
 
 std::string eval_json(const EvalReport& r) {
-  std::ostringstream os;
-  os << "{\n  \"scorer\": \"" << r.scorer << "\",\n  \"voc\": " << r.voc << ",\n  \"pearson\": " << r.pearson
-     << ",\n  \"errors\": " << r.errors << ",\n  \"mae\": {";
-  bool first = true;
-  for (const auto& [src, m] : r.mae) {
-    os << (first ? "" : ",") << "\n    \"" << src << "\": {";
-    bool f2 = true;
-    for (const auto& [mode, v] : m) {
-      os << (f2 ? "" : ", ") << "\"" << mode << "\": " << v;
-      f2 = false;
-    }
-    os << "}";
-    first = false;
-  }
-  os << "\n  },\n  \"episodes\": [";
-  first = true;
+  Json j;
+  j["scorer"] = r.scorer;
+  j["voc"] = r.voc;
+  j["pearson"] = r.pearson;
+  j["errors"] = r.errors;
+  j["mae"] = r.mae;
+  Json episodes = Json::array();
   for (const auto& e : r.episodes) {
-    os << (first ? "" : ",") << "\n    {\"episode\": " << e.index << ", \"source\": \"" << e.source
-       << "\", \"failure_mode\": \"" << e.mode << "\", \"mae\": " << e.mae << ", \"pearson\": " << e.pearson
-       << ", \"errors\": " << e.errors << ", \"voc\": " << e.voc << ", \"predicted\": [";
     // Per-frame predictions (4 decimals; null where the scorer failed) for reports and plots.
-    char buf[16];
-    for (size_t t = 0; t < e.predicted.size(); ++t) {
-      if (std::isnan(e.predicted[t])) {
-        os << (t ? ",null" : "null");
-        continue;
-      }
-      std::snprintf(buf, sizeof(buf), "%s%.4f", t ? "," : "", e.predicted[t]);
-      os << buf;
-    }
-    os << "]}";
-    first = false;
+    Json predicted = Json::array();
+    for (double p : e.predicted) predicted.push_back(std::isnan(p) ? Json() : Json(std::round(p * 1e4) / 1e4));
+    episodes.push_back(Json{{"episode", e.index}, {"source", e.source}, {"failure_mode", e.mode}, {"mae", e.mae},
+                            {"pearson", e.pearson}, {"errors", e.errors}, {"voc", e.voc}, {"predicted", predicted}});
   }
-  os << "\n  ]\n}\n";
-  return os.str();
+  j["episodes"] = episodes;
+  return json_text(j, 2) + "\n";
 }
 
 void write_eval_plot(const std::string& path, const EpisodeScore& e, const std::string& scorer) {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/dataset/episode_split.h"
 #include "core/dataset/hdf5_reader.h"
 #include "densereward/scorer.h"
 
@@ -18,6 +19,7 @@ struct EvalOptions {
   std::string split = "all";  // all | train | test
   std::uint64_t split_seed = 0;
   double test_fraction = 0.2;
+  [[nodiscard]] SplitOptions split_options() const { return {split, split_seed, test_fraction}; }
 };
 
 struct EpisodeScore {
@@ -48,10 +50,6 @@ double spearman(const std::vector<double>& a, const std::vector<double>& b);
 // average rank, so a constant prediction scores 0 and a plateau in a rising one costs a little).
 double value_order_correlation(const std::vector<double>& predictions);
 double pearson(const std::vector<double>& a, const std::vector<double>& b);
-
-// The episodes of a split: a fixed, seeded assignment by episode index, written to split.json
-// in the dataset directory the first time (later calls read it back).
-std::vector<int> split_indices(const DatasetReader& data, const EvalOptions& options);
 
 EvalReport evaluate(const DatasetReader& data, Scorer& scorer, const std::string& scorer_name,
                     const EvalOptions& options);

@@ -1,10 +1,12 @@
-// Generator: the `generate` job. The dataset is a list of episode slots fixed before anything
-// runs: slot s has a mode (modes interleaved by their targets) and tries seeds
-// seed + s * 1000 + r for r = 0, 1, ... until one is accepted. A slot's episode thus depends on
-// nothing but s, so the dataset is the same whatever the number of workers, however the slots are
-// split into shards (`--shard K/N` takes the slots with s % N == K), and after any number of
-// kills and resumes. Each worker owns its plugin instances; one writer thread commits finished
-// slots (see run_directory.h) and joins them into HDF5 shards in slot order.
+// Generator: the `generate` job, from a pipeline config to a dataset directory. Its parts, each in
+// a file of its own:
+//   slot_plan.h       the dataset as episode slots fixed before anything runs (modes, seeds, shards)
+//   plugin_set.h      one worker's plugin instances
+//   attempt_source.h  where attempts run: this thread, or a worker process
+//   fault_policy.h    what a worker process's crash costs, and when a plugin is stopped
+//   committer.h       every file the run writes: pending episodes, journal, shards, previews
+//   generation_stats.h  the statistics (stats.json, stats.md)
+// generator.cpp joins them: worker threads run slots, one writer thread commits them.
 #pragma once
 
 #include <atomic>
@@ -15,7 +17,8 @@
 #include <vector>
 
 #include "core/config/pipeline_config.h"
-#include "core/pipeline/episode_runner.h"
+#include "core/pipeline/generation_stats.h"
+#include "core/episode/episode_runner.h"
 #include "core/pipeline/run_directory.h"
 #include "core/pipeline/worker_process.h"
 #include "core/plugin_loader/plugin_registry.h"
@@ -44,34 +47,6 @@ struct GenerateOptions {
   int max_crashes = 3;  // a plugin whose worker dies this many attempts in a row is stopped
 };
 
-struct ModeStats {
-  int target = 0, accepted = 0, attempts = 0;
-  std::string stopped;  // why the mode was stopped before its target, empty otherwise
-  long frames = 0;
-  std::map<std::string, int> rejections;
-  double seconds = 0;          // every stage of its attempts (summed over workers)
-  double physics_seconds = 0;  // the physics stage of its attempts
-};
-
-struct GenerationStats {
-  std::string source;
-  bool interrupted = false;  // ended by `stop` before every slot was done
-  int resumed_slots = 0;     // slots found done in the directory when the run started
-  int accepted = 0, attempts = 0;
-  long frames = 0;
-  double wall_seconds = 0;
-  double writing_seconds = 0;  // HDF5 and previews, on the writer thread
-  std::map<std::string, ModeStats> modes;  // by mode name
-  std::map<std::string, int> rejections;   // by reason, all modes
-  StageTimes times;                        // summed over attempts
-  // Resident memory of the process (MB): after the first committed episode, after the last, and
-  // its peak; a steady last/first ratio over a long run means nothing accumulates per episode.
-  double rss_first_mb = 0, rss_last_mb = 0, rss_peak_mb = 0;
-  double worker_peak_mb = 0;  // the largest worker process's peak (process isolation)
-  std::string isolation;      // "thread" or "process"
-  int worker_restarts = 0;    // worker processes started again after a fault
-};
-
 struct Progress {
   int accepted, target, attempts, rejected;
   double elapsed;
@@ -96,12 +71,5 @@ class Generator {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
-
-// Adds a finished slot to the statistics; a slot given up marks its mode stopped.
-void add_slot(GenerationStats& stats, const SlotRecord& record);
-
-// stats.json and stats.md text.
-std::string stats_json(const GenerationStats& s);
-std::string stats_markdown(const GenerationStats& s);
 
 }  // namespace densereward

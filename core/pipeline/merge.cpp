@@ -12,6 +12,7 @@
 #include "core/common/files.h"
 #include "core/dataset/hdf5_reader.h"
 #include "core/dataset/hdf5_shards.h"
+#include "core/dataset/hdf5_writer.h"
 
 namespace fs = std::filesystem;
 
@@ -154,8 +155,7 @@ MergeSummary merge_shards(const std::vector<std::string>& inputs, const std::str
 
   // Shards of the unsharded run's size, in slot order; previews linked.
   const int per_shard = first.settings.episodes_per_shard;
-  const std::string env_args = "{\"config_digest\": \"" + first.settings.config_digest + "\", \"source\": \"" +
-                               first.settings.source + "\"}";
+  const std::string env_args = env_args_json(first.settings.config_digest, first.settings.source);
   std::vector<EpisodeSource> batch;
   int file = 0, episodes = 0;
   for (const auto& [slot, owner] : slot_owner) {

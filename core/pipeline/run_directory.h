@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "core/pipeline/episode_runner.h"
+#include "core/episode/episode_result.h"
 
 namespace densereward {
 

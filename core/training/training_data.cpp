@@ -4,7 +4,8 @@
 #include <set>
 
 #include "core/common/errors.h"
-#include "core/evaluation/evaluator.h"
+#include "core/common/seed_hash.h"
+#include "core/dataset/episode_split.h"
 
 namespace densereward {
 namespace {
@@ -15,12 +16,9 @@ std::string joined(const std::set<std::string>& v) {
   return s.empty() ? "none" : s;
 }
 
-// A stable per-episode number for the validation draw (splitmix64 of seed and index).
+// A stable per-episode number for the validation draw.
 std::uint64_t draw(std::uint64_t seed, int index) {
-  std::uint64_t x = seed * 0x9e3779b97f4a7c15ULL + static_cast<std::uint64_t>(index) + 0x632be59bd9b4e019ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
+  return mix64(seed * kGoldenGamma + static_cast<std::uint64_t>(index) + 0x632be59bd9b4e019ULL);
 }
 
 }  // namespace
@@ -29,11 +27,7 @@ TrainingDataSummary feed_trainer(const DatasetReader& data, RewardTrainer& train
                                  const std::function<void(int, int)>& loaded) {
   if (sel.split != "train" && sel.split != "all")
     throw ConfigError("--split must be train or all for training, not '" + sel.split + "'");
-  EvalOptions eo;
-  eo.split = sel.split;
-  eo.split_seed = sel.split_seed;
-  eo.test_fraction = sel.test_fraction;
-  const std::vector<int> chosen = split_indices(data, eo);
+  const std::vector<int> chosen = split_indices(data, SplitOptions{sel.split, sel.split_seed, sel.test_fraction});
   const std::set<int> on_side(chosen.begin(), chosen.end());
 
   std::set<std::string> in_dataset, on_train_side;

@@ -1,6 +1,6 @@
 // The ms-swift exporter's input: an arbitrary shard file read and exported (every 25th frame);
-// every line written must be JSON that names only images that exist. And json_escape on the raw
-// bytes: what it writes parses back to the same text whenever the text is valid UTF-8.
+// every line written must be JSON that names only images that exist. And json_text on the raw
+// bytes: what it writes always parses, back to the same text whenever the text is valid UTF-8.
 #include <H5Cpp.h>
 
 #include <cstddef>
@@ -12,6 +12,7 @@
 #include <string>
 
 #include "core/common/errors.h"
+#include "core/common/json.h"
 #include "core/dataset/hdf5_reader.h"
 #include "core/dataset/swift_export.h"
 #include "fuzz_util.h"
@@ -22,20 +23,15 @@ namespace fs = std::filesystem;
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   {
-    const std::string escaped = "\"" + json_escape(text) + "\"";
-    nlohmann::json parsed;
+    // Any bytes as a JSON string: the text is always valid JSON, and valid UTF-8 round-trips.
+    const nlohmann::json parsed = nlohmann::json::parse(json_text(Json(text)));
+    bool valid_utf8 = true;
     try {
-      parsed = nlohmann::json::parse(escaped);
-    } catch (const nlohmann::json::exception&) {
-      // Invalid UTF-8 in, invalid JSON out is acceptable; valid UTF-8 must round-trip.
-      try {
-        (void)nlohmann::json(text).dump();
-      } catch (const nlohmann::json::type_error&) {
-        parsed = nullptr;
-      }
-      if (!parsed.is_null()) std::abort();
+      (void)nlohmann::json(text).dump();
+    } catch (const nlohmann::json::type_error&) {
+      valid_utf8 = false;
     }
-    if (parsed.is_string() && parsed.get<std::string>() != text) std::abort();
+    if (!parsed.is_string() || (valid_utf8 && parsed.get<std::string>() != text)) std::abort();
   }
   const fs::path dir = fuzz::scratch() / "dataset", out = fuzz::scratch() / "swift";
   fs::create_directories(dir);

@@ -3,7 +3,7 @@
 // at 1.000; the same seed gives the same episode.
 #include <gtest/gtest.h>
 
-#include "core/pipeline/episode_runner.h"
+#include "core/episode/episode_runner.h"
 #include "world_fixture.h"
 
 namespace densereward {

@@ -7,7 +7,7 @@
 #include <memory>
 
 #include "core/config/param_values.h"
-#include "core/pipeline/episode_runner.h"
+#include "core/episode/episode_runner.h"
 #include "densereward/curve_math.h"
 #include "densereward/episode_checks.h"
 #include "world_fixture.h"

@@ -6,15 +6,10 @@
 #include <memory>
 #include <mutex>
 #include <stdexcept>
+#include "densereward/number_text.h"
 
 namespace densereward::mjcf {
 namespace {
-
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.9g", v);
-  return buf;
-}
 
 thread_local std::string g_last_warning;
 
@@ -23,16 +18,16 @@ void on_warning(const char* msg) { g_last_warning = msg; }
 
 }  // namespace
 
-std::string vec_text(const Vec3& v) { return num(v.x()) + " " + num(v.y()) + " " + num(v.z()); }
+std::string vec_text(const Vec3& v) { return number_text(v.x()) + " " + number_text(v.y()) + " " + number_text(v.z()); }
 
 std::string pose_attrs(const Pose& p) {
   const Quat q(p.linear());
-  return "pos=\"" + vec_text(p.translation()) + "\" quat=\"" + num(q.w()) + " " + num(q.x()) +
-         " " + num(q.y()) + " " + num(q.z()) + "\"";
+  return "pos=\"" + vec_text(p.translation()) + "\" quat=\"" + number_text(q.w()) + " " + number_text(q.x()) +
+         " " + number_text(q.y()) + " " + number_text(q.z()) + "\"";
 }
 
 std::string rgba_text(const Eigen::Vector4f& c) {
-  return num(c[0]) + " " + num(c[1]) + " " + num(c[2]) + " " + num(c[3]);
+  return number_text(c[0]) + " " + number_text(c[1]) + " " + number_text(c[2]) + " " + number_text(c[3]);
 }
 
 std::string MeshAssets::add(const TriangleMesh& mesh) {
@@ -41,7 +36,7 @@ std::string MeshAssets::add(const TriangleMesh& mesh) {
   const std::string name = "mesh" + std::to_string(meshes_.size());
   meshes_.push_back(&mesh);
   assets_ << "<mesh name=\"" << name << "\" vertex=\"";
-  for (const auto& v : mesh.vertices) assets_ << num(v.x()) << ' ' << num(v.y()) << ' ' << num(v.z()) << ' ';
+  for (const auto& v : mesh.vertices) assets_ << number_text(v.x()) << ' ' << number_text(v.y()) << ' ' << number_text(v.z()) << ' ';
   assets_ << "\" face=\"";
   for (const auto& f : mesh.faces) assets_ << f.x() << ' ' << f.y() << ' ' << f.z() << ' ';
   assets_ << "\"/>\n";
@@ -58,13 +53,13 @@ std::string geom_xml(const Geometry& g, const std::string& name, const std::stri
       os << " type=\"box\" size=\"" << vec_text(g.size / 2) << "\"";
       break;
     case Geometry::Type::kSphere:
-      os << " type=\"sphere\" size=\"" << num(g.size.x()) << "\"";
+      os << " type=\"sphere\" size=\"" << number_text(g.size.x()) << "\"";
       break;
     case Geometry::Type::kCylinder:
-      os << " type=\"cylinder\" size=\"" << num(g.size.x()) << " " << num(g.size.y() / 2) << "\"";
+      os << " type=\"cylinder\" size=\"" << number_text(g.size.x()) << " " << number_text(g.size.y() / 2) << "\"";
       break;
     case Geometry::Type::kCapsule:
-      os << " type=\"capsule\" size=\"" << num(g.size.x()) << " " << num(g.size.y() / 2) << "\"";
+      os << " type=\"capsule\" size=\"" << number_text(g.size.x()) << " " << number_text(g.size.y() / 2) << "\"";
       break;
     case Geometry::Type::kMesh:
       os << " type=\"mesh\" mesh=\"" << assets.add(*g.mesh) << "\"";
@@ -92,7 +87,7 @@ std::string inertial_xml(const Inertial& in) {
   Pose frame = Pose::Identity();
   frame.linear() = R;
   frame.translation() = in.com;
-  return "<inertial " + pose_attrs(frame) + " mass=\"" + num(in.mass) + "\" diaginertia=\"" +
+  return "<inertial " + pose_attrs(frame) + " mass=\"" + number_text(in.mass) + "\" diaginertia=\"" +
          vec_text(d) + "\"/>";
 }
 

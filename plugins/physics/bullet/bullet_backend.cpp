@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "robot_tree.h"
+#include "densereward/number_text.h"
 
 namespace densereward {
 namespace {
@@ -41,13 +42,6 @@ Pose eig(const btTransform& t) {
     for (int j = 0; j < 3; ++j) p.linear()(i, j) = m[i][j];
   p.translation() = eig(t.getOrigin());
   return p;
-}
-
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
 }
 
 // A body frame at the COM along the principal axes, and the diagonal inertia in it.
@@ -474,7 +468,7 @@ Status BulletBackend::step(int n) {
   if (!w_) return Status::error("bullet: build() first");
   if (!w_->q_target.allFinite() || !w_->v_target.allFinite() || !std::isfinite(w_->opening_target) ||
       !std::isfinite(w_->grip_force))
-    return Status::error("bullet: a joint or gripper command is not finite at t=" + num(w_->time) + " s");
+    return Status::error("bullet: a joint or gripper command is not finite at t=" + number_text(w_->time, 6) + " s");
   try {
     for (int i = 0; i < n; ++i) {
       w_->apply_commands();
@@ -487,12 +481,12 @@ Status BulletBackend::step(int n) {
   btMultiBody* mb = w_->robot.get();
   for (int l = 0; l < mb->getNumLinks(); ++l)
     if (!std::isfinite(mb->getJointPos(l)) || !std::isfinite(mb->getJointVel(l)))
-      return Status::error("bullet: the simulation became unstable (robot state not finite) at t=" + num(w_->time) + " s");
+      return Status::error("bullet: the simulation became unstable (robot state not finite) at t=" + number_text(w_->time, 6) + " s");
   for (const auto& b : w_->bodies)
     if (!std::isfinite(b->getWorldTransform().getOrigin().length2()) || !std::isfinite(b->getLinearVelocity().length2()))
       return Status::error("bullet: the simulation became unstable (body '" +
                            w_->owner_names[static_cast<size_t>(b->getUserIndex())] + "' not finite) at t=" +
-                           num(w_->time) + " s");
+                           number_text(w_->time, 6) + " s");
   return Status::ok();
 }
 

@@ -7,16 +7,10 @@
 #include <sstream>
 
 #include "mjcf_builder.h"
+#include "densereward/number_text.h"
 
 namespace densereward {
 namespace {
-
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(9);
-  os << v;
-  return os.str();
-}
 
 // Robot geoms collide with the scene but not with each other (contype 2 / conaffinity 1); scene
 // geoms collide with everything (contype 1 / conaffinity 3).
@@ -164,21 +158,21 @@ Status MujocoBackend::build(const WorldSpec& world) {
         body_xml << pad << "  <joint name=\"" << j.name << "\" type=\"" << (slide ? "slide" : "hinge")
                  << "\" axis=\"" << mjcf::vec_text(j.axis) << "\"";
         if (j.type != JointSpec::Type::kContinuous)
-          body_xml << " range=\"" << num(j.lower) << " " << num(j.upper) << "\"";
+          body_xml << " range=\"" << number_text(j.lower) << " " << number_text(j.upper) << "\"";
         const double effort = j.effort_limit > 0 ? j.effort_limit : 50.0;
         if (is_arm(j.name)) {
-          body_xml << " damping=\"" << num(o_.damping_per_effort * effort) << "\" armature=\""
-                   << num(o_.armature) << "\"";
+          body_xml << " damping=\"" << number_text(o_.damping_per_effort * effort) << "\" armature=\""
+                   << number_text(o_.armature) << "\"";
           actuators << "<position name=\"" << j.name << "_act\" joint=\"" << j.name << "\" kp=\""
-                    << num(o_.stiffness_per_effort * effort) << "\" forcelimited=\"true\" forcerange=\""
-                    << num(-effort) << " " << num(effort) << "\"/>\n";
+                    << number_text(o_.stiffness_per_effort * effort) << "\" forcelimited=\"true\" forcerange=\""
+                    << number_text(-effort) << " " << number_text(effort) << "\"/>\n";
         } else if (is_finger(j)) {
-          body_xml << " damping=\"" << num(std::max(j.damping, 1.0)) << "\" armature=\"0.001\"";
+          body_xml << " damping=\"" << number_text(std::max(j.damping, 1.0)) << "\" armature=\"0.001\"";
           actuators << "<position name=\"" << j.name << "_act\" joint=\"" << j.name
-                    << "\" kp=\"1000\" forcelimited=\"true\" forcerange=\"" << num(-o_.grip_force)
-                    << " " << num(o_.grip_force) << "\"/>\n";
+                    << "\" kp=\"1000\" forcelimited=\"true\" forcerange=\"" << number_text(-o_.grip_force)
+                    << " " << number_text(o_.grip_force) << "\"/>\n";
         } else {
-          body_xml << " damping=\"" << num(j.damping) << "\"";
+          body_xml << " damping=\"" << number_text(j.damping) << "\"";
         }
         body_xml << "/>\n";
       }
@@ -198,7 +192,7 @@ Status MujocoBackend::build(const WorldSpec& world) {
       body_xml << "  " << mjcf::inertial_xml(b.inertial) << "\n";
     }
     int k = 0;
-    const std::string extra = std::string(kSceneGeom) + " friction=\"" + num(b.friction * o_.friction) +
+    const std::string extra = std::string(kSceneGeom) + " friction=\"" + number_text(b.friction * o_.friction) +
                               " 0.005 0.0001\"";
     for (const Geometry& g : b.geoms) {
       if (g.type == Geometry::Type::kPlane && b.dynamic)
@@ -212,15 +206,15 @@ Status MujocoBackend::build(const WorldSpec& world) {
   xml << "<mujoco model=\"densereward\">\n"
       << "<compiler angle=\"radian\" autolimits=\"true\" inertiafromgeom=\"false\" "
          "boundmass=\"0.001\" boundinertia=\"1e-7\"/>\n"
-      << "<option timestep=\"" << num(world.timestep) << "\" integrator=\"Euler\" cone=\"" << o_.cone
-      << "\" impratio=\"" << num(o_.impratio) << "\" noslip_iterations=\"" << o_.noslip_iterations
+      << "<option timestep=\"" << number_text(world.timestep) << "\" integrator=\"Euler\" cone=\"" << o_.cone
+      << "\" impratio=\"" << number_text(o_.impratio) << "\" noslip_iterations=\"" << o_.noslip_iterations
       << "\" gravity=\"" << mjcf::vec_text(world.gravity) << "\">\n"
       << "  <flag multiccd=\"" << (o_.multiccd ? "enable" : "disable") << "\"/>\n"
       << "</option>\n"
       // Small buffers: a full-state copy then costs microseconds, not tens of them.
       << "<size njmax=\"800\" nconmax=\"200\" nstack=\"400000\"/>\n"
-      << "<default><geom " << contact_attrs << " friction=\"" << num(o_.friction)
-      << " 0.005 0.0001\" solref=\"" << num(o_.solref_time) << " 1\" solimp=\"0.9 0.95 0.001\"/></default>\n"
+      << "<default><geom " << contact_attrs << " friction=\"" << number_text(o_.friction)
+      << " 0.005 0.0001\" solref=\"" << number_text(o_.solref_time) << " 1\" solimp=\"0.9 0.95 0.001\"/></default>\n"
       << "<asset>\n" << assets.xml() << "</asset>\n"
       << "<worldbody>\n" << body_xml.str() << "</worldbody>\n"
       << "<actuator>\n" << actuators.str() << "</actuator>\n"
@@ -321,12 +315,12 @@ Status MujocoBackend::step(int n) {
     return Status::error(std::string("mujoco: ") + e.what());
   }
   if (d_->warning[mjWARN_BADCTRL].number != bad_ctrl_before)  // MuJoCo zeroes such controls and goes on
-    return Status::error("mujoco: a control is not finite or too large at t=" + num(d_->time) + " s");
+    return Status::error("mujoco: a control is not finite or too large at t=" + number_text(d_->time) + " s");
   if (d_->warning[mjWARN_BADQACC].number != bad_before)
     return Status::error("mujoco: the simulation became unstable (bad accelerations) at t=" +
-                         num(d_->time) + " s");
+                         number_text(d_->time) + " s");
   for (int i = 0; i < m_->nq; ++i)
-    if (!std::isfinite(d_->qpos[i])) return Status::error("mujoco: state is not finite at t=" + num(d_->time));
+    if (!std::isfinite(d_->qpos[i])) return Status::error("mujoco: state is not finite at t=" + number_text(d_->time));
   return Status::ok();
 }
 

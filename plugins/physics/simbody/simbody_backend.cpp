@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "robot_tree.h"
+#include "densereward/number_text.h"
 
 namespace densereward {
 namespace {
@@ -31,13 +32,6 @@ Pose ex(const sb::Transform& x) {
     for (int j = 0; j < 3; ++j) p.linear()(i, j) = x.R().asMat33()(i, j);
   p.translation() = ev(x.p());
   return p;
-}
-
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
 }
 
 sb::MassProperties mass_properties(const Inertial& in) {
@@ -479,7 +473,7 @@ Status SimbodyBackend::step(int n) {
   if (!w_) return Status::error("simbody: build() first");
   if (!w_->cmd.q_target.allFinite() || !w_->cmd.v_target.allFinite() || !std::isfinite(w_->cmd.opening) ||
       !std::isfinite(w_->cmd.grip_force))
-    return Status::error("simbody: a joint or gripper command is not finite at t=" + num(time()) + " s");
+    return Status::error("simbody: a joint or gripper command is not finite at t=" + number_text(time(), 6) + " s");
   try {
     // The commands may have changed since the last step: the integrator's cached derivatives
     // were computed with the old ones.
@@ -490,17 +484,17 @@ Status SimbodyBackend::step(int n) {
     while (w_->integ->getTime() < t_end) {
       const sb::Integrator::SuccessfulStepStatus st = w_->integ->stepTo(t_end);
       if (st == sb::Integrator::EndOfSimulation)
-        return Status::error("simbody: the integrator ended the simulation at t=" + num(w_->integ->getTime()) + " s");
+        return Status::error("simbody: the integrator ended the simulation at t=" + number_text(w_->integ->getTime(), 6) + " s");
       w_->collect_contacts();
     }
     w_->steps = end;
   } catch (const std::exception& e) {
-    return Status::error("simbody: the simulation failed at t=" + num(w_->integ->getTime()) + " s: " + e.what());
+    return Status::error("simbody: the simulation failed at t=" + number_text(w_->integ->getTime(), 6) + " s: " + e.what());
   }
   const sb::State& s = w_->state();
   for (int i = 0; i < s.getNQ(); ++i)
     if (!std::isfinite(s.getQ()[i]))
-      return Status::error("simbody: the simulation became unstable (state not finite) at t=" + num(time()) + " s");
+      return Status::error("simbody: the simulation became unstable (state not finite) at t=" + number_text(time(), 6) + " s");
   return Status::ok();
 }
 

@@ -28,7 +28,7 @@
 
 namespace densereward {
 
-// The six motion segments of a pick-and-place, in order.
+// The motion segments of a pick-and-place, in order: six, and an optional return home.
 enum class Segment : int {
   kApproach = 0,   // to the pre-grasp pose above the object
   kDescend = 1,    // down to the grasp pose

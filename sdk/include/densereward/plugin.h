@@ -1,6 +1,6 @@
 // Writing a plugin library: one macro registers every class the library provides.
 //
-// A plugin class derives from one plugin interface (PhysicsBackend, MotionPlanner, GraspSampler,
+// A plugin class derives from one plugin interface (PhysicsBackend, Renderer, MotionPlanner, GraspSampler,
 // FailureMode, RewardCurve, Scorer, RewardTrainer), names it as `Interface`, and provides:
 //
 //   class MountainCurve final : public densereward::RewardCurve {

@@ -88,7 +88,8 @@ typedef void* (*DrCreateFn)(const void* params, char* error, size_t error_size);
 typedef void (*DrDestroyFn)(void* instance);
 
 typedef struct DrFactory {
-  const char* kind; /* "physics", "planner", "grasp", "failure_mode", "reward_curve", "scorer" */
+  /* "physics", "renderer", "planner", "grasp", "failure_mode", "reward_curve", "scorer", "trainer" */
+  const char* kind;
   const char* name; /* unique over all loaded libraries, e.g. "mujoco", "mountain" */
   uint32_t interface_version; /* the kind's interface version the plugin was built against */
   const char* doc;            /* one line */

@@ -1,8 +1,10 @@
 // The ablation tables: the paper's shapes (failure data, history frames) with the product's
 // numbers beside the paper's, and the cross-source table with the in-source column first.
-#include "core/evaluation/ablation.h"
+#include "core/workflows/ablation.h"
 
 #include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
 
 namespace densereward {
 namespace {
@@ -72,9 +74,14 @@ TEST(Ablation, TablesHaveThePapersShapesAndTheProductsNumbers) {
   // Training runs: the best epoch and its validation MAE.
   EXPECT_NE(md.find("| h0 | 0 | all | 108 | 0 | 0 | 3 | 2 | 0.02000 | 0.1000 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| h2_size_matched | 2 | all, 3 per mode | 16 |"), std::string::npos) << md;
-  const std::string js = ablation_json(a);
-  EXPECT_NE(js.find("\"name\": \"h2\""), std::string::npos) << js;
-  EXPECT_NE(js.find("\"bullet\": {\"all\": 0.16"), std::string::npos) << js;
+  const nlohmann::json js = nlohmann::json::parse(ablation_json(a));
+  bool found = false;
+  for (const auto& run : js.at("runs"))
+    if (run.at("name") == "h2") {
+      found = true;
+      EXPECT_DOUBLE_EQ(run.at("mae").at("bullet").at("all").get<double>(), 0.16) << run;
+    }
+  EXPECT_TRUE(found) << js;
 }
 
 }  // namespace

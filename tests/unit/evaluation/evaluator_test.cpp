@@ -1,11 +1,13 @@
 // Evaluation metrics against hand-computed values on a tiny synthetic dataset; the oracle's MAE
 // is 0; failures are counted, not scored as zero; the ms-swift export's exact shape.
 #include "core/evaluation/evaluator.h"
+#include "core/common/errors.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <regex>
 
 #include "core/dataset/hdf5_writer.h"
@@ -110,13 +112,23 @@ TEST(Evaluator, SplitIsFixedBySeedAndWrittenIntoTheDataset) {
   EvalOptions o;
   o.split = "test";
   o.test_fraction = 0.5;
-  const auto a = split_indices(data, o);
+  const auto a = split_indices(data, o.split_options());
   EXPECT_TRUE(fs::exists(dir + "/split.json"));
-  const auto b = split_indices(data, o);
+  const auto b = split_indices(data, o.split_options());
   EXPECT_EQ(a, b);
   o.split = "train";
-  const auto train = split_indices(data, o);
+  const auto train = split_indices(data, o.split_options());
   EXPECT_EQ(a.size() + train.size(), 2u);
+  // A damaged split file is named, never read as an empty test side.
+  { std::ofstream(dir + "/split.json") << "{\"seed\": 0, \"test\": [1, "; }
+  try {
+    split_indices(data, o.split_options());
+    ADD_FAILURE() << "a damaged split.json was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("split.json: not a split file"), std::string::npos) << e.what();
+  }
+  o.split = "both";
+  EXPECT_THROW(split_indices(data, o.split_options()), ConfigError);
 }
 
 TEST(SwiftExport, HasTheMsSwiftKeysAndOneImageTagPerImage) {
@@ -130,19 +142,25 @@ TEST(SwiftExport, HasTheMsSwiftKeysAndOneImageTagPerImage) {
     std::ifstream in(out);
     std::string line;
     int lines = 0;
-    const std::regex shape(
-        R"re(^\{"messages": \[\{"role": "system", "content": "You are a robot manipulation evaluator\..*"\}, )re"
-        R"re(\{"role": "user", "content": "((<image>)+)Task: put the lemon in the bowl\..*"\}, )re"
-        R"re(\{"role": "assistant", "content": "([01]\.\d{3})"\}\], "images": \[(.*)\]\}$)re");
     while (std::getline(in, line)) {
-      std::smatch m;
-      ASSERT_TRUE(std::regex_match(line, m, shape)) << line.substr(0, 300);
-      const size_t tags = m[1].str().size() / std::string("<image>").size();
-      EXPECT_EQ(tags, static_cast<size_t>(history + 1));
-      const std::string images = m[4].str();
-      EXPECT_EQ(static_cast<size_t>(std::count(images.begin(), images.end(), ',')) + 1, tags);
-      const std::string first = images.substr(1, images.find('"', 1) - 1);
-      EXPECT_TRUE(fs::exists(first)) << first;
+      // ms-swift's messages + images layout: system prompt, user turn with one <image> tag per
+      // image, the reward with 3 decimals as the answer.
+      const nlohmann::json j = nlohmann::json::parse(line);
+      ASSERT_EQ(j.size(), 2u) << line.substr(0, 300);
+      const auto& msg = j.at("messages");
+      ASSERT_EQ(msg.size(), 3u);
+      EXPECT_EQ(msg[0].at("role"), "system");
+      EXPECT_EQ(msg[0].at("content").get<std::string>().rfind("You are a robot manipulation evaluator.", 0), 0u);
+      EXPECT_EQ(msg[1].at("role"), "user");
+      const std::string user = msg[1].at("content");
+      std::string tags;
+      for (int k = 0; k <= history; ++k) tags += "<image>";
+      EXPECT_EQ(user.rfind(tags + "Task: put the lemon in the bowl.", 0), 0u) << user;
+      EXPECT_EQ(msg[2].at("role"), "assistant");
+      EXPECT_TRUE(std::regex_match(msg[2].at("content").get<std::string>(), std::regex(R"([01]\.\d{3})")));
+      const auto& images = j.at("images");
+      ASSERT_EQ(images.size(), static_cast<size_t>(history + 1));
+      for (const auto& image : images) EXPECT_TRUE(fs::exists(image.get<std::string>())) << image;
       ++lines;
     }
     EXPECT_EQ(lines, 7);

@@ -1,8 +1,10 @@
-#include "core/evaluation/ablation.h"
+#include "core/workflows/ablation.h"
 
 #include <iomanip>
 #include <set>
 #include <sstream>
+
+#include "core/common/json.h"
 
 namespace densereward {
 namespace {
@@ -145,45 +147,25 @@ std::string ablation_markdown(const Ablation& a) {
 }
 
 std::string ablation_json(const Ablation& a) {
-  std::ostringstream os;
-  os.precision(6);
-  os << "{\n  \"train_dataset\": \"" << a.train_dataset << "\",\n  \"train_source\": \"" << a.train_source
-     << "\",\n  \"test_seed\": " << a.test_seed << ",\n  \"runs\": [";
-  for (size_t i = 0; i < a.runs.size(); ++i) {
-    const AblationRun& r = a.runs[i];
-    os << (i ? "," : "") << "\n    {\"name\": \"" << r.name << "\", \"history\": " << r.history
-       << ", \"failures\": " << (r.failures ? "true" : "false") << ", \"per_mode\": " << r.per_mode
-     << ", \"train_episodes\": " << r.data.train_episodes
-       << ", \"train_frames\": " << r.data.train_frames << ", \"epochs\": " << r.training.epochs_done
-       << ", \"samples_per_second\": " << r.training.samples_per_second << ", \"seconds\": " << r.training.seconds
-       << ", \"peak_rss_mb\": " << r.peak_rss_mb << ", \"mae\": {";
-    bool first = true;
-    for (const auto& [src, report] : r.tests) {
-      os << (first ? "" : ", ") << "\"" << src << "\": {";
-      bool f2 = true;
-      for (const auto& [mode, v] : report.mae.at("all")) {
-        os << (f2 ? "" : ", ") << "\"" << mode << "\": " << v;
-        f2 = false;
-      }
-      os << "}";
-      first = false;
-    }
-    os << "}}";
+  Json j;
+  j["train_dataset"] = a.train_dataset;
+  j["train_source"] = a.train_source;
+  j["test_seed"] = a.test_seed;
+  Json runs = Json::array();
+  for (const AblationRun& r : a.runs) {
+    Json mae = Json::object();
+    for (const auto& [src, report] : r.tests) mae[src] = report.mae.at("all");
+    runs.push_back(Json{{"name", r.name}, {"history", r.history}, {"failures", r.failures}, {"per_mode", r.per_mode},
+                        {"train_episodes", r.data.train_episodes}, {"train_frames", r.data.train_frames},
+                        {"epochs", r.training.epochs_done}, {"samples_per_second", r.training.samples_per_second},
+                        {"seconds", r.training.seconds}, {"peak_rss_mb", r.peak_rss_mb}, {"mae", mae}});
   }
-  os << "\n  ],\n  \"baselines\": {";
-  bool first = true;
-  for (const auto& [name, by_source] : a.baselines) {
-    os << (first ? "" : ",") << "\n    \"" << name << "\": {";
-    bool f2 = true;
-    for (const auto& [src, report] : by_source) {
-      os << (f2 ? "" : ", ") << "\"" << src << "\": " << report.mae.at("all").at("all");
-      f2 = false;
-    }
-    os << "}";
-    first = false;
-  }
-  os << "\n  }\n}\n";
-  return os.str();
+  j["runs"] = runs;
+  Json baselines = Json::object();
+  for (const auto& [name, by_source] : a.baselines)
+    for (const auto& [src, report] : by_source) baselines[name][src] = report.mae.at("all").at("all");
+  j["baselines"] = baselines;
+  return json_text(j, 2) + "\n";
 }
 
 }  // namespace densereward

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "core/episode/episode_result.h"
 #include "core/scene/world_factory.h"
 #include "densereward/failure_mode.h"
 #include "densereward/grasp_sampler.h"
@@ -49,24 +50,6 @@ struct EpisodePlugins {
   MotionPlanner* planner = nullptr;
   FailureMode* mode = nullptr;
   RewardCurve* curve = nullptr;  // the mode's curve (its default or the config's choice)
-};
-
-struct StageTimes {
-  double scene = 0, grasp = 0, ik = 0, planning = 0, physics = 0, rendering = 0, labelling = 0;
-  int plans = 0;
-  std::vector<double> plan_seconds;  // one per planning request
-  long steps = 0;    // physics steps (of the engine's timestep)
-  long renders = 0;  // camera images rendered (dataset frames and grasp views)
-};
-
-struct EpisodeResult {
-  bool accepted = false;
-  std::string reject_reason;  // "no grasp", "no plan", "object not lifted", ...
-  EpisodeRecord record;
-  std::vector<std::string> camera_names;
-  std::vector<std::vector<Image>> images;  // [camera][frame]
-  SceneInstance scene;
-  StageTimes times;
 };
 
 class EpisodeRunner {

@@ -1,11 +1,13 @@
-#include "core/pipeline/episode_runner.h"
+#include "core/episode/episode_runner.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <random>
 #include <set>
 
+#include "core/episode/episode_tracker.h"
 #include "core/planning/collision_scene.h"
 
 namespace densereward {
@@ -88,7 +90,14 @@ class Episode {
     out_.record.object_initial_pose = object_pose_;
     out_.record.container_pose = body_pose(container_);
     for (size_t i = 0; i < world_.bodies.size(); ++i) world_.bodies[i].pose = body_pose(static_cast<int>(i));
-    ee0_object_distance_ = (ee_pose_.translation() - object_pose_.translation()).norm();
+    TrackerThresholds thresholds;
+    thresholds.d_place = o_.d_place;
+    thresholds.lift_height = o_.lift_height;
+    TrackerStart start;
+    start.object_position = object_pose_.translation();
+    start.ee_object_distance = (ee_pose_.translation() - object_pose_.translation()).norm();
+    start.object_half_height = out_.scene.object_half_height;
+    tracker_.emplace(thresholds, ProgressWeights{}, start);
 
     std::vector<CameraSpec> cams = f_.cameras();
     for (const auto& c : cams) out_.camera_names.push_back(c.name);
@@ -277,7 +286,7 @@ class Episode {
       if (!scene_->is_valid(qpre.q, true)) continue;
       scene_->set_ignored({obj});
       if (!scene_->is_valid(qgrasp.q, true)) continue;
-      grasp_ = c;
+      tracker_->set_grasp_width(c.width);
       q_pregrasp_ = qpre.q;
       q_grasp_ = qgrasp.q;
       out_.times.ik += seconds_since(t0);
@@ -438,7 +447,7 @@ class Episode {
     opening_cmd_ = 0.0;
     hold(o_.close_time, true);
     read_state();
-    if (finger_contact_ < 2)
+    if (finger_contact_ < 2)  // both fingers must touch the object once the gripper has closed
       add_event(events::kMissedGrasp, "gripper closed to " + std::to_string(opening_) + " m");
   }
 
@@ -485,7 +494,7 @@ class Episode {
 
   void sync_context() {
     ctx_.time = now();
-    ctx_.phase = phase_;
+    ctx_.phase = tracker_ ? tracker_->phase() : Phase::kReach;
     ctx_.ee_pose = ee_pose_;
     ctx_.object_pose = object_pose_;
     ctx_.gripper_opening = opening_;
@@ -511,56 +520,25 @@ class Episode {
     if (r == Reaction::kEnd) end_ = true;
   }
 
-  void detect_events() {
-    const Vec3 obj = object_pose_.translation();
-    const Vec3 start = out_.record.object_initial_pose.translation();
-    const Vec3 cont = body_pose(container_).translation();
-    if (!seen_contact_ && finger_contact_ > 0) {
-      seen_contact_ = true;
-      opening_at_contact_ = opening_;
-      add_event(events::kContact, "");
-      phase_ = std::max(phase_, Phase::kGrasp);
-    }
-    if (seen_contact_ && !seen_lift_ && !object_table_ && obj.z() > start.z() + 0.005 && finger_contact_ > 0) {
-      seen_lift_ = true;
-      lift_xy_ = obj.head<2>();
-      add_event(events::kLiftOff, "");
-      phase_ = std::max(phase_, Phase::kLift);
-    }
-    if (seen_lift_ && !seen_move_ && (obj.head<2>() - lift_xy_).norm() > 0.02) {
-      seen_move_ = true;
-      move_distance_ = std::max((obj.head<2>() - cont.head<2>()).norm(), 1e-3);
-      add_event(events::kMoveStart, "");
-      phase_ = std::max(phase_, Phase::kMove);
-    }
-    if (seen_move_ && !seen_place_ && (ee_pose_.translation().head<2>() - cont.head<2>()).norm() < o_.d_place) {
-      seen_place_ = true;
-      place_height_ = obj.z();
-      add_event(events::kPlaceEnter, "");
-      phase_ = std::max(phase_, Phase::kPlace);
-    }
-    if (releasing_ && !seen_release_ && finger_contact_ == 0) {
-      seen_release_ = true;
-      add_event(events::kRelease, "");
-    }
-    if (seen_lift_ && !releasing_ && !seen_drop_ && finger_contact_ == 0 && !object_held()) {
-      seen_drop_ = true;
-      add_event(events::kDrop, "");
-    }
-    const bool colliding = robot_scene_ || arm_object_;
-    if (colliding && !in_collision_) {
-      in_collision_ = true;
-      add_event(events::kCollision, contact_text());
-    } else if (!colliding && in_collision_) {
-      in_collision_ = false;
-      add_event(events::kCollisionEnd, "");
-    }
-    if (seen_release_ && o_.return_home && ctx_.segment == Segment::kReturn) phase_ = Phase::kReturn;
-    progress_ = progress();
+  // The state the tracker measures phases, events and progress from.
+  StateSample sample() const {
+    StateSample s;
+    s.time = now();
+    s.ee_position = ee_pose_.translation();
+    s.object_position = object_pose_.translation();
+    s.container_position = body_pose(container_).translation();
+    s.gripper_opening = opening_;
+    s.finger_contacts = finger_contact_;
+    s.object_on_table = object_table_;
+    s.colliding = robot_scene_ || arm_object_;
+    if (s.colliding) s.collision_detail = contact_text();
+    s.releasing = releasing_;
+    s.returning = o_.return_home && ctx_.segment == Segment::kReturn;
+    return s;
   }
 
-  bool object_held() const {
-    return (object_pose_.translation() - ee_pose_.translation()).norm() < 0.08;
+  void detect_events() {
+    tracker_->update(sample(), [this](const char* type, const std::string& detail) { add_event(type, detail); });
   }
 
   std::string contact_text() const {
@@ -569,50 +547,12 @@ class Episode {
     return "arm / object";
   }
 
-  double progress() const {
-    const Vec3 obj = object_pose_.translation();
-    const Vec3 start = out_.record.object_initial_pose.translation();
-    const Vec3 cont = body_pose(container_).translation();
-    auto clamp01 = [](double x) { return std::clamp(x, 0.0, 1.0); };
-    switch (phase_) {
-      case Phase::kReach: {
-        const double d = (ee_pose_.translation() - obj).norm();
-        return 0.2 * clamp01(1.0 - d / std::max(ee0_object_distance_, 1e-3));
-      }
-      case Phase::kGrasp: {
-        const double target = std::max(grasp_.width - 0.01, 0.0);
-        const double span = std::max(opening_at_contact_ - target, 1e-3);
-        const double closed = clamp01((opening_at_contact_ - opening_) / span);
-        return 0.2 + 0.1 * (0.5 * closed + 0.25 * finger_contact_);
-      }
-      case Phase::kLift:
-        return 0.3 + 0.15 * clamp01((obj.z() - start.z()) / o_.lift_height);
-      case Phase::kMove:
-        return 0.45 + 0.4 * clamp01(1.0 - (obj.head<2>() - cont.head<2>()).norm() / move_distance_);
-      case Phase::kPlace:
-      case Phase::kReturn: {
-        const double rest = cont.z() + out_.scene.object_half_height;
-        const double span = std::max(place_height_ - rest, 1e-3);
-        double f = 0.8 * clamp01((place_height_ - obj.z()) / span);
-        if (seen_release_) f = 0.9 + 0.1 * (in_container() ? 1.0 : 0.0);
-        return 0.85 + 0.15 * f;
-      }
-    }
-    return 0.0;
-  }
-
-  bool in_container() const {
-    const Vec3 obj = object_pose_.translation();
-    const Vec3 cont = body_pose(container_).translation();
-    return (obj - cont).head<2>().norm() < 0.08 && obj.z() < cont.z() + 0.12 && finger_contact_ == 0;
-  }
-
   void capture() {
     const auto t0 = Clock::now();
     FrameRecord f;
     f.time = now();
-    f.phase = phase_;
-    f.progress = progress_;
+    f.phase = tracker_ ? tracker_->phase() : Phase::kReach;
+    f.progress = tracker_ ? tracker_->progress() : 0.0;
     f.joint_positions = q_;
     f.joint_velocities = qd_;
     f.ee_pose = ee_pose_;
@@ -659,7 +599,7 @@ class Episode {
       clamped.add(e);
     }
     out_.record.events = clamped;
-    completed_ = in_container() && seen_release_;
+    completed_ = tracker_->in_container(sample()) && tracker_->released();
     const Verdict v = p_.mode->validate(out_.record);
     out_.accepted = v.accepted;
     out_.reject_reason = v.reason;
@@ -710,13 +650,8 @@ class Episode {
   std::set<std::pair<std::string, std::string>> baseline_contacts_;
   int finger_contact_ = 0;
   bool object_table_ = false, robot_scene_ = false, arm_object_ = false;
-  GraspCandidate grasp_;
-  Phase phase_ = Phase::kReach;
-  double progress_ = 0, ee0_object_distance_ = 1, opening_at_contact_ = 0.08, move_distance_ = 1, place_height_ = 0;
-  Eigen::Vector2d lift_xy_ = Eigen::Vector2d::Zero();
-  bool seen_contact_ = false, seen_lift_ = false, seen_move_ = false, seen_place_ = false, seen_release_ = false,
-       seen_drop_ = false, in_collision_ = false, releasing_ = false, replan_ = false, completed_ = false,
-       end_ = false;
+  std::optional<EpisodeTracker> tracker_;  // made once the scene has settled
+  bool releasing_ = false, replan_ = false, completed_ = false, end_ = false;
 };
 
 }  // namespace

@@ -2,7 +2,7 @@
 // without failure episodes, 0..3 history frames, and (beyond the paper) cross-source: a model
 // trained on one engine's episodes tested on another's, next to the in-source number, together
 // with the learned scorer's evaluation against the oracle and the baselines per mode and source.
-// `densereward ablate` (core/cli/ablate_command.cpp) fills an Ablation; this file writes it.
+// The ablate workflow (ablate.h) fills an Ablation; this file writes its tables.
 #pragma once
 
 #include <map>

@@ -1,0 +1,33 @@
+// What one episode attempt produces: its labelled record, camera frames, scene and the time
+// spent in each stage. A light header: the dataset writers and the generator read these types
+// without depending on how an episode is run.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/scene/scene_sampler.h"
+#include "densereward/episode.h"
+#include "densereward/renderer.h"
+
+namespace densereward {
+
+struct StageTimes {
+  double scene = 0, grasp = 0, ik = 0, planning = 0, physics = 0, rendering = 0, labelling = 0;
+  int plans = 0;
+  std::vector<double> plan_seconds;  // one per planning request
+  long steps = 0;    // physics steps (of the engine's timestep)
+  long renders = 0;  // camera images rendered (dataset frames and grasp views)
+};
+
+struct EpisodeResult {
+  bool accepted = false;
+  std::string reject_reason;  // "no grasp", "no plan", "object not lifted", ...
+  EpisodeRecord record;
+  std::vector<std::string> camera_names;
+  std::vector<std::vector<Image>> images;  // [camera][frame]
+  SceneInstance scene;
+  StageTimes times;
+};
+
+}  // namespace densereward

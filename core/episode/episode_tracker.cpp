@@ -1,0 +1,100 @@
+#include "core/episode/episode_tracker.h"
+
+#include <algorithm>
+
+namespace densereward {
+namespace {
+
+double clamp01(double x) { return std::clamp(x, 0.0, 1.0); }
+double horizontal(const Vec3& a, const Vec3& b) { return (a.head<2>() - b.head<2>()).norm(); }
+
+}  // namespace
+
+void EpisodeTracker::update(const StateSample& s, const EventSink& sink) {
+  const Vec3& obj = s.object_position;
+  if (!seen_contact_ && s.finger_contacts > 0) {
+    seen_contact_ = true;
+    opening_at_contact_ = s.gripper_opening;
+    sink(events::kContact, "");
+    phase_ = std::max(phase_, Phase::kGrasp);
+  }
+  if (seen_contact_ && !seen_lift_ && !s.object_on_table && obj.z() > start_.object_position.z() + t_.lift_rise &&
+      s.finger_contacts > 0) {
+    seen_lift_ = true;
+    lift_xy_ = obj.head<2>();
+    sink(events::kLiftOff, "");
+    phase_ = std::max(phase_, Phase::kLift);
+  }
+  if (seen_lift_ && !seen_move_ && (obj.head<2>() - lift_xy_).norm() > t_.move_travel) {
+    seen_move_ = true;
+    move_distance_ = std::max(horizontal(obj, s.container_position), 1e-3);
+    sink(events::kMoveStart, "");
+    phase_ = std::max(phase_, Phase::kMove);
+  }
+  if (seen_move_ && !seen_place_ && horizontal(s.ee_position, s.container_position) < t_.d_place) {
+    seen_place_ = true;
+    place_height_ = obj.z();
+    sink(events::kPlaceEnter, "");
+    phase_ = std::max(phase_, Phase::kPlace);
+  }
+  if (s.releasing && !seen_release_ && s.finger_contacts == 0) {
+    seen_release_ = true;
+    sink(events::kRelease, "");
+  }
+  if (seen_lift_ && !s.releasing && !seen_drop_ && s.finger_contacts == 0 && !object_held(s)) {
+    seen_drop_ = true;
+    sink(events::kDrop, "");
+  }
+  if (s.colliding && !in_collision_) {
+    in_collision_ = true;
+    sink(events::kCollision, s.collision_detail);
+  } else if (!s.colliding && in_collision_) {
+    in_collision_ = false;
+    sink(events::kCollisionEnd, "");
+  }
+  if (seen_release_ && s.returning) phase_ = Phase::kReturn;
+  progress_ = progress_of(s);
+}
+
+bool EpisodeTracker::object_held(const StateSample& s) const {
+  return (s.object_position - s.ee_position).norm() < t_.held_radius;
+}
+
+bool EpisodeTracker::in_container(const StateSample& s) const {
+  const Vec3& obj = s.object_position;
+  const Vec3& cont = s.container_position;
+  return horizontal(obj, cont) < t_.container_radius && obj.z() < cont.z() + t_.container_height &&
+         s.finger_contacts == 0;
+}
+
+double EpisodeTracker::progress_of(const StateSample& s) const {
+  const Vec3& obj = s.object_position;
+  const Vec3& cont = s.container_position;
+  switch (phase_) {
+    case Phase::kReach: {
+      const double d = (s.ee_position - obj).norm();
+      return w_.reach_span * clamp01(1.0 - d / std::max(start_.ee_object_distance, 1e-3));
+    }
+    case Phase::kGrasp: {
+      const double target = std::max(start_.grasp_width - t_.grasp_margin, 0.0);
+      const double span = std::max(opening_at_contact_ - target, 1e-3);
+      const double closed = clamp01((opening_at_contact_ - s.gripper_opening) / span);
+      return w_.grasp_start + w_.grasp_span * (0.5 * closed + 0.25 * s.finger_contacts);
+    }
+    case Phase::kLift:
+      return w_.lift_start + w_.lift_span * clamp01((obj.z() - start_.object_position.z()) / t_.lift_height);
+    case Phase::kMove:
+      return w_.move_start + w_.move_span * clamp01(1.0 - horizontal(obj, cont) / move_distance_);
+    case Phase::kPlace:
+    case Phase::kReturn: {
+      const double rest = cont.z() + start_.object_half_height;
+      const double span = std::max(place_height_ - rest, 1e-3);
+      double f = w_.lowered * clamp01((place_height_ - obj.z()) / span);
+      if (seen_release_) f = w_.released + w_.in_container * (in_container(s) ? 1.0 : 0.0);
+      return w_.place_start + w_.place_span * f;
+    }
+  }
+  return 0.0;
+}
+
+}  // namespace densereward
