@@ -1,4 +1,5 @@
-# The core: plugin loader, config, (later) pipeline, datasets, evaluation; and the CLI over it.
+# The core: plugin loader, config, episodes, generation, datasets, evaluation, training, MPC, the
+# workflows over them; and the CLI front over the workflows.
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(urdfdom REQUIRED)
@@ -48,6 +49,12 @@ add_library(densereward_core SHARED
   evaluation/evaluator.cpp
   training/training_data.cpp
   workflows/ablation.cpp
+  workflows/context.cpp
+  workflows/generate.cpp
+  workflows/train.cpp
+  workflows/evaluate.cpp
+  workflows/export.cpp
+  workflows/ablate.cpp
   rl/reward_shaping.cpp
   service/reward_service.cpp
   mpc/mpc_runner.cpp
@@ -75,6 +82,7 @@ densereward_project_warnings(densereward_core)
 
 add_executable(densereward
   cli/main.cpp
+  cli/interrupt.cpp
   cli/plugin_commands.cpp
   cli/config_commands.cpp
   cli/scene_commands.cpp

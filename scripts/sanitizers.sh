@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The test suite under sanitizers, as CI runs it:
-#   asan  every test in build-asan/ (ASan + UBSan, gcc) but the three long scripted runs, which
-#         drive the same code through the CLI for minutes (scale, the report in Chromium, the
-#         fault-injection run, whose fixture crashes on purpose);
+#   asan  every test in build-asan/ (ASan + UBSan, gcc) but the four long scripted runs, which
+#         drive the same code through the CLI for minutes (scale, the behaviour digests, the report
+#         in Chromium, the fault-injection run, whose fixture crashes on purpose);
 #   tsan  the worker pool in build-tsan/ (TSan, gcc): `generate` with worker threads and with
 #         worker processes, and the reward service under concurrent load; any report fails.
 # Usage: scripts/sanitizers.sh asan|tsan
@@ -24,7 +24,7 @@ case "${1:-}" in
       LSAN_OPTIONS="suppressions=$here/tests/sanitizers/lsan.supp:print_suppressions=0" \
       UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" LP_NUM_THREADS=1 \
       ctest --output-on-failure -j "$(nproc)" \
-        -E "scale_workers_shards_resume|report_in_chromium|isolation_fault_injection|FailureModes.*/simbody"
+        -E "scale_workers_shards_resume|behaviour_digests|report_in_chromium|isolation_fault_injection|FailureModes.*/simbody"
     ;;
   tsan)
     BUILD_DIR=build-tsan BUILD_TYPE=Debug \

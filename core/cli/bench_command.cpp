@@ -24,6 +24,8 @@
 #include "core/common/files.h"
 #include "core/config/pipeline_config.h"
 #include "core/scene/world_factory.h"
+#include "densereward/physics_backend.h"
+#include "densereward/renderer.h"
 
 extern char** environ;
 
@@ -93,28 +95,14 @@ std::string fmt(double v, int digits = 2) {
   return os.str();
 }
 
-}  // namespace
+// The engine's stepping and the renderer alone, on the scene of seed 1.
+struct Alone {
+  double step_s = 0, render_s = 0;
+  int width = 0, height = 0;
+};
 
-int bench(const GlobalOptions& g, const std::string& file, const BenchOptions& o) {
-  // One rasteriser thread per renderer, here and in every child run (unless the caller chose):
-  // llvmpipe would otherwise spread one worker's rendering over every core, and "per worker" and
-  // "alone" would not mean one core.
-  ::setenv("LP_NUM_THREADS", "1", 0);
-  PluginRegistry registry(PluginRegistry::default_search_dirs(g.plugin_paths));
-  std::vector<Override> overrides;
-  for (const auto& s : g.overrides) overrides.push_back(parse_override(s));
-  PipelineConfig cfg = PipelineConfig::load(file, overrides, registry);
-  const fs::path out(o.out_dir);
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec) throw RunError("cannot create '" + o.out_dir + "': " + ec.message());
-  json report;
-  report["config"] = file;
-  report["source"] = cfg.require("physics").plugin;
-  report["cpu_cores"] = std::thread::hardware_concurrency();
-  report["lp_num_threads"] = std::getenv("LP_NUM_THREADS");
-
-  // Engine and renderer alone, on the scene of seed 1.
+Alone engine_and_renderer_alone(Context& ctx, const PipelineConfig& cfg, const BenchOptions& o) {
+  PluginRegistry& registry = ctx.registry();
   WorldFactory factory(cfg);
   const ConfigBlock& pb = cfg.require("physics");
   const ConfigBlock& rb = cfg.require("renderer");
@@ -127,10 +115,11 @@ int bench(const GlobalOptions& g, const std::string& file, const BenchOptions& o
   physics->set_gripper(factory.kinematics().max_opening(), 10.0);
   const int per_control = factory.steps_per_control();
   const int controls = std::max(1, o.steps / per_control);
+  Alone a;
   auto t0 = Clock::now();
   for (int i = 0; i < controls; ++i)
     if (Status s = physics->step(per_control); !s) throw RunError("physics step: " + s.message());
-  const double step_s = since(t0) / (controls * per_control);
+  a.step_s = since(t0) / (controls * per_control);
   std::vector<Pose> links, bodies;
   physics->poses(links, bodies);
   if (Status s = renderer->build(world, factory.cameras()); !s) throw RunError("renderer build: " + s.message());
@@ -140,22 +129,19 @@ int bench(const GlobalOptions& g, const std::string& file, const BenchOptions& o
   t0 = Clock::now();
   for (int i = 0; i < o.renders; ++i)
     if (Status s = renderer->render(links, bodies, i % cams, image, nullptr); !s) throw RunError("render: " + s.message());
-  const double render_s = since(t0) / o.renders;
-  report["engine"] = {{"physics_step_us", 1e6 * step_s}, {"steps_per_second", 1.0 / step_s}};
-  report["renderer"] = {{"image_ms", 1e3 * render_s}, {"images_per_second", 1.0 / render_s},
-                        {"width", factory.cameras().front().width}, {"height", factory.cameras().front().height}};
-  std::cerr << "bench: engine " << fmt(1e6 * step_s) << " us/step, renderer " << fmt(1e3 * render_s) << " ms/image\n";
+  a.render_s = since(t0) / o.renders;
+  a.width = factory.cameras().front().width;
+  a.height = factory.cameras().front().height;
+  return a;
+}
 
-  std::vector<std::string> common{"generate", file, "--overwrite"};
-  if (!o.previews) common.push_back("--no-previews");
-  for (const auto& p : g.plugin_paths) common.insert(common.end(), {"--plugin-path", p});
-  for (const auto& s : g.overrides) common.insert(common.end(), {"--set", s});
-
-  // The pipeline per mode, one worker, against the steps and renders its episodes needed.
-  std::vector<std::string> modes;
-  for (const ConfigBlock& b : cfg.slot_list("modes")) modes.push_back(b.plugin);
+// The pipeline per mode, one worker, against the steps and renders its episodes needed.
+json pipeline_per_mode(const PipelineConfig& cfg, const std::vector<std::string>& common, const BenchOptions& o,
+                       const Alone& alone) {
+  const fs::path out(o.out_dir);
   json per_mode = json::array();
-  for (const std::string& m : modes) {
+  for (const ConfigBlock& b : cfg.slot_list("modes")) {
+    const std::string& m = b.plugin;
     const fs::path dir = out / ("mode_" + m);
     std::vector<std::string> args = common;
     args.insert(args.end(), {"--modes", m, "--episodes-per-mode", std::to_string(o.episodes_per_mode), "--workers", "1",
@@ -164,7 +150,7 @@ int bench(const GlobalOptions& g, const std::string& file, const BenchOptions& o
     const Child c = run_child(args, dir, out / ("mode_" + m + ".log"), 1);
     const json& s = c.stats;
     const double wall = s.at("wall_seconds").get<double>();
-    const double raw = s.at("steps").get<double>() * step_s + s.at("renders").get<double>() * render_s;
+    const double raw = s.at("steps").get<double>() * alone.step_s + s.at("renders").get<double>() * alone.render_s;
     per_mode.push_back({{"mode", m},
                         {"accepted", s.at("episodes")},
                         {"attempts", s.at("attempts")},
@@ -176,9 +162,12 @@ int bench(const GlobalOptions& g, const std::string& file, const BenchOptions& o
                         {"wall_over_alone", raw > 0 ? wall / raw : 0.0},
                         {"peak_mb", c.peak_mb}});
   }
-  report["modes"] = per_mode;
+  return per_mode;
+}
 
-  // `generate` over every mode with 1..N workers.
+// `generate` over every mode with 1..N workers.
+json worker_scaling(const std::vector<std::string>& common, const BenchOptions& o, const Alone& alone) {
+  const fs::path out(o.out_dir);
   json scaling = json::array();
   double base = 0;
   for (const int w : o.workers) {
@@ -191,7 +180,8 @@ int bench(const GlobalOptions& g, const std::string& file, const BenchOptions& o
     const double wall = c.stats.at("wall_seconds").get<double>();
     const double rate = c.stats.at("episodes").get<double>() / wall;
     if (base == 0) base = rate;
-    const double raw = c.stats.at("steps").get<double>() * step_s + c.stats.at("renders").get<double>() * render_s;
+    const double raw =
+        c.stats.at("steps").get<double>() * alone.step_s + c.stats.at("renders").get<double>() * alone.render_s;
     scaling.push_back({{"workers", w},
                        {"accepted", c.stats.at("episodes")},
                        {"wall_seconds", wall},
@@ -201,26 +191,30 @@ int bench(const GlobalOptions& g, const std::string& file, const BenchOptions& o
                        {"peak_mb", c.peak_mb},
                        {"peak_mb_per_worker", c.peak_mb / w}});
   }
-  report["workers"] = scaling;
+  return scaling;
+}
 
+std::string bench_markdown(const std::string& file, const json& report, const Alone& alone, const BenchOptions& o) {
   std::ostringstream md;
   md << "# densereward bench: " << file << " (" << report["source"].get<std::string>() << ", "
      << report["cpu_cores"].get<unsigned>() << " cores, LP_NUM_THREADS=" << report["lp_num_threads"].get<std::string>()
      << ")\n\n"
      << "| engine and renderer alone | figure |\n|---|---|\n"
-     << "| physics step, scene of seed 1 | " << fmt(1e6 * step_s) << " us (" << fmt(1.0 / step_s, 0) << " steps/s) |\n"
-     << "| render one " << factory.cameras().front().width << "x" << factory.cameras().front().height << " image | "
-     << fmt(1e3 * render_s) << " ms (" << fmt(1.0 / render_s, 0) << " images/s) |\n\n"
+     << "| physics step, scene of seed 1 | " << fmt(1e6 * alone.step_s) << " us (" << fmt(1.0 / alone.step_s, 0)
+     << " steps/s) |\n"
+     << "| render one " << alone.width << "x" << alone.height << " image | " << fmt(1e3 * alone.render_s) << " ms ("
+     << fmt(1.0 / alone.render_s, 0) << " images/s) |\n\n"
      << "| mode (1 worker) | accepted | attempts | wall (s) | accepted/s | steps | renders | steps + renders alone (s) | "
         "wall / alone | peak MB |\n|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const json& r : per_mode)
+  for (const json& r : report["modes"])
     md << "| " << r["mode"].get<std::string>() << " | " << r["accepted"] << " | " << r["attempts"] << " | "
        << fmt(r["wall_seconds"]) << " | " << fmt(r["accepted_per_second"], 3) << " | " << r["steps"] << " | "
        << r["renders"] << " | " << fmt(r["steps_and_renders_alone_seconds"]) << " | " << fmt(r["wall_over_alone"]) << "x | "
        << fmt(r["peak_mb"], 0) << " |\n";
-  md << "\n| generate, all modes" << (o.pin ? ", N workers on N cores" : "") << " | accepted | wall (s) | accepted/s | speedup | wall x workers / alone | peak MB | "
+  md << "\n| generate, all modes" << (o.pin ? ", N workers on N cores" : "")
+     << " | accepted | wall (s) | accepted/s | speedup | wall x workers / alone | peak MB | "
         "peak MB per worker |\n|---|---|---|---|---|---|---|---|\n";
-  for (const json& r : scaling)
+  for (const json& r : report["workers"])
     md << "| " << r["workers"] << " worker(s) | " << r["accepted"] << " | " << fmt(r["wall_seconds"]) << " | "
        << fmt(r["accepted_per_second"], 3) << " | " << fmt(r["speedup"]) << "x | " << fmt(r["wall_over_alone"]) << "x | "
        << fmt(r["peak_mb"], 0) << " | " << fmt(r["peak_mb_per_worker"], 0) << " |\n";
@@ -228,9 +222,42 @@ int bench(const GlobalOptions& g, const std::string& file, const BenchOptions& o
         "and renderer figures above times the counts the run reports). Pipeline runs write HDF5"
      << (o.previews ? " and previews" : " (no previews)") << "; each per-mode run is pinned to one core"
      << (o.pin ? ", each N-worker run to N cores (its writer thread shares them)" : "") << ".\n";
-  write_file_atomic((out / "bench.md").string(), md.str());
+  return md.str();
+}
+
+}  // namespace
+
+int bench(Context& ctx, const std::string& file, const BenchOptions& o) {
+  // One rasteriser thread per renderer, here and in every child run (unless the caller chose):
+  // llvmpipe would otherwise spread one worker's rendering over every core, and "per worker" and
+  // "alone" would not mean one core.
+  ::setenv("LP_NUM_THREADS", "1", 0);
+  PipelineConfig cfg = ctx.load(file);
+  const fs::path out(o.out_dir);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw RunError("cannot create '" + o.out_dir + "': " + ec.message());
+  json report;
+  report["config"] = file;
+  report["source"] = cfg.require("physics").plugin;
+  report["cpu_cores"] = std::thread::hardware_concurrency();
+  report["lp_num_threads"] = std::getenv("LP_NUM_THREADS");
+  const Alone alone = engine_and_renderer_alone(ctx, cfg, o);
+  report["engine"] = {{"physics_step_us", 1e6 * alone.step_s}, {"steps_per_second", 1.0 / alone.step_s}};
+  report["renderer"] = {{"image_ms", 1e3 * alone.render_s}, {"images_per_second", 1.0 / alone.render_s},
+                        {"width", alone.width}, {"height", alone.height}};
+  std::cerr << "bench: engine " << fmt(1e6 * alone.step_s) << " us/step, renderer " << fmt(1e3 * alone.render_s)
+            << " ms/image\n";
+  std::vector<std::string> common{"generate", file, "--overwrite"};
+  if (!o.previews) common.push_back("--no-previews");
+  for (const auto& p : ctx.plugin_paths()) common.insert(common.end(), {"--plugin-path", p});
+  for (const auto& s : ctx.override_texts()) common.insert(common.end(), {"--set", s});
+  report["modes"] = pipeline_per_mode(cfg, common, o, alone);
+  report["workers"] = worker_scaling(common, o, alone);
+  const std::string md = bench_markdown(file, report, alone, o);
+  write_file_atomic((out / "bench.md").string(), md);
   write_file_atomic((out / "bench.json").string(), report.dump(2) + "\n");
-  std::cout << md.str() << "\nwrote bench.md and bench.json to " << o.out_dir << "\n";
+  std::cout << md << "\nwrote bench.md and bench.json to " << o.out_dir << "\n";
   return 0;
 }
 

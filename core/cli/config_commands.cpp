@@ -5,19 +5,8 @@
 #include "core/plugin_loader/plugin_registry.h"
 
 namespace densereward::cli {
-namespace {
-
-std::vector<Override> parse_overrides(const GlobalOptions& g) {
-  std::vector<Override> out;
-  for (const std::string& s : g.overrides) out.push_back(parse_override(s));
-  return out;
-}
-
-}  // namespace
-
-int config_check(const GlobalOptions& g, const std::string& file) {
-  PluginRegistry registry(PluginRegistry::default_search_dirs(g.plugin_paths));
-  PipelineConfig cfg = PipelineConfig::load(file, parse_overrides(g), registry);
+int config_check(Context& ctx, const std::string& file) {
+  PipelineConfig cfg = ctx.load(file);
   // Creating each plugin once catches what only its constructor can judge (combinations of
   // values, files it must open).
   size_t n = 0;
@@ -34,9 +23,8 @@ int config_check(const GlobalOptions& g, const std::string& file) {
   return 0;
 }
 
-int config_show(const GlobalOptions& g, const std::string& file) {
-  PluginRegistry registry(PluginRegistry::default_search_dirs(g.plugin_paths));
-  PipelineConfig cfg = PipelineConfig::load(file, parse_overrides(g), registry);
+int config_show(Context& ctx, const std::string& file) {
+  PipelineConfig cfg = ctx.load(file);
   std::cout << "# effective config of " << file << " (digest " << cfg.digest() << ")\n"
             << cfg.effective_yaml();
   return 0;

@@ -1,12 +1,19 @@
-// `densereward`: the command-line front over the core. Argument parsing only; each subcommand
-// lives in its own file behind core/cli/commands.h.
+// `densereward`: the command-line front over the core. Argument parsing only: one function here
+// per command (or group of commands) declares its arguments; each command lives in its own file
+// behind core/cli/commands.h and calls the workflows (core/workflows/).
 #include <CLI/CLI.hpp>
 
 #include <filesystem>
 #include <iostream>
+#include <memory>
 
 #include "core/cli/commands.h"
 #include "core/common/errors.h"
+#include "core/dataset/swift_export.h"
+#include "core/service/reward_service.h"
+#include "core/workflows/evaluate.h"
+#include "core/workflows/generate.h"
+#include "core/workflows/train.h"
 #include "densereward/plugin_abi.h"
 
 #ifndef DENSEREWARD_CONFIG_DIR
@@ -21,17 +28,30 @@ namespace {
 constexpr int kExitRunError = 1;
 constexpr int kExitUsage = 2;
 
-// Options every subcommand accepts.
-void add_global_options(CLI::App& app, densereward::cli::GlobalOptions& g) {
-  app.add_option("--plugin-path", g.plugin_paths,
-                 "directory to search for plugin libraries (repeatable; searched before "
-                 "DENSEREWARD_PLUGIN_PATH and the install directory)")
-      ->type_name("DIR");
-}
+using densereward::Context;
+namespace cli = densereward::cli;
 
-void add_override_option(CLI::App& app, densereward::cli::GlobalOptions& g) {
-  app.add_option("--set", g.overrides,
-                 "override a config key, e.g. --set modes.0.weight=2 (repeatable)")
+// What every command's callback shares: the global options, and the exit code its command returns.
+struct Front {
+  std::vector<std::string> plugin_paths;  // --plugin-path, highest priority first
+  std::vector<std::string> overrides;     // --set KEY=VALUE
+  int code = 0;
+
+  // Runs a command with the Context of the parsed options: worker processes are this executable,
+  // Ctrl-C stops long workflows through the interrupt flag.
+  template <class Command>
+  void run(Command&& command) {
+    Context ctx(plugin_paths, overrides);
+    std::error_code ec;
+    const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+    if (!ec) ctx.worker_executable = self.string();
+    ctx.stop = cli::InterruptScope::flag();
+    code = command(ctx);
+  }
+};
+
+void add_override_option(CLI::App& app, Front& f) {
+  app.add_option("--set", f.overrides, "override a config key, e.g. --set modes.0.weight=2 (repeatable)")
       ->type_name("KEY=VALUE");
 }
 
@@ -80,85 +100,80 @@ std::string default_prompt_file() {
   return (std::filesystem::path(DENSEREWARD_CONFIG_DIR) / "prompts" / "reward_prompt.txt").string();
 }
 
-}  // namespace
 
-int main(int argc, char** argv) {
-  using namespace densereward;
-  cli::GlobalOptions g;
-  CLI::App app{
-      "DenseReward: failure-aware dense reward data for robot manipulation, and the tools to "
-      "measure and use reward models"};
-  app.set_version_flag("--version",
-                       std::string("densereward ") + DENSEREWARD_VERSION + " (plugin ABI " +
-                           std::to_string(DENSEREWARD_ABI_MAJOR) + "." +
-                           std::to_string(DENSEREWARD_ABI_MINOR) + ", toolchain " +
-                           DENSEREWARD_TOOLCHAIN_TAG + ")");
-  app.require_subcommand(1);
-  app.fallthrough();
-  add_global_options(app, g);
-
-  int code = 0;
-  std::string name, file, dataset_dir;
-
+void add_plugins_commands(CLI::App& app, Front& f) {
   CLI::App* plugins = app.add_subcommand("plugins", "list and describe the available plugins");
   plugins->require_subcommand(1);
   plugins->add_subcommand("list", "list every plugin found on the search path")
-      ->callback([&] { code = cli::plugins_list(g); });
-  CLI::App* describe =
-      plugins->add_subcommand("describe", "print a plugin's parameters, defaults and docs");
-  describe->add_option("NAME", name, "plugin name")->required();
-  describe->callback([&] { code = cli::plugins_describe(g, name); });
+      ->callback([&f] { f.run([](Context& c) { return cli::plugins_list(c); }); });
+  auto name = std::make_shared<std::string>();
+  CLI::App* describe = plugins->add_subcommand("describe", "print a plugin's parameters, defaults and docs");
+  describe->add_option("NAME", *name, "plugin name")->required();
+  describe->callback([&f, name] { f.run([&](Context& c) { return cli::plugins_describe(c, *name); }); });
+}
 
+void add_config_commands(CLI::App& app, Front& f) {
   CLI::App* config = app.add_subcommand("config", "check and show pipeline configs");
   config->require_subcommand(1);
-  CLI::App* check = config->add_subcommand(
-      "check", "validate a config: keys, types, ranges, plugins (errors name file:line)");
-  check->add_option("FILE", file, "pipeline YAML")->required();
-  add_override_option(*check, g);
-  check->callback([&] { code = cli::config_check(g, file); });
-  CLI::App* show =
-      config->add_subcommand("show", "print the effective config with every default filled in");
-  show->add_option("FILE", file, "pipeline YAML")->required();
-  add_override_option(*show, g);
-  show->callback([&] { code = cli::config_show(g, file); });
+  auto file = std::make_shared<std::string>();
+  CLI::App* check =
+      config->add_subcommand("check", "validate a config: keys, types, ranges, plugins (errors name file:line)");
+  check->add_option("FILE", *file, "pipeline YAML")->required();
+  add_override_option(*check, f);
+  check->callback([&f, file] { f.run([&](Context& c) { return cli::config_check(c, *file); }); });
+  CLI::App* show = config->add_subcommand("show", "print the effective config with every default filled in");
+  show->add_option("FILE", *file, "pipeline YAML")->required();
+  add_override_option(*show, f);
+  show->callback([&f, file] { f.run([&](Context& c) { return cli::config_show(c, *file); }); });
+}
 
-  std::uint64_t seed = 1;
-  std::string out_dir = "out/scene";
+void add_scene_commands(CLI::App& app, Front& f) {
+  struct Args {
+    std::string file, out_dir = "out/scene";
+    std::uint64_t seed = 1;
+  };
+  auto a = std::make_shared<Args>();
   CLI::App* scene = app.add_subcommand("scene", "sample and look at scenes");
   scene->require_subcommand(1);
-  CLI::App* render = scene->add_subcommand(
-      "render", "sample the scene of a seed and write each camera's RGB and depth PNG");
-  render->add_option("CONFIG", file, "pipeline YAML")->required();
-  render->add_option("--seed", seed, "episode seed")->capture_default_str();
-  render->add_option("--out", out_dir, "output directory")->capture_default_str();
-  add_override_option(*render, g);
-  render->callback([&] { code = cli::scene_render(g, file, seed, out_dir); });
+  CLI::App* render =
+      scene->add_subcommand("render", "sample the scene of a seed and write each camera's RGB and depth PNG");
+  render->add_option("CONFIG", a->file, "pipeline YAML")->required();
+  render->add_option("--seed", a->seed, "episode seed")->capture_default_str();
+  render->add_option("--out", a->out_dir, "output directory")->capture_default_str();
+  add_override_option(*render, f);
+  render->callback([&f, a] { f.run([&](Context& c) { return cli::scene_render(c, a->file, a->seed, a->out_dir); }); });
+}
 
-  GenerateOptions gen;
-  bool no_previews = false;
+void add_generate_command(CLI::App& app, Front& f) {
+  struct Args {
+    densereward::GenerateRequest request;
+    bool no_previews = false;
+  };
+  auto a = std::make_shared<Args>();
+  densereward::GenerateOptions& gen = a->request.options;
   CLI::App* generate = app.add_subcommand("generate", "generate labelled episodes into a dataset directory");
-  generate->add_option("CONFIG", file, "pipeline YAML")->required();
+  generate->add_option("CONFIG", a->request.config, "pipeline YAML")->required();
   generate->add_option("--episodes", gen.episodes, "accepted episodes to write")->capture_default_str()
       ->check(CLI::Range(1, 100000000));
   generate->add_option("--episodes-per-mode", gen.episodes_per_mode,
                        "accepted episodes of every mode (overrides --episodes and the weights)")
       ->check(CLI::Range(0, 100000000));
   generate->add_option("--out", gen.out_dir, "output directory")->capture_default_str();
-  generate->add_option("--seed", gen.seed, "base seed (episode s tries seed + 1000 s, seed + 1000 s + 1, ...)")->capture_default_str();
+  generate->add_option("--seed", gen.seed, "base seed (episode s tries seed + 1000 s, seed + 1000 s + 1, ...)")
+      ->capture_default_str();
   generate->add_option("--episodes-per-shard", gen.episodes_per_shard, "episodes per HDF5 file")
       ->capture_default_str()->check(CLI::Range(1, 100000));
   generate->add_option("--max-attempts", gen.max_attempts,
                        "attempts per episode (seeds tried) after which its mode is stopped")
       ->capture_default_str()->check(CLI::Range(1, 1000));
-  generate->add_flag("--no-previews", no_previews, "skip the MP4 and PNG previews");
-  std::string shard, resume_dir;
+  generate->add_flag("--no-previews", a->no_previews, "skip the MP4 and PNG previews");
   generate->add_option("--workers", gen.workers, "episodes run at once (threads, each with its own plugins)")
       ->capture_default_str()->check(CLI::Range(1, 1024));
-  generate->add_option("--shard", shard,
+  generate->add_option("--shard", a->request.shard,
                        "make shard K of N (K/N), or take K and N from the launcher: 'mpi' (mpirun) or 'slurm' "
                        "(a job array); the shard is written to OUT/shard-K-of-N")
       ->type_name("K/N|mpi|slurm");
-  generate->add_option("--resume", resume_dir, "continue the run in DIR (killed or interrupted) where it stopped")
+  generate->add_option("--resume", a->request.resume, "continue the run in DIR (killed or interrupted) where it stopped")
       ->type_name("DIR");
   generate->add_flag("--overwrite", gen.overwrite, "replace a run or dataset already in the output directory");
   generate->add_option("--modes", gen.modes, "only these of the config's modes (comma-separated)")
@@ -175,130 +190,175 @@ int main(int argc, char** argv) {
   generate->add_option("--max-crashes", gen.max_crashes,
                        "attempts in a row a plugin may lose to worker faults before it is stopped")
       ->capture_default_str()->check(CLI::Range(1, 1000));
-  add_override_option(*generate, g);
-  generate->callback([&] {
-    gen.previews = !no_previews;
-    code = cli::generate(g, file, gen, shard, resume_dir);
+  add_override_option(*generate, f);
+  generate->callback([&f, a] {
+    a->request.options.previews = !a->no_previews;
+    f.run([&](Context& c) { return cli::generate(c, a->request); });
   });
-  cli::BenchOptions bench_options;
+  // The worker process of `generate --isolation process`; started by generate, not by people.
+  auto worker_config = std::make_shared<std::string>();
+  CLI::App* worker = app.add_subcommand("worker", "");
+  worker->group("");
+  worker->add_option("CONFIG", *worker_config, "pipeline YAML")->required();
+  add_override_option(*worker, f);
+  worker->callback([&f, worker_config] { f.run([&](Context& c) { return cli::worker(c, *worker_config); }); });
+}
+
+void add_bench_command(CLI::App& app, Front& f) {
+  struct Args {
+    std::string file;
+    cli::BenchOptions options;
+    bool no_pin = false;
+  };
+  auto a = std::make_shared<Args>();
+  cli::BenchOptions& o = a->options;
   CLI::App* bench = app.add_subcommand(
       "bench", "measure engine, renderer, the pipeline per mode and generate with 1..N workers, side by side");
-  bench->add_option("CONFIG", file, "pipeline YAML")->required();
-  bench->add_option("--episodes-per-mode", bench_options.episodes_per_mode, "accepted episodes per mode and run")
+  bench->add_option("CONFIG", a->file, "pipeline YAML")->required();
+  bench->add_option("--episodes-per-mode", o.episodes_per_mode, "accepted episodes per mode and run")
       ->capture_default_str()->check(CLI::Range(1, 100000));
-  bench->add_option("--workers", bench_options.workers, "worker counts to compare (comma-separated)")
+  bench->add_option("--workers", o.workers, "worker counts to compare (comma-separated)")
       ->delimiter(',')->capture_default_str()->check(CLI::Range(1, 1024));
-  bench->add_option("--steps", bench_options.steps, "physics steps timed alone")->capture_default_str()
+  bench->add_option("--steps", o.steps, "physics steps timed alone")->capture_default_str()
       ->check(CLI::Range(1, 100000000));
-  bench->add_option("--renders", bench_options.renders, "images rendered alone")->capture_default_str()
+  bench->add_option("--renders", o.renders, "images rendered alone")->capture_default_str()
       ->check(CLI::Range(1, 1000000));
-  bench->add_flag("--previews", bench_options.previews, "write MP4 and PNG previews in the pipeline runs");
-  bool no_pin = false;
-  bench->add_flag("--no-pin", no_pin, "let N-worker runs use every core instead of N of them");
-  bench->add_option("--out", bench_options.out_dir, "output directory (bench.md, bench.json)")->capture_default_str();
-  add_override_option(*bench, g);
-  bench->callback([&] {
-    bench_options.pin = !no_pin;
-    code = cli::bench(g, file, bench_options);
+  bench->add_flag("--previews", o.previews, "write MP4 and PNG previews in the pipeline runs");
+  bench->add_flag("--no-pin", a->no_pin, "let N-worker runs use every core instead of N of them");
+  bench->add_option("--out", o.out_dir, "output directory (bench.md, bench.json)")->capture_default_str();
+  add_override_option(*bench, f);
+  bench->callback([&f, a] {
+    a->options.pin = !a->no_pin;
+    f.run([&](Context& c) { return cli::bench(c, a->file, a->options); });
   });
+}
 
-  std::vector<std::string> merge_inputs;
-  std::string merge_out;
-  bool merge_overwrite = false;
+void add_dataset_commands(CLI::App& app, Front& f) {
+  struct Args {
+    std::vector<std::string> inputs;
+    std::string out, dir;
+    bool overwrite = false;
+  };
+  auto a = std::make_shared<Args>();
   CLI::App* merge = app.add_subcommand("merge", "join the shards of a sharded run into one dataset");
-  merge->add_option("SHARDS", merge_inputs, "shard directories, or a directory holding shard-K-of-N ones")->required();
-  merge->add_option("--out", merge_out, "output dataset directory")->required();
-  merge->add_flag("--overwrite", merge_overwrite, "replace a dataset already in --out");
-  merge->callback([&] { code = cli::merge(g, merge_inputs, merge_out, merge_overwrite); });
-  std::vector<std::string> compare_runs;
-  std::string compare_out;
+  merge->add_option("SHARDS", a->inputs, "shard directories, or a directory holding shard-K-of-N ones")->required();
+  merge->add_option("--out", a->out, "output dataset directory")->required();
+  merge->add_flag("--overwrite", a->overwrite, "replace a dataset already in --out");
+  merge->callback([&f, a] { f.run([&](Context& c) { return cli::merge(c, a->inputs, a->out, a->overwrite); }); });
   CLI::App* compare = app.add_subcommand(
       "compare", "runs of one config on several sources side by side: outcomes per mode, one column per source");
-  compare->add_option("RUNS", compare_runs, "run directories (each with its stats.json)")->required();
-  compare->add_option("--out", compare_out, "also write the tables to this Markdown file");
-  compare->callback([&] { code = cli::compare(g, compare_runs, compare_out); });
-  CLI::App* verify = app.add_subcommand("verify", "check every episode against its checksum; name corrupt and missing ones");
-  verify->add_option("DIR", dataset_dir, "dataset directory")->required();
-  verify->callback([&] { code = cli::verify(g, dataset_dir); });
+  compare->add_option("RUNS", a->inputs, "run directories (each with its stats.json)")->required();
+  compare->add_option("--out", a->out, "also write the tables to this Markdown file");
+  compare->callback([&f, a] { f.run([&](Context& c) { return cli::compare(c, a->inputs, a->out); }); });
+  CLI::App* verify =
+      app.add_subcommand("verify", "check every episode against its checksum; name corrupt and missing ones");
+  verify->add_option("DIR", a->dir, "dataset directory")->required();
+  verify->callback([&f, a] { f.run([&](Context& c) { return cli::verify(c, a->dir); }); });
   CLI::App* inspect = app.add_subcommand("inspect", "print a dataset's statistics and shards");
-  inspect->add_option("DIR", dataset_dir, "dataset directory")->required();
-  inspect->callback([&] { code = cli::inspect(g, dataset_dir); });
+  inspect->add_option("DIR", a->dir, "dataset directory")->required();
+  inspect->callback([&f, a] { f.run([&](Context& c) { return cli::inspect(c, a->dir); }); });
+}
 
-  std::string scorer_name;
-  cli::EvalCommandOptions eval_options;
+void add_eval_command(CLI::App& app, Front& f) {
+  auto r = std::make_shared<densereward::EvaluateRequest>();
   CLI::App* eval = app.add_subcommand("eval", "score a dataset with a scorer: MAE per source and mode, VOC, plots");
-  eval->add_option("DATASET", dataset_dir, "dataset directory")->required();
-  std::vector<std::string> eval_scorers;
-  eval->add_option("--scorer", eval_scorers,
+  eval->add_option("DATASET", r->dataset, "dataset directory")->required();
+  eval->add_option("--scorer", r->scorers,
                    "scorer plugin (repeatable: one table of them all; keys: --set scorer.KEY=VALUE go to the scorers "
                    "that have them)")->required();
-  eval->add_option("--camera", eval_options.camera, "camera the scorer sees")->capture_default_str();
-  eval->add_option("--split", eval_options.split, "all, train or test (split.json, fixed by --split-seed)")
+  eval->add_option("--camera", r->options.camera, "camera the scorer sees")->capture_default_str();
+  eval->add_option("--split", r->options.split, "all, train or test (split.json, fixed by --split-seed)")
       ->capture_default_str();
-  eval->add_option("--split-seed", eval_options.split_seed, "seed of the train/test split")->capture_default_str();
-  eval->add_option("--out", eval_options.out_dir,
+  eval->add_option("--split-seed", r->options.split_seed, "seed of the train/test split")->capture_default_str();
+  eval->add_option("--out", r->out_dir,
                    "output directory (default DATASET/eval_SCORER; with several scorers, OUT/SCORER each)");
-  eval->add_option("--plots-per-mode", eval_options.plots_per_mode, "episodes plotted per mode")->capture_default_str();
-  add_override_option(*eval, g);
-  eval->callback([&] { code = cli::eval(g, dataset_dir, eval_scorers, eval_options); });
+  eval->add_option("--plots-per-mode", r->plots_per_mode, "episodes plotted per mode")->capture_default_str();
+  add_override_option(*eval, f);
+  eval->callback([&f, r] { f.run([&](Context& c) { return cli::eval(c, *r); }); });
+}
 
-  cli::ShapeCommandOptions shape_options;
+void add_shape_command(CLI::App& app, Front& f) {
+  struct Args {
+    std::string dataset, scorer;
+    cli::ShapeCommandOptions options;
+  };
+  auto a = std::make_shared<Args>();
+  cli::ShapeCommandOptions& o = a->options;
   CLI::App* shape = app.add_subcommand("shape", "RL reward shaping over a dataset with a scorer (PPO- or DSRL-style)");
-  shape->add_option("DATASET", dataset_dir, "dataset directory")->required();
-  shape->add_option("--scorer", scorer_name, "scorer plugin")->required();
-  shape->add_option("--rule", shape_options.rule, "ppo: alpha r_sim + beta r_model per chunk; dsrl: -1 + r_model")
+  shape->add_option("DATASET", a->dataset, "dataset directory")->required();
+  shape->add_option("--scorer", a->scorer, "scorer plugin")->required();
+  shape->add_option("--rule", o.rule, "ppo: alpha r_sim + beta r_model per chunk; dsrl: -1 + r_model")
       ->capture_default_str();
-  shape->add_option("--chunk", shape_options.chunk, "action chunk C (ppo)")->capture_default_str()->check(CLI::Range(1, 10000));
-  shape->add_option("--max-steps", shape_options.max_steps, "T_max (ppo: beta = C / T_max)")->capture_default_str()
+  shape->add_option("--chunk", o.chunk, "action chunk C (ppo)")->capture_default_str()->check(CLI::Range(1, 10000));
+  shape->add_option("--max-steps", o.max_steps, "T_max (ppo: beta = C / T_max)")->capture_default_str()
       ->check(CLI::Range(1, 100000000));
-  shape->add_option("--camera", shape_options.camera, "camera the scorer sees")->capture_default_str();
-  shape->add_option("--out", shape_options.out, "CSV of episode, step, r_sim, r_model, r_shaped")->required();
-  add_override_option(*shape, g);
-  shape->callback([&] { code = cli::shape(g, dataset_dir, scorer_name, shape_options); });
+  shape->add_option("--camera", o.camera, "camera the scorer sees")->capture_default_str();
+  shape->add_option("--out", o.out, "CSV of episode, step, r_sim, r_model, r_shaped")->required();
+  add_override_option(*shape, f);
+  shape->callback([&f, a] { f.run([&](Context& c) { return cli::shape(c, a->dataset, a->scorer, a->options); }); });
+}
 
-  ServiceOptions service;
-  CLI::App* serve = app.add_subcommand("serve", "serve a scorer over HTTP (JSON; binds 127.0.0.1 unless told otherwise)");
-  serve->add_option("--scorer", scorer_name, "scorer plugin")->required();
+void add_serve_command(CLI::App& app, Front& f) {
+  struct Args {
+    std::string scorer, token_file;
+    densereward::ServiceOptions service;
+  };
+  auto a = std::make_shared<Args>();
+  densereward::ServiceOptions& service = a->service;
+  CLI::App* serve =
+      app.add_subcommand("serve", "serve a scorer over HTTP (JSON; binds 127.0.0.1 unless told otherwise)");
+  serve->add_option("--scorer", a->scorer, "scorer plugin")->required();
   serve->add_option("--port", service.port, "TCP port (0: any free port, printed)")->capture_default_str()
       ->check(CLI::Range(0, 65535));
   serve->add_option("--host", service.host, "address to bind")->capture_default_str();
   serve->add_option("--max-batch", service.max_batch, "most items per /score_batch")->capture_default_str();
-  serve->add_option("--max-image-side", service.max_image_side, "largest image side accepted (px)")->capture_default_str();
+  serve->add_option("--max-image-side", service.max_image_side, "largest image side accepted (px)")
+      ->capture_default_str();
   serve->add_option("--max-in-flight", service.threads, "score requests served at once (more get 429)")
       ->capture_default_str()->check(CLI::Range(1, 1024));
-  std::string token_file;
-  serve->add_option("--token-file", token_file,
+  serve->add_option("--token-file", a->token_file,
                     "require 'Authorization: Bearer TOKEN' on every request, TOKEN read from this file "
                     "(or from $DENSEREWARD_SERVICE_TOKEN; never from the command line)")
       ->type_name("FILE");
-  add_override_option(*serve, g);
-  serve->callback([&] { code = cli::serve(g, scorer_name, service, token_file); });
+  add_override_option(*serve, f);
+  serve->callback([&f, a] { f.run([&](Context& c) { return cli::serve(c, a->scorer, a->service, a->token_file); }); });
+}
 
-  std::vector<std::string> mpc_scorers;
-  std::string scorer_a, scorer_b, mpc_out = "out/mpc";
-  bool no_videos = false;
+void add_mpc_command(CLI::App& app, Front& f) {
+  struct Args {
+    std::string file, scorer_a, scorer_b, out = "out/mpc";
+    std::vector<std::string> scorers;
+    bool no_videos = false;
+  };
+  auto a = std::make_shared<Args>();
   CLI::App* mpc = app.add_subcommand("mpc", "model-predictive control with scorers: the paper's Table 2 (d_min)");
-  mpc->add_option("CONFIG", file, "pipeline YAML with an mpc: section")->required();
-  mpc->add_option("--scorer", mpc_scorers, "scorer plugin, or 'ideal' (repeatable: one row each)");
-  mpc->add_option("--scorer-a", scorer_a, "first scorer of a comparison on identical seeds");
-  mpc->add_option("--scorer-b", scorer_b, "second scorer of the comparison");
-  mpc->add_option("--out", mpc_out, "output directory")->capture_default_str();
-  mpc->add_flag("--no-videos", no_videos, "skip the MP4 of each episode");
-  add_override_option(*mpc, g);
-  mpc->callback([&] {
-    if (!scorer_a.empty()) mpc_scorers.push_back(scorer_a);
-    if (!scorer_b.empty()) mpc_scorers.push_back(scorer_b);
-    code = cli::mpc(g, file, mpc_scorers, mpc_out, !no_videos);
+  mpc->add_option("CONFIG", a->file, "pipeline YAML with an mpc: section")->required();
+  mpc->add_option("--scorer", a->scorers, "scorer plugin, or 'ideal' (repeatable: one row each)");
+  mpc->add_option("--scorer-a", a->scorer_a, "first scorer of a comparison on identical seeds");
+  mpc->add_option("--scorer-b", a->scorer_b, "second scorer of the comparison");
+  mpc->add_option("--out", a->out, "output directory")->capture_default_str();
+  mpc->add_flag("--no-videos", a->no_videos, "skip the MP4 of each episode");
+  add_override_option(*mpc, f);
+  mpc->callback([&f, a] {
+    if (!a->scorer_a.empty()) a->scorers.push_back(a->scorer_a);
+    if (!a->scorer_b.empty()) a->scorers.push_back(a->scorer_b);
+    f.run([&](Context& c) { return cli::mpc(c, a->file, a->scorers, a->out, !a->no_videos); });
   });
+}
 
-  SwiftOptions swift;
+void add_export_commands(CLI::App& app, Front& f) {
+  struct Args {
+    std::string dataset, out, model, trainer = "learned_trainer";
+    densereward::SwiftOptions swift;
+  };
+  auto a = std::make_shared<Args>();
+  densereward::SwiftOptions& swift = a->swift;
   swift.prompt_file = default_prompt_file();
-  std::string swift_out;
   CLI::App* exporter = app.add_subcommand("export", "export a dataset for training stacks");
   exporter->require_subcommand(1);
   CLI::App* to_swift = exporter->add_subcommand("swift", "ms-swift JSONL for VLM fine-tuning, one sample per frame");
-  to_swift->add_option("DATASET", dataset_dir, "dataset directory")->required();
-  to_swift->add_option("--out", swift_out, "JSONL file (images go to <name>_images/ beside it)")->required();
+  to_swift->add_option("DATASET", a->dataset, "dataset directory")->required();
+  to_swift->add_option("--out", a->out, "JSONL file (images go to <name>_images/ beside it)")->required();
   to_swift->add_option("--history", swift.history, "history frames before the current one (0..3)")
       ->capture_default_str()->check(CLI::Range(0, 3));
   to_swift->add_option("--stride", swift.stride, "labelled frames between history frames")->capture_default_str()
@@ -307,66 +367,100 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100000));
   to_swift->add_option("--camera", swift.camera, "camera of the images")->capture_default_str();
   to_swift->add_option("--prompt", swift.prompt_file, "system prompt file")->capture_default_str();
-  to_swift->callback([&] { code = cli::export_swift_command(g, dataset_dir, swift, swift_out); });
+  to_swift->callback([&f, a] { f.run([&](Context& c) { return cli::export_swift_command(c, a->dataset, a->swift, a->out); }); });
+  CLI::App* to_onnx =
+      exporter->add_subcommand("onnx", "a trained reward model as ONNX, for the `onnx` scorer and other runtimes");
+  to_onnx->add_option("MODEL", a->model, "model file written by `densereward train`")->required();
+  to_onnx->add_option("--out", a->out, "the .onnx file")->required();
+  to_onnx->add_option("--trainer", a->trainer, "trainer plugin that wrote the model")->capture_default_str();
+  to_onnx->callback([&f, a] { f.run([&](Context& c) { return cli::export_model(c, a->model, "onnx", a->trainer, a->out); }); });
+}
 
-  std::string model_file, onnx_out, export_trainer = "learned_trainer";
-  CLI::App* to_onnx = exporter->add_subcommand("onnx", "a trained reward model as ONNX, for the `onnx` scorer and other runtimes");
-  to_onnx->add_option("MODEL", model_file, "model file written by `densereward train`")->required();
-  to_onnx->add_option("--out", onnx_out, "the .onnx file")->required();
-  to_onnx->add_option("--trainer", export_trainer, "trainer plugin that wrote the model")->capture_default_str();
-  to_onnx->callback([&] { code = cli::export_model(g, model_file, "onnx", export_trainer, onnx_out); });
-
-  cli::TrainCommandOptions train_options;
-  std::string train_modes;
+void add_train_command(CLI::App& app, Front& f) {
+  auto r = std::make_shared<densereward::TrainRequest>();
+  densereward::TrainingSelection& sel = r->selection;
   CLI::App* train = app.add_subcommand("train", "train a reward model on a dataset (CPU), with checkpoints and resume");
-  train->add_option("DATASET", dataset_dir, "dataset directory")->required();
-  train->add_option("--out", train_options.out, "model file to write (OUT.json gets the training record)")->required();
-  train->add_option("--history", train_options.history, "history frames before the current one (trainer.history)")
+  train->add_option("DATASET", r->dataset, "dataset directory")->required();
+  train->add_option("--out", r->out, "model file to write (OUT.json gets the training record)")->required();
+  train->add_option("--history", r->history, "history frames before the current one (trainer.history)")
       ->check(CLI::Range(0, 16));
-  train->add_option("--epochs", train_options.epochs, "epochs (trainer.epochs)")->check(CLI::Range(1, 100000));
-  train->add_option("--modes", train_options.selection.modes, "train only on these failure modes (comma-separated)")
+  train->add_option("--epochs", r->epochs, "epochs (trainer.epochs)")->check(CLI::Range(1, 100000));
+  train->add_option("--modes", sel.modes, "train only on these failure modes (comma-separated)")
       ->delimiter(',')->type_name("MODE,...");
-  train->add_option("--trainer", train_options.trainer, "trainer plugin (its keys: --set trainer.KEY=VALUE)")
+  train->add_option("--trainer", r->trainer, "trainer plugin (its keys: --set trainer.KEY=VALUE)")
       ->capture_default_str();
-  train->add_option("--camera", train_options.selection.camera, "camera the model sees")->capture_default_str();
-  train->add_option("--split", train_options.selection.split,
+  train->add_option("--camera", sel.camera, "camera the model sees")->capture_default_str();
+  train->add_option("--split", sel.split,
                     "train: the train side of split.json (what `eval --split test` leaves out); all: every episode")
       ->capture_default_str()->check(CLI::IsMember({"train", "all"}));
-  train->add_option("--split-seed", train_options.selection.split_seed, "seed of the train/test split")
-      ->capture_default_str();
-  train->add_option("--validation", train_options.selection.validation_fraction,
-                    "share of each mode's episodes held out for validation")->capture_default_str()
-      ->check(CLI::Range(0.0, 0.9));
-  train->add_option("--checkpoints", train_options.checkpoints, "checkpoint directory (default OUT.checkpoints)");
-  train->add_flag("--resume", train_options.resume, "continue from the last checkpoint");
-  add_override_option(*train, g);
-  train->callback([&] { code = cli::train(g, dataset_dir, train_options); });
+  train->add_option("--split-seed", sel.split_seed, "seed of the train/test split")->capture_default_str();
+  train->add_option("--validation", sel.validation_fraction, "share of each mode's episodes held out for validation")
+      ->capture_default_str()->check(CLI::Range(0.0, 0.9));
+  train->add_option("--checkpoints", r->checkpoints, "checkpoint directory (default OUT.checkpoints)");
+  train->add_flag("--resume", r->resume, "continue from the last checkpoint");
+  add_override_option(*train, f);
+  train->callback([&f, r] { f.run([&](Context& c) { return cli::train(c, *r); }); });
+}
 
+void add_ablate_command(CLI::App& app, Front& f) {
+  auto file = std::make_shared<std::string>();
   CLI::App* ablate = app.add_subcommand(
       "ablate", "the learned scorer's ablations: failure data, history frames, cross-source (generates what is missing)");
-  ablate->add_option("CONFIG", file, "YAML with an ablate: section and a trainer: block")->required();
-  add_override_option(*ablate, g);
-  ablate->callback([&] { code = cli::ablate(g, file); });
+  ablate->add_option("CONFIG", *file, "YAML with an ablate: section and a trainer: block")->required();
+  add_override_option(*ablate, f);
+  ablate->callback([&f, file] { f.run([&](Context& c) { return cli::ablate(c, *file); }); });
+}
 
-  std::vector<std::string> report_evals;
-  std::string report_out = "report";
-  int page_size = 50;
+void add_report_command(CLI::App& app, Front& f) {
+  struct Args {
+    std::string dir, out = "report";
+    std::vector<std::string> evals;
+    int page_size = 50;
+  };
+  auto a = std::make_shared<Args>();
   CLI::App* report = app.add_subcommand(
       "report", "write a static HTML report of a dataset (and its evaluations) that opens from file://");
-  report->add_option("DIR", dataset_dir, "dataset directory")->required();
-  report->add_option("--eval", report_evals, "an `eval` output directory on this dataset (repeatable: one per scorer)")
+  report->add_option("DIR", a->dir, "dataset directory")->required();
+  report->add_option("--eval", a->evals, "an `eval` output directory on this dataset (repeatable: one per scorer)")
       ->type_name("EVAL_DIR");
-  report->add_option("--out", report_out, "report directory (index.html inside)")->capture_default_str();
-  report->add_option("--page-size", page_size, "gallery episodes per page")->capture_default_str()
+  report->add_option("--out", a->out, "report directory (index.html inside)")->capture_default_str();
+  report->add_option("--page-size", a->page_size, "gallery episodes per page")->capture_default_str()
       ->check(CLI::Range(1, 10000));
-  // The worker process of `generate --isolation process`; started by generate, not by people.
-  CLI::App* worker = app.add_subcommand("worker", "");
-  worker->group("");
-  std::string worker_config;
-  worker->add_option("CONFIG", worker_config, "pipeline YAML")->required();
-  add_override_option(*worker, g);
-  worker->callback([&] { code = cli::worker(g, worker_config); });
-  report->callback([&] { code = cli::report(g, dataset_dir, report_evals, report_out, page_size); });
+  report->callback([&f, a] { f.run([&](Context& c) { return cli::report(c, a->dir, a->evals, a->out, a->page_size); }); });
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace densereward;
+  Front f;
+  CLI::App app{
+      "DenseReward: failure-aware dense reward data for robot manipulation, and the tools to "
+      "measure and use reward models"};
+  app.set_version_flag("--version",
+                       std::string("densereward ") + DENSEREWARD_VERSION + " (plugin ABI " +
+                           std::to_string(DENSEREWARD_ABI_MAJOR) + "." + std::to_string(DENSEREWARD_ABI_MINOR) +
+                           ", toolchain " + DENSEREWARD_TOOLCHAIN_TAG + ")");
+  app.require_subcommand(1);
+  app.fallthrough();
+  app.add_option("--plugin-path", f.plugin_paths,
+                 "directory to search for plugin libraries (repeatable; searched before "
+                 "DENSEREWARD_PLUGIN_PATH and the install directory)")
+      ->type_name("DIR");
+  add_plugins_commands(app, f);
+  add_config_commands(app, f);
+  add_scene_commands(app, f);
+  add_generate_command(app, f);
+  add_bench_command(app, f);
+  add_dataset_commands(app, f);
+  add_eval_command(app, f);
+  add_shape_command(app, f);
+  add_serve_command(app, f);
+  add_mpc_command(app, f);
+  add_export_commands(app, f);
+  add_train_command(app, f);
+  add_ablate_command(app, f);
+  add_report_command(app, f);
 
   if (const std::string err = unknown_command(app, argc, argv); !err.empty()) {
     std::cerr << "error: " << err << "\nRun with --help for more information.\n";
@@ -393,5 +487,5 @@ int main(int argc, char** argv) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitRunError;
   }
-  return code;
+  return f.code;
 }

@@ -59,14 +59,15 @@ void write_mpc_video(const fs::path& path, const MpcEpisode& ep, const std::stri
 
 }  // namespace
 
-int mpc(const GlobalOptions& g, const std::string& file, const std::vector<std::string>& scorers, const std::string& out_dir,
+int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& scorers, const std::string& out_dir,
         bool videos) {
   if (scorers.empty()) throw ConfigError("mpc needs --scorer NAME (repeatable, 'ideal' included) or --scorer-a/--scorer-b");
-  PluginRegistry registry(PluginRegistry::default_search_dirs(g.plugin_paths));
-  std::vector<Override> overrides;
-  for (const auto& s : g.overrides)
-    if (s.rfind("scorer.", 0) != 0) overrides.push_back(parse_override(s));
-  PipelineConfig cfg = PipelineConfig::load(file, overrides, registry);
+  // The scorers take the scorer.KEY overrides; the config the rest.
+  std::vector<std::string> config_overrides;
+  for (const auto& s : ctx.override_texts())
+    if (s.rfind("scorer.", 0) != 0) config_overrides.push_back(s);
+  PipelineConfig cfg = ctx.with_overrides(config_overrides).load(file);
+  PluginRegistry& registry = ctx.registry();
   WorldFactory factory(cfg);
   const MpcOptions o = mpc_options(cfg.require("mpc").extras);
   const ConfigBlock& pb = cfg.require("physics");
@@ -82,7 +83,7 @@ int mpc(const GlobalOptions& g, const std::string& file, const std::vector<std::
   std::map<std::string, std::map<std::string, double>> table;
   for (const std::string& name : scorers) {
     PluginPtr<Scorer> scorer;
-    if (name != "ideal") scorer = make_scorer(g, registry, name, scorers);
+    if (name != "ideal") scorer = ctx.make_scorer(name, scorers);
     for (const std::string& task : o.tasks) {
       double sum = 0;
       for (int e = 0; e < o.episodes; ++e) {

@@ -8,8 +8,8 @@
 
 namespace densereward::cli {
 
-int plugins_list(const GlobalOptions& g) {
-  PluginRegistry registry(PluginRegistry::default_search_dirs(g.plugin_paths));
+int plugins_list(Context& ctx) {
+  PluginRegistry& registry = ctx.registry();
   registry.scan();
   const auto factories = registry.factories();
   size_t wn = 4, wk = 4, wl = 7;
@@ -36,8 +36,8 @@ int plugins_list(const GlobalOptions& g) {
   return 0;
 }
 
-int plugins_describe(const GlobalOptions& g, const std::string& name) {
-  PluginRegistry registry(PluginRegistry::default_search_dirs(g.plugin_paths));
+int plugins_describe(Context& ctx, const std::string& name) {
+  PluginRegistry& registry = ctx.registry();
   registry.scan();
   std::vector<const FactoryInfo*> matches;
   for (const FactoryInfo* f : registry.factories())

@@ -6,7 +6,7 @@
 
 namespace densereward::cli {
 
-int report(const GlobalOptions&, const std::string& dataset, const std::vector<std::string>& eval_dirs,
+int report(Context&, const std::string& dataset, const std::vector<std::string>& eval_dirs,
            const std::string& out, int page_size) {
   ReportOptions o;
   o.dataset = dataset;

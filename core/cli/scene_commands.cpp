@@ -39,12 +39,9 @@ std::string pose_json(const Pose& p) {
 
 }  // namespace
 
-int scene_render(const GlobalOptions& g, const std::string& file, std::uint64_t seed,
-                 const std::string& out_dir) {
-  PluginRegistry registry(PluginRegistry::default_search_dirs(g.plugin_paths));
-  std::vector<Override> overrides;
-  for (const auto& s : g.overrides) overrides.push_back(parse_override(s));
-  PipelineConfig cfg = PipelineConfig::load(file, overrides, registry);
+int scene_render(Context& ctx, const std::string& file, std::uint64_t seed, const std::string& out_dir) {
+  PipelineConfig cfg = ctx.load(file);
+  PluginRegistry& registry = ctx.registry();
   const ConfigBlock& physics_block = cfg.require("physics");
   const ConfigBlock& renderer_block = cfg.require("renderer");
   WorldFactory factory(cfg);

@@ -13,7 +13,8 @@
 
 namespace densereward::cli {
 
-int serve(const GlobalOptions& g, const std::string& scorer_name, ServiceOptions options, const std::string& token_file) {
+int serve(Context& ctx, const std::string& scorer_name, const ServiceOptions& given, const std::string& token_file) {
+  ServiceOptions options = given;
   if (!token_file.empty()) {
     std::ifstream in(token_file);
     if (!in) throw ConfigError("--token-file '" + token_file + "' cannot be read");
@@ -23,8 +24,7 @@ int serve(const GlobalOptions& g, const std::string& scorer_name, ServiceOptions
   } else if (const char* t = std::getenv("DENSEREWARD_SERVICE_TOKEN"); t && *t) {
     options.token = t;
   }
-  PluginRegistry registry(PluginRegistry::default_search_dirs(g.plugin_paths));
-  auto scorer = make_scorer(g, registry, scorer_name);
+  auto scorer = ctx.make_scorer(scorer_name);
   // Signals are taken by one thread with sigwait, which then stops the server: nothing unsafe
   // runs inside a signal handler.
   sigset_t set;

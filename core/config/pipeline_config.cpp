@@ -364,127 +364,158 @@ const ConfigBlock* ConfigBlock::child(const std::string& key) const {
   return nullptr;
 }
 
-const std::vector<SlotSpec>& pipeline_slots() {
-  static const std::vector<SlotSpec> slots = [] {
-    const double pi = 3.14159265358979323846;
-    SlotSpec curve{"curve", "reward_curve", false,
-                   "reward curve of this mode (default: the curve the mode names)", {}, {}};
-    SlotSpec robot{"robot", "", false, "the robot: URDF, end-effector, gripper, home pose",
-                   {param_string("urdf", "robots/panda.urdf", "robot URDF, relative to this config file"),
-                    param_string("ee_link", "panda_tcp", "tool centre point link"),
-                    param_strings("arm_joints", {},
-                                  "controlled arm joints (empty: every moving joint from base to ee_link)"),
-                    param_strings("finger_joints", {"panda_finger_joint1"},
-                                  "prismatic gripper joints (mimic joints of these follow them)"),
-                    param_doubles("home", {0, -pi / 4, 0, -3 * pi / 4, 0, pi / 2, pi / 4}, {}, {},
-                                  "arm joint positions at the start of an episode (rad)"),
-                    param_doubles("base_position", {0, 0, 0}, {}, {}, "robot base in the world (m)"),
-                    param_double("base_yaw", 0.0, -pi, pi, "robot base rotation about z (rad)")},
-                   {}};
-    robot.default_present = true;
-    SlotSpec scene{"scene", "", false, "the tabletop: objects, containers, placement",
-                   {param_string("object_library", "objects/library.yaml",
-                                 "object and container library, relative to this config file"),
-                    param_strings("objects", {"can", "cup", "lemon", "apple", "ball", "box", "bottle", "mug"},
-                                  "candidate target objects (and distractors)"),
-                    param_strings("containers", {"bowl", "plate", "basket"}, "candidate goal containers"),
-                    param_int("distractors", 0, 0, 6, "extra objects on the table"),
-                    param_doubles("table_size", {1.0, 1.2}, 0.2, 5.0, "table top x, y (m); top at z = 0"),
-                    param_doubles("table_center", {0.45, 0.0}, -5.0, 5.0, "table centre x, y (m)"),
-                    param_doubles("workspace_x", {0.35, 0.65}, -2.0, 2.0, "range of object x (m)"),
-                    param_doubles("workspace_y", {-0.3, 0.3}, -2.0, 2.0, "range of object y (m)"),
-                    param_double("clearance", 0.03, 0.0, 1.0, "free space between objects (m)"),
-                    param_int("placement_tries", 200, 1, 100000, "tries before a scene is refused"),
-                    param_bool("randomize_colors", false, "jitter every colour from the seed"),
-                    param_bool("randomize_light", false, "move and dim the light from the seed"),
-                    param_strings("instruction_templates",
-                                  {"put the {object} {prep} the {container}",
-                                   "place the {object} {prep} the {container}",
-                                   "pick up the {object} and put it {prep} the {container}"},
-                                  "instruction templates: {object}, {container}, {prep}")},
-                   {}};
-    scene.default_present = true;
-    SlotSpec cameras{"cameras", "", true, "the cameras, rendered at every labelled frame",
-                     {param_string("name", "camera", "camera name: images are <name>_image"),
-                      param_int("width", 224, 16, 4096, "image width (px)"),
-                      param_int("height", 224, 16, 4096, "image height (px)"),
-                      param_double("fovy", 45.0, 5.0, 150.0, "vertical field of view (deg)"),
-                      param_string("mount", "world", "'world' or the robot link the camera is fixed to"),
-                      param_doubles("position", {1.2, 0.0, 0.6}, {}, {}, "camera position in the mount frame (m)"),
-                      param_doubles("target", {0.45, 0.0, 0.05}, {}, {}, "point looked at, in the mount frame (m)"),
-                      param_doubles("up", {0, 0, 1}, {}, {}, "image up direction, in the mount frame")},
-                     {}};
-    SlotSpec episode{"episode", "", false, "how an episode is executed and labelled",
-                     {param_double("frame_hz", 20.0, 1.0, 200.0, "labelled frames per second"),
-                      param_double("d_place", 0.06, 0.005, 1.0,
-                                   "Place starts when the TCP is this close (horizontally) to the container (m)"),
-                      param_double("pregrasp_distance", 0.10, 0.02, 0.5, "approach stand-off along the grasp axis (m)"),
-                      param_double("lift_height", 0.12, 0.02, 0.5, "lift of the object after the grasp (m)"),
-                      param_double("transport_clearance", 0.10, 0.0, 0.5,
-                                   "object bottom above the container rim while moving (m)"),
-                      param_double("grip_force", 10.0, 0.5, 200.0, "finger force (N)"),
-                      param_double("close_time", 0.6, 0.05, 5.0, "time given to the gripper to close (s)"),
-                      param_double("settle_time", 0.3, 0.0, 5.0, "objects settle this long before the episode (s)"),
-                      param_bool("return_home", false, "end with a return to the home pose"),
-                      param_int("grasp_views", 3, 2, 8, "RGB-D views fused for grasp sampling"),
-                      param_int("grasp_view_size", 128, 32, 1024, "size of those views (px)"),
-                      param_double("collision_padding", 0.005, 0.0, 0.05, "scene inflation for planning (m)"),
-                      param_int("max_candidates_tried", 10, 1, 1000, "grasp candidates tried for IK and planning"),
-                      param_double("max_duration", 30.0, 1.0, 600.0, "longest episode (simulated s)"),
-                      param_double("impact_force", 40.0, 1.0, 10000.0,
-                                   "a finger pushing the object harder than this (N) counts as a collision")},
-                     {}};
-    episode.default_present = true;
-    SlotSpec mpc{"mpc", "", false, "model-predictive control with a scorer (the paper's section 4.2)",
-                 {param_int("episodes", 10, 1, 100000, "episodes per task"),
-                  param_int("steps", 15, 1, 10000, "decision steps per episode"),
-                  param_double("d", 0.05, 0.001, 0.5, "end-effector translation of a candidate per axis (m)"),
-                  param_strings("tasks", {"can", "cup", "lemon"}, "target objects, one task each"),
-                  param_string("container", "plate", "the container on the table"),
-                  param_double("action_time", 0.4, 0.02, 10.0, "how long each candidate runs (s)"),
-                  param_string("camera", "exterior", "camera whose image is scored"),
-                  param_int("seed", 1, 0, {}, "seed of the first episode (episode k uses seed + k)")},
+namespace {
+
+// The sections of schema version 1, one function each.
+SlotSpec curve_section() {
+  SlotSpec curve{"curve", "reward_curve", false,
+                 "reward curve of this mode (default: the curve the mode names)", {}, {}};
+  return curve;
+}
+
+SlotSpec robot_section() {
+  const double pi = 3.14159265358979323846;
+  SlotSpec robot{"robot", "", false, "the robot: URDF, end-effector, gripper, home pose",
+                 {param_string("urdf", "robots/panda.urdf", "robot URDF, relative to this config file"),
+                  param_string("ee_link", "panda_tcp", "tool centre point link"),
+                  param_strings("arm_joints", {},
+                                "controlled arm joints (empty: every moving joint from base to ee_link)"),
+                  param_strings("finger_joints", {"panda_finger_joint1"},
+                                "prismatic gripper joints (mimic joints of these follow them)"),
+                  param_doubles("home", {0, -pi / 4, 0, -3 * pi / 4, 0, pi / 2, pi / 4}, {}, {},
+                                "arm joint positions at the start of an episode (rad)"),
+                  param_doubles("base_position", {0, 0, 0}, {}, {}, "robot base in the world (m)"),
+                  param_double("base_yaw", 0.0, -pi, pi, "robot base rotation about z (rad)")},
                  {}};
-    mpc.default_present = true;
-    SlotSpec ablate{"ablate", "", false, "the learned scorer's ablations (`densereward ablate`; the paper's section 4.5)",
-                    {param_string("out", "out/ablate", "output directory: datasets, models, evaluations, tables"),
-                     param_string("train_config", "all_modes.yaml", "pipeline config of the training dataset"),
-                     param_int("train_episodes_per_mode", 20, 1, 100000, "training episodes of every mode"),
-                     param_int("seed", 1, 0, {}, "generation seed of the training dataset"),
-                     param_strings("test_configs", {"all_modes.yaml", "bullet.yaml", "simbody.yaml"},
-                                   "pipeline configs of the test datasets, one per source; the first is in-source"),
-                     param_doubles("test_episodes_per_mode", {4, 4, 2}, 1, 100000,
-                                   "test episodes of every mode, per test config (the last repeats)"),
-                     param_int("test_seed", 100001, 0, {}, "generation seed of every test dataset (the same scenes on each engine)"),
-                     param_doubles("history", {0, 1, 2, 3}, 0, 3, "history lengths of the history ablation"),
-                     param_int("default_history", 2, 0, 3, "history of the failure-data and cross-source runs"),
-                     param_int("workers", 2, 1, 1024, "generation workers"),
-                     param_string("camera", "exterior", "camera the model sees"),
-                     param_string("scorer", "learned", "scorer plugin that reads the trained models (its `model` key)"),
-                     param_strings("baselines", {"oracle", "time_linear", "constant"}, "scorers in the eval table beside the learned one")},
-                    {}};
-    ablate.default_present = true;
-    return std::vector<SlotSpec>{
-        {"physics", "physics", false, "the physics backend (simulator source)",
-         {param_double("timestep", 0.002, 1e-4, 0.02, "physics step (s)"),
-          param_double("control_hz", 100.0, 1.0, 2000.0, "rate at which joint commands are sent (Hz)")},
-         {}},
-        robot,
-        scene,
-        cameras,
-        episode,
-        mpc,
-        {"renderer", "renderer", false, "the renderer that draws every camera", {}, {}},
-        {"grasp", "grasp", false, "the grasp candidate sampler", {}, {}},
-        {"planner", "planner", false, "the joint-space motion planner", {}, {}},
-        {"modes", "failure_mode", true, "the mix of failure modes to generate",
-         {param_double("weight", 1.0, 0.0, {}, "relative share of this mode in the mix")},
-         {curve}},
-        {"scorer", "scorer", false, "the reward model used by eval, mpc and serve", {}, {}},
-        {"trainer", "trainer", false, "the reward-model trainer used by train and ablate", {}, {}},
-        ablate,
-    };
-  }();
+  robot.default_present = true;
+  return robot;
+}
+
+SlotSpec scene_section() {
+  SlotSpec scene{"scene", "", false, "the tabletop: objects, containers, placement",
+                 {param_string("object_library", "objects/library.yaml",
+                               "object and container library, relative to this config file"),
+                  param_strings("objects", {"can", "cup", "lemon", "apple", "ball", "box", "bottle", "mug"},
+                                "candidate target objects (and distractors)"),
+                  param_strings("containers", {"bowl", "plate", "basket"}, "candidate goal containers"),
+                  param_int("distractors", 0, 0, 6, "extra objects on the table"),
+                  param_doubles("table_size", {1.0, 1.2}, 0.2, 5.0, "table top x, y (m); top at z = 0"),
+                  param_doubles("table_center", {0.45, 0.0}, -5.0, 5.0, "table centre x, y (m)"),
+                  param_doubles("workspace_x", {0.35, 0.65}, -2.0, 2.0, "range of object x (m)"),
+                  param_doubles("workspace_y", {-0.3, 0.3}, -2.0, 2.0, "range of object y (m)"),
+                  param_double("clearance", 0.03, 0.0, 1.0, "free space between objects (m)"),
+                  param_int("placement_tries", 200, 1, 100000, "tries before a scene is refused"),
+                  param_bool("randomize_colors", false, "jitter every colour from the seed"),
+                  param_bool("randomize_light", false, "move and dim the light from the seed"),
+                  param_strings("instruction_templates",
+                                {"put the {object} {prep} the {container}",
+                                 "place the {object} {prep} the {container}",
+                                 "pick up the {object} and put it {prep} the {container}"},
+                                "instruction templates: {object}, {container}, {prep}")},
+                 {}};
+  scene.default_present = true;
+  return scene;
+}
+
+SlotSpec cameras_section() {
+  SlotSpec cameras{"cameras", "", true, "the cameras, rendered at every labelled frame",
+                   {param_string("name", "camera", "camera name: images are <name>_image"),
+                    param_int("width", 224, 16, 4096, "image width (px)"),
+                    param_int("height", 224, 16, 4096, "image height (px)"),
+                    param_double("fovy", 45.0, 5.0, 150.0, "vertical field of view (deg)"),
+                    param_string("mount", "world", "'world' or the robot link the camera is fixed to"),
+                    param_doubles("position", {1.2, 0.0, 0.6}, {}, {}, "camera position in the mount frame (m)"),
+                    param_doubles("target", {0.45, 0.0, 0.05}, {}, {}, "point looked at, in the mount frame (m)"),
+                    param_doubles("up", {0, 0, 1}, {}, {}, "image up direction, in the mount frame")},
+                   {}};
+  return cameras;
+}
+
+SlotSpec episode_section() {
+  SlotSpec episode{"episode", "", false, "how an episode is executed and labelled",
+                   {param_double("frame_hz", 20.0, 1.0, 200.0, "labelled frames per second"),
+                    param_double("d_place", 0.06, 0.005, 1.0,
+                                 "Place starts when the TCP is this close (horizontally) to the container (m)"),
+                    param_double("pregrasp_distance", 0.10, 0.02, 0.5, "approach stand-off along the grasp axis (m)"),
+                    param_double("lift_height", 0.12, 0.02, 0.5, "lift of the object after the grasp (m)"),
+                    param_double("transport_clearance", 0.10, 0.0, 0.5,
+                                 "object bottom above the container rim while moving (m)"),
+                    param_double("grip_force", 10.0, 0.5, 200.0, "finger force (N)"),
+                    param_double("close_time", 0.6, 0.05, 5.0, "time given to the gripper to close (s)"),
+                    param_double("settle_time", 0.3, 0.0, 5.0, "objects settle this long before the episode (s)"),
+                    param_bool("return_home", false, "end with a return to the home pose"),
+                    param_int("grasp_views", 3, 2, 8, "RGB-D views fused for grasp sampling"),
+                    param_int("grasp_view_size", 128, 32, 1024, "size of those views (px)"),
+                    param_double("collision_padding", 0.005, 0.0, 0.05, "scene inflation for planning (m)"),
+                    param_int("max_candidates_tried", 10, 1, 1000, "grasp candidates tried for IK and planning"),
+                    param_double("max_duration", 30.0, 1.0, 600.0, "longest episode (simulated s)"),
+                    param_double("impact_force", 40.0, 1.0, 10000.0,
+                                 "a finger pushing the object harder than this (N) counts as a collision")},
+                   {}};
+  episode.default_present = true;
+  return episode;
+}
+
+SlotSpec mpc_section() {
+  SlotSpec mpc{"mpc", "", false, "model-predictive control with a scorer (the paper's section 4.2)",
+               {param_int("episodes", 10, 1, 100000, "episodes per task"),
+                param_int("steps", 15, 1, 10000, "decision steps per episode"),
+                param_double("d", 0.05, 0.001, 0.5, "end-effector translation of a candidate per axis (m)"),
+                param_strings("tasks", {"can", "cup", "lemon"}, "target objects, one task each"),
+                param_string("container", "plate", "the container on the table"),
+                param_double("action_time", 0.4, 0.02, 10.0, "how long each candidate runs (s)"),
+                param_string("camera", "exterior", "camera whose image is scored"),
+                param_int("seed", 1, 0, {}, "seed of the first episode (episode k uses seed + k)")},
+               {}};
+  mpc.default_present = true;
+  return mpc;
+}
+
+SlotSpec ablate_section() {
+  SlotSpec ablate{"ablate", "", false, "the learned scorer's ablations (`densereward ablate`; the paper's section 4.5)",
+                  {param_string("out", "out/ablate", "output directory: datasets, models, evaluations, tables"),
+                   param_string("train_config", "all_modes.yaml", "pipeline config of the training dataset"),
+                   param_int("train_episodes_per_mode", 20, 1, 100000, "training episodes of every mode"),
+                   param_int("seed", 1, 0, {}, "generation seed of the training dataset"),
+                   param_strings("test_configs", {"all_modes.yaml", "bullet.yaml", "simbody.yaml"},
+                                 "pipeline configs of the test datasets, one per source; the first is in-source"),
+                   param_doubles("test_episodes_per_mode", {4, 4, 2}, 1, 100000,
+                                 "test episodes of every mode, per test config (the last repeats)"),
+                   param_int("test_seed", 100001, 0, {}, "generation seed of every test dataset (the same scenes on each engine)"),
+                   param_doubles("history", {0, 1, 2, 3}, 0, 3, "history lengths of the history ablation"),
+                   param_int("default_history", 2, 0, 3, "history of the failure-data and cross-source runs"),
+                   param_int("workers", 2, 1, 1024, "generation workers"),
+                   param_string("camera", "exterior", "camera the model sees"),
+                   param_string("scorer", "learned", "scorer plugin that reads the trained models (its `model` key)"),
+                   param_strings("baselines", {"oracle", "time_linear", "constant"}, "scorers in the eval table beside the learned one")},
+                  {}};
+  ablate.default_present = true;
+  return ablate;
+}
+
+}  // namespace
+
+const std::vector<SlotSpec>& pipeline_slots() {
+  static const std::vector<SlotSpec> slots{
+      {"physics", "physics", false, "the physics backend (simulator source)",
+       {param_double("timestep", 0.002, 1e-4, 0.02, "physics step (s)"),
+        param_double("control_hz", 100.0, 1.0, 2000.0, "rate at which joint commands are sent (Hz)")},
+       {}},
+      robot_section(),
+      scene_section(),
+      cameras_section(),
+      episode_section(),
+      mpc_section(),
+      {"renderer", "renderer", false, "the renderer that draws every camera", {}, {}},
+      {"grasp", "grasp", false, "the grasp candidate sampler", {}, {}},
+      {"planner", "planner", false, "the joint-space motion planner", {}, {}},
+      {"modes", "failure_mode", true, "the mix of failure modes to generate",
+       {param_double("weight", 1.0, 0.0, {}, "relative share of this mode in the mix")},
+       {curve_section()}},
+      {"scorer", "scorer", false, "the reward model used by eval, mpc and serve", {}, {}},
+      {"trainer", "trainer", false, "the reward-model trainer used by train and ablate", {}, {}},
+      ablate_section(),
+  };
   return slots;
 }
 

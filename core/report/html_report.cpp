@@ -403,6 +403,71 @@ std::string curve_svg(const CurveData& c, const std::vector<double>* predicted, 
   return os.str();
 }
 
+namespace {
+
+// One episode of the report: its curve SVGs (labels, and each evaluation's predictions), its video
+// linked in, and its light record for the gallery.
+json episode_record(const EpisodeSummary& e, const fs::path& dataset, const fs::path& out, double fps,
+                    const std::vector<Evaluation>& evals, ReportSummary& summary) {
+  const std::string demo = "demo_" + std::to_string(e.index);
+  CurveData curve;
+  curve.rewards = e.rewards;
+  curve.progress = e.progress;
+  curve.phases.assign(e.phases.begin(), e.phases.end());
+  for (const Event& ev : e.events) curve.events.push_back({ev.type, ev.frame});
+  curve.fps = fps;
+  curve.title = demo + " (" + e.failure_mode + ")";
+  write_file_atomic((out / "curves" / (demo + ".svg")).string(), curve_svg(curve));
+  ++summary.curves;
+  const fs::path video = dataset / "previews" / (demo + ".mp4");
+  const bool has_video = fs::exists(video);
+  if (has_video) {
+    link_or_copy(video.string(), (out / "videos" / (demo + ".mp4")).string());
+    ++summary.videos;
+  }
+  json rec;
+  rec["i"] = e.index;
+  rec["source"] = e.source;
+  rec["mode"] = e.failure_mode;
+  rec["seed"] = e.seed;
+  rec["frames"] = e.frames;
+  rec["instruction"] = e.instruction;
+  rec["object"] = e.object;
+  rec["container"] = e.container;
+  rec["video"] = has_video;
+  json evs = json::array();
+  json fault = nullptr;
+  for (const Event& ev : e.events) {
+    evs.push_back({ev.type, ev.frame, ev.detail});
+    if (fault.is_null() && is_fault(ev.type)) {
+      const int f = std::clamp(ev.frame, 0, std::max(e.frames - 1, 0));
+      const std::string phase = e.phases.empty() ? "" : phase_name(static_cast<Phase>(e.phases[static_cast<size_t>(f)]));
+      fault = {{"type", ev.type}, {"frame", ev.frame}, {"phase", phase}};
+    }
+  }
+  rec["events"] = std::move(evs);
+  rec["fault"] = std::move(fault);
+  json phases = json::array();
+  for (size_t t = 0; t < e.phases.size(); ++t)
+    if (t == 0 || e.phases[t] != e.phases[t - 1]) phases.push_back({phase_name(static_cast<Phase>(e.phases[t])), t});
+  rec["phases"] = std::move(phases);
+  json scores = json::object();
+  for (const Evaluation& ev : evals) {
+    const auto it = ev.predicted.find(e.index);
+    if (it == ev.predicted.end()) continue;  // not in that evaluation's split
+    CurveData c = curve;
+    c.title = demo + " (" + e.failure_mode + "), " + ev.folder;
+    write_file_atomic((out / "curves" / ev.folder / (demo + ".svg")).string(), curve_svg(c, &it->second, ev.folder));
+    ++summary.curves;
+    const auto [mae, r] = ev.scores.at(e.index);
+    scores[ev.folder] = {std::isfinite(mae) ? json(mae) : json(), std::isfinite(r) ? json(r) : json()};
+  }
+  rec["scores"] = std::move(scores);
+  return rec;
+}
+
+}  // namespace
+
 // ---- the report -------------------------------------------------------------------------------
 
 ReportSummary write_report(const ReportOptions& o, const std::function<void(int, int)>& progress) {
@@ -448,61 +513,7 @@ ReportSummary write_report(const ReportOptions& o, const std::function<void(int,
   int done = 0;
   const int step = std::max(100, total / 20);
   for (const EpisodeSummary& e : data.episodes()) {
-    const std::string demo = "demo_" + std::to_string(e.index);
-    CurveData curve;
-    curve.rewards = e.rewards;
-    curve.progress = e.progress;
-    curve.phases.assign(e.phases.begin(), e.phases.end());
-    for (const Event& ev : e.events) curve.events.push_back({ev.type, ev.frame});
-    curve.fps = fps;
-    curve.title = demo + " (" + e.failure_mode + ")";
-    write_file_atomic((out / "curves" / (demo + ".svg")).string(), curve_svg(curve));
-    ++summary.curves;
-    const fs::path video = dataset / "previews" / (demo + ".mp4");
-    const bool has_video = fs::exists(video);
-    if (has_video) {
-      link_or_copy(video.string(), (out / "videos" / (demo + ".mp4")).string());
-      ++summary.videos;
-    }
-    json rec;
-    rec["i"] = e.index;
-    rec["source"] = e.source;
-    rec["mode"] = e.failure_mode;
-    rec["seed"] = e.seed;
-    rec["frames"] = e.frames;
-    rec["instruction"] = e.instruction;
-    rec["object"] = e.object;
-    rec["container"] = e.container;
-    rec["video"] = has_video;
-    json evs = json::array();
-    json fault = nullptr;
-    for (const Event& ev : e.events) {
-      evs.push_back({ev.type, ev.frame, ev.detail});
-      if (fault.is_null() && is_fault(ev.type)) {
-        const int f = std::clamp(ev.frame, 0, std::max(e.frames - 1, 0));
-        const std::string phase = e.phases.empty() ? "" : phase_name(static_cast<Phase>(e.phases[static_cast<size_t>(f)]));
-        fault = {{"type", ev.type}, {"frame", ev.frame}, {"phase", phase}};
-      }
-    }
-    rec["events"] = std::move(evs);
-    rec["fault"] = std::move(fault);
-    json phases = json::array();
-    for (size_t t = 0; t < e.phases.size(); ++t)
-      if (t == 0 || e.phases[t] != e.phases[t - 1]) phases.push_back({phase_name(static_cast<Phase>(e.phases[t])), t});
-    rec["phases"] = std::move(phases);
-    json scores = json::object();
-    for (const Evaluation& ev : evals) {
-      const auto it = ev.predicted.find(e.index);
-      if (it == ev.predicted.end()) continue;  // not in that evaluation's split
-      CurveData c = curve;
-      c.title = demo + " (" + e.failure_mode + "), " + ev.folder;
-      write_file_atomic((out / "curves" / ev.folder / (demo + ".svg")).string(), curve_svg(c, &it->second, ev.folder));
-      ++summary.curves;
-      const auto [mae, r] = ev.scores.at(e.index);
-      scores[ev.folder] = {std::isfinite(mae) ? json(mae) : json(), std::isfinite(r) ? json(r) : json()};
-    }
-    rec["scores"] = std::move(scores);
-    episodes.push_back(std::move(rec));
+    episodes.push_back(episode_record(e, dataset, out, fps, evals, summary));
     ++done;
     if (progress && (done % step == 0 || done == total)) progress(done, total);
   }

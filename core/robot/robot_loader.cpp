@@ -125,169 +125,178 @@ size_t invalid_utf8(const std::string& s) {
   return std::string::npos;
 }
 
-}  // namespace
-
-RobotSpec load_robot(const RobotOptions& o) {
-  const std::string& file = o.urdf;
+// The URDF text of `file`, parsed by urdfdom; ConfigError naming the file when it cannot be read,
+// is not UTF-8 or does not parse (with urdfdom's own messages).
+urdf::ModelInterfaceSharedPtr parse_urdf_file(const std::string& file) {
   std::ifstream in(file);
   if (!in) throw ConfigError("robot URDF '" + file + "' does not exist or cannot be read");
   std::stringstream ss;
   ss << in.rdbuf();
   if (const size_t bad = invalid_utf8(ss.str()); bad != std::string::npos)
     throw ConfigError("robot URDF '" + file + "' is not UTF-8 text (byte " + std::to_string(bad) + ")");
+  static std::mutex mutex;  // console_bridge's handler is process-global
+  std::lock_guard<std::mutex> lock(mutex);
+  CollectingHandler handler;
+  console_bridge::useOutputHandler(&handler);
+  urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(ss.str());
+  console_bridge::restorePreviousOutputHandler();
+  if (!model)
+    throw ConfigError("robot URDF '" + file + "' does not parse: " + (handler.lines.empty() ? "invalid URDF" : handler.lines));
+  return model;
+}
 
-  urdf::ModelInterfaceSharedPtr model;
-  {
-    static std::mutex mutex;  // console_bridge's handler is process-global
-    std::lock_guard<std::mutex> lock(mutex);
-    CollectingHandler handler;
-    console_bridge::useOutputHandler(&handler);
-    model = urdf::parseURDF(ss.str());
-    console_bridge::restorePreviousOutputHandler();
-    if (!model)
-      throw ConfigError("robot URDF '" + file + "' does not parse: " +
-                        (handler.lines.empty() ? "invalid URDF" : handler.lines));
+// One URDF link: its inertial (inertia turned into the link frame), visuals and collisions, mesh
+// paths relative to `dir`.
+LinkSpec link_spec(const urdf::Link& link, const fs::path& dir) {
+  LinkSpec ls;
+  ls.name = link.name;
+  if (link.inertial) {
+    const auto& i = *link.inertial;
+    ls.inertial.mass = i.mass;
+    const Pose frame = to_pose(i.origin);
+    ls.inertial.com = frame.translation();
+    Eigen::Matrix3d I;
+    I << i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz;
+    ls.inertial.inertia = frame.linear() * I * frame.linear().transpose();
   }
-  const fs::path dir = fs::absolute(file).parent_path();
-
-  RobotSpec spec;
-  spec.name = model->getName();
-  spec.source = file;
-  spec.base_pose = o.base_pose;
-  spec.base_link = model->getRoot()->name;
-
-  // Links and joints in tree order (breadth first from the root).
-  std::deque<urdf::LinkConstSharedPtr> queue{model->getRoot()};
-  while (!queue.empty()) {
-    urdf::LinkConstSharedPtr link = queue.front();
-    queue.pop_front();
-    LinkSpec ls;
-    ls.name = link->name;
-    if (link->inertial) {
-      const auto& i = *link->inertial;
-      ls.inertial.mass = i.mass;
-      const Pose frame = to_pose(i.origin);
-      ls.inertial.com = frame.translation();
-      Eigen::Matrix3d I;
-      I << i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz;
-      ls.inertial.inertia = frame.linear() * I * frame.linear().transpose();
-    }
-    int k = 0;
-    for (const auto& v : link->visual_array) {
-      if (!v || !v->geometry) continue;
-      Geometry g = to_geometry(v->geometry, v->origin, dir, link->name,
-                               v->name.empty() ? link->name + "_visual" + std::to_string(k) : v->name);
-      if (v->material)
-        g.rgba = Eigen::Vector4f(v->material->color.r, v->material->color.g, v->material->color.b,
-                                 v->material->color.a);
-      ls.visuals.push_back(std::move(g));
-      ++k;
-    }
-    k = 0;
-    for (const auto& c : link->collision_array) {
-      if (!c || !c->geometry) continue;
-      ls.collisions.push_back(to_geometry(c->geometry, c->origin, dir, link->name,
-                                          c->name.empty() ? link->name + "_collision" + std::to_string(k) : c->name));
-      ++k;
-    }
-    spec.links.push_back(std::move(ls));
-    for (const auto& j : link->child_joints) {
-      JointSpec js;
-      js.name = j->name;
-      js.type = to_joint_type(j->type);
-      js.parent = j->parent_link_name;
-      js.child = j->child_link_name;
-      js.origin = to_pose(j->parent_to_joint_origin_transform);
-      js.axis = Vec3(j->axis.x, j->axis.y, j->axis.z);
-      if (js.axis.norm() > 0) js.axis.normalize();
-      if (j->limits) {
-        js.lower = j->limits->lower;
-        js.upper = j->limits->upper;
-        js.velocity_limit = j->limits->velocity;
-        js.effort_limit = j->limits->effort;
-      }
-      if (j->dynamics) {
-        js.damping = j->dynamics->damping;
-        js.friction = j->dynamics->friction;
-      }
-      if (j->mimic) {
-        js.mimic_joint = j->mimic->joint_name;
-        js.mimic_multiplier = j->mimic->multiplier;
-        js.mimic_offset = j->mimic->offset;
-      }
-      spec.joints.push_back(std::move(js));
-    }
-    for (const auto& c : link->child_links) queue.push_back(c);
+  int k = 0;
+  for (const auto& v : link.visual_array) {
+    if (!v || !v->geometry) continue;
+    Geometry g = to_geometry(v->geometry, v->origin, dir, link.name,
+                             v->name.empty() ? link.name + "_visual" + std::to_string(k) : v->name);
+    if (v->material)
+      g.rgba = Eigen::Vector4f(v->material->color.r, v->material->color.g, v->material->color.b, v->material->color.a);
+    ls.visuals.push_back(std::move(g));
+    ++k;
   }
+  k = 0;
+  for (const auto& c : link.collision_array) {
+    if (!c || !c->geometry) continue;
+    ls.collisions.push_back(to_geometry(c->geometry, c->origin, dir, link.name,
+                                        c->name.empty() ? link.name + "_collision" + std::to_string(k) : c->name));
+    ++k;
+  }
+  return ls;
+}
 
-  auto find_link = [&](const std::string& name) -> const LinkSpec* {
-    for (const auto& l : spec.links)
-      if (l.name == name) return &l;
-    return nullptr;
-  };
-  auto find_joint = [&](const std::string& name) -> const JointSpec* {
-    for (const auto& j : spec.joints)
-      if (j.name == name) return &j;
-    return nullptr;
-  };
-  auto link_names = [&] {
-    std::string s;
-    for (const auto& l : spec.links) s += (s.empty() ? "" : ", ") + l.name;
-    return s;
-  };
+JointSpec joint_spec(const urdf::Joint& j) {
+  JointSpec js;
+  js.name = j.name;
+  js.type = to_joint_type(j.type);
+  js.parent = j.parent_link_name;
+  js.child = j.child_link_name;
+  js.origin = to_pose(j.parent_to_joint_origin_transform);
+  js.axis = Vec3(j.axis.x, j.axis.y, j.axis.z);
+  if (js.axis.norm() > 0) js.axis.normalize();
+  if (j.limits) {
+    js.lower = j.limits->lower;
+    js.upper = j.limits->upper;
+    js.velocity_limit = j.limits->velocity;
+    js.effort_limit = j.limits->effort;
+  }
+  if (j.dynamics) {
+    js.damping = j.dynamics->damping;
+    js.friction = j.dynamics->friction;
+  }
+  if (j.mimic) {
+    js.mimic_joint = j.mimic->joint_name;
+    js.mimic_multiplier = j.mimic->multiplier;
+    js.mimic_offset = j.mimic->offset;
+  }
+  return js;
+}
 
-  if (o.ee_link.empty()) throw ConfigError("robot.ee_link is empty; name the tool centre link of '" + file + "'");
-  if (!find_link(o.ee_link))
-    throw ConfigError("robot URDF '" + file + "' has no link '" + o.ee_link + "' (robot.ee_link); links: " + link_names());
-  spec.ee_link = o.ee_link;
+const JointSpec* find_joint(const RobotSpec& spec, const std::string& name) {
+  for (const auto& j : spec.joints)
+    if (j.name == name) return &j;
+  return nullptr;
+}
 
-  // The moving joints on the path from the base to the end-effector.
+// The moving joints on the path from the base to the end-effector link.
+std::vector<std::string> arm_path(const RobotSpec& spec, const std::string& ee_link, const std::string& file) {
   std::vector<std::string> path;
-  for (std::string link = o.ee_link; link != spec.base_link;) {
+  for (std::string link = ee_link; link != spec.base_link;) {
     const JointSpec* parent = nullptr;
     for (const auto& j : spec.joints)
       if (j.child == link) parent = &j;
     if (parent == nullptr)
       throw ConfigError("robot URDF '" + file + "': no path from the base link '" + spec.base_link +
-                        "' to the end-effector link '" + o.ee_link + "'");
+                        "' to the end-effector link '" + ee_link + "'");
     if (parent->type != JointSpec::Type::kFixed) path.insert(path.begin(), parent->name);
     link = parent->parent;
   }
+  return path;
+}
+
+// The robot: section against the URDF: the end-effector link, the arm joints (on the path to it,
+// revolute, continuous or prismatic), the finger joints (prismatic), the home pose (within limits).
+void apply_robot_options(RobotSpec& spec, const RobotOptions& o) {
+  const std::string& file = o.urdf;
+  if (o.ee_link.empty()) throw ConfigError("robot.ee_link is empty; name the tool centre link of '" + file + "'");
+  if (std::none_of(spec.links.begin(), spec.links.end(), [&](const LinkSpec& l) { return l.name == o.ee_link; })) {
+    std::string names;
+    for (const auto& l : spec.links) names += (names.empty() ? "" : ", ") + l.name;
+    throw ConfigError("robot URDF '" + file + "' has no link '" + o.ee_link + "' (robot.ee_link); links: " + names);
+  }
+  spec.ee_link = o.ee_link;
+  const std::vector<std::string> path = arm_path(spec, o.ee_link, file);
   if (o.arm_joints.empty()) {
     spec.arm_joints = path;
   } else {
     for (const auto& name : o.arm_joints)
       if (std::find(path.begin(), path.end(), name) == path.end())
-        throw ConfigError("robot.arm_joints: joint '" + name + "' is not on the path from '" +
-                          spec.base_link + "' to '" + o.ee_link + "' in '" + file + "'");
+        throw ConfigError("robot.arm_joints: joint '" + name + "' is not on the path from '" + spec.base_link + "' to '" +
+                          o.ee_link + "' in '" + file + "'");
     spec.arm_joints = o.arm_joints;
   }
   for (const auto& name : spec.arm_joints) {
-    const JointSpec* j = find_joint(name);
+    const JointSpec* j = find_joint(spec, name);
     if (j->type != JointSpec::Type::kRevolute && j->type != JointSpec::Type::kPrismatic &&
         j->type != JointSpec::Type::kContinuous)
       throw ConfigError("robot.arm_joints: joint '" + name + "' in '" + file +
                         "' is neither revolute, continuous nor prismatic");
   }
   for (const auto& name : o.finger_joints) {
-    const JointSpec* j = find_joint(name);
-    if (j == nullptr)
-      throw ConfigError("robot.finger_joints: '" + file + "' has no joint '" + name + "'");
+    const JointSpec* j = find_joint(spec, name);
+    if (j == nullptr) throw ConfigError("robot.finger_joints: '" + file + "' has no joint '" + name + "'");
     if (j->type != JointSpec::Type::kPrismatic)
       throw ConfigError("robot.finger_joints: joint '" + name + "' in '" + file + "' is not prismatic");
   }
   spec.finger_joints = o.finger_joints;
   if (o.home.size() != spec.arm_joints.size())
-    throw ConfigError("robot.home has " + std::to_string(o.home.size()) + " values but the arm of '" +
-                      file + "' has " + std::to_string(spec.arm_joints.size()) + " joints");
+    throw ConfigError("robot.home has " + std::to_string(o.home.size()) + " values but the arm of '" + file + "' has " +
+                      std::to_string(spec.arm_joints.size()) + " joints");
   spec.home = Eigen::Map<const VecX>(o.home.data(), static_cast<Eigen::Index>(o.home.size()));
   for (size_t i = 0; i < spec.arm_joints.size(); ++i) {
-    const JointSpec* j = find_joint(spec.arm_joints[i]);
+    const JointSpec* j = find_joint(spec, spec.arm_joints[i]);
     if (j->type != JointSpec::Type::kContinuous && (o.home[i] < j->lower || o.home[i] > j->upper))
       throw ConfigError("robot.home[" + std::to_string(i) + "] = " + std::to_string(o.home[i]) +
-                        " is outside the limits of joint '" + j->name + "' [" +
-                        std::to_string(j->lower) + ", " + std::to_string(j->upper) + "]");
+                        " is outside the limits of joint '" + j->name + "' [" + std::to_string(j->lower) + ", " +
+                        std::to_string(j->upper) + "]");
   }
+}
+
+}  // namespace
+
+RobotSpec load_robot(const RobotOptions& o) {
+  const std::string& file = o.urdf;
+  const urdf::ModelInterfaceSharedPtr model = parse_urdf_file(file);
+  const fs::path dir = fs::absolute(file).parent_path();
+  RobotSpec spec;
+  spec.name = model->getName();
+  spec.source = file;
+  spec.base_pose = o.base_pose;
+  spec.base_link = model->getRoot()->name;
+  // Links and joints in tree order (breadth first from the root).
+  std::deque<urdf::LinkConstSharedPtr> queue{model->getRoot()};
+  while (!queue.empty()) {
+    urdf::LinkConstSharedPtr link = queue.front();
+    queue.pop_front();
+    spec.links.push_back(link_spec(*link, dir));
+    for (const auto& j : link->child_joints) spec.joints.push_back(joint_spec(*j));
+    for (const auto& c : link->child_links) queue.push_back(c);
+  }
+  apply_robot_options(spec, o);
   return spec;
 }
 

@@ -15,8 +15,9 @@
 #include <set>
 #include <sstream>
 
-#include "robot_tree.h"
+#include "backend_state.h"
 #include "densereward/number_text.h"
+#include "robot_tree.h"
 
 namespace densereward {
 namespace {
@@ -510,31 +511,25 @@ void BulletBackend::set_gripper(double opening, double max_force) {
 }
 
 RobotState BulletBackend::robot_state() const {
-  RobotState s;
-  if (!w_) return s;
-  const auto n = static_cast<Eigen::Index>(w_->arm.size());
-  s.arm_positions.resize(n);
-  s.arm_velocities.resize(n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    s.arm_positions[i] = w_->robot->getJointPos(w_->arm[static_cast<size_t>(i)].link);
-    s.arm_velocities[i] = w_->robot->getJointVel(w_->arm[static_cast<size_t>(i)].link);
-  }
-  for (const World::Joint& f : w_->fingers) s.gripper_opening += w_->robot->getJointPos(f.link);
-  return s;
+  if (!w_) return {};
+  const World& w = *w_;
+  return multibody::robot_state(
+      w.arm.size(), [&](size_t i) { return w.robot->getJointPos(w.arm[i].link); },
+      [&](size_t i) { return w.robot->getJointVel(w.arm[i].link); }, w.fingers.size(),
+      [&](size_t k) { return w.robot->getJointPos(w.fingers[k].link); });
 }
 
 Result<Pose> BulletBackend::body_pose(const std::string& name) const {
   if (!w_) return Status::error("bullet: build() first");
-  if (auto it = w_->body_index.find(name); it != w_->body_index.end()) return w_->body_pose(it->second);
-  if (auto it = w_->link_index.find(name); it != w_->link_index.end()) return w_->link_pose(it->second);
-  return Status::error("bullet: no body or link named '" + name + "'");
+  return multibody::named_pose(
+      "bullet", name, w_->body_index, w_->link_index, [&](int b) { return w_->body_pose(b); },
+      [&](int l) { return w_->link_pose(l); });
 }
 
 void BulletBackend::poses(std::vector<Pose>& links, std::vector<Pose>& bodies) const {
-  links.resize(w_ ? w_->link_group.size() : 0);
-  bodies.resize(w_ ? w_->bodies.size() : 0);
-  for (size_t l = 0; l < links.size(); ++l) links[l] = w_->link_pose(static_cast<int>(l));
-  for (size_t b = 0; b < bodies.size(); ++b) bodies[b] = w_->body_pose(static_cast<int>(b));
+  multibody::all_poses(
+      links, w_ ? w_->link_group.size() : 0, [&](int l) { return w_->link_pose(l); }, bodies,
+      w_ ? w_->bodies.size() : 0, [&](int b) { return w_->body_pose(b); });
 }
 
 std::vector<Contact> BulletBackend::contacts() const {

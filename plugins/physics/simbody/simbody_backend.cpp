@@ -8,8 +8,9 @@
 #include <set>
 #include <sstream>
 
-#include "robot_tree.h"
+#include "backend_state.h"
 #include "densereward/number_text.h"
+#include "robot_tree.h"
 
 namespace densereward {
 namespace {
@@ -141,6 +142,15 @@ struct SimbodyBackend::World {
   }
   double q(int group) const { return groups[static_cast<size_t>(group)].getOneQ(state(), 0); }
   double u(int group) const { return groups[static_cast<size_t>(group)].getOneU(state(), 0); }
+  // The world pose of robot link l (a member of a rigid group) and of scene body b in state s.
+  Pose link_pose(const sb::State& s, int l) const {
+    const auto k = static_cast<size_t>(l);
+    return ex(groups[static_cast<size_t>(tree.link_group[k])].getBodyTransform(s)) * tree.link_in_group[k];
+  }
+  Pose body_pose(const sb::State& s, int b) const {
+    const auto k = static_cast<size_t>(b);
+    return dynamic[k] ? ex(bodies[k].getBodyTransform(s)) : static_pose[k];
+  }
 };
 
 namespace {
@@ -520,41 +530,31 @@ void SimbodyBackend::set_gripper(double opening, double max_force) {
 }
 
 RobotState SimbodyBackend::robot_state() const {
-  RobotState s;
-  if (!w_) return s;
-  const auto n = static_cast<Eigen::Index>(w_->arm.size());
-  s.arm_positions.resize(n);
-  s.arm_velocities.resize(n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    s.arm_positions[i] = w_->q(w_->arm[static_cast<size_t>(i)].group);
-    s.arm_velocities[i] = w_->u(w_->arm[static_cast<size_t>(i)].group);
-  }
-  for (const World::Joint& f : w_->fingers) s.gripper_opening += w_->q(f.group);
-  return s;
+  if (!w_) return {};
+  const World& w = *w_;
+  return multibody::robot_state(
+      w.arm.size(), [&](size_t i) { return w.q(w.arm[i].group); }, [&](size_t i) { return w.u(w.arm[i].group); },
+      w.fingers.size(), [&](size_t k) { return w.q(w.fingers[k].group); });
 }
 
 Result<Pose> SimbodyBackend::body_pose(const std::string& name) const {
   if (!w_) return Status::error("simbody: build() first");
-  if (auto it = w_->body_index.find(name); it != w_->body_index.end()) {
-    const auto b = static_cast<size_t>(it->second);
-    return w_->dynamic[b] ? ex(w_->bodies[b].getBodyTransform(w_->state())) : w_->static_pose[b];
-  }
-  if (auto it = w_->link_index.find(name); it != w_->link_index.end()) {
-    const auto l = static_cast<size_t>(it->second);
-    return ex(w_->groups[static_cast<size_t>(w_->tree.link_group[l])].getBodyTransform(w_->state())) * w_->tree.link_in_group[l];
-  }
-  return Status::error("simbody: no body or link named '" + name + "'");
+  const sb::State& s = w_->state();
+  return multibody::named_pose(
+      "simbody", name, w_->body_index, w_->link_index, [&](int b) { return w_->body_pose(s, b); },
+      [&](int l) { return w_->link_pose(s, l); });
 }
 
 void SimbodyBackend::poses(std::vector<Pose>& links, std::vector<Pose>& bodies) const {
-  links.resize(w_ ? w_->tree.link_group.size() : 0);
-  bodies.resize(w_ ? w_->bodies.size() : 0);
-  if (!w_) return;
+  if (!w_) {
+    links.clear();
+    bodies.clear();
+    return;
+  }
   const sb::State& s = w_->state();
-  for (size_t l = 0; l < links.size(); ++l)
-    links[l] = ex(w_->groups[static_cast<size_t>(w_->tree.link_group[l])].getBodyTransform(s)) * w_->tree.link_in_group[l];
-  for (size_t b = 0; b < bodies.size(); ++b)
-    bodies[b] = w_->dynamic[b] ? ex(w_->bodies[b].getBodyTransform(s)) : w_->static_pose[b];
+  multibody::all_poses(
+      links, w_->tree.link_group.size(), [&](int l) { return w_->link_pose(s, l); }, bodies, w_->bodies.size(),
+      [&](int b) { return w_->body_pose(s, b); });
 }
 
 std::vector<Contact> SimbodyBackend::contacts() const {

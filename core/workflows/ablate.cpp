@@ -1,0 +1,179 @@
+#include "core/workflows/ablate.h"
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <map>
+
+#include "core/common/errors.h"
+#include "core/common/files.h"
+#include "core/dataset/hdf5_reader.h"
+#include "core/workflows/evaluate.h"
+#include "core/workflows/generate.h"
+#include "core/workflows/train.h"
+
+namespace fs = std::filesystem;
+
+namespace densereward {
+namespace {
+
+std::string resolve(const std::string& path, const std::string& base) {
+  if (fs::path(path).is_absolute() || base.empty()) return path;
+  return (fs::path(base) / path).lexically_normal().string();
+}
+
+// One training run of the ablation.
+struct Plan {
+  std::string name;
+  int history;
+  bool failures;
+  int per_mode = 0;
+};
+
+// Step 1: the training and test datasets, named by their source.
+void make_datasets(Context& plain, const PipelineConfig& cfg, const fs::path& out, Ablation& a,
+                   const std::function<void(const Progress&)>& progress) {
+  const Params& p = cfg.require("ablate").extras;
+  const std::string base = cfg.base_dir();
+  const int workers = static_cast<int>(p.get_int("workers"));
+  const std::vector<std::string> test_configs = p.get_strings("test_configs");
+  const std::vector<double> test_counts = p.get_doubles("test_episodes_per_mode");
+  if (test_configs.empty())
+    throw ConfigError(cfg.source() + ": ablate.test_configs is empty; name at least the in-source config");
+  if (test_counts.empty()) throw ConfigError(cfg.source() + ": ablate.test_episodes_per_mode is empty");
+  auto source_of = [&](const std::string& config) { return plain.load(config).require("physics").plugin; };
+  auto ensure = [&](const std::string& config, const std::string& dir, int per_mode, std::uint64_t seed) {
+    if (!ensure_dataset(plain, config, dir, per_mode, seed, workers, progress))
+      std::cerr << "ablate: using the dataset in " << dir << "\n";
+  };
+  const std::string train_config = resolve(p.get_string("train_config"), base);
+  a.train_source = source_of(train_config);
+  a.train_dataset = (out / "data" / ("train_" + a.train_source)).string();
+  ensure(train_config, a.train_dataset, static_cast<int>(p.get_int("train_episodes_per_mode")),
+         static_cast<std::uint64_t>(p.get_int("seed")));
+  for (size_t i = 0; i < test_configs.size(); ++i) {
+    const std::string config = resolve(test_configs[i], base);
+    const std::string source = source_of(config);
+    if (a.test_datasets.count(source))
+      throw ConfigError(cfg.source() + ": ablate.test_configs names two configs of source '" + source + "'");
+    const std::string dir = (out / "data" / ("test_" + source)).string();
+    ensure(config, dir, static_cast<int>(test_counts[std::min(i, test_counts.size() - 1)]), a.test_seed);
+    a.test_sources.push_back(source);
+    a.test_datasets[source] = dir;
+  }
+}
+
+// Step 2's list: every history length, the default one on success episodes only, and the
+// size-matched control (every mode, but only as many episodes in all as the success-only run has,
+// so that "with failures" is not also "with more data").
+std::vector<Plan> make_plans(const Params& p, const Ablation& a) {
+  std::vector<Plan> plans;
+  const int h = a.default_history;
+  bool default_listed = false;
+  for (double x : p.get_doubles("history")) {
+    plans.push_back({"h" + std::to_string(static_cast<int>(x)), static_cast<int>(x), true});
+    default_listed = default_listed || static_cast<int>(x) == h;
+  }
+  if (!default_listed) plans.push_back({"h" + std::to_string(h), h, true});
+  plans.push_back({"h" + std::to_string(h) + "_success_only", h, false});
+  std::map<std::string, int> per_mode;
+  const DatasetReader train_data(a.train_dataset);
+  for (const EpisodeSummary& e : train_data.episodes()) ++per_mode[e.failure_mode];
+  const int success = per_mode.count("success") ? per_mode.at("success") : 0;
+  const int k =
+      std::max(1, static_cast<int>(std::lround(static_cast<double>(success) / std::max<size_t>(1, per_mode.size()))));
+  plans.push_back({"h" + std::to_string(h) + "_size_matched", h, true, k});
+  return plans;
+}
+
+// Step 2 for one plan: the model (trained, resumed or reused) and its record.
+TrainOutcome train_plan(Context& ctx, const PipelineConfig& cfg, const Plan& plan, const Ablation& a,
+                        const fs::path& model) {
+  const std::string record = model.string() + ".json";
+  std::error_code ec;
+  fs::create_directories(model.parent_path(), ec);
+  if (fs::exists(model, ec) && fs::exists(record, ec)) {
+    std::cerr << "ablate: using the model " << model.string() << "\n";
+    return read_training_record(record);
+  }
+  std::cerr << "ablate: training " << plan.name << " (history " << plan.history << ", "
+            << (!plan.failures      ? "success episodes only"
+                : plan.per_mode > 0 ? "all modes, " + std::to_string(plan.per_mode) + " episodes each"
+                                    : "all modes")
+            << ")\n";
+  // The trainer: the config's block, or the learned trainer's defaults.
+  const ConfigBlock* block = cfg.slot("trainer");
+  PluginPtr<RewardTrainer> trainer;
+  if (block == nullptr) {
+    trainer = ctx.with_overrides({}).make_trainer("learned_trainer", {{"trainer.history", std::to_string(plan.history)}});
+  } else {
+    Params params = block->params;
+    params.set("history", static_cast<std::int64_t>(plan.history));
+    trainer = ctx.registry().create<RewardTrainer>(*block->factory, params);
+  }
+  TrainingSelection sel;
+  sel.camera = cfg.require("ablate").extras.get_string("camera");
+  sel.split = "all";  // the test sets are separate datasets
+  if (!plan.failures) sel.modes = {"success"};
+  sel.episodes_per_mode = plan.per_mode;
+  const std::string checkpoints = model.string() + ".checkpoints";
+  const bool resume = fs::exists(checkpoints, ec) && !fs::is_empty(checkpoints, ec);
+  TrainOutcome t = train_model(ctx, *trainer, a.train_dataset, sel, model.string(), checkpoints, resume, true);
+  if (t.result.stopped) throw RunError("ablate: interrupted; run the same command again to continue");
+  write_training_record(record, a.train_dataset, block ? block->plugin : "learned_trainer", *trainer, t);
+  return t;
+}
+
+}  // namespace
+
+Ablation ablate(Context& ctx, const std::string& file, const std::function<void(const Progress&)>& progress) {
+  const PipelineConfig cfg = ctx.load(file);
+  const Params& p = cfg.require("ablate").extras;
+  const fs::path out = p.get_string("out");
+  const std::string camera = p.get_string("camera");
+  // Generation and scorers see none of this command's --set keys (they are the ablate config's).
+  Context plain = ctx.with_overrides({});
+
+  Ablation a;
+  a.test_seed = static_cast<std::uint64_t>(p.get_int("test_seed"));
+  a.default_history = static_cast<int>(p.get_int("default_history"));
+  make_datasets(plain, cfg, out, a, progress);
+  const std::string in_source = a.test_sources.front();
+  EvalOptions eo;
+  eo.camera = camera;
+  for (const Plan& plan : make_plans(p, a)) {
+    const fs::path model = out / "models" / (plan.name + ".pt");
+    const TrainOutcome t = train_plan(ctx, cfg, plan, a, model);
+    AblationRun run;
+    run.name = plan.name;
+    run.history = plan.history;
+    run.failures = plan.failures;
+    run.per_mode = plan.per_mode;
+    run.data = t.data;
+    run.training = t.result;
+    run.peak_rss_mb = t.peak_rss_mb;
+    Context with_model = ctx.with_overrides({"scorer.model=" + fs::absolute(model).string()});
+    auto scorer = with_model.make_scorer(p.get_string("scorer"));
+    for (const std::string& source : a.test_sources) {
+      if (source != in_source && !(plan.failures && plan.per_mode == 0 && plan.history == a.default_history)) continue;
+      const DatasetReader data(a.test_datasets[source]);
+      run.tests[source] = evaluate_into(data, *scorer, p.get_string("scorer"), eo,
+                                        (out / "eval" / (plan.name + "_on_" + source)).string(), 0);
+      std::cerr << "ablate: " << plan.name << " on " << source << ": MAE " << ablation_mae(run, source) << "\n";
+    }
+    a.runs.push_back(std::move(run));
+  }
+  for (const std::string& name : p.get_strings("baselines")) {
+    auto scorer = plain.make_scorer(name);
+    for (const std::string& source : a.test_sources) {
+      const DatasetReader data(a.test_datasets[source]);
+      a.baselines[name][source] =
+          evaluate_into(data, *scorer, name, eo, (out / "eval" / (name + "_on_" + source)).string(), 0);
+    }
+  }
+  write_file_atomic((out / "ablation.md").string(), ablation_markdown(a));
+  write_file_atomic((out / "ablation.json").string(), ablation_json(a));
+  return a;
+}
+
+}  // namespace densereward

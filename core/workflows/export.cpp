@@ -1,0 +1,20 @@
+#include "core/workflows/export.h"
+
+#include "core/common/errors.h"
+#include "core/dataset/hdf5_reader.h"
+
+namespace densereward {
+
+long export_swift_dataset(const std::string& dataset, const SwiftOptions& options, const std::string& out) {
+  DatasetReader data(dataset);
+  return export_swift(data, options, out);
+}
+
+void export_model(Context& ctx, const std::string& model, const std::string& format, const std::string& trainer_name,
+                  const std::string& out) {
+  auto trainer = ctx.make_trainer(trainer_name);
+  const Status s = trainer->export_model(model, format, out);
+  if (!s) throw RunError(s.message());
+}
+
+}  // namespace densereward

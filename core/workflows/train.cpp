@@ -1,0 +1,130 @@
+#include "core/workflows/train.h"
+
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/common/errors.h"
+#include "core/common/files.h"
+#include "core/common/json.h"
+#include "core/dataset/hdf5_reader.h"
+
+namespace densereward {
+namespace {
+
+double peak_rss_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;
+}
+
+}  // namespace
+
+void write_training_record(const std::string& path, const std::string& dataset, const std::string& trainer_name,
+                           const RewardTrainer& trainer, const TrainOutcome& t) {
+  const TrainingResult& r = t.result;
+  const Json j = {{"dataset", dataset},
+                  {"trainer", trainer_name},
+                  {"history", trainer.history_length()},
+                  {"stride", trainer.frame_stride()},
+                  {"train_episodes", t.data.train_episodes},
+                  {"train_frames", t.data.train_frames},
+                  {"validation_episodes", t.data.validation_episodes},
+                  {"validation_frames", t.data.validation_frames},
+                  {"episodes_per_mode", t.data.episodes_per_mode},
+                  {"epochs", r.epochs_done},
+                  {"resumed_at_epoch", r.resumed_at_epoch},
+                  {"epoch_loss", r.epoch_loss},
+                  {"epoch_val_mae", r.epoch_val_mae},
+                  {"best_epoch", r.best_epoch},
+                  {"train_samples_per_epoch", r.train_samples},
+                  {"seconds", r.seconds},
+                  {"samples_per_second", r.samples_per_second},
+                  {"peak_rss_mb", t.peak_rss_mb}};
+  write_file_atomic(path, json_text(j, 2) + "\n");
+}
+
+TrainOutcome read_training_record(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw RunError("cannot read '" + path + "'");
+  TrainOutcome t;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    t.data.train_episodes = j.at("train_episodes");
+    t.data.train_frames = j.at("train_frames");
+    t.data.validation_episodes = j.at("validation_episodes");
+    t.data.validation_frames = j.at("validation_frames");
+    t.data.episodes_per_mode = j.at("episodes_per_mode").get<std::map<std::string, int>>();
+    t.result.epochs_done = j.at("epochs");
+    t.result.resumed_at_epoch = j.at("resumed_at_epoch");
+    t.result.epoch_loss = j.at("epoch_loss").get<std::vector<double>>();
+    t.result.epoch_val_mae = j.at("epoch_val_mae").get<std::vector<double>>();
+    // Records written before best_epoch was kept: the trainer chose the lowest validation MAE.
+    const auto& val = t.result.epoch_val_mae;
+    const int lowest = val.empty() ? 0 : static_cast<int>(std::min_element(val.begin(), val.end()) - val.begin()) + 1;
+    t.result.best_epoch = j.value("best_epoch", lowest);
+    t.result.train_samples = j.at("train_samples_per_epoch");
+    t.result.seconds = j.at("seconds");
+    t.result.samples_per_second = j.at("samples_per_second");
+    t.peak_rss_mb = j.at("peak_rss_mb");
+  } catch (const nlohmann::json::exception& e) {
+    throw RunError(path + ": not a training record: " + e.what());
+  }
+  return t;
+}
+
+TrainOutcome train_model(Context& ctx, RewardTrainer& trainer, const std::string& dataset,
+                         const TrainingSelection& selection, const std::string& model, const std::string& checkpoints,
+                         bool resume, bool quiet) {
+  DatasetReader data(dataset);
+  const bool tty = ::isatty(STDERR_FILENO) != 0 && !quiet;
+  TrainOutcome outcome;
+  outcome.data = feed_trainer(data, trainer, selection, [&](int k, int n) {
+    if (tty) std::fprintf(stderr, "\rloading episodes %d/%d   ", k, n);
+  });
+  if (tty) std::fprintf(stderr, "\n");
+  const auto& d = outcome.data;
+  std::fprintf(stderr, "training on %d episodes (%ld frames), validating on %d (%ld frames); history %d, stride %d\n",
+               d.train_episodes, d.train_frames, d.validation_episodes, d.validation_frames, trainer.history_length(),
+               trainer.frame_stride());
+  TrainingJob job;
+  job.model_path = model;
+  job.checkpoint_dir = checkpoints;
+  job.resume = resume;
+  job.stop = ctx.stop;
+  job.progress = [&](const TrainingProgress& p) {
+    if (quiet && !p.epoch_done) return;
+    const int width = 24;
+    const int filled = p.samples_per_epoch ? static_cast<int>(width * p.samples / p.samples_per_epoch) : width;
+    char val[32] = "  –  ";
+    if (p.val_mae >= 0) std::snprintf(val, sizeof(val), "%.4f", p.val_mae);
+    std::fprintf(stderr, "%sepoch %d/%d [%s%s] %ld/%ld  loss %.5f  val MAE %s  %.0f samples/s%s", tty ? "\r" : "",
+                 p.epoch, p.epochs, std::string(static_cast<size_t>(filled), '#').c_str(),
+                 std::string(static_cast<size_t>(width - filled), '.').c_str(), p.samples, p.samples_per_epoch, p.loss,
+                 val, p.samples_per_second, tty && !p.epoch_done ? "   " : "\n");
+    std::fflush(stderr);
+  };
+  Result<TrainingResult> r = trainer.train(job);
+  if (!r) throw RunError("training failed: " + r.message());
+  outcome.result = *r;
+  outcome.peak_rss_mb = peak_rss_mb();
+  return outcome;
+}
+
+TrainOutcome train(Context& ctx, const TrainRequest& o) {
+  if (o.out.empty()) throw ConfigError("train needs --out MODEL");
+  std::vector<Override> extra;
+  if (o.history >= 0) extra.push_back({"trainer.history", std::to_string(o.history)});
+  if (o.epochs > 0) extra.push_back({"trainer.epochs", std::to_string(o.epochs)});
+  auto trainer = ctx.make_trainer(o.trainer, extra);
+  const std::string checkpoints = o.checkpoints.empty() ? o.out + ".checkpoints" : o.checkpoints;
+  TrainOutcome t = train_model(ctx, *trainer, o.dataset, o.selection, o.out, checkpoints, o.resume, false);
+  if (!t.result.stopped) write_training_record(o.out + ".json", o.dataset, o.trainer, *trainer, t);
+  return t;
+}
+
+}  // namespace densereward

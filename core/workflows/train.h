@@ -1,0 +1,45 @@
+// The train workflow: a dataset's episodes (the train side of its split, or all of them) fed to a
+// trainer plugin, trained with checkpoints after every epoch, and the model written with a
+// training record beside it (MODEL.json: what it was trained on and how training went).
+#pragma once
+
+#include <string>
+
+#include "core/training/training_data.h"
+#include "core/workflows/context.h"
+#include "densereward/reward_trainer.h"
+
+namespace densereward {
+
+struct TrainOutcome {
+  TrainingDataSummary data;
+  TrainingResult result;  // result.stopped: the context's stop flag ended training after a batch
+  double peak_rss_mb = 0;
+};
+
+struct TrainRequest {
+  std::string dataset;
+  std::string out;                       // the model file; OUT.json gets the training record
+  std::string trainer = "learned_trainer";
+  int history = -1;                      // -1: the trainer's default (trainer.history)
+  int epochs = 0;                        // 0: the trainer's default (trainer.epochs)
+  std::string checkpoints;               // default OUT.checkpoints
+  bool resume = false;                   // continue from the last checkpoint
+  TrainingSelection selection;
+};
+
+// Trains and, unless stopped, writes OUT and OUT.json. Throws ConfigError / RunError.
+TrainOutcome train(Context& ctx, const TrainRequest& request);
+
+// Feeds `dataset` to the trainer and trains, with progress on stderr (a bar on a terminal, one line
+// per epoch otherwise or when `quiet`). Throws RunError when training fails.
+TrainOutcome train_model(Context& ctx, RewardTrainer& trainer, const std::string& dataset,
+                         const TrainingSelection& selection, const std::string& model, const std::string& checkpoints,
+                         bool resume, bool quiet);
+
+// OUT.json beside a model; read back by `ablate` to reuse a model.
+void write_training_record(const std::string& path, const std::string& dataset, const std::string& trainer_name,
+                           const RewardTrainer& trainer, const TrainOutcome& outcome);
+TrainOutcome read_training_record(const std::string& path);
+
+}  // namespace densereward
