@@ -19,6 +19,7 @@
 #include <sstream>
 #include <thread>
 
+#include "core/common/json.h"
 #include "core/cli/commands.h"
 #include "core/common/errors.h"
 #include "core/common/files.h"
@@ -30,7 +31,7 @@
 extern char** environ;
 
 namespace fs = std::filesystem;
-using nlohmann::json;
+using json = densereward::Json;  // ordered: keys stay in the order they are set
 
 namespace densereward::cli {
 namespace {
@@ -256,7 +257,7 @@ int bench(Context& ctx, const std::string& file, const BenchOptions& o) {
   report["workers"] = worker_scaling(common, o, alone);
   const std::string md = bench_markdown(file, report, alone, o);
   write_file_atomic((out / "bench.md").string(), md);
-  write_file_atomic((out / "bench.json").string(), report.dump(2) + "\n");
+  write_file_atomic((out / "bench.json").string(), json_text(report, 2) + "\n");
   std::cout << md << "\nwrote bench.md and bench.json to " << o.out_dir << "\n";
   return 0;
 }

@@ -8,6 +8,9 @@
 #include <opencv2/videoio.hpp>
 
 #include "core/cli/commands.h"
+#include "core/common/errors.h"
+#include "core/common/files.h"
+#include "core/common/json.h"
 #include "core/config/pipeline_config.h"
 #include "core/mpc/mpc_runner.h"
 #include "core/plugin_loader/plugin_registry.h"
@@ -109,32 +112,26 @@ int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& s
   md << " | Avg |\n|---";
   for (size_t i = 0; i <= o.tasks.size(); ++i) md << "|---";
   md << "|\n";
-  std::ostringstream json;
-  json << "{\"episodes\": " << o.episodes << ", \"steps\": " << o.steps << ", \"rows\": {";
-  bool first = true;
+  Json json{{"episodes", o.episodes}, {"steps", o.steps}};
+  Json rows = Json::object();
   for (const std::string& name : scorers) {
     md << "| " << name;
     double avg = 0;
-    json << (first ? "" : ", ") << "\"" << name << "\": {";
-    bool f2 = true;
     for (const auto& t : o.tasks) {
       md << " | " << table[name][t];
       avg += table[name][t];
-      json << (f2 ? "" : ", ") << "\"" << t << "\": " << table[name][t];
-      f2 = false;
+      rows[name][t] = table[name][t];
     }
     md << " | " << avg / o.tasks.size() << " |\n";
-    json << "}";
-    first = false;
   }
-  json << "}}\n";
+  json["rows"] = rows;
   const MpcTimes& t = runner.times();
   const double per = t.decisions ? 1000.0 / t.decisions : 0.0;
   md << "\nPer decision step (28 candidates), excluding the scorer: " << per * (t.restore + t.ik + t.physics + t.render)
      << " ms (restore " << per * t.restore << ", IK " << per * t.ik << ", physics " << per * t.physics << ", render "
      << per * t.render << "); scorer " << per * t.scorer << " ms.\n";
-  std::ofstream(fs::path(out_dir) / "mpc.md") << md.str();
-  std::ofstream(fs::path(out_dir) / "mpc.json") << json.str();
+  write_file_atomic((fs::path(out_dir) / "mpc.md").string(), md.str());
+  write_file_atomic((fs::path(out_dir) / "mpc.json").string(), json_text(json) + "\n");
   std::cout << md.str();
   return 0;
 }

@@ -6,6 +6,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/cli/commands.h"
+#include "core/common/errors.h"
+#include "core/common/files.h"
+#include "core/common/json.h"
 #include "core/config/pipeline_config.h"
 #include "core/plugin_loader/plugin_registry.h"
 #include "core/scene/world_factory.h"
@@ -27,14 +30,10 @@ void write_png(const fs::path& path, const cv::Mat& image) {
   if (!ok) throw RunError("cannot write '" + path.string() + "' (is the directory writable?)");
 }
 
-std::string pose_json(const Pose& p) {
+Json pose_json(const Pose& p) {
   const Quat q(p.linear());
-  std::ostringstream os;
-  os.precision(6);
-  os << std::fixed << "{\"position\": [" << p.translation().x() << ", " << p.translation().y() << ", "
-     << p.translation().z() << "], \"quaternion_wxyz\": [" << q.w() << ", " << q.x() << ", " << q.y()
-     << ", " << q.z() << "]}";
-  return os.str();
+  return Json{{"position", {p.translation().x(), p.translation().y(), p.translation().z()}},
+              {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
 }
 
 }  // namespace
@@ -62,10 +61,13 @@ int scene_render(Context& ctx, const std::string& file, std::uint64_t seed, cons
 
   std::vector<Pose> links, bodies;
   physics->poses(links, bodies);
-  std::ostringstream json;
-  json << "{\n  \"config\": \"" << file << "\",\n  \"seed\": " << seed << ",\n  \"instruction\": \""
-       << scene.instruction << "\",\n  \"object\": \"" << scene.target_kind << "\",\n  \"container\": \""
-       << scene.container_kind << "\",\n  \"cameras\": [\n";
+  Json json{{"config", file},
+            {"seed", seed},
+            {"instruction", scene.instruction},
+            {"object", scene.target_kind},
+            {"container", scene.container_kind},
+            {"cameras", Json::array()},
+            {"bodies", Json::object()}};
   for (size_t c = 0; c < factory.cameras().size(); ++c) {
     const CameraSpec& cam = factory.cameras()[c];
     Image rgb;
@@ -84,17 +86,18 @@ int scene_render(Context& ctx, const std::string& file, std::uint64_t seed, cons
       }
     write_png(fs::path(out_dir) / (cam.name + "_depth.png"), mm);
     const CameraIntrinsics k = renderer->intrinsics(static_cast<int>(c));
-    json << "    {\"name\": \"" << cam.name << "\", \"width\": " << k.width << ", \"height\": " << k.height
-         << ", \"fx\": " << k.fx << ", \"fy\": " << k.fy << ", \"cx\": " << k.cx << ", \"cy\": " << k.cy
-         << ", \"depth_unit\": \"mm\", \"pose\": " << pose_json(renderer->camera_pose(static_cast<int>(c)))
-         << "}" << (c + 1 < factory.cameras().size() ? "," : "") << "\n";
+    json["cameras"].push_back(Json{{"name", cam.name},
+                                   {"width", k.width},
+                                   {"height", k.height},
+                                   {"fx", k.fx},
+                                   {"fy", k.fy},
+                                   {"cx", k.cx},
+                                   {"cy", k.cy},
+                                   {"depth_unit", "mm"},
+                                   {"pose", pose_json(renderer->camera_pose(static_cast<int>(c)))}});
   }
-  json << "  ],\n  \"bodies\": {\n";
-  for (size_t b = 0; b < world.bodies.size(); ++b)
-    json << "    \"" << world.bodies[b].name << "\": " << pose_json(bodies[b])
-         << (b + 1 < world.bodies.size() ? "," : "") << "\n";
-  json << "  }\n}\n";
-  std::ofstream(fs::path(out_dir) / "scene.json") << json.str();
+  for (size_t b = 0; b < world.bodies.size(); ++b) json["bodies"][world.bodies[b].name] = pose_json(bodies[b]);
+  write_file_atomic((fs::path(out_dir) / "scene.json").string(), json_text(json, 2) + "\n");
   std::cout << "instruction: " << scene.instruction << "\n"
             << "wrote " << factory.cameras().size() << " camera(s) (RGB + depth in mm) and scene.json to "
             << out_dir << "\n";

@@ -14,10 +14,11 @@
 
 #include "core/common/errors.h"
 #include "core/common/files.h"
+#include "core/common/json.h"
 #include "core/dataset/hdf5_reader.h"
 
 namespace fs = std::filesystem;
-using nlohmann::json;
+using json = densereward::Json;  // ordered: keys stay in the order they are set
 
 namespace densereward {
 namespace {
@@ -212,7 +213,7 @@ std::string settings_json(const RunSettings& s) {
                   {"episodes_per_shard", s.episodes_per_shard}, {"previews", s.previews},
                   {"max_attempts", s.max_attempts}, {"shard", {s.shard_index, s.shard_count}},
                   {"modes", s.modes}, {"slots", s.slots}, {"status", s.status}};
-  return j.dump(2) + "\n";
+  return json_text(j, 2) + "\n";
 }
 
 RunSettings settings_from_json(const std::string& text, const std::string& where) {
@@ -242,10 +243,10 @@ std::string slot_json(const SlotRecord& r) {
   const json j = {{"slot", r.slot},       {"mode", r.mode},         {"accepted", r.accepted},
                   {"seed", r.seed},       {"attempts", r.attempts}, {"frames", r.frames},
                   {"rejections", r.rejections}, {"times", times_json(r.times)}};
-  if (r.stopped.empty()) return j.dump();
+  if (r.stopped.empty()) return json_text(j);
   json with = j;
   with["stopped"] = r.stopped;
-  return with.dump();
+  return json_text(with);
 }
 
 SlotRecord slot_from_json(const std::string& line) {

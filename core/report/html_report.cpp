@@ -18,12 +18,13 @@
 
 #include "core/common/errors.h"
 #include "core/common/files.h"
+#include "core/common/json.h"
 #include "core/dataset/hdf5_reader.h"
 #include "core/report/report_assets.h"
 #include "densereward/episode.h"
 
 namespace fs = std::filesystem;
-using nlohmann::json;
+using json = densereward::Json;  // ordered: keys stay in the order they are set
 
 namespace densereward {
 namespace {
@@ -534,7 +535,7 @@ ReportSummary write_report(const ReportOptions& o, const std::function<void(int,
                  {"episodes", std::move(episodes)},
                  {"scorers", std::move(scorers)}};
   // A script, not a .json file: browsers refuse fetch() from file:// pages but run <script src>.
-  write_file_atomic((out / "data" / "report.js").string(), "window.DR_REPORT = " + report.dump() + ";\n");
+  write_file_atomic((out / "data" / "report.js").string(), "window.DR_REPORT = " + json_text(report) + ";\n");
   write_file_atomic((out / "report.css").string(), report_assets::kCss);
   write_file_atomic((out / "report.js").string(), report_assets::kJs);
   write_file_atomic((out / "index.html").string(), index_html(overview, evaluation, title));

@@ -10,11 +10,12 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/common/errors.h"
+#include "core/common/json.h"
 
 namespace densereward {
 namespace {
 
-using nlohmann::json;
+using json = densereward::Json;  // ordered: keys stay in the order they are set
 
 struct BadRequest {
   std::string message;
@@ -72,7 +73,7 @@ void parse_item(const json& j, int history, int max_side, const std::string& whe
 
 void reply(httplib::Response& res, int status, const json& body) {
   res.status = status;
-  res.set_content(body.dump(), "application/json");
+  res.set_content(json_text(body), "application/json");
 }
 
 }  // namespace
