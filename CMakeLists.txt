@@ -10,6 +10,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(DENSEREWARD_BUILD_TESTS "build the test suite" ON)
+option(DENSEREWARD_BUILD_BENCHMARKS "build the Google Benchmark programs (with the tests; not run by ctest)" ON)
 option(DENSEREWARD_SANITIZE "build everything with -fsanitize=address,undefined" OFF)
 
 find_program(DENSEREWARD_CCACHE ccache)

@@ -17,7 +17,7 @@ case "${1:-}" in
     # of this build: libtorch is not instrumented, and its three translation units would double
     # the build on two cores.
     BUILD_DIR=build-asan BUILD_TYPE=Debug bash scripts/build.sh -DDENSEREWARD_SANITIZE=ON -DDENSEREWARD_TSAN=OFF \
-      -DDENSEREWARD_WITH_LEARNED=OFF -DDENSEREWARD_WITH_ONNX=OFF \
+      -DDENSEREWARD_WITH_LEARNED=OFF -DDENSEREWARD_WITH_ONNX=OFF -DDENSEREWARD_BUILD_BENCHMARKS=OFF \
       "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" "-DCMAKE_C_FLAGS_DEBUG=-O1 -g1"
     cd build-asan
     ASAN_OPTIONS="detect_leaks=1:strict_init_order=1" \

@@ -61,21 +61,23 @@ add_test(NAME out_of_tree_plugin
     -P ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree/build_and_load.cmake)
 set_tests_properties(out_of_tree_plugin PROPERTIES LABELS sdk TIMEOUT 600)
 
-# Benchmarks (not run by ctest): build/bin/mujoco_bench
-find_package(benchmark REQUIRED)
-find_package(OpenGL REQUIRED COMPONENTS EGL)
-add_executable(mujoco_bench bench/mujoco_bench.cpp)
-target_link_libraries(mujoco_bench PRIVATE densereward_core densereward_mujoco_backend_impl
-  densereward_mujoco_gl_impl benchmark::benchmark)
-target_compile_definitions(mujoco_bench PRIVATE ${TEST_DEFINITIONS})
-add_dependencies(mujoco_bench densereward_mujoco densereward_mujoco_gl)
-densereward_project_warnings(mujoco_bench)
-# The three physics backends side by side: build/bin/physics_bench
-add_executable(physics_bench bench/physics_bench.cpp)
-target_link_libraries(physics_bench PRIVATE densereward_core densereward_mujoco_backend_impl
-  densereward_bullet_backend_impl densereward_simbody_backend_impl benchmark::benchmark)
-target_compile_definitions(physics_bench PRIVATE ${TEST_DEFINITIONS})
-densereward_project_warnings(physics_bench)
+if(DENSEREWARD_BUILD_BENCHMARKS)
+  # Benchmarks (not run by ctest): build/bin/mujoco_bench
+  find_package(benchmark REQUIRED)
+  find_package(OpenGL REQUIRED COMPONENTS EGL)
+  add_executable(mujoco_bench bench/mujoco_bench.cpp)
+  target_link_libraries(mujoco_bench PRIVATE densereward_core densereward_mujoco_backend_impl
+    densereward_mujoco_gl_impl benchmark::benchmark)
+  target_compile_definitions(mujoco_bench PRIVATE ${TEST_DEFINITIONS})
+  add_dependencies(mujoco_bench densereward_mujoco densereward_mujoco_gl)
+  densereward_project_warnings(mujoco_bench)
+  # The three physics backends side by side: build/bin/physics_bench
+  add_executable(physics_bench bench/physics_bench.cpp)
+  target_link_libraries(physics_bench PRIVATE densereward_core densereward_mujoco_backend_impl
+    densereward_bullet_backend_impl densereward_simbody_backend_impl benchmark::benchmark)
+  target_compile_definitions(physics_bench PRIVATE ${TEST_DEFINITIONS})
+  densereward_project_warnings(physics_bench)
+endif()
 
 add_test(NAME generate_and_read_with_h5py
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/generate_and_read.sh $<TARGET_FILE:densereward>
@@ -160,9 +162,11 @@ if(DENSEREWARD_LEARNED)
   gtest_discover_tests(reward_net_test PROPERTIES LABELS learned DISCOVERY_MODE PRE_TEST)
 
   # Benchmark (not run by ctest): build/bin/learned_bench
-  add_executable(learned_bench bench/learned_bench.cpp)
-  target_link_libraries(learned_bench PRIVATE densereward_core benchmark::benchmark)
-  target_compile_definitions(learned_bench PRIVATE ${TEST_DEFINITIONS})
-  add_dependencies(learned_bench densereward_learned densereward_onnx)
-  densereward_project_warnings(learned_bench)
+  if(DENSEREWARD_BUILD_BENCHMARKS)
+    add_executable(learned_bench bench/learned_bench.cpp)
+    target_link_libraries(learned_bench PRIVATE densereward_core benchmark::benchmark)
+    target_compile_definitions(learned_bench PRIVATE ${TEST_DEFINITIONS})
+    add_dependencies(learned_bench densereward_learned densereward_onnx)
+    densereward_project_warnings(learned_bench)
+  endif()
 endif()
