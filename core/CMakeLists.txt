@@ -24,6 +24,7 @@ add_library(densereward_core SHARED
   scene/scene_sampler.cpp
   scene/world_factory.cpp
   planning/collision_scene.cpp
+  episode/episode_options.cpp
   episode/episode_tracker.cpp
   episode/episode_runner.cpp
   pipeline/generator.cpp
@@ -57,6 +58,7 @@ add_library(densereward_core SHARED
   workflows/ablate.cpp
   rl/reward_shaping.cpp
   service/reward_service.cpp
+  mpc/mpc_options.cpp
   mpc/mpc_runner.cpp
   report/html_report.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp)

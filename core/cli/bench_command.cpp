@@ -104,7 +104,7 @@ struct Alone {
 
 Alone engine_and_renderer_alone(Context& ctx, const PipelineConfig& cfg, const BenchOptions& o) {
   PluginRegistry& registry = ctx.registry();
-  WorldFactory factory(cfg);
+  WorldFactory factory(cfg.world());
   const ConfigBlock& pb = cfg.require("physics");
   const ConfigBlock& rb = cfg.require("renderer");
   auto physics = registry.create<PhysicsBackend>(*pb.factory, pb.params);

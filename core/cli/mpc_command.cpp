@@ -71,7 +71,7 @@ int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& s
     if (s.rfind("scorer.", 0) != 0) config_overrides.push_back(s);
   PipelineConfig cfg = ctx.with_overrides(config_overrides).load(file);
   PluginRegistry& registry = ctx.registry();
-  WorldFactory factory(cfg);
+  WorldFactory factory(cfg.world());
   const MpcOptions o = mpc_options(cfg.require("mpc").extras);
   const ConfigBlock& pb = cfg.require("physics");
   const ConfigBlock& rb = cfg.require("renderer");

@@ -43,7 +43,7 @@ int scene_render(Context& ctx, const std::string& file, std::uint64_t seed, cons
   PluginRegistry& registry = ctx.registry();
   const ConfigBlock& physics_block = cfg.require("physics");
   const ConfigBlock& renderer_block = cfg.require("renderer");
-  WorldFactory factory(cfg);
+  WorldFactory factory(cfg.world());
   if (factory.cameras().empty()) throw ConfigError(file + ": 'cameras' lists no camera to render");
 
   SceneInstance scene;

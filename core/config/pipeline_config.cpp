@@ -8,8 +8,11 @@
 #include <set>
 #include <sstream>
 
+#include "core/common/yaml_location.h"
 #include "core/config/param_values.h"
-#include "core/config/yaml_location.h"
+#include "core/episode/episode_options.h"
+#include "core/mpc/mpc_options.h"
+#include "core/scene/scene_sampler.h"
 
 namespace fs = std::filesystem;
 
@@ -366,7 +369,9 @@ const ConfigBlock* ConfigBlock::child(const std::string& key) const {
 
 namespace {
 
-// The sections of schema version 1, one function each.
+// The sections of schema version 1, one function each. The sections read by one part of the core
+// declare their keys beside the struct that holds them (episode_options.h, mpc_options.h,
+// scene_sampler.h), so that each default is written once.
 SlotSpec curve_section() {
   SlotSpec curve{"curve", "reward_curve", false,
                  "reward curve of this mode (default: the curve the mode names)", {}, {}};
@@ -392,27 +397,7 @@ SlotSpec robot_section() {
 }
 
 SlotSpec scene_section() {
-  SlotSpec scene{"scene", "", false, "the tabletop: objects, containers, placement",
-                 {param_string("object_library", "objects/library.yaml",
-                               "object and container library, relative to this config file"),
-                  param_strings("objects", {"can", "cup", "lemon", "apple", "ball", "box", "bottle", "mug"},
-                                "candidate target objects (and distractors)"),
-                  param_strings("containers", {"bowl", "plate", "basket"}, "candidate goal containers"),
-                  param_int("distractors", 0, 0, 6, "extra objects on the table"),
-                  param_doubles("table_size", {1.0, 1.2}, 0.2, 5.0, "table top x, y (m); top at z = 0"),
-                  param_doubles("table_center", {0.45, 0.0}, -5.0, 5.0, "table centre x, y (m)"),
-                  param_doubles("workspace_x", {0.35, 0.65}, -2.0, 2.0, "range of object x (m)"),
-                  param_doubles("workspace_y", {-0.3, 0.3}, -2.0, 2.0, "range of object y (m)"),
-                  param_double("clearance", 0.03, 0.0, 1.0, "free space between objects (m)"),
-                  param_int("placement_tries", 200, 1, 100000, "tries before a scene is refused"),
-                  param_bool("randomize_colors", false, "jitter every colour from the seed"),
-                  param_bool("randomize_light", false, "move and dim the light from the seed"),
-                  param_strings("instruction_templates",
-                                {"put the {object} {prep} the {container}",
-                                 "place the {object} {prep} the {container}",
-                                 "pick up the {object} and put it {prep} the {container}"},
-                                "instruction templates: {object}, {container}, {prep}")},
-                 {}};
+  SlotSpec scene{"scene", "", false, "the tabletop: objects, containers, placement", scene_params(), {}};
   scene.default_present = true;
   return scene;
 }
@@ -432,41 +417,13 @@ SlotSpec cameras_section() {
 }
 
 SlotSpec episode_section() {
-  SlotSpec episode{"episode", "", false, "how an episode is executed and labelled",
-                   {param_double("frame_hz", 20.0, 1.0, 200.0, "labelled frames per second"),
-                    param_double("d_place", 0.06, 0.005, 1.0,
-                                 "Place starts when the TCP is this close (horizontally) to the container (m)"),
-                    param_double("pregrasp_distance", 0.10, 0.02, 0.5, "approach stand-off along the grasp axis (m)"),
-                    param_double("lift_height", 0.12, 0.02, 0.5, "lift of the object after the grasp (m)"),
-                    param_double("transport_clearance", 0.10, 0.0, 0.5,
-                                 "object bottom above the container rim while moving (m)"),
-                    param_double("grip_force", 10.0, 0.5, 200.0, "finger force (N)"),
-                    param_double("close_time", 0.6, 0.05, 5.0, "time given to the gripper to close (s)"),
-                    param_double("settle_time", 0.3, 0.0, 5.0, "objects settle this long before the episode (s)"),
-                    param_bool("return_home", false, "end with a return to the home pose"),
-                    param_int("grasp_views", 3, 2, 8, "RGB-D views fused for grasp sampling"),
-                    param_int("grasp_view_size", 128, 32, 1024, "size of those views (px)"),
-                    param_double("collision_padding", 0.005, 0.0, 0.05, "scene inflation for planning (m)"),
-                    param_int("max_candidates_tried", 10, 1, 1000, "grasp candidates tried for IK and planning"),
-                    param_double("max_duration", 30.0, 1.0, 600.0, "longest episode (simulated s)"),
-                    param_double("impact_force", 40.0, 1.0, 10000.0,
-                                 "a finger pushing the object harder than this (N) counts as a collision")},
-                   {}};
+  SlotSpec episode{"episode", "", false, "how an episode is executed and labelled", episode_params(), {}};
   episode.default_present = true;
   return episode;
 }
 
 SlotSpec mpc_section() {
-  SlotSpec mpc{"mpc", "", false, "model-predictive control with a scorer (the paper's section 4.2)",
-               {param_int("episodes", 10, 1, 100000, "episodes per task"),
-                param_int("steps", 15, 1, 10000, "decision steps per episode"),
-                param_double("d", 0.05, 0.001, 0.5, "end-effector translation of a candidate per axis (m)"),
-                param_strings("tasks", {"can", "cup", "lemon"}, "target objects, one task each"),
-                param_string("container", "plate", "the container on the table"),
-                param_double("action_time", 0.4, 0.02, 10.0, "how long each candidate runs (s)"),
-                param_string("camera", "exterior", "camera whose image is scored"),
-                param_int("seed", 1, 0, {}, "seed of the first episode (episode k uses seed + k)")},
-               {}};
+  SlotSpec mpc{"mpc", "", false, "model-predictive control with a scorer (the paper's section 4.2)", mpc_params(), {}};
   mpc.default_present = true;
   return mpc;
 }
@@ -517,6 +474,16 @@ const std::vector<SlotSpec>& pipeline_slots() {
       ablate_section(),
   };
   return slots;
+}
+
+WorldConfig PipelineConfig::world() const {
+  WorldConfig w;
+  w.base_dir = base_dir();
+  w.robot = require("robot").extras;
+  w.scene = require("scene").extras;
+  for (const ConfigBlock& c : slot_list("cameras")) w.cameras.push_back({c.slot, c.extras});
+  if (const ConfigBlock* physics = slot("physics")) w.physics = physics->extras;
+  return w;
 }
 
 PipelineConfig PipelineConfig::load(const std::string& path,

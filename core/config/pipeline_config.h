@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/scene/world_config.h"
 #include "core/plugin_loader/plugin_registry.h"
 #include "densereward/params.h"
 
@@ -74,6 +75,8 @@ class PipelineConfig {
   [[nodiscard]] const std::vector<ConfigBlock>& slot_list(const std::string& key) const;
   // The block of a slot a command needs; ConfigError naming the file and the slot when absent.
   [[nodiscard]] const ConfigBlock& require(const std::string& key) const;
+  // The robot, scene, cameras and physics sections, for WorldFactory.
+  [[nodiscard]] WorldConfig world() const;
 
   // Every plugin block, nested ones included, in config order (core sections left out).
   [[nodiscard]] std::vector<const ConfigBlock*> plugin_blocks() const;

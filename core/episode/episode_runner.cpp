@@ -669,24 +669,4 @@ EpisodeResult EpisodeRunner::run(std::uint64_t seed, const std::string& mode_nam
   return out;
 }
 
-EpisodeOptions episode_options(const Params& s) {
-  EpisodeOptions o;
-  o.frame_hz = s.get_double("frame_hz");
-  o.d_place = s.get_double("d_place");
-  o.pregrasp_distance = s.get_double("pregrasp_distance");
-  o.lift_height = s.get_double("lift_height");
-  o.transport_clearance = s.get_double("transport_clearance");
-  o.grip_force = s.get_double("grip_force");
-  o.close_time = s.get_double("close_time");
-  o.settle_time = s.get_double("settle_time");
-  o.return_home = s.get_bool("return_home");
-  o.grasp_views = static_cast<int>(s.get_int("grasp_views"));
-  o.grasp_view_size = static_cast<int>(s.get_int("grasp_view_size"));
-  o.collision_padding = s.get_double("collision_padding");
-  o.max_candidates_tried = static_cast<int>(s.get_int("max_candidates_tried"));
-  o.max_duration = s.get_double("max_duration");
-  o.impact_force = s.get_double("impact_force");
-  return o;
-}
-
 }  // namespace densereward

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "core/episode/episode_options.h"
 #include "core/episode/episode_result.h"
 #include "core/scene/world_factory.h"
 #include "densereward/failure_mode.h"
@@ -24,24 +25,6 @@
 #include "densereward/reward_curve.h"
 
 namespace densereward {
-
-struct EpisodeOptions {
-  double frame_hz = 20.0;             // labelled frames per second
-  double d_place = 0.06;              // Place starts when the TCP is this close (horizontally) to the container
-  double pregrasp_distance = 0.10;    // approach stand-off along the grasp axis (m)
-  double lift_height = 0.12;          // lift of the TCP after the grasp (m)
-  double transport_clearance = 0.10;  // object bottom above the container's rim while moving (m)
-  double grip_force = 10.0;           // N per finger
-  double close_time = 0.6;            // s
-  double settle_time = 0.3;           // s before the episode starts, objects at rest
-  bool return_home = false;
-  int grasp_views = 3;
-  int grasp_view_size = 128;
-  double collision_padding = 0.005;   // inflation of scene geometry for planning (m)
-  int max_candidates_tried = 10;
-  double max_duration = 30.0;         // s of simulated time before the episode is cut
-  double impact_force = 40.0;         // N: a finger pushing the object harder than this collides
-};
 
 struct EpisodePlugins {
   PhysicsBackend* physics = nullptr;
@@ -65,8 +48,5 @@ class EpisodeRunner {
   const WorldFactory& factory_;
   EpisodeOptions o_;
 };
-
-// Reads the `episode:` section of a config.
-EpisodeOptions episode_options(const Params& section);
 
 }  // namespace densereward

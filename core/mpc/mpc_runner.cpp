@@ -19,19 +19,6 @@ int index_of(const WorldSpec& w, const std::string& name) {
 
 }  // namespace
 
-MpcOptions mpc_options(const Params& s) {
-  MpcOptions o;
-  o.episodes = static_cast<int>(s.get_int("episodes"));
-  o.steps = static_cast<int>(s.get_int("steps"));
-  o.d = s.get_double("d");
-  o.tasks = s.get_strings("tasks");
-  o.container = s.get_string("container");
-  o.action_time = s.get_double("action_time");
-  o.camera = s.get_string("camera");
-  o.seed = static_cast<std::uint64_t>(s.get_int("seed"));
-  return o;
-}
-
 std::vector<Candidate> mpc_candidates(double d) {
   std::vector<Candidate> out;
   for (int z = -1; z <= 1; ++z)

@@ -12,25 +12,13 @@
 #include <string>
 #include <vector>
 
-#include "core/config/pipeline_config.h"
+#include "core/mpc/mpc_options.h"
 #include "core/scene/world_factory.h"
 #include "densereward/physics_backend.h"
 #include "densereward/renderer.h"
 #include "densereward/scorer.h"
 
 namespace densereward {
-
-struct MpcOptions {
-  int episodes = 10;
-  int steps = 15;
-  double d = 0.05;
-  std::vector<std::string> tasks{"can", "cup", "lemon"};
-  std::string container = "plate";
-  double action_time = 0.4;  // seconds each candidate runs
-  std::string camera = "exterior";
-  std::uint64_t seed = 1;
-};
-MpcOptions mpc_options(const Params& section);
 
 struct Candidate {
   Vec3 delta = Vec3::Zero();  // TCP translation; zero with toggle for the gripper candidate

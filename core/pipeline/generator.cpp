@@ -43,7 +43,7 @@ struct Generator::Impl {
   std::mutex create_mutex;
 
   Impl(const PipelineConfig& cfg, PluginRegistry& reg)
-      : config(cfg), registry(reg), factory(cfg), episode(episode_options(cfg.require("episode").extras)) {
+      : config(cfg), registry(reg), factory(cfg.world()), episode(episode_options(cfg.require("episode").extras)) {
     source = cfg.require("physics").plugin;
     if (cfg.slot_list("modes").empty())
       throw ConfigError(cfg.source() + ": generate needs a 'modes' list, e.g. 'modes: [{ plugin: success }]'");

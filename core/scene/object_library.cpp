@@ -7,7 +7,7 @@
 #include <filesystem>
 
 #include "core/common/errors.h"
-#include "core/config/yaml_location.h"
+#include "core/common/yaml_location.h"
 #include "core/robot/mesh_loader.h"
 
 namespace fs = std::filesystem;

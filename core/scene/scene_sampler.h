@@ -9,13 +9,18 @@
 
 #include "core/kinematics/robot_kinematics.h"
 #include "core/scene/object_library.h"
+#include "densereward/params.h"
 #include "densereward/world.h"
 
 namespace densereward {
 
+// The `scene:` section. The initialisers are the section's defaults; scene_params() declares the
+// section's keys from them.
 struct SceneOptions {
-  std::vector<std::string> objects;     // candidate targets (and distractors)
-  std::vector<std::string> containers;  // candidate goal containers
+  std::string object_library = "objects/library.yaml";  // relative to the config file
+  // Candidate targets (and distractors).
+  std::vector<std::string> objects{"can", "cup", "lemon", "apple", "ball", "box", "bottle", "mug"};
+  std::vector<std::string> containers{"bowl", "plate", "basket"};  // candidate goal containers
   int distractors = 0;
   Eigen::Vector2d table_size{1.0, 1.2};  // x, y; the top is at z = 0, the robot base at the origin
   Eigen::Vector2d table_center{0.45, 0.0};
@@ -25,8 +30,15 @@ struct SceneOptions {
   int placement_tries = 200;
   bool randomize_colors = false;
   bool randomize_light = false;
-  std::vector<std::string> instruction_templates;  // "{object}", "{container}", "{prep}"
+  std::vector<std::string> instruction_templates{  // "{object}", "{container}", "{prep}"
+      "put the {object} {prep} the {container}", "place the {object} {prep} the {container}",
+      "pick up the {object} and put it {prep} the {container}"};
 };
+
+// The section's keys: types, defaults (from SceneOptions{}), ranges and docs.
+ParamList scene_params();
+// Reads a checked `scene:` section (ConfigError for a workspace range given high to low).
+SceneOptions scene_options(const Params& section);
 
 struct SceneInstance {
   std::vector<BodySpec> bodies;  // table, floor, container, target object, distractors

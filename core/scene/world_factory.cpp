@@ -22,23 +22,15 @@ Vec3 vec3(const Params& p, const std::string& key, const std::string& where) {
   return Vec3(v[0], v[1], v[2]);
 }
 
-Eigen::Vector2d vec2(const Params& p, const std::string& key, const std::string& where) {
-  const auto& v = p.get_doubles(key);
-  if (v.size() != 2) throw ConfigError(where + "." + key + " needs 2 numbers, got " + std::to_string(v.size()));
-  return Eigen::Vector2d(v[0], v[1]);
-}
-
-ObjectLibrary load_library(const PipelineConfig& config) {
-  const Params& scene = config.require("scene").extras;
-  return ObjectLibrary::load(resolve(config.base_dir(), scene.get_string("object_library")));
-}
-
 }  // namespace
 
-WorldFactory::WorldFactory(const PipelineConfig& config) : library_(load_library(config)) {
-  const Params& r = config.require("robot").extras;
+WorldFactory::WorldFactory(const WorldConfig& config)
+    : scene_(scene_options(config.scene)), library_(ObjectLibrary::load(resolve(config.base_dir, scene_.object_library))) {
+  for (const auto& n : scene_.objects) (void)library_.object(n, "scene.objects");
+  for (const auto& n : scene_.containers) (void)library_.container(n, "scene.containers");
+  const Params& r = config.robot;
   RobotOptions ro;
-  ro.urdf = resolve(config.base_dir(), r.get_string("urdf"));
+  ro.urdf = resolve(config.base_dir, r.get_string("urdf"));
   ro.ee_link = r.get_string("ee_link");
   ro.arm_joints = r.get_strings("arm_joints");
   ro.finger_joints = r.get_strings("finger_joints");
@@ -49,27 +41,9 @@ WorldFactory::WorldFactory(const PipelineConfig& config) : library_(load_library
   robot_ = load_robot(ro);
   kinematics_ = std::make_unique<RobotKinematics>(robot_);
 
-  const Params& s = config.require("scene").extras;
-  scene_.objects = s.get_strings("objects");
-  scene_.containers = s.get_strings("containers");
-  for (const auto& n : scene_.objects) (void)library_.object(n, "scene.objects");
-  for (const auto& n : scene_.containers) (void)library_.container(n, "scene.containers");
-  scene_.distractors = static_cast<int>(s.get_int("distractors"));
-  scene_.table_size = vec2(s, "table_size", "scene");
-  scene_.table_center = vec2(s, "table_center", "scene");
-  scene_.workspace_x = vec2(s, "workspace_x", "scene");
-  scene_.workspace_y = vec2(s, "workspace_y", "scene");
-  if (scene_.workspace_x.x() > scene_.workspace_x.y() || scene_.workspace_y.x() > scene_.workspace_y.y())
-    throw ConfigError("scene.workspace_x / workspace_y must be [low, high]");
-  scene_.clearance = s.get_double("clearance");
-  scene_.placement_tries = static_cast<int>(s.get_int("placement_tries"));
-  scene_.randomize_colors = s.get_bool("randomize_colors");
-  scene_.randomize_light = s.get_bool("randomize_light");
-  scene_.instruction_templates = s.get_strings("instruction_templates");
-
-  for (const ConfigBlock& c : config.slot_list("cameras")) {
+  for (const WorldConfig::Camera& c : config.cameras) {
     CameraSpec cam;
-    const Params& p = c.extras;
+    const Params& p = c.keys;
     cam.name = p.get_string("name");
     cam.width = static_cast<int>(p.get_int("width"));
     cam.height = static_cast<int>(p.get_int("height"));
@@ -91,9 +65,9 @@ WorldFactory::WorldFactory(const PipelineConfig& config) : library_(load_library
     cameras_.push_back(cam);
   }
 
-  if (const ConfigBlock* physics = config.slot("physics")) {
-    timestep_ = physics->extras.get_double("timestep");
-    const double control_dt = 1.0 / physics->extras.get_double("control_hz");
+  if (config.physics) {
+    timestep_ = config.physics->get_double("timestep");
+    const double control_dt = 1.0 / config.physics->get_double("control_hz");
     steps_per_control_ = static_cast<int>(std::lround(control_dt / timestep_));
     if (steps_per_control_ < 1 || std::abs(steps_per_control_ * timestep_ - control_dt) > 1e-9)
       throw ConfigError("physics.control_hz: the control period (" + std::to_string(control_dt) +

@@ -1,16 +1,17 @@
-// Turns a checked pipeline config into worlds: loads the robot and the object library once, then
-// makes the WorldSpec of any episode seed (robot + sampled scene + lights + physics step) and the
-// camera specs every renderer gets.
+// Turns the world sections of a checked pipeline config (WorldConfig: PipelineConfig::world())
+// into worlds: loads the robot and the object library once, then makes the WorldSpec of any
+// episode seed (robot + sampled scene + lights + physics step) and the camera specs every
+// renderer gets.
 #pragma once
 
 #include <cstdint>
 #include <memory>
 #include <vector>
 
-#include "core/config/pipeline_config.h"
 #include "core/kinematics/robot_kinematics.h"
 #include "core/scene/object_library.h"
 #include "core/scene/scene_sampler.h"
+#include "core/scene/world_config.h"
 #include "densereward/renderer.h"
 #include "densereward/world.h"
 
@@ -19,7 +20,7 @@ namespace densereward {
 class WorldFactory {
  public:
   // Throws ConfigError for a bad robot, library or camera section.
-  explicit WorldFactory(const PipelineConfig& config);
+  explicit WorldFactory(const WorldConfig& config);
 
   // The world of one episode; `scene` receives what was sampled.
   [[nodiscard]] WorldSpec make(std::uint64_t seed, SceneInstance& scene) const;
@@ -39,8 +40,8 @@ class WorldFactory {
 
   RobotSpec robot_;
   std::unique_ptr<RobotKinematics> kinematics_;
+  SceneOptions scene_;      // (before library_: the library's file is one of its keys)
   ObjectLibrary library_;
-  SceneOptions scene_;
   std::vector<CameraSpec> cameras_;
   double timestep_ = 0.002;
   int steps_per_control_ = 5;

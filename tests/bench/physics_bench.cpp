@@ -22,7 +22,7 @@ struct Setup {
   Setup()
       : registry({DR_PLUGIN_DIR}),
         config(PipelineConfig::load(std::string(DR_SOURCE_DIR) + "/configs/default.yaml", {}, registry)),
-        factory(config) {
+        factory(config.world()) {
     SceneInstance scene;
     world = factory.make(1, scene);
   }

@@ -20,7 +20,7 @@ struct AllModes {
       : registry({DR_PLUGIN_DIR}),
         config(PipelineConfig::load(std::string(DR_SOURCE_DIR) + "/configs/all_modes.yaml",
                                     {{"physics.plugin", physics_plugin}}, registry)),
-        factory(config) {
+        factory(config.world()) {
     auto make = [&](const std::string& key, auto tag) {
       using I = typename decltype(tag)::type;
       const ConfigBlock& b = config.require(key);

@@ -13,7 +13,7 @@ struct Mpc {
       : registry({DR_PLUGIN_DIR}),
         config(PipelineConfig::load(std::string(DR_SOURCE_DIR) + "/configs/mpc.yaml",
                                     {parse_override("mpc.steps=3"), parse_override("mpc.episodes=1")}, registry)),
-        factory(config) {
+        factory(config.world()) {
     const ConfigBlock& p = config.require("physics");
     const ConfigBlock& r = config.require("renderer");
     physics = registry.create<PhysicsBackend>(*p.factory, p.params);

@@ -30,7 +30,7 @@ struct DefaultPipeline {
   DefaultPipeline()
       : registry({DR_PLUGIN_DIR}),
         config(PipelineConfig::load(std::string(DR_SOURCE_DIR) + "/configs/default.yaml", {}, registry)),
-        factory(config) {}
+        factory(config.world()) {}
 
   PluginPtr<PhysicsBackend> physics() {
     const ConfigBlock& b = config.require("physics");

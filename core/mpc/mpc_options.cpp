@@ -1,0 +1,30 @@
+#include "core/mpc/mpc_options.h"
+
+namespace densereward {
+
+ParamList mpc_params() {
+  const MpcOptions d;
+  return {param_int("episodes", d.episodes, 1, 100000, "episodes per task"),
+          param_int("steps", d.steps, 1, 10000, "decision steps per episode"),
+          param_double("d", d.d, 0.001, 0.5, "end-effector translation of a candidate per axis (m)"),
+          param_strings("tasks", d.tasks, "target objects, one task each"),
+          param_string("container", d.container, "the container on the table"),
+          param_double("action_time", d.action_time, 0.02, 10.0, "how long each candidate runs (s)"),
+          param_string("camera", d.camera, "camera whose image is scored"),
+          param_int("seed", static_cast<std::int64_t>(d.seed), 0, {}, "seed of the first episode (episode k uses seed + k)")};
+}
+
+MpcOptions mpc_options(const Params& s) {
+  MpcOptions o;
+  o.episodes = static_cast<int>(s.get_int("episodes"));
+  o.steps = static_cast<int>(s.get_int("steps"));
+  o.d = s.get_double("d");
+  o.tasks = s.get_strings("tasks");
+  o.container = s.get_string("container");
+  o.action_time = s.get_double("action_time");
+  o.camera = s.get_string("camera");
+  o.seed = static_cast<std::uint64_t>(s.get_int("seed"));
+  return o;
+}
+
+}  // namespace densereward

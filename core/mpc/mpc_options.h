@@ -1,0 +1,29 @@
+// The `mpc:` section: model-predictive control with a scorer (the paper's section 4.2). The
+// struct's initialisers are the section's defaults; mpc_params() declares the keys from them.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "densereward/params.h"
+
+namespace densereward {
+
+struct MpcOptions {
+  int episodes = 10;                                  // per task
+  int steps = 15;                                     // decision steps per episode
+  double d = 0.05;                                    // candidate translation per axis (m)
+  std::vector<std::string> tasks{"can", "cup", "lemon"};
+  std::string container = "plate";
+  double action_time = 0.4;                           // seconds each candidate runs
+  std::string camera = "exterior";
+  std::uint64_t seed = 1;                             // of the first episode (episode k: seed + k)
+};
+
+// The section's keys: types, defaults (from MpcOptions{}), ranges and docs.
+ParamList mpc_params();
+// Reads a checked `mpc:` section.
+MpcOptions mpc_options(const Params& section);
+
+}  // namespace densereward
