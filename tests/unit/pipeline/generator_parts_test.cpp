@@ -1,0 +1,90 @@
+// The generator's parts that need no engine: the slot plan (targets, interleaving, seeds,
+// shards) and the fault policy of worker processes.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "core/common/errors.h"
+#include "core/pipeline/fault_policy.h"
+#include "core/pipeline/slot_plan.h"
+
+namespace densereward {
+namespace {
+
+ModeMix mix() { return ModeMix{"test.yaml", {"success", "collision", "miss"}, {2, 1, 1}}; }
+
+TEST(SlotPlan, TargetsSplitByWeightWithLargestRemainders) {
+  EXPECT_EQ(mode_targets(mix(), 8, 0, {}), (std::vector<int>{4, 2, 2}));
+  EXPECT_EQ(mode_targets(mix(), 5, 0, {}), (std::vector<int>{3, 1, 1}));  // the remainder to the largest share
+  EXPECT_EQ(mode_targets(mix(), 0, 3, {}), (std::vector<int>{3, 3, 3}));  // per mode overrides the weights
+  EXPECT_EQ(mode_targets(mix(), 4, 0, {"miss"}), (std::vector<int>{0, 0, 4}));
+  EXPECT_THROW(mode_targets(mix(), 4, 0, {"fall"}), ConfigError);
+}
+
+TEST(SlotPlan, ModesInterleaveEvenlyAndShardsPartitionTheSlots) {
+  const std::vector<int> modes = interleave_modes({4, 2, 2});
+  // Each next slot to the mode furthest behind its share (ties to the earlier mode).
+  EXPECT_EQ(modes, (std::vector<int>{0, 0, 1, 2, 0, 0, 1, 2}));
+  std::vector<int> given(3, 0);
+  const double share[] = {0.5, 0.25, 0.25};
+  for (size_t k = 0; k < modes.size(); ++k) {
+    ++given[static_cast<size_t>(modes[k])];
+    for (size_t m = 0; m < 3; ++m) EXPECT_LE(std::abs(given[m] - share[m] * (k + 1.0)), 1.0) << "after slot " << k;
+  }
+  std::set<int> seen;
+  for (int k = 0; k < 3; ++k) {
+    const SlotPlan p = make_slot_plan({4, 2, 2}, 7, k, 3);
+    EXPECT_EQ(p.mode_of, modes);
+    for (int s : p.slots) {
+      EXPECT_EQ(s % 3, k);
+      EXPECT_TRUE(seen.insert(s).second) << "slot " << s << " in two shards";
+    }
+  }
+  EXPECT_EQ(seen.size(), modes.size());
+}
+
+TEST(SlotPlan, ASlotsSeedsDependOnTheSlotAndRetryOnly) {
+  const SlotPlan p = make_slot_plan({2}, 11, 0, 1);
+  EXPECT_EQ(p.seed_of(0, 0), 11u);
+  EXPECT_EQ(p.seed_of(1, 2), 11u + SlotPlan::kSeedStride + 2);
+  EXPECT_EQ(make_slot_plan({2}, 11, 1, 2).seed_of(1, 2), p.seed_of(1, 2));  // the same in any shard
+}
+
+WorkerFault crash(const std::string& kind, const std::string& plugin) {
+  WorkerFault f;
+  f.what = "SIGSEGV";
+  f.plugin_kind = kind;
+  f.plugin = plugin;
+  f.library = plugin + ".so";
+  return f;
+}
+
+TEST(FaultPolicy, AModesPluginStopsItsModeAfterMaxCrashesInARow) {
+  FaultPolicy p(3, WorkerLimits{});
+  const WorkerFault f = crash("failure_mode", "fault");
+  EXPECT_EQ(p.on_fault(f, "fault", 0, 1).action, FaultPolicy::Action::kRetry);
+  EXPECT_EQ(p.on_fault(f, "fault", 0, 2).action, FaultPolicy::Action::kRetry);
+  const FaultPolicy::Decision d = p.on_fault(f, "fault", 0, 3);
+  EXPECT_EQ(d.action, FaultPolicy::Action::kStopMode);
+  EXPECT_NE(d.text.find("plugin 'fault' (failure_mode, fault.so) failed 3 attempts in a row"), std::string::npos) << d.text;
+  EXPECT_NE(d.reason.find("SIGSEGV"), std::string::npos) << d.reason;
+}
+
+TEST(FaultPolicy, AFinishedAttemptResetsTheCountAndSharedPluginsStopTheRun) {
+  FaultPolicy p(2, WorkerLimits{});
+  const WorkerFault physics = crash("physics", "mujoco");
+  EXPECT_EQ(p.on_fault(physics, "success", 0, 1).action, FaultPolicy::Action::kRetry);
+  p.on_finished("success");  // the crashes must come in a row
+  EXPECT_EQ(p.on_fault(physics, "success", 1, 2).action, FaultPolicy::Action::kRetry);
+  EXPECT_EQ(p.on_fault(physics, "miss", 2, 3).action, FaultPolicy::Action::kStopRun);  // shared: counted over modes
+  // A mode's own plugin is counted per mode.
+  const WorkerFault curve = crash("reward_curve", "mountain");
+  EXPECT_EQ(p.on_fault(curve, "collision", 3, 4).action, FaultPolicy::Action::kRetry);
+  EXPECT_EQ(p.on_fault(curve, "fall", 4, 5).action, FaultPolicy::Action::kRetry);
+  EXPECT_EQ(p.on_fault(curve, "fall", 5, 6).action, FaultPolicy::Action::kStopMode);
+}
+
+}  // namespace
+}  // namespace densereward
