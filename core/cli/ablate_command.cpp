@@ -17,8 +17,8 @@ int ablate(Context& ctx, const std::string& file) {
     if (tty) std::fprintf(stderr, "\r%d/%d episodes, %d rejected   ", p.accepted, p.target, p.rejected);
   });
   if (tty) std::fprintf(stderr, "\n");
-  const std::filesystem::path out = ctx.load(file).require("ablate").extras.get_string("out");
-  std::cout << ablation_markdown(a) << "\nwrote " << (out / "ablation.md").string() << ", ablation.json, models/ and eval/\n";
+  std::cout << ablation_markdown(a) << "\nwrote " << (std::filesystem::path(a.out_dir) / "ablation.md").string()
+            << ", ablation.json, models/ and eval/\n";
   return 0;
 }
 

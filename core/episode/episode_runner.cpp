@@ -531,7 +531,7 @@ class Episode {
     s.finger_contacts = finger_contact_;
     s.object_on_table = object_table_;
     s.colliding = robot_scene_ || arm_object_;
-    if (s.colliding) s.collision_detail = contact_text();
+    if (s.colliding && !tracker_->in_collision()) s.collision_detail = contact_text();  // only when it starts
     s.releasing = releasing_;
     s.returning = o_.return_home && ctx_.segment == Segment::kReturn;
     return s;

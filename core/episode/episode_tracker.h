@@ -74,7 +74,7 @@ struct StateSample {
   int finger_contacts = 0;           // finger links touching the object
   bool object_on_table = false;      // the object touches the table
   bool colliding = false;            // the robot hits the scene, or the object with its arm or a hard blow
-  std::string collision_detail;      // what touches what, for the collision event
+  std::string collision_detail;      // what touches what; read only when a collision event starts
   bool releasing = false;            // the runner has opened the gripper over the container
   bool returning = false;            // the runner is in the Return segment
 };
@@ -97,6 +97,8 @@ class EpisodeTracker {
   [[nodiscard]] double progress() const { return progress_; }
   [[nodiscard]] bool released() const { return seen_release_; }
   [[nodiscard]] bool lifted() const { return seen_lift_; }
+  // Inside a stretch of colliding samples (a collision event raised, its end not yet).
+  [[nodiscard]] bool in_collision() const { return in_collision_; }
   // Predicates of one sample.
   [[nodiscard]] bool object_held(const StateSample& s) const;
   [[nodiscard]] bool in_container(const StateSample& s) const;

@@ -135,6 +135,7 @@ Ablation ablate(Context& ctx, const std::string& file, const std::function<void(
   Context plain = ctx.with_overrides({});
 
   Ablation a;
+  a.out_dir = out.string();
   a.test_seed = static_cast<std::uint64_t>(p.get_int("test_seed"));
   a.default_history = static_cast<int>(p.get_int("default_history"));
   make_datasets(plain, cfg, out, a, progress);

@@ -27,6 +27,7 @@ struct AblationRun {
 };
 
 struct Ablation {
+  std::string out_dir;  // where ablation.md, ablation.json, models/ and eval/ were written
   std::string train_dataset, train_source;
   std::vector<std::string> test_sources;  // the first is the in-source one
   std::map<std::string, std::string> test_datasets;  // by source
