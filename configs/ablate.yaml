@@ -10,10 +10,11 @@ ablate:
   seed: 1
   test_configs: [all_modes.yaml, bullet.yaml, simbody.yaml]   # the first is in-source
   test_episodes_per_mode: [4, 4, 2]     # Simbody takes about 2 minutes per episode
-  test_seed: 100001                     # the same scenes on every engine
+  test_seed: 100001                     # the same scenes on every engine (seeds are hashed: no scene of seed 1)
+  trainer_seeds: [0, 1, 2]              # every run three times; the tables give mean +- sd
   history: [0, 1, 2, 3]
   default_history: 2
   workers: 2
   camera: exterior
   baselines: [oracle, time_linear, constant]
-trainer: { plugin: learned_trainer, epochs: 10, threads: 2, stride: 4, size: 64 }
+trainer: { plugin: learned_trainer, epochs: 10, threads: 2, history_stride: 0.2, size: 64 }

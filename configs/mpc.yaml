@@ -1,6 +1,9 @@
 # The paper's MPC evaluation: tasks can, cup and lemon on a table with a plate; 10 episodes of 15
 # decision steps; 28 candidates per step (27 end-effector translations of +-d, one gripper toggle).
-#   densereward mpc configs/mpc.yaml --scorer oracle --scorer random --scorer time_linear --scorer ideal
+# Built-in rows: ideal (true distance), oracle_label (the dataset's label of the candidate's
+# state), oracle_distance (1 - d/d0); any scorer plugin besides:
+#   densereward mpc configs/mpc.yaml --scorer oracle_label --scorer oracle_distance --scorer random \
+#     --scorer time_linear --scorer ideal
 schema_version: 1
 physics: { plugin: mujoco, timestep: 0.002, control_hz: 100 }
 robot:
@@ -9,5 +12,8 @@ robot:
   finger_joints: [panda_finger_joint1]
 cameras:
   - { name: exterior, width: 224, height: 224, fovy: 50, position: [1.3, 0.55, 0.95], target: [0.38, 0.0, 0.18] }
+  - { name: wrist, width: 224, height: 224, fovy: 75, mount: panda_hand,
+      position: [0.055, 0.0, 0.04], target: [0.01, 0.0, 0.2], up: [1, 0, 0] }
 renderer: { plugin: mujoco_gl }
 mpc: { episodes: 10, steps: 15, d: 0.05, tasks: [can, cup, lemon], container: plate, action_time: 0.4, camera: exterior }
+episode: { frame_hz: 20, d_place: 0.06 }   # the timeline the history is picked from, and the labels

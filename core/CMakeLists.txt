@@ -25,6 +25,7 @@ add_library(densereward_core SHARED
   scene/world_factory.cpp
   planning/collision_scene.cpp
   episode/episode_options.cpp
+  episode/contact_probe.cpp
   episode/episode_tracker.cpp
   episode/episode_runner.cpp
   pipeline/generator.cpp
@@ -47,7 +48,9 @@ add_library(densereward_core SHARED
   dataset/hdf5_safe_read.cpp
   dataset/swift_export.cpp
   dataset/episode_split.cpp
+  dataset/scene_overlap.cpp
   evaluation/evaluator.cpp
+  evaluation/label_floor.cpp
   training/training_data.cpp
   workflows/ablation.cpp
   workflows/context.cpp

@@ -18,6 +18,8 @@ add_subdirectory(failure_modes/miss)
 add_subdirectory(failure_modes/fall)
 add_subdirectory(failure_modes/smooth)
 add_subdirectory(failure_modes/recover)
+add_subdirectory(failure_modes/explore)
+add_subdirectory(curves/follow)
 add_subdirectory(scorers/oracle)
 add_subdirectory(scorers/openai_vlm)
 # The image reward models: built when their libraries are installed (scripts/install_deps.sh

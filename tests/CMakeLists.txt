@@ -24,14 +24,14 @@ function(densereward_test name label)
     densereward_mountain densereward_success densereward_baselines densereward_mujoco
     densereward_mujoco_gl densereward_ompl densereward_antipodal densereward_scaled densereward_dip_recover
     densereward_collision densereward_miss densereward_fall densereward_smooth densereward_recover
-    densereward_oracle densereward_openai_vlm densereward_bullet densereward_simbody)
+    densereward_oracle densereward_openai_vlm densereward_bullet densereward_simbody densereward_explore densereward_follow)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_MODE PRE_TEST)
 endfunction()
 
 densereward_test(plugin_registry_test loader unit/plugin_loader/plugin_registry_test.cpp)
 densereward_test(pipeline_config_test config
   unit/config/pipeline_config_test.cpp unit/config/param_values_test.cpp)
-densereward_test(plugins_test plugins unit/plugins/curves_test.cpp unit/plugins/scorers_test.cpp
+densereward_test(plugins_test plugins unit/plugins/curves_test.cpp unit/plugins/scorers_test.cpp unit/plugins/history_test.cpp
   unit/plugins/success_mode_test.cpp)
 densereward_test(cli_test cli integration/cli_test.cpp)
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
@@ -43,7 +43,9 @@ densereward_test(planner_test planning unit/planning/planner_test.cpp)
 densereward_test(episode_test episode integration/episode_test.cpp)
 densereward_test(failure_modes_test modes integration/failure_modes_test.cpp)
 densereward_test(mpc_test mpc integration/mpc_test.cpp)
-densereward_test(evaluation_test evaluation unit/evaluation/evaluator_test.cpp unit/evaluation/ablation_test.cpp unit/rl/reward_shaping_test.cpp
+densereward_test(explore_test modes integration/explore_test.cpp)
+densereward_test(evaluation_test evaluation unit/evaluation/evaluator_test.cpp unit/evaluation/ablation_test.cpp
+  unit/evaluation/scene_overlap_test.cpp unit/rl/reward_shaping_test.cpp
   unit/scorers/openai_vlm_test.cpp)
 densereward_test(report_test report unit/report/html_report_test.cpp)
 densereward_test(comparison_test pipeline unit/pipeline/source_comparison_test.cpp unit/pipeline/generator_parts_test.cpp)
@@ -135,7 +137,7 @@ if(DENSEREWARD_LEARNED)
   add_test(NAME learned_train_cli
     COMMAND bash -c "rm -rf model.pt model.pt.json model_checkpoints && exec \"$0\" \"$@\""
       $<TARGET_FILE:densereward> train ${LEARNED_DIR}/dataset --out model.pt --split train --epochs 6
-      --checkpoints model_checkpoints --set trainer.threads=2
+      --checkpoints model_checkpoints --set trainer.threads=2 --set trainer.size=64
     WORKING_DIRECTORY ${LEARNED_DIR})
   set_tests_properties(learned_train_cli PROPERTIES LABELS learned FIXTURES_REQUIRED learned_dataset
     FIXTURES_SETUP learned_model TIMEOUT 900)

@@ -55,6 +55,19 @@ def instruction_features(text, dim):
     return v / n if n > 0 else v
 
 
+def history_frames(times, current, history, stride):
+    """densereward/history.h: the frames recorded closest to t - k stride, the later on a tie."""
+    out = []
+    for k in range(history, 0, -1):
+        want = times[current] - k * stride
+        best = 0
+        for i in range(current + 1):
+            if abs(times[i] - want) <= abs(times[best] - want) + 1e-6:
+                best = i
+        out.append(best)
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("model")
@@ -65,7 +78,11 @@ def main():
     a = ap.parse_args()
 
     meta = {p.key: p.value for p in onnx.load(a.model).metadata_props}
-    H, stride = int(meta["densereward.history"]), int(meta["densereward.stride"])
+    H = int(meta["densereward.history"])
+    # Strides are seconds; models of the first release gave frames at 20 Hz.
+    stride = (float(meta["densereward.history_stride_s"]) if "densereward.history_stride_s" in meta
+              else int(meta["densereward.stride"]) * 0.05)
+    cameras = [c for c in meta.get("densereward.cameras", "").split(",") if c] or [a.camera]
     S, D = int(meta["densereward.size"]), int(meta["densereward.text_dim"])
     session = ort.InferenceSession(a.model)
     evaluation = json.load(open(a.eval_json))
@@ -78,10 +95,13 @@ def main():
     worst, frames_done = 0.0, 0
     for e in evaluation["episodes"][: a.episodes]:
         g = groups[e["episode"]]
-        frames = g["obs/%s_image" % a.camera][:]
-        planes = [np.transpose(cv2.resize(im, (S, S), interpolation=cv2.INTER_AREA).astype(np.float32) / 255.0 - 0.5,
-                               (2, 0, 1)) for im in frames]
-        stack = np.stack([np.concatenate([planes[max(0, t - k * stride)] for k in range(H, -1, -1)])
+        views = [[np.transpose(cv2.resize(im, (S, S), interpolation=cv2.INTER_AREA).astype(np.float32) / 255.0 - 0.5,
+                               (2, 0, 1)) for im in g["obs/%s_image" % c][:]] for c in cameras]
+        frames = views[0]
+        dt = float(g.attrs.get("frame_dt", 0.05))
+        times = [i * dt for i in range(len(frames))]
+        stack = np.stack([np.concatenate([planes[i] for planes in views
+                                          for i in history_frames(times, t, H, stride) + [t]])
                           for t in range(len(frames))])
         instruction = g.attrs["instruction"]
         instruction = instruction.decode() if isinstance(instruction, bytes) else str(instruction)

@@ -67,7 +67,7 @@ int shape(Context& ctx, const std::string& dataset, const std::string& scorer_na
 int export_swift_command(Context&, const std::string& dataset, const SwiftOptions& o, const std::string& out) {
   const long n = export_swift_dataset(dataset, o, out);
   std::cout << "wrote " << n << " samples to " << out << " (history " << o.history << ", stride " << o.stride
-            << ", every " << o.every << " frames)\n";
+            << " s, every " << o.every << " frames)\n";
   return 0;
 }
 

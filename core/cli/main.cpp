@@ -159,7 +159,7 @@ void add_generate_command(CLI::App& app, Front& f) {
                        "accepted episodes of every mode (overrides --episodes and the weights)")
       ->check(CLI::Range(0, 100000000));
   generate->add_option("--out", gen.out_dir, "output directory")->capture_default_str();
-  generate->add_option("--seed", gen.seed, "base seed (episode s tries seed + 1000 s, seed + 1000 s + 1, ...)")
+  generate->add_option("--seed", gen.seed, "run seed (slot s tries seeds hashed from (seed, s, 0), (seed, s, 1), ...; runs of different seeds share no scene)")
       ->capture_default_str();
   generate->add_option("--episodes-per-shard", gen.episodes_per_shard, "episodes per HDF5 file")
       ->capture_default_str()->check(CLI::Range(1, 100000));
@@ -333,7 +333,7 @@ void add_mpc_command(CLI::App& app, Front& f) {
   auto a = std::make_shared<Args>();
   CLI::App* mpc = app.add_subcommand("mpc", "model-predictive control with scorers: the paper's Table 2 (d_min)");
   mpc->add_option("CONFIG", a->file, "pipeline YAML with an mpc: section")->required();
-  mpc->add_option("--scorer", a->scorers, "scorer plugin, or 'ideal' (repeatable: one row each)");
+  mpc->add_option("--scorer", a->scorers, "scorer plugin, or a built-in: ideal, oracle_label, oracle_distance (repeatable: one row each)");
   mpc->add_option("--scorer-a", a->scorer_a, "first scorer of a comparison on identical seeds");
   mpc->add_option("--scorer-b", a->scorer_b, "second scorer of the comparison");
   mpc->add_option("--out", a->out, "output directory")->capture_default_str();
@@ -361,8 +361,8 @@ void add_export_commands(CLI::App& app, Front& f) {
   to_swift->add_option("--out", a->out, "JSONL file (images go to <name>_images/ beside it)")->required();
   to_swift->add_option("--history", swift.history, "history frames before the current one (0..3)")
       ->capture_default_str()->check(CLI::Range(0, 3));
-  to_swift->add_option("--stride", swift.stride, "labelled frames between history frames")->capture_default_str()
-      ->check(CLI::Range(1, 1000));
+  to_swift->add_option("--history-stride", swift.stride, "seconds between history frames")->capture_default_str()
+      ->check(CLI::Range(0.001, 60.0));
   to_swift->add_option("--every", swift.every, "one sample every N frames")->capture_default_str()
       ->check(CLI::Range(1, 100000));
   to_swift->add_option("--camera", swift.camera, "camera of the images")->capture_default_str();

@@ -4,6 +4,9 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <thread>
+#include <cmath>
+#include <optional>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -11,6 +14,8 @@
 #include "core/common/errors.h"
 #include "core/common/files.h"
 #include "core/common/json.h"
+#include "core/common/seed_hash.h"
+#include "core/episode/episode_options.h"
 #include "core/config/pipeline_config.h"
 #include "core/mpc/mpc_runner.h"
 #include "core/plugin_loader/plugin_registry.h"
@@ -75,61 +80,98 @@ int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& s
   const MpcOptions o = mpc_options(cfg.require("mpc").extras);
   const ConfigBlock& pb = cfg.require("physics");
   const ConfigBlock& rb = cfg.require("renderer");
-  auto physics = registry.create<PhysicsBackend>(*pb.factory, pb.params);
-  auto renderer = registry.create<Renderer>(*rb.factory, rb.params);
-  MpcRunner runner(factory, o, *physics, *renderer, pb.plugin);
+  const EpisodeOptions episode = episode_options(cfg.require("episode").extras);
+  // One lane (physics backend and renderer) per worker.
+  int workers = o.workers > 0 ? o.workers : static_cast<int>(std::thread::hardware_concurrency());
+  workers = std::clamp(workers, 1, 28);
+  std::vector<PluginPtr<PhysicsBackend>> physics;
+  std::vector<PluginPtr<Renderer>> renderers;
+  std::vector<MpcLane> lanes;
+  for (int k = 0; k < workers; ++k) {
+    physics.push_back(registry.create<PhysicsBackend>(*pb.factory, pb.params));
+    renderers.push_back(registry.create<Renderer>(*rb.factory, rb.params));
+    lanes.push_back({physics.back().get(), renderers.back().get()});
+  }
+  MpcRunner runner(factory, o, episode, lanes, pb.plugin);
   std::error_code ec;
   fs::create_directories(fs::path(out_dir) / "videos", ec);
   if (ec) throw RunError("cannot create '" + out_dir + "': " + ec.message());
   std::ofstream log(fs::path(out_dir) / "mpc_log.csv");
-  log << "scorer,task,episode,seed,step,chosen,score,distance,failed_candidates\n";
-  std::map<std::string, std::map<std::string, double>> table;
+  log << "scorer,task,episode,seed,step,chosen,score,spread,score_sd,distance,label,failed_candidates\n";
+  // The plugins among the rows (the built-ins take no scorer.KEY).
+  std::vector<std::string> plugins;
+  for (const std::string& name : scorers)
+    if (!mpc_builtin(name)) plugins.push_back(name);
+  struct Row {
+    std::map<std::string, std::vector<double>> d_min;  // per task, per episode
+    double spread_sum = 0;
+    long steps = 0;
+  };
+  std::map<std::string, Row> table;
   for (const std::string& name : scorers) {
     PluginPtr<Scorer> scorer;
-    if (name != "ideal") scorer = ctx.make_scorer(name, scorers);
+    const std::optional<MpcBuiltin> builtin = mpc_builtin(name);
+    if (!builtin) scorer = ctx.make_scorer(name, plugins);
+    Row& row = table[name];
     for (const std::string& task : o.tasks) {
-      double sum = 0;
       for (int e = 0; e < o.episodes; ++e) {
-        const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(e);
-        const MpcEpisode ep = runner.run(task, seed, scorer.get());
-        sum += ep.d_min;
+        const std::uint64_t seed = derive_seed(kMpcSeedDomain, o.seed, static_cast<std::uint64_t>(e), 0);
+        const MpcEpisode ep = runner.run(task, seed, scorer.get(), builtin.value_or(MpcBuiltin::kIdeal));
+        row.d_min[task].push_back(ep.d_min);
         for (size_t k = 0; k < ep.steps.size(); ++k) {
           const MpcStep& s = ep.steps[k];
+          row.spread_sum += s.spread;
+          ++row.steps;
           log << name << "," << task << "," << e << "," << seed << "," << k << "," << s.chosen << ","
-              << (s.chosen >= 0 ? s.candidates[static_cast<size_t>(s.chosen)].score : 0.0) << "," << s.distance << ","
-              << ep.failed_candidates << "\n";
+              << (s.chosen >= 0 ? s.candidates[static_cast<size_t>(s.chosen)].score : 0.0) << "," << s.spread << ","
+              << s.score_sd << "," << s.distance << "," << s.label << "," << ep.failed_candidates << "\n";
         }
         if (videos) write_mpc_video(fs::path(out_dir) / "videos" / (name + "_" + task + "_" + std::to_string(e) + ".mp4"), ep, name);
         std::cerr << name << " " << task << " episode " << e << ": d_min " << std::fixed << std::setprecision(3) << ep.d_min
                   << " m (start " << ep.start_distance << " m)" << (ep.stopped.empty() ? "" : "; " + ep.stopped) << "\n";
       }
-      table[name][task] = sum / o.episodes;
     }
   }
+  auto mean_sd = [](const std::vector<double>& v) {
+    double m = 0, q = 0;
+    for (double x : v) m += x;
+    m /= std::max<size_t>(1, v.size());
+    for (double x : v) q += (x - m) * (x - m);
+    return std::pair<double, double>{m, v.size() > 1 ? std::sqrt(q / static_cast<double>(v.size() - 1)) : 0.0};
+  };
   std::ostringstream md;
-  md << std::fixed << std::setprecision(3) << "# MPC: mean d_min (m), lower is better\n\n| scorer";
+  md << std::fixed << std::setprecision(3) << "# MPC: mean d_min (m) +- sd over " << o.episodes
+     << " episodes, lower is better\n\n| scorer";
   for (const auto& t : o.tasks) md << " | " << t;
-  md << " | Avg |\n|---";
-  for (size_t i = 0; i <= o.tasks.size(); ++i) md << "|---";
+  md << " | Avg | mean score spread per step |\n|---";
+  for (size_t i = 0; i <= o.tasks.size() + 1; ++i) md << "|---";
   md << "|\n";
-  Json json{{"episodes", o.episodes}, {"steps", o.steps}};
+  Json json{{"episodes", o.episodes}, {"steps", o.steps}, {"workers", runner.lanes()}};
   Json rows = Json::object();
   for (const std::string& name : scorers) {
+    const Row& row = table[name];
     md << "| " << name;
     double avg = 0;
     for (const auto& t : o.tasks) {
-      md << " | " << table[name][t];
-      avg += table[name][t];
-      rows[name][t] = table[name][t];
+      const auto [m, sd] = mean_sd(row.d_min.at(t));
+      md << " | " << m << " +- " << sd;
+      avg += m;
+      rows[name][t] = {{"mean", m}, {"sd", sd}, {"d_min", row.d_min.at(t)}};
     }
-    md << " | " << avg / o.tasks.size() << " |\n";
+    const double spread = row.steps ? row.spread_sum / static_cast<double>(row.steps) : std::nan("");
+    md << " | " << avg / static_cast<double>(o.tasks.size()) << " | " << spread << " |\n";
+    rows[name]["avg"] = avg / static_cast<double>(o.tasks.size());
+    rows[name]["mean_spread"] = row.steps ? Json(spread) : Json(nullptr);
   }
   json["rows"] = rows;
   const MpcTimes& t = runner.times();
   const double per = t.decisions ? 1000.0 / t.decisions : 0.0;
-  md << "\nPer decision step (28 candidates), excluding the scorer: " << per * (t.restore + t.ik + t.physics + t.render)
-     << " ms (restore " << per * t.restore << ", IK " << per * t.ik << ", physics " << per * t.physics << ", render "
-     << per * t.render << "); scorer " << per * t.scorer << " ms.\n";
+  md << "\nPer decision step (28 candidates on " << runner.lanes() << " lanes), wall time without the scorer: "
+     << per * (t.rollout_wall + t.execute_wall) << " ms (rollouts " << per * t.rollout_wall << ", executing the chosen "
+     << per * t.execute_wall << "); summed over lanes: restore " << per * t.restore << ", IK " << per * t.ik
+     << ", physics " << per * t.physics << ", render " << per * t.render << ", labels " << per * t.labelling
+     << "; scorer " << per * t.scorer << " ms.\n";
+  json["ms_per_decision"] = {{"without_scorer", per * (t.rollout_wall + t.execute_wall)}, {"scorer", per * t.scorer}};
   write_file_atomic((fs::path(out_dir) / "mpc.md").string(), md.str());
   write_file_atomic((fs::path(out_dir) / "mpc.json").string(), json_text(json) + "\n");
   std::cout << md.str();

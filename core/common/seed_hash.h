@@ -1,5 +1,5 @@
 // Stable 64-bit hashing for everything drawn "at random but fixed" outside an episode's own
-// stream: the train/test split of a dataset, the validation draw of a trainer. One mixing
+// stream: episode seeds, the train/test split of a dataset, the validation draw of a trainer. One mixing
 // function (splitmix64's finaliser, Steele et al. 2014) so that every such draw is the same
 // across platforms and releases.
 #pragma once
@@ -19,5 +19,22 @@ constexpr std::uint64_t mix64(std::uint64_t x) {
 
 // One step of splitmix64 from state x.
 constexpr std::uint64_t splitmix64(std::uint64_t x) { return mix64(x + kGoldenGamma); }
+
+// The seed of item (a, b) of a run with seed `run_seed`, under a domain tag ("episode", "mpc"):
+// a chain of mixes, so runs of different seeds share no item seed (unlike run_seed + offset,
+// where seed 1's item 100 is seed 101's item 0). 53 bits, so that JSON readers that hold numbers
+// as doubles (Python's json keeps ints, JavaScript does not) read every seed exactly.
+constexpr std::uint64_t kDerivedSeedBits = 53;
+constexpr std::uint64_t derive_seed(std::uint64_t domain, std::uint64_t run_seed, std::uint64_t a, std::uint64_t b) {
+  std::uint64_t h = mix64(domain ^ kGoldenGamma);
+  h = mix64(h ^ run_seed);
+  h = mix64(h + kGoldenGamma * (a + 1));
+  h = mix64(h + kGoldenGamma * (b + 1));
+  return h >> (64 - kDerivedSeedBits);
+}
+
+// Domain tags of derive_seed: an episode slot's seeds, and MPC episodes.
+inline constexpr std::uint64_t kEpisodeSeedDomain = 0x657069736f6465ULL;  // "episode"
+inline constexpr std::uint64_t kMpcSeedDomain = 0x6d7063ULL;              // "mpc"
 
 }  // namespace densereward

@@ -441,6 +441,8 @@ SlotSpec ablate_section() {
                    param_int("test_seed", 100001, 0, {}, "generation seed of every test dataset (the same scenes on each engine)"),
                    param_doubles("history", {0, 1, 2, 3}, 0, 3, "history lengths of the history ablation"),
                    param_int("default_history", 2, 0, 3, "history of the failure-data and cross-source runs"),
+                   param_doubles("trainer_seeds", {0, 1, 2}, 0, 1e9,
+                                 "trainer seeds: every run is trained once per seed; the tables give mean +- sd"),
                    param_int("workers", 2, 1, 1024, "generation workers"),
                    param_string("camera", "exterior", "camera the model sees"),
                    param_string("scorer", "learned", "scorer plugin that reads the trained models (its `model` key)"),

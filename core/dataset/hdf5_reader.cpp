@@ -91,6 +91,11 @@ DatasetReader::DatasetReader(const std::string& dir) : dir_(dir) {
         unsigned long long seed = 0;
         demo.openAttribute("seed").read(H5::PredType::NATIVE_UINT64, &seed);
         e.seed = seed;
+        // Datasets written before frame_dt was stored were all recorded at 20 Hz.
+        if (demo.attrExists("frame_dt")) demo.openAttribute("frame_dt").read(H5::PredType::NATIVE_DOUBLE, &e.frame_dt);
+        if (!(e.frame_dt > 0) || e.frame_dt > 60)
+          throw RunError("cannot read dataset shard '" + p.string() + "': " + e.group + " has frame_dt " +
+                         std::to_string(e.frame_dt) + " s");
         e.rewards = read_all<float>(demo, "rewards", H5::PredType::NATIVE_FLOAT);
         e.progress = read_all<float>(demo, "progress", H5::PredType::NATIVE_FLOAT);
         e.phases = read_all<std::int8_t>(demo, "phase", H5::PredType::NATIVE_INT8);
@@ -104,6 +109,7 @@ DatasetReader::DatasetReader(const std::string& dir) : dir_(dir) {
         const auto obj = read_all<float>(obs, "object_pos", H5::PredType::NATIVE_FLOAT);
         for (size_t k = 0; k + 2 < ee.size(); k += 3) e.ee_positions.emplace_back(ee[k], ee[k + 1], ee[k + 2]);
         for (size_t k = 0; k + 2 < obj.size(); k += 3) e.object_positions.emplace_back(obj[k], obj[k + 1], obj[k + 2]);
+        e.gripper = read_all<float>(obs, "robot0_gripper_qpos", H5::PredType::NATIVE_FLOAT);
         for (hsize_t k = 0; k < obs.getNumObjs(); ++k) {
           const std::string n = obs.getObjnameByIdx(k);
           const std::string suffix = "_image";

@@ -18,9 +18,11 @@ struct EpisodeSummary {
   std::string instruction, failure_mode, source;
   std::uint64_t seed = 0;
   int frames = 0;
+  double frame_dt = 0.05;  // seconds between frames (the "frame_dt" attribute; 20 Hz before it was kept)
   std::vector<float> rewards, progress;
   std::vector<std::int8_t> phases;
   std::vector<Vec3> ee_positions, object_positions;
+  std::vector<float> gripper;        // obs/robot0_gripper_qpos, one per frame
   std::vector<std::string> cameras;  // names with an <name>_image dataset
   std::string object, container;     // library kinds of the target and the container
   std::vector<Event> events;         // from the "events" attribute, in order

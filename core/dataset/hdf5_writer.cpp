@@ -93,6 +93,7 @@ void Hdf5ShardWriter::write(int index, const EpisodeResult& ep, const std::strin
     string_attr(demo, "failure_mode", r.failure_mode);
     string_attr(demo, "source", r.source);
     scalar_attr(demo, "seed", H5::PredType::NATIVE_UINT64, static_cast<unsigned long long>(r.seed));
+    scalar_attr(demo, "frame_dt", H5::PredType::NATIVE_DOUBLE, r.frame_dt);  // seconds between frames
     string_attr(demo, "config_digest", digest);
     string_attr(demo, "events", events_json(r.events));
     {

@@ -18,7 +18,8 @@ namespace densereward {
 
 long export_swift(const DatasetReader& data, const SwiftOptions& o, const std::string& jsonl) {
   if (o.history < 0 || o.history > 3) throw ConfigError("--history must be 0..3, not " + std::to_string(o.history));
-  if (o.stride < 1 || o.every < 1) throw ConfigError("--stride and --every must be at least 1");
+  if (!(o.stride > 0)) throw ConfigError("--history-stride must be above 0 seconds");
+  if (o.every < 1) throw ConfigError("--every must be at least 1");
   std::ifstream pin(o.prompt_file);
   if (!pin) throw ConfigError("prompt file '" + o.prompt_file + "' cannot be read (--prompt)");
   std::stringstream ps;
@@ -57,10 +58,10 @@ long export_swift(const DatasetReader& data, const SwiftOptions& o, const std::s
       }
       return p.string();
     };
+    const std::vector<double> times = frame_times(frames.size(), e.frame_dt);
     for (size_t t = 0; t < frames.size(); t += static_cast<size_t>(o.every)) {
       std::vector<std::string> images;
-      for (int k = o.history; k >= 1; --k)
-        images.push_back(frame_path(static_cast<size_t>(std::max<long>(0, static_cast<long>(t) - k * o.stride))));
+      for (size_t i : history_frames(times, t, o.history, o.stride)) images.push_back(frame_path(i));
       images.push_back(frame_path(t));
       std::string user;
       for (size_t i = 0; i < images.size(); ++i) user += "<image>";

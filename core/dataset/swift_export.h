@@ -10,12 +10,13 @@
 #include <string>
 
 #include "core/dataset/hdf5_reader.h"
+#include "densereward/history.h"
 
 namespace densereward {
 
 struct SwiftOptions {
   int history = 2;   // 0..3 history frames
-  int stride = 1;    // labelled frames between history frames
+  double stride = 0.2;  // seconds between history frames (history by time, densereward/history.h)
   int every = 1;     // one sample every this many frames
   std::string camera = "exterior";
   std::string prompt_file;  // the system prompt (configs/prompts/reward_prompt.txt)

@@ -7,6 +7,7 @@
 #include <random>
 #include <set>
 
+#include "core/episode/contact_probe.h"
 #include "core/episode/episode_tracker.h"
 #include "core/planning/collision_scene.h"
 
@@ -21,18 +22,6 @@ double seconds_since(Clock::time_point t0) {
 struct Reject {
   std::string reason;
 };
-
-bool is_finger_link(const RobotSpec& robot, const std::string& link) {
-  for (const JointSpec& j : robot.joints) {
-    const bool finger = std::find(robot.finger_joints.begin(), robot.finger_joints.end(), j.name) !=
-                            robot.finger_joints.end() ||
-                        (!j.mimic_joint.empty() &&
-                         std::find(robot.finger_joints.begin(), robot.finger_joints.end(), j.mimic_joint) !=
-                             robot.finger_joints.end());
-    if (finger && j.child == link) return true;
-  }
-  return false;
-}
 
 // Top surface height of a static body (container) above its origin, from its geometry.
 double top_of(const BodySpec& b) {
@@ -68,6 +57,7 @@ class Episode {
     container_ = index_of(out_.scene.container);
     for (size_t i = 0; i < world_.bodies.size(); ++i)
       if (world_.bodies[i].role == BodySpec::Role::kTable) table_ = static_cast<int>(i);
+    probe_.emplace(world_, object_, table_, o_.impact_force);
 
     t0 = Clock::now();
     if (Status s = p_.physics->build(world_); !s) throw Reject{"physics build failed: " + s.message()};
@@ -86,7 +76,7 @@ class Episode {
     opening_cmd_ = f_.kinematics().max_opening();
     hold(o_.settle_time, false);
     read_state();
-    baseline_contacts_ = robot_scene_pairs();
+    probe_->set_baseline(contacts_);
     out_.record.object_initial_pose = object_pose_;
     out_.record.container_pose = body_pose(container_);
     for (size_t i = 0; i < world_.bodies.size(); ++i) world_.bodies[i].pose = body_pose(static_cast<int>(i));
@@ -108,6 +98,10 @@ class Episode {
     out_.images.assign(dataset_cams, {});
     out_.times.rendering += seconds_since(t0);
 
+    if (p_.mode->drives_arm()) {
+      drive();
+      return;
+    }
     p_.mode->on_episode_start(ctx_);
     const std::vector<GraspCandidate> candidates = sample_grasps(static_cast<int>(dataset_cams));
     if (candidates.empty()) throw Reject{"no grasp"};
@@ -170,46 +164,11 @@ class Episode {
     if (!object_pose_.matrix().allFinite()) throw Reject{"physics unstable: the object's pose is not finite"};
     check_tunnelling();
     contacts_ = p_.physics->contacts();
-    finger_contact_ = 0;
-    finger_links_touching_.clear();
-    object_table_ = robot_scene_ = arm_object_ = false;
-    const std::string& obj = world_.bodies[static_cast<size_t>(object_)].name;
-    const std::string& table = table_ >= 0 ? world_.bodies[static_cast<size_t>(table_)].name : std::string();
-    for (const Contact& c : contacts_) {
-      const bool a_obj = c.body_a == obj, b_obj = c.body_b == obj;
-      const std::string other = a_obj ? c.body_b : c.body_a;
-      if ((a_obj || b_obj) && other == table) object_table_ = true;
-      if ((a_obj || b_obj) && is_robot_link(other)) {
-        if (is_finger_link(world_.robot, other)) {
-          finger_links_touching_.insert(other);
-          // A finger striking the object (pushing far harder than it can squeeze) is a collision.
-          if (c.normal_force > o_.impact_force) arm_object_ = true;
-        } else {
-          arm_object_ = true;  // the arm or the palm on the object
-        }
-      }
-    }
-    finger_contact_ = static_cast<int>(finger_links_touching_.size());
-    for (const auto& pair : robot_scene_pairs())
-      if (!baseline_contacts_.count(pair)) robot_scene_ = true;
-  }
-  bool is_robot_link(const std::string& name) const {
-    for (const LinkSpec& l : world_.robot.links)
-      if (l.name == name) return true;
-    return false;
-  }
-  // Robot links touching scene bodies other than the target object.
-  std::set<std::pair<std::string, std::string>> robot_scene_pairs() const {
-    std::set<std::pair<std::string, std::string>> out;
-    const std::string& obj = world_.bodies[static_cast<size_t>(object_)].name;
-    for (const Contact& c : contacts_) {
-      const bool ra = is_robot_link(c.body_a), rb = is_robot_link(c.body_b);
-      if (ra == rb) continue;
-      const std::string link = ra ? c.body_a : c.body_b, body = ra ? c.body_b : c.body_a;
-      if (body == obj) continue;
-      out.insert({link, body});
-    }
-    return out;
+    const ContactFacts f = probe_->read(contacts_);
+    finger_contact_ = f.finger_contacts();
+    object_table_ = f.object_on_table;
+    robot_scene_ = f.robot_scene;
+    arm_object_ = f.arm_object;
   }
 
   // ---- grasping ----------------------------------------------------------------------------
@@ -375,6 +334,51 @@ class Episode {
     if (replan_) throw Reject{"replanning did not clear the " + std::string(segment_name(s))};
   }
 
+  // ---- a mode that drives the arm -----------------------------------------------------------
+  // The mode's actions from the home pose, executed like MPC's candidates; then the scene is held
+  // for half a second, as after a pick-and-place.
+  void drive() {
+    scene_ = std::make_unique<CollisionScene>(f_.kinematics(), world_.bodies, o_.collision_padding);
+    sync_context();
+    p_.mode->on_episode_start(ctx_);
+    capture();  // frame 0
+    while (!end_) {
+      sync_context();
+      const std::optional<ArmAction> a = p_.mode->next_action(ctx_);
+      if (!a) break;
+      act(*a);
+    }
+    hold(0.5, true);
+    if (frames().back().time < now()) capture();
+    label();
+  }
+
+  void act(const ArmAction& a) {
+    if (!(a.duration > 0) || !std::isfinite(a.duration) || !a.translation.allFinite())
+      throw Reject{"the failure mode's action is not finite or has no duration"};
+    const RobotKinematics& kin = f_.kinematics();
+    VecX goal = q_cmd_;
+    if (a.toggle_gripper) {
+      const bool open = opening_cmd_ > kin.max_opening() / 2;
+      // Opening the hand on a lifted object is a release, not a drop.
+      if (open == false && tracker_->phase() >= Phase::kLift) releasing_ = true;
+      opening_cmd_ = open ? 0.0 : kin.max_opening();
+    } else {
+      Pose target = kin.ee_pose(q_cmd_);
+      target.translation() += a.translation;
+      const auto t0 = Clock::now();
+      const auto r = kin.solve_ik(target, q_cmd_);
+      out_.times.ik += seconds_since(t0);
+      if (r.ok) goal = r.q;  // out of reach: the arm stays where it is
+    }
+    Trajectory t;
+    t.times = {0.0, a.duration};
+    t.positions = {q_cmd_, goal};
+    const VecX v = (goal - q_cmd_) / a.duration;
+    t.velocities = {v, v};
+    follow(t);
+  }
+
   // Before a replan: lift the hand 5 cm straight up from where it is, whatever it touches.
   void back_off() {
     q_cmd_ = q_;
@@ -426,6 +430,12 @@ class Episode {
   }
 
   void execute(const Trajectory& t) {
+    follow(t);
+    if (!replan_ && !end_) hold(0.1, true);
+  }
+
+  // The trajectory's positions and velocities, interpolated at every control step.
+  void follow(const Trajectory& t) {
     const double start = now();
     size_t k = 0;
     const double end = t.duration();
@@ -439,7 +449,6 @@ class Episode {
       }
       control_step(q, v);
     }
-    if (!replan_ && !end_) hold(0.1, true);
   }
 
   void close_gripper() {
@@ -497,6 +506,7 @@ class Episode {
     ctx_.phase = tracker_ ? tracker_->phase() : Phase::kReach;
     ctx_.ee_pose = ee_pose_;
     ctx_.object_pose = object_pose_;
+    ctx_.joint_positions = q_;
     ctx_.gripper_opening = opening_;
     ctx_.table_height = out_.scene.table_height;
     ctx_.container_pose = body_pose(container_);
@@ -542,9 +552,7 @@ class Episode {
   }
 
   std::string contact_text() const {
-    for (const auto& pair : robot_scene_pairs())
-      if (!baseline_contacts_.count(pair)) return pair.first + " / " + pair.second;
-    return "arm / object";
+    return probe_->collision_text(contacts_);
   }
 
   void capture() {
@@ -646,8 +654,7 @@ class Episode {
   std::vector<Pose> poses_links_, poses_bodies_;
   std::vector<std::vector<Pose>> frame_links_, frame_bodies_;  // per labelled frame
   std::vector<Contact> contacts_;
-  std::set<std::string> finger_links_touching_;
-  std::set<std::pair<std::string, std::string>> baseline_contacts_;
+  std::optional<ContactProbe> probe_;
   int finger_contact_ = 0;
   bool object_table_ = false, robot_scene_ = false, arm_object_ = false;
   std::optional<EpisodeTracker> tracker_;  // made once the scene has settled

@@ -63,15 +63,25 @@ EvalReport evaluate(const DatasetReader& data, Scorer& scorer, const std::string
   report.scorer = name;
   const std::vector<int> chosen = split_indices(data, o.split_options());
   const std::set<int> wanted(chosen.begin(), chosen.end());
-  const int H = std::max(0, scorer.history_length()), stride = std::max(1, scorer.frame_stride());
+  const int H = std::max(0, scorer.history_length());
+  const double stride = scorer.history_stride();
+  // The scorer's cameras, or the one chosen; the first is the one `current` and `history` hold.
+  std::vector<std::string> cameras = scorer.cameras();
+  if (cameras.empty()) cameras.push_back(o.camera);
   std::map<std::string, std::map<std::string, double>> sum;
   double voc_sum = 0, pearson_sum = 0;
   for (const EpisodeSummary& e : data.episodes()) {
     if (!wanted.count(e.index)) continue;
-    if (std::find(e.cameras.begin(), e.cameras.end(), o.camera) == e.cameras.end())
-      throw ConfigError("episode " + e.group + " has no camera '" + o.camera + "' (--camera); it has: " +
-                        [&] { std::string s; for (const auto& c : e.cameras) s += (s.empty() ? "" : ", ") + c; return s; }());
-    const std::vector<Image> frames = data.images(e, o.camera);
+    std::vector<std::vector<Image>> views;
+    for (const std::string& camera : cameras) {
+      if (std::find(e.cameras.begin(), e.cameras.end(), camera) == e.cameras.end())
+        throw ConfigError("episode " + e.group + " has no camera '" + camera + "' (" +
+                          (scorer.cameras().empty() ? "--camera" : "the scorer's cameras") + "); it has: " +
+                          [&] { std::string s; for (const auto& c : e.cameras) s += (s.empty() ? "" : ", ") + c; return s; }());
+      views.push_back(data.images(e, camera));
+    }
+    const std::vector<Image>& frames = views[0];
+    const std::vector<double> times = frame_times(frames.size(), e.frame_dt);
     std::vector<PrivilegedFrame> privileged(frames.size());
     std::vector<ScoreInput> inputs(frames.size());
     for (size_t t = 0; t < frames.size(); ++t) {
@@ -82,9 +92,14 @@ EvalReport evaluate(const DatasetReader& data, Scorer& scorer, const std::string
         p.ee_object_distance = (e.ee_positions[t] - e.object_positions[t]).norm();
       ScoreInput& in = inputs[t];
       in.instruction = e.instruction;
-      for (int k = H; k >= 1; --k)
-        in.history.push_back(frames[static_cast<size_t>(std::max<long>(0, static_cast<long>(t) - k * stride))].view());
+      const std::vector<size_t> past = history_frames(times, t, H, stride);
+      for (size_t i : past) in.history.push_back(frames[i].view());
       in.current = frames[t].view();
+      for (size_t c = 1; c < views.size(); ++c) {
+        CameraFrames& more = in.more.emplace_back();
+        for (size_t i : past) more.history.push_back(views[c][i].view());
+        more.current = views[c][t].view();
+      }
       in.frame_index = static_cast<int>(t);
       in.episode_length = static_cast<int>(frames.size());
       in.privileged = &p;
@@ -177,6 +192,14 @@ std::string eval_markdown(const EvalReport& r) {
      << eval_table_markdown({&r});
   os << "\nMean Pearson r per episode: " << r.pearson << " over " << r.episodes.size() << " episodes; VOC over "
      << r.voc_episodes << " successful episodes.\n";
+  if (!r.label_floor.empty()) {
+    os << "\nLabel floor (the lowest MAE an image-only model with this history can reach, estimated by a "
+          "nearest-neighbour oracle over the visible state of its frames; core/evaluation/label_floor.h): "
+       << r.label_floor.at("all") << " overall";
+    for (const auto& [mode, v] : r.label_floor)
+      if (mode != "all") os << "; " << mode << " " << v;
+    os << ".\n";
+  }
   if (r.errors) {
     os << "\n" << r.errors << " frames were not scored and are left out of the MAE:\n\n";
     for (const auto& [why, n] : r.error_reasons) os << "- " << n << "x " << why << "\n";
@@ -200,6 +223,7 @@ std::string eval_json(const EvalReport& r) {
   j["pearson"] = r.pearson;
   j["errors"] = r.errors;
   j["mae"] = r.mae;
+  j["label_floor"] = r.label_floor.empty() ? Json(nullptr) : Json(r.label_floor);
   Json episodes = Json::array();
   for (const auto& e : r.episodes) {
     // Per-frame predictions (4 decimals; null where the scorer failed) for reports and plots.

@@ -42,6 +42,8 @@ struct EvalReport {
   int voc_episodes = 0;
   double pearson = 0;  // mean over episodes
   std::map<std::string, int> error_reasons;
+  // The label floor (label_floor.h) for the scorer's history, per mode and "all"; empty: not estimated.
+  std::map<std::string, double> label_floor;
 };
 
 // Spearman rank correlation (average ranks for ties) and Pearson correlation; 0 when undefined.

@@ -11,7 +11,8 @@ ParamList mpc_params() {
           param_string("container", d.container, "the container on the table"),
           param_double("action_time", d.action_time, 0.02, 10.0, "how long each candidate runs (s)"),
           param_string("camera", d.camera, "camera whose image is scored"),
-          param_int("seed", static_cast<std::int64_t>(d.seed), 0, {}, "seed of the first episode (episode k uses seed + k)")};
+          param_int("workers", d.workers, 0, 256, "candidate rollouts run at once, a physics backend and renderer each (0: one per core)"),
+          param_int("seed", static_cast<std::int64_t>(d.seed), 0, {}, "run seed (episode k of every task plays the scene of a seed hashed from (seed, k))")};
 }
 
 MpcOptions mpc_options(const Params& s) {
@@ -23,6 +24,7 @@ MpcOptions mpc_options(const Params& s) {
   o.container = s.get_string("container");
   o.action_time = s.get_double("action_time");
   o.camera = s.get_string("camera");
+  o.workers = static_cast<int>(s.get_int("workers"));
   o.seed = static_cast<std::uint64_t>(s.get_int("seed"));
   return o;
 }

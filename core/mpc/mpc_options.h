@@ -18,7 +18,8 @@ struct MpcOptions {
   std::string container = "plate";
   double action_time = 0.4;                           // seconds each candidate runs
   std::string camera = "exterior";
-  std::uint64_t seed = 1;                             // of the first episode (episode k: seed + k)
+  int workers = 0;                                    // rollout lanes (0: one per core, at most 28)
+  std::uint64_t seed = 1;                             // run seed (episode k: a seed hashed from (seed, k))
 };
 
 // The section's keys: types, defaults (from MpcOptions{}), ranges and docs.

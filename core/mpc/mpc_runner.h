@@ -4,14 +4,26 @@
 // translations of {-d, 0, +d}^3 with the orientation fixed, and one zero-motion gripper toggle) is
 // executed from that state through IK and joint control, rendered and scored (one batch call);
 // the state is restored and the best candidate executed. The metric is d_min = min_t |p_ee - p_obj|.
-// Without a scorer (the CLI's "ideal" row) it chooses by the true end-effector-object distance (the lower
-// bound the metric allows).
+//
+// What a scorer sees is what it saw in training: frames of its cameras at its input size, its
+// history picked by time (densereward/history.h) from a timeline recorded at the dataset frame
+// rate (episode.frame_hz): the executed past, then the candidate's own motion. Every candidate
+// carries the label the dataset would give its state: the same EpisodeTracker fed the same
+// contacts (ContactProbe) along the executed past and the candidate's motion, the progress as it
+// is (the `follow` curve). Candidates are rolled out on several lanes (a physics backend and a
+// renderer each) at once.
+//
+// Without a scorer a built-in chooses: "ideal" by the true end-effector-object distance (the
+// lower bound the metric allows), "oracle_label" by the candidate's label, "oracle_distance" by
+// 1 - d/d0 (the first release's oracle).
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "core/episode/episode_options.h"
 #include "core/mpc/mpc_options.h"
 #include "core/scene/world_factory.h"
 #include "densereward/physics_backend.h"
@@ -27,10 +39,16 @@ struct Candidate {
 // The 28 candidates in a fixed order: the 27 translations (x fastest), then the toggle.
 std::vector<Candidate> mpc_candidates(double d);
 
+// How a step chooses when there is no scorer.
+enum class MpcBuiltin { kIdeal, kOracleLabel, kOracleDistance };
+// "ideal", "oracle_label", "oracle_distance"; nullopt for any other name (a scorer plugin).
+std::optional<MpcBuiltin> mpc_builtin(const std::string& name);
+
 struct CandidateOutcome {
-  double score = 0;      // scorer's value (or -distance for "ideal")
+  double score = 0;      // the scorer's value (or the built-in's)
   bool scored = false;   // false when the scorer failed on it (skipped and counted)
   double distance = 0;   // true |p_ee - p_obj| after the candidate
+  double label = 0;      // the dataset's label of the state after the candidate
   VecX arm;              // arm joints after the candidate (measured)
   double opening = 0;    // gripper opening after the candidate (measured)
   VecX commanded;        // the arm target it was driven to
@@ -41,6 +59,9 @@ struct MpcStep {
   int chosen = -1;
   std::vector<CandidateOutcome> candidates;
   double distance = 0;  // after executing the chosen candidate
+  double label = 0;     // the label after executing it
+  // The scored candidates' scores: the best minus the worst, and their standard deviation.
+  double spread = 0, score_sd = 0;
 };
 
 struct MpcEpisode {
@@ -48,36 +69,45 @@ struct MpcEpisode {
   std::uint64_t seed = 0;
   double start_distance = 0, d_min = 0;
   std::vector<MpcStep> steps;
-  std::vector<Image> frames;  // the camera after every executed step (frame 0: the start)
+  std::vector<Image> frames;  // the video camera after every executed step (frame 0: the start)
   int failed_candidates = 0;
   std::string stopped;  // why the episode ended early ("all candidates failed"), empty otherwise
 };
 
 struct MpcTimes {
-  double restore = 0, ik = 0, physics = 0, render = 0, scorer = 0;
+  // Summed over lanes (CPU seconds, roughly).
+  double restore = 0, ik = 0, physics = 0, render = 0, labelling = 0;
+  // Wall seconds: rolling the candidates out (all lanes), executing the chosen one, the scorer.
+  double rollout_wall = 0, execute_wall = 0, scorer = 0;
   int decisions = 0;
+};
+
+// One rollout worker: a physics backend and a renderer of their own.
+struct MpcLane {
+  PhysicsBackend* physics = nullptr;
+  Renderer* renderer = nullptr;
 };
 
 class MpcRunner {
  public:
-  // Throws ConfigError when the backend cannot save and restore state.
-  MpcRunner(const WorldFactory& factory, const MpcOptions& options, PhysicsBackend& physics, Renderer& renderer,
-            const std::string& physics_name);
+  // Throws ConfigError when there is no lane or a backend cannot save and restore state.
+  MpcRunner(const WorldFactory& factory, const MpcOptions& options, const EpisodeOptions& episode,
+            std::vector<MpcLane> lanes, const std::string& physics_name);
+  ~MpcRunner();
 
-  // One episode of `task` with `scorer`; nullptr chooses by the true distance ("ideal").
-  MpcEpisode run(const std::string& task, std::uint64_t seed, Scorer* scorer);
+  // One episode of `task` with `scorer`; without one, `builtin` chooses. Throws ConfigError when
+  // the scorer needs a camera the config lacks.
+  MpcEpisode run(const std::string& task, std::uint64_t seed, Scorer* scorer, MpcBuiltin builtin = MpcBuiltin::kIdeal);
   [[nodiscard]] const MpcTimes& times() const { return times_; }
+  [[nodiscard]] int lanes() const { return static_cast<int>(lanes_.size()); }
 
  private:
-  CandidateOutcome execute(const Candidate& c, const WorldSpec& world, int object_index);
-
+  struct Episode;
   const WorldFactory& factory_;
   MpcOptions o_;
-  PhysicsBackend& physics_;
-  Renderer& renderer_;
+  EpisodeOptions episode_;
+  std::vector<MpcLane> lanes_;
   MpcTimes times_;
-  VecX q_;             // commanded arm configuration
-  double opening_ = 0.08;
 };
 
 }  // namespace densereward

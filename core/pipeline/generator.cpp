@@ -86,8 +86,8 @@ std::string checked_isolation(const GenerateOptions& o) {
   if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count)
     throw ConfigError("--shard " + std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count) +
                       ": K must be in 0.." + std::to_string(o.shard_count - 1) + " for N = " + std::to_string(o.shard_count));
-  if (o.max_attempts < 1 || static_cast<std::uint64_t>(o.max_attempts) > SlotPlan::kSeedStride)
-    throw ConfigError("--max-attempts must be in 1.." + std::to_string(SlotPlan::kSeedStride));
+  if (o.max_attempts < 1 || o.max_attempts > SlotPlan::kMaxAttempts)
+    throw ConfigError("--max-attempts must be in 1.." + std::to_string(SlotPlan::kMaxAttempts));
   if (o.workers < 1) throw ConfigError("--workers must be at least 1");
   const std::string isolation =
       !o.isolation.empty() ? o.isolation : o.workers > 1 && !o.worker_command.empty() ? "process" : "thread";

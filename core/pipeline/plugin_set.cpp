@@ -19,6 +19,18 @@ Params defaults_of(const FactoryInfo& f) {
   return p;
 }
 
+// A plugin of `block`; a constructor that refuses its parameters is a ConfigError naming the
+// config file and the block, as `config check` says it.
+template <class I>
+PluginPtr<I> create(PluginRegistry& registry, const PipelineConfig& config, const ConfigBlock& block,
+                    const FactoryInfo& factory, const Params& params) {
+  try {
+    return registry.create<I>(factory, params);
+  } catch (const PluginLoadError& e) {
+    throw ConfigError(config.source() + ": in '" + block.slot + "': " + e.what());
+  }
+}
+
 }  // namespace
 
 EpisodePlugins PluginSet::episode_plugins(int mode_index) {
@@ -32,7 +44,7 @@ std::unique_ptr<PluginSet> make_plugin_set(const PipelineConfig& config, PluginR
     using I = typename decltype(tag)::type;
     const ConfigBlock& b = config.require(key);
     set->libraries.push_back({b.factory->library_path, b.factory->kind, b.factory->name});
-    return registry.create<I>(*b.factory, b.params);
+    return create<I>(registry, config, b, *b.factory, b.params);
   };
   set->physics = make("physics", std::type_identity<PhysicsBackend>{});
   set->renderer = make("renderer", std::type_identity<Renderer>{});
@@ -42,10 +54,10 @@ std::unique_ptr<PluginSet> make_plugin_set(const PipelineConfig& config, PluginR
     PluginSet::Mode m;
     m.name = b.plugin;
     set->libraries.push_back({b.factory->library_path, b.factory->kind, b.factory->name});
-    m.mode = registry.create<FailureMode>(*b.factory, b.params);
+    m.mode = create<FailureMode>(registry, config, b, *b.factory, b.params);
     if (const ConfigBlock* c = b.child("curve")) {
       set->libraries.push_back({c->factory->library_path, c->factory->kind, c->factory->name});
-      m.curve = registry.create<RewardCurve>(*c->factory, c->params);
+      m.curve = create<RewardCurve>(registry, config, *c, *c->factory, c->params);
     } else {
       const std::string name = m.mode->curve(EpisodeRecord{}).curve;
       const FactoryInfo& f = registry.resolve(RewardCurve::kKind, name, "", "", b.slot + " (default curve)");

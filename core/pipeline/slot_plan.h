@@ -1,7 +1,7 @@
 // The slot plan: a `generate` run's dataset as a list of episode slots fixed before anything
 // runs. Slot s has a mode (modes interleaved by their targets) and tries seeds
-// seed + s * kSeedStride + r for r = 0, 1, ... until one is accepted. A slot's episode thus depends
-// on nothing but s, so the dataset is the same whatever the number of workers, however the slots
+// derive_seed(episode, seed, s, r) for r = 0, 1, ... until one is accepted (core/common/seed_hash.h:
+// datasets of different run seeds share no scene). A slot's episode thus depends on nothing but s, so the dataset is the same whatever the number of workers, however the slots
 // are split into shards (`--shard K/N` takes the slots with s % N == K), and after any number of
 // kills and resumes.
 #pragma once
@@ -10,17 +10,19 @@
 #include <string>
 #include <vector>
 
+#include "core/common/seed_hash.h"
+
 namespace densereward {
 
 struct SlotPlan {
-  static constexpr std::uint64_t kSeedStride = 1000;  // seeds a slot may try
+  static constexpr int kMaxAttempts = 1000;  // seeds a slot may try
 
   std::uint64_t seed = 1;
   std::vector<int> mode_of;  // the whole run's slots: slot -> index of its mode
   std::vector<int> slots;    // this shard's slots in order; the position in it is the position in the shard files
 
   [[nodiscard]] std::uint64_t seed_of(int slot, int retry) const {
-    return seed + static_cast<std::uint64_t>(slot) * kSeedStride + static_cast<std::uint64_t>(retry);
+    return derive_seed(kEpisodeSeedDomain, seed, static_cast<std::uint64_t>(slot), static_cast<std::uint64_t>(retry));
   }
 };
 

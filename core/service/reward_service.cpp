@@ -45,22 +45,59 @@ Image decode_image(const std::string& b64, int max_side, const std::string& wher
   return im;
 }
 
-void parse_item(const json& j, int history, int max_side, const std::string& where, Item& item) {
+std::vector<Image> decode_frames(const json& list, int max_side, const std::string& where) {
+  std::vector<Image> out;
+  for (size_t k = 0; k < list.size(); ++k) {
+    if (!list[k].is_string()) throw BadRequest{where + "[" + std::to_string(k) + "] must be a string"};
+    out.push_back(decode_image(list[k].get<std::string>(), max_side, where + "[" + std::to_string(k) + "]"));
+  }
+  return out;
+}
+
+void parse_item(const json& j, const RequestShape& shape, int max_side, const std::string& where, Item& item) {
   if (!j.is_object()) throw BadRequest{where + " must be a JSON object"};
   if (!j.contains("instruction") || !j["instruction"].is_string())
     throw BadRequest{where + ": missing string field 'instruction'"};
   if (!j.contains("frames") || !j["frames"].is_array() || j["frames"].empty())
     throw BadRequest{where + ": missing field 'frames' (a non-empty list of base64 images, current last)"};
-  for (size_t k = 0; k < j["frames"].size(); ++k) {
-    if (!j["frames"][k].is_string()) throw BadRequest{where + ".frames[" + std::to_string(k) + "] must be a string"};
-    item.frames.push_back(decode_image(j["frames"][k].get<std::string>(), max_side,
-                                       where + ".frames[" + std::to_string(k) + "]"));
+  item.frames = decode_frames(j["frames"], max_side, where + ".frames");
+  const size_t n = item.frames.size();
+  for (size_t c = 1; c < shape.cameras.size(); ++c) {
+    const std::string& name = shape.cameras[c];
+    if (!j.contains("cameras") || !j["cameras"].is_object() || !j["cameras"].contains(name) ||
+        !j["cameras"][name].is_array())
+      throw BadRequest{where + ": the scorer sees cameras " + shape.cameras[0] + " ('frames') and " + name +
+                       "; missing field 'cameras." + name + "' (a list of base64 images like 'frames')"};
+    item.more.push_back(decode_frames(j["cameras"][name], max_side, where + ".cameras." + name));
+    if (item.more.back().size() != n)
+      throw BadRequest{where + ".cameras." + name + " has " + std::to_string(item.more.back().size()) +
+                       " images, 'frames' has " + std::to_string(n)};
+  }
+  // History: by time when the request gives the frames' times, else the frames before the current
+  // one (the earliest repeated when fewer were sent).
+  std::vector<size_t> past;
+  if (j.contains("times")) {
+    const json& t = j["times"];
+    if (!t.is_array() || t.size() != n)
+      throw BadRequest{where + ".times must be a list of " + std::to_string(n) + " numbers (one per frame)"};
+    std::vector<double> times;
+    for (size_t k = 0; k < n; ++k) {
+      if (!t[k].is_number() || !std::isfinite(t[k].get<double>()) || (k > 0 && t[k].get<double>() < times.back()))
+        throw BadRequest{where + ".times[" + std::to_string(k) + "] must be a finite number, not below the one before"};
+      times.push_back(t[k].get<double>());
+    }
+    past = history_frames(times, n - 1, shape.history, shape.stride);
+  } else {
+    for (int k = shape.history; k >= 1; --k) past.push_back(static_cast<size_t>(std::max(0, static_cast<int>(n) - 1 - k)));
   }
   item.input.instruction = j["instruction"].get<std::string>();
   item.input.current = item.frames.back().view();
-  // History: the frames before the current one, the earliest repeated when fewer were sent.
-  const int given = static_cast<int>(item.frames.size()) - 1;
-  for (int k = history; k >= 1; --k) item.input.history.push_back(item.frames[static_cast<size_t>(std::max(0, given - k))].view());
+  for (size_t i : past) item.input.history.push_back(item.frames[i].view());
+  for (const std::vector<Image>& cam : item.more) {
+    CameraFrames& f = item.input.more.emplace_back();
+    for (size_t i : past) f.history.push_back(cam[i].view());
+    f.current = cam.back().view();
+  }
   if (j.contains("frame_index")) {
     if (!j["frame_index"].is_number_integer()) throw BadRequest{where + ".frame_index must be an integer"};
     item.input.frame_index = j["frame_index"].get<int>();
@@ -78,7 +115,7 @@ void reply(httplib::Response& res, int status, const json& body) {
 
 }  // namespace
 
-std::vector<ScoreRequestItem> parse_score_request(const std::string& text, bool batch, int history,
+std::vector<ScoreRequestItem> parse_score_request(const std::string& text, bool batch, const RequestShape& shape,
                                                  const ServiceOptions& o) {
   try {
     json body;
@@ -100,7 +137,7 @@ std::vector<ScoreRequestItem> parse_score_request(const std::string& text, bool 
     }
     std::vector<Item> items(raw.size());
     for (size_t i = 0; i < raw.size(); ++i)
-      parse_item(raw[i], history, o.max_image_side, batch ? "items[" + std::to_string(i) + "]" : "request", items[i]);
+      parse_item(raw[i], shape, o.max_image_side, batch ? "items[" + std::to_string(i) + "]" : "request", items[i]);
     return items;
   } catch (const BadRequest& e) {
     throw BadScoreRequest(e.message);
@@ -180,7 +217,8 @@ RewardService::RewardService(Scorer& scorer, std::string name, ServiceOptions op
     reply(res, 200,
           {{"scorer", im.name},
            {"history_length", im.scorer.history_length()},
-           {"frame_stride", im.scorer.frame_stride()},
+           {"history_stride_s", im.scorer.history_stride()},
+           {"cameras", im.scorer.cameras()},
            {"limits", {{"max_body_bytes", im.o.max_body_bytes}, {"max_batch", im.o.max_batch},
                        {"max_image_side", im.o.max_image_side}, {"max_in_flight", im.o.threads}}},
            {"auth", im.o.token.empty() ? "none" : "bearer"}});
@@ -198,7 +236,7 @@ RewardService::RewardService(Scorer& scorer, std::string name, ServiceOptions op
     try {
       std::vector<Item> items;
       try {
-        items = parse_score_request(req.body, batch, im.scorer.history_length(), im.o);
+        items = parse_score_request(req.body, batch, RequestShape::of(im.scorer), im.o);
       } catch (const BadScoreRequest& e) {
         throw BadRequest{e.what()};
       }

@@ -2,10 +2,17 @@
 // LeRobot). JSON in and out:
 //
 //   GET  /health       {"status": "ok", "scorer": NAME}
-//   GET  /describe     {"scorer": NAME, "history_length": H, "frame_stride": S, "limits": {...}}
-//   POST /score        {"instruction": TEXT, "frames": [BASE64_IMAGE, ...], "frame_index": T,
+//   GET  /describe     {"scorer": NAME, "history_length": H, "history_stride_s": S,
+//                       "cameras": [NAME, ...], "limits": {...}}
+//   POST /score        {"instruction": TEXT, "frames": [BASE64_IMAGE, ...], "times": [SECONDS, ...],
+//                       "cameras": {NAME: [BASE64_IMAGE, ...]}, "frame_index": T,
 //                       "episode_length": N}        -> {"reward": R}
-//                      frames: history first, current last (PNG or JPEG, base64)
+//                      frames: oldest first, current last (PNG or JPEG, base64). With "times" (one
+//                      per frame, ascending) the service picks the history by time, as training and
+//                      MPC do (densereward/history.h); without, the frames before the current one
+//                      are the history, the earliest repeated when fewer were sent. "cameras"
+//                      holds, for a scorer that sees several cameras, the other cameras' frames
+//                      (as many as "frames", at the same times).
 //   POST /score_batch  {"items": [ITEM, ...]}        -> {"rewards": [R or null], "errors": [null or TEXT]}
 //
 // Bad requests (not JSON, missing fields, bad base64, undecodable or oversized images, too many
@@ -55,7 +62,16 @@ class RewardService {
 // One item of a score request, decoded; owns the pixels `input`'s views point at.
 struct ScoreRequestItem {
   std::vector<Image> frames;
+  std::vector<std::vector<Image>> more;  // the scorer's other cameras, in its order
   ScoreInput input;
+};
+
+// What a request's frames are turned into: the scorer's history and cameras.
+struct RequestShape {
+  int history = 0;
+  double stride = kDefaultHistoryStride;  // seconds
+  std::vector<std::string> cameras;       // the scorer's; the first is "frames"
+  static RequestShape of(const Scorer& s) { return {s.history_length(), s.history_stride(), s.cameras()}; }
 };
 
 // A bad request: its text is the 400 answer's "error".
@@ -65,7 +81,7 @@ struct BadScoreRequest : std::runtime_error {
 
 // Parses the body of /score (batch false: one item) or /score_batch, within the options' limits,
 // giving each item `history` history frames. Throws BadScoreRequest.
-std::vector<ScoreRequestItem> parse_score_request(const std::string& body, bool batch, int history,
+std::vector<ScoreRequestItem> parse_score_request(const std::string& body, bool batch, const RequestShape& shape,
                                                  const ServiceOptions& options);
 
 // Standard base64 (RFC 4648, padding optional). Returns false on a character outside the alphabet.

@@ -6,6 +6,7 @@
 #include "core/common/errors.h"
 #include "core/common/seed_hash.h"
 #include "core/dataset/episode_split.h"
+#include "core/dataset/scene_overlap.h"
 
 namespace densereward {
 namespace {
@@ -22,6 +23,21 @@ std::uint64_t draw(std::uint64_t seed, int index) {
 }
 
 }  // namespace
+
+std::vector<FrameState> frame_states(const EpisodeSummary& e) {
+  std::vector<FrameState> out(static_cast<size_t>(e.frames));
+  const double rest = e.object_positions.empty() ? 0.0 : e.object_positions.front().z();
+  for (size_t t = 0; t < out.size(); ++t) {
+    FrameState& s = out[t];
+    s.phase = t < e.phases.size() ? e.phases[t] : 0;
+    if (t < e.ee_positions.size() && t < e.object_positions.size()) {
+      s.ee_object_distance = static_cast<float>((e.ee_positions[t] - e.object_positions[t]).norm());
+      s.object_height = static_cast<float>(e.object_positions[t].z() - rest);
+    }
+    if (t < e.gripper.size()) s.gripper_opening = e.gripper[t];
+  }
+  return out;
+}
 
 TrainingDataSummary feed_trainer(const DatasetReader& data, RewardTrainer& trainer, const TrainingSelection& sel,
                                  const std::function<void(int, int)>& loaded) {
@@ -77,31 +93,49 @@ TrainingDataSummary feed_trainer(const DatasetReader& data, RewardTrainer& train
   for (const auto& [mode, list] : by_mode) feed.insert(feed.end(), list.begin(), list.end());
   std::sort(feed.begin(), feed.end(), [](const EpisodeSummary* a, const EpisodeSummary* b) { return a->index < b->index; });
   if (feed.empty()) throw ConfigError(data.dir() + ": no episodes to train on (split '" + sel.split + "')");
+  if (sel.split == "train") {
+    std::vector<int> fed;
+    for (const EpisodeSummary* e : feed) fed.push_back(e->index);
+    const std::vector<int> test = split_indices(data, SplitOptions{"test", sel.split_seed, sel.test_fraction});
+    refuse_shared_scenes(scene_set(data, "training side", &fed), scene_set(data, "test side of split.json", &test));
+  }
 
   TrainingDataSummary summary;
   int k = 0;
+  // The trainer's cameras, or the one chosen; the first is the one `frames` holds.
+  std::vector<std::string> cameras = trainer.cameras();
+  if (cameras.empty()) cameras.push_back(sel.camera);
   for (const EpisodeSummary* e : feed) {
-    if (std::find(e->cameras.begin(), e->cameras.end(), sel.camera) == e->cameras.end())
-      throw ConfigError(data.dir() + ": episode " + e->group + " has no camera '" + sel.camera + "' (--camera)");
-    const std::vector<Image> frames = data.images(*e, sel.camera);
-    std::vector<ImageView> views;
-    views.reserve(frames.size());
-    for (const Image& f : frames) views.push_back(f.view());
+    std::vector<std::vector<Image>> frames;
+    std::vector<std::vector<ImageView>> views;
+    for (const std::string& camera : cameras) {
+      if (std::find(e->cameras.begin(), e->cameras.end(), camera) == e->cameras.end())
+        throw ConfigError(data.dir() + ": episode " + e->group + " has no camera '" + camera + "' (" +
+                          (trainer.cameras().empty() ? "--camera" : "the trainer's cameras") + ")");
+      frames.push_back(data.images(*e, camera));
+      views.emplace_back();
+      for (const Image& f : frames.back()) views.back().push_back(f.view());
+    }
+    const std::vector<FrameState> states = frame_states(*e);
     TrainingEpisode te;
     te.instruction = e->instruction;
     te.failure_mode = e->failure_mode;
     te.source = e->source;
-    te.frames = views;
+    te.frames = views[0];
+    for (size_t c = 1; c < views.size(); ++c) te.more_frames.push_back(views[c]);
+    te.states = states;
+    te.frame_dt = e->frame_dt;
     te.rewards = e->rewards;
     te.validation = validation.count(e->index) > 0;
+    summary.seeds.push_back(e->seed);
     const Status s = trainer.add_episode(te);
     if (!s) throw RunError(e->shard + " " + e->group + ": the trainer refuses the episode: " + s.message());
     if (te.validation) {
       ++summary.validation_episodes;
-      summary.validation_frames += static_cast<long>(frames.size());
+      summary.validation_frames += static_cast<long>(e->frames);
     } else {
       ++summary.train_episodes;
-      summary.train_frames += static_cast<long>(frames.size());
+      summary.train_frames += static_cast<long>(e->frames);
       ++summary.episodes_per_mode[e->failure_mode];
     }
     if (loaded) loaded(++k, static_cast<int>(feed.size()));

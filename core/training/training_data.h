@@ -28,10 +28,15 @@ struct TrainingDataSummary {
   int train_episodes = 0, validation_episodes = 0;
   long train_frames = 0, validation_frames = 0;
   std::map<std::string, int> episodes_per_mode;  // trained on
+  std::vector<std::uint64_t> seeds;              // of every episode fed (training and validation)
 };
 
+// The simulation's state of every frame of an episode (the trainer's training-only targets).
+std::vector<FrameState> frame_states(const EpisodeSummary& episode);
+
 // Throws ConfigError naming the dataset when a mode asked for has no episode there (or none on the
-// train side), or the camera is missing; RunError when the trainer refuses an episode.
+// train side), the camera is missing, or (with split "train") an episode fed shares its scene seed
+// with one on the test side; RunError when the trainer refuses an episode.
 // `loaded(k, n)` is called after each of the n episodes is handed over.
 TrainingDataSummary feed_trainer(const DatasetReader& data, RewardTrainer& trainer, const TrainingSelection& selection,
                                  const std::function<void(int, int)>& loaded = {});

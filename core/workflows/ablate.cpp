@@ -8,6 +8,7 @@
 #include "core/common/errors.h"
 #include "core/common/files.h"
 #include "core/dataset/hdf5_reader.h"
+#include "core/dataset/scene_overlap.h"
 #include "core/workflows/evaluate.h"
 #include "core/workflows/generate.h"
 #include "core/workflows/train.h"
@@ -28,6 +29,7 @@ struct Plan {
   int history;
   bool failures;
   int per_mode = 0;
+  std::uint64_t seed = 0;  // the trainer's
 };
 
 // Step 1: the training and test datasets, named by their source.
@@ -61,6 +63,11 @@ void make_datasets(Context& plain, const PipelineConfig& cfg, const fs::path& ou
     a.test_sources.push_back(source);
     a.test_datasets[source] = dir;
   }
+  // Before minutes of training: no test set may replay a training scene (ablate.seed and
+  // ablate.test_seed equal, or a dataset directory filled by hand).
+  const SceneSet trained = scene_set(DatasetReader(a.train_dataset), "training set");
+  for (const std::string& source : a.test_sources)
+    refuse_shared_scenes(trained, scene_set(DatasetReader(a.test_datasets[source]), "test set"));
 }
 
 // Step 2's list: every history length, the default one on success episodes only, and the
@@ -83,7 +90,16 @@ std::vector<Plan> make_plans(const Params& p, const Ablation& a) {
   const int k =
       std::max(1, static_cast<int>(std::lround(static_cast<double>(success) / std::max<size_t>(1, per_mode.size()))));
   plans.push_back({"h" + std::to_string(h) + "_size_matched", h, true, k});
-  return plans;
+  // Every plan once per trainer seed.
+  std::vector<Plan> seeded;
+  for (double s : p.get_doubles("trainer_seeds"))
+    for (Plan plan : plans) {
+      plan.seed = static_cast<std::uint64_t>(s);
+      plan.name += "_seed" + std::to_string(plan.seed);
+      seeded.push_back(plan);
+    }
+  if (seeded.empty()) throw ConfigError("ablate.trainer_seeds is empty; name at least one trainer seed");
+  return seeded;
 }
 
 // Step 2 for one plan: the model (trained, resumed or reused) and its record.
@@ -105,10 +121,12 @@ TrainOutcome train_plan(Context& ctx, const PipelineConfig& cfg, const Plan& pla
   const ConfigBlock* block = cfg.slot("trainer");
   PluginPtr<RewardTrainer> trainer;
   if (block == nullptr) {
-    trainer = ctx.with_overrides({}).make_trainer("learned_trainer", {{"trainer.history", std::to_string(plan.history)}});
+    trainer = ctx.with_overrides({}).make_trainer("learned_trainer", {{"trainer.history", std::to_string(plan.history)},
+                                                                       {"trainer.seed", std::to_string(plan.seed)}});
   } else {
     Params params = block->params;
     params.set("history", static_cast<std::int64_t>(plan.history));
+    if (params.has("seed")) params.set("seed", static_cast<std::int64_t>(plan.seed));
     trainer = ctx.registry().create<RewardTrainer>(*block->factory, params);
   }
   TrainingSelection sel;
@@ -150,6 +168,7 @@ Ablation ablate(Context& ctx, const std::string& file, const std::function<void(
     run.history = plan.history;
     run.failures = plan.failures;
     run.per_mode = plan.per_mode;
+    run.seed = plan.seed;
     run.data = t.data;
     run.training = t.result;
     run.peak_rss_mb = t.peak_rss_mb;

@@ -1,5 +1,7 @@
 #include "core/workflows/ablation.h"
 
+#include <cmath>
+#include <functional>
 #include <iomanip>
 #include <set>
 #include <sstream>
@@ -13,10 +15,12 @@ namespace {
 constexpr double kPaperWithFailures = 0.0809, kPaperWithoutFailures = 0.1312;
 constexpr double kPaperHistory[] = {0.096, 0.088, 0.081, 0.086};
 
-const AblationRun* find_run(const Ablation& a, int history, bool failures, bool size_matched = false) {
+// The runs of one row (one per trainer seed), in order.
+std::vector<const AblationRun*> find_runs(const Ablation& a, int history, bool failures, bool size_matched = false) {
+  std::vector<const AblationRun*> out;
   for (const AblationRun& r : a.runs)
-    if (r.history == history && r.failures == failures && (r.per_mode > 0) == size_matched) return &r;
-  return nullptr;
+    if (r.history == history && r.failures == failures && (r.per_mode > 0) == size_matched) out.push_back(&r);
+  return out;
 }
 
 std::string number(double v, int digits = 4) {
@@ -24,6 +28,23 @@ std::string number(double v, int digits = 4) {
   std::ostringstream os;
   os << std::fixed << std::setprecision(digits) << v;
   return os.str();
+}
+
+// The mean of the values a row's runs give (negative: absent), with their sample standard
+// deviation when there are several: "0.1200 ± 0.0040".
+std::string mean_sd(const std::vector<const AblationRun*>& runs, const std::function<double(const AblationRun&)>& value,
+                    int digits = 4) {
+  std::vector<double> v;
+  for (const AblationRun* r : runs)
+    if (double x = value(*r); x >= 0) v.push_back(x);
+  if (v.empty()) return "–";
+  double m = 0;
+  for (double x : v) m += x;
+  m /= static_cast<double>(v.size());
+  if (v.size() == 1) return number(m, digits);
+  double q = 0;
+  for (double x : v) q += (x - m) * (x - m);
+  return number(m, digits) + " ± " + number(std::sqrt(q / static_cast<double>(v.size() - 1)), digits);
 }
 
 std::set<std::string> modes_of(const Ablation& a) {
@@ -56,7 +77,8 @@ std::string ablation_markdown(const Ablation& a) {
   for (size_t i = 0; i < a.test_sources.size(); ++i)
     os << (i ? ", " : "") << a.test_sources[i] << " `" << a.test_datasets.at(a.test_sources[i]) << "`";
   os << ". MAE over every frame of the test set (lower is better); the in-source test set (" << in
-     << ") holds all the modes, failures included. Paper figures are for its 4B-parameter VLM on its own benchmark: "
+     << ") holds all the modes, failures included. A row trained with several trainer seeds gives the mean ± the "
+        "sample standard deviation over them. Paper figures are for its 4B-parameter VLM on its own benchmark: "
         "the directions are comparable, the numbers are not.\n\n";
 
   const std::set<std::string> modes = modes_of(a);
@@ -65,32 +87,42 @@ std::string ablation_markdown(const Ablation& a) {
   os << " |\n|---|---|---|---";
   for (size_t i = 0; i < modes.size(); ++i) os << "|---";
   os << "|\n";
-  const AblationRun* failure_rows[] = {find_run(a, a.default_history, false), find_run(a, a.default_history, true, true),
-                               find_run(a, a.default_history, true)};
-  for (const AblationRun* r : failure_rows) {
-    if (!r) continue;
+  const std::vector<const AblationRun*> failure_rows[] = {find_runs(a, a.default_history, false),
+                                                          find_runs(a, a.default_history, true, true),
+                                                          find_runs(a, a.default_history, true)};
+  for (const auto& runs : failure_rows) {
+    if (runs.empty()) continue;
+    const AblationRun* r = runs.front();
     const std::string label = !r->failures    ? "✗ (success only)"
                               : r->per_mode > 0 ? "✓, as few episodes (" + std::to_string(r->per_mode) + " per mode)"
                                                 : "✓";
-    os << "| " << label << " | " << r->data.train_episodes << " | " << number(ablation_mae(*r, in)) << " | "
+    os << "| " << label << " | " << r->data.train_episodes << " | "
+       << mean_sd(runs, [&](const AblationRun& x) { return ablation_mae(x, in); }) << " | "
        << (r->per_mode > 0 ? "–" : number(r->failures ? kPaperWithFailures : kPaperWithoutFailures));
-    for (const auto& m : modes) os << " | " << number(ablation_mae(*r, in, m), 3);
+    for (const auto& m : modes) os << " | " << mean_sd(runs, [&](const AblationRun& x) { return ablation_mae(x, in, m); }, 3);
     os << " |\n";
   }
 
   os << "\n## History frames (the paper's Table 5)\n\n| # History Frames";
-  std::vector<const AblationRun*> hist;
+  std::vector<std::vector<const AblationRun*>> hist;
   for (int h = 0; h <= 3; ++h)
-    if (const AblationRun* r = find_run(a, h, true)) hist.push_back(r);
-  for (const AblationRun* r : hist) os << " | " << r->history;
+    if (auto runs = find_runs(a, h, true); !runs.empty()) hist.push_back(runs);
+  for (const auto& runs : hist) os << " | " << runs.front()->history;
   os << " |\n|---";
   for (size_t i = 0; i < hist.size(); ++i) os << "|---";
   os << "|\n| MAE (this product)";
-  for (const AblationRun* r : hist) os << " | " << number(ablation_mae(*r, in));
+  for (const auto& runs : hist) os << " | " << mean_sd(runs, [&](const AblationRun& x) { return ablation_mae(x, in); });
   os << " |\n| MAE (paper)";
-  for (const AblationRun* r : hist) os << " | " << number(kPaperHistory[r->history], 3);
+  for (const auto& runs : hist) os << " | " << number(kPaperHistory[runs.front()->history], 3);
   os << " |\n| VOC (this product)";
-  for (const AblationRun* r : hist) os << " | " << number(r->tests.count(in) ? r->tests.at(in).voc : -1, 3);
+  for (const auto& runs : hist)
+    os << " | " << mean_sd(runs, [&](const AblationRun& x) { return x.tests.count(in) ? x.tests.at(in).voc : -1; }, 3);
+  os << " |\n| label floor";
+  for (const auto& runs : hist) {
+    const AblationRun* r = runs.front();
+    const auto t = r->tests.find(in);
+    os << " | " << number(t != r->tests.end() && t->second.label_floor.count("all") ? t->second.label_floor.at("all") : -1, 3);
+  }
   os << " |\n";
 
   os << "\n## Cross-source (not in the paper: it has one simulator)\n\n| scorer, trained on | ";
@@ -99,9 +131,9 @@ std::string ablation_markdown(const Ablation& a) {
   os << " |\n|---";
   for (size_t i = 0; i < a.test_sources.size(); ++i) os << "|---";
   os << "|\n";
-  if (const AblationRun* r = find_run(a, a.default_history, true)) {
-    os << "| learned (H=" << r->history << "), " << a.train_source;
-    for (const auto& s : a.test_sources) os << " | " << number(ablation_mae(*r, s));
+  if (const auto runs = find_runs(a, a.default_history, true); !runs.empty()) {
+    os << "| learned (H=" << runs.front()->history << "), " << a.train_source;
+    for (const auto& s : a.test_sources) os << " | " << mean_sd(runs, [&](const AblationRun& x) { return ablation_mae(x, s); });
     os << " |\n";
   }
   for (const auto& [name, by_source] : a.baselines) {
@@ -117,11 +149,11 @@ std::string ablation_markdown(const Ablation& a) {
   std::vector<const EvalReport*> rows;
   std::vector<EvalReport> renamed;  // the learned rows under one name per run
   renamed.reserve(a.runs.size() * a.test_sources.size());
-  if (const AblationRun* r = find_run(a, a.default_history, true))
-    for (const auto& s : a.test_sources)
+  if (const auto runs = find_runs(a, a.default_history, true); !runs.empty())
+    for (const AblationRun* r = runs.front(); const auto& s : a.test_sources)
       if (r->tests.count(s)) {
         renamed.push_back(r->tests.at(s));
-        renamed.back().scorer = "learned (H=" + std::to_string(r->history) + ")";
+        renamed.back().scorer = "learned (H=" + std::to_string(r->history) + ", trainer seed " + std::to_string(r->seed) + ")";
         rows.push_back(&renamed.back());
       }
   for (const auto& [name, by_source] : a.baselines)
@@ -156,6 +188,7 @@ std::string ablation_json(const Ablation& a) {
     Json mae = Json::object();
     for (const auto& [src, report] : r.tests) mae[src] = report.mae.at("all");
     runs.push_back(Json{{"name", r.name}, {"history", r.history}, {"failures", r.failures}, {"per_mode", r.per_mode},
+                        {"trainer_seed", r.seed},
                         {"train_episodes", r.data.train_episodes}, {"train_frames", r.data.train_frames},
                         {"epochs", r.training.epochs_done}, {"samples_per_second", r.training.samples_per_second},
                         {"seconds", r.training.seconds}, {"peak_rss_mb", r.peak_rss_mb}, {"mae", mae}});

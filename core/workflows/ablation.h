@@ -20,6 +20,7 @@ struct AblationRun {
   int history = 2;
   bool failures = true;  // trained with the failure modes' episodes
   int per_mode = 0;      // episodes per mode it was limited to (0: all): the size-matched control
+  std::uint64_t seed = 0;  // the trainer's: the tables give mean +- sd over the seeds of a run
   TrainingDataSummary data;
   TrainingResult training;
   double peak_rss_mb = 0;

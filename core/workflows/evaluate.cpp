@@ -2,9 +2,13 @@
 
 #include <filesystem>
 #include <map>
+#include <mutex>
 
 #include "core/common/errors.h"
 #include "core/common/files.h"
+#include "core/dataset/episode_split.h"
+#include "core/evaluation/label_floor.h"
+#include "core/workflows/train.h"
 
 namespace fs = std::filesystem;
 
@@ -13,6 +17,23 @@ namespace densereward {
 EvalReport evaluate_into(const DatasetReader& data, Scorer& scorer, const std::string& name, const EvalOptions& options,
                          const std::string& out_dir, int plots_per_mode) {
   EvalReport report = evaluate(data, scorer, name, options);
+  // The floor for this scorer's history, once per dataset, split and history.
+  static std::mutex cache_mutex;
+  static std::map<std::string, std::map<std::string, double>> cache;
+  const std::string key = data.dir() + "|" + options.split + "|" + std::to_string(options.split_seed) + "|" +
+                          std::to_string(scorer.history_length()) + "|" + std::to_string(scorer.history_stride());
+  {
+    std::lock_guard<std::mutex> lock(cache_mutex);
+    if (auto it = cache.find(key); it != cache.end()) report.label_floor = it->second;
+  }
+  if (report.label_floor.empty()) {
+    LabelFloorOptions fo;
+    fo.history = std::max(0, scorer.history_length());
+    fo.stride = scorer.history_stride();
+    report.label_floor = label_floor(data, split_indices(data, options.split_options()), fo).mae;
+    std::lock_guard<std::mutex> lock(cache_mutex);
+    cache[key] = report.label_floor;
+  }
   const fs::path out(out_dir);
   std::error_code ec;
   fs::create_directories(plots_per_mode > 0 ? out / "plots" : out, ec);
@@ -32,6 +53,12 @@ Evaluation evaluate_scorers(Context& ctx, const EvaluateRequest& r) {
   std::vector<PluginPtr<Scorer>> scorers;
   for (const std::string& name : r.scorers) scorers.push_back(ctx.make_scorer(name, r.scorers));
   DatasetReader data(r.dataset);
+  // A model tested on scenes it was trained on reports an optimistic error: refused before scoring.
+  const std::vector<int> evaluated = split_indices(data, r.options.split_options());
+  for (const Override& o : ctx.overrides())
+    if (o.path == "scorer.model")
+      if (const auto trained = training_scenes(o.value))
+        refuse_shared_scenes(*trained, scene_set(data, "test set", &evaluated));
   const bool several = r.scorers.size() > 1;
   Evaluation out;
   for (size_t i = 0; i < scorers.size(); ++i) {

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -30,7 +31,8 @@ void write_training_record(const std::string& path, const std::string& dataset, 
   const Json j = {{"dataset", dataset},
                   {"trainer", trainer_name},
                   {"history", trainer.history_length()},
-                  {"stride", trainer.frame_stride()},
+                  {"history_stride_s", trainer.history_stride()},
+                  {"cameras", trainer.cameras()},
                   {"train_episodes", t.data.train_episodes},
                   {"train_frames", t.data.train_frames},
                   {"validation_episodes", t.data.validation_episodes},
@@ -44,7 +46,8 @@ void write_training_record(const std::string& path, const std::string& dataset, 
                   {"train_samples_per_epoch", r.train_samples},
                   {"seconds", r.seconds},
                   {"samples_per_second", r.samples_per_second},
-                  {"peak_rss_mb", t.peak_rss_mb}};
+                  {"peak_rss_mb", t.peak_rss_mb},
+                  {"scene_seeds", t.data.seeds}};
   write_file_atomic(path, json_text(j, 2) + "\n");
 }
 
@@ -71,10 +74,23 @@ TrainOutcome read_training_record(const std::string& path) {
     t.result.seconds = j.at("seconds");
     t.result.samples_per_second = j.at("samples_per_second");
     t.peak_rss_mb = j.at("peak_rss_mb");
+    t.dataset = j.value("dataset", "");
+    // Records written before seeds were kept have none: nothing to compare a test set with.
+    t.data.seeds = j.value("scene_seeds", std::vector<std::uint64_t>{});
   } catch (const nlohmann::json::exception& e) {
     throw RunError(path + ": not a training record: " + e.what());
   }
   return t;
+}
+
+std::optional<SceneSet> training_scenes(const std::string& model) {
+  const std::string record = model + ".json";
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(record, ec)) return std::nullopt;
+  const TrainOutcome t = read_training_record(record);
+  if (t.data.seeds.empty()) return std::nullopt;
+  return SceneSet{(t.dataset.empty() ? std::string("the dataset") : t.dataset) + " (training set of " + model + ")",
+                  t.data.seeds, {}};
 }
 
 TrainOutcome train_model(Context& ctx, RewardTrainer& trainer, const std::string& dataset,
@@ -88,9 +104,9 @@ TrainOutcome train_model(Context& ctx, RewardTrainer& trainer, const std::string
   });
   if (tty) std::fprintf(stderr, "\n");
   const auto& d = outcome.data;
-  std::fprintf(stderr, "training on %d episodes (%ld frames), validating on %d (%ld frames); history %d, stride %d\n",
+  std::fprintf(stderr, "training on %d episodes (%ld frames), validating on %d (%ld frames); history %d, stride %g s\n",
                d.train_episodes, d.train_frames, d.validation_episodes, d.validation_frames, trainer.history_length(),
-               trainer.frame_stride());
+               trainer.history_stride());
   TrainingJob job;
   job.model_path = model;
   job.checkpoint_dir = checkpoints;

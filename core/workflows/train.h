@@ -5,6 +5,9 @@
 
 #include <string>
 
+#include <optional>
+
+#include "core/dataset/scene_overlap.h"
 #include "core/training/training_data.h"
 #include "core/workflows/context.h"
 #include "densereward/reward_trainer.h"
@@ -12,6 +15,7 @@
 namespace densereward {
 
 struct TrainOutcome {
+  std::string dataset;  // trained on (read back from a training record; empty when unknown)
   TrainingDataSummary data;
   TrainingResult result;  // result.stopped: the context's stop flag ended training after a batch
   double peak_rss_mb = 0;
@@ -41,5 +45,9 @@ TrainOutcome train_model(Context& ctx, RewardTrainer& trainer, const std::string
 void write_training_record(const std::string& path, const std::string& dataset, const std::string& trainer_name,
                            const RewardTrainer& trainer, const TrainOutcome& outcome);
 TrainOutcome read_training_record(const std::string& path);
+
+// The scenes a model was trained on, from MODEL.json beside `model` (nullopt when there is no
+// record, or one written before seeds were kept), for refuse_shared_scenes.
+std::optional<SceneSet> training_scenes(const std::string& model);
 
 }  // namespace densereward

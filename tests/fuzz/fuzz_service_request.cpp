@@ -17,7 +17,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   const bool batch = data[0] & 1;
   const std::string body(reinterpret_cast<const char*>(data + 1), size - 1);
   try {
-    const std::vector<ScoreRequestItem> items = parse_score_request(body, batch, 2, o);
+    const std::vector<ScoreRequestItem> items = parse_score_request(body, batch, RequestShape{2, 0.2, {"exterior", "wrist"}}, o);
     // One item for /score; 0..max_batch for /score_batch (an empty batch gets empty answers).
     if ((!batch && items.size() != 1) || items.size() > static_cast<size_t>(o.max_batch)) std::abort();
     for (const ScoreRequestItem& it : items) {

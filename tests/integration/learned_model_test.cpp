@@ -99,7 +99,8 @@ TEST_F(LearnedModel, TrainingLowersTheLossAndKeepsTwoCheckpoints) {
 TEST_F(LearnedModel, BeatsTimeLinearOnTheTestSplit) {
   auto learned = scorer("{ plugin: learned, model: model.pt }");
   EXPECT_EQ(learned->history_length(), 2);
-  EXPECT_EQ(learned->frame_stride(), 4);
+  EXPECT_EQ(learned->history_stride(), 0.2);
+  EXPECT_EQ(learned->cameras(), (std::vector<std::string>{"exterior", "wrist"})) << "v2 sees both cameras";
   auto linear = scorer("{ plugin: time_linear }");
   const EvalReport l = eval_test_split(*learned, "learned");
   const EvalReport t = eval_test_split(*linear, "time_linear");
@@ -139,16 +140,19 @@ TEST_F(LearnedModel, OnnxExportScoresLikeLibtorch) {
   ASSERT_EQ(m.graph().input_size(), 2);
   EXPECT_EQ(m.graph().input(0).name(), "frames");
   EXPECT_EQ(m.graph().input(0).type().tensor_type().shape().dim(0).dim_param(), "batch");
-  EXPECT_EQ(m.graph().input(0).type().tensor_type().shape().dim(1).dim_value(), 9);
+  EXPECT_EQ(m.graph().input(0).type().tensor_type().shape().dim(1).dim_value(), 18) << "3 (H + 1) channels for each of two cameras";
   std::map<std::string, std::string> meta;
   for (const auto& p : m.metadata_props()) meta[p.key()] = p.value();
   EXPECT_EQ(meta["densereward.history"], "2");
-  EXPECT_EQ(meta["densereward.stride"], "4");
+  EXPECT_EQ(meta["densereward.history_stride_s"], "0.2");
+  EXPECT_EQ(meta["densereward.cameras"], "exterior,wrist");
+  EXPECT_EQ(meta["densereward.arch"], "v2");
 
   auto torch_scorer = scorer("{ plugin: learned, model: model.pt }");
   auto onnx_scorer = scorer("{ plugin: onnx, model: " + dir + "/model.onnx }");
   EXPECT_EQ(onnx_scorer->history_length(), 2);
-  EXPECT_EQ(onnx_scorer->frame_stride(), 4);
+  EXPECT_EQ(onnx_scorer->history_stride(), 0.2);
+  EXPECT_EQ(onnx_scorer->cameras(), torch_scorer->cameras());
   const auto a = all_predictions(eval_test_split(*torch_scorer, "learned"));
   const auto b = all_predictions(eval_test_split(*onnx_scorer, "onnx"));
   ASSERT_EQ(a.size(), b.size());
@@ -158,8 +162,9 @@ TEST_F(LearnedModel, OnnxExportScoresLikeLibtorch) {
 }
 
 // Trains on the train split with `epochs` epochs of 192 samples into `model`.
+// With `kill_after` > 0 the run is stopped once that epoch is done, as if killed there.
 TrainingResult quick_train(PluginPtr<RewardTrainer> t, const std::string& model, const std::string& checkpoints,
-                           bool resume, const std::atomic<bool>* stop = nullptr) {
+                           bool resume, const std::atomic<bool>* stop = nullptr, int kill_after = 0) {
   DatasetReader data(kDataset);
   TrainingSelection sel;
   feed_trainer(data, *t, sel);
@@ -168,6 +173,13 @@ TrainingResult quick_train(PluginPtr<RewardTrainer> t, const std::string& model,
   job.checkpoint_dir = checkpoints;
   job.resume = resume;
   job.stop = stop;
+  std::atomic<bool> killed{false};
+  if (kill_after > 0) {
+    job.stop = &killed;
+    job.progress = [&](const TrainingProgress& p) {
+      if (p.epoch_done && p.epoch == kill_after) killed = true;
+    };
+  }
   Result<TrainingResult> r = t->train(job);
   if (!r) ADD_FAILURE() << r.message();
   return r ? *r : TrainingResult{};
@@ -175,13 +187,14 @@ TrainingResult quick_train(PluginPtr<RewardTrainer> t, const std::string& model,
 
 TEST_F(LearnedModel, TrainingIsDeterministicAndResumesExactly) {
   const std::string dir = scratch("resume");
-  const std::string opts = "plugin: learned_trainer, epoch_samples: 192, batch: 32, seed: 3";
+  const std::string opts = "plugin: learned_trainer, epoch_samples: 192, batch: 32, seed: 3, size: 64";
   // Two epochs straight through, twice.
   const TrainingResult a = quick_train(trainer("{ " + opts + ", epochs: 2 }"), dir + "/a.pt", dir + "/a", false);
   const TrainingResult b = quick_train(trainer("{ " + opts + ", epochs: 2 }"), dir + "/b.pt", dir + "/b", false);
   EXPECT_EQ(a.epoch_loss, b.epoch_loss);
-  // One epoch, then a new process's worth of trainer resuming to two.
-  quick_train(trainer("{ " + opts + ", epochs: 1 }"), dir + "/c1.pt", dir + "/c", false);
+  // Killed after one epoch, then a new process's worth of trainer resuming (the learning-rate
+  // schedule spans the two epochs in both).
+  EXPECT_TRUE(quick_train(trainer("{ " + opts + ", epochs: 2 }"), dir + "/c1.pt", dir + "/c", false, nullptr, 1).stopped);
   const TrainingResult c = quick_train(trainer("{ " + opts + ", epochs: 2 }"), dir + "/c.pt", dir + "/c", true);
   EXPECT_EQ(c.resumed_at_epoch, 1);
   EXPECT_EQ(c.epoch_loss, a.epoch_loss);
@@ -268,23 +281,37 @@ TEST_F(LearnedModel, HistoryLengthTheModelWasNotTrainedWithIsRefused) {
   std::string e = scorer_error("{ plugin: learned, model: model.pt, history: 3 }");
   EXPECT_NE(e.find("trained with 2 history frames"), std::string::npos) << e;
   EXPECT_EQ(scorer_error("{ plugin: learned, model: model.pt, history: 2 }"), "");
+  // Another stride or camera set than the model's.
+  e = scorer_error("{ plugin: learned, model: model.pt, history_stride: 0.5 }");
+  EXPECT_NE(e.find("scorer.history_stride is 0.5"), std::string::npos) << e;
+  EXPECT_NE(e.find("trained with 0.2 s between history frames"), std::string::npos) << e;
+  e = scorer_error("{ plugin: learned, model: model.pt, cameras: [exterior] }");
+  EXPECT_NE(e.find("scorer.cameras is [exterior] but"), std::string::npos) << e;
+  EXPECT_NE(e.find("was trained on [exterior, wrist]"), std::string::npos) << e;
+  EXPECT_EQ(scorer_error("{ plugin: learned, model: model.pt, history_stride: 0.2, cameras: [exterior, wrist] }"), "");
   // An input with another number of history frames (a service caller) is refused per input.
   auto s = scorer("{ plugin: learned, model: model.pt }");
   Image frame;
   frame.width = frame.height = 32;
   frame.pixels.assign(32 * 32 * 3, 90);
-  ScoreInput good, bad;
+  ScoreInput good, bad, one_camera;
   good.instruction = bad.instruction = "put the can in the bowl";
   good.current = bad.current = frame.view();
   good.history = {frame.view(), frame.view()};
+  one_camera = good;
+  good.more = {CameraFrames{{frame.view(), frame.view()}, frame.view()}};
   bad.history = {frame.view()};
-  const auto r = s->score_batch(std::vector<ScoreInput>{good, bad, good});
-  ASSERT_EQ(r.size(), 3u);
+  bad.more = {CameraFrames{{frame.view()}, frame.view()}};
+  const auto r = s->score_batch(std::vector<ScoreInput>{good, bad, good, one_camera});
+  ASSERT_EQ(r.size(), 4u);
   EXPECT_TRUE(r[0]);
   ASSERT_FALSE(r[1]);
   EXPECT_NE(r[1].message().find("takes 2 history frames, the input has 1"), std::string::npos) << r[1].message();
   ASSERT_TRUE(r[2]);
   EXPECT_EQ(*r[0], *r[2]);
+  ASSERT_FALSE(r[3]);
+  EXPECT_NE(r[3].message().find("the model sees 2 cameras (exterior, wrist), the input has 1"), std::string::npos)
+      << r[3].message();
 }
 
 TEST_F(LearnedModel, ModesTheDatasetLacksAreRefused) {
@@ -345,6 +372,23 @@ TEST_F(LearnedModel, CommandLineErrorsNameTheProblemAndKeepWhatWasWritten) {
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("no scorer of this command (time_linear, constant) has the key 'model'"), std::string::npos)
       << r.output;
+}
+
+// The model was trained on the train side of kDataset's split: testing it on every episode (its own
+// training scenes among them) is refused naming both sets and a shared seed; the test side passes.
+TEST_F(LearnedModel, ATestSetSharingATrainingSceneIsRefused) {
+  std::ifstream in(kModel + ".json");
+  const auto seeds = nlohmann::json::parse(in).at("scene_seeds").get<std::vector<std::uint64_t>>();
+  ASSERT_FALSE(seeds.empty());
+  const std::string dir = scratch("overlap");
+  CliRun r = cli("eval " + kDataset + " --scorer learned --split all --set scorer.model=" + kModel + " --out " + dir);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(kDataset + " (test set) shares"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("(training set of " + kModel + ")"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("seed " + std::to_string(seeds.front())), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir + "/eval.md"));
+  r = cli("eval " + kDataset + " --scorer learned --split test --set scorer.model=" + kModel + " --out " + dir);
+  EXPECT_EQ(r.code, 0) << r.output;
 }
 
 }  // namespace

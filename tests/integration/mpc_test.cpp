@@ -19,6 +19,16 @@ struct Mpc {
     physics = registry.create<PhysicsBackend>(*p.factory, p.params);
     renderer = registry.create<Renderer>(*r.factory, r.params);
     options = mpc_options(config.require("mpc").extras);
+    episode = episode_options(config.require("episode").extras);
+  }
+  MpcRunner runner() { return MpcRunner(factory, options, episode, {{physics.get(), renderer.get()}}, "mujoco"); }
+  PluginPtr<PhysicsBackend> physics_again() {
+    const ConfigBlock& p = config.require("physics");
+    return registry.create<PhysicsBackend>(*p.factory, p.params);
+  }
+  PluginPtr<Renderer> renderer_again() {
+    const ConfigBlock& r = config.require("renderer");
+    return registry.create<Renderer>(*r.factory, r.params);
   }
   PluginPtr<Scorer> scorer(const std::string& name) {
     const FactoryInfo& f = registry.resolve("scorer", name);
@@ -32,6 +42,7 @@ struct Mpc {
   PluginPtr<PhysicsBackend> physics;
   PluginPtr<Renderer> renderer;
   MpcOptions options;
+  EpisodeOptions episode;
 };
 
 TEST(Mpc, TwentyEightCandidates) {
@@ -47,7 +58,7 @@ TEST(Mpc, TwentyEightCandidates) {
 
 TEST(Mpc, IdealIsTheLowerBoundAndTheOracleSteersTowardTheObject) {
   Mpc m;
-  MpcRunner runner(m.factory, m.options, *m.physics, *m.renderer, "mujoco");
+  MpcRunner runner = m.runner();
   const MpcEpisode ideal = runner.run("can", 1, nullptr);
   auto oracle = m.scorer("oracle");
   const MpcEpisode o = runner.run("can", 1, oracle.get());
@@ -65,7 +76,7 @@ TEST(Mpc, IdealIsTheLowerBoundAndTheOracleSteersTowardTheObject) {
 
 TEST(Mpc, GripperToggleChangesTheGripperAndNothingElse) {
   Mpc m;
-  MpcRunner runner(m.factory, m.options, *m.physics, *m.renderer, "mujoco");
+  MpcRunner runner = m.runner();
   const MpcEpisode ep = runner.run("cup", 2, nullptr);
   ASSERT_FALSE(ep.steps.empty());
   const MpcStep& first = ep.steps[0];
@@ -77,7 +88,7 @@ TEST(Mpc, GripperToggleChangesTheGripperAndNothingElse) {
 
 TEST(Mpc, SameSeedSameEpisode) {
   Mpc m;
-  MpcRunner runner(m.factory, m.options, *m.physics, *m.renderer, "mujoco");
+  MpcRunner runner = m.runner();
   auto oracle = m.scorer("oracle");
   const MpcEpisode a = runner.run("lemon", 4, oracle.get());
   const MpcEpisode b = runner.run("lemon", 4, oracle.get());
@@ -89,6 +100,80 @@ TEST(Mpc, SameSeedSameEpisode) {
   EXPECT_EQ(a.frames.back().pixels, b.frames.back().pixels);
 }
 
+
+// The built-in oracle rows: oracle_label scores a candidate by the label the dataset gives its
+// state (the follow curve of the tracker's progress), oracle_distance by 1 - d/d0.
+TEST(Mpc, CandidatesCarryTheDatasetLabelOfTheirState) {
+  Mpc m;
+  MpcRunner runner = m.runner();
+  const MpcEpisode ep = runner.run("can", 1, nullptr, MpcBuiltin::kOracleLabel);
+  EXPECT_LT(ep.d_min, ep.start_distance - 0.1);
+  const MpcStep& s = ep.steps.at(0);
+  size_t closest = 0, furthest = 0;
+  for (size_t i = 0; i < 27; ++i) {
+    if (s.candidates[i].distance < s.candidates[closest].distance) closest = i;
+    if (s.candidates[i].distance > s.candidates[furthest].distance) furthest = i;
+    EXPECT_GE(s.candidates[i].label, 0.0);
+    EXPECT_LE(s.candidates[i].label, 0.2 + 1e-9) << "Reach: at most the reach span";
+  }
+  EXPECT_GT(s.candidates[closest].label, s.candidates[furthest].label + 0.01);
+  EXPECT_EQ(s.chosen, static_cast<int>(closest)) << "the label rises as the hand closes in";
+  const MpcEpisode d = runner.run("can", 1, nullptr, MpcBuiltin::kOracleDistance);
+  EXPECT_EQ(d.steps.at(0).chosen, static_cast<int>(closest));
+  EXPECT_GT(d.steps.at(0).spread, s.spread) << "1 - d/d0 spans five times the reach label";
+}
+
+// A scorer that keeps the pixels of candidate 0's history frames at each step.
+class HistoryRecorder final : public Scorer {
+ public:
+  [[nodiscard]] int history_length() const override { return 2; }
+  [[nodiscard]] double history_stride() const override { return 0.2; }
+  Result<double> score(const ScoreInput&) override { return 0.5; }
+  std::vector<Result<double>> score_batch(std::span<const ScoreInput> in) override {
+    std::vector<std::vector<std::uint8_t>> h;
+    for (const ImageView& v : in[0].history) h.emplace_back(v.data, v.data + v.stride() * static_cast<size_t>(v.height));
+    history.push_back(h);
+    current.emplace_back(in[0].current.data, in[0].current.data + in[0].current.stride() * static_cast<size_t>(in[0].current.height));
+    return std::vector<Result<double>>(in.size(), Result<double>(0.5));
+  }
+  std::vector<std::vector<std::vector<std::uint8_t>>> history;
+  std::vector<std::vector<std::uint8_t>> current;
+};
+
+// History by time in MPC: 0.2 s apart before a candidate's end (0.4 s after the step starts) are
+// the step's start (the executed past) and the candidate's own mid-motion frame.
+TEST(Mpc, HistoryIsPickedByTimeFromThePastAndTheCandidatesOwnMotion) {
+  Mpc m;
+  MpcRunner runner = m.runner();
+  HistoryRecorder r;
+  const MpcEpisode ep = runner.run("can", 1, &r);
+  ASSERT_EQ(r.history.size(), 3u);
+  auto pixels = [](const Image& i) { return i.pixels; };
+  EXPECT_EQ(r.history[0][0], pixels(ep.frames[0])) << "t - 0.4 s of step 0: the start";
+  EXPECT_NE(r.history[0][1], pixels(ep.frames[0])) << "t - 0.2 s: the candidate's own motion";
+  EXPECT_NE(r.history[0][1], r.current[0]);
+  EXPECT_EQ(r.history[1][0], pixels(ep.frames[1])) << "t - 0.4 s of step 1: the end of the executed step 0";
+  EXPECT_EQ(r.history[2][0], pixels(ep.frames[2]));
+}
+
+// Several lanes give the episode one lane gives.
+TEST(Mpc, LanesChangeNothingButTheTime) {
+  Mpc m;
+  auto physics2 = m.physics_again();
+  auto renderer2 = m.renderer_again();
+  MpcRunner one = m.runner();
+  MpcRunner two(m.factory, m.options, m.episode, {{m.physics.get(), m.renderer.get()}, {physics2.get(), renderer2.get()}},
+                "mujoco");
+  auto oracle = m.scorer("oracle");
+  const MpcEpisode a = one.run("cup", 3, oracle.get()), b = two.run("cup", 3, oracle.get());
+  ASSERT_EQ(a.steps.size(), b.steps.size());
+  for (size_t k = 0; k < a.steps.size(); ++k) {
+    EXPECT_EQ(a.steps[k].chosen, b.steps[k].chosen);
+    for (size_t i = 0; i < a.steps[k].candidates.size(); ++i)
+      EXPECT_EQ(a.steps[k].candidates[i].distance, b.steps[k].candidates[i].distance) << k << " " << i;
+  }
+}
+
 }  // namespace
 }  // namespace densereward
 
@@ -97,9 +182,10 @@ namespace {
 
 TEST(Mpc, AStepWhoseCandidatesAllFailEndsTheEpisodeWithAReason) {
   Mpc m;
+  m.options.action_time = 0.05;  // one frame per step: the candidates' frame index is odd
   PluginRegistry fixtures({DR_FIXTURE_SCORER_DIR});
   auto flaky = fixtures.create<Scorer>(fixtures.resolve("scorer", "flaky"), Params{});  // fails on odd frames
-  MpcRunner runner(m.factory, m.options, *m.physics, *m.renderer, "mujoco");
+  MpcRunner runner = m.runner();
   const MpcEpisode ep = runner.run("can", 1, flaky.get());
   EXPECT_EQ(ep.failed_candidates, 28);
   ASSERT_EQ(ep.steps.size(), 1u);

@@ -1,16 +1,32 @@
 #include "reward_inputs.h"
 
 #include <cctype>
+#include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "densereward/number_text.h"
+
 namespace densereward::reward_inputs {
 namespace {
 
-constexpr const char* kKeys[] = {"densereward.history", "densereward.stride", "densereward.size",
-                                 "densereward.text_dim"};
+constexpr const char* kHistory = "densereward.history";
+constexpr const char* kStride = "densereward.history_stride_s";
+constexpr const char* kLegacyStride = "densereward.stride";  // frames, before strides were seconds
+constexpr const char* kSize = "densereward.size";
+constexpr const char* kTextDim = "densereward.text_dim";
+constexpr const char* kCameras = "densereward.cameras";
+constexpr double kLegacyFrameDt = 0.05;
+
+std::string joined(const std::vector<std::string>& v, const char* sep) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
+  return s;
+}
 
 int read_int(const std::map<std::string, std::string>& meta, const char* key, int lo, int hi,
              const std::string& where) {
@@ -33,20 +49,68 @@ int read_int(const std::map<std::string, std::string>& meta, const char* key, in
 
 }  // namespace
 
+std::string InputSpec::describe() const {
+  char stride_text[32];
+  std::snprintf(stride_text, sizeof(stride_text), "%g", stride);
+  return "history " + std::to_string(history) + ", stride " + stride_text + " s, cameras " +
+         (cameras.empty() ? std::string("(the caller's one)") : joined(cameras, "+")) + ", size " +
+         std::to_string(size);
+}
+
 std::map<std::string, std::string> to_metadata(const InputSpec& s) {
-  const int values[] = {s.history, s.stride, s.size, s.text_dim};
   std::map<std::string, std::string> m;
-  for (size_t i = 0; i < 4; ++i) m[kKeys[i]] = std::to_string(values[i]);
+  m[kHistory] = std::to_string(s.history);
+  char stride_text[32];
+  const auto end = std::to_chars(stride_text, stride_text + sizeof(stride_text), s.stride).ptr;  // shortest exact
+  m[kStride] = std::string(stride_text, end);
+  m[kSize] = std::to_string(s.size);
+  m[kTextDim] = std::to_string(s.text_dim);
+  m[kCameras] = joined(s.cameras, ",");
   return m;
 }
 
+std::vector<std::string> metadata_keys() { return {kHistory, kStride, kLegacyStride, kSize, kTextDim, kCameras}; }
+
 InputSpec from_metadata(const std::map<std::string, std::string>& meta, const std::string& where) {
   InputSpec s;
-  s.history = read_int(meta, kKeys[0], 0, 16, where);
-  s.stride = read_int(meta, kKeys[1], 1, 10000, where);
-  s.size = read_int(meta, kKeys[2], 8, 1024, where);
-  s.text_dim = read_int(meta, kKeys[3], 1, 65536, where);
+  s.history = read_int(meta, kHistory, 0, 16, where);
+  if (auto it = meta.find(kStride); it != meta.end()) {
+    char* end = nullptr;
+    s.stride = std::strtod(it->second.c_str(), &end);
+    if (end == it->second.c_str() || *end != '\0' || !(s.stride > 0) || s.stride > 60)
+      throw std::runtime_error(where + ": metadata '" + kStride + "' is '" + it->second +
+                               "', expected seconds in (0, 60]");
+  } else {
+    s.stride = read_int(meta, kLegacyStride, 1, 10000, where) * kLegacyFrameDt;
+  }
+  s.size = read_int(meta, kSize, 8, 1024, where);
+  s.text_dim = read_int(meta, kTextDim, 1, 65536, where);
+  if (auto it = meta.find(kCameras); it != meta.end() && !it->second.empty()) {
+    std::string item;
+    for (char c : it->second + ",") {
+      if (c != ',') {
+        item += c;
+        continue;
+      }
+      if (item.empty()) throw std::runtime_error(where + ": metadata '" + kCameras + "' has an empty camera name");
+      s.cameras.push_back(item);
+      item.clear();
+    }
+  }
   return s;
+}
+
+void check_scorer_keys(const Params& p, const InputSpec& model, const std::string& where) {
+  const double stride = p.get_double("history_stride");
+  if (stride >= 0 && std::abs(stride - model.stride) > 1e-9)
+    throw std::invalid_argument("scorer.history_stride is " + number_text(stride) + " s but " + where +
+                                " was trained with " + number_text(model.stride) +
+                                " s between history frames (leave it at -1 to take the model's)");
+  const std::vector<std::string> cams = p.get_strings("cameras");
+  if (!cams.empty() && cams != model.cameras)
+    throw std::invalid_argument("scorer.cameras is [" + joined(cams, ", ") + "] but " + where + " was trained on [" +
+                                (model.cameras.empty() ? std::string("one camera") : joined(model.cameras, ", ")) +
+                                "] (leave it empty to take the model's)");
 }
 
 std::string model_path(const Params& params, const std::string& what) {
@@ -71,17 +135,25 @@ void planes_from_resized(const std::uint8_t* px, int size, float* out) {
 }
 
 Status stack_frames(const ScoreInput& input, const InputSpec& spec, float* out) {
-  if (static_cast<int>(input.history.size()) != spec.history)
-    return Status::error("the model takes " + std::to_string(spec.history) + " history frames, the input has " +
-                         std::to_string(input.history.size()));
+  if (static_cast<int>(input.more.size()) + 1 < spec.views())
+    return Status::error("the model sees " + std::to_string(spec.views()) + " cameras (" + joined(spec.cameras, ", ") +
+                         "), the input has " + std::to_string(input.more.size() + 1));
   const long per = 3L * spec.size * spec.size;
-  for (int k = 0; k <= spec.history; ++k) {
-    const ImageView& f = k < spec.history ? input.history[static_cast<size_t>(k)] : input.current;
-    if (f.empty() || f.channels != 3)
-      return Status::error("frame " + std::to_string(k) + " of the input is " +
-                           (f.empty() ? std::string("empty") : std::to_string(f.channels) + "-channel") +
-                           "; the model takes RGB frames");
-    planes_from_resized(resize_frame(f, spec.size).data(), spec.size, out + k * per);
+  for (int v = 0; v < spec.views(); ++v) {
+    const std::vector<ImageView>& history = v == 0 ? input.history : input.more[static_cast<size_t>(v - 1)].history;
+    const ImageView& current = v == 0 ? input.current : input.more[static_cast<size_t>(v - 1)].current;
+    if (static_cast<int>(history.size()) != spec.history)
+      return Status::error("the model takes " + std::to_string(spec.history) + " history frames, the input has " +
+                           std::to_string(history.size()));
+    for (int k = 0; k <= spec.history; ++k) {
+      const ImageView& f = k < spec.history ? history[static_cast<size_t>(k)] : current;
+      if (f.empty() || f.channels != 3)
+        return Status::error("frame " + std::to_string(k) + " of the input is " +
+                             (f.empty() ? std::string("empty") : std::to_string(f.channels) + "-channel") +
+                             "; the model takes RGB frames");
+      planes_from_resized(resize_frame(f, spec.size).data(), spec.size,
+                          out + (static_cast<long>(v) * (spec.history + 1) + k) * per);
+    }
   }
   return Status::ok();
 }

@@ -20,6 +20,7 @@ class ConstantScorer final : public Scorer {
     return {param_double("value", 0.5, 0.0, 1.0, "the reward returned for every frame")};
   }
   explicit ConstantScorer(const Params& p) : value_(p.get_double("value")) {}
+  [[nodiscard]] bool needs_images() const override { return false; }
   Result<double> score(const ScoreInput&) override { return value_; }
 
  private:
@@ -33,6 +34,7 @@ class TimeLinearScorer final : public Scorer {
   static constexpr const char* kDoc = "t / (T - 1): progress assumed linear in time";
   static ParamList declare_params() { return {}; }
   explicit TimeLinearScorer(const Params&) {}
+  [[nodiscard]] bool needs_images() const override { return false; }
   Result<double> score(const ScoreInput& in) override {
     if (in.episode_length <= 0)
       return Status::error("time_linear needs the episode length, which this caller does not know");
@@ -50,6 +52,7 @@ class RandomScorer final : public Scorer {
     return {param_int("seed", 0, 0, {}, "seed of the scorer's own random stream")};
   }
   explicit RandomScorer(const Params& p) : rng_(static_cast<std::uint64_t>(p.get_int("seed"))) {}
+  [[nodiscard]] bool needs_images() const override { return false; }
   Result<double> score(const ScoreInput&) override {
     return std::uniform_real_distribution<double>(0.0, 1.0)(rng_);
   }

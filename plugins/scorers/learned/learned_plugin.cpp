@@ -21,6 +21,9 @@ class LearnedScorer final : public Scorer {
   static ParamList declare_params() {
     return {param_string("model", "", "model file written by `densereward train`"),
             param_int("history", -1, -1, 3, "history frames the model must take (-1: whatever it was trained with)"),
+            param_double("history_stride", -1.0, -1.0, 60.0,
+                         "seconds between history frames the model must take (-1: what it was trained with)"),
+            param_strings("cameras", {}, "cameras the model must see, in order (empty: what it was trained on)"),
             param_int("threads", 1, 1, 256, "CPU threads libtorch may use"),
             param_int("batch", 64, 1, 4096, "frames per forward pass in a batch call")};
   }
@@ -34,11 +37,14 @@ class LearnedScorer final : public Scorer {
       throw std::invalid_argument("scorer.history is " + std::to_string(wanted) + " but " + path_ + " was trained with " +
                                   std::to_string(net_->spec.history) +
                                   " history frames (leave scorer.history at -1 to take the model's)");
+    reward_inputs::check_scorer_keys(p, net_->spec, path_);
     torch::set_num_threads(static_cast<int>(p.get_int("threads")));
   }
 
   [[nodiscard]] int history_length() const override { return net_->spec.history; }
-  [[nodiscard]] int frame_stride() const override { return net_->spec.stride; }
+  [[nodiscard]] double history_stride() const override { return net_->spec.stride; }
+  [[nodiscard]] int preferred_image_size() const override { return net_->spec.size; }
+  [[nodiscard]] std::vector<std::string> cameras() const override { return net_->spec.cameras; }
 
   Result<double> score(const ScoreInput& input) override { return score_batch({&input, 1}).front(); }
 

@@ -56,9 +56,11 @@ std::map<int, fs::path> checkpoints(const std::string& dir) {
 }  // namespace
 
 ParamList LearnedTrainer::declare_params() {
-  return {param_int("history", 2, 0, 3, "history frames before the current one (the paper's H)"),
-          param_int("stride", 4, 1, 1000, "labelled frames between history frames"),
-          param_int("size", 64, 16, 256, "side of the square input frames (px; a multiple of 16)"),
+  return {param_string("arch", "v2", "network (reward_net.h): v2, or v1 (the first release's, one camera)"),
+          param_int("history", 2, 0, 3, "history frames before the current one (the paper's H)"),
+          param_double("history_stride", kDefaultHistoryStride, 0.001, 60.0, "seconds between history frames"),
+          param_strings("cameras", {}, "cameras the model sees, in order (empty: v2 exterior and wrist; v1 the one --camera names)"),
+          param_int("size", 0, 0, 256, "side of the square input frames (px; a multiple of 16; 0: v2 96, v1 64)"),
           param_int("text_dim", 64, 8, 4096, "hashed instruction features"),
           param_int("epochs", 8, 1, 10000, "passes over the training samples"),
           param_int("batch", 64, 1, 4096, "samples per optimiser step"),
@@ -67,13 +69,18 @@ ParamList LearnedTrainer::declare_params() {
           param_double("dropout", 0.2, 0.0, 0.9, "dropout on the image features while training"),
           param_int("shift", 3, 0, 64, "largest random shift of the frames in training (px at the input size)"),
           param_double("brightness", 0.1, 0.0, 0.9, "largest random brightness change in training (fraction)"),
+          param_double("aux_weight", 0.1, 0.0, 100.0, "v2: weight of the auxiliary state targets in the loss"),
+          param_string("schedule", "cosine", "learning rate: cosine (warm-up, then cosine decay to 0) or constant"),
+          param_double("warmup", 0.05, 0.0, 0.5, "share of the optimiser steps the cosine schedule warms up over"),
           param_int("epoch_samples", 0, 0, {}, "samples drawn per epoch (0: every training frame once)"),
           param_int("seed", 0, 0, {}, "seed of the initial weights and of the sample order"),
           param_int("threads", 1, 1, 256, "CPU threads libtorch may use")};
 }
 
 LearnedTrainer::LearnedTrainer(const Params& p)
-    : epochs_(static_cast<int>(p.get_int("epochs"))),
+    : arch_(p.get_string("arch")),
+      schedule_(p.get_string("schedule")),
+      epochs_(static_cast<int>(p.get_int("epochs"))),
       batch_(static_cast<int>(p.get_int("batch"))),
       threads_(static_cast<int>(p.get_int("threads"))),
       shift_(static_cast<int>(p.get_int("shift"))),
@@ -82,15 +89,25 @@ LearnedTrainer::LearnedTrainer(const Params& p)
       weight_decay_(p.get_double("weight_decay")),
       dropout_(p.get_double("dropout")),
       brightness_(p.get_double("brightness")),
+      aux_weight_(p.get_double("aux_weight")),
+      warmup_(p.get_double("warmup")),
       seed_(static_cast<std::uint64_t>(p.get_int("seed"))) {
+  if (arch_ != "v1" && arch_ != "v2") throw std::invalid_argument("arch: '" + arch_ + "' is neither v1 nor v2");
+  if (schedule_ != "cosine" && schedule_ != "constant")
+    throw std::invalid_argument("schedule: '" + schedule_ + "' is neither cosine nor constant");
   spec_.history = static_cast<int>(p.get_int("history"));
-  spec_.stride = static_cast<int>(p.get_int("stride"));
+  spec_.stride = p.get_double("history_stride");
   spec_.size = static_cast<int>(p.get_int("size"));
+  if (spec_.size == 0) spec_.size = arch_ == "v2" ? 96 : 64;
   spec_.text_dim = static_cast<int>(p.get_int("text_dim"));
+  spec_.cameras = p.get_strings("cameras");
+  if (spec_.cameras.empty() && arch_ == "v2") spec_.cameras = {"exterior", "wrist"};
+  if (arch_ == "v1" && spec_.cameras.size() > 1)
+    throw std::invalid_argument("cameras: architecture v1 sees one camera, not " + std::to_string(spec_.cameras.size()));
   try {
     check_spec(spec_);
   } catch (const std::exception& e) {
-    throw std::invalid_argument(std::string("trainer.size: ") + e.what());
+    throw std::invalid_argument(std::string("size: ") + e.what());
   }
 }
 
@@ -101,17 +118,35 @@ Status LearnedTrainer::add_episode(const TrainingEpisode& e) {
     return Status::error("episode has " + std::to_string(e.frames.size()) + " frames but " +
                          std::to_string(e.rewards.size()) + " reward labels");
   if (e.frames.empty()) return Status::error("episode has no frames");
+  if (static_cast<int>(e.more_frames.size()) + 1 < spec_.views())
+    return Status::error("the model sees " + std::to_string(spec_.views()) + " cameras; the episode has " +
+                         std::to_string(e.more_frames.size() + 1));
+  for (const auto& more : e.more_frames)
+    if (more.size() != e.frames.size())
+      return Status::error("a camera has " + std::to_string(more.size()) + " frames, the first " +
+                           std::to_string(e.frames.size()));
+  if (!e.states.empty() && e.states.size() != e.frames.size())
+    return Status::error("episode has " + std::to_string(e.frames.size()) + " frames but " +
+                         std::to_string(e.states.size()) + " states");
+  if (!(e.frame_dt > 0)) return Status::error("episode has no frame interval (frame_dt)");
   Episode ep;
   ep.validation = e.validation;
   ep.rewards.assign(e.rewards.begin(), e.rewards.end());
+  ep.states.assign(e.states.begin(), e.states.end());
   ep.text = reward_inputs::instruction_features(e.instruction, spec_.text_dim);
+  ep.frames = static_cast<int>(e.frames.size());
+  ep.times = frame_times(e.frames.size(), e.frame_dt);
   const size_t per = static_cast<size_t>(spec_.size) * spec_.size * 3;
-  ep.pixels.resize(per * e.frames.size());
-  for (size_t t = 0; t < e.frames.size(); ++t) {
-    const ImageView& f = e.frames[t];
-    if (f.empty() || f.channels != 3) return Status::error("frame " + std::to_string(t) + " is not an RGB image");
-    const auto small = reward_inputs::resize_frame(f, spec_.size);
-    std::copy(small.begin(), small.end(), ep.pixels.begin() + static_cast<long>(t * per));
+  ep.pixels.resize(per * e.frames.size() * static_cast<size_t>(spec_.views()));
+  for (int v = 0; v < spec_.views(); ++v) {
+    const std::span<const ImageView> frames = v == 0 ? e.frames : e.more_frames[static_cast<size_t>(v - 1)];
+    for (size_t t = 0; t < frames.size(); ++t) {
+      const ImageView& f = frames[t];
+      if (f.empty() || f.channels != 3) return Status::error("frame " + std::to_string(t) + " is not an RGB image");
+      const auto small = reward_inputs::resize_frame(f, spec_.size);
+      std::copy(small.begin(), small.end(),
+                ep.pixels.begin() + static_cast<long>((static_cast<size_t>(v) * frames.size() + t) * per));
+    }
   }
   const int index = static_cast<int>(episodes_.size());
   for (int t = 0; t < static_cast<int>(e.frames.size()); ++t) (e.validation ? validation_ : train_).push_back({index, t});
@@ -119,14 +154,24 @@ Status LearnedTrainer::add_episode(const TrainingEpisode& e) {
   return Status::ok();
 }
 
+double LearnedTrainer::rate_at(long step, long total) const {
+  if (schedule_ == "constant" || total <= 0) return learning_rate_;
+  const double warm = warmup_ * static_cast<double>(total);
+  if (static_cast<double>(step) < warm) return learning_rate_ * (static_cast<double>(step) + 1.0) / warm;
+  const double f = (static_cast<double>(step) - warm) / std::max(1.0, static_cast<double>(total) - warm);
+  return learning_rate_ * 0.5 * (1.0 + std::cos(M_PI * std::min(1.0, f)));
+}
+
 void LearnedTrainer::fill(const std::vector<Sample>& samples, size_t begin, size_t end, float* frames, float* text,
-                          float* labels, std::mt19937_64* augment) const {
+                          float* labels, float* aux, std::mt19937_64* augment) const {
   const int S = spec_.size;
   const long plane = 3L * S * S;
   const size_t per = static_cast<size_t>(plane);
   for (size_t i = begin; i < end; ++i) {
     const Sample& s = samples[i];
     const Episode& ep = episodes_[static_cast<size_t>(s.episode)];
+    std::vector<size_t> picked = history_frames(ep.times, static_cast<size_t>(s.frame), spec_.history, spec_.stride);
+    picked.push_back(static_cast<size_t>(s.frame));
     float* out = frames + static_cast<long>(i - begin) * spec_.channels() * S * S;
     int dx = 0, dy = 0;
     float gain = 1.0f;
@@ -136,10 +181,10 @@ void LearnedTrainer::fill(const std::vector<Sample>& samples, size_t begin, size
       dy = static_cast<int>((*augment)() % span) - shift_;
       gain = static_cast<float>(1.0 + brightness_ * (2.0 * static_cast<double>((*augment)() >> 11) * 0x1.0p-53 - 1.0));
     }
-    for (int k = spec_.history; k >= 0; --k) {
-      const int t = std::max(0, s.frame - k * spec_.stride);
-      const std::uint8_t* px = ep.pixels.data() + static_cast<size_t>(t) * per;
-      float* dst = out + (spec_.history - k) * plane;
+    for (size_t slot = 0; slot < picked.size() * static_cast<size_t>(spec_.views()); ++slot) {
+      const size_t view = slot / picked.size(), t = picked[slot % picked.size()];
+      const std::uint8_t* px = ep.pixels.data() + (view * static_cast<size_t>(ep.frames) + t) * per;
+      float* dst = out + static_cast<long>(slot) * plane;
       if (dx == 0 && dy == 0 && gain == 1.0f) {
         reward_inputs::planes_from_resized(px, S, dst);
         continue;
@@ -157,6 +202,19 @@ void LearnedTrainer::fill(const std::vector<Sample>& samples, size_t begin, size
     }
     std::copy(ep.text.begin(), ep.text.end(), text + static_cast<long>(i - begin) * spec_.text_dim);
     labels[i - begin] = ep.rewards[static_cast<size_t>(s.frame)];
+    if (aux != nullptr) {
+      float* a = aux + static_cast<long>(i - begin) * (1 + kAuxValues);
+      if (ep.states.empty()) {
+        a[0] = -1;  // no target: ignored by the loss
+        for (int k = 1; k <= kAuxValues; ++k) a[k] = 0;
+      } else {
+        const FrameState& st = ep.states[static_cast<size_t>(s.frame)];
+        a[0] = static_cast<float>(std::clamp(st.phase, 0, kAuxPhases - 1));
+        a[1] = std::min(2.0f, 2.0f * st.ee_object_distance);  // metres, scaled to about [0, 1]
+        a[2] = std::clamp(5.0f * st.object_height, -1.0f, 2.0f);
+        a[3] = std::min(1.5f, 12.5f * st.gripper_opening);
+      }
+    }
   }
 }
 
@@ -166,7 +224,8 @@ std::string LearnedTrainer::fingerprint() const {
   double label_sum = 0;
   for (const Episode& e : episodes_)
     for (float r : e.rewards) label_sum += r;
-  os << "history " << spec_.history << ", stride " << spec_.stride << ", size " << spec_.size << ", text_dim "
+  os << arch_ << ", " << spec_.describe() << ", aux_weight " << aux_weight_ << ", schedule " << schedule_
+     << ", warmup " << warmup_ << ", text_dim "
      << spec_.text_dim << ", batch " << batch_ << ", learning_rate " << learning_rate_ << ", weight_decay "
      << weight_decay_ << ", dropout " << dropout_ << ", shift " << shift_ << ", brightness " << brightness_
      << ", epoch_samples "
@@ -179,7 +238,7 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
   if (train_.empty()) return Status::error("no training frames: every episode given is a validation episode");
   torch::set_num_threads(threads_);
   torch::manual_seed(seed_);
-  RewardNet net(spec_, dropout_);
+  RewardNet net(spec_, arch_, dropout_);
   auto make_optimizer = [&](RewardNet& n) {
     return std::make_unique<torch::optim::AdamW>(
         n->parameters(), torch::optim::AdamWOptions(learning_rate_).weight_decay(weight_decay_));
@@ -241,6 +300,9 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
   net->train();
 
   const int C = spec_.channels(), S = spec_.size, D = spec_.text_dim;
+  const bool with_aux = arch_ == "v2" && aux_weight_ > 0;
+  const long steps_per_epoch = (result.train_samples + batch_ - 1) / batch_;
+  const long total_steps = steps_per_epoch * epochs_;
   const auto start = std::chrono::steady_clock::now();
   long trained = 0;
   double train_seconds = 0;
@@ -277,10 +339,26 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
       torch::Tensor frames = torch::empty({B, C, S, S});
       torch::Tensor text = torch::empty({B, D});
       torch::Tensor labels = torch::empty({B, 1});
+      torch::Tensor aux = torch::empty({B, 1 + kAuxValues});
       fill(samples, b, e, frames.data_ptr<float>(), text.data_ptr<float>(), labels.data_ptr<float>(),
-           shift_ > 0 || brightness_ > 0 ? &augment : nullptr);
+           aux.data_ptr<float>(), shift_ > 0 || brightness_ > 0 ? &augment : nullptr);
+      const double rate = rate_at((epoch - 1) * steps_per_epoch + batches, total_steps);
+      for (auto& group : optimizer->param_groups())
+        static_cast<torch::optim::AdamWOptions&>(group.options()).lr(rate);
       optimizer->zero_grad();
-      torch::Tensor loss = torch::mse_loss(net->forward(frames, text), labels);
+      const auto [predicted, aux_out] = net->forward_all(frames, text);
+      torch::Tensor loss = torch::mse_loss(predicted, labels);
+      if (with_aux) {
+        const torch::Tensor phase = aux.select(1, 0).to(torch::kLong);
+        const torch::Tensor known = phase.ge(0);
+        if (known.any().item<bool>()) {
+          const torch::Tensor phase_loss = torch::nn::functional::cross_entropy(
+              aux_out.slice(1, 0, kAuxPhases).index({known}), phase.index({known}));
+          const torch::Tensor value_loss = torch::mse_loss(aux_out.slice(1, kAuxPhases, kAuxPhases + kAuxValues).index({known}),
+                                                           aux.slice(1, 1, 1 + kAuxValues).index({known}));
+          loss = loss + aux_weight_ * (phase_loss + value_loss);
+        }
+      }
       loss.backward();
       optimizer->step();
       loss_sum += loss.item<double>() * static_cast<double>(B);
@@ -310,7 +388,8 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
         torch::Tensor frames = torch::empty({B, C, S, S});
         torch::Tensor text = torch::empty({B, D});
         torch::Tensor labels = torch::empty({B, 1});
-        fill(validation_, b, e, frames.data_ptr<float>(), text.data_ptr<float>(), labels.data_ptr<float>(), nullptr);
+        fill(validation_, b, e, frames.data_ptr<float>(), text.data_ptr<float>(), labels.data_ptr<float>(), nullptr,
+             nullptr);
         abs_sum += (net->forward(frames, text) - labels).abs().sum().item<double>();
       }
       net->train();

@@ -1,7 +1,11 @@
 // The `learned_trainer` trainer: fits RewardNet (reward_net.h) to labelled episodes on the CPU with
-// AdamW on the squared error, one sample per labelled frame, with random shifts and brightness
-// changes of the frames and dropout against over-fitting, and writes the model file the `learned`
-// scorer loads: the epoch with the lowest validation MAE. Deterministic for a seed and thread count: the network's initial weights come from
+// AdamW on the squared error, one sample per labelled frame (its history picked by time,
+// densereward/history.h), with random shifts and brightness changes of the frames and dropout
+// against over-fitting. Architecture v2 adds training-only auxiliary targets from the simulation's
+// state (phase: cross-entropy; distance to the object, object height, gripper opening: squared
+// error, scaled to about [0, 1]) weighted by aux_weight, and a learning rate that warms up over the
+// first share of the steps and then decays as a cosine (schedule: cosine). It writes the model file
+// the `learned` scorer loads: the epoch with the lowest validation MAE. Deterministic for a seed and thread count: the network's initial weights come from
 // torch's seeded generator, and each epoch's sample order, augmentation and dropout masks from
 // generators seeded by the epoch, so a resumed run continues exactly where the killed one stood.
 #pragma once
@@ -27,15 +31,19 @@ class LearnedTrainer final : public RewardTrainer {
   ~LearnedTrainer() override;
 
   [[nodiscard]] int history_length() const override { return spec_.history; }
-  [[nodiscard]] int frame_stride() const override { return spec_.stride; }
+  [[nodiscard]] double history_stride() const override { return spec_.stride; }
+  [[nodiscard]] std::vector<std::string> cameras() const override { return spec_.cameras; }
   Status add_episode(const TrainingEpisode& episode) override;
   Result<TrainingResult> train(const TrainingJob& job) override;
   Status export_model(const std::string& model_path, const std::string& format, const std::string& out_path) override;
 
  private:
   struct Episode {
-    std::vector<std::uint8_t> pixels;  // frames x S x S x 3
+    std::vector<std::uint8_t> pixels;  // views x frames x S x S x 3
     std::vector<float> rewards, text;
+    std::vector<FrameState> states;    // one per frame, or none
+    std::vector<double> times;         // of each frame, seconds
+    int frames = 0;
     bool validation = false;
   };
   struct Sample {
@@ -43,14 +51,19 @@ class LearnedTrainer final : public RewardTrainer {
   };
   // Fills `frames` (B x C x S x S), `text` (B x D) and `labels` for samples[begin, end); with
   // `augment`, each sample's frames are shifted and their brightness scaled by draws from it.
+  // `aux` (B x (1 + kAuxValues): the phase, then the scaled values; phase -1 when the
+  // episode has no states) may be null.
   void fill(const std::vector<Sample>& samples, size_t begin, size_t end, float* frames, float* text,
-            float* labels, std::mt19937_64* augment) const;
+            float* labels, float* aux, std::mt19937_64* augment) const;
+  // The learning rate of optimiser step `step` of `total`.
+  [[nodiscard]] double rate_at(long step, long total) const;
   [[nodiscard]] std::string fingerprint() const;
 
   reward_inputs::InputSpec spec_;
+  std::string arch_, schedule_;
   int epochs_, batch_, threads_, shift_;
   long epoch_samples_;
-  double learning_rate_, weight_decay_, dropout_, brightness_;
+  double learning_rate_, weight_decay_, dropout_, brightness_, aux_weight_, warmup_;
   std::uint64_t seed_;
   std::vector<Episode> episodes_;
   std::vector<Sample> train_, validation_;

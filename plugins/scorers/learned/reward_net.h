@@ -1,22 +1,34 @@
-// The learned reward model: a small convolutional network over the stacked frames (the current one
-// and its history, early fusion) with the hashed instruction features joined before the head,
-// regressing r_t in [0, 1] through a sigmoid. Sized for CPUs: about 0.4 M parameters and 7 M
-// multiply-adds per frame at 64 x 64 with H = 2.
+// The learned reward model: convolutional networks over the stacked frames of each camera (the
+// current one and its history, early fusion per camera) with the hashed instruction features
+// joined before the head, regressing r_t in [0, 1] through a sigmoid. Two architectures:
 //
+// v1 (the first release's, kept as the control row): one camera, no normalisation.
 //   frames [N, 3(H+1), S, S] -> conv 5x5/2 (16) -> conv 3x3/2 (32) -> conv 3x3/2 (64)
 //                            -> conv 3x3/2 (128) -> flatten (128 * S/16 * S/16)
 //   instruction [N, D]       -> linear (32)
-//   concat -> linear (128) -> linear (1) -> sigmoid         (ReLU after every hidden layer;
-//                                                           dropout on the image features in training)
+//   concat -> linear (128) -> linear (1) -> sigmoid
+//
+// v2 (the default): a trunk per camera, batch normalisation after every convolution, a wider
+// head and a training-only auxiliary head.
+//   frames [N, 3(H+1)V, S, S] -> split per camera -> each: 4 x (conv 3x3/2 -> batch norm -> ReLU)
+//                                with 32, 64, 128, 128 channels -> flatten
+//   instruction [N, D]        -> linear (32)
+//   concat -> linear (256) -> linear (1) -> sigmoid          reward (what a scorer returns)
+//                          \-> linear (6 + 3)                 phase logits, distance to the object,
+//                                                             object height, gripper opening:
+//                                                             training targets only, never inputs
+// (ReLU after every hidden layer; dropout on the image features in training.)
 //
 // Model files are libtorch archives holding the parameters and the input contract as metadata
-// (reward_inputs.h); export_onnx writes the same network as an ONNX graph for the `onnx` scorer.
+// (reward_inputs.h); export_onnx writes the scoring part of the network as an ONNX graph for the
+// `onnx` scorer (v2's batch normalisation folded into its convolutions).
 #pragma once
 
 #include <torch/torch.h>
 
 #include <map>
 #include <string>
+#include <vector>
 
 #include "reward_inputs.h"
 
@@ -24,14 +36,25 @@ namespace densereward::learned {
 
 using reward_inputs::InputSpec;
 
+inline constexpr int kAuxPhases = 6;   // Phase values (episode.h)
+inline constexpr int kAuxValues = 3;   // distance, height, opening
+
 struct RewardNetImpl : torch::nn::Module {
-  explicit RewardNetImpl(const InputSpec& spec, double dropout = 0.0);
+  // `arch`: "v1" or "v2" (std::runtime_error otherwise).
+  RewardNetImpl(const InputSpec& spec, std::string arch, double dropout = 0.0);
+  // The reward [N, 1].
   torch::Tensor forward(const torch::Tensor& frames, const torch::Tensor& instruction);
+  // The reward [N, 1] and, for v2, the auxiliary outputs [N, kAuxPhases + kAuxValues] (undefined
+  // for v1).
+  std::pair<torch::Tensor, torch::Tensor> forward_all(const torch::Tensor& frames, const torch::Tensor& instruction);
 
   InputSpec spec;
+  std::string arch;
   torch::nn::Dropout drop{nullptr};  // on the image features while training; none at inference
+  // v1: c1..c4 over one camera. v2: one Sequential trunk per camera.
   torch::nn::Conv2d c1{nullptr}, c2{nullptr}, c3{nullptr}, c4{nullptr};
-  torch::nn::Linear text{nullptr}, fc1{nullptr}, fc2{nullptr};
+  std::vector<torch::nn::Sequential> trunks;
+  torch::nn::Linear text{nullptr}, fc1{nullptr}, fc2{nullptr}, aux{nullptr};
 };
 TORCH_MODULE(RewardNet);
 
@@ -40,7 +63,9 @@ void check_spec(const InputSpec& spec);
 
 // The archive keys besides the parameters.
 constexpr const char* kFormatKey = "densereward.format";
-constexpr const char* kFormat = "densereward-reward-net-1";
+constexpr const char* kFormat = "densereward-reward-net-2";
+constexpr const char* kFormatV1 = "densereward-reward-net-1";  // files of the first release (arch v1)
+constexpr const char* kArchKey = "densereward.arch";
 
 // Writes the network and its metadata (plus `extra` string entries) to `archive`.
 void write_model(torch::serialize::OutputArchive& archive, RewardNet& net,

@@ -1,11 +1,13 @@
 // The `onnx` scorer: runs a reward model trained anywhere (PyTorch, or exported by
 // `densereward export onnx`) with OpenCV's DNN module, on the inputs of reward_inputs.h.
 //
-// The model needs a 4-D input "frames" [N, 3(H+1), S, S] and a 2-D input "instruction" [N, D]
-// (any names: the first 4-D and the first 2-D input), and one output holding the reward. H, S and
-// D come from the input shapes; the stride between history frames from the metadata entry
-// "densereward.stride" that `densereward export onnx` writes (else the `stride` key). The graph is
-// read once with ONNX's protobuf classes for those shapes and metadata, then handed to OpenCV.
+// The model needs a 4-D input "frames" [N, 3(H+1)V, S, S] and a 2-D input "instruction" [N, D]
+// (any names: the first 4-D and the first 2-D input), and one output holding the reward. S and D
+// come from the input shapes; the V cameras, the stride between history frames (seconds) and so H
+// from the metadata entries that `densereward export onnx` writes ("densereward.cameras",
+// "densereward.history_stride_s"), else from the `cameras` and `history_stride` keys (one camera,
+// 0.2 s when neither says). The graph is read once with ONNX's protobuf classes for those shapes
+// and metadata, then handed to OpenCV.
 #include <onnx/onnx_pb.h>
 
 #include <filesystem>
@@ -27,6 +29,7 @@ struct GraphInputs {
   std::string frames, instruction;
   std::string for_opencv;  // the model with every free input dimension set to 1
   reward_inputs::InputSpec spec;
+  int channels = 0;
   std::map<std::string, std::string> metadata;
 };
 
@@ -60,7 +63,7 @@ GraphInputs read_graph(const std::string& path) {
                                     std::to_string(h) + ", " + std::to_string(w) +
                                     "]; a reward model takes [N, 3(H+1), S, S] with fixed C and S");
       g.frames = input.name();
-      g.spec.history = static_cast<int>(c / 3 - 1);
+      g.channels = static_cast<int>(c);
       g.spec.size = static_cast<int>(h);
     } else if (shape.dim_size() == 2 && g.instruction.empty()) {
       if (dim(shape, 1) <= 0)
@@ -90,8 +93,9 @@ class OnnxScorer final : public Scorer {
   static ParamList declare_params() {
     return {param_string("model", "", "the .onnx file"),
             param_int("history", -1, -1, 16, "history frames the model must take (-1: whatever its input shape says)"),
-            param_int("stride", 0, 0, 1000,
-                      "labelled frames between history frames (0: the model's densereward.stride entry, else 1)"),
+            param_double("history_stride", -1.0, -1.0, 60.0,
+                         "seconds between history frames (-1: the model's metadata, else 0.2)"),
+            param_strings("cameras", {}, "cameras the model sees, in order (empty: its metadata, else one)"),
             param_int("batch", 64, 1, 4096, "frames per forward pass in a batch call")};
   }
 
@@ -101,14 +105,26 @@ class OnnxScorer final : public Scorer {
     spec_ = g.spec;
     frames_name_ = g.frames;
     text_name_ = g.instruction;
+    // Cameras and stride from the metadata when the exporter wrote them, else from the keys.
+    if (g.metadata.count("densereward.history")) {
+      const reward_inputs::InputSpec meta = reward_inputs::from_metadata(g.metadata, path);
+      spec_.stride = meta.stride;
+      spec_.cameras = meta.cameras;
+      reward_inputs::check_scorer_keys(p, spec_, path);
+    } else {
+      const double stride = p.get_double("history_stride");
+      spec_.stride = stride > 0 ? stride : kDefaultHistoryStride;
+      spec_.cameras = p.get_strings("cameras");
+    }
+    if (g.channels % (3 * spec_.views()) != 0)
+      throw std::invalid_argument(path + ": its frames input has " + std::to_string(g.channels) + " channels, not 3(H+1) for each of " +
+                                  std::to_string(spec_.views()) + " cameras");
+    spec_.history = g.channels / (3 * spec_.views()) - 1;
     const int wanted = static_cast<int>(p.get_int("history"));
     if (wanted >= 0 && wanted != spec_.history)
       throw std::invalid_argument("scorer.history is " + std::to_string(wanted) + " but " + path + " takes " +
                                   std::to_string(spec_.history) + " history frames (its input has " +
                                   std::to_string(spec_.channels()) + " channels)");
-    const int stride = static_cast<int>(p.get_int("stride"));
-    auto it = g.metadata.find("densereward.stride");
-    spec_.stride = stride > 0 ? stride : it != g.metadata.end() ? std::max(1, std::atoi(it->second.c_str())) : 1;
     try {
       net_ = cv::dnn::readNetFromONNX(g.for_opencv.data(), g.for_opencv.size());
     } catch (const cv::Exception& e) {
@@ -119,7 +135,9 @@ class OnnxScorer final : public Scorer {
   }
 
   [[nodiscard]] int history_length() const override { return spec_.history; }
-  [[nodiscard]] int frame_stride() const override { return spec_.stride; }
+  [[nodiscard]] double history_stride() const override { return spec_.stride; }
+  [[nodiscard]] int preferred_image_size() const override { return spec_.size; }
+  [[nodiscard]] std::vector<std::string> cameras() const override { return spec_.cameras; }
 
   Result<double> score(const ScoreInput& input) override { return score_batch({&input, 1}).front(); }
 

@@ -74,7 +74,7 @@ class OpenAiVlmScorer final : public Scorer {
             param_string("api_key_env", "OPENAI_API_KEY", "environment variable holding the API key (may be unset)"),
             param_string("prompt_file", "prompts/reward_prompt.txt", "system prompt, relative to the config file"),
             param_int("history", 2, 0, 3, "history frames sent before the current one"),
-            param_int("stride", 1, 1, 1000, "labelled frames between history frames"),
+            param_double("history_stride", 0.2, 0.001, 60.0, "seconds between history frames"),
             param_double("timeout", 30.0, 0.1, 3600.0, "seconds to wait for one answer"),
             param_int("retries", 2, 0, 20, "retries after a network error, 429 or 5xx"),
             param_int("concurrency", 4, 1, 256, "requests in flight for a batch"),
@@ -82,7 +82,7 @@ class OpenAiVlmScorer final : public Scorer {
   }
 
   explicit OpenAiVlmScorer(const Params& p)
-      : history_(static_cast<int>(p.get_int("history"))), stride_(static_cast<int>(p.get_int("stride"))),
+      : history_(static_cast<int>(p.get_int("history"))), stride_(p.get_double("history_stride")),
         timeout_(p.get_double("timeout")), retries_(static_cast<int>(p.get_int("retries"))),
         concurrency_(static_cast<int>(p.get_int("concurrency"))), max_tokens_(static_cast<int>(p.get_int("max_tokens"))) {
     url_ = p.get_string("url");
@@ -114,7 +114,7 @@ class OpenAiVlmScorer final : public Scorer {
   }
 
   int history_length() const override { return history_; }
-  int frame_stride() const override { return stride_; }
+  double history_stride() const override { return stride_; }
 
   Result<double> score(const ScoreInput& in) override {
     try {
@@ -195,7 +195,8 @@ class OpenAiVlmScorer final : public Scorer {
     return std::stod(m[1].str());
   }
 
-  int history_, stride_;
+  int history_;
+  double stride_;
   double timeout_;
   int retries_, concurrency_, max_tokens_;
   std::string url_, model_, key_, prompt_;

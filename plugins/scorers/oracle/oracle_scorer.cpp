@@ -14,6 +14,7 @@ class OracleScorer final : public Scorer {
   static constexpr const char* kDoc = "the frame's privileged label (upper bound; needs simulation data)";
   static ParamList declare_params() { return {}; }
   explicit OracleScorer(const Params&) {}
+  [[nodiscard]] bool needs_images() const override { return false; }
   Result<double> score(const ScoreInput& in) override {
     if (in.privileged == nullptr)
       return Status::error("oracle needs privileged simulation data, which this caller does not give");

@@ -6,6 +6,10 @@
 //    what it perturbs: the grasp target (miss), a segment's plan request (collision: no avoidance),
 //    each control command (smooth: joint noise; fall: rotations during Move), and events (recover:
 //    ask for a replan after the first collision).
+//  - A mode may instead drive the arm itself (drives_arm(), an exploration source): the runner
+//    then samples no grasp and plans no segment; from the settled home pose it asks next_action()
+//    for end-effector actions, the MPC action space (core/mpc), until it answers nullopt. Such an
+//    episode is recorded, tracked (phases, events, progress), checked and labelled like any other.
 //  - All randomness comes from `EpisodeContext::rng` (seeded from the episode's seed); a hook must
 //    never draw from any other source, or episodes stop being reproducible.
 //  - validate() is the mode's validity check (the paper's appendix B) on the finished record: it
@@ -17,6 +21,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <random>
 #include <string>
 #include <string_view>
@@ -62,6 +67,7 @@ struct EpisodeContext {
   Segment segment = Segment::kApproach;
   Pose ee_pose = Pose::Identity();
   Pose object_pose = Pose::Identity();
+  VecX joint_positions;          // measured arm joints (the seed for PlanningScene::solve_ik)
   double gripper_opening = 0.0;  // measured, metres between the fingers
   double table_height = 0.0;     // z of the table top
   Pose container_pose = Pose::Identity();
@@ -74,6 +80,16 @@ struct JointCommand {
   VecX positions;
   VecX velocities;
   double gripper_opening = 0.0;
+};
+
+// One action of a mode that drives the arm: the TCP moved by `translation` (world frame, the
+// orientation kept) through IK and a joint-space line over `duration` (a target out of reach
+// leaves the arm where it is), or, with `toggle_gripper`, the gripper opened when it is commanded
+// closed and closed when open, the arm held for `duration`.
+struct ArmAction {
+  Vec3 translation = Vec3::Zero();
+  bool toggle_gripper = false;
+  double duration = 0.4;  // seconds
 };
 
 // What the runner does after an event: go on; replan the current segment from the current state
@@ -106,7 +122,7 @@ struct CurveRequest {
 class FailureMode {
  public:
   static constexpr const char* kKind = "failure_mode";
-  static constexpr std::uint32_t kInterfaceVersion = 1;
+  static constexpr std::uint32_t kInterfaceVersion = 2;  // 2: drives_arm(), next_action()
 
   FailureMode() = default;
   FailureMode(const FailureMode&) = delete;
@@ -119,6 +135,13 @@ class FailureMode {
   virtual void on_plan_request(EpisodeContext&, Segment, PlanRequest&) {}
   virtual void on_control(EpisodeContext&, JointCommand&) {}
   virtual Reaction on_event(EpisodeContext&, const Event&) { return Reaction::kContinue; }
+
+  // True for a mode that drives the arm itself; the runner then calls next_action() (and
+  // on_control, on_event) instead of planning the pick-and-place.
+  [[nodiscard]] virtual bool drives_arm() const { return false; }
+  // The next action from the current state (ctx: the pose, phase, time and `scene` for IK), or
+  // nullopt to end the episode.
+  virtual std::optional<ArmAction> next_action(EpisodeContext&) { return std::nullopt; }
 
   [[nodiscard]] virtual Verdict validate(const EpisodeRecord& record) const = 0;
   [[nodiscard]] virtual CurveRequest curve(const EpisodeRecord& record) const = 0;

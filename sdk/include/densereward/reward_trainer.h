@@ -3,7 +3,10 @@
 //
 // Contract for a plugin author:
 //  - The core reads the dataset and hands every episode over once through add_episode(), frames
-//    of one camera in order with one reward label each. The trainer copies what it keeps (at its
+//    of one camera in order with one reward label each (and the frames of the other cameras the
+//    trainer names in cameras(), the first of which is the one `frames` holds), the seconds between
+//    frames (history by time, history.h) and the simulation's state of each frame, which a trainer
+//    may use as training-only targets (the model it writes must score from images alone). The trainer copies what it keeps (at its
 //    own resolution); the views are valid only during the call.
 //  - Episodes marked `validation` are held out: never trained on, measured after every epoch.
 //  - train() runs the epochs and writes the model of the epoch with the lowest validation MAE
@@ -22,15 +25,27 @@
 #include <string>
 #include <vector>
 
+#include "densereward/history.h"
 #include "densereward/status.h"
 #include "densereward/types.h"
 
 namespace densereward {
 
+// Simulation truth about one frame: training-only targets (auxiliary losses), never model inputs.
+struct FrameState {
+  int phase = 0;                 // Phase as a number (episode.h)
+  float ee_object_distance = 0;  // metres
+  float object_height = 0;       // metres of the object's centre above its resting height
+  float gripper_opening = 0;     // metres between the fingers
+};
+
 struct TrainingEpisode {
   std::string instruction, failure_mode, source;
-  std::span<const ImageView> frames;  // one camera, in order
+  std::span<const ImageView> frames;  // one camera (cameras()[0] when the trainer names any), in order
+  std::vector<std::span<const ImageView>> more_frames;  // cameras()[1], ...: the same frames' other views
   std::span<const float> rewards;     // the label of each frame
+  std::span<const FrameState> states;  // one per frame (may be empty for data without them)
+  double frame_dt = 0.05;             // seconds between frames
   bool validation = false;            // held out: measured every epoch, never trained on
 };
 
@@ -68,16 +83,18 @@ struct TrainingResult {
 class RewardTrainer {
  public:
   static constexpr const char* kKind = "trainer";
-  static constexpr std::uint32_t kInterfaceVersion = 1;
+  static constexpr std::uint32_t kInterfaceVersion = 2;  // 2: history_stride() in seconds, cameras(), states
 
   RewardTrainer() = default;
   RewardTrainer(const RewardTrainer&) = delete;
   RewardTrainer& operator=(const RewardTrainer&) = delete;
   virtual ~RewardTrainer() = default;
 
-  // History frames before the current one in every sample, taken every frame_stride() frames.
+  // History frames before the current one in every sample, history_stride() seconds apart.
   [[nodiscard]] virtual int history_length() const = 0;
-  [[nodiscard]] virtual int frame_stride() const { return 1; }
+  [[nodiscard]] virtual double history_stride() const { return kDefaultHistoryStride; }
+  // The cameras the model sees (empty: the one the caller chooses).
+  [[nodiscard]] virtual std::vector<std::string> cameras() const { return {}; }
 
   virtual Status add_episode(const TrainingEpisode& episode) = 0;
   virtual Result<TrainingResult> train(const TrainingJob& job) = 0;

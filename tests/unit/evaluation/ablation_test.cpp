@@ -69,7 +69,7 @@ TEST(Ablation, TablesHaveThePapersShapesAndTheProductsNumbers) {
   EXPECT_NE(md.find("| learned (H=2), mujoco | 0.1100 | 0.1600 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| time_linear (no training) | 0.2000 | 0.2100 |"), std::string::npos) << md;
   // The eval table holds the learned rows under one name, and the baselines.
-  EXPECT_NE(md.find("| learned (H=2) | bullet | 0.160"), std::string::npos) << md;
+  EXPECT_NE(md.find("| learned (H=2, trainer seed 0) | bullet | 0.160"), std::string::npos) << md;
   EXPECT_NE(md.find("| time_linear | mujoco | 0.200"), std::string::npos) << md;
   // Training runs: the best epoch and its validation MAE.
   EXPECT_NE(md.find("| h0 | 0 | all | 108 | 0 | 0 | 3 | 2 | 0.02000 | 0.1000 |"), std::string::npos) << md;
@@ -82,6 +82,22 @@ TEST(Ablation, TablesHaveThePapersShapesAndTheProductsNumbers) {
       EXPECT_DOUBLE_EQ(run.at("mae").at("bullet").at("all").get<double>(), 0.16) << run;
     }
   EXPECT_TRUE(found) << js;
+}
+
+// A row trained with several trainer seeds: the mean and the sample standard deviation.
+TEST(Ablation, RowsOfSeveralTrainerSeedsGiveTheMeanAndTheSpread) {
+  Ablation a;
+  a.train_source = "mujoco";
+  a.test_sources = {"mujoco"};
+  a.test_datasets = {{"mujoco", "test"}};
+  for (std::uint64_t seed : {0, 1, 2}) {
+    a.runs.push_back(run("h2_seed" + std::to_string(seed), 2, true, {{"mujoco", 0.10 + 0.01 * static_cast<double>(seed)}}));
+    a.runs.back().seed = seed;
+  }
+  const std::string md = ablation_markdown(a);
+  EXPECT_NE(md.find("| ✓ | 108 | 0.1100 ± 0.0100 | 0.0809 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| learned (H=2), mujoco | 0.1100 ± 0.0100 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| MAE (this product) | 0.1100 ± 0.0100 |"), std::string::npos) << md;
 }
 
 }  // namespace

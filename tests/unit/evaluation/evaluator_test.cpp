@@ -12,6 +12,7 @@
 
 #include "core/dataset/hdf5_writer.h"
 #include "core/dataset/swift_export.h"
+#include "core/evaluation/label_floor.h"
 #include "core/plugin_loader/plugin_registry.h"
 
 namespace densereward {
@@ -168,6 +169,46 @@ TEST(SwiftExport, HasTheMsSwiftKeysAndOneImageTagPerImage) {
   SwiftOptions bad;
   bad.history = 4;
   EXPECT_THROW(export_swift(data, bad, ::testing::TempDir() + "x.jsonl"), ConfigError);
+}
+
+// Episodes whose frames show one path of the hand towards the object, labelled `scale` times the
+// progress along it.
+EpisodeResult along_path(const std::string& mode, double scale) {
+  std::vector<double> labels;
+  for (int t = 0; t < 10; ++t) labels.push_back(scale * t / 9.0);
+  EpisodeResult r = synthetic(mode, labels);
+  for (int t = 0; t < 10; ++t) {
+    r.record.frames[static_cast<size_t>(t)].ee_pose.translation() = Vec3(0.3 + 0.02 * t, 0.0, 0.4 - 0.03 * t);
+    r.record.frames[static_cast<size_t>(t)].object_pose.translation() = Vec3(0.5, 0.0, 0.03);
+  }
+  return r;
+}
+
+// What frames show fixes the label: no floor. The same frames with two labels: a floor of half
+// their difference (the median of the neighbours is one of the two).
+TEST(LabelFloor, IsZeroWhenTheFramesFixTheLabelAndTheLabelGapWhenTheyCannot) {
+  const std::string dir = ::testing::TempDir() + "label_floor";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  {
+    Hdf5ShardWriter w(dir + "/data_000.hdf5", "{}");
+    w.write(0, along_path("success", 1.0), "d");
+    w.write(1, along_path("success", 1.0), "d");
+    w.write(2, along_path("smooth", 0.5), "d");
+    w.write(3, along_path("smooth", 0.5), "d");
+  }
+  DatasetReader data(dir);
+  LabelFloorOptions o;
+  o.neighbours = 1;
+  EXPECT_NEAR(label_floor(data, {0, 1}, o).mae.at("all"), 0.0, 1e-6);
+  o.neighbours = 3;
+  const LabelFloor both = label_floor(data, {0, 1, 2, 3}, o);
+  double gap = 0;  // |t/9 - 0.5 t/9| over the ten frames
+  for (int t = 0; t < 10; ++t) gap += 0.5 * t / 9.0 / 10.0;
+  EXPECT_NEAR(both.mae.at("all"), gap, 2e-3);
+  EXPECT_NEAR(both.mae.at("smooth"), gap, 2e-3);
+  EXPECT_EQ(both.frames.at("all"), 40);
+  EXPECT_TRUE(label_floor(data, {0}, o).mae.empty()) << "one episode: no neighbours, n/a";
 }
 
 }  // namespace

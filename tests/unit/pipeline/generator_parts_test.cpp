@@ -47,9 +47,20 @@ TEST(SlotPlan, ModesInterleaveEvenlyAndShardsPartitionTheSlots) {
 
 TEST(SlotPlan, ASlotsSeedsDependOnTheSlotAndRetryOnly) {
   const SlotPlan p = make_slot_plan({2}, 11, 0, 1);
-  EXPECT_EQ(p.seed_of(0, 0), 11u);
-  EXPECT_EQ(p.seed_of(1, 2), 11u + SlotPlan::kSeedStride + 2);
+  EXPECT_EQ(p.seed_of(1, 2), derive_seed(kEpisodeSeedDomain, 11, 1, 2));
   EXPECT_EQ(make_slot_plan({2}, 11, 1, 2).seed_of(1, 2), p.seed_of(1, 2));  // the same in any shard
+  EXPECT_LT(p.seed_of(7, 999), std::uint64_t{1} << kDerivedSeedBits);     // exact as a JSON double
+}
+
+// The leak issue 20 found: with seed + 1000 s + r, run seed 1's slot 100 was run seed 100001's
+// slot 0. Hashed seeds of runs with nearby, offset or equal-looking seeds never meet.
+TEST(SlotPlan, RunsOfDifferentSeedsShareNoEpisodeSeed) {
+  std::set<std::uint64_t> seen;
+  size_t n = 0;
+  for (std::uint64_t run : {0ULL, 1ULL, 2ULL, 1001ULL, 100001ULL, 119001ULL})
+    for (int s = 0; s < 200; ++s)
+      for (int r = 0; r < 5; ++r, ++n) seen.insert(make_slot_plan({1}, run, 0, 1).seed_of(s, r));
+  EXPECT_EQ(seen.size(), n);
 }
 
 WorkerFault crash(const std::string& kind, const std::string& plugin) {

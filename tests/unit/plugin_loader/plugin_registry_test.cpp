@@ -70,7 +70,7 @@ TEST(PluginRegistry, UnknownNameListsSearchPathAndAvailable) {
   const std::string msg = refusal([&] { r.resolve("reward_curve", "mountian", "", "", "modes[0].curve"); });
   EXPECT_NE(msg.find("no plugin named 'mountian' (slot 'modes[0].curve')"), std::string::npos) << msg;
   EXPECT_NE(msg.find("/nonexistent/dir"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("available reward_curve plugins: dip_recover, monotonic, mountain, scaled"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("available reward_curve plugins: dip_recover, follow, monotonic, mountain, scaled"), std::string::npos) << msg;
 }
 
 TEST(PluginRegistry, MissingLibraryFileListsEveryPathTried) {
@@ -80,7 +80,7 @@ TEST(PluginRegistry, MissingLibraryFileListsEveryPathTried) {
   EXPECT_NE(msg.find("plugin library 'libnope.so' for plugin 'x' not found; tried:"), std::string::npos) << msg;
   EXPECT_NE(msg.find("/some/config/dir/libnope.so"), std::string::npos) << msg;
   EXPECT_NE(msg.find(std::string(DR_PLUGIN_DIR) + "/libnope.so"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("available reward_curve plugins: dip_recover, monotonic, mountain, scaled"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("available reward_curve plugins: dip_recover, follow, monotonic, mountain, scaled"), std::string::npos) << msg;
 }
 
 TEST(PluginRegistry, RefusesLibraryWithoutEntrySymbol) {

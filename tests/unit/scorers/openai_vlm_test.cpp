@@ -49,7 +49,7 @@ PluginPtr<Scorer> make(PluginRegistry& reg, int port, double timeout = 1.0, int 
   p.set("api_key_env", std::string("DENSEREWARD_TEST_KEY"));
   p.set("prompt_file", std::string("prompts/reward_prompt.txt"));
   p.set("history", std::int64_t{history});
-  p.set("stride", std::int64_t{1});
+  p.set("history_stride", 0.2);
   p.set("timeout", timeout);
   p.set("retries", std::int64_t{2});
   p.set("concurrency", std::int64_t{4});

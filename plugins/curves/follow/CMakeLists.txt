@@ -1,0 +1,1 @@
+densereward_add_plugin(follow SOURCES follow_curve.cpp)

@@ -1,0 +1,1 @@
+densereward_add_plugin(explore SOURCES explore_mode.cpp)

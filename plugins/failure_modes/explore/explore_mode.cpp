@@ -1,0 +1,185 @@
+// explore: the exploration source. Instead of a planned pick-and-place the mode drives the arm
+// itself in the MPC action space (core/mpc/mpc_runner.h): from the home pose, `steps` actions,
+// each a TCP translation of {-step, 0, +step}^3 with the orientation kept or a gripper toggle,
+// running `action_time` seconds. Each episode draws its share of goal-directed actions from
+// [goal_share_min, goal_share_max]; the others are drawn uniformly from the 28. A goal-directed
+// action moves towards what the task needs next (the object; up, once it is held; above the
+// container, once lifted) and toggles the gripper where the task would (closing at the object,
+// opening over the container or when closed on nothing). Actions that would take the TCP out of
+// the workspace box are not drawn. The episodes are labelled with `follow` by default: the same
+// phase-aware progress as every other episode, falling where the hand moves away.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "densereward/failure_mode.h"
+#include "densereward/number_text.h"
+#include "densereward/plugin.h"
+
+namespace {
+
+using namespace densereward;
+
+// A uniform double in [0, 1) from the generator's raw output (the same draws with any standard
+// library; std's distributions are implementation-defined).
+double uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+class ExploreMode final : public FailureMode {
+ public:
+  using Interface = FailureMode;
+  static constexpr const char* kName = "explore";
+  static constexpr const char* kDoc =
+      "exploration source: random and goal-directed end-effector steps from home (the MPC action space)";
+  static ParamList declare_params() {
+    return {param_int("steps", 15, 1, 1000, "actions per episode"),
+            param_double("step", 0.05, 0.001, 0.5, "TCP translation per axis of an action (m; MPC's d)"),
+            param_double("action_time", 0.4, 0.02, 10.0, "seconds each action runs (MPC's action_time)"),
+            param_double("goal_share_min", 0.0, 0.0, 1.0, "least share of goal-directed actions in an episode"),
+            param_double("goal_share_max", 1.0, 0.0, 1.0, "largest share of goal-directed actions in an episode"),
+            param_double("grasp_distance", 0.035, 0.0, 0.5, "TCP-object distance at which a goal-directed action closes (m)"),
+            param_double("carry_height", 0.15, 0.0, 1.0, "height above the container a held object is carried to (m)"),
+            param_doubles("x_range", {0.2, 0.8}, -5.0, 5.0, "workspace: TCP x range (m)"),
+            param_doubles("y_range", {-0.45, 0.45}, -5.0, 5.0, "workspace: TCP y range (m)"),
+            param_doubles("z_range", {0.02, 0.6}, -5.0, 5.0, "workspace: TCP height range above the table top (m)")};
+  }
+
+  explicit ExploreMode(const Params& p)
+      : steps_(static_cast<int>(p.get_int("steps"))),
+        step_(p.get_double("step")),
+        action_time_(p.get_double("action_time")),
+        share_lo_(p.get_double("goal_share_min")),
+        share_hi_(p.get_double("goal_share_max")),
+        grasp_distance_(p.get_double("grasp_distance")),
+        carry_height_(p.get_double("carry_height")) {
+    if (share_lo_ > share_hi_)
+      throw std::invalid_argument("goal_share_min (" + number_text(share_lo_) + ") is above goal_share_max (" +
+                                  number_text(share_hi_) + ")");
+    const char* names[3] = {"x_range", "y_range", "z_range"};
+    for (int a = 0; a < 3; ++a) {
+      const std::vector<double> r = p.get_doubles(names[a]);
+      if (r.size() != 2 || !(r[0] < r[1]))
+        throw std::invalid_argument(std::string(names[a]) + " must be [low, high] with low < high");
+      lo_[a] = r[0];
+      hi_[a] = r[1];
+      // A step must fit the workspace twice over, or most actions would leave it.
+      if (2 * step_ > hi_[a] - lo_[a])
+        throw std::invalid_argument("step: " + number_text(step_) + " m is outside the workspace: " + names[a] +
+                                    " [" + number_text(lo_[a]) + ", " + number_text(hi_[a]) +
+                                    "] must be at least two steps wide");
+    }
+  }
+
+  [[nodiscard]] bool drives_arm() const override { return true; }
+
+  void on_episode_start(EpisodeContext& ctx) override {
+    share_ = share_lo_ + (share_hi_ - share_lo_) * uniform(*ctx.rng);
+    done_ = 0;
+    open_ = true;
+    open_width_ = ctx.gripper_opening;
+  }
+
+  std::optional<ArmAction> next_action(EpisodeContext& ctx) override {
+    if (done_++ >= steps_) return std::nullopt;
+    ArmAction a;
+    a.duration = action_time_;
+    const bool directed = uniform(*ctx.rng) < share_;
+    if (directed) a = toward_goal(ctx);
+    else a = at_random(ctx);
+    a.duration = action_time_;
+    if (a.toggle_gripper) open_ = !open_;
+    return a;
+  }
+
+  Verdict validate(const EpisodeRecord& r) const override {
+    if (r.frames.size() < 2) return Verdict::reject("no frames recorded");
+    return Verdict::accept();
+  }
+
+  CurveRequest curve(const EpisodeRecord&) const override {
+    CurveRequest c;
+    c.curve = "follow";
+    return c;
+  }
+
+ private:
+  // The 27 translations (x fastest) and the toggle, as MPC orders its candidates.
+  std::vector<ArmAction> actions() const {
+    std::vector<ArmAction> out;
+    for (int z = -1; z <= 1; ++z)
+      for (int y = -1; y <= 1; ++y)
+        for (int x = -1; x <= 1; ++x) out.push_back({Vec3(x * step_, y * step_, z * step_), false, action_time_});
+    out.push_back({Vec3::Zero(), true, action_time_});
+    return out;
+  }
+
+  // How far `p` lies outside the workspace box (0 inside).
+  double outside(const Vec3& p, double table) const {
+    double d2 = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double v = a == 2 ? p[a] - table : p[a];
+      const double e = std::max({lo_[a] - v, v - hi_[a], 0.0});
+      d2 += e * e;
+    }
+    return std::sqrt(d2);
+  }
+  // An action is allowed when it keeps the TCP in the box or brings it closer to it.
+  bool allowed(const ArmAction& a, const EpisodeContext& ctx) const {
+    const Vec3 p = ctx.ee_pose.translation();
+    const double now = outside(p, ctx.table_height);
+    const double after = outside(p + a.translation, ctx.table_height);
+    return after == 0.0 || after < now;
+  }
+
+  ArmAction at_random(const EpisodeContext& ctx) const {
+    std::vector<ArmAction> ok;
+    for (const ArmAction& a : actions())
+      if (a.toggle_gripper || allowed(a, ctx)) ok.push_back(a);
+    return ok[static_cast<size_t>((*ctx.rng)() % ok.size())];
+  }
+
+  ArmAction toward_goal(const EpisodeContext& ctx) const {
+    const Vec3 ee = ctx.ee_pose.translation();
+    const Vec3 obj = ctx.object_pose.translation();
+    const bool closed = !open_;
+    const bool touching = ctx.phase >= Phase::kGrasp;
+    ArmAction toggle{Vec3::Zero(), true, action_time_};
+    Vec3 goal = obj;
+    if (ctx.phase >= Phase::kLift) {
+      // Carrying: above the container, then open there.
+      goal = ctx.container_pose.translation() + Vec3(0, 0, carry_height_);
+      if (closed && (ee.head<2>() - goal.head<2>()).norm() < step_) return toggle;
+    } else if (closed) {
+      // Closed on the object: lift it; closed on nothing (the fingers still wide apart or nothing
+      // touched): open again.
+      if (!touching || ctx.gripper_opening < 0.1 * open_width_) return toggle;
+      goal = ee + Vec3(0, 0, 2 * step_);
+    } else if ((ee - obj).norm() < grasp_distance_) {
+      return toggle;
+    }
+    double best = 1e300;
+    ArmAction choice = toggle;
+    for (const ArmAction& a : actions()) {
+      if (a.toggle_gripper || !allowed(a, ctx)) continue;
+      const double d = (ee + a.translation - goal).norm();
+      if (d < best - 1e-12) {
+        best = d;
+        choice = a;
+      }
+    }
+    return choice;
+  }
+
+  int steps_;
+  double step_, action_time_, share_lo_, share_hi_, grasp_distance_, carry_height_;
+  std::array<double, 3> lo_{}, hi_{};
+  double share_ = 0.5, open_width_ = 0.08;
+  int done_ = 0;
+  bool open_ = true;
+};
+
+}  // namespace
+
+DENSEREWARD_PLUGIN("explore", "0.1.0", ExploreMode)

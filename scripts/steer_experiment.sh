@@ -1,0 +1,93 @@
+#!/usr/bin/env bash
+# Does a reward model trained on the product's data steer control? One resumable experiment:
+#
+#   1. a training set (configs/steer.yaml: the six modes and the exploration source) and a test set
+#      of another run seed (the two share no scene; `eval` would refuse them otherwise);
+#   2. the learned model, architecture v2 (the default) and v1 (the control row), each trained with
+#      SEEDS trainer seeds;
+#   3. every model evaluated on the test set (MAE per mode, VOC, the label floor beside them);
+#   4. MPC (configs/mpc.yaml) with every model, and the rows oracle_label, oracle_distance, random,
+#      time_linear and ideal on the same seeds;
+#   5. OUT/steer.md: the tables, mean +- sd over the trainer seeds.
+#
+# What is already in OUT is reused: a dataset is resumed, a finished model or evaluation kept, a
+# training with checkpoints resumed. It is a benchmark, not a test: on 2 cores it takes hours (the
+# README states the measured wall time).
+#
+# Usage: scripts/steer_experiment.sh [OUT] (environment: TRAIN_EPISODES, TEST_EPISODES, SEEDS,
+#        ARCHS, EPOCHS, EPOCH_SAMPLES, MPC_EPISODES, WORKERS, DENSEREWARD)
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+out=$(realpath -m "${1:-$root/out/steer}")
+cli=${DENSEREWARD:-$root/build/bin/densereward}
+train_episodes=${TRAIN_EPISODES:-480}
+test_episodes=${TEST_EPISODES:-120}
+seeds=${SEEDS:-"0 1 2"}
+archs=${ARCHS:-"v2 v1"}
+epochs=${EPOCHS:-8}
+epoch_samples=${EPOCH_SAMPLES:-20000}
+mpc_episodes=${MPC_EPISODES:-10}
+workers=${WORKERS:-2}
+mkdir -p "$out/models" "$out/eval" "$out/mpc"
+start=$(date +%s)
+log() { echo "[steer $(( $(date +%s) - start )) s] $*" >&2; }
+
+dataset() {  # NAME SEED EPISODES
+  local dir=$out/data/$1
+  if [ -f "$dir/stats.json" ] && ! [ -d "$dir/pending" ]; then log "using $dir"; return; fi
+  log "generating $dir"
+  if [ -f "$dir/run.json" ]; then
+    "$cli" generate "$root/configs/steer.yaml" --resume "$dir" --workers "$workers"
+  else
+    "$cli" generate "$root/configs/steer.yaml" --episodes "$3" --seed "$2" --workers "$workers" --no-previews --out "$dir"
+  fi
+}
+dataset train 1 "$train_episodes"
+dataset test 2 "$test_episodes"
+
+models=()
+for arch in $archs; do
+  for seed in $seeds; do
+    name=${arch}_seed$seed
+    model=$out/models/$name.pt
+    models+=("$name")
+    if [ -f "$model" ] && [ -f "$model.json" ]; then log "using $model"; continue; fi
+    resume=()
+    [ -d "$model.checkpoints" ] && ls "$model.checkpoints"/epoch_*.pt > /dev/null 2>&1 && resume=(--resume)
+    log "training $name"
+    "$cli" train "$out/data/train" --out "$model" --split all --epochs "$epochs" "${resume[@]}" \
+      --set trainer.arch="$arch" --set trainer.seed="$seed" --set trainer.threads="$(nproc)" \
+      --set trainer.epoch_samples="$epoch_samples"
+  done
+done
+
+for name in "${models[@]}"; do
+  dir=$out/eval/$name
+  if [ -f "$dir/eval.json" ]; then continue; fi
+  log "evaluating $name"
+  "$cli" eval "$out/data/test" --scorer learned --set scorer.model="$out/models/$name.pt" --out "$dir" \
+    --plots-per-mode 0 > /dev/null
+done
+for base in time_linear constant; do
+  [ -f "$out/eval/$base/eval.json" ] || "$cli" eval "$out/data/test" --scorer $base --out "$out/eval/$base" --plots-per-mode 0 > /dev/null
+done
+
+mpc_rows=(oracle_label oracle_distance random time_linear ideal)
+if ! [ -f "$out/mpc/baselines/mpc.json" ]; then
+  log "MPC: the built-in and baseline rows"
+  args=()
+  for r in "${mpc_rows[@]}"; do args+=(--scorer "$r"); done
+  "$cli" mpc "$root/configs/mpc.yaml" "${args[@]}" --out "$out/mpc/baselines" --no-videos \
+    --set mpc.episodes="$mpc_episodes" > /dev/null
+fi
+for name in "${models[@]}"; do
+  dir=$out/mpc/$name
+  if [ -f "$dir/mpc.json" ]; then continue; fi
+  log "MPC: $name"
+  "$cli" mpc "$root/configs/mpc.yaml" --scorer learned --set scorer.model="$out/models/$name.pt" --out "$dir" \
+    --no-videos --set mpc.episodes="$mpc_episodes" > /dev/null
+done
+
+/usr/bin/python3 "$root/scripts/steer_summary.py" "$out" "${models[@]}" > "$out/steer.md"
+log "wrote $out/steer.md"
+cat "$out/steer.md"

@@ -1,0 +1,72 @@
+#!/usr/bin/env python3
+"""The tables of scripts/steer_experiment.sh: MPC d_min and evaluation MAE, mean +- sd over
+trainer seeds, from the JSON files the product wrote. Usage: steer_summary.py OUT MODEL..."""
+import json
+import statistics
+import sys
+from pathlib import Path
+
+
+def mean_sd(values):
+    values = [v for v in values if v is not None]
+    if not values:
+        return "n/a"
+    if len(values) == 1:
+        return f"{values[0]:.3f}"
+    return f"{statistics.mean(values):.3f} ± {statistics.stdev(values):.3f}"
+
+
+def main():
+    out = Path(sys.argv[1])
+    models = sys.argv[2:]
+    archs = sorted({m.split("_seed")[0] for m in models})
+    base = json.loads((out / "mpc" / "baselines" / "mpc.json").read_text())
+    tasks = [t for t in next(iter(base["rows"].values())) if t != "avg" and t != "mean_spread"]
+    print("# Does the learned reward model steer? (scripts/steer_experiment.sh)\n")
+    print(f"MPC, mean d_min (m) over {base['episodes']} episodes per task of {base['steps']} steps; "
+          "learned rows: mean ± sd over trainer seeds of the per-seed means. Lower is better.\n")
+    print("| row | " + " | ".join(tasks) + " | Avg | mean score spread per step |")
+    print("|---" * (len(tasks) + 3) + "|")
+    for name, row in base["rows"].items():
+        cells = [f"{row[t]['mean']:.3f}" for t in tasks]
+        spread = row.get("mean_spread")
+        print(f"| {name} | " + " | ".join(cells) + f" | {row['avg']:.3f} | "
+              + (f"{spread:.4f}" if spread is not None else "n/a") + " |")
+    for arch in archs:
+        runs = [json.loads((out / "mpc" / m / "mpc.json").read_text())["rows"]["learned"]
+                for m in models if m.startswith(arch + "_") and (out / "mpc" / m / "mpc.json").exists()]
+        if not runs:
+            continue
+        cells = [mean_sd([r[t]["mean"] for r in runs]) for t in tasks]
+        print(f"| learned {arch} ({len(runs)} seeds) | " + " | ".join(cells) + f" | {mean_sd([r['avg'] for r in runs])} | "
+              + mean_sd([r.get("mean_spread") for r in runs]) + " |")
+    print("\nEvaluation on the test set (another run seed: no scene shared with training), MAE (lower is "
+          "better) beside the label floor of the same history, VOC on success episodes (higher is better).\n")
+    modes = None
+    rows = []
+    for arch in archs:
+        evals = [json.loads((out / "eval" / m / "eval.json").read_text())
+                 for m in models if m.startswith(arch + "_") and (out / "eval" / m / "eval.json").exists()]
+        if not evals:
+            continue
+        modes = modes or sorted(k for k in evals[0]["mae"]["all"] if k != "all")
+        floor = evals[0].get("label_floor") or {}
+        rows.append((f"learned {arch} ({len(evals)} seeds)", [mean_sd([e["mae"]["all"][m] for e in evals]) for m in ["all"] + modes],
+                     mean_sd([e["voc"] for e in evals]), floor))
+    for b in ("time_linear", "constant"):
+        p = out / "eval" / b / "eval.json"
+        if p.exists():
+            e = json.loads(p.read_text())
+            modes = modes or sorted(k for k in e["mae"]["all"] if k != "all")
+            rows.append((b, [f"{e['mae']['all'][m]:.3f}" for m in ["all"] + modes], f"{e['voc']:.3f}", e.get("label_floor") or {}))
+    print("| scorer | MAE all | " + " | ".join(modes or []) + " | VOC |")
+    print("|---" * (len(modes or []) + 3) + "|")
+    for name, cells, voc, _ in rows:
+        print(f"| {name} | " + " | ".join(cells) + f" | {voc} |")
+    if rows and rows[0][3]:
+        floor = rows[0][3]
+        print("| label floor (H=2) | " + " | ".join(f"{floor.get(m, float('nan')):.3f}" for m in ["all"] + (modes or [])) + " | – |")
+
+
+if __name__ == "__main__":
+    main()

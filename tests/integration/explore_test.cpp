@@ -1,0 +1,107 @@
+// The exploration source on MuJoCo (configs/explore.yaml): episodes driven in MPC's action space,
+// labelled with the phase-aware progress as it is, so that moving the hand away lowers the label;
+// reproducible; and a step that does not fit the workspace refused up front.
+#include <gtest/gtest.h>
+
+#include "core/common/errors.h"
+#include "core/episode/episode_runner.h"
+#include "core/pipeline/plugin_set.h"
+#include "world_fixture.h"
+
+namespace densereward {
+namespace {
+
+struct Explore {
+  explicit Explore(std::vector<Override> overrides = {})
+      : registry({DR_PLUGIN_DIR}),
+        config(PipelineConfig::load(std::string(DR_SOURCE_DIR) + "/configs/explore.yaml", std::move(overrides), registry)),
+        factory(config.world()) {
+    auto make = [&](const std::string& key, auto tag) {
+      using I = typename decltype(tag)::type;
+      const ConfigBlock& b = config.require(key);
+      return registry.create<I>(*b.factory, b.params);
+    };
+    physics = make("physics", std::type_identity<PhysicsBackend>{});
+    renderer = make("renderer", std::type_identity<Renderer>{});
+    grasp = make("grasp", std::type_identity<GraspSampler>{});
+    planner = make("planner", std::type_identity<MotionPlanner>{});
+    const ConfigBlock& m = config.slot_list("modes").at(0);
+    mode = registry.create<FailureMode>(*m.factory, m.params);
+    curve = testing::create_with_defaults<RewardCurve>(registry, mode->curve(EpisodeRecord{}).curve);
+  }
+  EpisodeResult run(std::uint64_t seed) {
+    EpisodeRunner runner(factory, episode_options(config.require("episode").extras));
+    EpisodePlugins p{physics.get(), renderer.get(), grasp.get(), planner.get(), mode.get(), curve.get()};
+    return runner.run(seed, "explore", p);
+  }
+  PluginRegistry registry;
+  PipelineConfig config;
+  WorldFactory factory;
+  PluginPtr<PhysicsBackend> physics;
+  PluginPtr<Renderer> renderer;
+  PluginPtr<GraspSampler> grasp;
+  PluginPtr<MotionPlanner> planner;
+  PluginPtr<FailureMode> mode;
+  PluginPtr<RewardCurve> curve;
+};
+
+double distance(const FrameRecord& f) { return (f.ee_pose.translation() - f.object_pose.translation()).norm(); }
+
+// Random steps only: wherever the hand moves away from the object before touching it, the label
+// falls with the distance (the running maximum of `monotonic` would keep it).
+TEST(Explore, TheLabelFallsWhenTheHandMovesAway) {
+  Explore x({{"modes.0.goal_share_min", "0"}, {"modes.0.goal_share_max", "0"}});
+  int falls = 0, away = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const EpisodeResult r = x.run(seed);
+    ASSERT_TRUE(r.accepted) << r.reject_reason;
+    EXPECT_EQ(r.camera_names, (std::vector<std::string>{"exterior", "wrist"}));
+    EXPECT_EQ(r.images.at(1).size(), r.record.frames.size()) << "both cameras every frame";
+    EXPECT_NEAR(r.record.frame_dt, 0.05, 1e-9) << "20 Hz";
+    const auto& f = r.record.frames;
+    for (size_t t = 1; t < f.size(); ++t) {
+      if (f[t].phase != Phase::kReach) break;
+      const double gained = distance(f[t - 1]) - distance(f[t]);
+      if (gained < -0.01 && f[t - 1].reward > 0.002) {  // a centimetre further away within one frame
+        ++away;
+        EXPECT_LT(f[t].reward, f[t - 1].reward) << "seed " << seed << " frame " << t;
+        if (f[t].reward < f[t - 1].reward - 0.002) ++falls;
+      }
+      EXPECT_NEAR(f[t].reward, std::clamp(f[t].progress, 0.0, 1.0), 5e-4) << "the label is the progress as it is";
+    }
+  }
+  EXPECT_GE(away, 3) << "random steps move the hand away from the object";
+  EXPECT_EQ(falls, away);
+}
+
+// Goal-directed steps only: the hand closes in on the object in the MPC action space.
+TEST(Explore, GoalDirectedStepsReachTheObjectAndAreReproducible) {
+  Explore x({{"modes.0.goal_share_min", "1"}, {"modes.0.goal_share_max", "1"}});
+  const EpisodeResult a = x.run(5), b = x.run(5);
+  ASSERT_TRUE(a.accepted) << a.reject_reason;
+  double closest = 1e9;
+  for (const FrameRecord& f : a.record.frames) closest = std::min(closest, distance(f));
+  EXPECT_LT(closest, 0.06) << "from " << distance(a.record.frames.front()) << " m";
+  ASSERT_EQ(a.record.frames.size(), b.record.frames.size());
+  for (size_t t = 0; t < a.record.frames.size(); ++t) EXPECT_EQ(a.record.frames[t].reward, b.record.frames[t].reward);
+  EXPECT_EQ(a.images[0].back().pixels, b.images[0].back().pixels);
+}
+
+// What `generate` makes of the config: the error names the file, the block and the key.
+TEST(Explore, AStepThatDoesNotFitTheWorkspaceIsRefusedNamingTheKey) {
+  PluginRegistry registry({DR_PLUGIN_DIR});
+  const PipelineConfig config = PipelineConfig::load(std::string(DR_SOURCE_DIR) + "/configs/explore.yaml",
+                                                     {{"modes.0.step", "0.4"}}, registry);
+  try {
+    make_plugin_set(config, registry);
+    FAIL() << "a 0.4 m step in a 0.6 m wide workspace was accepted";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("explore.yaml: in 'modes[0]'"), std::string::npos) << what;
+    EXPECT_NE(what.find("step: 0.4"), std::string::npos) << what;
+    EXPECT_NE(what.find("outside the workspace"), std::string::npos) << what;
+  }
+}
+
+}  // namespace
+}  // namespace densereward
