@@ -15,15 +15,20 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
 
 #include "core/common/json.h"
 #include "core/cli/commands.h"
+#include "core/cli/mpc_lanes.h"
 #include "core/common/errors.h"
 #include "core/common/files.h"
+#include "core/common/seed_hash.h"
 #include "core/config/pipeline_config.h"
+#include "core/episode/episode_options.h"
+#include "core/mpc/mpc_runner.h"
 #include "core/scene/world_factory.h"
 #include "densereward/physics_backend.h"
 #include "densereward/renderer.h"
@@ -226,6 +231,81 @@ std::string bench_markdown(const std::string& file, const json& report, const Al
   return md.str();
 }
 
+// A scorer that costs nothing but asks for what a model would: its cameras at its input size and
+// two history frames (or no images at all), so that MPC's decision steps are timed without one.
+class FreeScorer final : public Scorer {
+ public:
+  FreeScorer(std::vector<std::string> cameras, int size, bool images)
+      : cameras_(std::move(cameras)), size_(size), images_(images) {}
+  [[nodiscard]] int history_length() const override { return images_ ? 2 : 0; }
+  [[nodiscard]] std::vector<std::string> cameras() const override { return cameras_; }
+  [[nodiscard]] bool needs_images() const override { return images_; }
+  [[nodiscard]] int preferred_image_size() const override { return size_; }
+  Result<double> score(const ScoreInput&) override { return 0.5; }
+
+ private:
+  std::vector<std::string> cameras_;
+  int size_;
+  bool images_;
+};
+
+// MPC decision steps (28 candidates) of configs/mpc.yaml-like configs, without a scorer, for
+// the inputs scorers ask for, on 1..N lanes.
+int bench_mpc(Context& ctx, const std::string& file, const BenchOptions& o) {
+  PipelineConfig cfg = ctx.load(file);
+  PluginRegistry& registry = ctx.registry();
+  WorldFactory factory(cfg.world());
+  MpcOptions mo = mpc_options(cfg.require("mpc").extras);
+  mo.steps = o.mpc_steps;
+  const EpisodeOptions eo = episode_options(cfg.require("episode").extras);
+  const ConfigBlock& pb = cfg.require("physics");
+  std::vector<std::string> all_cameras;
+  for (const CameraSpec& c : factory.cameras()) all_cameras.push_back(c.name);
+  struct Case {
+    std::string what;
+    std::unique_ptr<FreeScorer> scorer;
+  };
+  std::vector<Case> cases;
+  cases.push_back({"the first release's input: " + mo.camera + " at its full size",
+                   std::make_unique<FreeScorer>(std::vector<std::string>{mo.camera}, 0, true)});
+  if (all_cameras.size() > 1)
+    cases.push_back({"model v2's input: every camera at 96 px", std::make_unique<FreeScorer>(all_cameras, 96, true)});
+  cases.push_back({"no images (oracle, baselines)", std::make_unique<FreeScorer>(std::vector<std::string>{}, 0, false)});
+  json rows = json::array();
+  std::ostringstream md;
+  md << "# densereward bench: MPC decision steps of " << file << " (" << pb.plugin << ", "
+     << std::thread::hardware_concurrency() << " cores, LP_NUM_THREADS=" << std::getenv("LP_NUM_THREADS") << ")\n\n"
+     << "One episode of " << mo.steps << " decision steps (28 candidates each, task " << mo.tasks.front()
+     << "), without a scorer: the rollouts, their renders at the scorer's input and executing the chosen one.\n\n"
+     << "| input | lanes | ms per decision (wall) | ms x lanes (per core) | physics | render | labels | IK + restore |\n"
+     << "|---|---|---|---|---|---|---|---|\n";
+  for (Case& c : cases)
+    for (const int lanes : o.workers) {
+      const OwnedLanes l = make_lanes(registry, cfg, lanes);
+      MpcRunner runner(factory, mo, eo, l.lanes, pb.plugin);
+      std::cerr << "bench: MPC, " << c.what << ", " << lanes << " lane(s) ...\n";
+      (void)runner.run(mo.tasks.front(), derive_seed(kMpcSeedDomain, mo.seed, 0, 0), c.scorer.get());
+      const MpcTimes& t = runner.times();
+      const double per = t.decisions ? 1000.0 / t.decisions : 0.0;
+      const double wall = per * (t.rollout_wall + t.execute_wall);
+      md << "| " << c.what << " | " << lanes << " | " << fmt(wall, 1) << " | " << fmt(wall * lanes, 1) << " | "
+         << fmt(per * t.physics, 1) << " | " << fmt(per * t.render, 1) << " | " << fmt(per * t.labelling, 1) << " | "
+         << fmt(per * (t.ik + t.restore), 1) << " |\n";
+      rows.push_back({{"input", c.what}, {"lanes", lanes}, {"ms_per_decision", wall}, {"ms_per_decision_per_core", wall * lanes},
+                      {"physics_ms", per * t.physics}, {"render_ms", per * t.render}, {"labels_ms", per * t.labelling},
+                      {"ik_restore_ms", per * (t.ik + t.restore)}});
+    }
+  md << "\nphysics, render, labels, IK + restore: summed over the lanes (CPU time, roughly).\n";
+  const fs::path out(o.out_dir);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw RunError("cannot create '" + o.out_dir + "': " + ec.message());
+  write_file_atomic((out / "bench_mpc.md").string(), md.str());
+  write_file_atomic((out / "bench_mpc.json").string(), json_text(json{{"config", file}, {"rows", rows}}, 2) + "\n");
+  std::cout << md.str() << "\nwrote bench_mpc.md and bench_mpc.json to " << o.out_dir << "\n";
+  return 0;
+}
+
 }  // namespace
 
 int bench(Context& ctx, const std::string& file, const BenchOptions& o) {
@@ -233,6 +313,7 @@ int bench(Context& ctx, const std::string& file, const BenchOptions& o) {
   // llvmpipe would otherwise spread one worker's rendering over every core, and "per worker" and
   // "alone" would not mean one core.
   ::setenv("LP_NUM_THREADS", "1", 0);
+  if (o.mpc) return bench_mpc(ctx, file, o);
   PipelineConfig cfg = ctx.load(file);
   const fs::path out(o.out_dir);
   std::error_code ec;

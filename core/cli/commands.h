@@ -61,6 +61,8 @@ struct BenchOptions {
   bool previews = false;
   bool pin = true;  // run N workers on N cores (sched_setaffinity)
   std::string out_dir = "out/bench";
+  bool mpc = false;    // time MPC decision steps (CONFIG has an mpc: section) instead of generation
+  int mpc_steps = 5;   // decision steps timed per input and lane count
 };
 int bench(Context& ctx, const std::string& file, const BenchOptions& o);
 

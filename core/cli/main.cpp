@@ -225,6 +225,11 @@ void add_bench_command(CLI::App& app, Front& f) {
       ->check(CLI::Range(1, 1000000));
   bench->add_flag("--previews", o.previews, "write MP4 and PNG previews in the pipeline runs");
   bench->add_flag("--no-pin", a->no_pin, "let N-worker runs use every core instead of N of them");
+  bench->add_flag("--mpc", o.mpc,
+                  "time MPC decision steps (CONFIG: e.g. configs/mpc.yaml) for the inputs scorers ask for, on "
+                  "--workers lanes, instead of generation");
+  bench->add_option("--mpc-steps", o.mpc_steps, "MPC decision steps timed per input and lane count")
+      ->capture_default_str()->check(CLI::Range(1, 1000));
   bench->add_option("--out", o.out_dir, "output directory (bench.md, bench.json)")->capture_default_str();
   add_override_option(*bench, f);
   bench->callback([&f, a] {

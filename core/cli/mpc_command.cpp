@@ -11,6 +11,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "core/cli/commands.h"
+#include "core/cli/mpc_lanes.h"
 #include "core/common/errors.h"
 #include "core/common/files.h"
 #include "core/common/json.h"
@@ -79,20 +80,9 @@ int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& s
   WorldFactory factory(cfg.world());
   const MpcOptions o = mpc_options(cfg.require("mpc").extras);
   const ConfigBlock& pb = cfg.require("physics");
-  const ConfigBlock& rb = cfg.require("renderer");
   const EpisodeOptions episode = episode_options(cfg.require("episode").extras);
-  // One lane (physics backend and renderer) per worker.
-  int workers = o.workers > 0 ? o.workers : static_cast<int>(std::thread::hardware_concurrency());
-  workers = std::clamp(workers, 1, 28);
-  std::vector<PluginPtr<PhysicsBackend>> physics;
-  std::vector<PluginPtr<Renderer>> renderers;
-  std::vector<MpcLane> lanes;
-  for (int k = 0; k < workers; ++k) {
-    physics.push_back(registry.create<PhysicsBackend>(*pb.factory, pb.params));
-    renderers.push_back(registry.create<Renderer>(*rb.factory, rb.params));
-    lanes.push_back({physics.back().get(), renderers.back().get()});
-  }
-  MpcRunner runner(factory, o, episode, lanes, pb.plugin);
+  const OwnedLanes lanes = make_lanes(registry, cfg, o.workers);
+  MpcRunner runner(factory, o, episode, lanes.lanes, pb.plugin);
   std::error_code ec;
   fs::create_directories(fs::path(out_dir) / "videos", ec);
   if (ec) throw RunError("cannot create '" + out_dir + "': " + ec.message());
@@ -137,7 +127,8 @@ int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& s
     for (double x : v) m += x;
     m /= std::max<size_t>(1, v.size());
     for (double x : v) q += (x - m) * (x - m);
-    return std::pair<double, double>{m, v.size() > 1 ? std::sqrt(q / static_cast<double>(v.size() - 1)) : 0.0};
+    // The sample sd; undefined (NaN, "n/a") over one episode.
+    return std::pair<double, double>{m, v.size() > 1 ? std::sqrt(q / static_cast<double>(v.size() - 1)) : std::nan("")};
   };
   std::ostringstream md;
   md << std::fixed << std::setprecision(3) << "# MPC: mean d_min (m) +- sd over " << o.episodes
@@ -154,9 +145,10 @@ int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& s
     double avg = 0;
     for (const auto& t : o.tasks) {
       const auto [m, sd] = mean_sd(row.d_min.at(t));
-      md << " | " << m << " +- " << sd;
+      md << " | " << m;
+      if (!std::isnan(sd)) md << " +- " << sd;
       avg += m;
-      rows[name][t] = {{"mean", m}, {"sd", sd}, {"d_min", row.d_min.at(t)}};
+      rows[name][t] = {{"mean", m}, {"sd", std::isnan(sd) ? Json(nullptr) : Json(sd)}, {"d_min", row.d_min.at(t)}};
     }
     const double spread = row.steps ? row.spread_sum / static_cast<double>(row.steps) : std::nan("");
     md << " | " << avg / static_cast<double>(o.tasks.size()) << " | " << spread << " |\n";

@@ -193,8 +193,10 @@ std::string eval_markdown(const EvalReport& r) {
   os << "\nMean Pearson r per episode: " << r.pearson << " over " << r.episodes.size() << " episodes; VOC over "
      << r.voc_episodes << " successful episodes.\n";
   if (!r.label_floor.empty()) {
-    os << "\nLabel floor (the lowest MAE an image-only model with this history can reach, estimated by a "
-          "nearest-neighbour oracle over the visible state of its frames; core/evaluation/label_floor.h): "
+    os << "\nLabel floor (an estimate of the lowest MAE an image-only model with this history can reach: a "
+          "nearest-neighbour oracle that sees the measured progress and phase of the window's frames, blind to "
+          "the rest; it errs high, a model that reads more from its frames can beat it; "
+          "core/evaluation/label_floor.h): "
        << r.label_floor.at("all") << " overall";
     for (const auto& [mode, v] : r.label_floor)
       if (mode != "all") os << "; " << mode << " " << v;

@@ -18,8 +18,9 @@ LabelFloor label_floor(const DatasetReader& data, const std::vector<int>& wanted
   out.episodes = static_cast<int>(eps.size());
   if (eps.size() < 2) return out;
 
-  // One row per frame: the visible state of its window.
-  const int per = 7 * (o.history + 1);
+  // One row per frame: the visible state of its window, as the measured progress (a function of
+  // what the frames show: distances, heights, the gripper, contacts) and the phase of each frame.
+  const int per = 2 * (o.history + 1);
   std::vector<int> episode_of, scene_of;
   std::vector<float> labels;
   std::vector<const std::string*> mode_of;
@@ -29,17 +30,15 @@ LabelFloor label_floor(const DatasetReader& data, const std::vector<int>& wanted
     const EpisodeSummary& e = *eps[k];
     const int scene = scenes.emplace(e.object + "/" + e.container, static_cast<int>(scenes.size())).first->second;
     const std::vector<double> times = frame_times(static_cast<size_t>(e.frames), e.frame_dt);
-    if (e.ee_positions.size() < static_cast<size_t>(e.frames) || e.object_positions.size() < static_cast<size_t>(e.frames))
-      continue;
+    if (e.progress.size() < static_cast<size_t>(e.frames) || e.phases.size() < static_cast<size_t>(e.frames)) continue;
     for (int t = 0; t < e.frames; ++t) {
       std::vector<size_t> window = history_frames(times, static_cast<size_t>(t), o.history, o.stride);
       window.push_back(static_cast<size_t>(t));
       std::vector<float> r;
       r.reserve(static_cast<size_t>(per));
       for (size_t i : window) {
-        for (int a = 0; a < 3; ++a) r.push_back(static_cast<float>(e.ee_positions[i][a]));
-        for (int a = 0; a < 3; ++a) r.push_back(static_cast<float>(e.object_positions[i][a]));
-        r.push_back(i < e.gripper.size() ? e.gripper[i] : 0.0f);
+        r.push_back(e.progress[i]);
+        r.push_back(0.05f * static_cast<float>(e.phases[i]));  // a phase apart weighs as 0.05 of progress
       }
       rows.push_back(std::move(r));
       episode_of.push_back(static_cast<int>(k));

@@ -2,15 +2,19 @@
 //
 // A model that sees only its frames (the current one and its history window) cannot know what the
 // frames do not show: how noisy a `smooth` episode's controller was, a collision of `recover` that
-// left the window, the mode an episode was made in. Frames whose visible state is the same but
-// whose labels differ set a floor under any such model's error. The floor is estimated with an
-// oracle blind in the same way: for every frame, the median label (what minimises the absolute
-// error) of the k frames of *other* episodes whose visible state is nearest, the visible state
-// being the simulator's truth of what the window's frames show (end-effector and object position,
-// gripper opening at each of the H + 1 frames picked by time) and the instruction's object and
-// container. The estimate is honest in both directions only up to the data: with few episodes the
-// neighbours are far and the floor reads high; it is printed beside a scorer's MAE, not used as a
-// bound in any test.
+// left the window, which mode an episode was made in before its failure shows (a collision
+// episode's label rises on the mountain curve where a success's follows its progress). Frames that
+// show the same but carry different labels set a floor under any such model's error. It is
+// estimated with an oracle blind in the same way: for every frame, the median label (what
+// minimises the absolute error) of the k frames of *other* episodes whose window is nearest, the
+// window described by what its frames show: the measured progress (a function of the visible
+// state: distances, heights, the gripper, contacts) and the phase of each of the H + 1 frames
+// picked by time, among episodes of the same object and container where there are any.
+//
+// It is an estimate, not a bound, and it errs high: the frames show more than progress and phase
+// (the jitter of `smooth`, the arm heading into the table before a collision), so a model can beat
+// it, and with few episodes the neighbours are far. Printed beside a scorer's MAE as a yardstick
+// (a model far above it has room to improve), never used as a bound in a test.
 #pragma once
 
 #include <map>

@@ -318,6 +318,8 @@ MpcEpisode MpcRunner::run(const std::string& task, std::uint64_t seed, Scorer* s
         ScoreInput& in = inputs[i];
         in.instruction = e.scene.instruction;
         in.frame_index = static_cast<int>(times.size()) - 1;
+        // The episode's length in timeline frames when it runs all its steps (time_linear's T).
+        in.episode_length = 1 + o_.steps * static_cast<int>(steps_of_frames.size());
         in.privileged = &privileged[i];
         for (int v = 0; v < e.views; ++v) {
           const auto& past = e.frames[static_cast<size_t>(v)];

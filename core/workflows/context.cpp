@@ -20,8 +20,11 @@ PluginRegistry& Context::registry() {
 
 PipelineConfig Context::load(const std::string& file) { return PipelineConfig::load(file, overrides_, registry()); }
 
-Context Context::with_overrides(std::vector<std::string> overrides) const {
+Context Context::with_overrides(std::vector<std::string> overrides) {
   Context c(plugin_paths_, std::move(overrides));
+  // Made now if it was not yet, so that both contexts share it: the factories of a config loaded
+  // through the new context must outlive it (they did not when the registry was made there).
+  registry();
   c.registry_ = registry_;
   c.worker_executable = worker_executable;
   c.stop = stop;

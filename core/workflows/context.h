@@ -36,8 +36,9 @@ class Context {
 
   // A pipeline config with this context's overrides applied; throws ConfigError naming file:line.
   PipelineConfig load(const std::string& file);
-  // The same search path and registry, other overrides (a workflow that loads configs of its own).
-  [[nodiscard]] Context with_overrides(std::vector<std::string> overrides) const;
+  // The same search path and registry (made now if it was not yet), other overrides (a workflow
+  // that loads configs of its own).
+  [[nodiscard]] Context with_overrides(std::vector<std::string> overrides);
 
   // A scorer by name, its `scorer.KEY` overrides checked like a config block's keys. `together`:
   // every scorer of the command; with more than one, each gets only the keys it declares (a key

@@ -31,12 +31,14 @@ struct Setup {
       frames.push_back(std::move(im));
     }
     for (size_t i = 0; i < frames.size(); ++i) rewards.push_back(static_cast<float>(i) / frames.size());
-    auto t = trainer("epochs: 1, epoch_samples: 256");
-    feed(*t);
-    TrainingJob job;
-    job.model_path = (dir / "model.pt").string();
-    if (!t->train(job)) std::abort();
-    if (!t->export_model(job.model_path, "onnx", (dir / "model.onnx").string())) std::abort();
+    for (const std::string arch : {"v2", "v1"}) {
+      auto t = trainer("arch: " + arch + ", epochs: 1, epoch_samples: 256");
+      feed(*t);
+      TrainingJob job;
+      job.model_path = (dir / ("model_" + arch + ".pt")).string();
+      if (!t->train(job)) std::abort();
+      if (!t->export_model(job.model_path, "onnx", (dir / ("model_" + arch + ".onnx")).string())) std::abort();
+    }
   }
   template <class I>
   PluginPtr<I> make(const std::string& slot, const std::string& block) {
@@ -54,16 +56,18 @@ struct Setup {
     TrainingEpisode e;
     e.instruction = "put the can in the bowl";
     e.frames = views;
+    e.more_frames = {views};  // the second camera of v2 (v1 sees the first only)
     e.rewards = rewards;
     if (!t.add_episode(e)) std::abort();
   }
-  // `n` inputs with two history frames each.
+  // `n` inputs with two history frames each, of two cameras.
   std::vector<ScoreInput> inputs(size_t n) const {
     std::vector<ScoreInput> v(n);
     for (size_t i = 0; i < n; ++i) {
       v[i].instruction = "put the can in the bowl";
       v[i].history = {frames[i % 200].view(), frames[i % 200 + 4].view()};
       v[i].current = frames[i % 200 + 8].view();
+      v[i].more = {CameraFrames{{frames[i % 200 + 16].view(), frames[i % 200 + 20].view()}, frames[i % 200 + 24].view()}};
     }
     return v;
   }
@@ -78,9 +82,9 @@ Setup& setup() {
   return s;
 }
 
-void BM_TrainSamples(benchmark::State& state) {
+void train(benchmark::State& state, const std::string& arch) {
   Setup& s = setup();
-  auto t = s.trainer("epochs: 1, epoch_samples: 512");
+  auto t = s.trainer("arch: " + arch + ", epochs: 1, epoch_samples: 512");
   s.feed(*t);
   long samples = 0;
   for (auto _ : state) {
@@ -95,7 +99,10 @@ void BM_TrainSamples(benchmark::State& state) {
   getrusage(RUSAGE_SELF, &u);
   state.counters["peak_rss_MB"] = static_cast<double>(u.ru_maxrss) / 1024.0;
 }
-BENCHMARK(BM_TrainSamples)->Unit(benchmark::kMillisecond)->Iterations(3);
+void BM_TrainV2(benchmark::State& state) { train(state, "v2"); }
+void BM_TrainV1(benchmark::State& state) { train(state, "v1"); }
+BENCHMARK(BM_TrainV2)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_TrainV1)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void score(benchmark::State& state, const std::string& plugin, const std::string& file) {
   Setup& s = setup();
@@ -108,11 +115,15 @@ void score(benchmark::State& state, const std::string& plugin, const std::string
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
-void BM_ScoreLearned(benchmark::State& state) { score(state, "learned", "model.pt"); }
-void BM_ScoreOnnx(benchmark::State& state) { score(state, "onnx", "model.onnx"); }
+void BM_ScoreLearnedV2(benchmark::State& state) { score(state, "learned", "model_v2.pt"); }
+void BM_ScoreOnnxV2(benchmark::State& state) { score(state, "onnx", "model_v2.onnx"); }
+void BM_ScoreLearnedV1(benchmark::State& state) { score(state, "learned", "model_v1.pt"); }
+void BM_ScoreOnnxV1(benchmark::State& state) { score(state, "onnx", "model_v1.onnx"); }
 // 28: one MPC decision step; 64: a dataset batch; 1: a single service request.
-BENCHMARK(BM_ScoreLearned)->Arg(1)->Arg(28)->Arg(64)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ScoreOnnx)->Arg(1)->Arg(28)->Arg(64)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ScoreLearnedV2)->Arg(1)->Arg(28)->Arg(64)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ScoreOnnxV2)->Arg(1)->Arg(28)->Arg(64)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ScoreLearnedV1)->Arg(1)->Arg(28)->Arg(64)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ScoreOnnxV1)->Arg(1)->Arg(28)->Arg(64)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace densereward

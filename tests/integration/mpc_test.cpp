@@ -156,7 +156,20 @@ TEST(Mpc, HistoryIsPickedByTimeFromThePastAndTheCandidatesOwnMotion) {
   EXPECT_EQ(r.history[2][0], pixels(ep.frames[2]));
 }
 
-// Several lanes give the episode one lane gives.
+// A scorer that sees images: the mean brightness of the current frame, so that a frame rendered
+// wrongly (a GL context current in another thread) changes the choice.
+class Brightness final : public Scorer {
+ public:
+  [[nodiscard]] int preferred_image_size() const override { return 48; }
+  Result<double> score(const ScoreInput& in) override {
+    double sum = 0;
+    const size_t n = in.current.stride() * static_cast<size_t>(in.current.height);
+    for (size_t i = 0; i < n; ++i) sum += in.current.data[i];
+    return sum / static_cast<double>(n) / 255.0;
+  }
+};
+
+// Several lanes give the episode one lane gives, rendered images included.
 TEST(Mpc, LanesChangeNothingButTheTime) {
   Mpc m;
   auto physics2 = m.physics_again();
@@ -165,12 +178,18 @@ TEST(Mpc, LanesChangeNothingButTheTime) {
   MpcRunner two(m.factory, m.options, m.episode, {{m.physics.get(), m.renderer.get()}, {physics2.get(), renderer2.get()}},
                 "mujoco");
   auto oracle = m.scorer("oracle");
-  const MpcEpisode a = one.run("cup", 3, oracle.get()), b = two.run("cup", 3, oracle.get());
-  ASSERT_EQ(a.steps.size(), b.steps.size());
-  for (size_t k = 0; k < a.steps.size(); ++k) {
-    EXPECT_EQ(a.steps[k].chosen, b.steps[k].chosen);
-    for (size_t i = 0; i < a.steps[k].candidates.size(); ++i)
-      EXPECT_EQ(a.steps[k].candidates[i].distance, b.steps[k].candidates[i].distance) << k << " " << i;
+  Brightness brightness;
+  for (Scorer* s : {static_cast<Scorer*>(oracle.get()), static_cast<Scorer*>(&brightness)}) {
+    const MpcEpisode a = one.run("cup", 3, s), b = two.run("cup", 3, s);
+    ASSERT_EQ(a.steps.size(), b.steps.size());
+    for (size_t k = 0; k < a.steps.size(); ++k) {
+      EXPECT_EQ(a.steps[k].chosen, b.steps[k].chosen);
+      for (size_t i = 0; i < a.steps[k].candidates.size(); ++i) {
+        EXPECT_EQ(a.steps[k].candidates[i].distance, b.steps[k].candidates[i].distance) << k << " " << i;
+        EXPECT_EQ(a.steps[k].candidates[i].score, b.steps[k].candidates[i].score) << k << " " << i;
+      }
+    }
+    EXPECT_EQ(a.frames.back().pixels, b.frames.back().pixels);
   }
 }
 

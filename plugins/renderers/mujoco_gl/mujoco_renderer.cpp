@@ -70,11 +70,19 @@ Status EglContext::create() {
   if (!eglBindAPI(EGL_OPENGL_API)) return Status::error("eglBindAPI(OpenGL): " + egl_error_text());
   context_ = eglCreateContext(display_, config, EGL_NO_CONTEXT, nullptr);
   if (context_ == EGL_NO_CONTEXT) return Status::error("eglCreateContext: " + egl_error_text());
-  if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))
-    return Status::error("eglMakeCurrent: " + egl_error_text());
   return Status::ok();
 }
-void EglContext::make_current() const { eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_); }
+
+Status EglContext::make_current() const {
+  if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))
+    return Status::error("eglMakeCurrent: " + egl_error_text() +
+                         " (is the renderer in use by another thread? one thread at a time may use it)");
+  return Status::ok();
+}
+
+void EglContext::release() const {
+  if (display_ != EGL_NO_DISPLAY) eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+}
 
 ParamList MujocoRenderer::declare_params() {
   return {param_bool("shadows", false, "cast shadows (about 2-3x slower on a CPU renderer)"),
@@ -130,7 +138,8 @@ Status MujocoRenderer::render(const std::vector<Pose>& links, const std::vector<
     mj_kinematics(m_, d_);
     mj_camlight(m_, d_);
 
-    egl_.make_current();
+    const EglContext::Bound bound(egl_);
+    if (!bound.status()) return Status::error("mujoco_gl: " + bound.status().message());
     const CameraSpec& c = cameras_[static_cast<size_t>(camera)];
     mjvCamera cam;
     mjv_defaultCamera(&cam);
@@ -214,7 +223,7 @@ std::string MujocoRenderer::camera_xml(const CameraSpec& c) {
 
 void MujocoRenderer::release() {
   if (context_ready_) {
-    egl_.make_current();
+    const EglContext::Bound bound(egl_);
     mjr_freeContext(&con_);
     mjv_freeScene(&scn_);
     context_ready_ = false;
@@ -306,7 +315,8 @@ Status MujocoRenderer::build_impl(const WorldSpec& world, const std::vector<Came
     if (Status s = egl_.create(); !s) return s;
     egl_ready_ = true;
   }
-  egl_.make_current();
+  const EglContext::Bound bound(egl_);
+  if (!bound.status()) return Status::error("mujoco_gl: " + bound.status().message());
   mjv_defaultOption(&opt_);
   mjv_defaultScene(&scn_);
   mjv_makeScene(m_, &scn_, 2000);

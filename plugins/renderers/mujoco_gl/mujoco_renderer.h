@@ -20,11 +20,29 @@ namespace densereward {
 namespace mujoco_gl_detail {
 
 // A headless OpenGL (compatibility profile: MuJoCo 2.2 draws with fixed-function GL) context.
+// A context can be current in one thread at a time, so each use binds it (Bound) and lets it go
+// again: a renderer may then be built in one thread and used in another (MPC's lanes), one at a time.
 class EglContext {
  public:
   ~EglContext();
   Status create();
-  void make_current() const;
+  // Binds the context to the calling thread; an error when that fails (e.g. another thread holds it).
+  [[nodiscard]] Status make_current() const;
+  void release() const;
+
+  // The context bound for a scope.
+  class Bound {
+   public:
+    explicit Bound(const EglContext& c) : c_(c), status_(c.make_current()) {}
+    ~Bound() { c_.release(); }
+    Bound(const Bound&) = delete;
+    Bound& operator=(const Bound&) = delete;
+    [[nodiscard]] const Status& status() const { return status_; }
+
+   private:
+    const EglContext& c_;
+    Status status_;
+  };
 
  private:
   EGLDisplay display_ = EGL_NO_DISPLAY;

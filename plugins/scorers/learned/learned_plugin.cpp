@@ -25,12 +25,16 @@ class LearnedScorer final : public Scorer {
                          "seconds between history frames the model must take (-1: what it was trained with)"),
             param_strings("cameras", {}, "cameras the model must see, in order (empty: what it was trained on)"),
             param_int("threads", 1, 1, 256, "CPU threads libtorch may use"),
-            param_int("batch", 64, 1, 4096, "frames per forward pass in a batch call")};
+            param_int("batch", 64, 1, 4096, "frames per forward pass in a batch call"),
+            param_bool("native_size", true,
+                       "let callers that render (MPC) render at the model's input size instead of resizing "
+                       "(faster; unlike training's area-averaged frames, such frames are not anti-aliased)")};
   }
 
   explicit LearnedScorer(const Params& p)
       : path_(reward_inputs::model_path(p, "a model file (make one with `densereward train`)")),
-        batch_(static_cast<int>(p.get_int("batch"))) {
+        batch_(static_cast<int>(p.get_int("batch"))),
+        native_size_(p.get_bool("native_size")) {
     net_ = learned::load_model(path_);
     const int wanted = static_cast<int>(p.get_int("history"));
     if (wanted >= 0 && wanted != net_->spec.history)
@@ -43,7 +47,7 @@ class LearnedScorer final : public Scorer {
 
   [[nodiscard]] int history_length() const override { return net_->spec.history; }
   [[nodiscard]] double history_stride() const override { return net_->spec.stride; }
-  [[nodiscard]] int preferred_image_size() const override { return net_->spec.size; }
+  [[nodiscard]] int preferred_image_size() const override { return native_size_ ? net_->spec.size : 0; }
   [[nodiscard]] std::vector<std::string> cameras() const override { return net_->spec.cameras; }
 
   Result<double> score(const ScoreInput& input) override { return score_batch({&input, 1}).front(); }
@@ -62,6 +66,7 @@ class LearnedScorer final : public Scorer {
  private:
   std::string path_;
   int batch_;
+  bool native_size_;
   RewardNet net_{nullptr};
 };
 

@@ -171,8 +171,8 @@ TEST(SwiftExport, HasTheMsSwiftKeysAndOneImageTagPerImage) {
   EXPECT_THROW(export_swift(data, bad, ::testing::TempDir() + "x.jsonl"), ConfigError);
 }
 
-// Episodes whose frames show one path of the hand towards the object, labelled `scale` times the
-// progress along it.
+// Episodes whose frames show one path of the hand towards the object (the same measured progress),
+// labelled `scale` times the progress along it.
 EpisodeResult along_path(const std::string& mode, double scale) {
   std::vector<double> labels;
   for (int t = 0; t < 10; ++t) labels.push_back(scale * t / 9.0);
@@ -180,6 +180,7 @@ EpisodeResult along_path(const std::string& mode, double scale) {
   for (int t = 0; t < 10; ++t) {
     r.record.frames[static_cast<size_t>(t)].ee_pose.translation() = Vec3(0.3 + 0.02 * t, 0.0, 0.4 - 0.03 * t);
     r.record.frames[static_cast<size_t>(t)].object_pose.translation() = Vec3(0.5, 0.0, 0.03);
+    r.record.frames[static_cast<size_t>(t)].progress = t / 9.0;
   }
   return r;
 }

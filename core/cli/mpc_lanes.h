@@ -1,0 +1,36 @@
+// The lanes MPC rolls candidates out on: a physics backend and a renderer each, made from a
+// config's physics and renderer blocks (the `mpc` and `bench --mpc` commands).
+#pragma once
+
+#include <algorithm>
+#include <thread>
+#include <vector>
+
+#include "core/config/pipeline_config.h"
+#include "core/mpc/mpc_runner.h"
+#include "core/plugin_loader/plugin_registry.h"
+
+namespace densereward::cli {
+
+struct OwnedLanes {
+  std::vector<PluginPtr<PhysicsBackend>> physics;
+  std::vector<PluginPtr<Renderer>> renderers;
+  std::vector<MpcLane> lanes;
+};
+
+// `count` lanes (0: one per core, at most 28: one per candidate).
+inline OwnedLanes make_lanes(PluginRegistry& registry, const PipelineConfig& cfg, int count) {
+  if (count <= 0) count = static_cast<int>(std::thread::hardware_concurrency());
+  count = std::clamp(count, 1, 28);
+  const ConfigBlock& pb = cfg.require("physics");
+  const ConfigBlock& rb = cfg.require("renderer");
+  OwnedLanes out;
+  for (int k = 0; k < count; ++k) {
+    out.physics.push_back(registry.create<PhysicsBackend>(*pb.factory, pb.params));
+    out.renderers.push_back(registry.create<Renderer>(*rb.factory, rb.params));
+    out.lanes.push_back({out.physics.back().get(), out.renderers.back().get()});
+  }
+  return out;
+}
+
+}  // namespace densereward::cli
