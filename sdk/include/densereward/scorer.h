@@ -50,7 +50,7 @@ struct ScoreInput {
   ImageView current;
   std::vector<CameraFrames> more;  // cameras()[1], cameras()[2], ... when cameras() names them
   int frame_index = 0;             // index of the current frame in its episode
-  int episode_length = 0;          // number of frames in the episode; 0 when unknown (live MPC)
+  int episode_length = 0;          // frames in the episode (MPC: its timeline if every step runs); 0 when unknown
   const PrivilegedFrame* privileged = nullptr;
 };
 
