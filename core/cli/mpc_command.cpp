@@ -4,7 +4,6 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <thread>
 #include <cmath>
 #include <optional>
 #include <opencv2/imgproc.hpp>

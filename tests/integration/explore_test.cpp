@@ -16,15 +16,10 @@ struct Explore {
       : registry({DR_PLUGIN_DIR}),
         config(PipelineConfig::load(std::string(DR_SOURCE_DIR) + "/configs/explore.yaml", std::move(overrides), registry)),
         factory(config.world()) {
-    auto make = [&](const std::string& key, auto tag) {
-      using I = typename decltype(tag)::type;
-      const ConfigBlock& b = config.require(key);
-      return registry.create<I>(*b.factory, b.params);
-    };
-    physics = make("physics", std::type_identity<PhysicsBackend>{});
-    renderer = make("renderer", std::type_identity<Renderer>{});
-    grasp = make("grasp", std::type_identity<GraspSampler>{});
-    planner = make("planner", std::type_identity<MotionPlanner>{});
+    physics = testing::create_block<PhysicsBackend>(registry, config, "physics");
+    renderer = testing::create_block<Renderer>(registry, config, "renderer");
+    grasp = testing::create_block<GraspSampler>(registry, config, "grasp");
+    planner = testing::create_block<MotionPlanner>(registry, config, "planner");
     const ConfigBlock& m = config.slot_list("modes").at(0);
     mode = registry.create<FailureMode>(*m.factory, m.params);
     curve = testing::create_with_defaults<RewardCurve>(registry, mode->curve(EpisodeRecord{}).curve);

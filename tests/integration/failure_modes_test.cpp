@@ -21,15 +21,10 @@ struct AllModes {
         config(PipelineConfig::load(std::string(DR_SOURCE_DIR) + "/configs/all_modes.yaml",
                                     {{"physics.plugin", physics_plugin}}, registry)),
         factory(config.world()) {
-    auto make = [&](const std::string& key, auto tag) {
-      using I = typename decltype(tag)::type;
-      const ConfigBlock& b = config.require(key);
-      return registry.create<I>(*b.factory, b.params);
-    };
-    physics = make("physics", std::type_identity<PhysicsBackend>{});
-    renderer = make("renderer", std::type_identity<Renderer>{});
-    grasp = make("grasp", std::type_identity<GraspSampler>{});
-    planner = make("planner", std::type_identity<MotionPlanner>{});
+    physics = testing::create_block<PhysicsBackend>(registry, config, "physics");
+    renderer = testing::create_block<Renderer>(registry, config, "renderer");
+    grasp = testing::create_block<GraspSampler>(registry, config, "grasp");
+    planner = testing::create_block<MotionPlanner>(registry, config, "planner");
   }
   PluginPtr<FailureMode> mode(const std::string& name) {
     for (const ConfigBlock& b : config.slot_list("modes"))

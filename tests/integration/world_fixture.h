@@ -26,6 +26,13 @@ PluginPtr<I> create_with_defaults(PluginRegistry& registry, const std::string& n
   return registry.create<I>(f, p);
 }
 
+// The plugin of a config's block `key` ("physics", "renderer", ...), made as the pipeline makes it.
+template <class I>
+PluginPtr<I> create_block(PluginRegistry& registry, const PipelineConfig& config, const std::string& key) {
+  const ConfigBlock& b = config.require(key);
+  return registry.create<I>(*b.factory, b.params);
+}
+
 struct DefaultPipeline {
   DefaultPipeline()
       : registry({DR_PLUGIN_DIR}),

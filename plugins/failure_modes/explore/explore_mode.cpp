@@ -83,12 +83,8 @@ class ExploreMode final : public FailureMode {
 
   std::optional<ArmAction> next_action(EpisodeContext& ctx) override {
     if (done_++ >= steps_) return std::nullopt;
-    ArmAction a;
-    a.duration = action_time_;
     const bool directed = uniform(*ctx.rng) < share_;
-    if (directed) a = toward_goal(ctx);
-    else a = at_random(ctx);
-    a.duration = action_time_;
+    const ArmAction a = directed ? toward_goal(ctx) : at_random(ctx);
     if (a.toggle_gripper) open_ = !open_;
     return a;
   }
