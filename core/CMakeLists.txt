@@ -40,6 +40,8 @@ add_library(densereward_core SHARED
   pipeline/run_directory.cpp
   pipeline/merge.cpp
   dataset/hdf5_writer.cpp
+  dataset/hdf5_attrs.cpp
+  dataset/candidate_groups.cpp
   dataset/hdf5_shards.cpp
   dataset/episode_checksum.cpp
   dataset/dataset_verify.cpp

@@ -3,19 +3,23 @@
 #
 #   1. a training set (configs/steer.yaml: the six modes and the exploration source) and a test set
 #      of another run seed (the two share no scene; `eval` would refuse them otherwise);
-#   2. the learned model, architecture v2 (the default) and v1 (the control row), each trained with
-#      SEEDS trainer seeds;
-#   3. every model evaluated on the test set (MAE per mode, VOC, the label floor beside them);
-#   4. MPC (configs/mpc.yaml) with every model, and the rows oracle_label, oracle_distance, random,
+#   2. candidate groups for the ranking loss: MPC (configs/mpc.yaml) with oracle_label and random
+#      choosing, on scenes of another mpc.seed than the evaluation's (GROUP_EPISODES episodes per task
+#      and row), every decision's 28 candidates recorded (`mpc --record-groups`);
+#   3. the learned model, architecture v2 (the default), v2rank (v2 trained on the groups too) and
+#      v1 (the control row), each trained with SEEDS trainer seeds;
+#   4. every model evaluated on the test set (MAE per mode, VOC, the label floor beside them);
+#   5. MPC (configs/mpc.yaml) with every model, and the rows oracle_label, oracle_distance, random,
 #      time_linear and ideal on the same seeds;
-#   5. OUT/steer.md: the tables, mean +- sd over the trainer seeds.
+#   6. OUT/steer.md: the tables, mean +- sd over the trainer seeds.
 #
 # What is already in OUT is reused: a dataset is resumed, a finished model or evaluation kept, a
 # training with checkpoints resumed. It is a benchmark, not a test: on 2 cores it takes hours (the
 # README states the measured wall time).
 #
 # Usage: scripts/steer_experiment.sh [OUT] (environment: TRAIN_EPISODES, TEST_EPISODES, SEEDS,
-#        ARCHS, EPOCHS, EPOCH_SAMPLES, MPC_EPISODES, WORKERS, DENSEREWARD)
+#        ARCHS (variants: v2, v2rank, v1, v1rank), EPOCHS, EPOCH_SAMPLES, MPC_EPISODES,
+#        GROUP_EPISODES, WORKERS, DENSEREWARD)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 out=$(realpath -m "${1:-$root/out/steer}")
@@ -23,12 +27,13 @@ cli=${DENSEREWARD:-$root/build/bin/densereward}
 train_episodes=${TRAIN_EPISODES:-480}
 test_episodes=${TEST_EPISODES:-120}
 seeds=${SEEDS:-"0 1 2"}
-archs=${ARCHS:-"v2 v1"}
+archs=${ARCHS:-"v2 v2rank v1"}
 epochs=${EPOCHS:-8}
 epoch_samples=${EPOCH_SAMPLES:-20000}
 mpc_episodes=${MPC_EPISODES:-10}
+group_episodes=${GROUP_EPISODES:-5}
 workers=${WORKERS:-2}
-mkdir -p "$out/models" "$out/eval" "$out/mpc"
+mkdir -p "$out/models" "$out/eval" "$out/mpc" "$out/groups"
 start=$(date +%s)
 log() { echo "[steer $(( $(date +%s) - start )) s] $*" >&2; }
 
@@ -45,10 +50,24 @@ dataset() {  # NAME SEED EPISODES
 dataset train 1 "$train_episodes"
 dataset test 2 "$test_episodes"
 
+# Candidate groups on scenes of mpc.seed 101 (the evaluation's is 1; `mpc` refuses a model trained
+# on its own scenes). A file is written whole or not kept.
+groups=$out/groups/train.h5
+if [[ " $archs " == *rank* ]] && ! [ -f "$groups" ]; then
+  log "recording candidate groups"
+  "$cli" mpc "$root/configs/mpc.yaml" --scorer oracle_label --scorer random --record-groups "$groups.tmp" \
+    --out "$out/groups/mpc" --no-videos --set mpc.seed=101 --set mpc.episodes="$group_episodes" \
+    --set mpc.workers="$workers" > /dev/null
+  mv "$groups.tmp" "$groups"
+fi
+
 models=()
-for arch in $archs; do
+for variant in $archs; do
+  arch=${variant%rank}
+  extra=()
+  [ "$arch" != "$variant" ] && extra=(--groups "$groups")
   for seed in $seeds; do
-    name=${arch}_seed$seed
+    name=${variant}_seed$seed
     model=$out/models/$name.pt
     models+=("$name")
     if [ -f "$model" ] && [ -f "$model.json" ]; then log "using $model"; continue; fi
@@ -57,7 +76,7 @@ for arch in $archs; do
     log "training $name"
     "$cli" train "$out/data/train" --out "$model" --split all --epochs "$epochs" "${resume[@]}" \
       --set trainer.arch="$arch" --set trainer.seed="$seed" --set trainer.threads="$(nproc)" \
-      --set trainer.epoch_samples="$epoch_samples"
+      --set trainer.epoch_samples="$epoch_samples" "${extra[@]}"
   done
 done
 

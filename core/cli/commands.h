@@ -87,9 +87,9 @@ int ablate(Context& ctx, const std::string& file);
 // serve (serve_command.cpp): the bearer token comes from `token_file` or
 // $DENSEREWARD_SERVICE_TOKEN, never from an argument.
 int serve(Context& ctx, const std::string& scorer, const ServiceOptions& options, const std::string& token_file);
-// mpc (mpc_command.cpp)
+// mpc (mpc_command.cpp); with `groups`, every decision's candidates are written there.
 int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& scorers, const std::string& out_dir,
-        bool videos);
+        bool videos, const std::string& groups = "");
 // report (report_command.cpp)
 int report(Context& ctx, const std::string& dataset, const std::vector<std::string>& eval_dirs, const std::string& out,
            int page_size);

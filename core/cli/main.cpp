@@ -331,7 +331,7 @@ void add_serve_command(CLI::App& app, Front& f) {
 
 void add_mpc_command(CLI::App& app, Front& f) {
   struct Args {
-    std::string file, scorer_a, scorer_b, out = "out/mpc";
+    std::string file, scorer_a, scorer_b, out = "out/mpc", groups;
     std::vector<std::string> scorers;
     bool no_videos = false;
   };
@@ -343,11 +343,14 @@ void add_mpc_command(CLI::App& app, Front& f) {
   mpc->add_option("--scorer-b", a->scorer_b, "second scorer of the comparison");
   mpc->add_option("--out", a->out, "output directory")->capture_default_str();
   mpc->add_flag("--no-videos", a->no_videos, "skip the MP4 of each episode");
+  mpc->add_option("--record-groups", a->groups,
+                  "write every decision's candidates (frames as mpc.record_* says, labels) to this HDF5 file, for "
+                  "`train --groups`")->type_name("FILE");
   add_override_option(*mpc, f);
   mpc->callback([&f, a] {
     if (!a->scorer_a.empty()) a->scorers.push_back(a->scorer_a);
     if (!a->scorer_b.empty()) a->scorers.push_back(a->scorer_b);
-    f.run([&](Context& c) { return cli::mpc(c, a->file, a->scorers, a->out, !a->no_videos); });
+    f.run([&](Context& c) { return cli::mpc(c, a->file, a->scorers, a->out, !a->no_videos, a->groups); });
   });
 }
 
@@ -401,6 +404,9 @@ void add_train_command(CLI::App& app, Front& f) {
   train->add_option("--split-seed", sel.split_seed, "seed of the train/test split")->capture_default_str();
   train->add_option("--validation", sel.validation_fraction, "share of each mode's episodes held out for validation")
       ->capture_default_str()->check(CLI::Range(0.0, 0.9));
+  train->add_option("--groups", sel.groups,
+                    "candidate groups (`mpc --record-groups` files) to train on besides, for a ranking loss (repeatable)")
+      ->type_name("FILE");
   train->add_option("--checkpoints", r->checkpoints, "checkpoint directory (default OUT.checkpoints)");
   train->add_flag("--resume", r->resume, "continue from the last checkpoint");
   add_override_option(*train, f);

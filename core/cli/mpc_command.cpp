@@ -19,6 +19,7 @@
 #include "core/config/pipeline_config.h"
 #include "core/mpc/mpc_runner.h"
 #include "core/plugin_loader/plugin_registry.h"
+#include "core/workflows/train.h"
 
 namespace fs = std::filesystem;
 
@@ -68,7 +69,7 @@ void write_mpc_video(const fs::path& path, const MpcEpisode& ep, const std::stri
 }  // namespace
 
 int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& scorers, const std::string& out_dir,
-        bool videos) {
+        bool videos, const std::string& groups_file) {
   if (scorers.empty()) throw ConfigError("mpc needs --scorer NAME (repeatable, 'ideal' included) or --scorer-a/--scorer-b");
   // The scorers take the scorer.KEY overrides; the config the rest.
   std::vector<std::string> config_overrides;
@@ -97,6 +98,18 @@ int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& s
     long steps = 0;
   };
   std::map<std::string, Row> table;
+  // The episodes' scenes: a model must not be steered through scenes it was trained on.
+  SceneSet scenes{"the MPC episodes of " + file + " (mpc.seed " + std::to_string(o.seed) + ")", {}, {}};
+  for (int e = 0; e < o.episodes; ++e) {
+    scenes.seeds.push_back(derive_seed(kMpcSeedDomain, o.seed, static_cast<std::uint64_t>(e), 0));
+    scenes.episodes.push_back("episode " + std::to_string(e));
+  }
+  for (const Override& ov : ctx.overrides())
+    if (ov.path == "scorer.model")
+      if (const auto trained = training_scenes(ov.value)) refuse_shared_scenes(*trained, scenes);
+  std::optional<CandidateGroupWriter> groups;
+  if (!groups_file.empty())
+    groups.emplace(groups_file, record_shape(o), "densereward mpc " + file + " (mpc.seed " + std::to_string(o.seed) + ")");
   for (const std::string& name : scorers) {
     PluginPtr<Scorer> scorer;
     const std::optional<MpcBuiltin> builtin = mpc_builtin(name);
@@ -104,8 +117,15 @@ int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& s
     Row& row = table[name];
     for (const std::string& task : o.tasks) {
       for (int e = 0; e < o.episodes; ++e) {
-        const std::uint64_t seed = derive_seed(kMpcSeedDomain, o.seed, static_cast<std::uint64_t>(e), 0);
-        const MpcEpisode ep = runner.run(task, seed, scorer.get(), builtin.value_or(MpcBuiltin::kIdeal));
+        const std::uint64_t seed = scenes.seeds[static_cast<size_t>(e)];
+        GroupSink sink;
+        if (groups)
+          sink = [&](CandidateGroup&& g) {
+            g.chooser = name;
+            g.episode = e;
+            groups->write(g);
+          };
+        const MpcEpisode ep = runner.run(task, seed, scorer.get(), builtin.value_or(MpcBuiltin::kIdeal), sink);
         row.d_min[task].push_back(ep.d_min);
         for (size_t k = 0; k < ep.steps.size(); ++k) {
           const MpcStep& s = ep.steps[k];
@@ -166,6 +186,7 @@ int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& s
   write_file_atomic((fs::path(out_dir) / "mpc.md").string(), md.str());
   write_file_atomic((fs::path(out_dir) / "mpc.json").string(), json_text(json) + "\n");
   std::cout << md.str();
+  if (groups) std::cerr << "wrote " << groups->groups() << " candidate groups to " << groups_file << "\n";
   return 0;
 }
 

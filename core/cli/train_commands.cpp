@@ -17,7 +17,10 @@ int train(Context& ctx, const TrainRequest& o) {
   }
   const double best_mae = r.best_epoch > 0 ? r.epoch_val_mae[static_cast<size_t>(r.best_epoch - 1)] : -1.0;
   std::cout << "wrote " << o.out << " (epoch " << r.best_epoch << " of " << r.epochs_done << ": the lowest validation MAE, "
-            << best_mae << "; final training loss " << r.epoch_loss.back() << "; " << static_cast<long>(r.samples_per_second)
+            << best_mae;
+  if (r.best_epoch > 0 && static_cast<size_t>(r.best_epoch) <= r.epoch_val_rank.size())
+    std::cout << ", candidate pairs in order " << r.epoch_val_rank[static_cast<size_t>(r.best_epoch - 1)];
+  std::cout << "; final training loss " << r.epoch_loss.back() << "; " << static_cast<long>(r.samples_per_second)
             << " samples/s, peak memory " << static_cast<long>(t.peak_rss_mb) << " MB) and " << o.out << ".json\n";
   return 0;
 }

@@ -1,6 +1,7 @@
 #include "core/dataset/episode_checksum.h"
 
 #include "core/common/errors.h"
+#include "core/dataset/hdf5_attrs.h"
 #include "core/dataset/hdf5_safe_read.h"
 
 #include <zlib.h>
@@ -13,13 +14,7 @@ namespace {
 
 const char* const kAttributes[] = {"instruction", "failure_mode", "source", "events"};
 
-std::string string_attr(const H5::Group& g, const char* name) {
-  if (!g.attrExists(name)) return "";
-  H5::Attribute a = g.openAttribute(name);
-  std::string out;
-  a.read(a.getStrType(), out);
-  return out;
-}
+using hdf5::read_string_attr;
 
 // An episode's groups nest two deep (demo_N/obs/...); a damaged file can link a group into
 // itself, which would recurse until the stack overflows (found by fuzz_hdf5_reader).
@@ -82,7 +77,7 @@ std::string recompute_checksum(const H5::Group& demo) {
   EpisodeChecksum sum;
   add_datasets(demo, "", sum);
   for (const char* a : kAttributes) {
-    const std::string v = string_attr(demo, a);
+    const std::string v = read_string_attr(demo, a);
     sum.add(std::string("@") + a, v.data(), v.size());
   }
   unsigned long long seed = 0;

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/common/errors.h"
+#include "core/dataset/hdf5_attrs.h"
 #include "core/dataset/hdf5_safe_read.h"
 
 namespace fs = std::filesystem;
@@ -15,13 +16,7 @@ namespace fs = std::filesystem;
 namespace densereward {
 namespace {
 
-std::string string_attr(const H5::Group& g, const std::string& name) {
-  if (!g.attrExists(name)) return "";
-  H5::Attribute a = g.openAttribute(name);
-  std::string out;
-  a.read(a.getStrType(), out);
-  return out;
-}
+using hdf5::read_string_attr;
 
 template <class T>
 std::vector<T> read_all(const H5::Group& g, const std::string& name, const H5::PredType& type) {
@@ -82,12 +77,12 @@ DatasetReader::DatasetReader(const std::string& dir) : dir_(dir) {
                          " is not named demo_N");
         e.index = std::stoi(digits);
         H5::Group demo = data.openGroup(e.group);
-        e.instruction = string_attr(demo, "instruction");
-        e.failure_mode = string_attr(demo, "failure_mode");
-        e.source = string_attr(demo, "source");
-        e.object = string_attr(demo, "object");
-        e.container = string_attr(demo, "container");
-        e.events = parse_events(string_attr(demo, "events"), p.string() + ":" + e.group);
+        e.instruction = read_string_attr(demo, "instruction");
+        e.failure_mode = read_string_attr(demo, "failure_mode");
+        e.source = read_string_attr(demo, "source");
+        e.object = read_string_attr(demo, "object");
+        e.container = read_string_attr(demo, "container");
+        e.events = parse_events(read_string_attr(demo, "events"), p.string() + ":" + e.group);
         unsigned long long seed = 0;
         demo.openAttribute("seed").read(H5::PredType::NATIVE_UINT64, &seed);
         e.seed = seed;

@@ -4,22 +4,14 @@
 
 #include "core/common/errors.h"
 #include "core/common/json.h"
+#include "core/dataset/hdf5_attrs.h"
 #include "core/dataset/episode_checksum.h"
 
 namespace densereward {
 namespace {
 
-void string_attr(H5::H5Object& obj, const std::string& name, const std::string& value) {
-  H5::StrType type(H5::PredType::C_S1, value.empty() ? 1 : value.size());
-  H5::Attribute a = obj.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
-  a.write(type, value.empty() ? std::string(" ") : value);
-}
-
-template <class T>
-void scalar_attr(H5::H5Object& obj, const std::string& name, const H5::PredType& type, T value) {
-  H5::Attribute a = obj.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
-  a.write(type, &value);
-}
+using hdf5::write_string_attr;
+using hdf5::write_scalar_attr;
 
 template <class T>
 void dataset(EpisodeChecksum& sum, const std::string& prefix, H5::Group& g, const std::string& name,
@@ -61,8 +53,8 @@ Hdf5ShardWriter::Hdf5ShardWriter(const std::string& path, const std::string& env
     H5::Exception::dontPrint();
     impl_->file = H5::H5File(path, H5F_ACC_TRUNC);
     impl_->data = impl_->file.createGroup("data");
-    string_attr(impl_->data, "env_args", env_args);
-    string_attr(impl_->data, "densereward_version", "0.1.0");
+    write_string_attr(impl_->data, "env_args", env_args);
+    write_string_attr(impl_->data, "densereward_version", "0.1.0");
     impl_->file.flush(H5F_SCOPE_GLOBAL);
   } catch (const H5::Exception& e) {
     throw RunError("cannot create dataset file '" + path + "': " + e.getDetailMsg());
@@ -73,7 +65,7 @@ Hdf5ShardWriter::~Hdf5ShardWriter() {
   try {
     if (impl_->data.getId() > 0) {
       if (impl_->data.attrExists("total")) impl_->data.removeAttr("total");
-      scalar_attr(impl_->data, "total", H5::PredType::NATIVE_INT64, static_cast<long long>(frames_));
+      write_scalar_attr(impl_->data, "total", H5::PredType::NATIVE_INT64, static_cast<long long>(frames_));
     }
     impl_->file.close();
   } catch (const H5::Exception&) {
@@ -88,21 +80,21 @@ void Hdf5ShardWriter::write(int index, const EpisodeResult& ep, const std::strin
   try {
     H5::Group demo = impl_->data.createGroup("demo_" + std::to_string(index));
     EpisodeChecksum sum;
-    scalar_attr(demo, "num_samples", H5::PredType::NATIVE_INT64, static_cast<long long>(T));
-    string_attr(demo, "instruction", r.instruction);
-    string_attr(demo, "failure_mode", r.failure_mode);
-    string_attr(demo, "source", r.source);
-    scalar_attr(demo, "seed", H5::PredType::NATIVE_UINT64, static_cast<unsigned long long>(r.seed));
-    scalar_attr(demo, "frame_dt", H5::PredType::NATIVE_DOUBLE, r.frame_dt);  // seconds between frames
-    string_attr(demo, "config_digest", digest);
-    string_attr(demo, "events", events_json(r.events));
+    write_scalar_attr(demo, "num_samples", H5::PredType::NATIVE_INT64, static_cast<long long>(T));
+    write_string_attr(demo, "instruction", r.instruction);
+    write_string_attr(demo, "failure_mode", r.failure_mode);
+    write_string_attr(demo, "source", r.source);
+    write_scalar_attr(demo, "seed", H5::PredType::NATIVE_UINT64, static_cast<unsigned long long>(r.seed));
+    write_scalar_attr(demo, "frame_dt", H5::PredType::NATIVE_DOUBLE, r.frame_dt);  // seconds between frames
+    write_string_attr(demo, "config_digest", digest);
+    write_string_attr(demo, "events", events_json(r.events));
     {
       Json phases = Json::array();
       for (int p = 0; p < kPhaseCount; ++p) phases.push_back(phase_name(static_cast<Phase>(p)));
-      string_attr(demo, "phases", json_text(phases));
+      write_string_attr(demo, "phases", json_text(phases));
     }
-    string_attr(demo, "object", ep.scene.target_kind);
-    string_attr(demo, "container", ep.scene.container_kind);
+    write_string_attr(demo, "object", ep.scene.target_kind);
+    write_string_attr(demo, "container", ep.scene.container_kind);
 
     H5::Group obs = demo.createGroup("obs");
     for (size_t c = 0; c < ep.camera_names.size(); ++c) {
@@ -169,7 +161,7 @@ void Hdf5ShardWriter::write(int index, const EpisodeResult& ep, const std::strin
       sum.add(name, value.data(), value.size());
     const unsigned long long seed = r.seed;
     sum.add("@seed", &seed, sizeof(seed));
-    string_attr(demo, "checksum", sum.text());
+    write_string_attr(demo, "checksum", sum.text());
     impl_->file.flush(H5F_SCOPE_GLOBAL);
   } catch (const H5::Exception& e) {
     throw RunError("cannot write episode demo_" + std::to_string(index) + " to '" + path_ + "': " +

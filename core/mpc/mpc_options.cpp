@@ -12,7 +12,11 @@ ParamList mpc_params() {
           param_double("action_time", d.action_time, 0.02, 10.0, "how long each candidate runs (s)"),
           param_string("camera", d.camera, "camera whose image is scored"),
           param_int("workers", d.workers, 0, 256, "candidate rollouts run at once, a physics backend and renderer each (0: one per core)"),
-          param_int("seed", static_cast<std::int64_t>(d.seed), 0, {}, "run seed (episode k of every task plays the scene of a seed hashed from (seed, k))")};
+          param_int("seed", static_cast<std::int64_t>(d.seed), 0, {}, "run seed (episode k of every task plays the scene of a seed hashed from (seed, k))"),
+          param_strings("record_cameras", d.record_cameras, "--record-groups: the cameras whose frames are kept"),
+          param_int("record_size", d.record_size, 16, 1024, "--record-groups: side of the kept frames (px)"),
+          param_int("record_history", d.record_history, 0, 8, "--record-groups: history frames kept before the current one"),
+          param_double("record_stride", d.record_stride, 0.001, 60.0, "--record-groups: seconds between history frames")};
 }
 
 MpcOptions mpc_options(const Params& s) {
@@ -26,6 +30,10 @@ MpcOptions mpc_options(const Params& s) {
   o.camera = s.get_string("camera");
   o.workers = static_cast<int>(s.get_int("workers"));
   o.seed = static_cast<std::uint64_t>(s.get_int("seed"));
+  o.record_cameras = s.get_strings("record_cameras");
+  o.record_size = static_cast<int>(s.get_int("record_size"));
+  o.record_history = static_cast<int>(s.get_int("record_history"));
+  o.record_stride = s.get_double("record_stride");
   return o;
 }
 

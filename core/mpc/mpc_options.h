@@ -20,6 +20,12 @@ struct MpcOptions {
   std::string camera = "exterior";
   int workers = 0;                                    // rollout lanes (0: one per core, at most 28)
   std::uint64_t seed = 1;                             // run seed (episode k: a seed hashed from (seed, k))
+  // What `mpc --record-groups` keeps of each candidate (candidate_groups.h): the frames a scorer
+  // of these cameras, input size and history would see (a scorer in the run must see the same).
+  std::vector<std::string> record_cameras{"exterior", "wrist"};
+  int record_size = 96;
+  int record_history = 2;
+  double record_stride = 0.2;                         // seconds
 };
 
 // The section's keys: types, defaults (from MpcOptions{}), ranges and docs.

@@ -119,7 +119,12 @@ MpcRunner::MpcRunner(const WorldFactory& factory, const MpcOptions& options, con
 
 MpcRunner::~MpcRunner() = default;
 
-MpcEpisode MpcRunner::run(const std::string& task, std::uint64_t seed, Scorer* scorer, MpcBuiltin builtin) {
+GroupShape record_shape(const MpcOptions& o) {
+  return GroupShape{o.record_cameras, o.record_history, o.record_stride, o.record_size};
+}
+
+MpcEpisode MpcRunner::run(const std::string& task, std::uint64_t seed, Scorer* scorer, MpcBuiltin builtin,
+                          const GroupSink& groups) {
   MpcEpisode ep;
   ep.task = task;
   ep.seed = seed;
@@ -141,8 +146,13 @@ MpcEpisode MpcRunner::run(const std::string& task, std::uint64_t seed, Scorer* s
     throw ConfigError("mpc: no camera named '" + name + "' in 'cameras'" +
                       (name == o_.camera ? std::string(" (mpc.camera)") : " (the scorer sees it)"));
   };
+  // The scored cameras: the scorer's, or with a recording and no scorer that sees images, the
+  // recording's; a scorer in a recording must see what the recording keeps.
   std::vector<CameraSpec> cams;
-  if (scorer != nullptr && scorer->needs_images()) {
+  const bool sees = scorer != nullptr && scorer->needs_images();
+  int H = scorer ? std::max(0, scorer->history_length()) : 0;
+  double stride = scorer ? scorer->history_stride() : kDefaultHistoryStride;
+  if (sees) {
     std::vector<std::string> names = scorer->cameras();
     if (names.empty()) names.push_back(o_.camera);
     const int size = scorer->preferred_image_size();
@@ -150,6 +160,26 @@ MpcEpisode MpcRunner::run(const std::string& task, std::uint64_t seed, Scorer* s
       CameraSpec c = camera(n);
       if (size > 0) c.width = c.height = size;
       cams.push_back(c);
+    }
+  }
+  if (groups) {
+    const GroupShape want = record_shape(o_);
+    if (sees) {
+      GroupShape has{{}, H, stride, cams.empty() ? 0 : cams[0].width};
+      for (const CameraSpec& c : cams) has.cameras.push_back(c.name);
+      bool same = has == want;
+      for (const CameraSpec& c : cams) same = same && c.width == c.height;
+      if (!same)
+        throw ConfigError("mpc --record-groups: the scorer sees " + has.describe() + "; the recording keeps " +
+                          want.describe() + " (mpc.record_cameras, record_size, record_history, record_stride)");
+    } else {
+      for (const std::string& n : want.cameras) {
+        CameraSpec c = camera(n);
+        c.width = c.height = want.size;
+        cams.push_back(c);
+      }
+      H = want.history;
+      stride = want.history_stride;
     }
   }
   e.views = static_cast<int>(cams.size());
@@ -257,8 +287,6 @@ MpcEpisode MpcRunner::run(const std::string& task, std::uint64_t seed, Scorer* s
   };
 
   const std::vector<Candidate> candidates = mpc_candidates(o_.d);
-  const int H = scorer ? std::max(0, scorer->history_length()) : 0;
-  const double stride = scorer ? scorer->history_stride() : kDefaultHistoryStride;
   // The candidate's frame times: the timeline's frames every frame_every control steps and its end.
   std::vector<int> steps_of_frames;
   for (int k = 1; k <= e.action_steps; ++k)
@@ -306,6 +334,14 @@ MpcEpisode MpcRunner::run(const std::string& task, std::uint64_t seed, Scorer* s
     for (const std::exception_ptr& err : errors)
       if (err) std::rethrow_exception(err);
     for (const Rollout& r : rolled) s.candidates.push_back(r.outcome);
+    // Frame `index` of the extended timeline as candidate i sees it on view v: the executed past,
+    // then its own motion.
+    auto frame_at = [&](size_t i, int v, size_t index) -> const Image& {
+      if (index < e.times.size()) return e.frames[static_cast<size_t>(v)][index];
+      const int k = steps_of_frames[index - e.times.size()];
+      const auto& own = rolled[i].images[static_cast<size_t>(v)];
+      return own[static_cast<size_t>(std::find(render_at.begin(), render_at.end(), k) - render_at.begin())];
+    };
 
     if (scorer) {  // all candidates in one batch, with the executed history
       std::vector<PrivilegedFrame> privileged(candidates.size());
@@ -321,17 +357,10 @@ MpcEpisode MpcRunner::run(const std::string& task, std::uint64_t seed, Scorer* s
         // The episode's length in timeline frames when it runs all its steps (time_linear's T).
         in.episode_length = 1 + o_.steps * static_cast<int>(steps_of_frames.size());
         in.privileged = &privileged[i];
-        for (int v = 0; v < e.views; ++v) {
-          const auto& past = e.frames[static_cast<size_t>(v)];
-          const auto& own = rolled[i].images[static_cast<size_t>(v)];
-          auto frame_at = [&](size_t index) -> ImageView {
-            if (index < e.times.size()) return past[index].view();
-            const int k = steps_of_frames[index - e.times.size()];
-            return own[static_cast<size_t>(std::find(render_at.begin(), render_at.end(), k) - render_at.begin())].view();
-          };
+        for (int v = 0; sees && v < e.views; ++v) {  // a scorer that sees no images gets none
           std::vector<ImageView> history;
-          for (size_t index : picked) history.push_back(frame_at(index));
-          const ImageView current = own.back().view();
+          for (size_t index : picked) history.push_back(frame_at(i, v, index).view());
+          const ImageView current = rolled[i].images[static_cast<size_t>(v)].back().view();
           if (v == 0) {
             in.history = history;
             in.current = current;
@@ -374,6 +403,26 @@ MpcEpisode MpcRunner::run(const std::string& task, std::uint64_t seed, Scorer* s
     }
     s.spread = hi - lo;
     s.score_sd = n > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * sum / n) / (n - 1))) : 0.0;
+    if (groups && s.chosen >= 0) {
+      CandidateGroup g;
+      g.task = task;
+      g.instruction = e.scene.instruction;
+      g.seed = seed;
+      g.step = step;
+      g.chosen = s.chosen;
+      for (size_t i = 0; i < candidates.size(); ++i) {
+        const CandidateOutcome& c = s.candidates[i];
+        g.labels.push_back(static_cast<float>(c.label));
+        g.distances.push_back(static_cast<float>(c.distance));
+        g.scores.push_back(static_cast<float>(c.scored ? c.score : std::nan("")));
+        auto& frames = g.frames.emplace_back();
+        for (int v = 0; v < e.views; ++v) {
+          for (size_t index : picked) frames.push_back(frame_at(i, v, index));
+          frames.push_back(rolled[i].images[static_cast<size_t>(v)].back());
+        }
+      }
+      groups(std::move(g));
+    }
     if (s.chosen < 0) {
       ep.stopped = "every candidate of step " + std::to_string(step) + " failed to score";
       ep.steps.push_back(std::move(s));

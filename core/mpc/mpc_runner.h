@@ -13,16 +13,22 @@
 // is (the `follow` curve). Candidates are rolled out on several lanes (a physics backend and a
 // renderer each) at once.
 //
+// With a GroupSink each decision's candidates are handed over, each with the frames a scorer of the
+// recording's shape (mpc.record_*) sees of it and its label: `mpc --record-groups` writes them for
+// the ranking loss (candidate_groups.h, RewardTrainer::add_group).
+//
 // Without a scorer a built-in chooses: "ideal" by the true end-effector-object distance (the
 // lower bound the metric allows), "oracle_label" by the candidate's label, "oracle_distance" by
 // 1 - d/d0 (the first release's oracle).
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "core/dataset/candidate_groups.h"
 #include "core/episode/episode_options.h"
 #include "core/mpc/mpc_options.h"
 #include "core/scene/world_factory.h"
@@ -82,6 +88,13 @@ struct MpcTimes {
   int decisions = 0;
 };
 
+// Receives each decision's candidates (task, instruction, seed, step, chosen, labels, distances,
+// scores and frames filled in; chooser and episode are the caller's to set).
+using GroupSink = std::function<void(CandidateGroup&&)>;
+
+// The frames a recording keeps (mpc.record_*).
+GroupShape record_shape(const MpcOptions& options);
+
 // One rollout worker: a physics backend and a renderer of their own.
 struct MpcLane {
   PhysicsBackend* physics = nullptr;
@@ -95,9 +108,12 @@ class MpcRunner {
             std::vector<MpcLane> lanes, const std::string& physics_name);
   ~MpcRunner();
 
-  // One episode of `task` with `scorer`; without one, `builtin` chooses. Throws ConfigError when
-  // the scorer needs a camera the config lacks.
-  MpcEpisode run(const std::string& task, std::uint64_t seed, Scorer* scorer, MpcBuiltin builtin = MpcBuiltin::kIdeal);
+  // One episode of `task` with `scorer`; without one, `builtin` chooses. With `groups`, every
+  // decision's candidates go to it, their frames picked as record_shape(options) says. Throws
+  // ConfigError when the scorer needs a camera the config lacks, or sees other frames than a
+  // recording keeps.
+  MpcEpisode run(const std::string& task, std::uint64_t seed, Scorer* scorer, MpcBuiltin builtin = MpcBuiltin::kIdeal,
+                 const GroupSink& groups = {});
   [[nodiscard]] const MpcTimes& times() const { return times_; }
   [[nodiscard]] int lanes() const { return static_cast<int>(lanes_.size()); }
 

@@ -1,10 +1,12 @@
 #include "core/training/training_data.h"
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 #include "core/common/errors.h"
 #include "core/common/seed_hash.h"
+#include "core/dataset/candidate_groups.h"
 #include "core/dataset/episode_split.h"
 #include "core/dataset/scene_overlap.h"
 
@@ -141,6 +143,54 @@ TrainingDataSummary feed_trainer(const DatasetReader& data, RewardTrainer& train
     if (loaded) loaded(++k, static_cast<int>(feed.size()));
   }
   return summary;
+}
+
+void feed_groups(const std::vector<std::string>& files, RewardTrainer& trainer, std::uint64_t split_seed,
+                 double validation_fraction, const SceneSet* test, TrainingDataSummary& summary) {
+  for (const std::string& file : files) {
+    const CandidateGroupReader groups(file);
+    const GroupShape& shape = groups.shape();
+    const std::vector<std::string> cameras = trainer.cameras();
+    if (trainer.history_length() != shape.history || std::abs(trainer.history_stride() - shape.history_stride) > 1e-9 ||
+        (!cameras.empty() && cameras != shape.cameras))
+      throw ConfigError(file + ": its groups hold " + shape.describe() + "; the trainer sees history " +
+                        std::to_string(trainer.history_length()) + ", stride " + std::to_string(trainer.history_stride()) +
+                        " s" + (cameras.empty() ? std::string() : ", cameras " + [&] {
+                          std::string c;
+                          for (const auto& n : cameras) c += (c.empty() ? "" : "+") + n;
+                          return c;
+                        }()) + " (record them with mpc.record_* set to the trainer's keys)");
+    SceneSet scenes{file + " (candidate groups)", {}, {}};
+    for (const CandidateGroup& g : groups.groups()) {
+      scenes.seeds.push_back(g.seed);
+      scenes.episodes.push_back(g.task + " episode " + std::to_string(g.episode));
+    }
+    if (test != nullptr) refuse_shared_scenes(scenes, *test);
+    const std::set<std::uint64_t> kept(summary.seeds.begin(), summary.seeds.end());
+    for (std::uint64_t seed : std::set<std::uint64_t>(scenes.seeds.begin(), scenes.seeds.end()))
+      if (!kept.count(seed)) summary.seeds.push_back(seed);
+    for (size_t k = 0; k < groups.groups().size(); ++k) {
+      const CandidateGroup& g = groups.groups()[k];
+      const std::vector<std::vector<Image>> frames = groups.frames(k);
+      TrainingGroup tg;
+      tg.instruction = g.instruction;
+      tg.source = groups.source();
+      tg.cameras = shape.cameras;
+      tg.history = shape.history;
+      tg.history_stride = shape.history_stride;
+      for (const auto& candidate : frames) {
+        auto& views = tg.frames.emplace_back();
+        for (const Image& im : candidate) views.push_back(im.view());
+      }
+      tg.labels = g.labels;
+      // An MPC episode's groups go to one side: a draw from its seed (the task's episodes share it).
+      const double u = static_cast<double>(mix64(g.seed ^ (split_seed * kGoldenGamma + 0x5bd1e995ULL)) >> 11) * 0x1.0p-53;
+      tg.validation = u < validation_fraction;
+      if (const Status st = trainer.add_group(tg); !st)
+        throw RunError(file + " group " + std::to_string(k) + ": the trainer refuses it: " + st.message());
+      ++(tg.validation ? summary.validation_groups : summary.train_groups);
+    }
+  }
 }
 
 }  // namespace densereward

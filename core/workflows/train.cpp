@@ -6,12 +6,14 @@
 #include <algorithm>
 #include <filesystem>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "core/common/errors.h"
 #include "core/common/files.h"
 #include "core/common/json.h"
+#include "core/dataset/episode_split.h"
 #include "core/dataset/hdf5_reader.h"
 
 namespace densereward {
@@ -42,6 +44,10 @@ void write_training_record(const std::string& path, const std::string& dataset, 
                   {"resumed_at_epoch", r.resumed_at_epoch},
                   {"epoch_loss", r.epoch_loss},
                   {"epoch_val_mae", r.epoch_val_mae},
+                  {"epoch_val_rank", r.epoch_val_rank},
+                  {"groups", t.groups},
+                  {"train_groups", t.data.train_groups},
+                  {"validation_groups", t.data.validation_groups},
                   {"best_epoch", r.best_epoch},
                   {"train_samples_per_epoch", r.train_samples},
                   {"seconds", r.seconds},
@@ -66,6 +72,10 @@ TrainOutcome read_training_record(const std::string& path) {
     t.result.resumed_at_epoch = j.at("resumed_at_epoch");
     t.result.epoch_loss = j.at("epoch_loss").get<std::vector<double>>();
     t.result.epoch_val_mae = j.at("epoch_val_mae").get<std::vector<double>>();
+    t.result.epoch_val_rank = j.value("epoch_val_rank", std::vector<double>{});
+    t.groups = j.value("groups", std::vector<std::string>{});
+    t.data.train_groups = j.value("train_groups", 0);
+    t.data.validation_groups = j.value("validation_groups", 0);
     // Records written before best_epoch was kept: the trainer chose the lowest validation MAE.
     const auto& val = t.result.epoch_val_mae;
     const int lowest = val.empty() ? 0 : static_cast<int>(std::min_element(val.begin(), val.end()) - val.begin()) + 1;
@@ -103,6 +113,17 @@ TrainOutcome train_model(Context& ctx, RewardTrainer& trainer, const std::string
     if (tty) std::fprintf(stderr, "\rloading episodes %d/%d   ", k, n);
   });
   if (tty) std::fprintf(stderr, "\n");
+  if (!selection.groups.empty()) {
+    std::optional<SceneSet> test;
+    if (selection.split == "train") {
+      const std::vector<int> side = split_indices(data, SplitOptions{"test", selection.split_seed, selection.test_fraction});
+      test = scene_set(data, "test side of split.json", &side);
+    }
+    feed_groups(selection.groups, trainer, selection.split_seed, selection.validation_fraction,
+                test ? &*test : nullptr, outcome.data);
+    std::fprintf(stderr, "candidate groups: %d to train on, %d to validate on\n", outcome.data.train_groups,
+                 outcome.data.validation_groups);
+  }
   const auto& d = outcome.data;
   std::fprintf(stderr, "training on %d episodes (%ld frames), validating on %d (%ld frames); history %d, stride %g s\n",
                d.train_episodes, d.train_frames, d.validation_episodes, d.validation_frames, trainer.history_length(),
@@ -116,8 +137,9 @@ TrainOutcome train_model(Context& ctx, RewardTrainer& trainer, const std::string
     if (quiet && !p.epoch_done) return;
     const int width = 24;
     const int filled = p.samples_per_epoch ? static_cast<int>(width * p.samples / p.samples_per_epoch) : width;
-    char val[32] = "  –  ";
+    char val[64] = "  –  ";
     if (p.val_mae >= 0) std::snprintf(val, sizeof(val), "%.4f", p.val_mae);
+    if (p.val_rank >= 0) std::snprintf(val + std::strlen(val), sizeof(val) - std::strlen(val), "  val order %.3f", p.val_rank);
     std::fprintf(stderr, "%sepoch %d/%d [%s%s] %ld/%ld  loss %.5f  val MAE %s  %.0f samples/s%s", tty ? "\r" : "",
                  p.epoch, p.epochs, std::string(static_cast<size_t>(filled), '#').c_str(),
                  std::string(static_cast<size_t>(width - filled), '.').c_str(), p.samples, p.samples_per_epoch, p.loss,
@@ -127,6 +149,7 @@ TrainOutcome train_model(Context& ctx, RewardTrainer& trainer, const std::string
   Result<TrainingResult> r = trainer.train(job);
   if (!r) throw RunError("training failed: " + r.message());
   outcome.result = *r;
+  outcome.groups = selection.groups;
   outcome.peak_rss_mb = peak_rss_mb();
   return outcome;
 }

@@ -18,6 +18,7 @@ struct TrainOutcome {
   std::string dataset;  // trained on (read back from a training record; empty when unknown)
   TrainingDataSummary data;
   TrainingResult result;  // result.stopped: the context's stop flag ended training after a batch
+  std::vector<std::string> groups;  // candidate-group files trained on
   double peak_rss_mb = 0;
 };
 

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/config/pipeline_config.h"
+#include "core/dataset/candidate_groups.h"
 #include "core/dataset/hdf5_reader.h"
 #include "core/evaluation/evaluator.h"
 #include "core/plugin_loader/plugin_registry.h"
@@ -389,6 +390,69 @@ TEST_F(LearnedModel, ATestSetSharingATrainingSceneIsRefused) {
   EXPECT_FALSE(fs::exists(dir + "/eval.md"));
   r = cli("eval " + kDataset + " --scorer learned --split test --set scorer.model=" + kModel + " --out " + dir);
   EXPECT_EQ(r.code, 0) << r.output;
+}
+
+}  // namespace
+}  // namespace densereward
+
+namespace densereward {
+namespace {
+
+// Candidate groups end to end: `mpc --record-groups` writes a file the trainer takes with
+// `train --groups` (the groups' scenes kept in the training record), a model is not steered
+// through the scenes it was trained on, and groups of other frames than the trainer's are refused.
+TEST_F(LearnedModel, CandidateGroupsFromMpcTrainTheRankingLoss) {
+  const std::string dir = scratch("groups");
+  const std::string groups = dir + "/groups.h5";
+  const std::string mpc_args = std::string(DR_SOURCE_DIR) + "/configs/mpc.yaml --no-videos --set mpc.episodes=2 " +
+                               "--set mpc.steps=2 --set 'mpc.tasks=[can]' --set mpc.workers=1 --set mpc.record_size=64 ";
+  CliRun r = cli("mpc " + mpc_args + "--scorer oracle_label --record-groups " + groups + " --out " + dir + "/mpc");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("wrote 4 candidate groups to " + groups), std::string::npos) << r.output;
+  const CandidateGroupReader reader(groups);
+  EXPECT_EQ(reader.shape().describe(), "cameras exterior+wrist, history 2, stride 0.2 s, 64 px");
+  ASSERT_EQ(reader.groups().size(), 4u);
+  for (const CandidateGroup& g : reader.groups()) {
+    ASSERT_EQ(g.labels.size(), 28u);
+    EXPECT_EQ(g.chooser, "oracle_label");
+    EXPECT_EQ(g.scores, g.labels);  // oracle_label scores a candidate by its label
+    for (float l : g.labels) {
+      EXPECT_GE(l, 0.0f);
+      EXPECT_LE(l, 1.0f);
+    }
+  }
+  EXPECT_EQ(reader.frames(3).size(), 28u);
+  EXPECT_EQ(reader.frames(3)[27].size(), 6u);
+
+  const std::string model = dir + "/model.pt";
+  auto train_args = [&](const std::string& out) {
+    return "train " + kDataset + " --groups " + groups + " --out " + out +
+           " --epochs 1 --set trainer.size=64 --set trainer.epoch_samples=64 --set trainer.threads=2 --validation 0.5";
+  };
+  r = cli(train_args(model));
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream in(model + ".json");
+  const nlohmann::json record = nlohmann::json::parse(in);
+  EXPECT_EQ(record.at("train_groups").get<int>() + record.at("validation_groups").get<int>(), 4);
+  const auto seeds = record.at("scene_seeds").get<std::vector<std::uint64_t>>();
+  EXPECT_NE(std::find(seeds.begin(), seeds.end(), reader.groups()[0].seed), seeds.end());
+  EXPECT_EQ(record.at("groups").get<std::vector<std::string>>(), std::vector<std::string>{groups});
+
+  // Steering the model through the scenes it was trained on is refused; another mpc.seed passes
+  // the check (the episodes are not run here: --set mpc.seed=... with a scorer would take minutes).
+  r = cli("mpc " + mpc_args + "--scorer learned --set scorer.model=" + model + " --out " + dir + "/mpc2");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("the MPC episodes of"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("(training set of " + model + ")"), std::string::npos) << r.output;
+
+  // Groups of another history than the trainer's.
+  r = cli(train_args(dir + "/other.pt") + " --history 1");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(groups + ": its groups hold cameras exterior+wrist, history 2"), std::string::npos) << r.output;
+  // Not a group file.
+  r = cli("train " + kDataset + " --groups " + kModel + " --out " + dir + "/x.pt --epochs 1");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("is not a candidate-group file"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -2,6 +2,9 @@
 // hand toward the object, the gripper toggle touching only the gripper, reproducible episodes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
+#include "core/common/errors.h"
 #include "core/mpc/mpc_runner.h"
 #include "world_fixture.h"
 
@@ -210,6 +213,98 @@ TEST(Mpc, AStepWhoseCandidatesAllFailEndsTheEpisodeWithAReason) {
   ASSERT_EQ(ep.steps.size(), 1u);
   EXPECT_EQ(ep.steps[0].chosen, -1);
   EXPECT_EQ(ep.stopped, "every candidate of step 0 failed to score");
+}
+
+}  // namespace
+}  // namespace densereward
+
+namespace densereward {
+namespace {
+
+// A scorer of both cameras at 32 px with a 2-frame history, keeping every input it is given; it
+// scores by the current exterior frame's brightness, so that its choices vary.
+class AllInputs final : public Scorer {
+ public:
+  [[nodiscard]] int history_length() const override { return 2; }
+  [[nodiscard]] double history_stride() const override { return 0.2; }
+  [[nodiscard]] std::vector<std::string> cameras() const override { return {"exterior", "wrist"}; }
+  [[nodiscard]] int preferred_image_size() const override { return 32; }
+  Result<double> score(const ScoreInput&) override { return 0.5; }
+  std::vector<Result<double>> score_batch(std::span<const ScoreInput> in) override {
+    auto bytes = [](const ImageView& v) {
+      return std::vector<std::uint8_t>(v.data, v.data + v.stride() * static_cast<size_t>(v.height));
+    };
+    std::vector<Result<double>> out;
+    auto& step = inputs.emplace_back();
+    for (const ScoreInput& s : in) {
+      auto& stack = step.emplace_back();
+      for (const ImageView& v : s.history) stack.push_back(bytes(v));
+      stack.push_back(bytes(s.current));
+      for (const CameraFrames& more : s.more) {
+        for (const ImageView& v : more.history) stack.push_back(bytes(v));
+        stack.push_back(bytes(more.current));
+      }
+      double sum = 0;
+      for (std::uint8_t b : stack[2]) sum += b;
+      out.emplace_back(sum / static_cast<double>(stack[2].size()) / 255.0);
+    }
+    return out;
+  }
+  std::vector<std::vector<std::vector<std::vector<std::uint8_t>>>> inputs;  // [step][candidate][frame]
+};
+
+// What `mpc --record-groups` keeps of a decision is what the scorer saw of it, candidate by
+// candidate, with the labels, scores and choice of that step.
+TEST(Mpc, RecordedGroupsHoldWhatTheScorerSaw) {
+  Mpc m;
+  m.options.record_cameras = {"exterior", "wrist"};
+  m.options.record_size = 32;
+  m.options.record_history = 2;
+  m.options.record_stride = 0.2;
+  MpcRunner runner = m.runner();
+  AllInputs scorer;
+  std::vector<CandidateGroup> groups;
+  const MpcEpisode ep = runner.run("lemon", 2, &scorer, MpcBuiltin::kIdeal, [&](CandidateGroup&& g) { groups.push_back(std::move(g)); });
+  ASSERT_EQ(groups.size(), ep.steps.size());
+  ASSERT_EQ(scorer.inputs.size(), ep.steps.size());
+  for (size_t k = 0; k < groups.size(); ++k) {
+    const CandidateGroup& g = groups[k];
+    EXPECT_EQ(g.task, "lemon");
+    EXPECT_EQ(g.seed, 2u);
+    EXPECT_EQ(g.step, static_cast<int>(k));
+    EXPECT_EQ(g.chosen, ep.steps[k].chosen);
+    ASSERT_EQ(g.frames.size(), 28u);
+    for (size_t c = 0; c < 28; ++c) {
+      EXPECT_FLOAT_EQ(g.labels[c], static_cast<float>(ep.steps[k].candidates[c].label));
+      EXPECT_FLOAT_EQ(g.scores[c], static_cast<float>(ep.steps[k].candidates[c].score));
+      ASSERT_EQ(g.frames[c].size(), 6u);
+      for (size_t f = 0; f < 6; ++f) {
+        EXPECT_EQ(g.frames[c][f].width, 32);
+        EXPECT_EQ(g.frames[c][f].pixels, scorer.inputs[k][c][f]) << "step " << k << " candidate " << c << " frame " << f;
+      }
+    }
+  }
+  // Without a scorer the recording's cameras are rendered; oracle_label picks the best label.
+  groups.clear();
+  const MpcEpisode oracle = runner.run("lemon", 2, nullptr, MpcBuiltin::kOracleLabel,
+                                       [&](CandidateGroup&& g) { groups.push_back(std::move(g)); });
+  ASSERT_EQ(groups.size(), oracle.steps.size());
+  for (const CandidateGroup& g : groups) {
+    EXPECT_EQ(g.labels[static_cast<size_t>(g.chosen)], *std::max_element(g.labels.begin(), g.labels.end()));
+    EXPECT_EQ(g.frames[0].size(), 6u);
+  }
+  // A scorer that sees other frames than the recording keeps is refused up front.
+  m.options.record_size = 48;
+  MpcRunner other = m.runner();
+  try {
+    other.run("lemon", 2, &scorer, MpcBuiltin::kIdeal, [](CandidateGroup&&) {});
+    ADD_FAILURE() << "a recording of other frames than the scorer's was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("the scorer sees cameras exterior+wrist, history 2, stride 0.2 s, 32 px; the "
+                                         "recording keeps cameras exterior+wrist, history 2, stride 0.2 s, 48 px"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "learned_trainer.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -53,6 +54,23 @@ std::map<int, fs::path> checkpoints(const std::string& dir) {
   return out;
 }
 
+// One resized frame (S x S x 3 bytes) as planes into `dst`, moved by (dx, dy) with its border
+// pixels repeated and brightened by `gain`.
+void put_frame(const std::uint8_t* px, int S, float* dst, int dx, int dy, float gain) {
+  if (dx == 0 && dy == 0 && gain == 1.0f) {
+    reward_inputs::planes_from_resized(px, S, dst);
+    return;
+  }
+  for (int y = 0; y < S; ++y) {
+    const int sy = std::clamp(y - dy, 0, S - 1);
+    for (int x = 0; x < S; ++x) {
+      const int sx = std::clamp(x - dx, 0, S - 1);
+      const std::uint8_t* p = px + (static_cast<size_t>(sy) * S + static_cast<size_t>(sx)) * 3;
+      for (int c = 0; c < 3; ++c) dst[c * S * S + y * S + x] = std::min(1.0f, gain * static_cast<float>(p[c]) / 255.0f) - 0.5f;
+    }
+  }
+}
+
 }  // namespace
 
 ParamList LearnedTrainer::declare_params() {
@@ -73,6 +91,11 @@ ParamList LearnedTrainer::declare_params() {
           param_string("schedule", "cosine", "learning rate: cosine (warm-up, then cosine decay to 0) or constant"),
           param_double("warmup", 0.05, 0.0, 0.5, "share of the optimiser steps the cosine schedule warms up over"),
           param_int("epoch_samples", 0, 0, {}, "samples drawn per epoch (0: every training frame once)"),
+          param_int("group_batch", 4, 0, 256, "candidate groups per optimiser step, when there are any (0: none)"),
+          param_int("group_candidates", 8, 2, 1024, "candidates drawn from each of those groups"),
+          param_double("rank_weight", 1.0, 0.0, 1000.0, "weight of the pairwise ranking loss over a group's candidates"),
+          param_double("rank_gap", 0.002, 0.0, 1.0, "label difference below which two candidates are not ranked"),
+          param_double("rank_temperature", 0.01, 1e-4, 1.0, "softness of the ranking loss's hinge (reward units)"),
           param_int("seed", 0, 0, {}, "seed of the initial weights and of the sample order"),
           param_int("threads", 1, 1, 256, "CPU threads libtorch may use")};
 }
@@ -91,6 +114,11 @@ LearnedTrainer::LearnedTrainer(const Params& p)
       brightness_(p.get_double("brightness")),
       aux_weight_(p.get_double("aux_weight")),
       warmup_(p.get_double("warmup")),
+      group_batch_(static_cast<int>(p.get_int("group_batch"))),
+      group_candidates_(static_cast<int>(p.get_int("group_candidates"))),
+      rank_weight_(p.get_double("rank_weight")),
+      rank_gap_(p.get_double("rank_gap")),
+      rank_temperature_(p.get_double("rank_temperature")),
       seed_(static_cast<std::uint64_t>(p.get_int("seed"))) {
   if (arch_ != "v1" && arch_ != "v2") throw std::invalid_argument("arch: '" + arch_ + "' is neither v1 nor v2");
   if (schedule_ != "cosine" && schedule_ != "constant")
@@ -154,6 +182,57 @@ Status LearnedTrainer::add_episode(const TrainingEpisode& e) {
   return Status::ok();
 }
 
+Status LearnedTrainer::add_group(const TrainingGroup& g) {
+  auto names = [](const std::vector<std::string>& v) {
+    std::string s;
+    for (const auto& n : v) s += (s.empty() ? "" : "+") + n;
+    return s.empty() ? std::string("(the caller's)") : s;
+  };
+  if (g.history != spec_.history || std::abs(g.history_stride - spec_.stride) > 1e-9 ||
+      (!spec_.cameras.empty() && g.cameras != spec_.cameras) || (spec_.cameras.empty() && g.cameras.size() != 1))
+    return Status::error("the group's frames are history " + std::to_string(g.history) + ", stride " +
+                         std::to_string(g.history_stride) + " s, cameras " + names(g.cameras) + "; the model sees " +
+                         spec_.describe());
+  if (g.frames.size() != g.labels.size() || g.frames.size() < 2)
+    return Status::error("a group needs two or more candidates, each with a label (it has " +
+                         std::to_string(g.frames.size()) + " and " + std::to_string(g.labels.size()) + " labels)");
+  const size_t F = static_cast<size_t>(spec_.views() * (spec_.history + 1));
+  const size_t per = static_cast<size_t>(spec_.size) * spec_.size * 3;
+  Group out;
+  out.validation = g.validation;
+  out.labels.assign(g.labels.begin(), g.labels.end());
+  out.text = reward_inputs::instruction_features(g.instruction, spec_.text_dim);
+  out.pixels.reserve(g.frames.size() * F * per);
+  for (size_t c = 0; c < g.frames.size(); ++c) {
+    if (g.frames[c].size() != F)
+      return Status::error("candidate " + std::to_string(c) + " has " + std::to_string(g.frames[c].size()) +
+                           " frames, not " + std::to_string(F));
+    for (const ImageView& f : g.frames[c]) {
+      if (f.empty() || f.channels != 3) return Status::error("a frame of candidate " + std::to_string(c) + " is not RGB");
+      const auto small = reward_inputs::resize_frame(f, spec_.size);
+      out.pixels.insert(out.pixels.end(), small.begin(), small.end());
+    }
+  }
+  (g.validation ? validation_groups_ : train_groups_).push_back(static_cast<int>(groups_.size()));
+  groups_.push_back(std::move(out));
+  return Status::ok();
+}
+
+void LearnedTrainer::fill_group(const Group& g, const std::vector<int>& picks, float* frames, float* text,
+                                float* labels, int dx, int dy, float gain) const {
+  const int S = spec_.size;
+  const long plane = 3L * S * S;
+  const size_t per = static_cast<size_t>(S) * S * 3;
+  const size_t F = static_cast<size_t>(spec_.channels() / 3);
+  for (size_t i = 0; i < picks.size(); ++i) {
+    const std::uint8_t* px = g.pixels.data() + static_cast<size_t>(picks[i]) * F * per;
+    for (size_t f = 0; f < F; ++f)
+      put_frame(px + f * per, S, frames + (static_cast<long>(i * F + f)) * plane, dx, dy, gain);
+    std::copy(g.text.begin(), g.text.end(), text + static_cast<long>(i) * spec_.text_dim);
+    labels[i] = g.labels[static_cast<size_t>(picks[i])];
+  }
+}
+
 double LearnedTrainer::rate_at(long step, long total) const {
   if (schedule_ == "constant" || total <= 0) return learning_rate_;
   const double warm = warmup_ * static_cast<double>(total);
@@ -184,21 +263,7 @@ void LearnedTrainer::fill(const std::vector<Sample>& samples, size_t begin, size
     for (size_t slot = 0; slot < picked.size() * static_cast<size_t>(spec_.views()); ++slot) {
       const size_t view = slot / picked.size(), t = picked[slot % picked.size()];
       const std::uint8_t* px = ep.pixels.data() + (view * static_cast<size_t>(ep.frames) + t) * per;
-      float* dst = out + static_cast<long>(slot) * plane;
-      if (dx == 0 && dy == 0 && gain == 1.0f) {
-        reward_inputs::planes_from_resized(px, S, dst);
-        continue;
-      }
-      // The frame moved by (dx, dy), its border pixels repeated, and brightened by `gain`.
-      for (int y = 0; y < S; ++y) {
-        const int sy = std::clamp(y - dy, 0, S - 1);
-        for (int x = 0; x < S; ++x) {
-          const int sx = std::clamp(x - dx, 0, S - 1);
-          const std::uint8_t* p = px + (static_cast<size_t>(sy) * S + static_cast<size_t>(sx)) * 3;
-          for (int c = 0; c < 3; ++c)
-            dst[c * S * S + y * S + x] = std::min(1.0f, gain * static_cast<float>(p[c]) / 255.0f) - 0.5f;
-        }
-      }
+      put_frame(px, S, out + static_cast<long>(slot) * plane, dx, dy, gain);
     }
     std::copy(ep.text.begin(), ep.text.end(), text + static_cast<long>(i - begin) * spec_.text_dim);
     labels[i - begin] = ep.rewards[static_cast<size_t>(s.frame)];
@@ -231,6 +296,15 @@ std::string LearnedTrainer::fingerprint() const {
      << ", epoch_samples "
      << epoch_samples_ << ", seed " << seed_ << "; " << episodes_.size() << " episodes, " << train_.size()
      << " training and " << validation_.size() << " validation frames, label sum " << label_sum;
+  if (!groups_.empty()) {
+    double group_sum = 0;
+    for (const Group& g : groups_)
+      for (float r : g.labels) group_sum += r;
+    os << "; " << train_groups_.size() << " training and " << validation_groups_.size()
+       << " validation groups, label sum " << group_sum << ", group_batch " << group_batch_ << ", group_candidates "
+       << group_candidates_ << ", rank_weight " << rank_weight_ << ", rank_gap " << rank_gap_ << ", rank_temperature "
+       << rank_temperature_;
+  }
   return os.str();
 }
 
@@ -272,9 +346,9 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
     } catch (const c10::Error& e) {
       return Status::error(last.string() + ": cannot read the checkpoint: " + e.what_without_backtrace());
     }
-    const auto meta =
-        read_strings(archive, {"train.epoch", "train.fingerprint", "train.loss", "train.val_mae", "train.best_epoch"});
-    if (meta.size() != 5) return Status::error(last.string() + ": not a checkpoint of the learned trainer");
+    const auto meta = read_strings(
+        archive, {"train.epoch", "train.fingerprint", "train.loss", "train.val_mae", "train.best_epoch", "train.val_rank"});
+    if (meta.size() < 5) return Status::error(last.string() + ": not a checkpoint of the learned trainer");
     if (meta.at("train.fingerprint") != print)
       return Status::error(last.string() + " was made by another run:\n  it: " + meta.at("train.fingerprint") +
                            "\n  this run: " + print);
@@ -287,6 +361,7 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
     result.resumed_at_epoch = std::stoi(meta.at("train.epoch"));
     result.epoch_loss = split_doubles(meta.at("train.loss"));
     result.epoch_val_mae = split_doubles(meta.at("train.val_mae"));
+    if (meta.count("train.val_rank")) result.epoch_val_rank = split_doubles(meta.at("train.val_rank"));
     result.best_epoch = std::stoi(meta.at("train.best_epoch"));
     if (result.best_epoch > 0) {
       const fs::path best = fs::path(job.checkpoint_dir) / "best.pt";
@@ -301,6 +376,30 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
 
   const int C = spec_.channels(), S = spec_.size, D = spec_.text_dim;
   const bool with_aux = arch_ == "v2" && aux_weight_ > 0;
+  const bool with_groups = group_batch_ > 0 && !train_groups_.empty();
+  // The share of the validation groups' candidate pairs the network puts in their labels' order.
+  auto validation_order = [&]() -> double {
+    if (validation_groups_.empty()) return -1.0;
+    torch::NoGradGuard no_grad;
+    net->eval();
+    double agree = 0;
+    long pairs = 0;
+    for (int index : validation_groups_) {
+      const Group& g = groups_[static_cast<size_t>(index)];
+      const long K = static_cast<long>(g.labels.size());
+      std::vector<int> all(static_cast<size_t>(K));
+      for (int c = 0; c < K; ++c) all[static_cast<size_t>(c)] = c;
+      torch::Tensor frames = torch::empty({K, spec_.channels(), spec_.size, spec_.size});
+      torch::Tensor text = torch::empty({K, spec_.text_dim});
+      torch::Tensor labels = torch::empty({K});
+      fill_group(g, all, frames.data_ptr<float>(), text.data_ptr<float>(), labels.data_ptr<float>(), 0, 0, 1.0f);
+      const OrderAgreement a = order_agreement(net->forward(frames, text).view({1, K}), labels.view({1, K}), rank_gap_);
+      agree += a.agree;
+      pairs += a.pairs;
+    }
+    net->train();
+    return pairs > 0 ? agree / static_cast<double>(pairs) : -1.0;
+  };
   const long steps_per_epoch = (result.train_samples + batch_ - 1) / batch_;
   const long total_steps = steps_per_epoch * epochs_;
   const auto start = std::chrono::steady_clock::now();
@@ -314,6 +413,12 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
     std::vector<std::size_t> order(train_.size());
     for (size_t i = 0; i < order.size(); ++i) order[i] = i;
     shuffle(order, rng);
+    // This epoch's groups in a seeded order, taken group_batch at a time, cycling.
+    std::mt19937_64 group_rng(seed_ * 1000039ULL + static_cast<std::uint64_t>(epoch) * 104729ULL + 3);
+    std::vector<std::size_t> group_order(train_groups_.size());
+    for (size_t i = 0; i < group_order.size(); ++i) group_order[i] = i;
+    shuffle(group_order, group_rng);
+    size_t group_cursor = 0;
     std::vector<Sample> samples;
     const long n = result.train_samples;
     samples.reserve(static_cast<size_t>(n));
@@ -325,6 +430,7 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
     pr.epochs = epochs_;
     pr.samples_per_epoch = n;
     pr.val_mae = result.epoch_val_mae.empty() ? -1.0 : result.epoch_val_mae.back();
+    pr.val_rank = result.epoch_val_rank.empty() ? -1.0 : result.epoch_val_rank.back();
     const auto epoch_start = std::chrono::steady_clock::now();
     double loss_sum = 0;
     long done = 0;
@@ -345,10 +451,53 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
       const double rate = rate_at((epoch - 1) * steps_per_epoch + batches, total_steps);
       for (auto& group : optimizer->param_groups())
         static_cast<torch::optim::AdamWOptions&>(group.options()).lr(rate);
+      // With groups: group_batch of them, group_candidates candidates each (a seeded draw), in the
+      // same forward pass as the frames (batch normalisation sees one batch).
+      std::vector<long> group_sizes;
+      torch::Tensor gframes, gtext, glabels;
+      if (with_groups) {
+        std::vector<const Group*> chosen;
+        std::vector<std::vector<int>> picks;
+        std::vector<std::array<int, 2>> shifts;
+        std::vector<float> gains;  // one view of each group: all its candidates seen by one camera
+        long total = 0;
+        for (int k = 0; k < group_batch_; ++k) {
+          const Group& g = groups_[static_cast<size_t>(train_groups_[group_order[group_cursor++ % group_order.size()]])];
+          std::vector<std::size_t> order(g.labels.size());
+          for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+          shuffle(order, group_rng);
+          std::vector<int> pick;
+          for (size_t i = 0; i < std::min(order.size(), static_cast<size_t>(group_candidates_)); ++i)
+            pick.push_back(static_cast<int>(order[i]));
+          const auto span = static_cast<std::uint64_t>(2 * shift_ + 1);
+          const int dx = static_cast<int>(group_rng() % span) - shift_;
+          const int dy = static_cast<int>(group_rng() % span) - shift_;
+          gains.push_back(
+              static_cast<float>(1.0 + brightness_ * (2.0 * static_cast<double>(group_rng() >> 11) * 0x1.0p-53 - 1.0)));
+          shifts.push_back({dx, dy});
+          total += static_cast<long>(pick.size());
+          group_sizes.push_back(static_cast<long>(pick.size()));
+          chosen.push_back(&g);
+          picks.push_back(std::move(pick));
+        }
+        gframes = torch::empty({total, C, S, S});
+        gtext = torch::empty({total, D});
+        glabels = torch::empty({total, 1});
+        long at = 0;
+        for (size_t k = 0; k < chosen.size(); ++k) {
+          fill_group(*chosen[k], picks[k], gframes.data_ptr<float>() + at * C * S * S, gtext.data_ptr<float>() + at * D,
+                     glabels.data_ptr<float>() + at, shifts[k][0], shifts[k][1], gains[k]);
+          at += group_sizes[k];
+        }
+      }
       optimizer->zero_grad();
-      const auto [predicted, aux_out] = net->forward_all(frames, text);
+      const auto [all_predicted, all_aux] =
+          with_groups ? net->forward_all(torch::cat({frames, gframes}), torch::cat({text, gtext}))
+                      : net->forward_all(frames, text);
+      const torch::Tensor predicted = all_predicted.slice(0, 0, B);
       torch::Tensor loss = torch::mse_loss(predicted, labels);
       if (with_aux) {
+        const torch::Tensor aux_out = all_aux.slice(0, 0, B);
         const torch::Tensor phase = aux.select(1, 0).to(torch::kLong);
         const torch::Tensor known = phase.ge(0);
         if (known.any().item<bool>()) {
@@ -358,6 +507,18 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
                                                            aux.slice(1, 1, 1 + kAuxValues).index({known}));
           loss = loss + aux_weight_ * (phase_loss + value_loss);
         }
+      }
+      if (with_groups) {  // the squared error on the candidates' labels, and their order
+        const torch::Tensor gpred = all_predicted.slice(0, B);
+        torch::Tensor rank = torch::zeros({});
+        long at = 0;
+        for (long K : group_sizes) {
+          rank = rank + pairwise_rank_loss(gpred.slice(0, at, at + K).view({1, K}),
+                                           glabels.slice(0, at, at + K).view({1, K}), rank_gap_, rank_temperature_);
+          at += K;
+        }
+        loss = loss + torch::mse_loss(gpred, glabels) +
+               rank_weight_ * rank / static_cast<double>(group_sizes.size());
       }
       loss.backward();
       optimizer->step();
@@ -395,6 +556,7 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
       net->train();
     }
     result.epoch_val_mae.push_back(validation_.empty() ? -1.0 : abs_sum / static_cast<double>(validation_.size()));
+    if (!validation_groups_.empty()) result.epoch_val_rank.push_back(validation_order());
     result.epochs_done = epoch;
     const bool best = validation_.empty() || result.epoch_val_mae.back() < best_mae;
     if (best) {
@@ -412,7 +574,8 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
                    {"train.fingerprint", print},
                    {"train.loss", join(result.epoch_loss)},
                    {"train.val_mae", join(result.epoch_val_mae)},
-                   {"train.best_epoch", std::to_string(result.best_epoch)}});
+                   {"train.best_epoch", std::to_string(result.best_epoch)},
+                   {"train.val_rank", join(result.epoch_val_rank)}});
       torch::serialize::OutputArchive optimizer_archive;
       optimizer->save(optimizer_archive);
       archive.write("optimizer", optimizer_archive);
@@ -430,6 +593,7 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
       pr.samples = done;
       pr.loss = result.epoch_loss.back();
       pr.val_mae = result.epoch_val_mae.back();
+      pr.val_rank = result.epoch_val_rank.empty() ? -1.0 : result.epoch_val_rank.back();
       pr.samples_per_second = epoch_seconds > 0 ? static_cast<double>(done) / epoch_seconds : 0.0;
       pr.epoch_done = true;
       job.progress(pr);

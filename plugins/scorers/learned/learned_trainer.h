@@ -4,7 +4,12 @@
 // against over-fitting. Architecture v2 adds training-only auxiliary targets from the simulation's
 // state (phase: cross-entropy; distance to the object, object height, gripper opening: squared
 // error, scaled to about [0, 1]) weighted by aux_weight, and a learning rate that warms up over the
-// first share of the steps and then decays as a cosine (schedule: cosine). It writes the model file
+// first share of the steps and then decays as a cosine (schedule: cosine). Given candidate groups
+// (add_group: MPC's candidates from one state), every optimiser step also takes group_batch of
+// them, group_candidates candidates each (a seeded draw; the same shift and brightness for all of a
+// group, as one camera sees them all), with the squared error on their labels and the pairwise
+// ranking loss (reward_net.h) weighted by rank_weight; validation groups are measured by the share
+// of candidate pairs put in their labels' order. It writes the model file
 // the `learned` scorer loads: the epoch with the lowest validation MAE. Deterministic for a seed and thread count: the network's initial weights come from
 // torch's seeded generator, and each epoch's sample order, augmentation and dropout masks from
 // generators seeded by the epoch, so a resumed run continues exactly where the killed one stood.
@@ -34,6 +39,7 @@ class LearnedTrainer final : public RewardTrainer {
   [[nodiscard]] double history_stride() const override { return spec_.stride; }
   [[nodiscard]] std::vector<std::string> cameras() const override { return spec_.cameras; }
   Status add_episode(const TrainingEpisode& episode) override;
+  Status add_group(const TrainingGroup& group) override;
   Result<TrainingResult> train(const TrainingJob& job) override;
   Status export_model(const std::string& model_path, const std::string& format, const std::string& out_path) override;
 
@@ -49,6 +55,15 @@ class LearnedTrainer final : public RewardTrainer {
   struct Sample {
     int episode, frame;
   };
+  struct Group {
+    std::vector<std::uint8_t> pixels;  // candidates x (views x (H + 1)) x S x S x 3
+    std::vector<float> labels, text;
+    bool validation = false;
+  };
+  // The frames of candidates `picks` of group `g` into `frames` (one input each), their labels into
+  // `labels` and the instruction into `text`; with (dx, dy, gain) applied to all.
+  void fill_group(const Group& g, const std::vector<int>& picks, float* frames, float* text, float* labels, int dx,
+                  int dy, float gain) const;
   // Fills `frames` (B x C x S x S), `text` (B x D) and `labels` for samples[begin, end); with
   // `augment`, each sample's frames are shifted and their brightness scaled by draws from it.
   // `aux` (B x (1 + kAuxValues): the phase, then the scaled values; phase -1 when the
@@ -64,9 +79,13 @@ class LearnedTrainer final : public RewardTrainer {
   int epochs_, batch_, threads_, shift_;
   long epoch_samples_;
   double learning_rate_, weight_decay_, dropout_, brightness_, aux_weight_, warmup_;
+  int group_batch_, group_candidates_;
+  double rank_weight_, rank_gap_, rank_temperature_;
   std::uint64_t seed_;
   std::vector<Episode> episodes_;
   std::vector<Sample> train_, validation_;
+  std::vector<Group> groups_;
+  std::vector<int> train_groups_, validation_groups_;
 };
 
 }  // namespace densereward::learned

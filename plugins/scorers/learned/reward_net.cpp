@@ -331,4 +331,24 @@ void export_onnx(RewardNet& net, const std::string& out_path) {
   write_file(out_path, m.SerializeAsString());
 }
 
+torch::Tensor pairwise_rank_loss(const torch::Tensor& scores, const torch::Tensor& labels, double min_gap,
+                                 double temperature) {
+  // d[g][i][j] = s_i - s_j; gap[g][i][j] = y_i - y_j, kept where it exceeds min_gap.
+  const torch::Tensor d = scores.unsqueeze(2) - scores.unsqueeze(1);
+  const torch::Tensor gap = labels.unsqueeze(2) - labels.unsqueeze(1);
+  const torch::Tensor weight = gap * gap.gt(min_gap).to(gap.dtype());
+  const torch::Tensor total = weight.sum();
+  const torch::Tensor per_pair = temperature * torch::nn::functional::softplus(-d / temperature);
+  return (weight * per_pair).sum() / total.clamp_min(1e-12);
+}
+
+OrderAgreement order_agreement(const torch::Tensor& scores, const torch::Tensor& labels, double min_gap) {
+  const torch::Tensor d = (scores.unsqueeze(2) - scores.unsqueeze(1)).detach();
+  const torch::Tensor pairs = (labels.unsqueeze(2) - labels.unsqueeze(1)).gt(min_gap);
+  OrderAgreement out;
+  out.pairs = pairs.sum().item<long>();
+  out.agree = (d.gt(0).logical_and(pairs)).sum().item<double>() + 0.5 * (d.eq(0).logical_and(pairs)).sum().item<double>();
+  return out;
+}
+
 }  // namespace densereward::learned

@@ -61,6 +61,22 @@ TORCH_MODULE(RewardNet);
 // Throws std::runtime_error when S is not a multiple of 16 (four stride-2 layers).
 void check_spec(const InputSpec& spec);
 
+// The ranking loss over groups of candidates rolled out from one state. scores and labels are
+// [G, K] (group g's K candidates). Every pair (i, j) of a group whose labels differ by more than
+// `min_gap` (labels[i] > labels[j]) adds temperature * softplus((s_j - s_i) / temperature): a
+// smooth hinge on the pair's order (about s_j - s_i when it is wrong, about 0 when s_i leads by
+// several temperatures), weighted by the pair's label gap, so the pairs control cares about most
+// count most. Averaged over the weights; 0 (still a graph of scores) when no pair qualifies.
+torch::Tensor pairwise_rank_loss(const torch::Tensor& scores, const torch::Tensor& labels, double min_gap,
+                                 double temperature);
+// The pairs of [G, K] scores and labels whose labels differ by more than min_gap, and how many of
+// them the scores order as the labels do (a tie in the scores counts as half).
+struct OrderAgreement {
+  double agree = 0;
+  long pairs = 0;
+};
+OrderAgreement order_agreement(const torch::Tensor& scores, const torch::Tensor& labels, double min_gap);
+
 // The archive keys besides the parameters.
 constexpr const char* kFormatKey = "densereward.format";
 constexpr const char* kFormat = "densereward-reward-net-2";

@@ -14,6 +14,10 @@
 //    each epoch, writes a checkpoint after every epoch (so a killed run loses at most one epoch)
 //    and resumes from the last checkpoint in `checkpoint_dir` when `resume` is set. The same
 //    episodes, parameters and seed give the same model.
+//  - A trainer may also learn from candidate groups (add_group): the candidates MPC rolled out
+//    from one state, each with the frames a scorer saw and the label of the state it reached, for a
+//    loss on their order (which candidate control would pick) besides the per-frame error. The
+//    default refuses them; a trainer that takes them says so in its docs.
 //  - export_model() converts a model file this trainer wrote into another format ("onnx") for
 //    scorers that run models trained elsewhere; the default says the format is not supported.
 #pragma once
@@ -49,11 +53,27 @@ struct TrainingEpisode {
   bool validation = false;            // held out: measured every epoch, never trained on
 };
 
+// Candidates rolled out from one state (one MPC decision): what a scorer saw of each and the
+// dataset's label of the state each reached. The frames were picked for `history` frames
+// `history_stride` seconds apart and the cameras named, which must be the trainer's own.
+struct TrainingGroup {
+  std::string instruction, source;
+  std::vector<std::string> cameras;  // in the order of each candidate's frames
+  int history = 0;
+  double history_stride = kDefaultHistoryStride;
+  // frames[c]: candidate c's frames, for each camera in turn its history (oldest first), then
+  // its current frame: cameras.size() * (history + 1) images.
+  std::vector<std::vector<ImageView>> frames;
+  std::span<const float> labels;  // one per candidate
+  bool validation = false;        // held out: measured every epoch, never trained on
+};
+
 struct TrainingProgress {
   int epoch = 0, epochs = 0;             // the epoch in progress, 1-based
   long samples = 0, samples_per_epoch = 0;  // done in this epoch
   double loss = 0;                       // mean training loss of this epoch so far
   double val_mae = -1;                   // validation MAE of the last finished epoch; -1 before
+  double val_rank = -1;                  // validation groups' pairwise order accuracy; -1: none
   double samples_per_second = 0;         // training throughput of this epoch
   bool epoch_done = false;
 };
@@ -73,6 +93,9 @@ struct TrainingResult {
   int resumed_at_epoch = 0;        // epochs found in the checkpoint (0: a fresh start)
   std::vector<double> epoch_loss;  // mean training loss per epoch (resumed epochs included)
   std::vector<double> epoch_val_mae;
+  // Per epoch, over the validation groups: the share of candidate pairs (labels differing) that
+  // the model orders as their labels do. Empty without validation groups.
+  std::vector<double> epoch_val_rank;
   long train_samples = 0, validation_samples = 0;  // per epoch
   double seconds = 0;              // spent in this call
   double samples_per_second = 0;   // training samples per second over this call's epochs
@@ -83,7 +106,8 @@ struct TrainingResult {
 class RewardTrainer {
  public:
   static constexpr const char* kKind = "trainer";
-  static constexpr std::uint32_t kInterfaceVersion = 2;  // 2: history_stride() in seconds, cameras(), states
+  // 2: history_stride() in seconds, cameras(), states; 3: add_group(), val_rank
+  static constexpr std::uint32_t kInterfaceVersion = 3;
 
   RewardTrainer() = default;
   RewardTrainer(const RewardTrainer&) = delete;
@@ -97,6 +121,11 @@ class RewardTrainer {
   [[nodiscard]] virtual std::vector<std::string> cameras() const { return {}; }
 
   virtual Status add_episode(const TrainingEpisode& episode) = 0;
+  // A group of candidates from one state; the default refuses (this trainer learns from frames only).
+  virtual Status add_group(const TrainingGroup& group) {
+    (void)group;
+    return Status::error("this trainer does not learn from candidate groups");
+  }
   virtual Result<TrainingResult> train(const TrainingJob& job) = 0;
 
   virtual Status export_model(const std::string& model_path, const std::string& format, const std::string& out_path) {

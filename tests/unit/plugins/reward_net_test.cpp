@@ -127,3 +127,88 @@ TEST(RewardNet, OnnxExportPassesTheChecker) {
 
 }  // namespace
 }  // namespace densereward::learned
+
+namespace densereward::learned {
+namespace {
+
+// The ranking loss on a toy group: its value at the two extremes, which pairs count, and which way
+// its gradient pushes.
+TEST(RankLoss, PenalisesPairsOutOfTheirLabelsOrderAndIgnoresNearTies) {
+  const torch::Tensor labels = torch::tensor({0.9f, 0.5f, 0.1f}).view({1, 3});
+  const double tau = 0.01;
+  // In order with margins of 40 temperatures: nearly nothing to learn.
+  EXPECT_LT(pairwise_rank_loss(torch::tensor({0.9f, 0.5f, 0.1f}).view({1, 3}), labels, 0.002, tau).item<double>(), 1e-6);
+  // Reversed: each pair costs about its score gap; weighted by the label gaps (0.4, 0.8, 0.4) that
+  // is (0.4 * 0.4 + 0.8 * 0.8 + 0.4 * 0.4) / 1.6 = 0.6.
+  EXPECT_NEAR(pairwise_rank_loss(torch::tensor({0.1f, 0.5f, 0.9f}).view({1, 3}), labels, 0.002, tau).item<double>(), 0.6,
+              1e-4);
+  // Labels closer than the gap give no pair: zero loss and zero gradient.
+  torch::Tensor s = torch::tensor({0.2f, 0.8f}).view({1, 2}).requires_grad_(true);
+  torch::Tensor loss = pairwise_rank_loss(s, torch::tensor({0.501f, 0.5f}).view({1, 2}), 0.002, tau);
+  loss.backward();
+  EXPECT_EQ(loss.item<double>(), 0.0);
+  EXPECT_EQ(s.grad().abs().sum().item<double>(), 0.0);
+  // Tied scores: the gradient raises the better candidate and lowers the worse one.
+  torch::Tensor t = torch::tensor({0.5f, 0.5f}).view({1, 2}).requires_grad_(true);
+  pairwise_rank_loss(t, torch::tensor({0.6f, 0.4f}).view({1, 2}), 0.002, tau).backward();
+  EXPECT_LT(t.grad()[0][0].item<double>(), 0.0);
+  EXPECT_GT(t.grad()[0][1].item<double>(), 0.0);
+  // Groups are independent: a pair across two groups never counts.
+  const torch::Tensor two = torch::tensor({0.9f, 0.1f, 0.9f, 0.1f}).view({2, 2});
+  EXPECT_LT(pairwise_rank_loss(two, torch::tensor({0.9f, 0.1f, 0.9f, 0.1f}).view({2, 2}), 0.002, tau).item<double>(), 1e-6);
+  const OrderAgreement a = order_agreement(torch::tensor({0.3f, 0.3f, 0.1f}).view({1, 3}), labels, 0.002);
+  EXPECT_EQ(a.pairs, 3);
+  EXPECT_DOUBLE_EQ(a.agree, 2.5);  // (0, 2) and (1, 2) in order, (0, 1) tied
+}
+
+// A toy group: frames with a bright square whose column sets the label (further right, higher).
+// The network, trained with the ranking loss alone, learns to order a group it was trained on and
+// one it never saw (the square in other rows, on another background).
+torch::Tensor square_frames(const std::vector<int>& columns, int row, float background, int S) {
+  torch::Tensor f = torch::full({static_cast<long>(columns.size()), 3, S, S}, background);
+  for (size_t i = 0; i < columns.size(); ++i)
+    f[static_cast<long>(i)].slice(1, row, row + 3).slice(2, columns[i], columns[i] + 3).fill_(0.45f);
+  return f;
+}
+
+TEST(RankLoss, TeachesANetworkToOrderAToyGroup) {
+  torch::manual_seed(3);
+  InputSpec spec;
+  spec.history = 0;
+  spec.size = 16;
+  spec.text_dim = 8;
+  spec.cameras = {"exterior"};
+  RewardNet net(spec, "v2");
+  torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(3e-3));
+  const std::vector<int> columns{0, 2, 4, 6, 8, 10, 12};
+  std::vector<float> label_values;
+  for (int c : columns) label_values.push_back(static_cast<float>(c) / 16.0f);
+  const long K = static_cast<long>(columns.size());
+  const torch::Tensor labels = torch::tensor(label_values).view({1, K});
+  const torch::Tensor text = torch::zeros({K, 8});
+  // The columns in a shuffled order, so that the batch position says nothing.
+  const std::vector<int> shuffled{8, 0, 12, 4, 10, 2, 6};
+  std::vector<float> shuffled_labels;
+  for (int c : shuffled) shuffled_labels.push_back(static_cast<float>(c) / 16.0f);
+  const torch::Tensor train_labels = torch::tensor(shuffled_labels).view({1, K});
+  net->train();
+  for (int step = 0; step < 150; ++step) {
+    const int row = 1 + step % 3 * 4;  // rows 1, 5, 9
+    opt.zero_grad();
+    const torch::Tensor scores = net->forward(square_frames(shuffled, row, -0.3f, 16), text).view({1, K});
+    pairwise_rank_loss(scores, train_labels, 0.002, 0.01).backward();
+    opt.step();
+  }
+  net->eval();
+  torch::NoGradGuard no_grad;
+  const OrderAgreement seen =
+      order_agreement(net->forward(square_frames(columns, 5, -0.3f, 16), text).view({1, K}), labels, 0.002);
+  const OrderAgreement unseen =
+      order_agreement(net->forward(square_frames(columns, 12, -0.25f, 16), text).view({1, K}), labels, 0.002);
+  EXPECT_EQ(seen.pairs, K * (K - 1) / 2);
+  EXPECT_GE(seen.agree / static_cast<double>(seen.pairs), 0.95);
+  EXPECT_GE(unseen.agree / static_cast<double>(unseen.pairs), 0.8);
+}
+
+}  // namespace
+}  // namespace densereward::learned
