@@ -19,6 +19,13 @@ std::string joined(const std::set<std::string>& v) {
   return s.empty() ? "none" : s;
 }
 
+// FNV-1a 64-bit: a string's number, the same with any standard library (std::hash is not).
+std::uint64_t text_hash(const std::string& s) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ULL;
+  return h;
+}
+
 // A stable per-episode number for the validation draw.
 std::uint64_t draw(std::uint64_t seed, int index) {
   return mix64(seed * kGoldenGamma + static_cast<std::uint64_t>(index) + 0x632be59bd9b4e019ULL);
@@ -169,6 +176,18 @@ void feed_groups(const std::vector<std::string>& files, RewardTrainer& trainer, 
     const std::set<std::uint64_t> kept(summary.seeds.begin(), summary.seeds.end());
     for (std::uint64_t seed : std::set<std::uint64_t>(scenes.seeds.begin(), scenes.seeds.end()))
       if (!kept.count(seed)) summary.seeds.push_back(seed);
+    // Validation: a share of the scenes (a scene is a seed and a task; all its groups together, of
+    // every row that chose there), at least one from five on, drawn by hashing.
+    auto scene_draw = [&](const CandidateGroup& g) {
+      return mix64(g.seed ^ (split_seed * kGoldenGamma + 0x5bd1e995ULL) ^ mix64(text_hash(g.task)));
+    };
+    std::vector<std::uint64_t> draws;
+    for (const CandidateGroup& g : groups.groups()) draws.push_back(scene_draw(g));
+    std::sort(draws.begin(), draws.end());
+    draws.erase(std::unique(draws.begin(), draws.end()), draws.end());
+    size_t held = static_cast<size_t>(validation_fraction * static_cast<double>(draws.size()) + 0.5);
+    if (held == 0 && draws.size() >= 5 && validation_fraction > 0) held = 1;
+    const std::set<std::uint64_t> validation(draws.begin(), draws.begin() + static_cast<long>(std::min(held, draws.size())));
     for (size_t k = 0; k < groups.groups().size(); ++k) {
       const CandidateGroup& g = groups.groups()[k];
       const std::vector<std::vector<Image>> frames = groups.frames(k);
@@ -183,9 +202,7 @@ void feed_groups(const std::vector<std::string>& files, RewardTrainer& trainer, 
         for (const Image& im : candidate) views.push_back(im.view());
       }
       tg.labels = g.labels;
-      // An MPC episode's groups go to one side: a draw from its seed (the task's episodes share it).
-      const double u = static_cast<double>(mix64(g.seed ^ (split_seed * kGoldenGamma + 0x5bd1e995ULL)) >> 11) * 0x1.0p-53;
-      tg.validation = u < validation_fraction;
+      tg.validation = validation.count(scene_draw(g)) > 0;
       if (const Status st = trainer.add_group(tg); !st)
         throw RunError(file + " group " + std::to_string(k) + ": the trainer refuses it: " + st.message());
       ++(tg.validation ? summary.validation_groups : summary.train_groups);
