@@ -157,16 +157,13 @@ void feed_groups(const std::vector<std::string>& files, RewardTrainer& trainer, 
   for (const std::string& file : files) {
     const CandidateGroupReader groups(file);
     const GroupShape& shape = groups.shape();
-    const std::vector<std::string> cameras = trainer.cameras();
-    if (trainer.history_length() != shape.history || std::abs(trainer.history_stride() - shape.history_stride) > 1e-9 ||
-        (!cameras.empty() && cameras != shape.cameras))
-      throw ConfigError(file + ": its groups hold " + shape.describe() + "; the trainer sees history " +
-                        std::to_string(trainer.history_length()) + ", stride " + std::to_string(trainer.history_stride()) +
-                        " s" + (cameras.empty() ? std::string() : ", cameras " + [&] {
-                          std::string c;
-                          for (const auto& n : cameras) c += (c.empty() ? "" : "+") + n;
-                          return c;
-                        }()) + " (record them with mpc.record_* set to the trainer's keys)");
+    // What the trainer sees, in the file's terms (a trainer without cameras takes the file's).
+    GroupShape sees{trainer.cameras(), trainer.history_length(), trainer.history_stride(), shape.size};
+    if (sees.cameras.empty()) sees.cameras = shape.cameras;
+    if (sees.cameras != shape.cameras || sees.history != shape.history ||
+        std::abs(sees.history_stride - shape.history_stride) > 1e-9)
+      throw ConfigError(file + ": its groups hold " + shape.describe() + "; the trainer sees " + sees.describe() +
+                        " (record them with mpc.record_* set to the trainer's keys)");
     SceneSet scenes{file + " (candidate groups)", {}, {}};
     for (const CandidateGroup& g : groups.groups()) {
       scenes.seeds.push_back(g.seed);
