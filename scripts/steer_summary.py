@@ -51,21 +51,22 @@ def main():
             continue
         modes = modes or sorted(k for k in evals[0]["mae"]["all"] if k != "all")
         floor = evals[0].get("label_floor") or {}
-        rows.append((f"learned {arch} ({len(evals)} seeds)", [mean_sd([e["mae"]["all"][m] for e in evals]) for m in ["all"] + modes],
+        rows.append((f"learned {arch} ({len(evals)} seeds)", [mean_sd([e["mae"]["all"].get(m) for e in evals]) for m in ["all"] + modes],
                      mean_sd([e["voc"] for e in evals]), floor))
     for b in ("time_linear", "constant"):
         p = out / "eval" / b / "eval.json"
         if p.exists():
             e = json.loads(p.read_text())
             modes = modes or sorted(k for k in e["mae"]["all"] if k != "all")
-            rows.append((b, [f"{e['mae']['all'][m]:.3f}" for m in ["all"] + modes], f"{e['voc']:.3f}", e.get("label_floor") or {}))
+            rows.append((b, [mean_sd([e["mae"]["all"].get(m)]) for m in ["all"] + modes], mean_sd([e["voc"]]),
+                         e.get("label_floor") or {}))
     print("| scorer | MAE all | " + " | ".join(modes or []) + " | VOC |")
     print("|---" * (len(modes or []) + 3) + "|")
     for name, cells, voc, _ in rows:
         print(f"| {name} | " + " | ".join(cells) + f" | {voc} |")
     if rows and rows[0][3]:
         floor = rows[0][3]
-        print("| label floor (H=2) | " + " | ".join(f"{floor.get(m, float('nan')):.3f}" for m in ["all"] + (modes or [])) + " | – |")
+        print("| label floor (H=2) | " + " | ".join(mean_sd([floor.get(m)]) for m in ["all"] + (modes or [])) + " | – |")
 
 
 if __name__ == "__main__":

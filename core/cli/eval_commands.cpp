@@ -24,7 +24,17 @@ int eval(Context& ctx, const EvaluateRequest& r) {
     std::cout << "\nwrote eval.md, eval.csv, eval.json and plots/ to " << ev.directories[i] << "\n";
   }
   if (several) std::cout << "\n" << ev.table << "\nwrote " << ev.table_file << "\n";
-  return 0;
+  // A scorer that scored no frame measured nothing: its files say n/a, and the run fails.
+  int status = 0;
+  for (const EvalReport& rep : ev.reports) {
+    const auto all = rep.frames.find("all");
+    if (all != rep.frames.end() && all->second.at("all") > 0) continue;
+    std::cerr << "error: scorer '" << rep.scorer << "' scored none of the " << rep.errors << " frames";
+    if (!rep.error_reasons.empty()) std::cerr << " (first reason: " << rep.error_reasons.begin()->first << ")";
+    std::cerr << "\n";
+    status = 1;
+  }
+  return status;
 }
 
 int shape(Context& ctx, const std::string& dataset, const std::string& scorer_name, const ShapeCommandOptions& o) {

@@ -35,6 +35,15 @@ std::vector<double> ranks(const std::vector<double>& v) {
 
 }  // namespace
 
+std::string metric_text(double v, int digits) {
+  if (std::isnan(v)) return "n/a";
+  std::ostringstream os;
+  os.setf(std::ios::fixed);
+  os.precision(digits);
+  os << v;
+  return os.str();
+}
+
 double pearson(const std::vector<double>& a, const std::vector<double>& b) {
   const size_t n = std::min(a.size(), b.size());
   if (n < 2) return 0;
@@ -70,6 +79,7 @@ EvalReport evaluate(const DatasetReader& data, Scorer& scorer, const std::string
   if (cameras.empty()) cameras.push_back(o.camera);
   std::map<std::string, std::map<std::string, double>> sum;
   double voc_sum = 0, pearson_sum = 0;
+  int pearson_episodes = 0;
   for (const EpisodeSummary& e : data.episodes()) {
     if (!wanted.count(e.index)) continue;
     std::vector<std::vector<Image>> views;
@@ -126,14 +136,17 @@ EvalReport evaluate(const DatasetReader& data, Scorer& scorer, const std::string
       abs_sum += std::abs(v - e.rewards[t]);
     }
     const long n = static_cast<long>(good_pred.size());
-    s.mae = n ? abs_sum / static_cast<double>(n) : 0.0;
-    s.pearson = pearson(good_pred, good_label);
+    if (n) {
+      s.mae = abs_sum / static_cast<double>(n);
+      s.pearson = pearson(good_pred, good_label);
+      pearson_sum += s.pearson;
+      ++pearson_episodes;
+    }
     if (e.failure_mode == "success" && n > 1) {
       s.voc = value_order_correlation(good_pred);
       voc_sum += s.voc;
       ++report.voc_episodes;
     }
-    pearson_sum += s.pearson;
     report.errors += s.errors;
     for (const std::string& src : {e.source, std::string("all")})
       for (const std::string& mode : {e.failure_mode, std::string("all")}) {
@@ -145,10 +158,10 @@ EvalReport evaluate(const DatasetReader& data, Scorer& scorer, const std::string
   for (const auto& [src, modes] : sum)
     for (const auto& [mode, total] : modes) {
       const long n = report.frames[src][mode];
-      report.mae[src][mode] = n ? total / static_cast<double>(n) : 0.0;
+      report.mae[src][mode] = n ? total / static_cast<double>(n) : kNotMeasured;
     }
-  report.voc = report.voc_episodes ? voc_sum / report.voc_episodes : 0.0;
-  report.pearson = report.episodes.empty() ? 0.0 : pearson_sum / static_cast<double>(report.episodes.size());
+  if (report.voc_episodes) report.voc = voc_sum / report.voc_episodes;
+  if (pearson_episodes) report.pearson = pearson_sum / static_cast<double>(pearson_episodes);
   return report;
 }
 
@@ -159,8 +172,6 @@ std::string eval_table_markdown(const std::vector<const EvalReport*>& reports) {
       for (const auto& [mode, v] : m)
         if (mode != "all") modes.insert(mode);
   std::ostringstream os;
-  os.setf(std::ios::fixed);
-  os.precision(3);
   os << "| scorer | source | overall";
   for (const auto& m : modes) os << " | " << m;
   os << " | VOC | frames | errors |\n|---|---|---";
@@ -169,37 +180,35 @@ std::string eval_table_markdown(const std::vector<const EvalReport*>& reports) {
   for (const EvalReport* r : reports)
     for (const auto& [src, m] : r->mae) {
       if (src == "all" && r->mae.size() == 2) continue;  // one source: its row is the overall row
-      os << "| " << r->scorer << " | " << src << " | " << m.at("all");
+      os << "| " << r->scorer << " | " << src << " | " << metric_text(m.at("all"));
       for (const auto& mode : modes) {
         auto it = m.find(mode);
         if (it == m.end()) os << " | –";
-        else os << " | " << it->second;
+        else os << " | " << metric_text(it->second);
       }
       long errors = 0;
       for (const auto& e : r->episodes)
         if (src == "all" || e.source == src) errors += e.errors;
-      os << " | " << r->voc << " | " << r->frames.at(src).at("all") << " | " << errors << " |\n";
+      os << " | " << metric_text(r->voc) << " | " << r->frames.at(src).at("all") << " | " << errors << " |\n";
     }
   return os.str();
 }
 
 std::string eval_markdown(const EvalReport& r) {
   std::ostringstream os;
-  os.setf(std::ios::fixed);
-  os.precision(3);
   os << "# Evaluation: " << r.scorer << "\n\nMAE per failure mode (lower is better), VOC on successful episodes "
      << "(higher is better).\n\n"
      << eval_table_markdown({&r});
-  os << "\nMean Pearson r per episode: " << r.pearson << " over " << r.episodes.size() << " episodes; VOC over "
+  os << "\nMean Pearson r per episode: " << metric_text(r.pearson) << " over " << r.episodes.size() << " episodes; VOC over "
      << r.voc_episodes << " successful episodes.\n";
   if (!r.label_floor.empty()) {
     os << "\nLabel floor (an estimate of the lowest MAE an image-only model with this history can reach: a "
           "nearest-neighbour oracle that sees the measured progress and phase of the window's frames, blind to "
           "the rest; it errs high, a model that reads more from its frames can beat it; "
           "core/evaluation/label_floor.h): "
-       << r.label_floor.at("all") << " overall";
+       << metric_text(r.label_floor.at("all")) << " overall";
     for (const auto& [mode, v] : r.label_floor)
-      if (mode != "all") os << "; " << mode << " " << v;
+      if (mode != "all") os << "; " << mode << " " << metric_text(v);
     os << ".\n";
   }
   if (r.errors) {
@@ -213,8 +222,9 @@ std::string eval_csv(const EvalReport& r) {
   std::ostringstream os;
   os << "episode,source,failure_mode,frames,errors,mae,pearson,voc\n";
   for (const auto& e : r.episodes)
-    os << e.index << "," << e.source << "," << e.mode << "," << e.labels.size() << "," << e.errors << "," << e.mae
-       << "," << e.pearson << "," << (e.mode == "success" ? std::to_string(e.voc) : "") << "\n";
+    os << e.index << "," << e.source << "," << e.mode << "," << e.labels.size() << "," << e.errors << ","
+       << metric_text(e.mae, 6) << "," << metric_text(e.pearson, 6) << ","
+       << (e.mode == "success" ? metric_text(e.voc, 6) : "") << "\n";
   return os.str();
 }
 
@@ -255,8 +265,8 @@ void write_eval_plot(const std::string& path, const EpisodeScore& e, const std::
       cv::line(c, cv::Point(X(t - 1.0), Y(e.predicted[t - 1])), cv::Point(X(static_cast<double>(t)), Y(e.predicted[t])),
                cv::Scalar(40, 140, 240), 1, cv::LINE_AA);
   }
-  cv::putText(c, cv::format("demo_%d %s: label (blue, thick), %s (orange); MAE %.3f", e.index, e.mode.c_str(),
-                            scorer.c_str(), e.mae),
+  cv::putText(c, cv::format("demo_%d %s: label (blue, thick), %s (orange); MAE %s", e.index, e.mode.c_str(),
+                            scorer.c_str(), metric_text(e.mae).c_str()),
               cv::Point(left, 12), cv::FONT_HERSHEY_PLAIN, 0.8, cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
   if (!cv::imwrite(path, c)) throw RunError("cannot write '" + path + "'");
 }

@@ -4,6 +4,7 @@
 // means, never turned into zeros.
 #pragma once
 
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -22,25 +23,32 @@ struct EvalOptions {
   [[nodiscard]] SplitOptions split_options() const { return {split, split_seed, test_fraction}; }
 };
 
+// A metric over no frames or episodes: NaN, never 0 (a 0 MAE would read as a perfect scorer).
+inline constexpr double kNotMeasured = std::numeric_limits<double>::quiet_NaN();
+// "0.123" with `digits` decimals, or "n/a" for kNotMeasured.
+std::string metric_text(double v, int digits = 3);
+
 struct EpisodeScore {
   int index = 0;
   std::string mode, source;
   std::vector<double> predicted;  // NaN where the scorer failed
   std::vector<double> labels;
   int errors = 0;
-  double mae = 0, pearson = 0, voc = 0;  // voc only for success episodes
+  // NaN where there is nothing to measure: no frame scored (mae, pearson), not a success or fewer
+  // than two frames scored (voc). Printed "n/a", written null in JSON.
+  double mae = kNotMeasured, pearson = kNotMeasured, voc = kNotMeasured;
 };
 
 struct EvalReport {
   std::string scorer;
   std::vector<EpisodeScore> episodes;
-  // MAE by source then by mode ("all" for the overall column/row).
+  // MAE by source then by mode ("all" for the overall column/row); kNotMeasured over no frames.
   std::map<std::string, std::map<std::string, double>> mae;
   std::map<std::string, std::map<std::string, long>> frames;
   long errors = 0;
-  double voc = 0;  // mean over success episodes
+  double voc = kNotMeasured;  // mean over success episodes
   int voc_episodes = 0;
-  double pearson = 0;  // mean over episodes
+  double pearson = kNotMeasured;  // mean over the episodes with a Pearson r
   std::map<std::string, int> error_reasons;
   // The label floor (label_floor.h) for the scorer's history, per mode and "all"; empty: not estimated.
   std::map<std::string, double> label_floor;

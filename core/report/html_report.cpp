@@ -93,8 +93,8 @@ Evaluation read_evaluation(const std::string& dir, const DatasetReader& data) {
   try {
     ev.name = j.at("scorer").get<std::string>();
     ev.summary["mae"] = j.at("mae");
-    ev.summary["voc"] = j.value("voc", 0.0);
-    ev.summary["pearson"] = j.value("pearson", 0.0);
+    ev.summary["voc"] = j.value("voc", json());  // null: not measured
+    ev.summary["pearson"] = j.value("pearson", json());
     ev.summary["errors"] = j.value("errors", 0);
     std::map<int, int> frames;
     for (const EpisodeSummary& e : data.episodes()) frames[e.index] = e.frames;
@@ -247,7 +247,9 @@ std::string evaluation_html(const std::vector<Evaluation>& evals) {
         os << "<td>" << (has ? fixed(mae.at(s).at(m).get<double>(), 3) : "&ndash;") << "</td>";
       }
     }
-    os << "<td>" << fixed(ev.summary.value("voc", 0.0), 3) << "</td><td>" << ev.summary.value("errors", 0) << "</td></tr>\n";
+    const json& voc = ev.summary.at("voc");
+    os << "<td>" << (voc.is_number() ? fixed(voc.get<double>(), 3) : "n/a") << "</td><td>" << ev.summary.value("errors", 0)
+       << "</td></tr>\n";
   }
   os << "</tbody></table></div>\n"
      << "<h3 id=\"worst-h\">Episodes by error, worst first</h3>\n"

@@ -24,20 +24,25 @@ std::vector<const AblationRun*> find_runs(const Ablation& a, int history, bool f
 }
 
 std::string number(double v, int digits = 4) {
+  if (std::isnan(v)) return "n/a";  // measured over no frames
   if (v < 0) return "–";
   std::ostringstream os;
   os << std::fixed << std::setprecision(digits) << v;
   return os.str();
 }
 
-// The mean of the values a row's runs give (negative: absent), with their sample standard
+// The mean of the values a row's runs give (negative: absent; NaN: measured over no frames), with their sample standard
 // deviation when there are several: "0.1200 ± 0.0040".
 std::string mean_sd(const std::vector<const AblationRun*>& runs, const std::function<double(const AblationRun&)>& value,
                     int digits = 4) {
   std::vector<double> v;
-  for (const AblationRun* r : runs)
-    if (double x = value(*r); x >= 0) v.push_back(x);
-  if (v.empty()) return "–";
+  bool unmeasured = false;
+  for (const AblationRun* r : runs) {
+    const double x = value(*r);
+    unmeasured = unmeasured || std::isnan(x);
+    if (x >= 0) v.push_back(x);
+  }
+  if (v.empty()) return unmeasured ? "n/a" : "–";
   double m = 0;
   for (double x : v) m += x;
   m /= static_cast<double>(v.size());

@@ -373,6 +373,15 @@ TEST_F(LearnedModel, CommandLineErrorsNameTheProblemAndKeepWhatWasWritten) {
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("no scorer of this command (time_linear, constant) has the key 'model'"), std::string::npos)
       << r.output;
+  // A scorer that scores no frame measured nothing: n/a in the files, and the command fails.
+  r = cli("eval " + kDataset + " --scorer flaky --set scorer.every_frame=true --plugin-path " + DR_FIXTURE_SCORER_DIR +
+          " --plots-per-mode 0 --out " + dir + "/unscored");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("error: scorer 'flaky' scored none of the"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("(first reason: fixture: every frame)"), std::string::npos) << r.output;
+  std::ifstream md(dir + "/unscored/eval.md");
+  const std::string table((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(table.find("| n/a |"), std::string::npos) << table;
 }
 
 // The model was trained on the train side of kDataset's split: testing it on every episode (its own

@@ -107,6 +107,28 @@ TEST(Evaluator, FailuresAreCountedAndLeftOutOfTheMae) {
   EXPECT_TRUE(std::isnan(r.episodes[0].predicted[1]));
 }
 
+TEST(Evaluator, AMetricOverNoFramesIsNotAZero) {
+  DatasetReader data(tiny_dataset());
+  PluginRegistry reg({DR_PLUGIN_DIR, DR_FIXTURE_SCORER_DIR});
+  Params p;
+  p.set("every_frame", true);
+  auto failing = reg.create<Scorer>(reg.resolve("scorer", "flaky"), p);
+  const EvalReport r = evaluate(data, *failing, "flaky", EvalOptions{});
+  EXPECT_EQ(r.errors, 4 + 3);
+  EXPECT_TRUE(std::isnan(r.mae.at("all").at("all")));
+  EXPECT_TRUE(std::isnan(r.mae.at("mujoco").at("collision")));
+  EXPECT_TRUE(std::isnan(r.voc));
+  EXPECT_TRUE(std::isnan(r.pearson));
+  const std::string md = eval_markdown(r);
+  EXPECT_NE(md.find("| flaky | mujoco | n/a | n/a | n/a | n/a | 0 | 7 |"), std::string::npos) << md;
+  EXPECT_EQ(md.find("0.000"), std::string::npos) << md;
+  const nlohmann::json j = nlohmann::json::parse(eval_json(r));
+  EXPECT_TRUE(j["mae"]["all"]["all"].is_null()) << j.dump();
+  EXPECT_TRUE(j["voc"].is_null());
+  EXPECT_TRUE(j["episodes"][0]["mae"].is_null());
+  EXPECT_NE(eval_csv(r).find(",4,n/a,n/a,n/a"), std::string::npos) << eval_csv(r);
+}
+
 TEST(Evaluator, SplitIsFixedBySeedAndWrittenIntoTheDataset) {
   const std::string dir = tiny_dataset();
   DatasetReader data(dir);
