@@ -6,8 +6,9 @@
 #   2. candidate groups for the ranking loss: MPC (configs/mpc.yaml) with oracle_label and random
 #      choosing, on scenes of another mpc.seed than the evaluation's (GROUP_EPISODES episodes per task
 #      and row), every decision's 28 candidates recorded (`mpc --record-groups`);
-#   3. the learned model, architecture v2 (the default), v2rank (v2 trained on the groups too) and
-#      v1 (the control row), each trained with SEEDS trainer seeds;
+#   3. the learned model, architecture v2 (the default), v2rank (v2 trained on the groups too),
+#      v2dagger (v2 trained on those groups and on groups recorded with v2rank steering) and v1
+#      (the control row), each trained with SEEDS trainer seeds;
 #   4. every model evaluated on the test set (MAE per mode, VOC, the label floor beside them);
 #   5. MPC (configs/mpc.yaml) with every model, and the rows oracle_label, oracle_distance, random,
 #      time_linear and ideal on the same seeds;
@@ -18,7 +19,8 @@
 # README states the measured wall time).
 #
 # Usage: scripts/steer_experiment.sh [OUT] (environment: TRAIN_EPISODES, TEST_EPISODES, SEEDS,
-#        ARCHS (variants: v2, v2rank, v1, v1rank), EPOCHS, EPOCH_SAMPLES, MPC_EPISODES,
+#        ARCHS (variants: v2, v2rank, v2dagger, v1, v1rank; a dagger variant after its rank one),
+#        EPOCHS, EPOCH_SAMPLES, MPC_EPISODES,
 #        GROUP_EPISODES, WORKERS, DENSEREWARD)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -27,7 +29,7 @@ cli=${DENSEREWARD:-$root/build/bin/densereward}
 train_episodes=${TRAIN_EPISODES:-480}
 test_episodes=${TEST_EPISODES:-120}
 seeds=${SEEDS:-"0 1 2"}
-archs=${ARCHS:-"v2 v2rank v1"}
+archs=${ARCHS:-"v2 v2rank v2dagger v1"}
 epochs=${EPOCHS:-8}
 epoch_samples=${EPOCH_SAMPLES:-20000}
 mpc_episodes=${MPC_EPISODES:-10}
@@ -53,7 +55,7 @@ dataset test 2 "$test_episodes"
 # Candidate groups on scenes of mpc.seed 101 (the evaluation's is 1; `mpc` refuses a model trained
 # on its own scenes). A file is written whole or not kept.
 groups=$out/groups/train.h5
-if [[ " $archs " == *rank* ]] && ! [ -f "$groups" ]; then
+if [[ " $archs " == *rank* || " $archs " == *dagger* ]] && ! [ -f "$groups" ]; then
   log "recording candidate groups"
   "$cli" mpc "$root/configs/mpc.yaml" --scorer oracle_label --scorer random --record-groups "$groups.tmp" \
     --out "$out/groups/mpc" --no-videos --set mpc.seed=101 --set mpc.episodes="$group_episodes" \
@@ -61,12 +63,32 @@ if [[ " $archs " == *rank* ]] && ! [ -f "$groups" ]; then
   mv "$groups.tmp" "$groups"
 fi
 
+# A DAgger round: the v2rank model of a seed steers MPC on scenes of mpc.seed 102 (neither its
+# training scenes nor the evaluation's) and every decision's candidates, from the states it reached
+# itself, are recorded; v2dagger trains on these groups beside the first ones.
+dagger_groups() {  # MODEL_NAME: the groups recorded with that model steering
+  local file=$out/groups/dagger_$1.h5
+  if ! [ -f "$file" ]; then
+    log "recording candidate groups with $1 steering"
+    "$cli" mpc "$root/configs/mpc.yaml" --scorer learned --set scorer.model="$out/models/$1.pt" \
+      --record-groups "$file.tmp" --out "$out/groups/mpc_$1" --no-videos --set mpc.seed=102 \
+      --set mpc.episodes="$group_episodes" --set mpc.workers="$workers" > /dev/null
+    mv "$file.tmp" "$file"
+  fi
+  echo "$file"
+}
+
 models=()
 for variant in $archs; do
   arch=${variant%rank}
-  extra=()
-  [ "$arch" != "$variant" ] && extra=(--groups "$groups")
+  arch=${arch%dagger}
   for seed in $seeds; do
+    extra=()
+    [[ $variant == *rank ]] && extra=(--groups "$groups")
+    if [[ $variant == *dagger ]]; then
+      [ -f "$out/models/${arch}rank_seed$seed.pt.json" ] || { echo "$variant needs ${arch}rank_seed$seed first (list ${arch}rank before it in ARCHS)" >&2; exit 2; }
+      extra=(--groups "$groups" --groups "$(dagger_groups "${arch}rank_seed$seed")")
+    fi
     name=${variant}_seed$seed
     model=$out/models/$name.pt
     models+=("$name")

@@ -109,10 +109,15 @@ set_tests_properties(scale_workers_shards_resume PROPERTIES LABELS scale TIMEOUT
 # plugin fixture, a worker killed from outside, a full disk): only the attempt in flight is lost.
 # The datasets of fixed configs and seeds equal the digests recorded in tests/fixtures/digests/
 # (every engine, all six modes, workers, processes, shards, resume): a refactoring changes none.
-add_test(NAME behaviour_digests
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/behaviour_digests.sh $<TARGET_FILE:densereward>
-    ${CMAKE_BINARY_DIR}/tests/behaviour_digests)
-set_tests_properties(behaviour_digests PROPERTIES LABELS dataset TIMEOUT 900)
+# One test per engine, so that ctest runs them beside each other.
+foreach(part mujoco bullet simbody)
+  add_test(NAME behaviour_digests_${part}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/behaviour_digests.sh $<TARGET_FILE:densereward>
+      ${CMAKE_BINARY_DIR}/tests/behaviour_digests_${part} ${part})
+  set_tests_properties(behaviour_digests_${part} PROPERTIES LABELS dataset TIMEOUT 900)
+endforeach()
+# Simbody's five episodes took 506 s on 2 cores shared with a training.
+set_tests_properties(behaviour_digests_simbody PROPERTIES TIMEOUT 1800)
 
 add_test(NAME isolation_fault_injection
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/isolation_test.sh $<TARGET_FILE:densereward>

@@ -1,15 +1,25 @@
 #!/usr/bin/env bash
 # The datasets a refactoring must not change: fixed configs and seeds on every engine, all six
-# modes, one and two workers, a run killed and resumed, a sharded run merged. Each dataset's
-# digest (dataset_digest.py: seeds, modes, instructions, events, SHA-256 of every array) must equal
-# the one recorded in tests/fixtures/digests/ when the datasets were last meant to change.
+# modes (five on Simbody, below), one and two workers, a run killed and resumed, a sharded run
+# merged. Each dataset's digest (dataset_digest.py: seeds, modes, instructions, events, SHA-256 of
+# every array) must equal the one recorded in tests/fixtures/digests/ when the datasets were last
+# meant to change.
 #
-# Usage: behaviour_digests.sh DENSEREWARD_BINARY WORK_DIR [--record]
+# Usage: behaviour_digests.sh DENSEREWARD_BINARY WORK_DIR [PART] [--record]
+#   PART      mujoco (one and two workers, threads and processes, sharded, killed and resumed),
+#             bullet, simbody, or all (the default); ctest runs the parts as tests of their own.
 #   --record  write the digests instead of comparing (after a change that is meant to change the
 #             data, e.g. of seeds or labels; say so in the commit).
 # The camera frames come from Mesa's llvmpipe: a machine with another Mesa may draw other pixels.
 set -euo pipefail
-cli=$1 work=$2 mode=${3:-compare}
+cli=$1 work=$2 part=all mode=compare
+for a in "${@:3}"; do
+  case $a in
+    --record) mode=--record ;;
+    mujoco | bullet | simbody | all) part=$a ;;
+    *) echo "behaviour_digests.sh: unknown argument '$a' (PART is mujoco, bullet, simbody or all)" >&2; exit 2 ;;
+  esac
+done
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 recorded="$root/tests/fixtures/digests"
@@ -37,9 +47,23 @@ run() {  # NAME CONFIG ARGS...: generate, then check
   check "$name" "$work/$name"
 }
 
+finish() {
+  if [ "$failed" != 0 ]; then
+    echo "FAIL: datasets differ from the recorded digests (a change meant to alter them records anew with --record)"
+    exit 1
+  fi
+  echo "behaviour digests ($part): every dataset as recorded"
+  exit 0
+}
+
+case $part in bullet | all) run bullet bullet.yaml ;; esac
+# Simbody without its collision mode: the second that mode holds after the strike integrates at
+# 1e-6 s steps, and this seed's episode takes over half an hour (failure_modes_test runs the mode
+# on Simbody with other seeds).
+case $part in simbody | all) run simbody simbody.yaml --modes success,miss,fall,smooth,recover ;; esac
+case $part in bullet | simbody) finish ;; esac
+
 run mujoco all_modes.yaml
-run bullet bullet.yaml
-run simbody simbody.yaml
 run mujoco_2_workers all_modes.yaml --workers 2 --isolation thread
 run mujoco_2_processes all_modes.yaml --workers 2 --isolation process
 
@@ -64,9 +88,4 @@ wait "$pid" 2>/dev/null || true
 "$cli" generate "$root/configs/all_modes.yaml" "${small[@]}" --episodes-per-shard 2 --resume "$work/resumed" \
   > "$work/resumed.log" 2>&1 || { tail -20 "$work/resumed.log"; exit 1; }
 check mujoco_killed_resumed "$work/resumed"
-
-if [ "$failed" != 0 ]; then
-  echo "FAIL: datasets differ from the recorded digests (a change meant to alter them records anew with --record)"
-  exit 1
-fi
-echo "behaviour digests: every dataset as recorded"
+finish
