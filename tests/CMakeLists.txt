@@ -116,8 +116,9 @@ foreach(part mujoco bullet simbody)
       ${CMAKE_BINARY_DIR}/tests/behaviour_digests_${part} ${part})
   set_tests_properties(behaviour_digests_${part} PROPERTIES LABELS dataset TIMEOUT 900)
 endforeach()
-# Simbody's five episodes took 506 s on 2 cores shared with a training.
-set_tests_properties(behaviour_digests_simbody PROPERTIES TIMEOUT 1800)
+# Simbody's five episodes took 506 s on 2 cores shared with a training: started first (COST) so
+# that the rest of the suite runs beside it.
+set_tests_properties(behaviour_digests_simbody PROPERTIES TIMEOUT 1800 COST 1000)
 
 add_test(NAME isolation_fault_injection
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/isolation_test.sh $<TARGET_FILE:densereward>
