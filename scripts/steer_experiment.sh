@@ -86,8 +86,10 @@ for variant in $archs; do
     extra=()
     [[ $variant == *rank ]] && extra=(--groups "$groups")
     if [[ $variant == *dagger ]]; then
-      [ -f "$out/models/${arch}rank_seed$seed.pt.json" ] || { echo "$variant needs ${arch}rank_seed$seed first (list ${arch}rank before it in ARCHS)" >&2; exit 2; }
-      extra=(--groups "$groups" --groups "$(dagger_groups "${arch}rank_seed$seed")")
+      [ -f "$out/models/${arch}rank_seed$seed.pt.json" ] ||
+        { echo "$variant needs ${arch}rank_seed$seed first (list ${arch}rank before it in ARCHS)" >&2; exit 2; }
+      own=$(dagger_groups "${arch}rank_seed$seed")  # a plain assignment: set -e sees a failed recording
+      extra=(--groups "$groups" --groups "$own")
     fi
     name=${variant}_seed$seed
     model=$out/models/$name.pt
