@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string_view>
 
 namespace densereward {
 
@@ -31,6 +32,16 @@ constexpr std::uint64_t derive_seed(std::uint64_t domain, std::uint64_t run_seed
   h = mix64(h + kGoldenGamma * (a + 1));
   h = mix64(h + kGoldenGamma * (b + 1));
   return h >> (64 - kDerivedSeedBits);
+}
+
+// FNV-1a, 64 bits: a text's number, the same with any standard library (std::hash is not). For
+// names drawn on (a task in a validation draw) and fingerprints (a config's text). `basis` is
+// FNV's offset basis unless a caller must keep the numbers it has already written.
+inline constexpr std::uint64_t kFnvOffsetBasis = 0xcbf29ce484222325ULL;
+constexpr std::uint64_t fnv1a64(std::string_view text, std::uint64_t basis = kFnvOffsetBasis) {
+  std::uint64_t h = basis;
+  for (unsigned char c : text) h = (h ^ c) * 0x100000001b3ULL;
+  return h;
 }
 
 // Domain tags of derive_seed: an episode slot's seeds, and MPC episodes.

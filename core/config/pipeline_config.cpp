@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/common/seed_hash.h"
 #include "core/common/yaml_location.h"
 #include "core/config/param_values.h"
 #include "core/episode/episode_options.h"
@@ -339,11 +340,9 @@ void emit_block(YAML::Emitter& e, const ConfigBlock& b, bool with_paths) {
 }
 
 std::string fnv1a_hex(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
+  // The offset basis of the first release (FNV's with a digit dropped): datasets and run
+  // directories hold digests made with it, and a resume compares them, so it stays.
+  const std::uint64_t h = fnv1a64(text, 1469598103934665603ULL);
   std::ostringstream os;
   os << std::hex;
   os.width(16);

@@ -19,13 +19,6 @@ std::string joined(const std::set<std::string>& v) {
   return s.empty() ? "none" : s;
 }
 
-// FNV-1a 64-bit: a string's number, the same with any standard library (std::hash is not).
-std::uint64_t text_hash(const std::string& s) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ULL;
-  return h;
-}
-
 // A stable per-episode number for the validation draw.
 std::uint64_t draw(std::uint64_t seed, int index) {
   return mix64(seed * kGoldenGamma + static_cast<std::uint64_t>(index) + 0x632be59bd9b4e019ULL);
@@ -176,7 +169,7 @@ void feed_groups(const std::vector<std::string>& files, RewardTrainer& trainer, 
     // Validation: a share of the scenes (a scene is a seed and a task; all its groups together, of
     // every row that chose there), at least one from five on, drawn by hashing.
     auto scene_draw = [&](const CandidateGroup& g) {
-      return mix64(g.seed ^ (split_seed * kGoldenGamma + 0x5bd1e995ULL) ^ mix64(text_hash(g.task)));
+      return mix64(g.seed ^ (split_seed * kGoldenGamma + 0x5bd1e995ULL) ^ mix64(fnv1a64(g.task)));
     };
     std::vector<std::uint64_t> draws;
     for (const CandidateGroup& g : groups.groups()) draws.push_back(scene_draw(g));

@@ -31,8 +31,8 @@ std::string number(double v, int digits = 4) {
   return os.str();
 }
 
-// The mean of the values a row's runs give (negative: absent; NaN: measured over no frames), with their sample standard
-// deviation when there are several: "0.1200 ± 0.0040".
+// The mean of the values a row's runs give (negative: absent; NaN: measured over no frames), with
+// their sample standard deviation when there are several: "0.1200 ± 0.0040".
 std::string mean_sd(const std::vector<const AblationRun*>& runs, const std::function<double(const AblationRun&)>& value,
                     int digits = 4) {
   std::vector<double> v;
