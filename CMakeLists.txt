@@ -12,6 +12,14 @@ endif()
 option(DENSEREWARD_BUILD_TESTS "build the test suite" ON)
 option(DENSEREWARD_BUILD_BENCHMARKS "build the Google Benchmark programs (with the tests; not run by ctest)" ON)
 option(DENSEREWARD_SANITIZE "build everything with -fsanitize=address,undefined" OFF)
+# Each target's sources compiled in batches (one translation unit per 8 files): the headers every
+# file of the core includes (Eigen, yaml-cpp, nlohmann/json, the SDK) are parsed once a batch, and a
+# fresh build takes about two thirds of the time. Off: faster rebuilds after editing one file.
+option(DENSEREWARD_UNITY_BUILD "compile each target's sources in batches of 8 (CMake unity build)" ON)
+if(DENSEREWARD_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+endif()
 
 find_program(DENSEREWARD_CCACHE ccache)
 if(DENSEREWARD_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)

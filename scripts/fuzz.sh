@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# Builds the fuzz harnesses (tests/fuzz/) with clang, libFuzzer, ASan and UBSan into build-fuzz/
-# and runs each for FUZZ_SECONDS (default 30) over its committed corpus and regressions, from
-# FUZZ_SEED (default 1: the same mutations every time, so a CI failure reproduces); new
-# inputs go to build-fuzz/fuzz-runs/<harness>/corpus, crashes to .../crashes/. Prints one line
-# per harness (executions, corpus size) and exits 1 when any harness crashed. The plugins are
-# built with clang too (the loader refuses plugins of another toolchain).
+# Runs each fuzz harness (tests/fuzz/) for FUZZ_SECONDS (default 30) over its committed corpus and
+# regressions, from FUZZ_SEED (default 1: the same mutations every time, so a CI failure
+# reproduces). The harnesses and the plugins they load come from build-asan/, the instrumented
+# build the sanitizer suite runs in (clang, libFuzzer, ASan, UBSan: scripts/sanitizers.sh; the
+# loader refuses plugins of another toolchain); what is not built there yet is built first. New
+# inputs go to build-asan/fuzz-runs/<harness>/corpus, crashes to .../crashes/. Prints one line
+# per harness (executions, corpus size) and exits 1 when any harness crashed.
 # Usage: scripts/fuzz.sh [HARNESS ...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,13 +16,12 @@ plugins="densereward_mujoco densereward_mujoco_gl densereward_ompl densereward_a
   densereward_collision densereward_miss densereward_fall densereward_smooth densereward_recover densereward_monotonic
   densereward_mountain densereward_scaled densereward_dip_recover densereward_baselines densereward_oracle"
 targets="$(printf 'fuzz_%s ' "${harnesses[@]}") $plugins"
-BUILD_DIR=build-fuzz BUILD_TYPE=RelWithDebInfo BUILD_TARGETS="$(echo $targets)" bash scripts/build.sh \
-  -DDENSEREWARD_FUZZ=ON -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ > build-fuzz.log 2>&1 ||
+BUILD_TARGETS="$(echo $targets)" bash scripts/sanitizers.sh asan-build > build-fuzz.log 2>&1 ||
   { tail -40 build-fuzz.log; exit 1; }
 failed=0
 printf '| harness | seconds | executions | exec/s | corpus | crashes | libhdf5 crashes |\n|---|---|---|---|---|---|---|\n'
 for h in "${harnesses[@]}"; do
-  work="build-fuzz/fuzz-runs/$h"
+  work="build-asan/fuzz-runs/$h"
   rm -rf "$work" && mkdir -p "$work/corpus" "$work/crashes"
   seeds=("tests/fuzz/corpus/$h")
   [ -d "tests/fuzz/regressions/$h" ] && seeds+=("tests/fuzz/regressions/$h")
@@ -47,9 +47,9 @@ for h in "${harnesses[@]}"; do
     left=$((seconds - (SECONDS - start)))
     [ "$left" -gt 0 ] || break
     rc=0
-    DENSEREWARD_PLUGIN_PATH="$PWD/build-fuzz/lib/densereward/plugins" LP_NUM_THREADS=1 \
+    DENSEREWARD_PLUGIN_PATH="$PWD/build-asan/lib/densereward/plugins" LP_NUM_THREADS=1 \
       ASAN_OPTIONS="$asan" UBSAN_OPTIONS=print_stacktrace=1 \
-      "build-fuzz/bin/fuzz_$h" -seed="$seed" -max_total_time="$left" -timeout=20 -rss_limit_mb="$rss_limit" \
+      "build-asan/bin/fuzz_$h" -seed="$seed" -max_total_time="$left" -timeout=20 -rss_limit_mb="$rss_limit" \
       -malloc_limit_mb="$malloc_limit" -max_len=65536 -print_final_stats=1 -artifact_prefix="$work/crashes/" \
       "$work/corpus" "${seeds[@]}" > "$work/log.txt" 2>&1 || rc=$?
     n=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$work/log.txt" | grep -o '[0-9]*$' || true)

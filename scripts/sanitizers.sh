@@ -1,30 +1,45 @@
 #!/usr/bin/env bash
 # The test suite under sanitizers, as CI runs it:
-#   asan  every test in build-asan/ (ASan + UBSan, gcc) but the four long scripted runs, which
-#         drive the same code through the CLI for minutes (scale, the behaviour digests, the report
-#         in Chromium, the fault-injection run, whose fixture crashes on purpose);
-#   tsan  the worker pool in build-tsan/ (TSan, gcc): `generate` with worker threads and with
-#         worker processes, and the reward service under concurrent load; any report fails.
-# Usage: scripts/sanitizers.sh asan|tsan
+#   asan        every test in build-asan/ (clang: ASan + UBSan, and libFuzzer's coverage
+#               instrumentation, so that scripts/fuzz.sh runs its harnesses from this same build)
+#               but the four long scripted runs, which drive the same code through the CLI for
+#               minutes (scale, the behaviour digests, the report in Chromium, the fault-injection
+#               run, whose fixture crashes on purpose);
+#   asan-build  only builds build-asan/ ($BUILD_TARGETS: only those targets);
+#   tsan        the worker pool in build-tsan/ (TSan, gcc): `generate` with worker threads and with
+#               worker processes, and the reward service under concurrent load; any report fails.
+# Usage: scripts/sanitizers.sh asan|asan-build|tsan
 set -euo pipefail
 cd "$(dirname "$0")/.."
 here=$PWD
+
+# One instrumented build for the suite and the fuzzers: a build of the core and the plugins is
+# most of the test command's time on two cores. -O1 -g1: 40% less compile time than RelWithDebInfo,
+# and Eigen still inlined. The learned reward model is left out of this build: libtorch is not
+# instrumented, and its three translation units would double the build on two cores.
+asan_build() {
+  BUILD_DIR=build-asan BUILD_TYPE=Debug bash scripts/build.sh -DDENSEREWARD_FUZZ=ON -DDENSEREWARD_SANITIZE=OFF \
+    -DDENSEREWARD_TSAN=OFF -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+    -DDENSEREWARD_WITH_LEARNED=OFF -DDENSEREWARD_WITH_ONNX=OFF -DDENSEREWARD_BUILD_BENCHMARKS=OFF \
+    "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" "-DCMAKE_C_FLAGS_DEBUG=-O1 -g1"
+}
+
 case "${1:-}" in
+  asan-build)
+    asan_build
+    ;;
   asan)
-    # -O1 -g1: a third of RelWithDebInfo's compile time on two cores, and Eigen still inlined.
     # Simbody's six failure-mode episodes (minutes: its integrator runs at about real time) are
-    # left to the ordinary run; its backend tests run here. The learned reward model is left out
-    # of this build: libtorch is not instrumented, and its three translation units would double
-    # the build on two cores.
-    BUILD_DIR=build-asan BUILD_TYPE=Debug bash scripts/build.sh -DDENSEREWARD_SANITIZE=ON -DDENSEREWARD_TSAN=OFF \
-      -DDENSEREWARD_WITH_LEARNED=OFF -DDENSEREWARD_WITH_ONNX=OFF -DDENSEREWARD_BUILD_BENCHMARKS=OFF \
-      "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" "-DCMAKE_C_FLAGS_DEBUG=-O1 -g1"
+    # left to the ordinary run; its backend tests run here. So is the test that two planners give
+    # the same path for one request: it needs both plans found within the planner's wall-clock
+    # budget (1 s), and this build plans about five times slower.
+    BUILD_TARGETS="" asan_build
     cd build-asan
     ASAN_OPTIONS="detect_leaks=1:strict_init_order=1" \
       LSAN_OPTIONS="suppressions=$here/tests/sanitizers/lsan.supp:print_suppressions=0" \
       UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" LP_NUM_THREADS=1 \
       ctest --output-on-failure -j "$(nproc)" \
-        -E "scale_workers_shards_resume|behaviour_digests|report_in_chromium|isolation_fault_injection|FailureModes.*/simbody"
+        -E "scale_workers_shards_resume|behaviour_digests|report_in_chromium|isolation_fault_injection|FailureModes.*/simbody|OmplPlanner.SameRequestSameTrajectory"
     ;;
   tsan)
     BUILD_DIR=build-tsan BUILD_TYPE=Debug \
@@ -45,7 +60,7 @@ case "${1:-}" in
     /usr/bin/python3 tests/integration/service_test.py "$cli" sdk/examples/reward_service_client
     ;;
   *)
-    echo "usage: scripts/sanitizers.sh asan|tsan" >&2
+    echo "usage: scripts/sanitizers.sh asan|asan-build|tsan" >&2
     exit 2
     ;;
 esac

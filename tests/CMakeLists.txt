@@ -143,7 +143,7 @@ if(DENSEREWARD_LEARNED)
   add_test(NAME learned_train_cli
     COMMAND bash -c "rm -rf model.pt model.pt.json model_checkpoints && exec \"$0\" \"$@\""
       $<TARGET_FILE:densereward> train ${LEARNED_DIR}/dataset --out model.pt --split train --epochs 6
-      --checkpoints model_checkpoints --set trainer.threads=2 --set trainer.size=64
+      --checkpoints model_checkpoints --set trainer.threads=2 --set trainer.size=64 --set trainer.epoch_samples=1500
     WORKING_DIRECTORY ${LEARNED_DIR})
   set_tests_properties(learned_train_cli PROPERTIES LABELS learned FIXTURES_REQUIRED learned_dataset
     FIXTURES_SETUP learned_model TIMEOUT 900)

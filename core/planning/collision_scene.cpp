@@ -33,12 +33,21 @@ Geom make_geometry(const Geometry& g, double pad) {
   return nullptr;
 }
 
+}  // namespace
+
+// One collision object and where it hangs. In a named namespace: CollisionScene::Impl holds them,
+// and a member of a type with internal linkage breaks the unity build (-Wsubobject-linkage).
+namespace collision_scene_detail {
 struct Item {
   std::string owner;  // link or body name
   int index = -1;     // link index (robot) or body index (scene)
   Pose origin = Pose::Identity();
   std::unique_ptr<fcl::CollisionObjectd> object;
 };
+}  // namespace collision_scene_detail
+using collision_scene_detail::Item;
+
+namespace {
 
 bool overlap(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
   if (!a.getAABB().overlap(b.getAABB())) return false;

@@ -3,6 +3,8 @@
 // at 1.000; the same seed gives the same episode.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "core/episode/episode_runner.h"
 #include "world_fixture.h"
 
@@ -161,9 +163,13 @@ TEST(Episode, PhasesStartAtTheirEventsAndLabelsRiseToOne) {
   EXPECT_DOUBLE_EQ(f.back().reward, 1.0);
   EXPECT_LT(f[static_cast<size_t>(contact)].reward, 0.5);
   for (const FrameRecord& fr : f) EXPECT_DOUBLE_EQ(fr.reward, std::round(fr.reward * 1000) / 1000);
-  // Progress is measured, not a time ramp: it stalls while the gripper closes.
-  EXPECT_NE(f[static_cast<size_t>(contact + 2)].progress - f[static_cast<size_t>(contact)].progress,
-            f[10].progress - f[8].progress);
+  // Progress is measured, not a time ramp: it stalls while the gripper closes, against the
+  // fastest rise of the reach before it.
+  double reach_rise = 0;
+  for (int t = 2; t <= contact; ++t)
+    reach_rise = std::max(reach_rise, f[static_cast<size_t>(t)].progress - f[static_cast<size_t>(t - 2)].progress);
+  EXPECT_GT(reach_rise, 0.0);
+  EXPECT_LT(f[static_cast<size_t>(contact + 2)].progress - f[static_cast<size_t>(contact)].progress, 0.5 * reach_rise);
 }
 
 TEST(Episode, SameSeedSameEpisode) {

@@ -125,7 +125,7 @@ TEST(OmplPlanner, SameRequestSameTrajectory) {
   auto a = p1->plan(scene, r);
   (void)p2->plan(scene, PlanRequest{r.start, r.goal, true, false, 1.0, {}, {}, 99});  // other history
   auto b = p2->plan(scene, r);
-  ASSERT_TRUE(a.is_ok() && b.is_ok());
+  ASSERT_TRUE(a.is_ok() && b.is_ok()) << (a ? "" : a.message()) << " / " << (b ? "" : b.message());
   ASSERT_EQ(a->positions.size(), b->positions.size());
   for (size_t i = 0; i < a->positions.size(); ++i) EXPECT_EQ(a->positions[i], b->positions[i]);
 }
