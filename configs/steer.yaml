@@ -16,7 +16,7 @@ cameras:
       position: [0.055, 0.0, 0.04], target: [0.01, 0.0, 0.2], up: [1, 0, 0] }
 renderer: { plugin: mujoco_gl }
 grasp: { plugin: antipodal, max_candidates: 50 }
-planner: { plugin: ompl, algorithm: RRTConnect, time_limit: 1.0 }
+planner: { plugin: ompl, algorithm: RRTConnect, max_checks: 30000 }
 episode: { frame_hz: 20, d_place: 0.06 }
 modes:
   - { plugin: success, weight: 1 }

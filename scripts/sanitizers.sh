@@ -30,16 +30,14 @@ case "${1:-}" in
     ;;
   asan)
     # Simbody's six failure-mode episodes (minutes: its integrator runs at about real time) are
-    # left to the ordinary run; its backend tests run here. So is the test that two planners give
-    # the same path for one request: it needs both plans found within the planner's wall-clock
-    # budget (1 s), and this build plans about five times slower.
+    # left to the ordinary run; its backend tests run here.
     BUILD_TARGETS="" asan_build
     cd build-asan
     ASAN_OPTIONS="detect_leaks=1:strict_init_order=1" \
       LSAN_OPTIONS="suppressions=$here/tests/sanitizers/lsan.supp:print_suppressions=0" \
       UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" LP_NUM_THREADS=1 \
       ctest --output-on-failure -j "$(nproc)" \
-        -E "scale_workers_shards_resume|behaviour_digests|report_in_chromium|isolation_fault_injection|FailureModes.*/simbody|OmplPlanner.SameRequestSameTrajectory"
+        -E "scale_workers_shards_resume|behaviour_digests|report_in_chromium|isolation_fault_injection|FailureModes.*/simbody"
     ;;
   tsan)
     BUILD_DIR=build-tsan BUILD_TYPE=Debug \

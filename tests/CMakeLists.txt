@@ -25,7 +25,12 @@ function(densereward_test name label)
     densereward_mujoco_gl densereward_ompl densereward_antipodal densereward_scaled densereward_dip_recover
     densereward_collision densereward_miss densereward_fall densereward_smooth densereward_recover
     densereward_oracle densereward_openai_vlm densereward_bullet densereward_simbody densereward_explore densereward_follow)
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_MODE PRE_TEST)
+  # ${name}_COST: ctest starts tests of a higher COST first (a fresh clone has no timings yet).
+  set(cost)
+  if(DEFINED ${name}_COST)
+    set(cost COST ${${name}_COST})
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} ${cost} DISCOVERY_MODE PRE_TEST)
 endfunction()
 
 densereward_test(plugin_registry_test loader unit/plugin_loader/plugin_registry_test.cpp)
@@ -41,6 +46,9 @@ densereward_test(kinematics_test kinematics unit/kinematics/robot_kinematics_tes
 densereward_test(scene_test scene unit/scene/scene_test.cpp)
 densereward_test(planner_test planning unit/planning/planner_test.cpp)
 densereward_test(episode_test episode integration/episode_test.cpp)
+# Whole episodes of every mode on every engine; Simbody's smooth and collision episodes take
+# minutes each: started first, so that the short tests fill the cores beside them.
+set(failure_modes_test_COST 500)
 densereward_test(failure_modes_test modes integration/failure_modes_test.cpp)
 densereward_test(mpc_test mpc integration/mpc_test.cpp)
 densereward_test(explore_test modes integration/explore_test.cpp)
@@ -116,8 +124,8 @@ foreach(part mujoco bullet simbody)
       ${CMAKE_BINARY_DIR}/tests/behaviour_digests_${part} ${part})
   set_tests_properties(behaviour_digests_${part} PROPERTIES LABELS dataset TIMEOUT 900)
 endforeach()
-# Simbody's five episodes took 506 s on 2 cores shared with a training: started first (COST) so
-# that the rest of the suite runs beside it.
+# Simbody's three episodes: started first (COST) with the failure-mode episodes, so that the rest of
+# the suite runs beside them.
 set_tests_properties(behaviour_digests_simbody PROPERTIES TIMEOUT 1800 COST 1000)
 
 add_test(NAME isolation_fault_injection

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The datasets a refactoring must not change: fixed configs and seeds on every engine, all six
-# modes (five on Simbody, below), one and two workers, a run killed and resumed, a sharded run
+# modes (three on Simbody, below), one and two workers, a run killed and resumed, a sharded run
 # merged. Each dataset's digest (dataset_digest.py: seeds, modes, instructions, events, SHA-256 of
 # every array) must equal the one recorded in tests/fixtures/digests/ when the datasets were last
 # meant to change.
@@ -57,10 +57,11 @@ finish() {
 }
 
 case $part in bullet | all) run bullet bullet.yaml ;; esac
-# Simbody without its collision mode: the second that mode holds after the strike integrates at
-# 1e-6 s steps, and this seed's episode takes over half an hour (failure_modes_test runs the mode
-# on Simbody with other seeds).
-case $part in simbody | all) run simbody simbody.yaml --modes success,miss,fall,smooth,recover ;; esac
+# Simbody with three modes: grasp, hold, release and a drop. Its collision mode integrates at 1e-6 s
+# steps in the second it holds after the strike (this seed's episode takes over half an hour), and
+# its smooth and recover episodes take minutes each; failure_modes_test runs those three modes on
+# Simbody with seeds of its own.
+case $part in simbody | all) run simbody simbody.yaml --modes success,miss,fall ;; esac
 case $part in bullet | simbody) finish ;; esac
 
 run mujoco all_modes.yaml

@@ -193,7 +193,13 @@ class OmplPlanner final : public MotionPlanner {
   static ParamList declare_params() {
     return {param_choice("algorithm", "RRTConnect", {"RRTConnect", "RRT", "RRTstar", "PRM", "KPIECE1", "BKPIECE1"},
                          "OMPL planner"),
-            param_double("time_limit", 1.0, 0.01, 60.0, "planning time limit per request (s)"),
+            param_int("max_checks", 30000, 0, {},
+                      "collision checks per request before planning gives up (0: no bound; 30,000 "
+                      "take about 1.2 s on one core here); the same on every machine, so the same "
+                      "request gives the same plan"),
+            param_double("time_limit", 30.0, 0.01, 600.0,
+                         "wall-clock bound per request (s), a safety net behind max_checks: a plan it "
+                         "cuts short depends on the machine's speed"),
             param_double("resolution", 0.01, 1e-4, 0.5, "joint-space step between collision checks (rad)"),
             param_double("velocity_scale", 0.5, 0.01, 1.0, "fraction of each joint's velocity limit to use"),
             param_double("acceleration", 2.0, 0.1, 50.0, "joint acceleration limit (rad/s^2)"),
@@ -203,7 +209,8 @@ class OmplPlanner final : public MotionPlanner {
             param_double("sample_dt", 0.01, 0.001, 0.1, "spacing of trajectory samples (s)")};
   }
   explicit OmplPlanner(const Params& p)
-      : algorithm_(p.get_string("algorithm")), time_limit_(p.get_double("time_limit")),
+      : algorithm_(p.get_string("algorithm")), max_checks_(static_cast<std::uint64_t>(p.get_int("max_checks"))),
+        time_limit_(p.get_double("time_limit")),
         resolution_(p.get_double("resolution")), velocity_scale_(p.get_double("velocity_scale")),
         acceleration_(p.get_double("acceleration")), cartesian_step_(p.get_double("cartesian_step")),
         max_jump_(p.get_double("max_joint_jump")), sample_dt_(p.get_double("sample_dt")) {
@@ -270,7 +277,9 @@ class OmplPlanner final : public MotionPlanner {
       space->setStateSamplerAllocator(
           [seed](const ob::StateSpace* s) { return std::make_shared<SeededSampler>(s, seed); });
       og::SimpleSetup ss(space);
+      std::uint64_t checks = 0;  // the planners here call the checker from this thread only
       ss.setStateValidityChecker([&](const ob::State* s) {
+        ++checks;
         const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
         return valid(Eigen::Map<const VecX>(v->values, n));
       });
@@ -283,9 +292,19 @@ class OmplPlanner final : public MotionPlanner {
       }
       ss.setStartAndGoalStates(start, goal);
       const double limit = r.time_limit > 0 ? std::min(r.time_limit, time_limit_) : time_limit_;
-      const ob::PlannerStatus status = ss.solve(limit);
-      if (status != ob::PlannerStatus::EXACT_SOLUTION)
-        return Status::error("ompl: " + algorithm_ + " found no path within " + std::to_string(limit) + " s");
+      // Planning stops at the first of the two bounds. The number of checks is what makes a run
+      // reproducible: a bound in seconds ends the search at another point on a slower machine.
+      const ob::PlannerTerminationCondition out_of_checks(
+          [&] { return max_checks_ > 0 && checks >= max_checks_; });
+      const ob::PlannerStatus status =
+          ss.solve(ob::plannerOrTerminationCondition(out_of_checks, ob::timedPlannerTerminationCondition(limit)));
+      if (status != ob::PlannerStatus::EXACT_SOLUTION) {
+        if (max_checks_ > 0 && checks >= max_checks_)
+          return Status::error("ompl: " + algorithm_ + " found no path within " + std::to_string(max_checks_) +
+                               " collision checks (max_checks)");
+        return Status::error("ompl: " + algorithm_ + " found no path within " + std::to_string(limit) +
+                             " s (time_limit; " + std::to_string(checks) + " collision checks)");
+      }
       for (const ob::State* s : ss.getSolutionPath().getStates()) {
         const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
         path.emplace_back(Eigen::Map<const VecX>(v->values, n));
@@ -327,6 +346,7 @@ class OmplPlanner final : public MotionPlanner {
   }
 
   std::string algorithm_;
+  std::uint64_t max_checks_;
   double time_limit_, resolution_, velocity_scale_, acceleration_, cartesian_step_, max_jump_, sample_dt_;
 };
 

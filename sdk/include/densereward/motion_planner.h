@@ -10,7 +10,9 @@
 //    the path may cut through the scene: that is how the collision failure mode is made.
 //  - `cartesian_line` asks for a straight end-effector line (approach, lift, lower); a planner
 //    that cannot honour it returns an error.
-//  - Random draws come only from `seed`, so the same request gives the same path.
+//  - Random draws come only from `seed`, so the same request gives the same path. Bound the search
+//    by work done (e.g. collision checks), not by seconds alone: a bound in seconds ends it at
+//    another point on a slower or busier machine, and the episode then differs.
 #pragma once
 
 #include <cstdint>
@@ -42,7 +44,7 @@ struct PlanRequest {
   VecX start, goal;
   bool avoid_collisions = true;
   bool cartesian_line = false;  // straight line of the TCP from FK(start) to FK(goal)
-  double time_limit = 1.0;      // seconds of planning
+  double time_limit = 0.0;      // wall-clock bound the caller asks for (s); 0: the planner's own
   VecX max_velocity, max_acceleration;  // per joint; empty means the scene's defaults
   std::uint64_t seed = 0;
 };

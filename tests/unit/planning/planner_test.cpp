@@ -1,5 +1,6 @@
 // CollisionScene and the OMPL planner plugin: collision verdicts, collision-free paths checked
-// densely, limits respected, determinism, planning through obstacles when asked, straight lines.
+// densely, limits respected, determinism (the search bounded by collision checks), planning
+// through obstacles when asked, straight lines.
 #include <gtest/gtest.h>
 
 #include "core/planning/collision_scene.h"
@@ -128,6 +129,23 @@ TEST(OmplPlanner, SameRequestSameTrajectory) {
   ASSERT_TRUE(a.is_ok() && b.is_ok()) << (a ? "" : a.message()) << " / " << (b ? "" : b.message());
   ASSERT_EQ(a->positions.size(), b->positions.size());
   for (size_t i = 0; i < a->positions.size(); ++i) EXPECT_EQ(a->positions[i], b->positions[i]);
+}
+
+// The search is bounded by collision checks, not seconds: it gives up at the same point on any
+// machine, however busy, and says which bound ended it.
+TEST(OmplPlanner, ABoundOnCollisionChecksEndsTheSearchTheSameWayEveryTime) {
+  CollisionScene scene(panda(), table_with_wall());
+  auto planner = make_plugin<MotionPlanner>("ompl", {{"max_checks", std::int64_t{50}}});
+  PlanRequest r;
+  r.start = ik(Vec3(0.45, -0.25, 0.15));
+  r.goal = ik(Vec3(0.45, 0.25, 0.15));
+  r.seed = 11;
+  auto a = planner->plan(scene, r);
+  auto b = planner->plan(scene, r);
+  ASSERT_FALSE(a.is_ok());
+  ASSERT_FALSE(b.is_ok());
+  EXPECT_NE(a.message().find("within 50 collision checks (max_checks)"), std::string::npos) << a.message();
+  EXPECT_EQ(a.message(), b.message());
 }
 
 TEST(OmplPlanner, CollisionAvoidanceOffGoesStraightThroughTheWall) {
