@@ -30,7 +30,7 @@ case "${1:-}" in
     ;;
   asan)
     # Simbody's six failure-mode episodes (minutes: its integrator runs at about real time) are
-    # left to the ordinary run; its backend tests run here.
+    # left to the ordinary run (scripts/test.sh runs four of them); its backend tests run here.
     BUILD_TARGETS="" asan_build
     cd build-asan
     ASAN_OPTIONS="detect_leaks=1:strict_init_order=1" \

@@ -6,7 +6,7 @@
 //    talks to the physics backend and never reads the robot file itself.
 //  - plan() returns a time-parameterised trajectory from `start` to `goal` that respects the
 //    joint velocity and acceleration limits of the request, or an error value ("no path within
-//    1.0 s"). With `avoid_collisions == false` the validity check only enforces joint limits, so
+//    30000 collision checks"). With `avoid_collisions == false` the validity check only enforces joint limits, so
 //    the path may cut through the scene: that is how the collision failure mode is made.
 //  - `cartesian_line` asks for a straight end-effector line (approach, lift, lower); a planner
 //    that cannot honour it returns an error.
