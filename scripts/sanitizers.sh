@@ -33,9 +33,13 @@ case "${1:-}" in
     # left to the ordinary run (scripts/test.sh runs four of them); its backend tests run here.
     BUILD_TARGETS="" asan_build
     cd build-asan
+    # No renderer threads: LeakSanitizer's check at exit stops every thread, and now and then it
+    # crashed ("Tracer caught signal 11") on a thread of Mesa's that was exiting at that moment
+    # (the shader cache's queue, ended by Mesa's own atexit handler). LP_NUM_THREADS=0 draws in the
+    # calling thread and without the shader cache Mesa starts no thread at all.
     ASAN_OPTIONS="detect_leaks=1:strict_init_order=1" \
       LSAN_OPTIONS="suppressions=$here/tests/sanitizers/lsan.supp:print_suppressions=0" \
-      UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" LP_NUM_THREADS=1 \
+      UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" LP_NUM_THREADS=0 MESA_SHADER_CACHE_DISABLE=true \
       ctest --output-on-failure -j "$(nproc)" \
         -E "scale_workers_shards_resume|behaviour_digests|report_in_chromium|isolation_fault_injection|FailureModes.*/simbody"
     ;;
