@@ -7,8 +7,9 @@
 #      choosing, on scenes of another mpc.seed than the evaluation's (GROUP_EPISODES episodes per task
 #      and row), every decision's 28 candidates recorded (`mpc --record-groups`);
 #   3. the learned model, architecture v2 (the default), v2rank (v2 trained on the groups too),
-#      v2dagger (v2 trained on those groups and on groups recorded with v2rank steering) and v1
-#      (the control row), each trained with SEEDS trainer seeds;
+#      v2dagger (v2 trained on those groups and on groups recorded with v2rank steering), v2daggerN
+#      (DAgger round N: the groups of every earlier round and those recorded with round N-1's
+#      model steering) and v1 (the control row), each trained with SEEDS trainer seeds;
 #   4. every model evaluated on the test set (MAE per mode, VOC, the label floor beside them);
 #   5. MPC (configs/mpc.yaml) with every model, and the rows oracle_label, oracle_distance, random,
 #      time_linear and ideal on the same seeds;
@@ -19,7 +20,8 @@
 # README states the measured wall time).
 #
 # Usage: scripts/steer_experiment.sh [OUT] (environment: TRAIN_EPISODES, TEST_EPISODES, SEEDS,
-#        ARCHS (variants: v2, v2rank, v2dagger, v1, v1rank; a dagger variant after its rank one),
+#        ARCHS (variants: v2, v2rank, v2dagger, v2dagger2, ..., v1, v1rank; a DAgger round after the
+#        variants it is steered by: v2rank before v2dagger, v2dagger before v2dagger2),
 #        EPOCHS, EPOCH_SAMPLES, MPC_EPISODES,
 #        GROUP_EPISODES, WORKERS, DENSEREWARD)
 set -euo pipefail
@@ -63,15 +65,17 @@ if [[ " $archs " == *rank* || " $archs " == *dagger* ]] && ! [ -f "$groups" ]; t
   mv "$groups.tmp" "$groups"
 fi
 
-# A DAgger round: the v2rank model of a seed steers MPC on scenes of mpc.seed 102 (neither its
-# training scenes nor the evaluation's) and every decision's candidates, from the states it reached
-# itself, are recorded; v2dagger trains on these groups beside the first ones.
-dagger_groups() {  # MODEL_NAME: the groups recorded with that model steering
+# A DAgger round: a model of a seed steers MPC on scenes of their own mpc.seed (round 1: 102, round
+# 2: 103, ...; neither the models' training scenes nor the evaluation's) and every decision's
+# candidates, from the states it reached itself, are recorded. Round 1 (v2dagger) is steered by
+# v2rank, round N by round N-1's model, and trains on the groups of every round up to its own beside
+# the first ones.
+dagger_groups() {  # MODEL_NAME MPC_SEED: the groups recorded with that model steering
   local file=$out/groups/dagger_$1.h5
   if ! [ -f "$file" ]; then
     log "recording candidate groups with $1 steering"
     "$cli" mpc "$root/configs/mpc.yaml" --scorer learned --set scorer.model="$out/models/$1.pt" \
-      --record-groups "$file.tmp" --out "$out/groups/mpc_$1" --no-videos --set mpc.seed=102 \
+      --record-groups "$file.tmp" --out "$out/groups/mpc_$1" --no-videos --set mpc.seed="$2" \
       --set mpc.episodes="$group_episodes" --set mpc.workers="$workers" > /dev/null
     mv "$file.tmp" "$file"
   fi
@@ -79,17 +83,27 @@ dagger_groups() {  # MODEL_NAME: the groups recorded with that model steering
 }
 
 models=()
+steering() {  # ARCH ROUND: the variant whose model steers DAgger round ROUND
+  case $2 in 1) echo "$1rank" ;; 2) echo "$1dagger" ;; *) echo "$1dagger$(($2 - 1))" ;; esac
+}
 for variant in $archs; do
-  arch=${variant%rank}
-  arch=${arch%dagger}
+  [[ $variant =~ ^(v[0-9]+)(rank|dagger([0-9]*))?$ ]] ||
+    { echo "ARCHS: unknown variant '$variant' (v2, v2rank, v2dagger, v2dagger2, ..., v1, v1rank)" >&2; exit 2; }
+  arch=${BASH_REMATCH[1]}
+  round=0
+  [[ ${BASH_REMATCH[2]} == dagger* ]] && round=${BASH_REMATCH[3]:-1}
   for seed in $seeds; do
     extra=()
     [[ $variant == *rank ]] && extra=(--groups "$groups")
-    if [[ $variant == *dagger ]]; then
-      [ -f "$out/models/${arch}rank_seed$seed.pt.json" ] ||
-        { echo "$variant needs ${arch}rank_seed$seed first (list ${arch}rank before it in ARCHS)" >&2; exit 2; }
-      own=$(dagger_groups "${arch}rank_seed$seed")  # a plain assignment: set -e sees a failed recording
-      extra=(--groups "$groups" --groups "$own")
+    if (( round > 0 )); then
+      extra=(--groups "$groups")
+      for ((k = 1; k <= round; k++)); do
+        by=$(steering "$arch" "$k")_seed$seed
+        [ -f "$out/models/$by.pt.json" ] ||
+          { echo "$variant needs $by first (list it before $variant in ARCHS)" >&2; exit 2; }
+        own=$(dagger_groups "$by" $((101 + k)))  # a plain assignment: set -e sees a failed recording
+        extra+=(--groups "$own")
+      done
     fi
     name=${variant}_seed$seed
     model=$out/models/$name.pt
@@ -115,6 +129,14 @@ for base in time_linear constant; do
   [ -f "$out/eval/$base/eval.json" ] || "$cli" eval "$out/data/test" --scorer $base --out "$out/eval/$base" --plots-per-mode 0 > /dev/null
 done
 
+for name in "${models[@]}"; do
+  dir=$out/mpc/$name
+  if [ -f "$dir/mpc.json" ]; then continue; fi
+  log "MPC: $name"
+  "$cli" mpc "$root/configs/mpc.yaml" --scorer learned --set scorer.model="$out/models/$name.pt" --out "$dir" \
+    --no-videos --set mpc.episodes="$mpc_episodes" > /dev/null
+done
+# The rows without a model last: the learned rows' figures come first in a long run.
 mpc_rows=(oracle_label oracle_distance random time_linear ideal)
 if ! [ -f "$out/mpc/baselines/mpc.json" ]; then
   log "MPC: the built-in and baseline rows"
@@ -123,13 +145,6 @@ if ! [ -f "$out/mpc/baselines/mpc.json" ]; then
   "$cli" mpc "$root/configs/mpc.yaml" "${args[@]}" --out "$out/mpc/baselines" --no-videos \
     --set mpc.episodes="$mpc_episodes" > /dev/null
 fi
-for name in "${models[@]}"; do
-  dir=$out/mpc/$name
-  if [ -f "$dir/mpc.json" ]; then continue; fi
-  log "MPC: $name"
-  "$cli" mpc "$root/configs/mpc.yaml" --scorer learned --set scorer.model="$out/models/$name.pt" --out "$dir" \
-    --no-videos --set mpc.episodes="$mpc_episodes" > /dev/null
-done
 
 /usr/bin/python3 "$root/scripts/steer_summary.py" "$out" "${models[@]}" > "$out/steer.md"
 log "wrote $out/steer.md"
