@@ -156,7 +156,7 @@ int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& s
   md << " | Avg | mean score spread per step |\n|---";
   for (size_t i = 0; i <= o.tasks.size() + 1; ++i) md << "|---";
   md << "|\n";
-  Json json{{"episodes", o.episodes}, {"steps", o.steps}, {"workers", runner.lanes()}};
+  Json json{{"seed", o.seed}, {"episodes", o.episodes}, {"steps", o.steps}, {"workers", runner.lanes()}};
   Json rows = Json::object();
   for (const std::string& name : scorers) {
     const Row& row = table[name];
@@ -176,13 +176,18 @@ int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& s
   }
   json["rows"] = rows;
   const MpcTimes& t = runner.times();
-  const double per = t.decisions ? 1000.0 / t.decisions : 0.0;
-  md << "\nPer decision step (28 candidates on " << runner.lanes() << " lanes), wall time without the scorer: "
-     << per * (t.rollout_wall + t.execute_wall) << " ms (rollouts " << per * t.rollout_wall << ", executing the chosen "
-     << per * t.execute_wall << "); summed over lanes: restore " << per * t.restore << ", IK " << per * t.ik
-     << ", physics " << per * t.physics << ", render " << per * t.render << ", labels " << per * t.labelling
-     << "; scorer " << per * t.scorer << " ms.\n";
-  json["ms_per_decision"] = {{"without_scorer", per * (t.rollout_wall + t.execute_wall)}, {"scorer", per * t.scorer}};
+  if (t.decisions) {
+    const double per = 1000.0 / t.decisions;
+    md << "\nPer decision step (28 candidates on " << runner.lanes() << " lanes), wall time without the scorer: "
+       << per * (t.rollout_wall + t.execute_wall) << " ms (rollouts " << per * t.rollout_wall
+       << ", executing the chosen " << per * t.execute_wall << "); summed over lanes: restore " << per * t.restore
+       << ", IK " << per * t.ik << ", physics " << per * t.physics << ", render " << per * t.render << ", labels "
+       << per * t.labelling << "; scorer " << per * t.scorer << " ms.\n";
+    json["ms_per_decision"] = {{"without_scorer", per * (t.rollout_wall + t.execute_wall)}, {"scorer", per * t.scorer}};
+  } else {  // no step was decided: a time per decision is n/a, not 0
+    md << "\nPer decision step: n/a (no step was decided).\n";
+    json["ms_per_decision"] = nullptr;
+  }
   write_file_atomic((fs::path(out_dir) / "mpc.md").string(), md.str());
   write_file_atomic((fs::path(out_dir) / "mpc.json").string(), json_text(json) + "\n");
   std::cout << md.str();

@@ -5,6 +5,8 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
@@ -175,6 +177,33 @@ TEST(CliSceneRender, BadInputsAreClearErrors) {
                   "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json");
   EXPECT_EQ(gl.code, 1);
   EXPECT_NE(gl.output.find("cannot create a headless OpenGL context"), std::string::npos) << gl.output;
+}
+
+// `densereward mpc` writes its table twice: mpc.md for people, mpc.json for scripts (the steer
+// experiment's summary reads it), with the run seed that names the scenes.
+TEST(CliMpc, WritesTheTableAndItsJsonWithTheRunSeed) {
+  const std::string out = ::testing::TempDir() + "cli_mpc";
+  std::filesystem::remove_all(out);
+  CliRun r = run("mpc " + kConfigs + "mpc.yaml --scorer ideal --no-videos --out " + out +
+                 " --set mpc.episodes=1 --set mpc.steps=2 --set 'mpc.tasks=[can]' --set mpc.seed=7");
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream f(out + "/mpc.json");
+  ASSERT_TRUE(f.good());
+  const nlohmann::json j = nlohmann::json::parse(f);
+  EXPECT_EQ(j.at("seed").get<int>(), 7);
+  EXPECT_EQ(j.at("episodes").get<int>(), 1);
+  EXPECT_EQ(j.at("steps").get<int>(), 2);
+  const nlohmann::json& can = j.at("rows").at("ideal").at("can");
+  ASSERT_EQ(can.at("d_min").size(), 1u);
+  const double d_min = can.at("d_min")[0].get<double>();
+  EXPECT_GT(d_min, 0.0);
+  EXPECT_LT(d_min, 1.0);
+  EXPECT_DOUBLE_EQ(can.at("mean").get<double>(), d_min);
+  EXPECT_TRUE(can.at("sd").is_null()) << "one episode has no spread";
+  EXPECT_GT(j.at("ms_per_decision").at("without_scorer").get<double>(), 0.0);
+  std::ifstream md(out + "/mpc.md");
+  const std::string table((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(table.find("| ideal | "), std::string::npos) << table;
 }
 
 }  // namespace
