@@ -96,7 +96,7 @@ set_tests_properties(generate_and_read_with_h5py PROPERTIES LABELS dataset TIMEO
 
 add_test(NAME reward_service
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/service_test.py $<TARGET_FILE:densereward>
-    ${PROJECT_SOURCE_DIR}/sdk/examples/reward_service_client)
+    ${PROJECT_SOURCE_DIR}/sdk/examples/reward_service_client ${FIXTURE_SCORER_DIR})
 set_tests_properties(reward_service PROPERTIES LABELS service TIMEOUT 120)
 
 # The HTML report opened from file:// in headless Chromium (Debian's chromium + chromedriver,

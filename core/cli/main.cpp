@@ -319,6 +319,8 @@ void add_serve_command(CLI::App& app, Front& f) {
   serve->add_option("--max-batch", service.max_batch, "most items per /score_batch")->capture_default_str();
   serve->add_option("--max-image-side", service.max_image_side, "largest image side accepted (px)")
       ->capture_default_str();
+  serve->add_option("--max-body-bytes", service.max_body_bytes, "largest request body accepted (bytes; more get 413)")
+      ->capture_default_str()->check(CLI::Range(size_t{1024}, size_t{1} << 34));
   serve->add_option("--max-in-flight", service.threads, "score requests served at once (more get 429)")
       ->capture_default_str()->check(CLI::Range(1, 1024));
   serve->add_option("--token-file", a->token_file,

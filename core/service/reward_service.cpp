@@ -3,8 +3,11 @@
 #include <httplib.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <mutex>
+#include <optional>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -23,19 +26,30 @@ struct BadRequest {
 
 using Item = ScoreRequestItem;
 
+std::string too_large(const std::string& where, long long w, long long h, int max_side) {
+  return where + " is " + std::to_string(w) + "x" + std::to_string(h) + ", larger than the limit of " +
+         std::to_string(max_side) + " px per side";
+}
+
 Image decode_image(const std::string& b64, int max_side, const std::string& where) {
   std::string bytes;
   if (!base64_decode(b64, bytes)) throw BadRequest{where + " is not valid base64"};
+  // The size the header claims, checked before decoding: OpenCV refuses an image of more pixels
+  // than its limit with no reason given, which would read as "not an image".
+  const std::optional<ImageHeader> header = image_header(bytes);
+  if (header && (header->width > max_side || header->height > max_side))
+    throw BadRequest{too_large(where, header->width, header->height, max_side)};
   std::vector<std::uint8_t> buf(bytes.begin(), bytes.end());
   cv::Mat bgr;
   try {
     bgr = cv::imdecode(buf, cv::IMREAD_COLOR);
   } catch (const cv::Exception&) {
   }
-  if (bgr.empty()) throw BadRequest{where + " is not a PNG or JPEG image"};
-  if (bgr.cols > max_side || bgr.rows > max_side)
-    throw BadRequest{where + " is " + std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) +
-                     ", larger than the limit of " + std::to_string(max_side) + " px per side"};
+  if (bgr.empty())
+    throw BadRequest{header ? where + " is a " + header->format + " image of " + std::to_string(header->width) + "x" +
+                                  std::to_string(header->height) + " that cannot be decoded (damaged or cut short)"
+                            : where + " is not a PNG or JPEG image"};
+  if (bgr.cols > max_side || bgr.rows > max_side) throw BadRequest{too_large(where, bgr.cols, bgr.rows, max_side)};
   cv::Mat rgb;
   cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
   Image im;
@@ -98,13 +112,41 @@ void parse_item(const json& j, const RequestShape& shape, int max_side, const st
     for (size_t i : past) f.history.push_back(cam[i].view());
     f.current = cam.back().view();
   }
-  if (j.contains("frame_index")) {
-    if (!j["frame_index"].is_number_integer()) throw BadRequest{where + ".frame_index must be an integer"};
-    item.input.frame_index = j["frame_index"].get<int>();
+  // Where the frame lies in its episode: both fields or neither (a scorer that reads them, such as
+  // time_linear, answers "episode length unknown" without them), 0 <= frame_index < episode_length.
+  const bool has_index = j.contains("frame_index"), has_length = j.contains("episode_length");
+  if (has_index != has_length)
+    throw BadRequest{where + (has_index ? ": 'frame_index' needs 'episode_length'" : ": 'episode_length' needs 'frame_index'") +
+                     " (the frame's place in its episode: both or neither)"};
+  if (has_index) {
+    const json& length = j["episode_length"];
+    const json& index = j["frame_index"];
+    if (!length.is_number_integer() || length.get<long long>() < 1 || length.get<long long>() > (1LL << 30))
+      throw BadRequest{where + ".episode_length must be a whole number of frames, at least 1"};
+    if (!index.is_number_integer() || index.get<long long>() < 0 || index.get<long long>() >= length.get<long long>())
+      throw BadRequest{where + ".frame_index must be a whole number in [0, episode_length) = [0, " +
+                       std::to_string(length.get<long long>()) + ")"};
+    item.input.frame_index = index.get<int>();
+    item.input.episode_length = length.get<int>();
   }
-  if (j.contains("episode_length")) {
-    if (!j["episode_length"].is_number_integer()) throw BadRequest{where + ".episode_length must be an integer"};
-    item.input.episode_length = j["episode_length"].get<int>();
+}
+
+// A scorer's answer as the service returns it: the Scorer contract promises [0, 1]; a value outside
+// it (or not finite) is the scorer's error, reported as such rather than passed on or clipped.
+Result<double> checked_reward(const Result<double>& r) {
+  if (!r) return r;
+  if (!std::isfinite(*r) || *r < 0.0 || *r > 1.0)
+    return Status::error("the scorer returned " + (std::ostringstream() << *r).str() + ", outside [0, 1]");
+  return r;
+}
+
+// The text of an error status whose body httplib left empty (it answers 413 and 404 itself).
+std::string status_message(int status, const ServiceOptions& o) {
+  switch (status) {
+    case 413: return "the body is larger than the limit of " + std::to_string(o.max_body_bytes) + " bytes";
+    case 404: return "no such endpoint; the service answers GET /health, GET /describe, POST /score, POST /score_batch";
+    case 405: return "method not allowed; /score and /score_batch take POST, /health and /describe GET";
+    default: return "HTTP " + std::to_string(status);
   }
 }
 
@@ -142,6 +184,41 @@ std::vector<ScoreRequestItem> parse_score_request(const std::string& text, bool 
   } catch (const BadRequest& e) {
     throw BadScoreRequest(e.message);
   }
+}
+
+std::optional<ImageHeader> image_header(const std::string& b) {
+  // Written here because OpenCV 4.6 has no call that reads only a header (imdecode decodes the
+  // whole image); both layouts are fixed by their specifications (PNG's IHDR, JPEG's SOFn).
+  const auto byte = [&](size_t i) { return static_cast<unsigned char>(b[i]); };
+  const auto be16 = [&](size_t i) { return (static_cast<long long>(byte(i)) << 8) | byte(i + 1); };
+  const auto be32 = [&](size_t i) { return (be16(i) << 16) | be16(i + 2); };
+  static const std::string png_signature = "\x89PNG\r\n\x1a\n";
+  if (b.size() >= 24 && b.compare(0, 8, png_signature) == 0 && b.compare(12, 4, "IHDR") == 0)
+    return ImageHeader{"PNG", be32(16), be32(20)};
+  if (b.size() < 4 || byte(0) != 0xFF || byte(1) != 0xD8) return std::nullopt;
+  // JPEG: segments after SOI, each FF marker then a big-endian length that counts itself; the
+  // frame header (SOF0..SOF15 but DHT C4, JPG C8, DAC CC) holds precision, height, width.
+  size_t i = 2;
+  while (i + 4 <= b.size()) {
+    if (byte(i) != 0xFF) return std::nullopt;
+    const unsigned marker = byte(i + 1);
+    if (marker == 0xFF) {  // fill byte
+      ++i;
+      continue;
+    }
+    if (marker == 0x01 || (marker >= 0xD0 && marker <= 0xD7)) {  // markers without a length
+      i += 2;
+      continue;
+    }
+    const long long length = be16(i + 2);
+    if (marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC) {
+      if (length < 7 || i + 9 > b.size()) return std::nullopt;
+      return ImageHeader{"JPEG", be16(i + 7), be16(i + 5)};
+    }
+    if (marker == 0xD9 || marker == 0xDA || length < 2) return std::nullopt;  // end or scan before a frame header
+    i += 2 + static_cast<size_t>(length);
+  }
+  return std::nullopt;
 }
 
 bool base64_decode(const std::string& in, std::string& out) {
@@ -210,6 +287,12 @@ RewardService::RewardService(Scorer& scorer, std::string name, ServiceOptions op
       reply(res, 401, {{"error", "this service needs 'Authorization: Bearer <token>'"}});
       return httplib::Server::HandlerResponse::Handled;
     });
+  im.server.set_error_handler(
+      httplib::Server::HandlerWithResponse([&im](const httplib::Request&, httplib::Response& res) {
+        if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;  // ours, with its message
+        reply(res, res.status, {{"error", status_message(res.status, im.o)}});
+        return httplib::Server::HandlerResponse::Handled;
+      }));
   im.server.Get("/health", [&im](const httplib::Request&, httplib::Response& res) {
     reply(res, 200, {{"status", "ok"}, {"scorer", im.name}});
   });
@@ -247,6 +330,7 @@ RewardService::RewardService(Scorer& scorer, std::string name, ServiceOptions op
         std::lock_guard<std::mutex> lock(im.scorer_mutex);
         scores = im.scorer.score_batch(inputs);
       }
+      for (Result<double>& s : scores) s = checked_reward(s);
       if (!batch) {
         if (!scores[0]) return reply(res, 422, {{"error", "the scorer failed: " + scores[0].message()}});
         return reply(res, 200, {{"reward", *scores[0]}});

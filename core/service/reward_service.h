@@ -15,14 +15,18 @@
 //                      (as many as "frames", at the same times).
 //   POST /score_batch  {"items": [ITEM, ...]}        -> {"rewards": [R or null], "errors": [null or TEXT]}
 //
+// "frame_index" and "episode_length" come together, with 0 <= frame_index < episode_length.
+// Every reward returned is in [0, 1]: a scorer's value outside it is reported as that item's error.
 // Bad requests (not JSON, missing fields, bad base64, undecodable or oversized images, too many
-// items) get HTTP 400 with {"error": TEXT}; a body over the size limit gets 413; a request without
-// the bearer token (when one is set) 401; a score request beyond `threads` in flight 429. The
-// server binds 127.0.0.1 unless told otherwise, takes no file path from a client, and keeps
+// items, a frame index outside its episode) get HTTP 400 with {"error": TEXT}; a body over the
+// size limit gets 413; a request without the bearer token (when one is set) 401; a score request
+// beyond `threads` in flight 429; an unknown path 404. Every 4xx and 5xx carries {"error": TEXT}.
+// The server binds 127.0.0.1 unless told otherwise, takes no file path from a client, and keeps
 // serving after any bad request.
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -83,6 +87,14 @@ struct BadScoreRequest : std::runtime_error {
 // giving each item `history` history frames. Throws BadScoreRequest.
 std::vector<ScoreRequestItem> parse_score_request(const std::string& body, bool batch, const RequestShape& shape,
                                                  const ServiceOptions& options);
+
+// The format and size a PNG or JPEG says it has, read from its header without decoding it;
+// nullopt for anything else (or a header cut short).
+struct ImageHeader {
+  std::string format;  // "PNG" or "JPEG"
+  long long width = 0, height = 0;
+};
+std::optional<ImageHeader> image_header(const std::string& bytes);
 
 // Standard base64 (RFC 4648, padding optional). Returns false on a character outside the alphabet.
 bool base64_decode(const std::string& text, std::string& bytes);

@@ -1,14 +1,20 @@
 #!/usr/bin/python3
 """The reward service against a live server on loopback, through the stdlib example client:
 scores one and a batch of 28, refuses bad requests with 400 and keeps serving, reports latency.
-Usage: service_test.py DENSEREWARD_BINARY CLIENT_DIR"""
+Usage: service_test.py DENSEREWARD_BINARY CLIENT_DIR FIXTURE_SCORER_DIR"""
+import base64
+import io
+import json
 import os
+import struct
 import subprocess
 import sys
 import threading
 import time
 import urllib.error
 import urllib.request
+
+import PIL.Image
 
 sys.path.insert(0, sys.argv[2])
 from reward_client import RewardClient, ServiceError, png_from_rgb  # noqa: E402
@@ -17,6 +23,27 @@ from reward_client import RewardClient, ServiceError, png_from_rgb  # noqa: E402
 def fail(msg):
     print("FAIL:", msg)
     sys.exit(1)
+
+
+def b64(data):
+    return base64.b64encode(data).decode()
+
+
+def expect_json_error(url, body, status, text):
+    """A request answered `status` with a JSON body whose "error" holds `text`."""
+    request = urllib.request.Request(url, data=body, headers={"Content-Type": "application/json"})
+    try:
+        urllib.request.urlopen(request, timeout=30)
+    except urllib.error.HTTPError as e:
+        payload = e.read()
+        try:
+            message = json.loads(payload)["error"]
+        except (ValueError, KeyError):
+            fail(f"{url}: HTTP {e.code} without a JSON error: {payload[:200]!r}")
+        if e.code != status or text not in message:
+            fail(f"{url}: expected {status} with '{text}', got {e.code} '{message}'")
+        return
+    fail(f"{url}: expected {status}, got success")
 
 
 def expect_400(call, text):
@@ -60,6 +87,28 @@ try:
     expect_400(lambda: client._call("/score", {"instruction": "x", "frames": []}), "missing field 'frames'")
     big = png_from_rgb(3000, 1, b"\x10" * 9000)
     expect_400(lambda: client.score("x", [big]), "larger than the limit")
+    # A small PNG whose header claims 30000 x 30000 px: refused for its size, before decoding.
+    huge = bytearray(png_from_rgb(1, 1, b"\x10\x20\x30"))
+    huge[16:24] = struct.pack(">II", 30000, 30000)
+    expect_400(lambda: client.score("x", [bytes(huge)]), "is 30000x30000, larger than the limit of 2048 px")
+    expect_400(lambda: client.score("x", [png[:60]]), "is a PNG image of 64x64 that cannot be decoded")
+    jpeg = io.BytesIO()
+    PIL.Image.new("RGB", (64, 48), (200, 30, 30)).save(jpeg, "JPEG")
+    jpeg = bytearray(jpeg.getvalue())
+    if abs(client.score("x", [bytes(jpeg)], frame_index=0, episode_length=1) - 1.0) > 1e-9:
+        fail("a JPEG frame was not scored")
+    sof = jpeg.index(b"\xff\xc0")  # baseline frame header: length, precision, height, width
+    jpeg[sof + 5:sof + 9] = struct.pack(">HH", 30000, 20000)
+    expect_400(lambda: client.score("x", [bytes(jpeg)]), "is 20000x30000, larger than the limit")
+    # The frame's place in its episode is range-checked, and comes as a pair.
+    expect_400(lambda: client.score("x", [png], frame_index=10 ** 6, episode_length=11),
+               "frame_index must be a whole number in [0, episode_length) = [0, 11)")
+    expect_400(lambda: client.score("x", [png], frame_index=-1, episode_length=11), "[0, episode_length)")
+    expect_400(lambda: client.score("x", [png], frame_index=0, episode_length=0), "episode_length must be a whole number")
+    expect_400(lambda: client._call("/score", {"instruction": "x", "frames": [b64(png)], "frame_index": 3}),
+               "'frame_index' needs 'episode_length'")
+    expect_400(lambda: client._call("/score", {"instruction": "x", "frames": [b64(png)], "episode_length": 3}),
+               "'episode_length' needs 'frame_index'")
     expect_400(lambda: client.score_batch([items[0]] * 65), "more than the limit of 64")
     # Not JSON, and (found by fuzzing, once a 500) a number beyond double's range.
     for body in (b"{not json", b'{"instruction": "x", "frames": [], "frame_index": 25E2225}'):
@@ -70,6 +119,8 @@ try:
         except urllib.error.HTTPError as e:
             if e.code != 400 or b"not JSON" not in e.read():
                 fail(f"{body!r}: HTTP {e.code}")
+    # Every 4xx carries a message, also those httplib answers itself (an unknown path).
+    expect_json_error(client.url + "/nowhere", None, 404, "no such endpoint")
     if client.health()["status"] != "ok":
         fail("the server stopped serving after bad requests")
     # Latency on loopback (reported, not asserted).
@@ -160,6 +211,26 @@ try:
     if authed.health()["status"] != "ok":
         fail("the server stopped serving after the burst")
     print("reward service with token and limits: ok")
+finally:
+    server.terminate()
+    server.wait(timeout=10)
+
+# A body over --max-body-bytes gets 413 with a message; a scorer whose value breaks the [0, 1]
+# contract (the fixture, told to return 1.5) is that item's error, never a reward of 1.5.
+server = subprocess.Popen([sys.argv[1], "--plugin-path", sys.argv[3], "serve", "--scorer", "flaky", "--port", "0",
+                           "--max-body-bytes", "4096", "--set", "scorer.value=1.5"],
+                          stdout=subprocess.PIPE, text=True)
+try:
+    line = server.stdout.readline()
+    if "serving flaky on http://127.0.0.1:" not in line:
+        fail("server did not start: " + line)
+    url = line.split()[-1]
+    client = RewardClient(url, timeout=10)
+    expect_json_error(url + "/score", b"{" + b" " * 8192 + b"}", 413, "larger than the limit of 4096 bytes")
+    rewards, errors = client.score_batch([RewardClient.item("x", [png], frame_index=i, episode_length=4) for i in range(2)])
+    if rewards != [None, None] or "returned 1.5, outside [0, 1]" not in errors[0] or "odd frame" not in errors[1]:
+        fail(f"a reward outside [0, 1] was passed on: {rewards} {errors}")
+    print("reward service limits and the [0, 1] contract: ok")
 finally:
     server.terminate()
     server.wait(timeout=10)
