@@ -21,16 +21,16 @@ def main():
     models = sys.argv[2:]
     archs = sorted({m.split("_seed")[0] for m in models})
     base = json.loads((out / "mpc" / "baselines" / "mpc.json").read_text())
-    tasks = [t for t in next(iter(base["rows"].values())) if t != "avg" and t != "mean_spread"]
+    tasks = [t for t, v in next(iter(base["rows"].values())).items() if isinstance(v, dict)]  # the rest are totals
     print("# Does the learned reward model steer? (scripts/steer_experiment.sh)\n")
     print(f"MPC, mean d_min (m) over {base['episodes']} episodes per task of {base['steps']} steps; "
           "learned rows: mean ± sd over trainer seeds of the per-seed means. Lower is better.\n")
     print("| row | " + " | ".join(tasks) + " | Avg | mean score spread per step |")
     print("|---" * (len(tasks) + 3) + "|")
     for name, row in base["rows"].items():
-        cells = [f"{row[t]['mean']:.3f}" for t in tasks]
+        cells = [mean_sd([row[t]["mean"]]) for t in tasks]  # null (n/a) for a row that scored nothing
         spread = row.get("mean_spread")
-        print(f"| {name} | " + " | ".join(cells) + f" | {row['avg']:.3f} | "
+        print(f"| {name} | " + " | ".join(cells) + f" | {mean_sd([row['avg']])} | "
               + (f"{spread:.4f}" if spread is not None else "n/a") + " |")
     for arch in archs:
         runs = [json.loads((out / "mpc" / m / "mpc.json").read_text())["rows"]["learned"]

@@ -16,6 +16,7 @@
 #include "core/common/json.h"
 #include "core/common/seed_hash.h"
 #include "core/episode/episode_options.h"
+#include "core/evaluation/evaluator.h"
 #include "core/config/pipeline_config.h"
 #include "core/mpc/mpc_runner.h"
 #include "core/plugin_loader/plugin_registry.h"
@@ -96,6 +97,10 @@ int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& s
     std::map<std::string, std::vector<double>> d_min;  // per task, per episode
     double spread_sum = 0;
     long steps = 0;
+    long candidates = 0, failed = 0;  // candidates rolled out, and those the scorer failed on
+    std::string first_failure;
+    // A scorer that scored no candidate steered nothing: its d_min is not a measurement.
+    [[nodiscard]] bool measured() const { return candidates == 0 || failed < candidates; }
   };
   std::map<std::string, Row> table;
   // The episodes' scenes: a model must not be steered through scenes it was trained on.
@@ -127,12 +132,15 @@ int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& s
           };
         const MpcEpisode ep = runner.run(task, seed, scorer.get(), builtin.value_or(MpcBuiltin::kIdeal), sink);
         row.d_min[task].push_back(ep.d_min);
+        row.failed += ep.failed_candidates;
+        if (row.first_failure.empty()) row.first_failure = ep.first_failure;
         for (size_t k = 0; k < ep.steps.size(); ++k) {
           const MpcStep& s = ep.steps[k];
+          row.candidates += static_cast<long>(s.candidates.size());
           row.spread_sum += s.spread;
           ++row.steps;
           log << name << "," << task << "," << e << "," << seed << "," << k << "," << s.chosen << ","
-              << (s.chosen >= 0 ? s.candidates[static_cast<size_t>(s.chosen)].score : 0.0) << "," << s.spread << ","
+              << (s.chosen >= 0 ? std::to_string(s.candidates[static_cast<size_t>(s.chosen)].score) : "") << "," << s.spread << ","
               << s.score_sd << "," << s.distance << "," << s.label << "," << ep.failed_candidates << "\n";
         }
         if (videos) write_mpc_video(fs::path(out_dir) / "videos" / (name + "_" + task + "_" + std::to_string(e) + ".mp4"), ep, name);
@@ -153,26 +161,38 @@ int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& s
   md << std::fixed << std::setprecision(3) << "# MPC: mean d_min (m) +- sd over " << o.episodes
      << " episodes, lower is better\n\n| scorer";
   for (const auto& t : o.tasks) md << " | " << t;
-  md << " | Avg | mean score spread per step |\n|---";
-  for (size_t i = 0; i <= o.tasks.size() + 1; ++i) md << "|---";
+  md << " | Avg | mean score spread per step | candidates scored |\n|---";
+  for (size_t i = 0; i <= o.tasks.size() + 2; ++i) md << "|---";
   md << "|\n";
+  int status = 0;
   Json json{{"seed", o.seed}, {"episodes", o.episodes}, {"steps", o.steps}, {"workers", runner.lanes()}};
   Json rows = Json::object();
   for (const std::string& name : scorers) {
     const Row& row = table[name];
     md << "| " << name;
+    const auto number = [&](double v) { return row.measured() && !std::isnan(v) ? Json(v) : Json(nullptr); };
+    const auto cell = [&](double v) { return row.measured() ? metric_text(v) : std::string("n/a"); };
     double avg = 0;
     for (const auto& t : o.tasks) {
       const auto [m, sd] = mean_sd(row.d_min.at(t));
-      md << " | " << m;
-      if (!std::isnan(sd)) md << " +- " << sd;
+      md << " | " << cell(m) << (row.measured() && !std::isnan(sd) ? " +- " + metric_text(sd) : "");
       avg += m;
-      rows[name][t] = {{"mean", m}, {"sd", std::isnan(sd) ? Json(nullptr) : Json(sd)}, {"d_min", row.d_min.at(t)}};
+      rows[name][t] = {{"mean", number(m)}, {"sd", number(sd)}, {"d_min", row.measured() ? Json(row.d_min.at(t)) : Json::array()}};
     }
+    avg /= static_cast<double>(o.tasks.size());
     const double spread = row.steps ? row.spread_sum / static_cast<double>(row.steps) : std::nan("");
-    md << " | " << avg / static_cast<double>(o.tasks.size()) << " | " << spread << " |\n";
-    rows[name]["avg"] = avg / static_cast<double>(o.tasks.size());
-    rows[name]["mean_spread"] = row.steps ? Json(spread) : Json(nullptr);
+    const double scored = row.candidates ? static_cast<double>(row.candidates - row.failed) / static_cast<double>(row.candidates)
+                                         : std::nan("");
+    md << " | " << cell(avg) << " | " << cell(spread) << " | "
+       << (std::isnan(scored) ? "n/a" : metric_text(100.0 * scored, 1) + "%") << " |\n";
+    rows[name]["avg"] = number(avg);
+    rows[name]["mean_spread"] = number(spread);
+    rows[name]["candidates_scored"] = std::isnan(scored) ? Json(nullptr) : Json(scored);
+    if (!row.measured()) {
+      std::cerr << "error: scorer '" << name << "' scored none of the " << row.candidates << " candidates (first reason: "
+                << row.first_failure << ")\n";
+      status = 1;
+    }
   }
   json["rows"] = rows;
   const MpcTimes& t = runner.times();
@@ -192,7 +212,7 @@ int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& s
   write_file_atomic((fs::path(out_dir) / "mpc.json").string(), json_text(json) + "\n");
   std::cout << md.str();
   if (groups) std::cerr << "wrote " << groups->groups() << " candidate groups to " << groups_file << "\n";
-  return 0;
+  return status;
 }
 
 }  // namespace densereward::cli

@@ -46,7 +46,7 @@ std::string metric_text(double v, int digits) {
 
 double pearson(const std::vector<double>& a, const std::vector<double>& b) {
   const size_t n = std::min(a.size(), b.size());
-  if (n < 2) return 0;
+  if (n < 2) return kNotMeasured;
   const double ma = std::accumulate(a.begin(), a.begin() + static_cast<long>(n), 0.0) / n;
   const double mb = std::accumulate(b.begin(), b.begin() + static_cast<long>(n), 0.0) / n;
   double sab = 0, saa = 0, sbb = 0;
@@ -55,7 +55,7 @@ double pearson(const std::vector<double>& a, const std::vector<double>& b) {
     saa += (a[i] - ma) * (a[i] - ma);
     sbb += (b[i] - mb) * (b[i] - mb);
   }
-  if (saa <= 0 || sbb <= 0) return 0;
+  if (saa <= 0 || sbb <= 0) return kNotMeasured;  // a constant has no correlation, not a zero one
   return sab / std::sqrt(saa * sbb);
 }
 
@@ -139,13 +139,17 @@ EvalReport evaluate(const DatasetReader& data, Scorer& scorer, const std::string
     if (n) {
       s.mae = abs_sum / static_cast<double>(n);
       s.pearson = pearson(good_pred, good_label);
-      pearson_sum += s.pearson;
-      ++pearson_episodes;
+      if (!std::isnan(s.pearson)) {
+        pearson_sum += s.pearson;
+        ++pearson_episodes;
+      }
     }
     if (e.failure_mode == "success" && n > 1) {
       s.voc = value_order_correlation(good_pred);
-      voc_sum += s.voc;
-      ++report.voc_episodes;
+      if (!std::isnan(s.voc)) {
+        voc_sum += s.voc;
+        ++report.voc_episodes;
+      }
     }
     report.errors += s.errors;
     for (const std::string& src : {e.source, std::string("all")})
@@ -174,9 +178,9 @@ std::string eval_table_markdown(const std::vector<const EvalReport*>& reports) {
   std::ostringstream os;
   os << "| scorer | source | overall";
   for (const auto& m : modes) os << " | " << m;
-  os << " | VOC | frames | errors |\n|---|---|---";
+  os << " | VOC | frames | errors | scored |\n|---|---|---";
   for (size_t i = 0; i < modes.size(); ++i) os << "|---";
-  os << "|---|---|---|\n";
+  os << "|---|---|---|---|\n";
   for (const EvalReport* r : reports)
     for (const auto& [src, m] : r->mae) {
       if (src == "all" && r->mae.size() == 2) continue;  // one source: its row is the overall row
@@ -189,7 +193,12 @@ std::string eval_table_markdown(const std::vector<const EvalReport*>& reports) {
       long errors = 0;
       for (const auto& e : r->episodes)
         if (src == "all" || e.source == src) errors += e.errors;
-      os << " | " << metric_text(r->voc) << " | " << r->frames.at(src).at("all") << " | " << errors << " |\n";
+      // The share of frames the MAE is over (the rest failed to score).
+      const long scored = r->frames.at(src).at("all");
+      const double share = scored + errors ? 100.0 * static_cast<double>(scored) / static_cast<double>(scored + errors)
+                                           : kNotMeasured;
+      os << " | " << metric_text(r->voc) << " | " << scored << " | " << errors << " | "
+         << (std::isnan(share) ? "n/a" : metric_text(share, 1) + "%") << " |\n";
     }
   return os.str();
 }

@@ -374,8 +374,11 @@ MpcEpisode MpcRunner::run(const std::string& task, std::uint64_t seed, Scorer* s
       times_.scorer += since(t0);
       for (size_t i = 0; i < scores.size(); ++i) {
         s.candidates[i].scored = scores[i].is_ok();
-        if (scores[i]) s.candidates[i].score = *scores[i];
-        else ++ep.failed_candidates;
+        if (scores[i]) {
+          s.candidates[i].score = *scores[i];
+        } else {
+          if (ep.failed_candidates++ == 0) ep.first_failure = scores[i].message();
+        }
       }
     } else {
       for (CandidateOutcome& c : s.candidates) {
@@ -424,7 +427,7 @@ MpcEpisode MpcRunner::run(const std::string& task, std::uint64_t seed, Scorer* s
       groups(std::move(g));
     }
     if (s.chosen < 0) {
-      ep.stopped = "every candidate of step " + std::to_string(step) + " failed to score";
+      ep.stopped = "every candidate of step " + std::to_string(step) + " failed to score (first: " + ep.first_failure + ")";
       ep.steps.push_back(std::move(s));
       break;
     }

@@ -77,6 +77,7 @@ struct MpcEpisode {
   std::vector<MpcStep> steps;
   std::vector<Image> frames;  // the video camera after every executed step (frame 0: the start)
   int failed_candidates = 0;
+  std::string first_failure;  // the scorer's reason for the first candidate it failed on
   std::string stopped;  // why the episode ended early ("all candidates failed"), empty otherwise
 };
 

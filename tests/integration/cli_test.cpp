@@ -204,6 +204,29 @@ TEST(CliMpc, WritesTheTableAndItsJsonWithTheRunSeed) {
   std::ifstream md(out + "/mpc.md");
   const std::string table((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
   EXPECT_NE(table.find("| ideal | "), std::string::npos) << table;
+  EXPECT_NE(table.find(" | 100.0% |"), std::string::npos) << "every candidate scored: " << table;
+  EXPECT_DOUBLE_EQ(j.at("rows").at("ideal").at("candidates_scored").get<double>(), 1.0);
+}
+
+// A scorer that fails on every candidate steered nothing: its row says n/a (not the start
+// distance as a d_min), the run names the scorer and its reason, and exits non-zero.
+TEST(CliMpc, AScorerThatScoredNothingIsNotAMeasurement) {
+  const std::string out = ::testing::TempDir() + "cli_mpc_failing";
+  std::filesystem::remove_all(out);
+  CliRun r = run("--plugin-path " + std::string(DR_FIXTURE_SCORER_DIR) + " mpc " + kConfigs +
+                 "mpc.yaml --scorer flaky --scorer ideal --no-videos --out " + out +
+                 " --set mpc.episodes=1 --set mpc.steps=2 --set 'mpc.tasks=[can]' --set scorer.every_frame=true");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("error: scorer 'flaky' scored none of the 28 candidates (first reason: fixture: every frame)"),
+            std::string::npos) << r.output;
+  std::ifstream md(out + "/mpc.md");
+  const std::string table((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(table.find("| flaky | n/a | n/a | n/a | 0.0% |"), std::string::npos) << table;
+  std::ifstream f(out + "/mpc.json");
+  const nlohmann::json j = nlohmann::json::parse(f);
+  EXPECT_TRUE(j.at("rows").at("flaky").at("can").at("mean").is_null()) << j.dump();
+  EXPECT_TRUE(j.at("rows").at("flaky").at("avg").is_null());
+  EXPECT_FALSE(j.at("rows").at("ideal").at("avg").is_null()) << "the other rows are still measured";
 }
 
 }  // namespace

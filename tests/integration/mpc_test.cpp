@@ -212,7 +212,8 @@ TEST(Mpc, AStepWhoseCandidatesAllFailEndsTheEpisodeWithAReason) {
   EXPECT_EQ(ep.failed_candidates, 28);
   ASSERT_EQ(ep.steps.size(), 1u);
   EXPECT_EQ(ep.steps[0].chosen, -1);
-  EXPECT_EQ(ep.stopped, "every candidate of step 0 failed to score");
+  EXPECT_EQ(ep.first_failure, "fixture: odd frame");
+  EXPECT_EQ(ep.stopped, "every candidate of step 0 failed to score (first: fixture: odd frame)");
 }
 
 }  // namespace

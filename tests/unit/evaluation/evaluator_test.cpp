@@ -68,7 +68,10 @@ TEST(Metrics, HandComputed) {
   EXPECT_NEAR(pearson({1, 2, 3}, {3, 2, 1}), -1.0, 1e-12);
   EXPECT_NEAR(spearman({1, 3, 2}, {1, 2, 3}), 0.5, 1e-12);
   EXPECT_NEAR(value_order_correlation({0, 0.5, 0.5, 1}), 4.5 / std::sqrt(22.5), 1e-12);
-  EXPECT_EQ(value_order_correlation({0.3, 0.3, 0.3}), 0.0);
+  // Over a constant or fewer than two values a correlation is not measured ("n/a"), not zero.
+  EXPECT_TRUE(std::isnan(value_order_correlation({0.3, 0.3, 0.3})));
+  EXPECT_TRUE(std::isnan(pearson({1, 2, 3}, {0.5, 0.5, 0.5})));
+  EXPECT_TRUE(std::isnan(pearson({1}, {2})));
   EXPECT_NEAR(value_order_correlation({0.1, 0.2, 0.9}), 1.0, 1e-12);
 }
 
@@ -82,7 +85,11 @@ TEST(Evaluator, MaePerModeAndVocMatchHandComputation) {
   EXPECT_NEAR(r.mae.at("mujoco").at("success"), (0.5 + 0.3 + 0.1 + 0.5) / 4, 1e-6);
   EXPECT_NEAR(r.mae.at("mujoco").at("collision"), (0.5 + 0.0 + 0.3) / 3, 1e-6);
   EXPECT_NEAR(r.mae.at("all").at("all"), (1.4 + 0.8) / 7, 1e-6);
-  EXPECT_EQ(r.voc, 0.0);  // constant predictions carry no order
+  EXPECT_TRUE(std::isnan(r.voc));      // constant predictions carry no order: n/a, not 0
+  EXPECT_TRUE(std::isnan(r.pearson));  // nor a correlation with the labels
+  EXPECT_EQ(r.voc_episodes, 0);
+  EXPECT_NE(eval_markdown(r).find("| constant | mujoco | 0.314 | 0.267 | 0.350 | n/a | 7 | 0 | 100.0% |"),
+            std::string::npos) << eval_markdown(r);
   auto oracle = scorer(reg, "oracle");
   const EvalReport o = evaluate(data, *oracle, "oracle", EvalOptions{});
   EXPECT_NEAR(o.mae.at("all").at("all"), 0.0, 1e-7);
@@ -104,6 +111,7 @@ TEST(Evaluator, FailuresAreCountedAndLeftOutOfTheMae) {
   EXPECT_NEAR(r.mae.at("mujoco").at("success"), (0.5 + 0.1) / 2, 1e-6);
   EXPECT_NEAR(r.mae.at("mujoco").at("collision"), (0.5 + 0.3) / 2, 1e-6);
   EXPECT_NE(eval_markdown(r).find("3 frames were not scored"), std::string::npos);
+  EXPECT_NE(eval_markdown(r).find(" | 4 | 3 | 57.1% |"), std::string::npos) << eval_markdown(r);
   EXPECT_TRUE(std::isnan(r.episodes[0].predicted[1]));
 }
 
@@ -120,7 +128,7 @@ TEST(Evaluator, AMetricOverNoFramesIsNotAZero) {
   EXPECT_TRUE(std::isnan(r.voc));
   EXPECT_TRUE(std::isnan(r.pearson));
   const std::string md = eval_markdown(r);
-  EXPECT_NE(md.find("| flaky | mujoco | n/a | n/a | n/a | n/a | 0 | 7 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| flaky | mujoco | n/a | n/a | n/a | n/a | 0 | 7 | 0.0% |"), std::string::npos) << md;
   EXPECT_EQ(md.find("0.000"), std::string::npos) << md;
   const nlohmann::json j = nlohmann::json::parse(eval_json(r));
   EXPECT_TRUE(j["mae"]["all"]["all"].is_null()) << j.dump();
