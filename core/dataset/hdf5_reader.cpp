@@ -46,6 +46,15 @@ std::vector<Event> parse_events(const std::string& text, const std::string& wher
   return out;
 }
 
+// The "curve_anchors" attribute: a JSON object of anchor name -> frame.
+std::map<std::string, int> parse_anchors(const std::string& text, const std::string& where) {
+  try {
+    return nlohmann::json::parse(text).get<std::map<std::string, int>>();
+  } catch (const nlohmann::json::exception& ex) {
+    throw RunError("cannot read the curve anchors of " + where + ": " + ex.what());
+  }
+}
+
 }  // namespace
 
 std::vector<std::string> shard_files(const std::string& dir) {
@@ -83,6 +92,8 @@ DatasetReader::DatasetReader(const std::string& dir) : dir_(dir) {
         e.object = read_string_attr(demo, "object");
         e.container = read_string_attr(demo, "container");
         e.events = parse_events(read_string_attr(demo, "events"), p.string() + ":" + e.group);
+        if (demo.attrExists("curve_anchors"))
+          e.curve_anchors = parse_anchors(read_string_attr(demo, "curve_anchors"), p.string() + ":" + e.group);
         unsigned long long seed = 0;
         demo.openAttribute("seed").read(H5::PredType::NATIVE_UINT64, &seed);
         e.seed = seed;

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <memory>
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +28,9 @@ struct EpisodeSummary {
   std::vector<std::string> cameras;  // names with an <name>_image dataset
   std::string object, container;     // library kinds of the target and the container
   std::vector<Event> events;         // from the "events" attribute, in order
+  // The failure mode's curve anchors ("failure": the frame its failure happened), from the
+  // "curve_anchors" attribute; nullopt for a dataset written before it was stored.
+  std::optional<std::map<std::string, int>> curve_anchors;
 };
 
 // The shard files of a dataset directory: regular files named *.hdf5, sorted (a directory of that

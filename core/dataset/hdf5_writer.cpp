@@ -88,6 +88,7 @@ void Hdf5ShardWriter::write(int index, const EpisodeResult& ep, const std::strin
     write_scalar_attr(demo, "frame_dt", H5::PredType::NATIVE_DOUBLE, r.frame_dt);  // seconds between frames
     write_string_attr(demo, "config_digest", digest);
     write_string_attr(demo, "events", events_json(r.events));
+    write_string_attr(demo, "curve_anchors", json_text(Json(ep.curve_anchors)));
     {
       Json phases = Json::array();
       for (int p = 0; p < kPhaseCount; ++p) phases.push_back(phase_name(static_cast<Phase>(p)));

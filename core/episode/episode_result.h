@@ -3,6 +3,7 @@
 // without depending on how an episode is run.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,10 @@ struct EpisodeResult {
   bool accepted = false;
   std::string reject_reason;  // "no grasp", "no plan", "object not lifted", ...
   EpisodeRecord record;
+  // The frames the failure mode named for its reward curve (CurveRequest::anchors): "failure" is
+  // where the episode went wrong by its mode's own account, the fault the report marks. Stored
+  // as the "curve_anchors" attribute.
+  std::map<std::string, int> curve_anchors;
   std::vector<std::string> camera_names;
   std::vector<std::vector<Image>> images;  // [camera][frame]
   SceneInstance scene;

@@ -624,6 +624,7 @@ class Episode {
     in.progress = progress;
     in.events = &out_.record.events;
     in.anchors = req.anchors;
+    out_.curve_anchors = req.anchors;
     in.values = req.values;
     in.frame_dt = out_.record.frame_dt;
     in.task_completed = completed_;

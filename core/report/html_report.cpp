@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <tuple>
@@ -29,10 +30,39 @@ using json = densereward::Json;  // ordered: keys stay in the order they are set
 namespace densereward {
 namespace {
 
-// Events that mark where an episode went wrong; the gallery's phase filter uses the phase of
-// the first of them.
+// The events that can mark where an episode went wrong.
 bool is_fault(const std::string& type) {
   return type == events::kCollision || type == events::kMissedGrasp || type == events::kDrop;
+}
+
+// Where an episode went wrong, by its failure mode's own account: the frame the mode named as the
+// failure for its reward curve (the "failure" anchor), with the event recorded there (the first
+// fault-type event at that frame, else the first event at it; -1 when none). An episode whose mode
+// names no failure (success, smooth) has no fault, whatever it touched. Datasets written before
+// the anchors were stored fall back to the first collision, missed grasp or drop of a non-success
+// episode. The gallery's badge, its phase filter and the solid line of the curve all use this.
+struct Fault {
+  std::string type;  // the event's type, or the mode's name when no event lies at the frame
+  int frame = 0;
+  int event = -1;    // index into the episode's events
+};
+std::optional<Fault> episode_fault(const EpisodeSummary& e) {
+  if (!e.curve_anchors) {
+    if (e.failure_mode == "success") return std::nullopt;
+    for (size_t k = 0; k < e.events.size(); ++k)
+      if (is_fault(e.events[k].type)) return Fault{e.events[k].type, e.events[k].frame, static_cast<int>(k)};
+    return std::nullopt;
+  }
+  const auto anchor = e.curve_anchors->find("failure");
+  if (anchor == e.curve_anchors->end()) return std::nullopt;
+  Fault f{e.failure_mode, anchor->second, -1};
+  for (int pass = 0; pass < 2 && f.event < 0; ++pass)
+    for (size_t k = 0; k < e.events.size() && f.event < 0; ++k)
+      if (e.events[k].frame == f.frame && (pass == 1 || is_fault(e.events[k].type))) {
+        f.type = e.events[k].type;
+        f.event = static_cast<int>(k);
+      }
+  return f;
 }
 
 std::string html(const std::string& s) {
@@ -285,8 +315,8 @@ std::string index_html(const std::string& overview, const std::string& evaluatio
      << evaluation
      << "<section id=\"detail\" hidden aria-labelledby=\"detail-h\" tabindex=\"-1\"></section>\n"
         "</main>\n<footer><p>Written by <code>densereward report</code>. Phases are named in every "
-        "plot; fault events (collision, missed grasp, drop) are drawn as solid marked lines, other "
-        "events dashed.</p></footer>\n"
+        "plot; the fault (the frame where the episode's failure mode says it failed) is drawn as a "
+        "solid marked line, other events dashed.</p></footer>\n"
         "<script src=\"data/report.js\"></script>\n<script src=\"report.js\"></script>\n</body>\n</html>\n";
   return os.str();
 }
@@ -351,9 +381,10 @@ std::string curve_svg(const CurveData& c, const std::vector<double>* predicted, 
   // Events: faults solid and labelled in bold with a marker; the others dashed. Labels take one
   // of three rows so that events close together stay readable.
   int row = 0;
-  for (const auto& [type, frame] : c.events) {
+  for (size_t k = 0; k < c.events.size(); ++k) {
+    const auto& [type, frame] = c.events[k];
     const double x = X(frame);
-    const bool fault = is_fault(type);
+    const bool fault = static_cast<int>(k) == c.fault_event;
     os << "<g class=\"event" << (fault ? " fault" : "") << "\"><title>" << html(type) << " at frame " << frame << " ("
        << frame / std::max(c.fps, 1e-6) << " s)</title><line x1=\"" << x << "\" y1=\"" << T - 2 << "\" x2=\"" << x
        << "\" y2=\"" << H - B << "\" stroke=\"" << (fault ? "#b00020" : "#666") << "\" stroke-width=\""
@@ -418,6 +449,8 @@ json episode_record(const EpisodeSummary& e, const fs::path& dataset, const fs::
   curve.progress = e.progress;
   curve.phases.assign(e.phases.begin(), e.phases.end());
   for (const Event& ev : e.events) curve.events.push_back({ev.type, ev.frame});
+  const std::optional<Fault> fault = episode_fault(e);
+  if (fault) curve.fault_event = fault->event;
   curve.fps = fps;
   curve.title = demo + " (" + e.failure_mode + ")";
   write_file_atomic((out / "curves" / (demo + ".svg")).string(), curve_svg(curve));
@@ -439,17 +472,14 @@ json episode_record(const EpisodeSummary& e, const fs::path& dataset, const fs::
   rec["container"] = e.container;
   rec["video"] = has_video;
   json evs = json::array();
-  json fault = nullptr;
-  for (const Event& ev : e.events) {
-    evs.push_back({ev.type, ev.frame, ev.detail});
-    if (fault.is_null() && is_fault(ev.type)) {
-      const int f = std::clamp(ev.frame, 0, std::max(e.frames - 1, 0));
-      const std::string phase = e.phases.empty() ? "" : phase_name(static_cast<Phase>(e.phases[static_cast<size_t>(f)]));
-      fault = {{"type", ev.type}, {"frame", ev.frame}, {"phase", phase}};
-    }
-  }
+  for (const Event& ev : e.events) evs.push_back({ev.type, ev.frame, ev.detail});
   rec["events"] = std::move(evs);
-  rec["fault"] = std::move(fault);
+  rec["fault"] = nullptr;
+  if (fault) {
+    const int f = std::clamp(fault->frame, 0, std::max(e.frames - 1, 0));
+    const std::string phase = e.phases.empty() ? "" : phase_name(static_cast<Phase>(e.phases[static_cast<size_t>(f)]));
+    rec["fault"] = {{"type", fault->type}, {"frame", fault->frame}, {"phase", phase}};
+  }
   json phases = json::array();
   for (size_t t = 0; t < e.phases.size(); ++t)
     if (t == 0 || e.phases[t] != e.phases[t - 1]) phases.push_back({phase_name(static_cast<Phase>(e.phases[t])), t});

@@ -35,6 +35,7 @@ struct CurveData {
   std::vector<float> rewards, progress;
   std::vector<signed char> phases;
   std::vector<std::pair<std::string, int>> events;  // type, frame
+  int fault_event = -1;  // index into `events` of the episode's fault (drawn solid and marked); -1: none
   double fps = 20;
   std::string title;
 };

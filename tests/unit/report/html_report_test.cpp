@@ -39,6 +39,7 @@ CurveData ramp(int n) {
 TEST(CurveSvg, MarksFaultsAndEventsAtTheirFramesAndNamesEveryPhase) {
   CurveData c = ramp(41);
   c.events = {{"contact", 10}, {"collision", 30}};
+  c.fault_event = 1;  // the collision: where the mode says the episode failed
   const std::string svg = curve_svg(c);
   EXPECT_NE(svg.find("<line x1=\"" + x_of(30, 41) + "\""), std::string::npos) << "collision line not at frame 30";
   EXPECT_NE(svg.find("<line x1=\"" + x_of(10, 41) + "\""), std::string::npos) << "contact line not at frame 10";
@@ -85,7 +86,10 @@ EpisodeResult synthetic(const std::string& mode, int n, int fault_frame) {
     f.action = VecX::Zero(8);
     r.record.frames.push_back(f);
   }
-  if (fault_frame >= 0) r.record.events.add({"collision", fault_frame, fault_frame * 0.05, "arm / table"});
+  if (fault_frame >= 0) {
+    r.record.events.add({"collision", fault_frame, fault_frame * 0.05, "arm / table"});
+    if (mode != "success") r.curve_anchors["failure"] = fault_frame;  // what the collision mode names
+  }
   return r;
 }
 
@@ -104,7 +108,8 @@ Fixture make_fixture() {
   fs::create_directories(f.eval);
   {
     Hdf5ShardWriter w(f.dataset + "/data_000.hdf5", "{}");
-    w.write(0, synthetic("success", 20, -1), "d");
+    // The success touches the object after release (a collision event its mode does not call a failure).
+    w.write(0, synthetic("success", 20, 15), "d");
     w.write(1, synthetic("collision", 12, 8), "d");
   }
   PluginRegistry reg(std::vector<std::string>{DR_PLUGIN_DIR});
@@ -148,7 +153,15 @@ TEST(HtmlReport, WritesPagesCurvesAndEpisodeRecords) {
   EXPECT_EQ(coll["mode"], "collision");
   EXPECT_EQ(coll["fault"]["frame"], 8);
   EXPECT_EQ(coll["fault"]["phase"], "grasp") << "frame 8 of 12 is in the second half: grasp";
-  EXPECT_TRUE(r["episodes"][0]["fault"].is_null());
+  EXPECT_EQ(coll["fault"]["type"], "collision");
+  EXPECT_TRUE(r["episodes"][0]["fault"].is_null()) << "a collision in a success episode is no fault";
+  std::ifstream success_svg(o.out + "/curves/demo_0.svg"), collision_svg(o.out + "/curves/demo_1.svg");
+  std::stringstream a, b;
+  a << success_svg.rdbuf();
+  b << collision_svg.rdbuf();
+  EXPECT_EQ(a.str().find("(fault)"), std::string::npos) << a.str();
+  EXPECT_NE(a.str().find(">collision</text>"), std::string::npos) << "the event is still drawn, dashed";
+  EXPECT_NE(b.str().find("collision (fault)"), std::string::npos);
   EXPECT_EQ(r["episodes"][0]["phases"], nlohmann::json::parse(R"([["reach", 0], ["grasp", 10]])"));
   // time_linear is exact on a linear success and wrong on the collision: the collision is worst.
   EXPECT_EQ(r["scorers"][0]["worst"], nlohmann::json::parse("[1, 0]"));
