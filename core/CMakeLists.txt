@@ -27,6 +27,7 @@ add_library(densereward_core SHARED
   episode/episode_options.cpp
   episode/contact_probe.cpp
   episode/episode_tracker.cpp
+  episode/plausibility.cpp
   episode/episode_runner.cpp
   pipeline/generator.cpp
   pipeline/generation_stats.cpp

@@ -57,7 +57,7 @@ densereward_test(evaluation_test evaluation unit/evaluation/evaluator_test.cpp u
   unit/scorers/openai_vlm_test.cpp)
 densereward_test(report_test report unit/report/html_report_test.cpp)
 densereward_test(comparison_test pipeline unit/pipeline/source_comparison_test.cpp unit/pipeline/generator_parts_test.cpp)
-densereward_test(episode_tracker_test episode unit/episode/episode_tracker_test.cpp)
+densereward_test(episode_tracker_test episode unit/episode/episode_tracker_test.cpp unit/episode/plausibility_test.cpp)
 densereward_test(physics_test physics integration/physics_backend_test.cpp)
 densereward_test(renderer_test renderer integration/renderer_test.cpp)
 

@@ -29,6 +29,7 @@ ContactFacts ContactProbe::read(const std::vector<Contact>& contacts) const {
     const bool a_obj = c.body_a == object_, b_obj = c.body_b == object_;
     if (!a_obj && !b_obj) continue;
     const std::string& other = a_obj ? c.body_b : c.body_a;
+    f.object_penetration = std::max(f.object_penetration, -c.distance);
     if (other == table_ && !table_.empty()) f.object_on_table = true;
     if (!is_robot_link(other)) continue;
     if (finger_links_.count(other)) {

@@ -20,6 +20,7 @@ struct ContactFacts {
   bool object_on_table = false;
   bool robot_scene = false;            // a robot link on a scene body, not there at rest
   bool arm_object = false;             // the arm or palm on the target, or a finger striking it
+  double object_penetration = 0.0;     // the target's deepest penetration into anything the engine reports (m)
   [[nodiscard]] int finger_contacts() const { return static_cast<int>(finger_links.size()); }
   [[nodiscard]] bool colliding() const { return robot_scene || arm_object; }
 };

@@ -21,7 +21,17 @@ ParamList episode_params() {
           param_int("max_candidates_tried", d.max_candidates_tried, 1, 1000, "grasp candidates tried for IK and planning"),
           param_double("max_duration", d.max_duration, 1.0, 600.0, "longest episode (simulated s)"),
           param_double("impact_force", d.impact_force, 1.0, 10000.0,
-                       "a finger pushing the object harder than this (N) counts as a collision")};
+                       "a finger pushing the object harder than this (N) counts as a collision"),
+          // Physical plausibility: an attempt beyond any of these is rejected as a physics fault.
+          param_double("max_object_speed", d.plausibility.max_speed, 0.1, 1000.0, "fastest plausible object (m/s)"),
+          param_double("max_object_angular_speed", d.plausibility.max_angular_speed, 1.0, 10000.0,
+                       "fastest plausible object spin (rad/s)"),
+          param_double("max_object_acceleration", d.plausibility.max_acceleration, 1.0, 1e6,
+                       "largest plausible object acceleration between control steps (m/s^2)"),
+          param_double("max_energy_gain", d.plausibility.max_energy_gain, 0.001, 1000.0,
+                       "energy an object may gain with no robot link touching it (J/kg; 0.5 = a 5 cm rise)"),
+          param_double("max_penetration", d.plausibility.max_penetration, 0.001, 1.0,
+                       "deepest plausible penetration of the object into the scene (m)")};
 }
 
 EpisodeOptions episode_options(const Params& s) {
@@ -41,6 +51,11 @@ EpisodeOptions episode_options(const Params& s) {
   o.max_candidates_tried = static_cast<int>(s.get_int("max_candidates_tried"));
   o.max_duration = s.get_double("max_duration");
   o.impact_force = s.get_double("impact_force");
+  o.plausibility.max_speed = s.get_double("max_object_speed");
+  o.plausibility.max_angular_speed = s.get_double("max_object_angular_speed");
+  o.plausibility.max_acceleration = s.get_double("max_object_acceleration");
+  o.plausibility.max_energy_gain = s.get_double("max_energy_gain");
+  o.plausibility.max_penetration = s.get_double("max_penetration");
   return o;
 }
 

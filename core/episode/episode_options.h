@@ -3,6 +3,7 @@
 // default is written once.
 #pragma once
 
+#include "core/episode/plausibility.h"
 #include "densereward/params.h"
 
 namespace densereward {
@@ -23,6 +24,7 @@ struct EpisodeOptions {
   int max_candidates_tried = 10;
   double max_duration = 30.0;         // s of simulated time before the episode is cut
   double impact_force = 40.0;         // N: a finger pushing the object harder than this collides
+  PlausibilityLimits plausibility;    // max_object_speed, ... (core/episode/plausibility.h)
 };
 
 // The section's keys: types, defaults (from EpisodeOptions{}), ranges and docs.

@@ -23,7 +23,8 @@ struct StageTimes {
 
 struct EpisodeResult {
   bool accepted = false;
-  std::string reject_reason;  // "no grasp", "no plan", "object not lifted", ...
+  std::string reject_reason;  // a stable key: "no grasp", "no plan", "object not lifted", ...
+  std::string reject_detail;  // the numbers behind it, when there are any ("0.012 m deep at t = 3.1 s")
   EpisodeRecord record;
   // The frames the failure mode named for its reward curve (CurveRequest::anchors): "failure" is
   // where the episode went wrong by its mode's own account, the fault the report marks. Stored

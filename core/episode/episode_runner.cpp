@@ -9,6 +9,7 @@
 
 #include "core/episode/contact_probe.h"
 #include "core/episode/episode_tracker.h"
+#include "core/episode/plausibility.h"
 #include "core/planning/collision_scene.h"
 
 namespace densereward {
@@ -20,7 +21,9 @@ double seconds_since(Clock::time_point t0) {
 }
 
 struct Reject {
-  std::string reason;
+  explicit Reject(std::string why, std::string numbers = "") : reason(std::move(why)), detail(std::move(numbers)) {}
+  std::string reason;  // a stable key (EpisodeResult::reject_reason)
+  std::string detail;  // its numbers, if any
 };
 
 // Top surface height of a static body (container) above its origin, from its geometry.
@@ -135,20 +138,27 @@ class Episode {
                                                              : poses_bodies_[static_cast<size_t>(i)]; }
 
   // ---- state and contacts ----------------------------------------------------------------
-  // An object whose centre is below the table top while over the table went through it: an
-  // engine fault (too fast for its contacts), never data. Falling off the table's edge is not.
-  void check_tunnelling() const {
-    if (table_ < 0) return;
-    const BodySpec& t = world_.bodies[static_cast<size_t>(table_)];
-    const Vec3 p = object_pose_.translation();
-    for (const Geometry& g : t.geoms) {
-      if (g.type != Geometry::Type::kBox) continue;
-      const Vec3 local = (t.pose * g.origin).inverse() * p;
-      const bool over = std::abs(local.x()) < 0.5 * g.size.x() - 0.01 && std::abs(local.y()) < 0.5 * g.size.y() - 0.01;
-      if (over && p.z() < out_.scene.table_height - 0.01)
-        throw Reject{"physics fault: the object went through the table (centre " +
-                     std::to_string(out_.scene.table_height - p.z()) + " m below its top)"};
+  // The object's physics, from its geometry and motion (core/episode/plausibility.h): through the
+  // table (its highest point below the top while over it: an engine fault, never data; falling
+  // off the table's edge is not), into it, or moving as nothing in the scene could move it.
+  void check_physics(const ContactFacts& f) {
+    double penetration = f.object_penetration;
+    if (table_ >= 0) {
+      const BodySpec& t = world_.bodies[static_cast<size_t>(table_)];
+      const Vec3 p = object_pose_.translation();
+      for (const Geometry& g : t.geoms) {
+        if (g.type != Geometry::Type::kBox) continue;
+        const Vec3 local = (t.pose * g.origin).inverse() * p;
+        if (std::abs(local.x()) >= 0.5 * g.size.x() - 0.01 || std::abs(local.y()) >= 0.5 * g.size.y() - 0.01) continue;
+        const auto [lowest, highest] = z_extent(world_.bodies[static_cast<size_t>(object_)], object_pose_);
+        const double top = out_.scene.table_height;
+        if (highest < top - 0.01)
+          throw Reject{implausible::kTunnelled, "its highest point " + std::to_string(top - highest) + " m below the top"};
+        penetration = std::max(penetration, top - lowest);  // sunk into the table top
+      }
     }
+    if (auto bad = plausibility_.sample(now(), object_pose_, f.finger_contacts() > 0 || f.arm_object, penetration))
+      throw Reject{bad->key, bad->detail};
   }
 
   void read_state() {
@@ -162,9 +172,9 @@ class Episode {
     for (int i = 0; i < q_.size(); ++i)
       if (!std::isfinite(q_[i])) throw Reject{"physics unstable"};
     if (!object_pose_.matrix().allFinite()) throw Reject{"physics unstable: the object's pose is not finite"};
-    check_tunnelling();
     contacts_ = p_.physics->contacts();
     const ContactFacts f = probe_->read(contacts_);
+    check_physics(f);
     finger_contact_ = f.finger_contacts();
     object_table_ = f.object_on_table;
     robot_scene_ = f.robot_scene;
@@ -659,6 +669,7 @@ class Episode {
   int finger_contact_ = 0;
   bool object_table_ = false, robot_scene_ = false, arm_object_ = false;
   std::optional<EpisodeTracker> tracker_;  // made once the scene has settled
+  PlausibilityCheck plausibility_{o_.plausibility};
   bool releasing_ = false, replan_ = false, completed_ = false, end_ = false;
 };
 
@@ -673,6 +684,7 @@ EpisodeResult EpisodeRunner::run(std::uint64_t seed, const std::string& mode_nam
   } catch (const Reject& r) {
     out.accepted = false;
     out.reject_reason = r.reason;
+    out.reject_detail = r.detail;
   }
   return out;
 }

@@ -15,6 +15,7 @@ SlotRecord attempt_record(int slot, const std::string& mode, std::uint64_t seed,
   r.times = ep.times;
   if (ep.accepted) r.frames = static_cast<long>(ep.record.frames.size());
   else r.rejections[ep.reject_reason] = 1;
+  if (!ep.accepted && !ep.reject_detail.empty()) r.rejection_details[ep.reject_reason] = ep.reject_detail;
   return r;
 }
 

@@ -33,6 +33,7 @@ void add_slot(GenerationStats& stats, const SlotRecord& r) {
     ms.rejections[reason] += n;
     stats.rejections[reason] += n;
   }
+  for (const auto& [reason, detail] : r.rejection_details) stats.rejection_details[reason] = detail;
   add_times(stats.times, r.times);
   const StageTimes& t = r.times;
   ms.seconds += t.scene + t.grasp + t.ik + t.planning + t.physics + t.rendering + t.labelling;
@@ -55,8 +56,10 @@ void add_slot(GenerationStats& stats, const SlotRecord& r) {
       count = n;
       top = reason;
     }
+  const auto detail = r.rejection_details.find(top);
   ms.stopped = "stopped: episode slot " + std::to_string(r.slot) + " was rejected " + std::to_string(r.attempts) +
-               " times; most common rejection: '" + top + "' (" + std::to_string(count) + "x)";
+               " times; most common rejection: '" + top + "' (" + std::to_string(count) + "x" +
+               (detail == r.rejection_details.end() ? "" : "; latest: " + detail->second) + ")";
 }
 
 std::string stats_json(const GenerationStats& s) {
@@ -76,6 +79,7 @@ std::string stats_json(const GenerationStats& s) {
                        {"rejections", m.rejections}};
   j["modes"] = modes;
   j["rejections"] = s.rejections;
+  j["rejection_details"] = s.rejection_details;
   const StageTimes& t = s.times;
   j["seconds"] = Json{{"scene", t.scene},         {"grasp", t.grasp},         {"ik", t.ik},
                       {"planning", t.planning},   {"physics", t.physics},     {"rendering", t.rendering},
@@ -103,9 +107,12 @@ std::string stats_markdown(const GenerationStats& s) {
   os << "| " << s.source << " | **all** | " << s.accepted << " | " << s.frames << " | "
      << (s.accepted ? double(s.frames) / s.accepted : 0.0) << " | " << s.attempts << " | "
      << (s.attempts ? 100.0 * s.accepted / s.attempts : 0.0) << "% |\n\n";
-  os << "## Rejections\n\n| reason | count |\n|---|---|\n";
-  for (const auto& [r, n] : s.rejections) os << "| " << r << " | " << n << " |\n";
-  if (s.rejections.empty()) os << "| (none) | 0 |\n";
+  os << "## Rejections\n\n| reason | count | latest detail |\n|---|---|---|\n";
+  for (const auto& [r, n] : s.rejections) {
+    const auto d = s.rejection_details.find(r);
+    os << "| " << r << " | " << n << " | " << (d == s.rejection_details.end() ? "" : d->second) << " |\n";
+  }
+  if (s.rejections.empty()) os << "| (none) | 0 | |\n";
   const StageTimes& t = s.times;
   os << "\n## Time per stage (s, all attempts)\n\n| scene | grasp | IK | planning | physics | rendering | labels | "
         "writing (own thread) | wall |\n|---|---|---|---|---|---|---|---|---|\n| "

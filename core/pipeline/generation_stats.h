@@ -30,6 +30,7 @@ struct GenerationStats {
   double writing_seconds = 0;  // HDF5 and previews, on the writer thread
   std::map<std::string, ModeStats> modes;  // by mode name
   std::map<std::string, int> rejections;   // by reason, all modes
+  std::map<std::string, std::string> rejection_details;  // by reason: the latest detail (its numbers)
   StageTimes times;                        // summed over attempts
   // Resident memory of the process (MB): after the first committed episode, after the last, and
   // its peak; a steady last/first ratio over a long run means nothing accumulates per episode.

@@ -288,6 +288,7 @@ std::optional<Finished> SlotLoop::run_slot(AttemptSource& source, int slot) {
       break;
     }
     for (const auto& [why, k] : a.record.rejections) fin.record.rejections[why] += k;
+    for (const auto& [why, detail] : a.record.rejection_details) fin.record.rejection_details[why] = detail;
   }
   return fin;
 }

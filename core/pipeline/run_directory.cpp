@@ -243,9 +243,10 @@ std::string slot_json(const SlotRecord& r) {
   const json j = {{"slot", r.slot},       {"mode", r.mode},         {"accepted", r.accepted},
                   {"seed", r.seed},       {"attempts", r.attempts}, {"frames", r.frames},
                   {"rejections", r.rejections}, {"times", times_json(r.times)}};
-  if (r.stopped.empty()) return json_text(j);
+  if (r.stopped.empty() && r.rejection_details.empty()) return json_text(j);
   json with = j;
-  with["stopped"] = r.stopped;
+  if (!r.rejection_details.empty()) with["rejection_details"] = r.rejection_details;
+  if (!r.stopped.empty()) with["stopped"] = r.stopped;
   return json_text(with);
 }
 
@@ -259,6 +260,7 @@ SlotRecord slot_from_json(const std::string& line) {
   r.attempts = j.at("attempts").get<int>();
   r.frames = j.at("frames").get<long>();
   r.rejections = j.at("rejections").get<std::map<std::string, int>>();
+  r.rejection_details = j.value("rejection_details", std::map<std::string, std::string>());
   r.times = times_from(j.value("times", json::object()));
   r.stopped = j.value("stopped", std::string());
   return r;

@@ -44,6 +44,7 @@ struct SlotRecord {
   int attempts = 0;
   long frames = 0;
   std::map<std::string, int> rejections;
+  std::map<std::string, std::string> rejection_details;  // the latest detail (its numbers) per reason
   StageTimes times;
   std::string stopped;  // set when this slot stopped its mode for another reason than its attempts
                         // (a plugin that kept crashing its worker process)

@@ -106,19 +106,19 @@ json read_json(const fs::path& path, const std::string& what) {
 }
 
 // One scorer's evaluation, checked against the dataset.
-struct Evaluation {
+struct ReportEvaluation {
   std::string name, folder, dir;
   json summary;  // mae, voc, pearson, errors
   std::map<int, std::vector<double>> predicted;
   std::map<int, std::pair<double, double>> scores;  // episode -> (mae, pearson)
 };
 
-Evaluation read_evaluation(const std::string& dir, const DatasetReader& data) {
+ReportEvaluation read_evaluation(const std::string& dir, const DatasetReader& data) {
   const fs::path file = fs::path(dir) / "eval.json";
   if (!fs::exists(file))
     throw ConfigError("'" + file.string() + "' not found: --eval takes a directory written by `densereward eval`");
   const json j = read_json(file, "an evaluation");
-  Evaluation ev;
+  ReportEvaluation ev;
   ev.dir = dir;
   try {
     ev.name = j.at("scorer").get<std::string>();
@@ -242,11 +242,11 @@ std::string overview_html(const DatasetReader& data, const json& stats, const st
 }
 
 // The paper's Table 1 shape: MAE per source and mode for each scorer, VOC on successes.
-std::string evaluation_html(const std::vector<Evaluation>& evals) {
+std::string evaluation_html(const std::vector<ReportEvaluation>& evals) {
   if (evals.empty()) return "";
   std::set<std::string> modes;
   std::vector<std::string> sources;
-  for (const Evaluation& ev : evals)
+  for (const ReportEvaluation& ev : evals)
     for (const auto& [src, m] : ev.summary.at("mae").items()) {
       if (src != "all" && std::find(sources.begin(), sources.end(), src) == sources.end()) sources.push_back(src);
       for (const auto& [mode, v] : m.items())
@@ -255,7 +255,7 @@ std::string evaluation_html(const std::vector<Evaluation>& evals) {
   std::sort(sources.begin(), sources.end());
   if (sources.size() != 1) sources.push_back("all");  // with one source its columns are the "all" ones
   std::ostringstream os;
-  os << "<section id=\"evaluation\" aria-labelledby=\"evaluation-h\">\n<h2 id=\"evaluation-h\">Evaluation</h2>\n"
+  os << "<section id=\"evaluation\" aria-labelledby=\"evaluation-h\">\n<h2 id=\"evaluation-h\">ReportEvaluation</h2>\n"
      << "<div class=\"wide\"><table class=\"stats\"><caption>Mean absolute error of each scorer per source and failure mode "
         "(lower is better); VOC: value-order correlation on successful episodes (higher is better)</caption>\n"
         "<thead><tr><th scope=\"col\" rowspan=\"2\">scorer</th>";
@@ -266,7 +266,7 @@ std::string evaluation_html(const std::vector<Evaluation>& evals) {
     os << "<th scope=\"col\">all</th>";
   }
   os << "</tr></thead>\n<tbody>";
-  for (const Evaluation& ev : evals) {
+  for (const ReportEvaluation& ev : evals) {
     os << "<tr><th scope=\"row\">" << html(ev.folder) << "</th>";
     const json& mae = ev.summary.at("mae");
     for (const auto& s : sources) {
@@ -298,7 +298,7 @@ std::string index_html(const std::string& overview, const std::string& evaluatio
         "<a class=\"skip\" href=\"#gallery\">Skip to the gallery</a>\n"
         "<header><h1>DenseReward report: " << html(title) << "</h1>\n<nav aria-label=\"sections\"><ul>"
         "<li><a href=\"#overview\">Overview</a></li><li><a href=\"#gallery\">Gallery</a></li>"
-     << (evaluation.empty() ? "" : "<li><a href=\"#evaluation\">Evaluation</a></li>")
+     << (evaluation.empty() ? "" : "<li><a href=\"#evaluation\">ReportEvaluation</a></li>")
      << "</ul></nav></header>\n<main>\n" << overview
      << "<section id=\"gallery\" aria-labelledby=\"gallery-h\">\n<h2 id=\"gallery-h\">Gallery</h2>\n"
         "<noscript><p>The gallery needs JavaScript; the tables and the files under curves/ and "
@@ -442,7 +442,7 @@ namespace {
 // One episode of the report: its curve SVGs (labels, and each evaluation's predictions), its video
 // linked in, and its light record for the gallery.
 json episode_record(const EpisodeSummary& e, const fs::path& dataset, const fs::path& out, double fps,
-                    const std::vector<Evaluation>& evals, ReportSummary& summary) {
+                    const std::vector<ReportEvaluation>& evals, ReportSummary& summary) {
   const std::string demo = "demo_" + std::to_string(e.index);
   CurveData curve;
   curve.rewards = e.rewards;
@@ -485,7 +485,7 @@ json episode_record(const EpisodeSummary& e, const fs::path& dataset, const fs::
     if (t == 0 || e.phases[t] != e.phases[t - 1]) phases.push_back({phase_name(static_cast<Phase>(e.phases[t])), t});
   rec["phases"] = std::move(phases);
   json scores = json::object();
-  for (const Evaluation& ev : evals) {
+  for (const ReportEvaluation& ev : evals) {
     const auto it = ev.predicted.find(e.index);
     if (it == ev.predicted.end()) continue;  // not in that evaluation's split
     CurveData c = curve;
@@ -512,10 +512,10 @@ ReportSummary write_report(const ReportOptions& o, const std::function<void(int,
   const double fps = frame_hz_of(dataset);
   const fs::path stats_file = dataset / "stats.json";
   const json stats = fs::exists(stats_file) ? read_json(stats_file, "dataset statistics") : json();
-  std::vector<Evaluation> evals;
+  std::vector<ReportEvaluation> evals;
   std::set<std::string> folders;
   for (const std::string& dir : o.eval_dirs) {
-    Evaluation ev = read_evaluation(dir, data);
+    ReportEvaluation ev = read_evaluation(dir, data);
     ev.folder = safe_name(ev.name);
     for (int k = 2; folders.count(ev.folder); ++k) ev.folder = safe_name(ev.name) + "_" + std::to_string(k);
     folders.insert(ev.folder);
@@ -534,7 +534,7 @@ ReportSummary write_report(const ReportOptions& o, const std::function<void(int,
     fs::create_directories(d, ec);
     if (ec) throw RunError("cannot create report directory '" + d.string() + "': " + ec.message());
   }
-  for (const Evaluation& ev : evals) {
+  for (const ReportEvaluation& ev : evals) {
     fs::create_directories(out / "curves" / ev.folder, ec);
     if (ec) throw RunError("cannot create '" + (out / "curves" / ev.folder).string() + "': " + ec.message());
   }
@@ -552,7 +552,7 @@ ReportSummary write_report(const ReportOptions& o, const std::function<void(int,
   }
 
   json scorers = json::array();
-  for (const Evaluation& ev : evals) {
+  for (const ReportEvaluation& ev : evals) {
     std::vector<std::pair<double, int>> order;
     for (const auto& [index, s] : ev.scores) order.push_back({std::isfinite(s.first) ? -s.first : 1.0, index});
     std::sort(order.begin(), order.end());

@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <functional>
 
 #include "core/episode/episode_runner.h"
+#include "core/episode/plausibility.h"
 #include "world_fixture.h"
 
 namespace densereward {
@@ -189,6 +191,80 @@ TEST(Episode, SameSeedSameEpisode) {
     EXPECT_EQ(a.images[0][t].pixels, b.images[0][t].pixels);
   }
   EXPECT_EQ(a.record.instruction, b.record.instruction);
+}
+
+// The default backend with an engine fault injected: from `from` seconds on, the target object's
+// reported pose is moved by offset(t - from), as if an impulse out of nowhere had launched it or
+// it had fallen through the table. Everything else passes through to the real engine.
+class InjectedFault final : public PhysicsBackend {
+ public:
+  InjectedFault(PhysicsBackend& real, double from, std::function<Vec3(double)> offset)
+      : real_(real), from_(from), offset_(std::move(offset)) {}
+  Status build(const WorldSpec& w) override {
+    for (size_t i = 0; i < w.bodies.size(); ++i)
+      if (w.bodies[i].role == BodySpec::Role::kObject) {
+        object_ = static_cast<int>(i);
+        name_ = w.bodies[i].name;
+      }
+    return real_.build(w);
+  }
+  Status step(int n) override { return real_.step(n); }
+  [[nodiscard]] double time() const override { return real_.time(); }
+  void set_joint_targets(const VecX& q, const VecX& v) override { real_.set_joint_targets(q, v); }
+  void set_gripper(double opening, double force) override { real_.set_gripper(opening, force); }
+  [[nodiscard]] RobotState robot_state() const override { return real_.robot_state(); }
+  Status set_robot_configuration(const VecX& q, double opening) override {
+    return real_.set_robot_configuration(q, opening);
+  }
+  [[nodiscard]] Result<Pose> body_pose(const std::string& name) const override {
+    Result<Pose> p = real_.body_pose(name);
+    if (p && name == name_ && time() > from_) {
+      Pose moved = *p;
+      moved.translation() += offset_(time() - from_);
+      return moved;
+    }
+    return p;
+  }
+  void poses(std::vector<Pose>& links, std::vector<Pose>& bodies) const override {
+    real_.poses(links, bodies);
+    if (object_ >= 0 && time() > from_) bodies[static_cast<size_t>(object_)].translation() += offset_(time() - from_);
+  }
+  [[nodiscard]] std::vector<Contact> contacts() const override { return real_.contacts(); }
+
+ private:
+  PhysicsBackend& real_;
+  double from_;
+  std::function<Vec3(double)> offset_;
+  int object_ = -1;
+  std::string name_;
+};
+
+// A resting object launched upwards at 3 m/s with no robot link on it, or found under the table:
+// the episode is rejected under the plausibility check's stable key, with the numbers in the
+// detail; without the fault, the same seed is accepted (first_accepted).
+TEST(Episode, AnInjectedLaunchOrFallThroughTheTableIsRejected) {
+  Plugins p;
+  std::uint64_t seed = 0;
+  const EpisodeResult clean = first_accepted(p, seed);
+  ASSERT_TRUE(clean.accepted);
+  const double from = clean.record.frames.back().time - 0.2;  // released, resting in the container
+  auto& pl = pipeline();
+  EpisodeRunner runner(pl.factory, episode_options(pl.config.require("episode").extras));
+  const auto run_with = [&](std::function<Vec3(double)> offset) {
+    Plugins q;
+    InjectedFault faulty(*q.physics, from, std::move(offset));
+    EpisodePlugins ep = q.get();
+    ep.physics = &faulty;
+    return runner.run(seed, "success", ep);
+  };
+  const EpisodeResult launched = run_with([](double t) { return Vec3(0, 0, 3 * t - 0.5 * 9.81 * t * t); });
+  EXPECT_FALSE(launched.accepted);
+  EXPECT_EQ(launched.reject_reason, implausible::kEnergy) << launched.reject_detail;
+  EXPECT_NE(launched.reject_detail.find("J/kg gained"), std::string::npos) << launched.reject_detail;
+  const EpisodeResult sunk = run_with([](double) { return Vec3(0, 0, -0.5); });
+  EXPECT_FALSE(sunk.accepted);
+  EXPECT_EQ(sunk.reject_reason, implausible::kTunnelled) << sunk.reject_detail;
+  EXPECT_NE(sunk.reject_detail.find("m below the top"), std::string::npos) << sunk.reject_detail;
 }
 
 }  // namespace
