@@ -3,6 +3,7 @@
 #include "core/cli/commands.h"
 #include "core/config/pipeline_config.h"
 #include "core/plugin_loader/plugin_registry.h"
+#include "core/scene/world_factory.h"
 
 namespace densereward::cli {
 int config_check(Context& ctx, const std::string& file) {
@@ -18,6 +19,9 @@ int config_check(Context& ctx, const std::string& file) {
     }
     ++n;
   }
+  // The world as `generate` builds it before its first attempt (the same code): the robot's URDF,
+  // meshes, joints and home pose, the object library and names, the cameras.
+  (void)WorldFactory(cfg.world());
   std::cout << file << ": ok (" << n << " plugin block" << (n == 1 ? "" : "s")
             << ", digest " << cfg.digest() << ")\n";
   return 0;

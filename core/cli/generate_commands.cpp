@@ -12,6 +12,7 @@
 #include "core/common/errors.h"
 #include "core/common/files.h"
 #include "core/dataset/dataset_verify.h"
+#include "core/dataset/hdf5_safe_read.h"
 #include "core/dataset/hdf5_reader.h"
 #include "core/pipeline/merge.h"
 #include "core/pipeline/source_comparison.h"
@@ -131,6 +132,7 @@ int inspect(Context&, const std::string& dir) {
   }
   std::cout << "## Shards\n\n| file | episodes | frames |\n|---|---|---|\n";
   H5::Exception::dontPrint();
+  int unreadable = 0;
   for (const fs::path& p : shards) {
     try {
       H5::H5File f(p.string(), H5F_ACC_RDONLY);
@@ -145,10 +147,14 @@ int inspect(Context&, const std::string& dir) {
       }
       std::cout << "| " << p.filename().string() << " | " << n << " | " << frames << " |\n";
     } catch (const H5::Exception& e) {
-      std::cout << "| " << p.filename().string() << " | unreadable: " << e.getDetailMsg() << " | |\n";
+      std::cout << "| " << p.filename().string() << " | unreadable: " << hdf5_failure(e) << " | |\n";
+      ++unreadable;
     }
   }
-  return 0;
+  if (unreadable == 0) return 0;
+  std::cerr << "error: " << unreadable << " of " << shards.size() << " shards of '" << dir
+            << "' cannot be read (`densereward verify` names the damaged episodes)\n";
+  return 1;
 }
 
 }  // namespace densereward::cli

@@ -512,8 +512,7 @@ PipelineConfig PipelineConfig::parse(const std::string& text, const std::string&
   try {
     root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    throw ConfigError(name + ":" + std::to_string(e.mark.line + 1) + ":" +
-                      std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
+    throw ConfigError(yaml_syntax_error(name, text, e));
   }
   if (root.IsDefined() && !root.IsNull() && !root.IsMap())
     fail(loc, root, "", "the config must be a mapping of sections (schema_version, physics, ...)");

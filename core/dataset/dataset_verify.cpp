@@ -22,6 +22,7 @@
 #include "core/common/tab_lines.h"
 #include "core/dataset/episode_checksum.h"
 #include "core/dataset/hdf5_reader.h"
+#include "core/dataset/hdf5_safe_read.h"
 
 namespace fs = std::filesystem;
 
@@ -62,13 +63,13 @@ ShardCheck check_shard(const fs::path& p) {
         if (actual == expected) ++r.ok;
         else r.corrupt.push_back({file + " " + name, "checksum mismatch (stored " + expected + ", data gives " + actual + ")"});
       } catch (const H5::Exception& e) {
-        r.corrupt.push_back({file + " " + name, "unreadable: " + e.getDetailMsg()});
+        r.corrupt.push_back({file + " " + name, "unreadable: " + hdf5_failure(e)});
       } catch (const RunError& e) {
         r.corrupt.push_back({file + " " + name, std::string("damaged: ") + e.what()});
       }
     }
   } catch (const H5::Exception& e) {
-    r.corrupt.push_back({file, "unreadable shard: " + e.getDetailMsg()});
+    r.corrupt.push_back({file, "unreadable shard: " + hdf5_failure(e)});
   } catch (const RunError& e) {
     r.corrupt.push_back({file, std::string("damaged shard: ") + e.what()});
   }

@@ -125,7 +125,7 @@ DatasetReader::DatasetReader(const std::string& dir) : dir_(dir) {
         episodes_.push_back(std::move(e));
       }
     } catch (const H5::Exception& ex) {
-      throw RunError("cannot read dataset shard '" + p.string() + "': " + ex.getDetailMsg());
+      throw RunError("cannot read dataset shard '" + p.string() + "': " + hdf5_failure(ex));
     }
   }
   std::sort(episodes_.begin(), episodes_.end(),

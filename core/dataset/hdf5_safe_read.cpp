@@ -3,10 +3,32 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <cstdio>
 
 #include "core/common/errors.h"
 
 namespace densereward {
+
+std::string hdf5_failure(const H5::Exception& e) {
+  // HDF5's own error stack holds the cause below the C++ API's "H5Fopen failed"; for a short file
+  // its superblock check says "truncated file: eof = N, sblock->base_addr = 0, stored_eof = M".
+  std::vector<std::string> lines;
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_DOWNWARD,
+      [](unsigned, const H5E_error2_t* err, void* data) -> herr_t {
+        if (err->desc) static_cast<std::vector<std::string>*>(data)->push_back(err->desc);
+        return 0;
+      },
+      &lines);
+  for (const std::string& l : lines) {
+    unsigned long long eof = 0, stored = 0, base = 0;
+    if (std::sscanf(l.c_str(), "truncated file: eof = %llu, sblock->base_addr = %llu, stored_eof = %llu", &eof, &base,
+                    &stored) == 3)
+      return "truncated: " + std::to_string(eof) + " of " + std::to_string(stored) + " bytes";
+  }
+  const std::string top = e.getDetailMsg();
+  return lines.empty() || lines.back() == top ? top : top + " (" + lines.back() + ")";
+}
 
 size_t checked_elements(const H5::DataSet& d, size_t element_size, const std::string& where) {
   const hssize_t n = d.getSpace().getSimpleExtentNpoints();

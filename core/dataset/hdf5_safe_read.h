@@ -16,6 +16,11 @@ namespace densereward {
 // The elements the dataset claims, refused when the claim cannot be true.
 size_t checked_elements(const H5::DataSet& d, size_t element_size, const std::string& where);
 
+// Why an HDF5 call failed, for a message: "truncated: 1024 of 52311 bytes" when the file is shorter
+// than its superblock says (a copy or a write cut short), else the exception's text with the most
+// specific line of HDF5's error stack. Call it in the handler, before any other HDF5 call.
+std::string hdf5_failure(const H5::Exception& e);
+
 // All of the dataset's elements in memory type `type` (a native type of the stored one's size).
 // Chunked data must be what Hdf5ShardWriter writes: chunks of one row of the first dimension,
 // deflate as the only filter. Throws RunError naming `where`.

@@ -6,9 +6,10 @@
 namespace densereward {
 
 FaultPolicy::Decision FaultPolicy::on_fault(const WorkerFault& wf, const std::string& mode, int slot,
-                                            std::uint64_t seed) {
+                                            std::uint64_t seed, bool repeat) {
   Decision d;
   d.reason = wf.text(limits_);
+  if (repeat) return d;  // this seed's crash is counted already
   const bool of_mode = wf.plugin.empty() || wf.plugin_kind == FailureMode::kKind || wf.plugin_kind == RewardCurve::kKind;
   const std::string key = (wf.plugin.empty() ? "?" : wf.plugin_kind + ":" + wf.plugin) + (of_mode ? "@" + mode : "");
   int n = 0;
@@ -19,7 +20,7 @@ FaultPolicy::Decision FaultPolicy::on_fault(const WorkerFault& wf, const std::st
   if (n < max_crashes_) return d;
   const std::string who = wf.plugin.empty() ? "a plugin of mode '" + mode + "' (not on the stack)"
                                             : "plugin '" + wf.plugin + "' (" + wf.plugin_kind + ", " + wf.library + ")";
-  d.text = who + " failed " + std::to_string(n) + " attempts in a row, the last in episode slot " + std::to_string(slot) +
+  d.text = who + " failed on " + std::to_string(n) + " seeds in a row, the last in episode slot " + std::to_string(slot) +
            " (seed " + std::to_string(seed) + "): " + d.reason;
   d.action = of_mode ? Action::kStopMode : Action::kStopRun;
   return d;

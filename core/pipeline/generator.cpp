@@ -257,6 +257,7 @@ std::optional<Finished> SlotLoop::run_slot(AttemptSource& source, int slot) {
   Finished fin;
   fin.record.slot = slot;
   fin.record.mode = mode;
+  bool repeat = false;  // the seed in hand was lost to a fault once and is tried again
   for (int r = 0; r < o_.max_attempts; ++r) {
     if (r > 0 && stop_requested()) return std::nullopt;
     const std::uint64_t seed = plan_.seed_of(slot, r);
@@ -264,9 +265,15 @@ std::optional<Finished> SlotLoop::run_slot(AttemptSource& source, int slot) {
     ++fin.record.attempts;
     fin.record.seed = seed;
     if (a.fault) {
-      const FaultPolicy::Decision d = faults_.on_fault(*a.fault, mode, slot, seed);
+      const FaultPolicy::Decision d = faults_.on_fault(*a.fault, mode, slot, seed, repeat);
       ++fin.record.rejections[d.reason];
-      if (d.action == FaultPolicy::Action::kRetry) continue;
+      if (d.action == FaultPolicy::Action::kRetry) {
+        // The same seed once more, so that a crash the seed did not cause leaves the slot's
+        // episode as it would have been; a seed that crashes twice gives way to the next one.
+        repeat = !repeat;
+        if (repeat) --r;
+        continue;
+      }
       if (d.action == FaultPolicy::Action::kStopRun) {
         fail(std::make_exception_ptr(RunError(d.text + "; the run is stopped (every episode committed so far is kept; "
                                                        "--resume continues once the plugin is fixed)")));

@@ -140,6 +140,9 @@ urdf::ModelInterfaceSharedPtr parse_urdf_file(const std::string& file) {
   console_bridge::useOutputHandler(&handler);
   urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(ss.str());
   console_bridge::restorePreviousOutputHandler();
+  if (!model && ss.str().find("<mujoco") != std::string::npos)
+    throw ConfigError("robot URDF '" + file + "' is an MJCF (MuJoCo XML) model, not a URDF: robots are read from "
+                      "URDF (robot.urdf); use the robot's URDF description");
   if (!model)
     throw ConfigError("robot URDF '" + file + "' does not parse: " + (handler.lines.empty() ? "invalid URDF" : handler.lines));
   return model;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include "core/common/errors.h"
 #include "core/common/yaml_location.h"
@@ -236,8 +237,9 @@ ObjectLibrary ObjectLibrary::load(const std::string& path) {
   } catch (const YAML::BadFile&) {
     throw ConfigError(path + ": object library does not exist or cannot be read (scene.object_library)");
   } catch (const YAML::ParserException& e) {
-    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
-                      std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
+    std::ifstream in(path);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    throw ConfigError(yaml_syntax_error(path, text, e));
   }
   Reader r{path, fs::absolute(path).parent_path()};
   ObjectLibrary lib;

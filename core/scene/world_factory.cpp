@@ -22,6 +22,22 @@ Vec3 vec3(const Params& p, const std::string& key, const std::string& where) {
   return Vec3(v[0], v[1], v[2]);
 }
 
+// What an arm needs for pick-and-place episodes beyond being a valid URDF, and the names it must not
+// share with the scene (the engines' world body; the bodies the scene sampler makes). Errors no
+// seed can change: refused here, before the first attempt (and by `config check`), never retried.
+void check_robot_for_episodes(const RobotSpec& robot, const std::string& urdf) {
+  for (const LinkSpec& l : robot.links)
+    if (l.name == "world" || l.name == "table" || l.name == "container" || l.name == "object" ||
+        l.name.rfind("distractor", 0) == 0)
+      throw ConfigError("robot URDF '" + urdf + "' has a link named '" + l.name + "', a name the simulation gives " +
+                        (l.name == "world" ? "its world body (remove the 'world' link and the fixed joint to the base: "
+                                             "the base is welded to the world at robot.base_position)"
+                                           : "a scene body (rename the link)"));
+  if (robot.finger_joints.empty())
+    throw ConfigError("robot.finger_joints is empty: episodes grasp with a parallel gripper; name its finger joint(s) "
+                      "of '" + urdf + "' (prismatic)");
+}
+
 }  // namespace
 
 WorldFactory::WorldFactory(const WorldConfig& config)
@@ -39,6 +55,7 @@ WorldFactory::WorldFactory(const WorldConfig& config)
   ro.base_pose.translation() = vec3(r, "base_position", "robot");
   ro.base_pose.linear() = Eigen::AngleAxisd(r.get_double("base_yaw"), Vec3::UnitZ()).toRotationMatrix();
   robot_ = load_robot(ro);
+  check_robot_for_episodes(robot_, ro.urdf);
   kinematics_ = std::make_unique<RobotKinematics>(robot_);
 
   for (const WorldConfig::Camera& c : config.cameras) {

@@ -75,6 +75,34 @@ TEST(Cli, ConfigCheckDefault) {
   EXPECT_NE(r.output.find(": ok ("), std::string::npos) << r.output;
 }
 
+// `config check` builds the world as `generate` does before its first attempt (the same code), so
+// what generate would refuse at once is refused here, naming what to change.
+TEST(Cli, ConfigCheckRunsTheChecksGenerateRuns) {
+  const std::string check = "config check " + kConfigs + "default.yaml ";
+  const auto refused = [&](const std::string& sets, const std::string& text) {
+    CliRun r = run(check + sets);
+    EXPECT_EQ(r.code, 2) << sets << "\n" << r.output;
+    EXPECT_NE(r.output.find(text), std::string::npos) << sets << "\n" << r.output;
+  };
+  refused("--set 'robot.finger_joints=[]'", "robot.finger_joints is empty: episodes grasp with a parallel gripper");
+  refused("--set 'robot.finger_joints=[nope]'", "has no joint 'nope'");
+  refused("--set 'robot.home=[0, 0]'", "robot.home has 2 values");
+  refused("--set 'scene.objects=[no_such_object]'", "no_such_object");
+  const std::string robots = std::string(DR_SOURCE_DIR) + "/tests/fixtures/robots/";
+  refused("--set robot.urdf=" + robots + "world_link.urdf --set robot.ee_link=tip --set 'robot.home=[0.1]' "
+          "--set 'robot.finger_joints=[jf]'",
+          "has a link named 'world', a name the simulation gives its world body");
+  refused("--set robot.urdf=" + robots + "mjcf_arm.xml", "is an MJCF (MuJoCo XML) model, not a URDF");
+  // The default config copied elsewhere: its relative asset paths no longer resolve.
+  const std::string copy = ::testing::TempDir() + "copied_config";
+  std::filesystem::create_directories(copy);
+  std::filesystem::copy_file(kConfigs + "default.yaml", copy + "/default.yaml",
+                             std::filesystem::copy_options::overwrite_existing);
+  CliRun moved = run("config check " + copy + "/default.yaml");
+  EXPECT_EQ(moved.code, 2) << moved.output;
+  EXPECT_NE(moved.output.find("does not exist"), std::string::npos) << moved.output;
+}
+
 TEST(Cli, MisspelledKeyGivesFileLineAndValidKeys) {
   CliRun r = run("config check " + kFixtures + "misspelled.yaml");
   EXPECT_EQ(r.code, 2);

@@ -29,6 +29,15 @@ set -e
 [ "$rc2" = 1 ] && grep -q "^corrupt: data_001.hdf5: unreadable shard" "$work/verify2.txt" \
   && grep -q "^missing: demo_2: accepted in journal.jsonl but in no shard" "$work/verify2.txt" \
   || { cat "$work/verify2.txt"; echo "truncated shard not found"; exit 1; }
+grep -Eq "^corrupt: data_001.hdf5: unreadable shard: truncated: 100000 of [0-9]+ bytes" "$work/verify2.txt" \
+  || { cat "$work/verify2.txt"; echo "the truncation is not named"; exit 1; }
+# inspect lists the shard it cannot read, says why, and fails.
+set +e
+"$cli" inspect "$work/truncated" > "$work/inspect2.txt" 2>&1; rc3=$?
+set -e
+[ "$rc3" = 1 ] && grep -Eq "^\| data_001.hdf5 \| unreadable: truncated: 100000 of [0-9]+ bytes" "$work/inspect2.txt" \
+  && grep -q "error: 1 of 2 shards of '$work/truncated' cannot be read" "$work/inspect2.txt" \
+  || { cat "$work/inspect2.txt"; echo "inspect: expected exit 1 naming the truncated shard, got $rc3"; exit 1; }
 # The CLI's evaluation and export on the generated dataset.
 "$cli" eval "$work/ds" --scorer oracle --out "$work/eval_oracle" > "$work/eval.txt"
 grep -q "| oracle | mujoco | 0.000 |" "$work/eval.txt" || { cat "$work/eval.txt"; exit 1; }

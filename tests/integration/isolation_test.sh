@@ -46,7 +46,7 @@ row "segfault (SIGSEGV)" "$(stat segv 'sum(v for k, v in rejections.items() if "
 
 # An abort on every seed: the plugin is stopped by name after 3 attempts; the success episodes stay.
 run abort 1 --workers 2 --set modes.1.fault=abort --set modes.1.every=1
-grep -q "plugin 'fault' (failure_mode, .*fault.so) failed 3 attempts in a row" "$work/abort.txt" || { cat "$work/abort.txt"; fail "abort: the plugin was not stopped by name"; }
+grep -q "plugin 'fault' (failure_mode, .*fault.so) failed on 3 seeds in a row" "$work/abort.txt" || { cat "$work/abort.txt"; fail "abort: the plugin was not stopped by name"; }
 grep -q "worker crashed (SIGABRT)" "$work/abort/stats.md" || fail "abort: no SIGABRT in the statistics"
 [ "$(stat abort 'modes["success"]["episodes"]')" = 3 ] || fail "abort: the success episodes are not all there"
 success_intact abort
@@ -81,7 +81,9 @@ kill -KILL "$worker"
 wait "$supervisor" || { cat "$work/sigkill.txt"; fail "sigkill: the run did not complete"; }
 grep -q "worker crashed (SIGKILL)" "$work/sigkill/stats.md" || fail "sigkill: the killed attempt is not in the statistics"
 [ "$(stat sigkill 'episodes')" = 6 ] || fail "sigkill: not 6 episodes"
-"$cli" verify "$work/sigkill" > /dev/null || fail "sigkill: verify"  # (its slot moved on to the next seed)
+"$cli" verify "$work/sigkill" > /dev/null || fail "sigkill: verify"
+# The killed attempt's seed was tried again: the dataset is the one of the run without the kill.
+digest "$work/clean" "$work/sigkill" > /dev/null || fail "sigkill: the dataset differs from the run without the kill"
 row "worker SIGKILL from outside" "$(stat sigkill 'sum(v for k, v in rejections.items() if "SIGKILL" in k)')" 0 sigkill
 
 # A full disk (every file limited to 2.5 MB: an episode fits, a shard of three does not; writes fail with EFBIG): the run stops with an error

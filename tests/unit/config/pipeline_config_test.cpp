@@ -126,6 +126,14 @@ TEST_F(PipelineConfigTest, SyntaxErrorHasLine) {
   const std::string msg = error_of("schema_version: 1\nmodes:\n  - { plugin: success\nscorer: x\n");
   EXPECT_EQ(msg.rfind("test.yaml:4:", 0), 0u) << msg;
   EXPECT_NE(msg.find("YAML syntax error"), std::string::npos) << msg;
+  EXPECT_EQ(msg.find("tab"), std::string::npos) << "no tab in that file: " << msg;
+}
+
+// yaml-cpp calls a tab in the indentation whatever it could not parse next; the message names it.
+TEST_F(PipelineConfigTest, ATabInTheIndentationIsNamed) {
+  const std::string msg = error_of("schema_version: 1\nphysics:\n\tplugin: mujoco\n");
+  EXPECT_EQ(msg.rfind("test.yaml:3:", 0), 0u) << msg;
+  EXPECT_NE(msg.find("(line 3 is indented with a tab; YAML indents with spaces only)"), std::string::npos) << msg;
 }
 
 TEST_F(PipelineConfigTest, SchemaVersionRequiredAndChecked) {

@@ -79,8 +79,18 @@ TEST(FaultPolicy, AModesPluginStopsItsModeAfterMaxCrashesInARow) {
   EXPECT_EQ(p.on_fault(f, "fault", 0, 2).action, FaultPolicy::Action::kRetry);
   const FaultPolicy::Decision d = p.on_fault(f, "fault", 0, 3);
   EXPECT_EQ(d.action, FaultPolicy::Action::kStopMode);
-  EXPECT_NE(d.text.find("plugin 'fault' (failure_mode, fault.so) failed 3 attempts in a row"), std::string::npos) << d.text;
+  EXPECT_NE(d.text.find("plugin 'fault' (failure_mode, fault.so) failed on 3 seeds in a row"), std::string::npos) << d.text;
   EXPECT_NE(d.reason.find("SIGSEGV"), std::string::npos) << d.reason;
+}
+
+// A seed's second try after a crash is not counted again: the limit counts seeds, so a plugin
+// that crashes on one seed only is never stopped for trying it twice.
+TEST(FaultPolicy, TheRepeatOfACrashedSeedIsNotCountedAgain) {
+  FaultPolicy p(2, WorkerLimits{});
+  const WorkerFault f = crash("failure_mode", "fault");
+  EXPECT_EQ(p.on_fault(f, "fault", 0, 1).action, FaultPolicy::Action::kRetry);
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(p.on_fault(f, "fault", 0, 1, true).action, FaultPolicy::Action::kRetry);
+  EXPECT_EQ(p.on_fault(f, "fault", 0, 2).action, FaultPolicy::Action::kStopMode);
 }
 
 TEST(FaultPolicy, AFinishedAttemptResetsTheCountAndSharedPluginsStopTheRun) {
