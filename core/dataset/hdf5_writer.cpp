@@ -89,6 +89,16 @@ void Hdf5ShardWriter::write(int index, const EpisodeResult& ep, const std::strin
     write_string_attr(demo, "config_digest", digest);
     write_string_attr(demo, "events", events_json(r.events));
     write_string_attr(demo, "curve_anchors", json_text(Json(ep.curve_anchors)));
+    write_string_attr(demo, "notes", json_text(Json(ep.notes)));
+    {  // where the container is and how large, for a validate() or a user measuring "missed the container"
+      const Pose& c = r.container_pose;
+      const Quat q(c.linear());
+      write_string_attr(demo, "container_pose",
+                        json_text(Json{{"position", {c.translation().x(), c.translation().y(), c.translation().z()}},
+                                       {"quaternion_xyzw", {q.x(), q.y(), q.z(), q.w()}}}));
+      write_string_attr(demo, "container_size",
+                        json_text(Json::array({ep.container_size.x(), ep.container_size.y(), ep.container_size.z()})));
+    }
     {
       Json phases = Json::array();
       for (int p = 0; p < kPhaseCount; ++p) phases.push_back(phase_name(static_cast<Phase>(p)));

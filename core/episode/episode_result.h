@@ -30,6 +30,10 @@ struct EpisodeResult {
   // where the episode went wrong by its mode's own account, the fault the report marks. Stored
   // as the "curve_anchors" attribute.
   std::map<std::string, int> curve_anchors;
+  // The container's extents in its own frame (its pose is record.container_pose), and the values
+  // the failure mode put in EpisodeContext::notes: stored as the "container_size" and "notes" attributes.
+  Vec3 container_size = Vec3::Zero();
+  std::map<std::string, double> notes;
   std::vector<std::string> camera_names;
   std::vector<std::vector<Image>> images;  // [camera][frame]
   SceneInstance scene;

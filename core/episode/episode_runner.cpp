@@ -82,6 +82,11 @@ class Episode {
     probe_->set_baseline(contacts_);
     out_.record.object_initial_pose = object_pose_;
     out_.record.container_pose = body_pose(container_);
+    if (container_ >= 0)
+      for (int k = 0; k < 3; ++k) {
+        const auto [lo, hi] = extent_along(world_.bodies[static_cast<size_t>(container_)], Pose::Identity(), Vec3::Unit(k));
+        out_.container_size[k] = hi - lo;
+      }
     for (size_t i = 0; i < world_.bodies.size(); ++i) world_.bodies[i].pose = body_pose(static_cast<int>(i));
     TrackerThresholds thresholds;
     thresholds.d_place = o_.d_place;
@@ -618,6 +623,7 @@ class Episode {
     }
     out_.record.events = clamped;
     completed_ = tracker_->in_container(sample()) && tracker_->released();
+    out_.notes = ctx_.notes;
     const Verdict v = p_.mode->validate(out_.record);
     out_.accepted = v.accepted;
     out_.reject_reason = v.reason;

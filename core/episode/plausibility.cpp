@@ -15,9 +15,8 @@ std::string fmt(double v, int digits = 3) {
   return os.str();
 }
 
-// The z half-extent of a geometry about its centre, along the world's z axis.
-double half_height(const Geometry& g, const Eigen::Matrix3d& world_rotation) {
-  const Vec3 zr = world_rotation.row(2).transpose();  // world z expressed in the geometry frame
+// The half-extent of a geometry about its centre along a unit axis (`zr`: that axis in the geometry's frame).
+double half_extent(const Geometry& g, const Vec3& zr) {
   switch (g.type) {
     case Geometry::Type::kBox:
       return 0.5 * (std::abs(zr.x()) * g.size.x() + std::abs(zr.y()) * g.size.y() + std::abs(zr.z()) * g.size.z());
@@ -31,24 +30,25 @@ double half_height(const Geometry& g, const Eigen::Matrix3d& world_rotation) {
 
 }  // namespace
 
-std::pair<double, double> z_extent(const BodySpec& body, const Pose& pose) {
+std::pair<double, double> extent_along(const BodySpec& body, const Pose& pose, const Vec3& axis) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (const Geometry& g : body.geoms) {
     const Pose at = pose * g.origin;
+    const Vec3 local = at.linear().transpose() * axis;  // the axis in the geometry's frame
+    const double centre = axis.dot(at.translation());
     if (g.type == Geometry::Type::kPlane) continue;
     if (g.type == Geometry::Type::kMesh) {
       if (!g.mesh) continue;
-      const Eigen::RowVector3d zrow = at.linear().row(2);
       for (const Eigen::Vector3f& v : g.mesh->vertices) {
-        const double z = zrow.dot(v.cast<double>()) + at.translation().z();
-        lo = std::min(lo, z);
-        hi = std::max(hi, z);
+        const double d = local.dot(v.cast<double>()) + centre;
+        lo = std::min(lo, d);
+        hi = std::max(hi, d);
       }
       continue;
     }
-    const double h = half_height(g, at.linear());
-    lo = std::min(lo, at.translation().z() - h);
-    hi = std::max(hi, at.translation().z() + h);
+    const double h = half_extent(g, local);
+    lo = std::min(lo, centre - h);
+    hi = std::max(hi, centre + h);
   }
   return {lo, hi};
 }

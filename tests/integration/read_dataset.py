@@ -41,6 +41,17 @@ def main():
                 for t in ("contact", "lift_off", "move_start", "place_enter", "release"):
                     if t not in types:
                         fail(f"{name} lacks event {t}: {types}")
+                # The container's pose and size, the mode's notes and curve anchors (JSON): a success
+                # ends in the container, so its last object position lies within the container's box.
+                pose = json.loads(demo.attrs["container_pose"])
+                size = np.array(json.loads(demo.attrs["container_size"]))
+                if len(pose["position"]) != 3 or len(pose["quaternion_xyzw"]) != 4 or size.shape != (3,) or np.any(size <= 0):
+                    fail(f"{name}: container_pose {pose} container_size {size}")
+                last = demo["obs"]["object_pos"][-1]
+                if np.linalg.norm(last[:2] - np.array(pose["position"][:2])) > 0.5 * max(size[0], size[1]):
+                    fail(f"{name}: the object ends at {last}, outside the container at {pose} of size {size}")
+                if not isinstance(json.loads(demo.attrs["notes"]), dict) or json.loads(demo.attrs["curve_anchors"]) != {}:
+                    fail(f"{name}: notes {demo.attrs['notes']} curve_anchors {demo.attrs['curve_anchors']} (a success names no failure)")
                 for cam in ("exterior", "wrist"):
                     img = demo["obs"][cam + "_image"]
                     if img.shape != (T, 224, 224, 3) or img.dtype != np.uint8:

@@ -44,12 +44,14 @@ class FallMode final : public FailureMode {
   }
 
   void on_control(EpisodeContext& ctx, JointCommand& cmd) override {
-    if (ctx.phase != Phase::kMove || dropped_ || cmd.positions.size() < 7) return;
+    // The wrist: the arm's last two joints, whatever the arm (the Panda's 6 and 7 of 7).
+    const Eigen::Index n = cmd.positions.size();
+    if (ctx.phase != Phase::kMove || dropped_ || n < 2) return;
     if (start_ < 0) start_ = ctx.time;
     const double t = ctx.time - start_;
     const double ramp = std::min(1.0, t / 0.3);  // no step into the shake
-    cmd.positions[6] += ramp * amplitude_ * std::sin(2 * M_PI * frequency_ * t + phase_);
-    cmd.positions[5] += ramp * 0.5 * amplitude_ * std::sin(2 * M_PI * frequency_ * 1.3 * t);
+    cmd.positions[n - 1] += ramp * amplitude_ * std::sin(2 * M_PI * frequency_ * t + phase_);
+    cmd.positions[n - 2] += ramp * 0.5 * amplitude_ * std::sin(2 * M_PI * frequency_ * 1.3 * t);
     cmd.velocities.setZero();
     cmd.gripper_opening = std::max(ctx.gripper_opening - squeeze_, 0.0);
   }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "core/common/errors.h"
+#include "core/robot/mesh_loader.h"
 
 namespace densereward {
 namespace {
@@ -57,6 +58,26 @@ TEST(RobotLoader, DefaultPandaHasSevenArmJointsAndAGripper) {
   for (const auto& l : s.links) mass += l.inertial.mass;
   EXPECT_NEAR(mass, 2.9 + 4.970684 + 0.646926 + 3.228604 + 3.587895 + 1.225946 + 1.666555 + 0.735522 +
                         0.73 + 0.1, 1e-6);
+}
+
+// A cube wound inwards is loaded wound outwards, like the same cube wound right; an open mesh
+// (one face of it) keeps its winding.
+TEST(MeshLoader, FacesWoundInwardsAreTurnedOutwards) {
+  const auto volume = [](const TriangleMesh& m) {
+    double v = 0;
+    for (const Eigen::Vector3i& f : m.faces)
+      v += m.vertices[f[0]].cast<double>().dot(m.vertices[f[1]].cast<double>().cross(m.vertices[f[2]].cast<double>())) / 6;
+    return v;
+  };
+  const auto inward = load_mesh(kDir + "meshes/cube_inward.obj", Vec3::Ones(), "test");
+  const auto outward = load_mesh(kDir + "meshes/cube.obj", Vec3::Ones(), "test");
+  EXPECT_NEAR(volume(*outward), 0.04 * 0.04 * 0.04, 1e-9);
+  EXPECT_NEAR(volume(*inward), 0.04 * 0.04 * 0.04, 1e-9);
+  TriangleMesh open = *inward;
+  open.faces.resize(2);
+  const Eigen::Vector3i first = open.faces[0];
+  EXPECT_FALSE(turn_faces_outward(open));
+  EXPECT_EQ(open.faces[0], first);
 }
 
 TEST(RobotLoader, Errors) {
