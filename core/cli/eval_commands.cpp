@@ -27,11 +27,8 @@ int eval(Context& ctx, const EvaluateRequest& r) {
   // A scorer that scored no frame measured nothing: its files say n/a, and the run fails.
   int status = 0;
   for (const EvalReport& rep : ev.reports) {
-    const auto all = rep.frames.find("all");
-    if (all != rep.frames.end() && all->second.at("all") > 0) continue;
-    std::cerr << "error: scorer '" << rep.scorer << "' scored none of the " << rep.errors << " frames";
-    if (!rep.error_reasons.empty()) std::cerr << " (first reason: " << rep.error_reasons.begin()->first << ")";
-    std::cerr << "\n";
+    if (!rep.scored_nothing()) continue;
+    std::cerr << "error: " << rep.scored_nothing_text() << "\n";
     status = 1;
   }
   return status;

@@ -169,6 +169,12 @@ EvalReport evaluate(const DatasetReader& data, Scorer& scorer, const std::string
   return report;
 }
 
+std::string EvalReport::scored_nothing_text() const {
+  std::string s = "scorer '" + scorer + "' scored none of the " + std::to_string(errors) + " frames";
+  if (!error_reasons.empty()) s += " (first reason: " + error_reasons.begin()->first + ")";
+  return s;
+}
+
 std::string eval_table_markdown(const std::vector<const EvalReport*>& reports) {
   std::set<std::string> modes;
   for (const EvalReport* r : reports)

@@ -52,12 +52,21 @@ struct EvalReport {
   std::map<std::string, int> error_reasons;
   // The label floor (label_floor.h) for the scorer's history, per mode and "all"; empty: not estimated.
   std::map<std::string, double> label_floor;
+
+  // No frame was scored: the report measured nothing (`eval` and `ablate` fail the run).
+  [[nodiscard]] bool scored_nothing() const {
+    const auto all = frames.find("all");
+    return all == frames.end() || all->second.count("all") == 0 || all->second.at("all") == 0;
+  }
+  // "scorer 'NAME' scored none of the N frames (first reason: ...)"
+  [[nodiscard]] std::string scored_nothing_text() const;
 };
 
-// Spearman rank correlation (average ranks for ties) and Pearson correlation; 0 when undefined.
+// Spearman rank correlation (average ranks for ties) and Pearson correlation; kNotMeasured when
+// undefined (fewer than two values, or one of them constant), never 0.
 double spearman(const std::vector<double>& a, const std::vector<double>& b);
 // Value-order correlation: the Spearman correlation of predictions with time (ties share their
-// average rank, so a constant prediction scores 0 and a plateau in a rising one costs a little).
+// average rank, so a plateau in a rising one costs a little; a constant prediction has none).
 double value_order_correlation(const std::vector<double>& predictions);
 double pearson(const std::vector<double>& a, const std::vector<double>& b);
 

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 #include <set>
 #include <sstream>
 
@@ -269,6 +270,16 @@ const FactoryInfo& PluginRegistry::resolve(const std::string& kind, const std::s
       throw PluginLoadError("plugin library '" + lib.path + "' has no plugin named '" + name +
                             "'" + where + "; it provides: " + (names.empty() ? "none" : names));
     }
+    scan();
+    if (auto it = by_name_.find(name); it != by_name_.end())
+      for (const FactoryInfo* other : it->second) {
+        if (other->kind != found->kind || other->library_path == found->library_path) continue;
+        const std::string w = "plugin '" + name + "'" + where + " is taken from '" + found->library_path +
+                              "' (library:), which shadows the plugin of that name in '" + other->library_path + "'";
+        if (std::find(warnings_.begin(), warnings_.end(), w) != warnings_.end()) continue;
+        warnings_.push_back(w);
+        std::cerr << "warning: " << w << "\n";
+      }
   } else {
     scan();
     auto it = by_name_.find(name);

@@ -68,6 +68,9 @@ class PluginRegistry {
     std::string message;
   };
   [[nodiscard]] const std::vector<Failure>& failures() const { return failures_; }
+  // What resolve() warned of, each once (and on stderr): a plugin selected by 'library:' that
+  // shadows one of the same kind and name found in the search directories.
+  [[nodiscard]] const std::vector<std::string>& warnings() const { return warnings_; }
 
   // Every factory found by scan() and by explicit loads, sorted by kind then name.
   [[nodiscard]] std::vector<const FactoryInfo*> factories() const;
@@ -107,6 +110,7 @@ class PluginRegistry {
   // name -> libraries (paths) that register it
   std::map<std::string, std::vector<const FactoryInfo*>> by_name_;
   std::vector<Failure> failures_;
+  std::vector<std::string> warnings_;
 };
 
 }  // namespace densereward

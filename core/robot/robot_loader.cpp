@@ -89,8 +89,12 @@ Geometry to_geometry(const urdf::GeometrySharedPtr& g, const urdf::Pose& origin,
     case urdf::Geometry::MESH: {
       const auto& m = static_cast<const urdf::Mesh&>(*g);
       out.type = Geometry::Type::kMesh;
-      out.mesh = load_mesh(resolve_mesh_path(m.filename, urdf_dir), Vec3(m.scale.x, m.scale.y, m.scale.z),
-                           "link '" + link + "'");
+      const std::string path = resolve_mesh_path(m.filename, urdf_dir);
+      std::error_code ec;
+      if (!fs::is_regular_file(path, ec))  // named as the URDF names it, with where it was looked for
+        throw ConfigError("mesh '" + m.filename + "' (link '" + link + "') does not exist: looked for " + path +
+                          (m.filename.rfind("package://", 0) == 0 ? " and in every folder above the URDF's" : ""));
+      out.mesh = load_mesh(path, Vec3(m.scale.x, m.scale.y, m.scale.z), "link '" + link + "'");
       break;
     }
   }

@@ -153,6 +153,7 @@ Ablation ablate(Context& ctx, const std::string& file, const std::function<void(
   Context plain = ctx.with_overrides({});
 
   Ablation a;
+  std::vector<std::string> unscored;  // evaluations that scored no frame
   a.out_dir = out.string();
   a.test_seed = static_cast<std::uint64_t>(p.get_int("test_seed"));
   a.default_history = static_cast<int>(p.get_int("default_history"));
@@ -179,6 +180,8 @@ Ablation ablate(Context& ctx, const std::string& file, const std::function<void(
       const DatasetReader data(a.test_datasets[source]);
       run.tests[source] = evaluate_into(data, *scorer, p.get_string("scorer"), eo,
                                         (out / "eval" / (plan.name + "_on_" + source)).string(), 0);
+      if (run.tests[source].scored_nothing())
+        unscored.push_back("row " + plan.name + " on " + source + ": " + run.tests[source].scored_nothing_text());
       std::cerr << "ablate: " << plan.name << " on " << source << ": MAE " << ablation_mae(run, source) << "\n";
     }
     a.runs.push_back(std::move(run));
@@ -189,10 +192,18 @@ Ablation ablate(Context& ctx, const std::string& file, const std::function<void(
       const DatasetReader data(a.test_datasets[source]);
       a.baselines[name][source] =
           evaluate_into(data, *scorer, name, eo, (out / "eval" / (name + "_on_" + source)).string(), 0);
+      if (a.baselines[name][source].scored_nothing())
+        unscored.push_back("baseline on " + source + ": " + a.baselines[name][source].scored_nothing_text());
     }
   }
   write_file_atomic((out / "ablation.md").string(), ablation_markdown(a));
   write_file_atomic((out / "ablation.json").string(), ablation_json(a));
+  // A row whose scorer scored nothing measured nothing: the tables say n/a there, the run fails.
+  if (!unscored.empty()) {
+    std::string text = "ablate: " + std::to_string(unscored.size()) + " evaluation(s) scored no frame (ablation.md gives n/a):";
+    for (const std::string& u : unscored) text += "\n  " + u;
+    throw RunError(text);
+  }
   return a;
 }
 

@@ -32,17 +32,20 @@ if(NOT step_output MATCHES "smoothstep +reward_curve +smoothstep@1.0.0")
   message(FATAL_ERROR "plugins list does not show the example plugin:\n${step_output}")
 endif()
 
-# ...and a YAML file selects it by library path, with a parameter it declared.
-file(WRITE "${WORK_DIR}/oot.yaml" "schema_version: 1\nmodes:\n  - plugin: success\n    curve: { plugin: smoothstep, library: ${so}, sharpness: 2 }\n")
-run_step("config check" "${prefix}/bin/densereward" config check "${WORK_DIR}/oot.yaml")
-run_step("config show" "${prefix}/bin/densereward" config show "${WORK_DIR}/oot.yaml")
+# ...and a YAML file selects it by library path, with a parameter it declared. The file lies beside
+# the installed configs, whose robot and object library its defaults name (config check builds the
+# world as generate does).
+set(configs "${prefix}/share/densereward/configs")
+file(WRITE "${configs}/oot.yaml" "schema_version: 1\nmodes:\n  - plugin: success\n    curve: { plugin: smoothstep, library: ${so}, sharpness: 2 }\n")
+run_step("config check" "${prefix}/bin/densereward" config check "${configs}/oot.yaml")
+run_step("config show" "${prefix}/bin/densereward" config show "${configs}/oot.yaml")
 if(NOT step_output MATCHES "sharpness: 2")
   message(FATAL_ERROR "the effective config lacks the plugin's parameter:\n${step_output}")
 endif()
 
 # A value out of the declared range is refused with the file and line.
-file(WRITE "${WORK_DIR}/bad.yaml" "schema_version: 1\nmodes:\n  - plugin: success\n    curve: { plugin: smoothstep, library: ${so}, sharpness: 9 }\n")
-execute_process(COMMAND "${prefix}/bin/densereward" config check "${WORK_DIR}/bad.yaml"
+file(WRITE "${configs}/bad.yaml" "schema_version: 1\nmodes:\n  - plugin: success\n    curve: { plugin: smoothstep, library: ${so}, sharpness: 9 }\n")
+execute_process(COMMAND "${prefix}/bin/densereward" config check "${configs}/bad.yaml"
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 2 OR NOT err MATCHES "bad.yaml:4:[0-9]+: bad value for 'sharpness'")
   message(FATAL_ERROR "expected exit 2 with file:line for sharpness 9, got ${rc}:\n${out}${err}")

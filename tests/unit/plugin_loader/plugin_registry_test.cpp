@@ -123,6 +123,14 @@ TEST(PluginRegistry, ExplicitLibraryDisambiguatesADuplicate) {
   PluginRegistry r({DR_FIXTURE_DUP_DIR});
   const FactoryInfo& f = r.resolve("reward_curve", "dup_curve", "dup_b.so");
   EXPECT_EQ(f.library_name, "dup_b");
+  // Not silently: the other library's plugin of that name is shadowed, and the registry says so.
+  ASSERT_EQ(r.warnings().size(), 1u);
+  EXPECT_NE(r.warnings()[0].find("is taken from '"), std::string::npos) << r.warnings()[0];
+  EXPECT_NE(r.warnings()[0].find("dup_b.so' (library:), which shadows the plugin of that name in '"), std::string::npos)
+      << r.warnings()[0];
+  EXPECT_NE(r.warnings()[0].find("dup_a.so'"), std::string::npos) << r.warnings()[0];
+  r.resolve("reward_curve", "dup_curve", "dup_b.so");
+  EXPECT_EQ(r.warnings().size(), 1u) << "each warning once";
 }
 
 TEST(PluginRegistry, RefusesFactoryOfWrongKind) {

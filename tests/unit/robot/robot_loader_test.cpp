@@ -90,7 +90,7 @@ TEST(RobotLoader, Errors) {
   bytes.urdf = std::string(DR_SOURCE_DIR) + "/tests/fuzz/regressions/urdf/invalid_utf8_overread.urdf";
   EXPECT_NE(error_of(bytes).find("is not UTF-8 text (byte "), std::string::npos) << error_of(bytes);
   const std::string missing = error_of(two_link("missing_mesh.urdf"));
-  EXPECT_NE(missing.find("meshes/nope.stl' (link 'upper') does not exist"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("mesh 'meshes/nope.stl' (link 'upper') does not exist: looked for "), std::string::npos) << missing;
   const std::string bad = error_of(two_link("bad_mesh.urdf"));
   EXPECT_NE(bad.find("garbage.stl' (link 'upper') cannot be read"), std::string::npos) << bad;
 
