@@ -45,7 +45,7 @@ case "${1:-}" in
     ;;
   tsan)
     BUILD_DIR=build-tsan BUILD_TYPE=Debug \
-      BUILD_TARGETS="densereward fixture_fault densereward_mujoco densereward_mujoco_gl densereward_ompl densereward_antipodal densereward_success densereward_monotonic densereward_baselines" \
+      BUILD_TARGETS="densereward fixture_fault densereward_mujoco densereward_mujoco_gl densereward_ompl densereward_antipodal densereward_success densereward_monotonic densereward_baselines fixture_flaky" \
       bash scripts/build.sh -DDENSEREWARD_TSAN=ON -DDENSEREWARD_SANITIZE=OFF "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" \
       "-DCMAKE_C_FLAGS_DEBUG=-O1 -g1"
     work=build-tsan/tsan-runs
@@ -59,7 +59,7 @@ case "${1:-}" in
     echo "== generate, 2 worker processes, a segfaulting plugin in the mix =="
     "$cli" "${common[@]}" --workers 2 --isolation process --set modes.1.fault=segv --set modes.1.every=3 --out "$work/processes"
     echo "== the reward service under load =="
-    /usr/bin/python3 tests/integration/service_test.py "$cli" sdk/examples/reward_service_client
+    /usr/bin/python3 tests/integration/service_test.py "$cli" sdk/examples/reward_service_client build-tsan/tests/fixtures/scorers
     ;;
   *)
     echo "usage: scripts/sanitizers.sh asan|asan-build|tsan" >&2
