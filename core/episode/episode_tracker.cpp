@@ -31,7 +31,11 @@ void EpisodeTracker::update(const StateSample& s, const EventSink& sink) {
     sink(events::kMoveStart, "");
     phase_ = std::max(phase_, Phase::kMove);
   }
-  if (seen_move_ && !seen_place_ && horizontal(s.ee_position, s.container_position) < t_.d_place) {
+  // Place follows the object: the hand over the container with the object still in it. A hand that
+  // arrives without it (dropped on the way) leaves the episode in Move, its progress where the
+  // object lies.
+  if (seen_move_ && !seen_place_ && !seen_drop_ && object_held(s) &&
+      horizontal(s.ee_position, s.container_position) < t_.d_place) {
     seen_place_ = true;
     place_height_ = obj.z();
     sink(events::kPlaceEnter, "");

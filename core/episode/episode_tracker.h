@@ -10,7 +10,9 @@
 //          above where it rested, with a finger still on it.
 //   Move   starts when the lifted object has travelled `move_travel` horizontally from where it
 //          left the table.
-//   Place  starts when, during Move, the TCP is within `d_place` (horizontally) of the container.
+//   Place  starts when, during Move, the TCP is within `d_place` (horizontally) of the container
+//          with the object still held (within `held_radius` of the TCP, never dropped): phases
+//          and progress follow the object, so a hand that arrives without it stays in Move.
 //   Return starts (when the episode returns home) in the Return segment after the release.
 // Events: `release` is the first sample without finger contact once the runner opened the
 // gripper over the container; `drop` the first sample after lift-off, before any release, with

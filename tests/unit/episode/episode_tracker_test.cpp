@@ -161,6 +161,27 @@ TEST_F(TrackerTest, DropIsLosingTheObjectAfterLiftOffBeforeTheRelease) {
   EXPECT_EQ(std::count(rec_.events.begin(), rec_.events.end(), std::string(events::kDrop)), 1);
 }
 
+// Phases follow the object: dropped during Move, it lies on the table while the hand travels on
+// over the container; the episode stays in Move (no place_enter), its progress where the object is.
+TEST_F(TrackerTest, AHandThatArrivesWithoutTheObjectDoesNotPlace) {
+  feed(at(kObject, kObject, 2, 0.05));
+  const double top = kObject.z() + 0.12;
+  lift_to(top);
+  auto carried = [&](double y) { return at(Vec3(kObject.x(), y, top + 0.05), Vec3(kObject.x(), y, top), 2, 0.05); };
+  feed(carried(0.03));
+  feed(carried(0.1));
+  ASSERT_EQ(tracker_.phase(), Phase::kMove);
+  const Vec3 lying(kObject.x(), 0.1, kObject.z());  // dropped at y = 0.1
+  feed(at(Vec3(kObject.x(), 0.12, top + 0.05), lying, 0));
+  ASSERT_EQ(rec_.events.back(), events::kDrop);
+  const double after_drop = tracker_.progress();
+  for (double y = 0.15; y <= kContainer.y() + 1e-9; y += 0.03) feed(at(Vec3(kObject.x(), y, top + 0.05), lying, 0));
+  EXPECT_EQ(tracker_.phase(), Phase::kMove);
+  EXPECT_EQ(std::count(rec_.events.begin(), rec_.events.end(), std::string(events::kPlaceEnter)), 0);
+  EXPECT_NEAR(tracker_.progress(), after_drop, 1e-12) << "the object did not move";
+  EXPECT_LT(tracker_.progress(), 0.85);
+}
+
 TEST_F(TrackerTest, CollisionsAreBracketedOncePerStretch) {
   StateSample s = at(kObject + Vec3(0, 0, 0.3), kObject, 0);
   feed(s);
