@@ -20,6 +20,7 @@ add_library(densereward_core SHARED
   robot/mesh_loader.cpp
   robot/robot_loader.cpp
   kinematics/robot_kinematics.cpp
+  scene/body_extent.cpp
   scene/object_library.cpp
   scene/scene_sampler.cpp
   scene/world_factory.cpp

@@ -43,7 +43,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
 target_link_libraries(cli_test PRIVATE opencv_core opencv_imgcodecs)
 densereward_test(kinematics_test kinematics unit/kinematics/robot_kinematics_test.cpp
   unit/robot/robot_loader_test.cpp)
-densereward_test(scene_test scene unit/scene/scene_test.cpp)
+densereward_test(scene_test scene unit/scene/scene_test.cpp unit/scene/body_extent_test.cpp)
 densereward_test(planner_test planning unit/planning/planner_test.cpp)
 densereward_test(episode_test episode integration/episode_test.cpp)
 # Whole episodes of every mode on every engine; Simbody's smooth and collision episodes take

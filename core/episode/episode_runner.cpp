@@ -82,6 +82,7 @@ class Episode {
     probe_->set_baseline(contacts_);
     out_.record.object_initial_pose = object_pose_;
     out_.record.container_pose = body_pose(container_);
+    if (container_ >= 0) container_centre_ = horizontal_centre(world_.bodies[static_cast<size_t>(container_)]);
     if (container_ >= 0)
       for (int k = 0; k < 3; ++k) {
         const auto [lo, hi] = extent_along(world_.bodies[static_cast<size_t>(container_)], Pose::Identity(), Vec3::Unit(k));
@@ -551,7 +552,7 @@ class Episode {
     s.time = now();
     s.ee_position = ee_pose_.translation();
     s.object_position = object_pose_.translation();
-    s.container_position = body_pose(container_).translation();
+    s.container_position = body_pose(container_) * container_centre_;
     s.gripper_opening = opening_;
     s.finger_contacts = finger_contact_;
     s.object_on_table = object_table_;
@@ -663,6 +664,7 @@ class Episode {
   WorldSpec world_;
   std::unique_ptr<CollisionScene> scene_;
   int object_ = -1, container_ = -1, table_ = -1;
+  Vec3 container_centre_ = Vec3::Zero();  // the container's geometry's horizontal centre, in its frame (Place is measured to it)
   int frame_every_ = 5;
   long steps_ = 0;
   VecX q_, qd_, q_cmd_, q_pregrasp_, q_grasp_;

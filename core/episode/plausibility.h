@@ -23,8 +23,8 @@
 #include <string>
 #include <utility>
 
+#include "core/scene/body_extent.h"
 #include "densereward/types.h"
-#include "densereward/world.h"
 
 namespace densereward {
 
@@ -50,14 +50,6 @@ struct Implausible {
   std::string key;     // one of implausible::k*
   std::string detail;  // the measured value, the limit and when
 };
-
-// The least and greatest coordinate along a unit world `axis` of a body's geometry at `pose` (exact
-// for boxes, spheres, cylinders, capsules and meshes' vertices; planes are ignored). {+inf, -inf}
-// for a body without geometry. z_extent: its lowest and highest point.
-std::pair<double, double> extent_along(const BodySpec& body, const Pose& pose, const Vec3& axis);
-inline std::pair<double, double> z_extent(const BodySpec& body, const Pose& pose) {
-  return extent_along(body, pose, Vec3::UnitZ());
-}
 
 // Fed the object's state after every control step, in time order.
 class PlausibilityCheck {

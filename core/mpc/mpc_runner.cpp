@@ -9,6 +9,7 @@
 #include "core/common/errors.h"
 #include "core/episode/contact_probe.h"
 #include "core/episode/episode_tracker.h"
+#include "core/scene/body_extent.h"
 
 namespace densereward {
 namespace {
@@ -57,6 +58,7 @@ struct MpcRunner::Episode {
   WorldSpec world;
   SceneInstance scene;
   int object = -1, container = -1, table = -1;
+  Vec3 container_centre = Vec3::Zero();  // its geometry's horizontal centre, in its frame
   std::optional<ContactProbe> probe;
   int views = 0;             // scored cameras: renderer cameras 0..views-1; the video camera is `views`
   double control_dt = 0.01;  // seconds per control step
@@ -78,7 +80,7 @@ struct MpcRunner::Episode {
     s.time = physics.time();
     s.ee_position = factory.kinematics().ee_pose(rs.arm_positions).translation();
     s.object_position = physics.body_pose(world.bodies[static_cast<size_t>(object)].name)->translation();
-    s.container_position = physics.body_pose(world.bodies[static_cast<size_t>(container)].name)->translation();
+    s.container_position = *physics.body_pose(world.bodies[static_cast<size_t>(container)].name) * container_centre;
     s.gripper_opening = rs.gripper_opening;
     const std::vector<Contact> contacts = physics.contacts();
     const ContactFacts f = probe->read(contacts);
@@ -132,6 +134,7 @@ MpcEpisode MpcRunner::run(const std::string& task, std::uint64_t seed, Scorer* s
   e.world = factory_.make_for(seed, task, o_.container, e.scene);
   e.object = index_of(e.world, e.scene.target);
   e.container = index_of(e.world, e.scene.container);
+  if (e.container >= 0) e.container_centre = horizontal_centre(e.world.bodies[static_cast<size_t>(e.container)]);
   for (size_t i = 0; i < e.world.bodies.size(); ++i)
     if (e.world.bodies[i].role == BodySpec::Role::kTable) e.table = static_cast<int>(i);
   e.probe.emplace(e.world, e.object, e.table, episode_.impact_force);

@@ -1,0 +1,57 @@
+#include "core/scene/body_extent.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace densereward {
+namespace {
+
+// The half-extent of a geometry about its centre along a unit axis `a`, given in the geometry's frame.
+double half_extent(const Geometry& g, const Vec3& a) {
+  switch (g.type) {
+    case Geometry::Type::kBox:
+      return 0.5 * (std::abs(a.x()) * g.size.x() + std::abs(a.y()) * g.size.y() + std::abs(a.z()) * g.size.z());
+    case Geometry::Type::kSphere: return g.size.x();
+    case Geometry::Type::kCylinder:  // axis along local z: the rim's extent beside the axis's
+      return std::abs(a.z()) * 0.5 * g.size.y() + g.size.x() * std::sqrt(std::max(0.0, 1.0 - a.z() * a.z()));
+    case Geometry::Type::kCapsule: return std::abs(a.z()) * 0.5 * g.size.y() + g.size.x();
+    default: return 0.0;
+  }
+}
+
+}  // namespace
+
+std::pair<double, double> extent_along(const BodySpec& body, const Pose& pose, const Vec3& axis) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const Geometry& g : body.geoms) {
+    const Pose at = pose * g.origin;
+    const Vec3 local = at.linear().transpose() * axis;  // the axis in the geometry's frame
+    const double centre = axis.dot(at.translation());
+    if (g.type == Geometry::Type::kPlane) continue;
+    if (g.type == Geometry::Type::kMesh) {
+      if (!g.mesh) continue;
+      for (const Eigen::Vector3f& v : g.mesh->vertices) {
+        const double d = local.dot(v.cast<double>()) + centre;
+        lo = std::min(lo, d);
+        hi = std::max(hi, d);
+      }
+      continue;
+    }
+    const double h = half_extent(g, local);
+    lo = std::min(lo, centre - h);
+    hi = std::max(hi, centre + h);
+  }
+  return {lo, hi};
+}
+
+Vec3 horizontal_centre(const BodySpec& body) {
+  Vec3 c = Vec3::Zero();
+  for (int k = 0; k < 2; ++k) {
+    const auto [lo, hi] = extent_along(body, Pose::Identity(), Vec3::Unit(k));
+    if (std::isfinite(lo) && std::isfinite(hi)) c[k] = 0.5 * (lo + hi);
+  }
+  return c;
+}
+
+}  // namespace densereward

@@ -1,0 +1,26 @@
+// Where a body's geometry lies: its extent along an axis (the plausibility check's lowest and
+// highest point of an object, a container's size) and the horizontal centre of its geometry (the
+// container region the episode tracker measures Place against, wherever the asset's author put
+// its origin).
+#pragma once
+
+#include <utility>
+
+#include "densereward/types.h"
+#include "densereward/world.h"
+
+namespace densereward {
+
+// The least and greatest coordinate along a unit world `axis` of a body's geometry at `pose` (exact
+// for boxes, spheres, cylinders, capsules and meshes' vertices; planes are ignored). {+inf, -inf}
+// for a body without geometry. z_extent: its lowest and highest point.
+std::pair<double, double> extent_along(const BodySpec& body, const Pose& pose, const Vec3& axis);
+inline std::pair<double, double> z_extent(const BodySpec& body, const Pose& pose) {
+  return extent_along(body, pose, Vec3::UnitZ());
+}
+
+// The centre of the body's geometry in x and y, in the body's frame (z 0: the origin's height is
+// kept): the offset from its origin to the middle of the region it covers.
+Vec3 horizontal_centre(const BodySpec& body);
+
+}  // namespace densereward
