@@ -21,7 +21,8 @@ int config_check(Context& ctx, const std::string& file) {
   }
   // The world as `generate` builds it before its first attempt (the same code): the robot's URDF,
   // meshes, joints and home pose, the object library and names, the cameras.
-  (void)WorldFactory(cfg.world());
+  const WorldFactory world(cfg.world());
+  for (const std::string& w : world.library().warnings()) std::cerr << "warning: " << w << "\n";
   std::cout << file << ": ok (" << n << " plugin block" << (n == 1 ? "" : "s")
             << ", digest " << cfg.digest() << ")\n";
   return 0;

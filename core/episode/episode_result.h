@@ -13,6 +13,13 @@
 
 namespace densereward {
 
+// The rejection keys (followed by the engine's message) of an attempt whose world the physics engine
+// or the renderer could not build at all. The same one on kSameBuildErrorSeeds seeds in a row stops
+// the run: no seed changes a world the engine refuses (a name it reserves, a mesh it cannot compile).
+inline constexpr const char* kPhysicsBuildFailed = "physics build failed: ";
+inline constexpr const char* kRendererBuildFailed = "renderer build failed: ";
+inline constexpr int kSameBuildErrorSeeds = 3;
+
 struct StageTimes {
   double scene = 0, grasp = 0, ik = 0, planning = 0, physics = 0, rendering = 0, labelling = 0;
   int plans = 0;

@@ -63,7 +63,7 @@ class Episode {
     probe_.emplace(world_, object_, table_, o_.impact_force);
 
     t0 = Clock::now();
-    if (Status s = p_.physics->build(world_); !s) throw Reject{"physics build failed: " + s.message()};
+    if (Status s = p_.physics->build(world_); !s) throw Reject{std::string(kPhysicsBuildFailed) + s.message()};
     out_.times.physics += seconds_since(t0);
     ctx_.seed = seed_;
     ctx_.rng = &rng_;
@@ -103,7 +103,7 @@ class Episode {
     const size_t dataset_cams = cams.size();
     for (const CameraSpec& c : grasp_cameras()) cams.push_back(c);
     t0 = Clock::now();
-    if (Status s = p_.renderer->build(world_, cams); !s) throw Reject{"renderer: " + s.message()};
+    if (Status s = p_.renderer->build(world_, cams); !s) throw Reject{std::string(kRendererBuildFailed) + s.message()};
     out_.images.assign(dataset_cams, {});
     out_.times.rendering += seconds_since(t0);
 

@@ -13,6 +13,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <mutex>
 #include <optional>
 #include <sstream>
@@ -44,6 +45,7 @@ struct Generator::Impl {
 
   Impl(const PipelineConfig& cfg, PluginRegistry& reg)
       : config(cfg), registry(reg), factory(cfg.world()), episode(episode_options(cfg.require("episode").extras)) {
+    for (const std::string& w : factory.library().warnings()) std::cerr << "warning: " << w << "\n";
     source = cfg.require("physics").plugin;
     if (cfg.slot_list("modes").empty())
       throw ConfigError(cfg.source() + ": generate needs a 'modes' list, e.g. 'modes: [{ plugin: success }]'");
@@ -219,6 +221,20 @@ class SlotLoop {
     return true;
   }
   std::optional<Finished> run_slot(AttemptSource& source, int slot);
+  // Counts the attempts (of any slot, in the order they finish) that an engine refused to build with
+  // one and the same message; true when that reaches kSameBuildErrorSeeds. Any other outcome resets it.
+  bool build_error_everywhere(const Attempt& a) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::string key = a.record.rejections.size() == 1 ? a.record.rejections.begin()->first : "";
+    if (a.record.accepted ||
+        (key.rfind(kPhysicsBuildFailed, 0) != 0 && key.rfind(kRendererBuildFailed, 0) != 0)) {
+      build_error_.clear();
+      build_error_count_ = 0;
+      return false;
+    }
+    if (key != build_error_) build_error_ = key, build_error_count_ = 0;
+    return ++build_error_count_ >= kSameBuildErrorSeeds;
+  }
   // A finished slot in the statistics; a slot given up stops its mode.
   void account(const SlotRecord& r) {
     add_slot(stats_, r);
@@ -243,6 +259,8 @@ class SlotLoop {
   const size_t depth_;
   int running_;
   bool writer_failed_ = false;
+  std::string build_error_;
+  int build_error_count_ = 0;
   std::exception_ptr error_;
   double writing_ = 0;
   const std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
@@ -285,6 +303,13 @@ std::optional<Finished> SlotLoop::run_slot(AttemptSource& source, int slot) {
       break;
     }
     faults_.on_finished(mode);
+    if (build_error_everywhere(a)) {
+      fail(std::make_exception_ptr(RunError(
+          "the world was refused on " + std::to_string(kSameBuildErrorSeeds) + " seeds in a row with the same error: " +
+          a.record.rejections.begin()->first + "; no seed changes that, so the run is stopped (every episode "
+          "committed so far is kept; fix the config, then --resume)")));
+      return std::nullopt;
+    }
     add_times(fin.record.times, a.record.times);
     if (a.record.accepted) {
       fin.record.accepted = true;

@@ -5,35 +5,97 @@
 
 #include <assimp/Importer.hpp>
 #include <algorithm>
+#include <deque>
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <set>
 
 #include "core/common/errors.h"
 
 namespace densereward {
 
-bool turn_faces_outward(TriangleMesh& mesh) {
-  // Written here rather than assimp's FixInfacingNormals: that step judges by the stored normals
-  // with a bounding-box heuristic (it skips meshes without normals and can miss concave ones),
-  // while the winding is what the engines and the grasp sampler read. For a closed mesh the sign
-  // of the enclosed volume says it exactly: sum over faces of v0 . (v1 x v2) / 6. An open mesh
-  // encloses nothing, so its winding is left as it is.
-  std::map<std::pair<int, int>, int> edges;
-  for (const Eigen::Vector3i& f : mesh.faces)
-    for (int k = 0; k < 3; ++k) ++edges[std::minmax(f[k], f[(k + 1) % 3])];
-  for (const auto& [edge, n] : edges)
-    if (n != 2) return false;
-  double volume = 0;
-  for (const Eigen::Vector3i& f : mesh.faces) {
+FaceOrientation orient_faces(TriangleMesh& mesh) {
+  // Written here: assimp's FixInfacingNormals judges by the stored normals with a bounding-box
+  // heuristic (it skips meshes without normals and misses concave and mixed ones), and no step of
+  // it makes the winding consistent, which is what the engines and the grasp sampler read (MuJoCo
+  // refuses a mesh whose faces disagree: "faces have inconsistent orientation").
+  FaceOrientation out;
+  const auto edge = [](int a, int b) { return std::pair<int, int>(std::min(a, b), std::max(a, b)); };
+  std::map<std::pair<int, int>, std::vector<int>> faces_of;  // undirected edge -> faces
+  for (size_t i = 0; i < mesh.faces.size(); ++i)
+    for (int k = 0; k < 3; ++k) faces_of[edge(mesh.faces[i][k], mesh.faces[i][(k + 1) % 3])].push_back(static_cast<int>(i));
+  const auto has_directed = [&](const Eigen::Vector3i& f, int a, int b) {
+    for (int k = 0; k < 3; ++k)
+      if (f[k] == a && f[(k + 1) % 3] == b) return true;
+    return false;
+  };
+  // 1. Across each edge of exactly two faces, the second face runs the edge the other way (a
+  //    breadth-first walk from the first face of each connected part).
+  std::vector<int> part(mesh.faces.size(), -1);
+  std::vector<bool> closed;
+  std::vector<int> turned;
+  for (size_t seed = 0; seed < mesh.faces.size(); ++seed) {
+    if (part[seed] >= 0) continue;
+    const int id = static_cast<int>(closed.size());
+    closed.push_back(true);
+    std::deque<int> queue{static_cast<int>(seed)};
+    part[seed] = id;
+    while (!queue.empty()) {
+      const int f = queue.front();
+      queue.pop_front();
+      for (int k = 0; k < 3; ++k) {
+        const int a = mesh.faces[static_cast<size_t>(f)][k], b = mesh.faces[static_cast<size_t>(f)][(k + 1) % 3];
+        const std::vector<int>& around = faces_of[edge(a, b)];
+        if (around.size() != 2) {
+          closed[static_cast<size_t>(id)] = false;  // a border or a non-manifold edge
+          continue;
+        }
+        const int g = around[0] == f ? around[1] : around[0];
+        if (part[static_cast<size_t>(g)] >= 0) continue;
+        part[static_cast<size_t>(g)] = id;
+        Eigen::Vector3i& other = mesh.faces[static_cast<size_t>(g)];
+        if (has_directed(other, a, b)) {
+          std::swap(other[1], other[2]);
+          ++out.turned;
+        }
+        queue.push_back(g);
+      }
+    }
+  }
+  // 2. A closed part encloses a volume: sum over its faces of v0 . (v1 x v2) / 6, negative when
+  //    it is wound inwards. An open part encloses nothing, so its winding is left as it is.
+  std::vector<double> volume(closed.size(), 0.0);
+  for (size_t i = 0; i < mesh.faces.size(); ++i) {
+    const Eigen::Vector3i& f = mesh.faces[i];
     const Eigen::Vector3d a = mesh.vertices[static_cast<size_t>(f[0])].cast<double>();
     const Eigen::Vector3d b = mesh.vertices[static_cast<size_t>(f[1])].cast<double>();
     const Eigen::Vector3d c = mesh.vertices[static_cast<size_t>(f[2])].cast<double>();
-    volume += a.dot(b.cross(c)) / 6.0;
+    volume[static_cast<size_t>(part[i])] += a.dot(b.cross(c)) / 6.0;
   }
-  if (volume >= 0) return false;
-  for (Eigen::Vector3i& f : mesh.faces) std::swap(f[1], f[2]);
-  return true;
+  for (size_t i = 0; i < mesh.faces.size(); ++i) {
+    const auto p = static_cast<size_t>(part[i]);
+    if (closed[p] && volume[p] < 0) {
+      std::swap(mesh.faces[i][1], mesh.faces[i][2]);
+      ++out.turned;
+    }
+  }
+  // 3. Where three or more faces meet at an edge no winding agrees; the faces that would run an
+  //    edge a second time the same way are dropped.
+  std::set<std::pair<int, int>> directed;
+  std::vector<Eigen::Vector3i> kept;
+  for (const Eigen::Vector3i& f : mesh.faces) {
+    bool repeats = false;
+    for (int k = 0; k < 3; ++k) repeats = repeats || directed.count({f[k], f[(k + 1) % 3]}) > 0;
+    if (repeats) {
+      ++out.dropped;
+      continue;
+    }
+    for (int k = 0; k < 3; ++k) directed.insert({f[k], f[(k + 1) % 3]});
+    kept.push_back(f);
+  }
+  mesh.faces = std::move(kept);
+  return out;
 }
 
 std::shared_ptr<const TriangleMesh> load_mesh(const std::string& path, const Vec3& scale,
@@ -81,7 +143,7 @@ std::shared_ptr<const TriangleMesh> load_mesh(const std::string& path, const Vec
   }
   if (mesh->faces.empty())
     throw ConfigError("mesh file '" + path + "'" + where + " contains no triangles");
-  turn_faces_outward(*mesh);
+  (void)orient_faces(*mesh);
   std::lock_guard<std::mutex> lock(mutex);
   cache[key] = mesh;
   return mesh;

@@ -11,11 +11,19 @@ namespace densereward {
 
 // Throws ConfigError naming the file (and `context`, e.g. "link panda_hand") when the file is
 // missing, unreadable, or has no triangles.
-// Faces wound inwards (common in downloaded assets) are turned outwards on loading: for a closed
-// mesh whose enclosed volume comes out negative, every face's winding is reversed. True when it
-// reversed them; an open mesh is left as it is.
+// Faces are wound consistently and outwards on loading (see orient_faces).
 std::shared_ptr<const TriangleMesh> load_mesh(const std::string& path, const Vec3& scale,
                                               const std::string& context);
-bool turn_faces_outward(TriangleMesh& mesh);
+
+// Downloaded assets often have faces wound inwards, or some faces wound against their neighbours
+// (parts stitched together). Each connected part is wound consistently (across every edge that two
+// faces share, they run it opposite ways), each closed part outwards (positive enclosed volume);
+// an open part keeps the winding of its first face. Faces that still run an edge a second time the
+// same way (three or more faces at one edge) are dropped.
+struct FaceOrientation {
+  int turned = 0;   // faces whose winding was reversed
+  int dropped = 0;  // faces removed at non-manifold edges
+};
+FaceOrientation orient_faces(TriangleMesh& mesh);
 
 }  // namespace densereward

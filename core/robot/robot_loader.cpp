@@ -131,13 +131,13 @@ size_t invalid_utf8(const std::string& s) {
 
 // The URDF text of `file`, parsed by urdfdom; ConfigError naming the file when it cannot be read,
 // is not UTF-8 or does not parse (with urdfdom's own messages).
-urdf::ModelInterfaceSharedPtr parse_urdf_file(const std::string& file) {
+urdf::ModelInterfaceSharedPtr parse_urdf_file(const std::string& file, const std::string& what) {
   std::ifstream in(file);
-  if (!in) throw ConfigError("robot URDF '" + file + "' does not exist or cannot be read");
+  if (!in) throw ConfigError(what + " '" + file + "' does not exist or cannot be read");
   std::stringstream ss;
   ss << in.rdbuf();
   if (const size_t bad = invalid_utf8(ss.str()); bad != std::string::npos)
-    throw ConfigError("robot URDF '" + file + "' is not UTF-8 text (byte " + std::to_string(bad) + ")");
+    throw ConfigError(what + " '" + file + "' is not UTF-8 text (byte " + std::to_string(bad) + ")");
   static std::mutex mutex;  // console_bridge's handler is process-global
   std::lock_guard<std::mutex> lock(mutex);
   CollectingHandler handler;
@@ -145,10 +145,10 @@ urdf::ModelInterfaceSharedPtr parse_urdf_file(const std::string& file) {
   urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(ss.str());
   console_bridge::restorePreviousOutputHandler();
   if (!model && ss.str().find("<mujoco") != std::string::npos)
-    throw ConfigError("robot URDF '" + file + "' is an MJCF (MuJoCo XML) model, not a URDF: robots are read from "
-                      "URDF (robot.urdf); use the robot's URDF description");
+    throw ConfigError(what + " '" + file + "' is an MJCF (MuJoCo XML) model, not a URDF: robots and objects are "
+                      "read from URDF; use the URDF description");
   if (!model)
-    throw ConfigError("robot URDF '" + file + "' does not parse: " + (handler.lines.empty() ? "invalid URDF" : handler.lines));
+    throw ConfigError(what + " '" + file + "' does not parse: " + (handler.lines.empty() ? "invalid URDF" : handler.lines));
   return model;
 }
 
@@ -287,7 +287,7 @@ void apply_robot_options(RobotSpec& spec, const RobotOptions& o) {
 
 RobotSpec load_robot(const RobotOptions& o) {
   const std::string& file = o.urdf;
-  const urdf::ModelInterfaceSharedPtr model = parse_urdf_file(file);
+  const urdf::ModelInterfaceSharedPtr model = parse_urdf_file(file, "robot URDF");
   const fs::path dir = fs::absolute(file).parent_path();
   RobotSpec spec;
   spec.name = model->getName();
@@ -305,6 +305,64 @@ RobotSpec load_robot(const RobotOptions& o) {
   }
   apply_robot_options(spec, o);
   return spec;
+}
+
+UrdfBody load_urdf_body(const std::string& file) {
+  const urdf::ModelInterfaceSharedPtr model = parse_urdf_file(file, "object URDF");
+  const fs::path dir = fs::absolute(file).parent_path();
+  UrdfBody body;
+  body.name = model->getName();
+  // Each link's frame in the root link's frame, walking the tree from the root; a moving joint
+  // would make the object articulated, which the scene's rigid bodies cannot be.
+  struct Item {
+    urdf::LinkConstSharedPtr link;
+    Pose frame;
+  };
+  std::deque<Item> queue{{model->getRoot(), Pose::Identity()}};
+  double mass = 0;
+  Vec3 moment = Vec3::Zero();
+  std::vector<std::pair<double, Eigen::Matrix3d>> parts;  // mass, inertia about the link COM (root axes)
+  std::vector<Vec3> coms;
+  while (!queue.empty()) {
+    const Item item = queue.front();
+    queue.pop_front();
+    LinkSpec ls = link_spec(*item.link, dir);
+    for (Geometry& g : ls.collisions) g.origin = item.frame * g.origin;
+    for (Geometry& g : ls.visuals) g.origin = item.frame * g.origin;
+    body.collisions.insert(body.collisions.end(), ls.collisions.begin(), ls.collisions.end());
+    body.visuals.insert(body.visuals.end(), ls.visuals.begin(), ls.visuals.end());
+    if (item.link->inertial && ls.inertial.mass > 0) {
+      const Vec3 com = item.frame * ls.inertial.com;
+      const Eigen::Matrix3d R = item.frame.linear();
+      parts.emplace_back(ls.inertial.mass, R * ls.inertial.inertia * R.transpose());
+      coms.push_back(com);
+      mass += ls.inertial.mass;
+      moment += ls.inertial.mass * com;
+    }
+    for (const auto& j : item.link->child_joints) {
+      if (j->type != urdf::Joint::FIXED)
+        throw ConfigError("object URDF '" + file + "': joint '" + j->name +
+                          "' moves; an object is one rigid body (links joined by fixed joints only)");
+      const urdf::LinkConstSharedPtr child = model->getLink(j->child_link_name);
+      if (child) queue.push_back({child, item.frame * to_pose(j->parent_to_joint_origin_transform)});
+    }
+  }
+  if (body.collisions.empty())
+    throw ConfigError("object URDF '" + file + "' has no <collision> geometry: the simulation needs a shape to "
+                      "grasp and rest on the table");
+  if (mass > 0) {
+    // Links' inertias moved to the common centre of mass (parallel axis theorem).
+    const Vec3 com = moment / mass;
+    Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
+    for (size_t i = 0; i < parts.size(); ++i) {
+      const Vec3 r = coms[i] - com;
+      I += parts[i].second + parts[i].first * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
+    }
+    body.inertial.mass = mass;
+    body.inertial.com = com;
+    body.inertial.inertia = I;
+  }
+  return body;
 }
 
 }  // namespace densereward

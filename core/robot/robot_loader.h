@@ -22,4 +22,16 @@ struct RobotOptions {
 // Throws ConfigError naming the file, link or joint.
 RobotSpec load_robot(const RobotOptions& options);
 
+// A rigid object described by a URDF (pybullet_data's, a model zoo's): one link, or links joined by
+// fixed joints, merged into the root link's frame. Collision and visual geometry as the URDF gives
+// them (meshes with the URDF's scale); the inertial the links declare, summed about their common
+// centre of mass (mass 0 when no link declares one). Throws ConfigError naming the file when it
+// does not parse, has a moving joint, or has no collision geometry.
+struct UrdfBody {
+  std::string name;
+  std::vector<Geometry> collisions, visuals;
+  Inertial inertial;
+};
+UrdfBody load_urdf_body(const std::string& file);
+
 }  // namespace densereward

@@ -2,14 +2,19 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
+#include <sstream>
 
 #include "core/common/errors.h"
 #include "core/common/yaml_location.h"
 #include "core/robot/mesh_loader.h"
+#include "core/robot/robot_loader.h"
 
 namespace fs = std::filesystem;
 
@@ -43,6 +48,14 @@ struct Reader {
       fail(v, "'" + key + "' must be a list of 3 numbers");
     }
   }
+  Pose rotation(const YAML::Node& n) const {
+    const Vec3 rpy = vec(n, "rpy", Vec3::Zero());
+    Pose p = Pose::Identity();
+    p.linear() = (Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
+                  Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
+                     .toRotationMatrix();
+    return p;
+  }
   Eigen::Vector4f rgba(const YAML::Node& n) const {
     if (!n["rgba"]) return {0.7f, 0.7f, 0.7f, 1.0f};
     const YAML::Node v = n["rgba"];
@@ -67,13 +80,8 @@ struct Reader {
     Geometry g;
     g.name = owner;
     g.rgba = rgba(p);
-    const Vec3 rpy = vec(p, "rpy", Vec3::Zero());
-    g.origin = Pose::Identity();
+    g.origin = rotation(p);
     g.origin.translation() = vec(p, "pos", Vec3::Zero());
-    g.origin.linear() = (Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) *
-                         Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
-                         Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
-                            .toRotationMatrix();
     if (shape == "box") {
       g.type = Geometry::Type::kBox;
       g.size = vec(p, "size", Vec3::Zero());
@@ -198,8 +206,74 @@ void finish(LibraryItem& item, double mass) {
   item.inertial.inertia = I;
 }
 
-std::map<std::string, LibraryItem> read_items(const Reader& r, const YAML::Node& root,
-                                              const std::string& section, bool containers) {
+// Why a declared inertial cannot belong to a rigid body of this collision extent, or "". Many
+// downloaded URDFs carry placeholder inertias (pybullet_data's objects declare ixx = 1 kg m^2 for
+// 0.1 kg bodies a few centimetres across; pybullet itself recomputes them from the shapes): the
+// principal moments must be positive, obey the triangle inequality, and none can exceed
+// mass x (the extent's diagonal)^2, since no point of the body lies farther than that from an axis
+// through its centre of mass.
+std::string short_number(double v) {
+  std::ostringstream s;
+  s << std::setprecision(3) << v;
+  return s.str();
+}
+
+std::string implausible_inertia(const Inertial& in, const Eigen::AlignedBox3d& box) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(in.inertia);
+  const Vec3 m = eig.eigenvalues();
+  if (!(m.minCoeff() > 0)) return "a principal moment is not positive";
+  if (m(0) + m(1) < m(2) * (1 - 1e-6)) return "its principal moments break the triangle inequality";
+  const double bound = in.mass * box.sizes().squaredNorm();
+  if (m.maxCoeff() > bound)
+    return "a principal moment of " + short_number(m.maxCoeff()) + " kg m^2 is more than " + short_number(in.mass) +
+           " kg can have within " + short_number(box.sizes().norm()) + " m";
+  if (!box.contains(in.com)) return "its centre of mass lies outside the collision geometry's extent";
+  return "";
+}
+
+// An object or container given as `urdf: file` (relative to the library): its collision geometry is
+// the item's parts, its visual geometry what is drawn, its mass and inertia the URDF's (`mass:` in
+// the entry overrides the mass, scaling the inertia) unless they are implausible, in which case they
+// come from the collision geometry like a primitive item's and a warning says so.
+void read_urdf_item(const Reader& r, const YAML::Node& e, LibraryItem& item, bool container,
+                    std::vector<std::string>& warnings) {
+  const fs::path file = (r.dir / e["urdf"].as<std::string>()).lexically_normal();
+  UrdfBody body;
+  try {
+    body = load_urdf_body(file.string());
+  } catch (const ConfigError& err) {
+    r.fail(e["urdf"], err.what());
+  }
+  const Pose turn = r.rotation(e);
+  for (Geometry& g : body.collisions) g.origin = turn * g.origin, g.name = item.name;
+  for (Geometry& g : body.visuals) g.origin = turn * g.origin, g.name = item.name;
+  item.parts = std::move(body.collisions);
+  item.visuals = std::move(body.visuals);
+  const double declared = body.inertial.mass;
+  const double mass = container ? 0.0 : e["mass"] ? r.number(e, "mass", 1e-3) : declared;
+  if (!container && !(mass > 0))
+    r.fail(e["urdf"], "object URDF '" + file.string() + "' declares no mass; give the entry a 'mass' (kg)");
+  finish(item, mass);  // extents, and the inertia of the collision geometry at uniform density
+  if (container || !(declared > 0)) return;
+  Inertial in = body.inertial;
+  in.com = turn * in.com;
+  in.inertia = turn.linear() * in.inertia * turn.linear().transpose() * (mass / declared);
+  in.mass = mass;
+  Eigen::AlignedBox3d box;
+  for (const Geometry& g : item.parts)
+    for (const Vec3& p : part_points(g)) box.extend(p);
+  const std::string why = implausible_inertia(in, box);
+  if (why.empty()) {
+    item.inertial = in;
+    return;
+  }
+  warnings.push_back(yaml_location(r.file, e["urdf"]) + "the inertia of '" + file.string() + "' is not that of a " +
+                     short_number(mass) + " kg body of its size (" + why +
+                     "); object '" + item.name + "' uses the inertia of its collision geometry at uniform density");
+}
+
+std::map<std::string, LibraryItem> read_items(const Reader& r, const YAML::Node& root, const std::string& section,
+                                              bool containers, std::vector<std::string>& warnings) {
   std::map<std::string, LibraryItem> out;
   const YAML::Node list = root[section];
   if (!list) return out;
@@ -207,22 +281,29 @@ std::map<std::string, LibraryItem> read_items(const Reader& r, const YAML::Node&
   for (auto it = list.begin(); it != list.end(); ++it) {
     const std::string name = it->first.as<std::string>();
     const YAML::Node e = it->second;
-    if (!e.IsMap() || !e["parts"] || !e["parts"].IsSequence() || e["parts"].size() == 0)
-      r.fail(e, "'" + name + "' needs a non-empty 'parts' list");
+    const bool urdf = e.IsMap() && e["urdf"];
+    if (urdf && e["parts"]) r.fail(e, "'" + name + "' has both 'parts' and 'urdf'; give one");
+    if (!urdf && (!e.IsMap() || !e["parts"] || !e["parts"].IsSequence() || e["parts"].size() == 0))
+      r.fail(e, "'" + name + "' needs a non-empty 'parts' list or a 'urdf' file");
     for (auto k = e.begin(); k != e.end(); ++k) {
       const std::string key = k->first.as<std::string>();
-      if (key != "parts" && key != "mass" && key != "display_name" && key != "preposition")
-        r.fail(k->first, "unknown key '" + key + "' in '" + name +
-                             "'; valid keys: parts, mass, display_name, preposition");
+      if (key != "parts" && key != "mass" && key != "display_name" && key != "preposition" &&
+          !(urdf && (key == "urdf" || key == "rpy")))
+        r.fail(k->first, "unknown key '" + key + "' in '" + name + "'; valid keys: " +
+                             (urdf ? "urdf, rpy, mass, display_name, preposition" : "parts, mass, display_name, "
+                                                                                    "preposition (or urdf, rpy)"));
     }
     LibraryItem item;
     item.name = name;
     item.display_name = e["display_name"] ? e["display_name"].as<std::string>() : name;
     std::replace(item.display_name.begin(), item.display_name.end(), '_', ' ');
     item.preposition = e["preposition"] ? e["preposition"].as<std::string>() : "in";
-    for (const YAML::Node& p : e["parts"]) item.parts.push_back(r.part(p, name));
-    const double mass = containers ? 0.0 : r.number(e, "mass", 1e-3);
-    finish(item, mass);
+    if (urdf) {
+      read_urdf_item(r, e, item, containers, warnings);
+    } else {
+      for (const YAML::Node& p : e["parts"]) item.parts.push_back(r.part(p, name));
+      finish(item, containers ? 0.0 : r.number(e, "mass", 1e-3));
+    }
     out.emplace(name, std::move(item));
   }
   return out;
@@ -245,8 +326,8 @@ ObjectLibrary ObjectLibrary::load(const std::string& path) {
   ObjectLibrary lib;
   lib.source_ = path;
   try {
-    lib.objects_ = read_items(r, root, "objects", false);
-    lib.containers_ = read_items(r, root, "containers", true);
+    lib.objects_ = read_items(r, root, "objects", false, lib.warnings_);
+    lib.containers_ = read_items(r, root, "containers", true, lib.warnings_);
   } catch (const YAML::Exception& e) {
     throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }

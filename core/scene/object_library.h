@@ -11,7 +11,15 @@
 //     bowl: { preposition: in, parts: [...] }
 //
 // Shapes: box (size), sphere (radius), cylinder and capsule (radius, length, along local z),
-// mesh (file relative to the library, optional scale). pos / rpy place a part in the body frame.
+// mesh (file relative to the library, optional scale: [x, y, z] per axis). pos / rpy place a part
+// in the body frame. Objects stand on the table along +z: a mesh modelled Y-up (many exported from
+// Blender, glTF, Collada) lies on its side until its part is given `rpy: [1.5708, 0, 0]`.
+// An entry may instead be a URDF file (one rigid link, or links joined by fixed joints):
+//     duck: { urdf: ../assets/duck_vhacd.urdf, rpy: [1.5708, 0, 0], mass: 0.1 }
+// Its collision geometry is what the engines simulate, its visual geometry what is drawn, its mass
+// and inertia the URDF's (`mass` overrides the mass); an inertia no body of that size can have
+// (placeholders are common) is replaced by the collision geometry's, with a warning. `rpy` turns
+// the whole body; the URDF's mesh `scale` applies.
 #pragma once
 
 #include <map>
@@ -26,7 +34,8 @@ struct LibraryItem {
   std::string name;
   std::string display_name;   // for instructions: "soup can"
   std::string preposition;    // containers: "in" or "on"
-  std::vector<Geometry> parts;
+  std::vector<Geometry> parts;    // collision geometry (and what is drawn when `visuals` is empty)
+  std::vector<Geometry> visuals;  // what is drawn, when it differs (a URDF item's visual geometry)
   Inertial inertial;          // from the parts' volumes at uniform density, scaled to `mass`
   double bottom = 0.0;        // lowest z of the parts in the body frame (resting offset)
   double top = 0.0;           // highest z
@@ -44,9 +53,12 @@ class ObjectLibrary {
   [[nodiscard]] std::vector<std::string> object_names() const;
   [[nodiscard]] std::vector<std::string> container_names() const;
   [[nodiscard]] const std::string& source() const { return source_; }
+  // What loading judged and worked around, file:line first (the commands print them).
+  [[nodiscard]] const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:
   std::string source_;
+  std::vector<std::string> warnings_;
   std::map<std::string, LibraryItem> objects_, containers_;
 };
 

@@ -48,7 +48,9 @@ BodySpec item_body(const LibraryItem& item, const std::string& name, BodySpec::R
   b.pose = pose;
   b.inertial = item.inertial;
   b.geoms = item.parts;
+  b.visuals = item.visuals;
   for (Geometry& g : b.geoms) g.name = name;
+  for (Geometry& g : b.visuals) g.name = name;
   return b;
 }
 
@@ -202,7 +204,7 @@ SceneInstance sample_scene(const SceneOptions& o, const ObjectLibrary& library,
     std::mt19937_64 crng(mix(seed, 2));
     std::uniform_real_distribution<float> jitter(-0.15f, 0.15f);
     for (BodySpec& b : s.bodies)
-      for (Geometry& g : b.geoms)
+      for (Geometry& g : b.visuals.empty() ? b.geoms : b.visuals)
         for (int k = 0; k < 3; ++k) g.rgba[k] = std::clamp(g.rgba[k] + jitter(crng), 0.0f, 1.0f);
   }
   LightSpec key;

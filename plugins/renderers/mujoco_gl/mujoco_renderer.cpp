@@ -264,7 +264,7 @@ Status MujocoRenderer::build_impl(const WorldSpec& world, const std::vector<Came
     bodies << "</body>\n";
   };
   for (const LinkSpec& l : world.robot.links) write_body(l.name, l.visuals);
-  for (const BodySpec& b : world.bodies) write_body(b.name, b.geoms);
+  for (const BodySpec& b : world.bodies) write_body(b.name, b.visuals.empty() ? b.geoms : b.visuals);
   // Each camera sits in its own mocap body, declared in camera order (so MuJoCo's camera ids
   // are our indices); render() places the body at the world origin or on the mount link.
   std::ostringstream cams;

@@ -82,8 +82,9 @@ struct BodySpec {
   bool dynamic = false;  // free-floating body (objects) vs welded to the world (table)
   Pose pose = Pose::Identity();
   Inertial inertial;
-  std::vector<Geometry> geoms;  // used for both collision and rendering
+  std::vector<Geometry> geoms;  // what the engines simulate (and what is drawn when `visuals` is empty)
   double friction = 1.0;
+  std::vector<Geometry> visuals;  // what a renderer draws when given (an asset's visual meshes)
 };
 
 struct LightSpec {

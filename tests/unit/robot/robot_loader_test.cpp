@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "core/common/errors.h"
 #include "core/robot/mesh_loader.h"
 
@@ -76,8 +78,22 @@ TEST(MeshLoader, FacesWoundInwardsAreTurnedOutwards) {
   TriangleMesh open = *inward;
   open.faces.resize(2);
   const Eigen::Vector3i first = open.faces[0];
-  EXPECT_FALSE(turn_faces_outward(open));
+  EXPECT_EQ(orient_faces(open).turned, 0);
   EXPECT_EQ(open.faces[0], first);
+  // Three faces wound against their neighbours: consistent (no edge run twice the same way, which
+  // MuJoCo refuses) and outwards.
+  const auto mixed = load_mesh(kDir + "meshes/cube_mixed.obj", Vec3::Ones(), "test");
+  ASSERT_EQ(mixed->faces.size(), 12u);
+  std::set<std::pair<int, int>> directed;
+  for (const Eigen::Vector3i& f : mixed->faces)
+    for (int k = 0; k < 3; ++k) EXPECT_TRUE(directed.insert({f[k], f[(k + 1) % 3]}).second);
+  EXPECT_NEAR(volume(*mixed), 0.04 * 0.04 * 0.04, 1e-9);
+  // A fourth face on an edge two faces already share cannot agree with both: it is dropped.
+  TriangleMesh fin = *outward;
+  fin.vertices.emplace_back(0.0f, 0.0f, 0.1f);
+  fin.faces.emplace_back(fin.faces[2][0], fin.faces[2][1], static_cast<int>(fin.vertices.size()) - 1);
+  EXPECT_EQ(orient_faces(fin).dropped, 1);
+  EXPECT_EQ(fin.faces.size(), 12u);
 }
 
 TEST(RobotLoader, Errors) {

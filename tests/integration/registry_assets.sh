@@ -1,0 +1,96 @@
+#!/usr/bin/env bash
+# Robots and objects written by others: pybullet_data (the assets shipped in pybullet's wheel on PyPI,
+# fetched here, never committed) gives an arm whose URDF and mesh layout differ from the shipped
+# one (Franka's Panda as pybullet describes it: package://meshes/... OBJ collision and visual
+# meshes, other finger links, a grasp-target link) and objects with off-centre origins and other
+# up-axes. With them `generate` must accept episodes of all six modes and of each of five objects,
+# and an arm without a gripper (pybullet's KUKA iiwa) must be refused before the first attempt.
+# Usage: registry_assets.sh DENSEREWARD_BINARY WORK_DIR
+set -euo pipefail
+cli=$1 work=$2
+rm -rf "$work" && mkdir -p "$work"
+
+# The wheel, downloaded once per machine (cached like the ccache), only its data unpacked.
+cache=${DENSEREWARD_ASSET_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/densereward/pybullet-3.2.7}
+assets=$cache/pybullet_data
+if [ ! -f "$assets/franka_panda/panda.urdf" ]; then
+  mkdir -p "$cache/wheel"
+  python=python3
+  python3 -m pip --version > /dev/null 2>&1 || python=/usr/bin/python3
+  "$python" -m pip download --quiet --no-deps --only-binary=:all: --python-version 3.11 \
+    --platform manylinux2014_x86_64 -d "$cache/wheel" pybullet==3.2.7
+  /usr/bin/python3 -c "
+import sys, zipfile, glob
+with zipfile.ZipFile(glob.glob(sys.argv[1] + '/pybullet-*.whl')[0]) as z:
+    z.extractall(sys.argv[2], [n for n in z.namelist() if n.startswith('pybullet_data/')])
+" "$cache/wheel" "$cache"
+  rm -rf "$cache/wheel"
+fi
+
+# Five objects, none centred on its origin, two modelled Y-up. Mass and inertia of the URDF objects
+# come from their URDFs (pybullet_data's declare placeholder inertias, replaced with a warning).
+cat > "$work/library.yaml" <<EOF
+objects:
+  # Collada-born duck: Y-up, its origin 0.5 cm below and 0.7 cm beside its geometry.
+  duck: { urdf: $assets/duck_vhacd.urdf, rpy: [1.5708, 0, 0], display_name: rubber duck }
+  # Teddy bear: every vertex on the positive side of its origin (3 to 11 cm away).
+  teddy: { urdf: $assets/teddy_vhacd.urdf, display_name: teddy bear }
+  # Lego brick: origin at a top corner, the brick below it.
+  lego: { urdf: $assets/lego/lego.urdf, mass: 0.05, display_name: lego brick }
+  # Stanford bunny as a bare mesh: Y-up, scaled from its own units.
+  bunny: { mass: 0.1, parts: [{ shape: mesh, file: $assets/bunny.obj, scale: [0.04, 0.04, 0.04], rpy: [1.5708, 0, 0] }] }
+  # A stone: origin at its base, off its centre line.
+  stone: { mass: 0.15, parts: [{ shape: mesh, file: $assets/stone.obj, scale: [0.12, 0.12, 0.12] }] }
+containers:
+  bowl:
+    parts:
+      - { shape: cylinder, radius: 0.07, length: 0.01, rgba: [0.85, 0.3, 0.25, 1] }
+      - { shape: box, size: [0.14, 0.01, 0.05], pos: [0, 0.07, 0.02] }
+      - { shape: box, size: [0.14, 0.01, 0.05], pos: [0, -0.07, 0.02] }
+      - { shape: box, size: [0.01, 0.14, 0.05], pos: [0.07, 0, 0.02] }
+      - { shape: box, size: [0.01, 0.14, 0.05], pos: [-0.07, 0, 0.02] }
+  plate: { preposition: on, parts: [{ shape: cylinder, radius: 0.11, length: 0.012 }] }
+EOF
+robot="{ urdf: $assets/franka_panda/panda.urdf, ee_link: panda_grasptarget, finger_joints: [panda_finger_joint1] }"
+sed -e "s|^robot:.*|robot: $robot|" -e '/^  urdf: robots/d' -e '/^  ee_link: /d' -e '/^  finger_joints: /d' \
+    -e "s|^scene:.*|scene: { object_library: $work/library.yaml, objects: [duck, teddy, lego, bunny, stone], containers: [bowl, plate] }|" \
+    -e '/^  objects: \[can/d' -e '/^  containers: \[bowl/d' \
+    "$(dirname "$0")/../../configs/all_modes.yaml" > "$work/assets.yaml"
+
+"$cli" config check "$work/assets.yaml" > "$work/check.txt" 2>&1 || { cat "$work/check.txt"; exit 1; }
+grep -q "uses the inertia of its collision geometry" "$work/check.txt" \
+  || { cat "$work/check.txt"; echo "no warning for pybullet_data's placeholder inertias"; exit 1; }
+
+# Five episodes a mode: every mode and every object must give accepted episodes.
+"$cli" generate "$work/assets.yaml" --episodes-per-mode 5 --seed 3 --workers 2 --no-previews --out "$work/ds" \
+  > "$work/log.txt" 2>&1 || { cat "$work/log.txt"; exit 1; }
+/usr/bin/python3 - "$work/ds" <<'EOF'
+import collections, glob, sys
+import h5py
+text = lambda v: v.decode() if isinstance(v, bytes) else str(v)
+modes, objects = collections.Counter(), collections.Counter()
+for shard in sorted(glob.glob(sys.argv[1] + "/data_*.hdf5")):
+    with h5py.File(shard, "r") as f:
+        for name, demo in f["data"].items():
+            modes[text(demo.attrs["failure_mode"])] += 1
+            objects[text(demo.attrs["object"])] += 1
+print("accepted by mode:", dict(modes))
+print("accepted by object:", dict(objects))
+missing = [m for m in ("success", "collision", "miss", "fall", "smooth", "recover") if modes[m] == 0]
+assert not missing, f"no accepted episode of {missing}"
+assert len(objects) == 5, f"objects with no accepted episode: {set(['duck', 'teddy', 'lego', 'bunny', 'stone']) - set(objects)}"
+EOF
+
+# An arm without a gripper: refused by config check and by generate before the first attempt.
+sed -e "s|^robot:.*|robot: { urdf: $assets/kuka_iiwa/model.urdf, ee_link: lbr_iiwa_link_7, finger_joints: [] }|" \
+  "$work/assets.yaml" > "$work/kuka.yaml"
+for cmd in "config check" "generate"; do
+  set +e
+  # shellcheck disable=SC2086
+  "$cli" $cmd "$work/kuka.yaml" $([ "$cmd" = generate ] && echo "--episodes 2 --out $work/kuka_ds") > "$work/kuka.txt" 2>&1
+  rc=$?
+  set -e
+  [ "$rc" != 0 ] && grep -q "robot.finger_joints is empty" "$work/kuka.txt" && ! grep -q "attempt" "$work/kuka.txt" \
+    || { cat "$work/kuka.txt"; echo "$cmd: a robot without a gripper was not refused up front (rc $rc)"; exit 1; }
+done
+echo "registry assets: ok"
