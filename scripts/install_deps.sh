@@ -16,9 +16,10 @@ packages=(
 )
 # With --test: what only the test suite needs (the HTML report is checked in headless Chromium;
 # sharded runs are started with mpirun; the fuzz harnesses are built with clang and libFuzzer;
-# the fault-injection test finds worker processes with pgrep).
+# the fault-injection test finds worker processes with pgrep; the downloaded-assets test fetches
+# pybullet's wheel from PyPI with pip).
 if [ "${1:-}" = "--test" ]; then
-  packages+=(chromium chromium-driver python3-selenium python3-pil openmpi-bin clang libclang-rt-14-dev procps)
+  packages+=(chromium chromium-driver python3-selenium python3-pil python3-pip openmpi-bin clang libclang-rt-14-dev procps)
 fi
 
 missing=()

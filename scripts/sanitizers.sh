@@ -2,9 +2,9 @@
 # The test suite under sanitizers, as CI runs it:
 #   asan        every test in build-asan/ (clang: ASan + UBSan, and libFuzzer's coverage
 #               instrumentation, so that scripts/fuzz.sh runs its harnesses from this same build)
-#               but the four long scripted runs, which drive the same code through the CLI for
+#               but the five long scripted runs, which drive the same code through the CLI for
 #               minutes (scale, the behaviour digests, the report in Chromium, the fault-injection
-#               run, whose fixture crashes on purpose);
+#               run, whose fixture crashes on purpose, and the downloaded assets' 30 episodes);
 #   asan-build  only builds build-asan/ ($BUILD_TARGETS: only those targets);
 #   tsan        the worker pool in build-tsan/ (TSan, gcc): `generate` with worker threads and with
 #               worker processes, and the reward service under concurrent load; any report fails.
@@ -41,7 +41,7 @@ case "${1:-}" in
       LSAN_OPTIONS="suppressions=$here/tests/sanitizers/lsan.supp:print_suppressions=0" \
       UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" LP_NUM_THREADS=0 MESA_SHADER_CACHE_DISABLE=true \
       ctest --output-on-failure -j "$(nproc)" \
-        -E "scale_workers_shards_resume|behaviour_digests|report_in_chromium|isolation_fault_injection|FailureModes.*/simbody"
+        -E "scale_workers_shards_resume|behaviour_digests|report_in_chromium|isolation_fault_injection|registry_assets|FailureModes.*/simbody"
     ;;
   tsan)
     BUILD_DIR=build-tsan BUILD_TYPE=Debug \

@@ -128,6 +128,14 @@ endforeach()
 # the suite runs beside them.
 set_tests_properties(behaviour_digests_simbody PROPERTIES TIMEOUT 1800 COST 1000)
 
+# Robots and objects written by others (pybullet_data, from pybullet's wheel on PyPI, fetched once
+# into ~/.cache/densereward): all six modes and five objects accepted with another Panda URDF, an
+# arm without a gripper refused up front.
+add_test(NAME registry_assets
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/registry_assets.sh $<TARGET_FILE:densereward>
+    ${CMAKE_BINARY_DIR}/tests/registry_assets)
+set_tests_properties(registry_assets PROPERTIES LABELS assets TIMEOUT 900)
+
 add_test(NAME isolation_fault_injection
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/isolation_test.sh $<TARGET_FILE:densereward>
     ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/configs/fault_mix.yaml ${FIXTURE_FAULTS_DIR} ${CMAKE_BINARY_DIR}/tests/isolation)

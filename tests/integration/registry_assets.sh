@@ -39,8 +39,8 @@ objects:
   lego: { urdf: $assets/lego/lego.urdf, mass: 0.05, display_name: lego brick }
   # Stanford bunny as a bare mesh: Y-up, scaled from its own units.
   bunny: { mass: 0.1, parts: [{ shape: mesh, file: $assets/bunny.obj, scale: [0.04, 0.04, 0.04], rpy: [1.5708, 0, 0] }] }
-  # A stone: origin at its base, off its centre line.
-  stone: { mass: 0.15, parts: [{ shape: mesh, file: $assets/stone.obj, scale: [0.12, 0.12, 0.12] }] }
+  # A mug as a bare mesh: origin at its base, 2 cm from its middle (the handle's side), scaled to fit the hand.
+  mug: { mass: 0.2, parts: [{ shape: mesh, file: $assets/objects/mug_col.obj, scale: [0.8, 0.8, 0.8] }] }
 containers:
   bowl:
     parts:
@@ -53,7 +53,7 @@ containers:
 EOF
 robot="{ urdf: $assets/franka_panda/panda.urdf, ee_link: panda_grasptarget, finger_joints: [panda_finger_joint1] }"
 sed -e "s|^robot:.*|robot: $robot|" -e '/^  urdf: robots/d' -e '/^  ee_link: /d' -e '/^  finger_joints: /d' \
-    -e "s|^scene:.*|scene: { object_library: $work/library.yaml, objects: [duck, teddy, lego, bunny, stone], containers: [bowl, plate] }|" \
+    -e "s|^scene:.*|scene: { object_library: $work/library.yaml, objects: [duck, teddy, lego, bunny, mug], containers: [bowl, plate] }|" \
     -e '/^  objects: \[can/d' -e '/^  containers: \[bowl/d' \
     "$(dirname "$0")/../../configs/all_modes.yaml" > "$work/assets.yaml"
 
@@ -78,19 +78,24 @@ print("accepted by mode:", dict(modes))
 print("accepted by object:", dict(objects))
 missing = [m for m in ("success", "collision", "miss", "fall", "smooth", "recover") if modes[m] == 0]
 assert not missing, f"no accepted episode of {missing}"
-assert len(objects) == 5, f"objects with no accepted episode: {set(['duck', 'teddy', 'lego', 'bunny', 'stone']) - set(objects)}"
+assert len(objects) == 5, f"objects with no accepted episode: {set(['duck', 'teddy', 'lego', 'bunny', 'mug']) - set(objects)}"
 EOF
 
-# An arm without a gripper: refused by config check and by generate before the first attempt.
-sed -e "s|^robot:.*|robot: { urdf: $assets/kuka_iiwa/model.urdf, ee_link: lbr_iiwa_link_7, finger_joints: [] }|" \
-  "$work/assets.yaml" > "$work/kuka.yaml"
-for cmd in "config check" "generate"; do
-  set +e
-  # shellcheck disable=SC2086
-  "$cli" $cmd "$work/kuka.yaml" $([ "$cmd" = generate ] && echo "--episodes 2 --out $work/kuka_ds") > "$work/kuka.txt" 2>&1
-  rc=$?
-  set -e
-  [ "$rc" != 0 ] && grep -q "robot.finger_joints is empty" "$work/kuka.txt" && ! grep -q "attempt" "$work/kuka.txt" \
-    || { cat "$work/kuka.txt"; echo "$cmd: a robot without a gripper was not refused up front (rc $rc)"; exit 1; }
+# An arm without a gripper (pybullet's KUKA iiwa): refused by config check and by generate before the
+# first attempt, whether no finger joint is named or one the URDF lacks.
+kuka="urdf: $assets/kuka_iiwa/model.urdf, ee_link: lbr_iiwa_link_7, home: [0, 0.5, 0, -1.5, 0, 1.0, 0]"
+for fingers in "[]" "[finger_joint]"; do
+  sed -e "s|^robot:.*|robot: { $kuka, finger_joints: $fingers }|" "$work/assets.yaml" > "$work/kuka.yaml"
+  want="robot.finger_joints is empty: episodes grasp with a parallel gripper"
+  [ "$fingers" = "[]" ] || want="robot.finger_joints: '$assets/kuka_iiwa/model.urdf' has no joint 'finger_joint'"
+  for cmd in check generate; do
+    set +e
+    if [ $cmd = check ]; then "$cli" config check "$work/kuka.yaml"; else
+      "$cli" generate "$work/kuka.yaml" --episodes 2 --out "$work/kuka_ds"; fi > "$work/kuka.txt" 2>&1
+    rc=$?
+    set -e
+    [ "$rc" != 0 ] && grep -qF "$want" "$work/kuka.txt" && [ ! -e "$work/kuka_ds/journal.jsonl" ] \
+      || { cat "$work/kuka.txt"; echo "$cmd: the arm without a gripper (finger_joints: $fingers) was not refused up front (rc $rc)"; exit 1; }
+  done
 done
 echo "registry assets: ok"
