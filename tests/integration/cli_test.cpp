@@ -103,6 +103,21 @@ TEST(Cli, ConfigCheckRunsTheChecksGenerateRuns) {
   EXPECT_NE(moved.output.find("does not exist"), std::string::npos) << moved.output;
 }
 
+// A world the engine refuses whatever the seed (here a renderer that builds none): the run stops
+// after kSameBuildErrorSeeds attempts with the engine's message, instead of spending every attempt
+// of every slot on it.
+TEST(Cli, AWorldTheEngineRefusesOnEverySeedStopsTheRunAtOnce) {
+  const std::string out = ::testing::TempDir() + "cli_unbuildable";
+  std::filesystem::remove_all(out);
+  CliRun r = run("--plugin-path " + std::string(DR_FIXTURE_FAULTS_DIR) + " generate " + kConfigs +
+                 "all_modes.yaml --set renderer.plugin=unbuildable --episodes 4 --workers 1 --no-previews --out " + out);
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("the world was refused on 3 seeds in a row with the same error: renderer build failed: "
+                          "fixture: this renderer builds no world; no seed changes that, so the run is stopped"),
+            std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("given up after"), std::string::npos) << r.output;
+}
+
 TEST(Cli, MisspelledKeyGivesFileLineAndValidKeys) {
   CliRun r = run("config check " + kFixtures + "misspelled.yaml");
   EXPECT_EQ(r.code, 2);
