@@ -305,10 +305,11 @@ class Episode {
           scene_->set_ignored({});
           scene_->attach(obj, q_);
           const Pose c = body_pose(container_);
+          const Vec3 centre = c * container_centre_;  // over the container's region, wherever its origin lies
           const double bottom_below_tcp = ee_pose_.translation().z() - lowest_object_point();
           Pose above = f_.kinematics().ee_pose(q_cmd_);
-          above.translation().x() = c.translation().x();
-          above.translation().y() = c.translation().y();
+          above.translation().x() = centre.x();
+          above.translation().y() = centre.y();
           above.translation().z() = c.translation().z() + top_of(world_.bodies[static_cast<size_t>(container_)]) +
                                     o_.transport_clearance + bottom_below_tcp;
           execute(plan(s, q_cmd_, ik(above, q_cmd_), false));

@@ -50,6 +50,9 @@ Vec3 horizontal_centre(const BodySpec& body) {
   for (int k = 0; k < 2; ++k) {
     const auto [lo, hi] = extent_along(body, Pose::Identity(), Vec3::Unit(k));
     if (std::isfinite(lo) && std::isfinite(hi)) c[k] = 0.5 * (lo + hi);
+    // Rounding in the extents of rotated parts leaves ~1e-17 m for a body centred on its origin;
+    // that is the origin (so that targets computed from it are those computed from the origin).
+    if (std::abs(c[k]) < 1e-9) c[k] = 0.0;
   }
   return c;
 }

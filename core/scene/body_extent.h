@@ -20,7 +20,7 @@ inline std::pair<double, double> z_extent(const BodySpec& body, const Pose& pose
 }
 
 // The centre of the body's geometry in x and y, in the body's frame (z 0: the origin's height is
-// kept): the offset from its origin to the middle of the region it covers.
+// kept): the offset from its origin to the middle of the region it covers (0 within a micrometre).
 Vec3 horizontal_centre(const BodySpec& body);
 
 }  // namespace densereward

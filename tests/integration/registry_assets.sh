@@ -42,13 +42,15 @@ objects:
   # A mug as a bare mesh: origin at its base, 2 cm from its middle (the handle's side), scaled to fit the hand.
   mug: { mass: 0.2, parts: [{ shape: mesh, file: $assets/objects/mug_col.obj, scale: [0.8, 0.8, 0.8] }] }
 containers:
+  # A box whose origin lies at one of its corners (6 cm and 4 cm off its middle): episodes carry the
+  # object over its middle, and Place is measured to it.
   bowl:
     parts:
-      - { shape: cylinder, radius: 0.07, length: 0.01, rgba: [0.85, 0.3, 0.25, 1] }
-      - { shape: box, size: [0.14, 0.01, 0.05], pos: [0, 0.07, 0.02] }
-      - { shape: box, size: [0.14, 0.01, 0.05], pos: [0, -0.07, 0.02] }
-      - { shape: box, size: [0.01, 0.14, 0.05], pos: [0.07, 0, 0.02] }
-      - { shape: box, size: [0.01, 0.14, 0.05], pos: [-0.07, 0, 0.02] }
+      - { shape: cylinder, radius: 0.07, length: 0.01, pos: [0.06, 0.04, 0], rgba: [0.85, 0.3, 0.25, 1] }
+      - { shape: box, size: [0.14, 0.01, 0.05], pos: [0.06, 0.11, 0.02] }
+      - { shape: box, size: [0.14, 0.01, 0.05], pos: [0.06, -0.03, 0.02] }
+      - { shape: box, size: [0.01, 0.14, 0.05], pos: [0.13, 0.04, 0.02] }
+      - { shape: box, size: [0.01, 0.14, 0.05], pos: [-0.01, 0.04, 0.02] }
   plate: { preposition: on, parts: [{ shape: cylinder, radius: 0.11, length: 0.012 }] }
 EOF
 robot="{ urdf: $assets/franka_panda/panda.urdf, ee_link: panda_grasptarget, finger_joints: [panda_finger_joint1] }"
