@@ -83,6 +83,7 @@ class Episode {
     out_.record.object_initial_pose = object_pose_;
     out_.record.container_pose = body_pose(container_);
     if (container_ >= 0) container_centre_ = horizontal_centre(world_.bodies[static_cast<size_t>(container_)]);
+    out_.record.container_centre = container_centre_;
     if (container_ >= 0)
       for (int k = 0; k < 3; ++k) {
         const auto [lo, hi] = extent_along(world_.bodies[static_cast<size_t>(container_)], Pose::Identity(), Vec3::Unit(k));
@@ -527,6 +528,7 @@ class Episode {
     ctx_.gripper_opening = opening_;
     ctx_.table_height = out_.scene.table_height;
     ctx_.container_pose = body_pose(container_);
+    ctx_.container_centre = container_centre_;
     ctx_.scene = scene_.get();
   }
 

@@ -43,7 +43,9 @@ void EpisodeTracker::update(const StateSample& s, const EventSink& sink) {
   }
   if (s.releasing && !seen_release_ && s.finger_contacts == 0) {
     seen_release_ = true;
-    sink(events::kRelease, "");
+    const bool over = horizontal(obj, s.container_position) <= t_.container_radius;
+    sink(over ? events::kRelease : events::kReleaseAway,
+         over ? "" : std::to_string(horizontal(obj, s.container_position)) + " m from the container");
   }
   if (seen_lift_ && !s.releasing && !seen_drop_ && s.finger_contacts == 0 && !object_held(s)) {
     seen_drop_ = true;

@@ -15,7 +15,9 @@
 //          and progress follow the object, so a hand that arrives without it stays in Move.
 //   Return starts (when the episode returns home) in the Return segment after the release.
 // Events: `release` is the first sample without finger contact once the runner opened the
-// gripper over the container; `drop` the first sample after lift-off, before any release, with
+// gripper, with the object within `container_radius` (horizontally) of the container's centre;
+// `release_away` the same moment farther from it (the object let go beside the container, its
+// distance in the detail); `drop` the first sample after lift-off, before any release, with
 // no finger contact and the object farther than `held_radius` from the TCP; `collision` and
 // `collision_end` bracket every stretch of samples the runner marks as colliding.
 #pragma once

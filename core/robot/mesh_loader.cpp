@@ -1,12 +1,15 @@
 #include "core/robot/mesh_loader.h"
 
+#include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
 #include <assimp/Importer.hpp>
 #include <algorithm>
 #include <deque>
+#include <cctype>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <mutex>
 #include <set>
@@ -98,6 +101,18 @@ FaceOrientation orient_faces(TriangleMesh& mesh) {
   return out;
 }
 
+bool declared_y_up(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".gltf" || ext == ".glb") return true;  // Y-up by the glTF specification
+  if (ext != ".dae") return false;
+  std::ifstream in(path);
+  std::string head(8192, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<size_t>(in.gcount()));
+  return head.find("<up_axis>Y_UP</up_axis>") != std::string::npos;
+}
+
 std::shared_ptr<const TriangleMesh> load_mesh(const std::string& path, const Vec3& scale,
                                               const std::string& context) {
   const std::string where = context.empty() ? "" : " (" + context + ")";
@@ -116,6 +131,9 @@ std::shared_ptr<const TriangleMesh> load_mesh(const std::string& path, const Vec
   }
 
   Assimp::Importer importer;
+  // A Collada file's vertices as written: assimp would otherwise rotate a Z_UP file (as ROS robot
+  // meshes declare) to Y-up, which URDF frames do not expect (RViz and MoveIt ignore the tag too).
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   // FindDegenerates turns zero-area triangles into lines and points, which SortByPType sets apart.
   const aiScene* scene = importer.ReadFile(
       path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices |

@@ -26,4 +26,9 @@ struct FaceOrientation {
 };
 FaceOrientation orient_faces(TriangleMesh& mesh);
 
+// True for a file that says it was modelled Y-up: glTF (so by its specification) and Collada with
+// <up_axis>Y_UP</up_axis>. Vertices are read as written (a Collada up axis is not applied), so such
+// an object lies on its side on the table until it is turned (the object library warns).
+bool declared_y_up(const std::string& path);
+
 }  // namespace densereward

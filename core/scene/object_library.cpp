@@ -24,6 +24,7 @@ namespace {
 struct Reader {
   std::string file;
   fs::path dir;
+  std::vector<std::string>* warnings = nullptr;
 
   [[noreturn]] void fail(const YAML::Node& n, const std::string& msg) const {
     throw ConfigError(yaml_location(file, n) + msg);
@@ -101,6 +102,10 @@ struct Reader {
       } catch (const ConfigError& e) {
         fail(p["file"], e.what());
       }
+      if (!p["rpy"] && declared_y_up(f.string()) && warnings != nullptr)
+        warnings->push_back(yaml_location(file, p["file"]) + "mesh '" + p["file"].as<std::string>() + "' of '" + owner +
+                            "' was modelled Y-up; objects stand along +z, so it lies on its side: give the part "
+                            "'rpy: [1.5708, 0, 0]' to stand it up");
     } else {
       fail(p["shape"], "unknown shape '" + shape + "' in '" + owner +
                            "'; shapes: box, sphere, cylinder, capsule, mesh");
@@ -322,8 +327,8 @@ ObjectLibrary ObjectLibrary::load(const std::string& path) {
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     throw ConfigError(yaml_syntax_error(path, text, e));
   }
-  Reader r{path, fs::absolute(path).parent_path()};
   ObjectLibrary lib;
+  Reader r{path, fs::absolute(path).parent_path(), &lib.warnings_};
   lib.source_ = path;
   try {
     lib.objects_ = read_items(r, root, "objects", false, lib.warnings_);

@@ -62,4 +62,11 @@ run_step("generate slip" "${prefix}/bin/densereward" generate "${prefix}/share/d
 if(NOT step_output MATCHES "\\| slip \\| 1 \\|")
   message(FATAL_ERROR "the slip mode did not produce its episode:\n${step_output}")
 endif()
+# The same library's `beside` mode moves the Transport segment's goal in on_plan_request: the object
+# is set down beside the container (a release_away event), and the episode is accepted.
+run_step("generate beside" "${prefix}/bin/densereward" generate "${prefix}/share/densereward/configs/default.yaml"
+  --set "modes=[{plugin: beside, library: ${slip}}]" --episodes 1 --no-previews --out "${WORK_DIR}/beside_dataset")
+if(NOT step_output MATCHES "\\| beside \\| 1 \\|")
+  message(FATAL_ERROR "the beside mode did not produce its episode:\n${step_output}")
+endif()
 message(STATUS "out-of-tree plugins built against the installed SDK and loaded through YAML")

@@ -145,7 +145,7 @@ class ExploreMode final : public FailureMode {
     Vec3 goal = obj;
     if (ctx.phase >= Phase::kLift) {
       // Carrying: above the container, then open there.
-      goal = ctx.container_pose.translation() + Vec3(0, 0, carry_height_);
+      goal = ctx.container_pose * ctx.container_centre + Vec3(0, 0, carry_height_);
       if (closed && (ee.head<2>() - goal.head<2>()).norm() < step_) return toggle;
     } else if (closed) {
       // Closed on the object: lift it; closed on nothing (the fingers still wide apart or nothing

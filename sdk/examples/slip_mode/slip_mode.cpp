@@ -1,4 +1,5 @@
-// slip: a seventh failure mode written outside the DenseReward source tree.
+// slip: a seventh failure mode written outside the DenseReward source tree; beside: an eighth, which
+// changes a segment's goal (below).
 //
 // Perturbation: while the object is being lifted, the fingers ease open a little, so the object
 // slips out of the grasp and falls back to the table. The episode ends after the slip.
@@ -11,6 +12,7 @@
 #include <densereward/plugin.h>
 #include <densereward/reward_curve.h>
 
+#include <cmath>
 #include <random>
 
 namespace {
@@ -57,6 +59,48 @@ class SlipMode final : public FailureMode {
   double lo_, hi_, drift_, ease_ = 0.008;
 };
 
+// beside: the Transport segment's goal is moved sideways, so the object is carried past the container
+// and set down on the table beside it. on_plan_request receives each segment's PlanRequest with
+// `start` (the joints where the previous motion ended) and `goal` (joints from IK of the runner's
+// target; failure_mode.h lists them per segment); changing `goal` changes where the arm goes, and
+// the next segment starts there (Release lowers the hand straight down from the moved goal).
+class BesideMode final : public FailureMode {
+ public:
+  using Interface = FailureMode;
+  static constexpr const char* kName = "beside";
+  static constexpr const char* kDoc = "the transport goal is moved past the container; the object is set down beside it";
+  static ParamList declare_params() {
+    return {param_double("offset_min", 0.16, 0.05, 0.5, "least horizontal offset of the transport goal (m)"),
+            param_double("offset_max", 0.22, 0.05, 0.5, "greatest offset (m)"),
+            param_double("min_miss", 0.1, 0.0, 1.0, "validity: the object ends at least this far from the container (m)")};
+  }
+  explicit BesideMode(const Params& p)
+      : lo_(p.get_double("offset_min")), hi_(p.get_double("offset_max")), min_miss_(p.get_double("min_miss")) {}
+
+  void on_plan_request(EpisodeContext& ctx, Segment s, PlanRequest& r) override {
+    if (s != Segment::kTransport || ctx.scene == nullptr) return;
+    // The runner's goal holds the hand over the container; move that pose sideways, in a random
+    // horizontal direction, and solve for the joints (the runner's goal seeds the IK).
+    const double angle = std::uniform_real_distribution<double>(-M_PI, M_PI)(*ctx.rng);
+    const double offset = std::uniform_real_distribution<double>(lo_, hi_)(*ctx.rng);
+    Pose target = ctx.scene->ee_pose(r.goal);
+    target.translation() += offset * Vec3(std::cos(angle), std::sin(angle), 0.0);
+    if (Result<VecX> q = ctx.scene->solve_ik(target, r.goal)) r.goal = *q;  // out of reach: the original goal
+  }
+  Verdict validate(const EpisodeRecord& r) const override {
+    if (const char* why = checks::unplaced_reason(r, 0.03, 1e9); *why != '\0') return Verdict::reject(why);
+    if (!checks::frame_of(r, events::kReleaseAway)) return Verdict::reject("object not released away from the container");
+    if (checks::final_distance_to_container(r) < min_miss_) return Verdict::reject("object set down in the container");
+    return Verdict::accept();
+  }
+  CurveRequest curve(const EpisodeRecord& r) const override {
+    return CurveRequest::at_event("cliff", r.events, events::kReleaseAway);
+  }
+
+ private:
+  double lo_, hi_, min_miss_;
+};
+
 class CliffCurve final : public RewardCurve {
  public:
   using Interface = RewardCurve;
@@ -82,4 +126,4 @@ class CliffCurve final : public RewardCurve {
 
 }  // namespace
 
-DENSEREWARD_PLUGIN("slip", "1.0.0", SlipMode, CliffCurve)
+DENSEREWARD_PLUGIN("slip", "1.0.0", SlipMode, BesideMode, CliffCurve)

@@ -2,7 +2,8 @@
 //
 // Phases and events are measured from simulation state by the core (Grasp starts at the first
 // gripper-object contact, Lift when the object leaves the table, Place when the end-effector enters
-// `d_place` of the container), never read from the plan. Event types are strings so that an
+// `d_place` of the container's centre with the object held), never read from the plan; what each
+// one means exactly is written in one place, core/episode/episode_tracker.h. Event types are strings so that an
 // out-of-tree failure mode can add its own ("wrong_container") without an SDK change; the ones the
 // core emits are listed in `events::`.
 #pragma once
@@ -37,6 +38,7 @@ inline constexpr const char* kLiftOff = "lift_off";         // object leaves the
 inline constexpr const char* kMoveStart = "move_start";     // transport begins
 inline constexpr const char* kPlaceEnter = "place_enter";   // end-effector within d_place
 inline constexpr const char* kRelease = "release";          // gripper opens over the container
+inline constexpr const char* kReleaseAway = "release_away"; // gripper opens away from the container
 inline constexpr const char* kCollision = "collision";      // robot hits object or scene
 inline constexpr const char* kCollisionEnd = "collision_end";
 inline constexpr const char* kMissedGrasp = "missed_grasp"; // gripper closed on nothing
@@ -102,6 +104,10 @@ struct EpisodeRecord {
   // Scene facts the checks need: initial object pose, container pose, table height.
   Pose object_initial_pose = Pose::Identity();
   Pose container_pose = Pose::Identity();
+  // The horizontal centre of the container's geometry in the container's frame: zero for a container
+  // centred on its origin; for an asset whose author put the origin elsewhere, the offset to the
+  // middle of the region it covers. Place and "in the container" are measured to that point.
+  Vec3 container_centre = Vec3::Zero();
   double table_height = 0.0;
   double object_half_height = 0.0;  // object's resting height of its centre above the table
 };

@@ -20,10 +20,10 @@ inline double max_rise(const EpisodeRecord& r, int from = 0, int to = -1) {
   return top - z0;
 }
 
-// Horizontal distance of the object from the container centre at the last frame.
+// Horizontal distance of the object from the centre of the container's region at the last frame.
 inline double final_distance_to_container(const EpisodeRecord& r) {
   if (r.frames.empty()) return 1e9;
-  return (r.frames.back().object_pose.translation() - r.container_pose.translation()).head<2>().norm();
+  return (r.frames.back().object_pose.translation() - r.container_pose * r.container_centre).head<2>().norm();
 }
 
 // How far the object moved (metres) and turned (radians) from its start by the last frame.

@@ -71,6 +71,7 @@ struct EpisodeContext {
   double gripper_opening = 0.0;  // measured, metres between the fingers
   double table_height = 0.0;     // z of the table top
   Pose container_pose = Pose::Identity();
+  Vec3 container_centre = Vec3::Zero();  // its region's horizontal centre, in its frame (EpisodeRecord's)
   const PlanningScene* scene = nullptr;
   std::map<std::string, double> notes;  // values a mode wants recorded with the episode
 };
@@ -132,6 +133,26 @@ class FailureMode {
   // Called once before the episode starts.
   virtual void on_episode_start(EpisodeContext&) {}
   virtual void on_grasp_selected(EpisodeContext&, GraspCandidate& /*target*/) {}
+  // Before each planned motion, with the request the runner made; change any field (the goal, the
+  // collision avoidance, the limits) and the planner gets the changed request. `start` is always the
+  // joints last commanded: where the previous motion ended, at its goal as this hook left it. Per segment:
+  //   kApproach   start: home (or where a replan backed off to); goal: IK of the pre-grasp pose above
+  //               the grasp; joint-space plan around obstacles.
+  //   kDescend    start: where Approach ended; goal: IK of the grasp pose; a straight TCP line,
+  //               the object ignored by collision checking.
+  //   kLift       start: where the gripper closed; goal: IK of the TCP raised by `lift_height`; a line.
+  //   kTransport  start: where Lift ended; goal: IK of the TCP over the container's geometric centre,
+  //               the object's lowest point `transport_clearance` above the container's top, the
+  //               orientation kept; joint-space plan with the object attached.
+  //   kRelease    start: where Transport ended (its goal, changed or not); goal: IK of the TCP
+  //               lowered straight down from there until the object's lowest
+  //               point is 1 cm above the container's top; a line; the object and container ignored.
+  //               The gripper then opens.
+  //   kReturn     twice: up 8 cm in a line, then a joint-space plan home (with episode.return_home).
+  // kClose is no motion and is not planned. A segment replanned after kReplan is asked again, from
+  // where the hand backed off to. ctx.scene answers FK and IK (ee_pose, solve_ik) for new goals;
+  // see `collision` (Descend's goal into the table), `recover` and sdk/examples/slip_mode's
+  // `beside` (Transport's goal moved past the container).
   virtual void on_plan_request(EpisodeContext&, Segment, PlanRequest&) {}
   virtual void on_control(EpisodeContext&, JointCommand&) {}
   virtual Reaction on_event(EpisodeContext&, const Event&) { return Reaction::kContinue; }

@@ -149,6 +149,22 @@ TEST_F(TrackerTest, SuccessfulEpisodeRunsThroughEveryPhase) {
     EXPECT_GE(progress[i], progress[i - 1] - 1e-12) << "progress fell at sample " << i;
 }
 
+// The gripper opened beside the container (carried past it): `release_away`, not `release`; the
+// object was let go on purpose, so it is no drop either, and the episode never entered Place.
+TEST_F(TrackerTest, AReleaseAwayFromTheContainerIsItsOwnEvent) {
+  feed(at(kObject, kObject, 2, 0.05));
+  lift_to(kObject.z() + 0.1);
+  const double beside = kContainer.x() + TrackerThresholds{}.container_radius + 0.08;
+  feed(at(Vec3(beside, kContainer.y(), 0.15), Vec3(beside, kContainer.y(), 0.1), 2, 0.05));
+  StateSample open = at(Vec3(beside, kContainer.y(), 0.08), Vec3(beside, kContainer.y(), kObject.z()), 0);
+  open.releasing = true;
+  feed(open);
+  const std::vector<std::string> expected{events::kContact, events::kLiftOff, events::kMoveStart, events::kReleaseAway};
+  EXPECT_EQ(rec_.events, expected);
+  EXPECT_EQ(tracker_.phase(), Phase::kMove);
+  EXPECT_TRUE(tracker_.released());
+}
+
 TEST_F(TrackerTest, DropIsLosingTheObjectAfterLiftOffBeforeTheRelease) {
   feed(at(kObject, kObject, 2, 0.05));
   lift_to(kObject.z() + 0.1);

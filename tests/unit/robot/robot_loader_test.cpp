@@ -96,6 +96,22 @@ TEST(MeshLoader, FacesWoundInwardsAreTurnedOutwards) {
   EXPECT_EQ(fin.faces.size(), 12u);
 }
 
+// A Collada mesh's vertices as written, whatever up axis it declares (ROS meshes say Z_UP; assimp
+// would turn them Y-up); a file that says it is Y-up is known as such.
+TEST(MeshLoader, ColladaVerticesAreReadAsWrittenWhateverTheirUpAxis) {
+  for (const char* file : {"meshes/tall_box_z_up.dae", "meshes/tall_box_y_up.dae"}) {
+    const auto m = load_mesh(kDir + file, Vec3::Ones(), "test");
+    Eigen::AlignedBox3f box;
+    for (const auto& v : m->vertices) box.extend(v);
+    EXPECT_NEAR(box.sizes().z(), 0.06f, 1e-6f) << file;
+    EXPECT_NEAR(box.sizes().y(), 0.02f, 1e-6f) << file;
+  }
+  EXPECT_FALSE(declared_y_up(kDir + "meshes/tall_box_z_up.dae"));
+  EXPECT_TRUE(declared_y_up(kDir + "meshes/tall_box_y_up.dae"));
+  EXPECT_TRUE(declared_y_up("anything.glb"));
+  EXPECT_FALSE(declared_y_up(kDir + "meshes/cube.obj"));
+}
+
 TEST(RobotLoader, Errors) {
   EXPECT_NE(error_of(two_link("no_such.urdf")).find("no_such.urdf' does not exist"), std::string::npos);
   EXPECT_NE(error_of(two_link("truncated.urdf")).find("truncated.urdf' does not parse"), std::string::npos);

@@ -133,6 +133,25 @@ TEST(ObjectLibrary, UrdfObjectsTakeCollisionVisualAndMassPropertiesFromTheUrdf) 
   EXPECT_NE(lib.warnings()[0].find("urdf_objects_test_library.yaml:4:"), std::string::npos) << lib.warnings()[0];
 }
 
+// A mesh whose file says it is Y-up lies on its side: the library says so and names the fix, unless
+// the part is turned already.
+TEST(ObjectLibrary, AYUpMeshIsWarnedOfWithTheRpyThatStandsItUp) {
+  const std::string meshes = std::string(DR_SOURCE_DIR) + "/tests/fixtures/robots/meshes/";
+  const ObjectLibrary lib = urdf_library(
+      "  lying: { mass: 0.1, parts: [{ shape: mesh, file: " + meshes + "tall_box_y_up.dae }] }\n"
+      "  turned: { mass: 0.1, parts: [{ shape: mesh, file: " + meshes + "tall_box_y_up.dae, rpy: [1.5708, 0, 0] }] }\n"
+      "  z_up: { mass: 0.1, parts: [{ shape: mesh, file: " + meshes + "tall_box_z_up.dae }] }\n",
+      "y_up_test_library.yaml");
+  ASSERT_EQ(lib.warnings().size(), 1u);
+  EXPECT_NE(lib.warnings()[0].find("y_up_test_library.yaml:2:"), std::string::npos) << lib.warnings()[0];
+  EXPECT_NE(lib.warnings()[0].find("of 'lying' was modelled Y-up; objects stand along +z, so it lies on its side: "
+                                   "give the part 'rpy: [1.5708, 0, 0]'"),
+            std::string::npos)
+      << lib.warnings()[0];
+  // Turned by its rpy: the file's z (6 cm) now lies along y.
+  EXPECT_NEAR(lib.object("turned", "test").top - lib.object("turned", "test").bottom, 0.02, 1e-4);
+}
+
 TEST(ObjectLibrary, UrdfObjectsThatCannotBeOneRigidBodyAreRefusedNamingTheFile) {
   auto error_of = [](const std::string& entry) {
     try {
