@@ -164,6 +164,12 @@ if(DENSEREWARD_LEARNED)
     WORKING_DIRECTORY ${LEARNED_DIR})
   set_tests_properties(learned_train_cli PROPERTIES LABELS learned FIXTURES_REQUIRED learned_dataset
     FIXTURES_SETUP learned_model TIMEOUT 900)
+  # ablate with a baseline that scores no frame: n/a in its table, exit 1 naming it (tiny datasets
+  # and one-epoch trainings: the mechanism, not a measurement).
+  add_test(NAME ablate_unscored_evaluation
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/ablate_unscored.sh $<TARGET_FILE:densereward>
+      ${FIXTURE_SCORER_DIR} ${CMAKE_BINARY_DIR}/tests/ablate_unscored)
+  set_tests_properties(ablate_unscored_evaluation PROPERTIES LABELS learned TIMEOUT 900)
 
   add_executable(learned_model_test integration/learned_model_test.cpp)
   target_link_libraries(learned_model_test PRIVATE densereward_core onnx_proto GTest::gtest GTest::gtest_main)
