@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <optional>
 #include <random>
 #include <set>
@@ -239,7 +240,11 @@ class Episode {
     t0 = Clock::now();
     Result<std::vector<GraspCandidate>> r = p_.grasp->sample(req);
     out_.times.grasp += seconds_since(t0);
-    if (!r) throw Reject{"grasp sampler: " + r.message()};
+    if (!r) {
+      const std::string& why = r.message();
+      if (why.rfind(GraspSampler::kNoGrasp, 0) == 0) throw Reject{"no grasp", why.substr(std::strlen(GraspSampler::kNoGrasp))};
+      throw Reject{"grasp sampler: " + why};
+    }
     return *r;
   }
 

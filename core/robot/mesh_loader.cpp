@@ -6,8 +6,8 @@
 
 #include <assimp/Importer.hpp>
 #include <algorithm>
-#include <deque>
 #include <cctype>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -37,7 +37,6 @@ FaceOrientation orient_faces(TriangleMesh& mesh) {
   //    breadth-first walk from the first face of each connected part).
   std::vector<int> part(mesh.faces.size(), -1);
   std::vector<bool> closed;
-  std::vector<int> turned;
   for (size_t seed = 0; seed < mesh.faces.size(); ++seed) {
     if (part[seed] >= 0) continue;
     const int id = static_cast<int>(closed.size());

@@ -24,7 +24,7 @@ namespace {
 struct Reader {
   std::string file;
   fs::path dir;
-  std::vector<std::string>* warnings = nullptr;
+  std::vector<std::string>* warnings;  // what loading judged and worked around
 
   [[noreturn]] void fail(const YAML::Node& n, const std::string& msg) const {
     throw ConfigError(yaml_location(file, n) + msg);
@@ -102,7 +102,7 @@ struct Reader {
       } catch (const ConfigError& e) {
         fail(p["file"], e.what());
       }
-      if (!p["rpy"] && declared_y_up(f.string()) && warnings != nullptr)
+      if (!p["rpy"] && declared_y_up(f.string()))
         warnings->push_back(yaml_location(file, p["file"]) + "mesh '" + p["file"].as<std::string>() + "' of '" + owner +
                             "' was modelled Y-up; objects stand along +z, so it lies on its side: give the part "
                             "'rpy: [1.5708, 0, 0]' to stand it up");
@@ -211,18 +211,18 @@ void finish(LibraryItem& item, double mass) {
   item.inertial.inertia = I;
 }
 
-// Why a declared inertial cannot belong to a rigid body of this collision extent, or "". Many
-// downloaded URDFs carry placeholder inertias (pybullet_data's objects declare ixx = 1 kg m^2 for
-// 0.1 kg bodies a few centimetres across; pybullet itself recomputes them from the shapes): the
-// principal moments must be positive, obey the triangle inequality, and none can exceed
-// mass x (the extent's diagonal)^2, since no point of the body lies farther than that from an axis
-// through its centre of mass.
 std::string short_number(double v) {
   std::ostringstream s;
   s << std::setprecision(3) << v;
   return s.str();
 }
 
+// Why a declared inertial cannot belong to a rigid body of this collision extent, or "". Many
+// downloaded URDFs carry placeholder inertias (pybullet_data's objects declare ixx = 1 kg m^2 for
+// 0.1 kg bodies a few centimetres across; pybullet itself recomputes them from the shapes): the
+// principal moments must be positive, obey the triangle inequality, and none can exceed
+// mass x (the extent's diagonal)^2, since no point of the body lies farther than that from an axis
+// through its centre of mass.
 std::string implausible_inertia(const Inertial& in, const Eigen::AlignedBox3d& box) {
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(in.inertia);
   const Vec3 m = eig.eigenvalues();
@@ -240,8 +240,7 @@ std::string implausible_inertia(const Inertial& in, const Eigen::AlignedBox3d& b
 // the item's parts, its visual geometry what is drawn, its mass and inertia the URDF's (`mass:` in
 // the entry overrides the mass, scaling the inertia) unless they are implausible, in which case they
 // come from the collision geometry like a primitive item's and a warning says so.
-void read_urdf_item(const Reader& r, const YAML::Node& e, LibraryItem& item, bool container,
-                    std::vector<std::string>& warnings) {
+void read_urdf_item(const Reader& r, const YAML::Node& e, LibraryItem& item, bool container) {
   const fs::path file = (r.dir / e["urdf"].as<std::string>()).lexically_normal();
   UrdfBody body;
   try {
@@ -272,13 +271,13 @@ void read_urdf_item(const Reader& r, const YAML::Node& e, LibraryItem& item, boo
     item.inertial = in;
     return;
   }
-  warnings.push_back(yaml_location(r.file, e["urdf"]) + "the inertia of '" + file.string() + "' is not that of a " +
+  r.warnings->push_back(yaml_location(r.file, e["urdf"]) + "the inertia of '" + file.string() + "' is not that of a " +
                      short_number(mass) + " kg body of its size (" + why +
                      "); object '" + item.name + "' uses the inertia of its collision geometry at uniform density");
 }
 
-std::map<std::string, LibraryItem> read_items(const Reader& r, const YAML::Node& root, const std::string& section,
-                                              bool containers, std::vector<std::string>& warnings) {
+std::map<std::string, LibraryItem> read_items(const Reader& r, const YAML::Node& root,
+                                              const std::string& section, bool containers) {
   std::map<std::string, LibraryItem> out;
   const YAML::Node list = root[section];
   if (!list) return out;
@@ -304,7 +303,7 @@ std::map<std::string, LibraryItem> read_items(const Reader& r, const YAML::Node&
     std::replace(item.display_name.begin(), item.display_name.end(), '_', ' ');
     item.preposition = e["preposition"] ? e["preposition"].as<std::string>() : "in";
     if (urdf) {
-      read_urdf_item(r, e, item, containers, warnings);
+      read_urdf_item(r, e, item, containers);
     } else {
       for (const YAML::Node& p : e["parts"]) item.parts.push_back(r.part(p, name));
       finish(item, containers ? 0.0 : r.number(e, "mass", 1e-3));
@@ -331,8 +330,8 @@ ObjectLibrary ObjectLibrary::load(const std::string& path) {
   Reader r{path, fs::absolute(path).parent_path(), &lib.warnings_};
   lib.source_ = path;
   try {
-    lib.objects_ = read_items(r, root, "objects", false, lib.warnings_);
-    lib.containers_ = read_items(r, root, "containers", true, lib.warnings_);
+    lib.objects_ = read_items(r, root, "objects", false);
+    lib.containers_ = read_items(r, root, "containers", true);
   } catch (const YAML::Exception& e) {
     throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }

@@ -55,17 +55,18 @@ EpisodeResult first_accepted(Plugins& p, std::uint64_t& seed) {
   return {};
 }
 
-TEST(GraspSampler, CandidatesTouchTheSurfaceWithOpposedNormals) {
+// The antipodal sampler's answer for a box of `size` at a known, yawed pose, seen by three cameras.
+Result<std::vector<GraspCandidate>> sample_box(const Vec3& size, Pose& pose) {
   auto& pl = pipeline();
   WorldSpec world = pl.world(5);
-  // A 5 cm box at a known pose, yawed.
   const int obj = testing::body_index(world, "object");
   BodySpec& box = world.bodies[static_cast<size_t>(obj)];
-  box.pose = Pose(Eigen::Translation3d(0.5, 0.1, 0.025) * Eigen::AngleAxisd(0.4, Vec3::UnitZ()));
+  box.pose = Pose(Eigen::Translation3d(0.5, 0.1, size.z() / 2) * Eigen::AngleAxisd(0.4, Vec3::UnitZ()));
+  pose = box.pose;
   box.geoms.clear();
   Geometry g;
   g.type = Geometry::Type::kBox;
-  g.size = Vec3(0.05, 0.05, 0.05);
+  g.size = size;
   box.geoms.push_back(g);
   std::vector<CameraSpec> cams;
   for (int i = 0; i < 3; ++i) {
@@ -78,9 +79,9 @@ TEST(GraspSampler, CandidatesTouchTheSurfaceWithOpposedNormals) {
     cams.push_back(c);
   }
   auto renderer = pl.renderer();
-  ASSERT_TRUE(renderer->build(world, cams).is_ok());
+  if (Status st = renderer->build(world, cams); !st) return st;
   auto physics = pl.physics();
-  ASSERT_TRUE(physics->build(world).is_ok());
+  if (Status st = physics->build(world); !st) return st;
   std::vector<Pose> links, bodies;
   physics->poses(links, bodies);
   std::vector<Pose> hidden = bodies;
@@ -91,8 +92,8 @@ TEST(GraspSampler, CandidatesTouchTheSurfaceWithOpposedNormals) {
   std::vector<std::vector<std::uint8_t>> masks(3);
   for (int i = 0; i < 3; ++i) {
     Image scratch;
-    ASSERT_TRUE(renderer->render(links, bodies, i, rgb[i], &depth[i]).is_ok());
-    ASSERT_TRUE(renderer->render(links, hidden, i, scratch, &without[i]).is_ok());
+    if (Status st = renderer->render(links, bodies, i, rgb[i], &depth[i]); !st) return st;
+    if (Status st = renderer->render(links, hidden, i, scratch, &without[i]); !st) return st;
     for (size_t k = 0; k < depth[i].metres.size(); ++k)
       masks[i].push_back(without[i].metres[k] - depth[i].metres[k] > 0.002f ? 1 : 0);
     req.views.push_back({rgb[i].view(), depth[i].metres.data(), masks[i].data(), renderer->intrinsics(i),
@@ -100,10 +101,28 @@ TEST(GraspSampler, CandidatesTouchTheSurfaceWithOpposedNormals) {
   }
   const ConfigBlock& b = pl.config.require("grasp");
   auto sampler = pl.registry.create<GraspSampler>(*b.factory, b.params);
-  auto candidates = sampler->sample(req);
+  return sampler->sample(req);
+}
+
+// A box wider than the gripper opens on every side: "no grasp", with which condition the samples
+// failed (the episode's rejection detail), not an empty answer.
+TEST(GraspSampler, AnObjectWithNoGraspSaysWhy) {
+  Pose pose;
+  auto candidates = sample_box(Vec3(0.12, 0.12, 0.05), pose);
+  ASSERT_FALSE(candidates.is_ok());
+  const std::string why = candidates.message();
+  EXPECT_EQ(why.rfind(GraspSampler::kNoGrasp, 0), 0u) << why;
+  EXPECT_NE(why.find("had no point opposite within the"), std::string::npos) << why;
+  EXPECT_NE(why.find("m opening and the 20 degree friction cone"), std::string::npos) << why;
+}
+
+TEST(GraspSampler, CandidatesTouchTheSurfaceWithOpposedNormals) {
+  // A 5 cm box at a known pose, yawed.
+  Pose pose;
+  auto candidates = sample_box(Vec3(0.05, 0.05, 0.05), pose);
   ASSERT_TRUE(candidates.is_ok()) << candidates.message();
   ASSERT_GE(candidates->size(), 3u);
-  const Pose inv = box.pose.inverse();
+  const Pose inv = pose.inverse();
   for (const GraspCandidate& c : *candidates) {
     // The two finger contacts: the grasp centre +- half the object's width along the closing axis.
     const Vec3 y = c.pose.linear().col(1);

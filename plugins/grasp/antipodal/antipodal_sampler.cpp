@@ -8,12 +8,15 @@
 // 3. The approach axis is the most downward direction perpendicular to d; the pair is rejected
 //    when a finger pad or the palm would overlap the cloud or the table.
 // 4. Candidates are scored (antipodality, approach from above, centring), near-duplicates
-//    removed, and the best `max_candidates` returned.
+//    removed, and the best `max_candidates` returned; with none, "no grasp: " and how many
+//    samples failed each condition.
 // Written by hand: no Debian package samples antipodal grasps (GPD and GraspNet are not packaged).
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <map>
 #include <random>
+#include <sstream>
 #include <tuple>
 
 #include "densereward/grasp_sampler.h"
@@ -55,7 +58,9 @@ class AntipodalSampler final : public GraspSampler {
     if (r.views.empty()) return Status::error("antipodal: no views given");
     const std::vector<Point> cloud = fuse(r);
     std::vector<GraspCandidate> out;
-    if (cloud.size() < 10) return out;  // nothing of the target seen: no grasp
+    if (cloud.size() < 10)
+      return Status::error(std::string(kNoGrasp) + "the cameras saw " + std::to_string(cloud.size()) +
+                           " surface points of the object (at least 10 are needed)");
     Vec3 centroid = Vec3::Zero();
     for (const Point& q : cloud) centroid += q.p;
     centroid /= static_cast<double>(cloud.size());
@@ -64,6 +69,7 @@ class AntipodalSampler final : public GraspSampler {
     std::uniform_int_distribution<size_t> pick(0, cloud.size() - 1);
     const double max_width = r.gripper.max_opening - clearance_;
     std::vector<GraspCandidate> found;
+    int no_pair = 0, steep = 0, colliding = 0;  // why sampled points gave no candidate
     for (int s = 0; s < samples_; ++s) {
       const Point& a = cloud[pick(rng)];
       const Vec3 d = -a.n;  // closing direction from the first finger
@@ -81,14 +87,23 @@ class AntipodalSampler final : public GraspSampler {
           b = &q;
         }
       }
-      if (b == nullptr) continue;
+      if (b == nullptr) {
+        ++no_pair;
+        continue;
+      }
       Vec3 y = (b->p - a.p).normalized();
       // Approach: the most downward direction perpendicular to the closing axis.
       Vec3 z = Vec3(0, 0, -1) - Vec3(0, 0, -1).dot(y) * y;
-      if (z.norm() < 1e-3) continue;  // closing axis vertical: cannot come from above
+      if (z.norm() < 1e-3) {  // closing axis vertical: cannot come from above
+        ++steep;
+        continue;
+      }
       z.normalize();
       const double vertical = -z.z();
-      if (vertical < min_vertical_) continue;
+      if (vertical < min_vertical_) {
+        ++steep;
+        continue;
+      }
       const Vec3 x = y.cross(z);
       Vec3 centre = 0.5 * (a.p + b->p);
       const double width = best_t + clearance_;
@@ -101,7 +116,10 @@ class AntipodalSampler final : public GraspSampler {
       pose.linear().col(1) = y;
       pose.linear().col(2) = z;
       pose.translation() = centre;
-      if (collides(cloud, pose, width, r.gripper)) continue;
+      if (collides(cloud, pose, width, r.gripper)) {
+        ++colliding;
+        continue;
+      }
       GraspCandidate g;
       g.pose = pose;
       g.width = std::min(width, r.gripper.max_opening);
@@ -109,6 +127,17 @@ class AntipodalSampler final : public GraspSampler {
       const double centring = (centre - centroid).head<2>().norm();
       g.score = antipodal + 0.5 * vertical - 5.0 * centring;
       found.push_back(g);
+    }
+    if (found.empty()) {
+      // The object offers no antipodal pair: say which condition every sample failed.
+      std::ostringstream why;
+      why << kNoGrasp << "of " << samples_ << " sampled surface points, " << no_pair
+          << " had no point opposite within the " << std::setprecision(3) << max_width << " m opening and the "
+          << std::acos(cos_friction_) * 180.0 / M_PI << " degree friction cone (slanted or curved sides, or the "
+          << "object wider than the gripper), " << steep << " would close along a too steep axis (approach more than "
+          << std::acos(std::max(-1.0, std::min(1.0, min_vertical_))) * 180.0 / M_PI << " degrees from straight down), "
+          << colliding << " would put a finger into the object or the table";
+      return Status::error(why.str());
     }
     std::sort(found.begin(), found.end(), [](const GraspCandidate& l, const GraspCandidate& r2) {
       return l.score > r2.score;

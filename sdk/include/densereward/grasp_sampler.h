@@ -58,7 +58,12 @@ class GraspSampler {
   GraspSampler& operator=(const GraspSampler&) = delete;
   virtual ~GraspSampler() = default;
 
+  // Candidates, best first. When the object offers none, return an error whose message starts with
+  // kNoGrasp and says why ("no grasp: the widest ... exceeds the opening"): the episode is
+  // rejected as "no grasp" with the rest as its detail, so the statistics keep one row for the
+  // cause and show the reason beside it. Any other error is a sampler failure.
   virtual Result<std::vector<GraspCandidate>> sample(const GraspRequest& request) = 0;
+  static constexpr const char* kNoGrasp = "no grasp: ";
 };
 
 }  // namespace densereward
