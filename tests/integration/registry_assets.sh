@@ -14,7 +14,7 @@ rm -rf "$work" && mkdir -p "$work"
 cache=${DENSEREWARD_ASSET_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/densereward/pybullet-3.2.7}
 assets=$cache/pybullet_data
 if [ ! -f "$assets/franka_panda/panda.urdf" ]; then
-  mkdir -p "$cache/wheel"
+  rm -rf "$cache/wheel" "$cache/unpacking" && mkdir -p "$cache/wheel"
   python=python3
   python3 -m pip --version > /dev/null 2>&1 || python=/usr/bin/python3
   "$python" -m pip download --quiet --no-deps --only-binary=:all: --python-version 3.11 \
@@ -23,8 +23,9 @@ if [ ! -f "$assets/franka_panda/panda.urdf" ]; then
 import sys, zipfile, glob
 with zipfile.ZipFile(glob.glob(sys.argv[1] + '/pybullet-*.whl')[0]) as z:
     z.extractall(sys.argv[2], [n for n in z.namelist() if n.startswith('pybullet_data/')])
-" "$cache/wheel" "$cache"
-  rm -rf "$cache/wheel"
+" "$cache/wheel" "$cache/unpacking"
+  rm -rf "$assets" && mv "$cache/unpacking/pybullet_data" "$assets"  # whole, or not there at all
+  rm -rf "$cache/wheel" "$cache/unpacking"
 fi
 
 # Five objects, none centred on its origin, two modelled Y-up. Mass and inertia of the URDF objects
