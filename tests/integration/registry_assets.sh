@@ -43,7 +43,7 @@ objects:
   # A mug as a bare mesh: origin at its base, 2 cm from its middle (the handle's side), scaled to fit the hand.
   mug: { mass: 0.2, parts: [{ shape: mesh, file: $assets/objects/mug_col.obj, scale: [0.8, 0.8, 0.8] }] }
 containers:
-  # A box whose origin lies at one of its corners (6 cm and 4 cm off its middle): episodes carry the
+  # A box whose origin lies near one of its corners (6 cm and 4 cm off its middle): episodes carry the
   # object over its middle, and Place is measured to it.
   bowl:
     parts:
