@@ -98,6 +98,9 @@ void Hdf5ShardWriter::write(int index, const EpisodeResult& ep, const std::strin
                                        {"quaternion_xyzw", {q.x(), q.y(), q.z(), q.w()}}}));
       write_string_attr(demo, "container_size",
                         json_text(Json::array({ep.container_size.x(), ep.container_size.y(), ep.container_size.z()})));
+      // The middle of the region it covers, in the world (its origin may lie elsewhere in an asset).
+      const Vec3 centre = c * r.container_centre;
+      write_string_attr(demo, "container_centre", json_text(Json::array({centre.x(), centre.y(), centre.z()})));
     }
     {
       Json phases = Json::array();

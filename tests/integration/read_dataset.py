@@ -47,8 +47,12 @@ def main():
                 size = np.array(json.loads(demo.attrs["container_size"]))
                 if len(pose["position"]) != 3 or len(pose["quaternion_xyzw"]) != 4 or size.shape != (3,) or np.any(size <= 0):
                     fail(f"{name}: container_pose {pose} container_size {size}")
+                # The shipped containers are centred on their origins: the region's centre is the origin.
+                centre = np.array(json.loads(demo.attrs["container_centre"]))
+                if centre.shape != (3,) or np.linalg.norm(centre - np.array(pose["position"])) > 1e-9:
+                    fail(f"{name}: container_centre {centre} is not the centred container's origin {pose}")
                 last = demo["obs"]["object_pos"][-1]
-                if np.linalg.norm(last[:2] - np.array(pose["position"][:2])) > 0.5 * max(size[0], size[1]):
+                if np.linalg.norm(last[:2] - centre[:2]) > 0.5 * max(size[0], size[1]):
                     fail(f"{name}: the object ends at {last}, outside the container at {pose} of size {size}")
                 if not isinstance(json.loads(demo.attrs["notes"]), dict) or json.loads(demo.attrs["curve_anchors"]) != {}:
                     fail(f"{name}: notes {demo.attrs['notes']} curve_anchors {demo.attrs['curve_anchors']} (a success names no failure)")

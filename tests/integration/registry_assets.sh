@@ -68,8 +68,9 @@ grep -q "uses the inertia of its collision geometry" "$work/check.txt" \
 "$cli" generate "$work/assets.yaml" --episodes-per-mode 5 --seed 3 --workers 2 --no-previews --out "$work/ds" \
   > "$work/log.txt" 2>&1 || { cat "$work/log.txt"; exit 1; }
 /usr/bin/python3 - "$work/ds" <<'EOF'
-import collections, glob, sys
+import collections, glob, json, sys
 import h5py
+import numpy as np
 text = lambda v: v.decode() if isinstance(v, bytes) else str(v)
 modes, objects = collections.Counter(), collections.Counter()
 for shard in sorted(glob.glob(sys.argv[1] + "/data_*.hdf5")):
@@ -77,6 +78,16 @@ for shard in sorted(glob.glob(sys.argv[1] + "/data_*.hdf5")):
         for name, demo in f["data"].items():
             modes[text(demo.attrs["failure_mode"])] += 1
             objects[text(demo.attrs["object"])] += 1
+            # The bowl's region lies 7.2 cm from its origin: the stored centre says where, and a
+            # success ends there, inside the bowl's 14 cm square, not at its origin.
+            origin = np.array(json.loads(demo.attrs["container_pose"])["position"])
+            centre = np.array(json.loads(demo.attrs["container_centre"]))
+            offset = np.linalg.norm((centre - origin)[:2])
+            expected = 0.0721 if text(demo.attrs["container"]) == "bowl" else 0.0
+            assert abs(offset - expected) < 1e-3, f"{name}: container centre {offset:.4f} m from its origin, not {expected}"
+            if text(demo.attrs["failure_mode"]) == "success" and text(demo.attrs["container"]) == "bowl":
+                last = demo["obs"]["object_pos"][-1]
+                assert np.linalg.norm(last[:2] - centre[:2]) < 0.07, f"{name}: the object ends at {last}, centre {centre}"
 print("accepted by mode:", dict(modes))
 print("accepted by object:", dict(objects))
 missing = [m for m in ("success", "collision", "miss", "fall", "smooth", "recover") if modes[m] == 0]
