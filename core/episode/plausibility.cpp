@@ -2,18 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <sstream>
+
+#include "densereward/number_text.h"
 
 namespace densereward {
 namespace {
 
-std::string fmt(double v, int digits = 3) {
-  std::ostringstream os;
-  os.precision(digits);
-  os << v;
-  return os.str();
-}
+std::string fmt(double v) { return number_text(v, 3); }
 
 }  // namespace
 

@@ -255,7 +255,7 @@ std::string evaluation_html(const std::vector<ReportEvaluation>& evals) {
   std::sort(sources.begin(), sources.end());
   if (sources.size() != 1) sources.push_back("all");  // with one source its columns are the "all" ones
   std::ostringstream os;
-  os << "<section id=\"evaluation\" aria-labelledby=\"evaluation-h\">\n<h2 id=\"evaluation-h\">ReportEvaluation</h2>\n"
+  os << "<section id=\"evaluation\" aria-labelledby=\"evaluation-h\">\n<h2 id=\"evaluation-h\">Evaluation</h2>\n"
      << "<div class=\"wide\"><table class=\"stats\"><caption>Mean absolute error of each scorer per source and failure mode "
         "(lower is better); VOC: value-order correlation on successful episodes (higher is better)</caption>\n"
         "<thead><tr><th scope=\"col\" rowspan=\"2\">scorer</th>";
@@ -298,7 +298,7 @@ std::string index_html(const std::string& overview, const std::string& evaluatio
         "<a class=\"skip\" href=\"#gallery\">Skip to the gallery</a>\n"
         "<header><h1>DenseReward report: " << html(title) << "</h1>\n<nav aria-label=\"sections\"><ul>"
         "<li><a href=\"#overview\">Overview</a></li><li><a href=\"#gallery\">Gallery</a></li>"
-     << (evaluation.empty() ? "" : "<li><a href=\"#evaluation\">ReportEvaluation</a></li>")
+     << (evaluation.empty() ? "" : "<li><a href=\"#evaluation\">Evaluation</a></li>")
      << "</ul></nav></header>\n<main>\n" << overview
      << "<section id=\"gallery\" aria-labelledby=\"gallery-h\">\n<h2 id=\"gallery-h\">Gallery</h2>\n"
         "<noscript><p>The gallery needs JavaScript; the tables and the files under curves/ and "

@@ -8,13 +8,12 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <iomanip>
-#include <sstream>
 
 #include "core/common/errors.h"
 #include "core/common/yaml_location.h"
 #include "core/robot/mesh_loader.h"
 #include "core/robot/robot_loader.h"
+#include "densereward/number_text.h"
 
 namespace fs = std::filesystem;
 
@@ -168,14 +167,21 @@ void part_mass_properties(const Geometry& g, double& volume, Eigen::Matrix3d& un
   unit_inertia /= 12.0;
 }
 
-void finish(LibraryItem& item, double mass) {
+// The parts' extent in the body frame.
+Eigen::AlignedBox3d parts_box(const std::vector<Geometry>& parts) {
   Eigen::AlignedBox3d box;
+  for (const Geometry& g : parts)
+    for (const Vec3& p : part_points(g)) box.extend(p);
+  return box;
+}
+
+void finish(LibraryItem& item, double mass) {
+  const Eigen::AlignedBox3d box = parts_box(item.parts);
   double total_volume = 0;
   Vec3 com = Vec3::Zero();
   std::vector<double> volumes;
   std::vector<Eigen::Matrix3d> inertias;
   for (const Geometry& g : item.parts) {
-    for (const Vec3& p : part_points(g)) box.extend(p);
     double v;
     Eigen::Matrix3d I;
     part_mass_properties(g, v, I);
@@ -211,12 +217,6 @@ void finish(LibraryItem& item, double mass) {
   item.inertial.inertia = I;
 }
 
-std::string short_number(double v) {
-  std::ostringstream s;
-  s << std::setprecision(3) << v;
-  return s.str();
-}
-
 // Why a declared inertial cannot belong to a rigid body of this collision extent, or "". Many
 // downloaded URDFs carry placeholder inertias (pybullet_data's objects declare ixx = 1 kg m^2 for
 // 0.1 kg bodies a few centimetres across; pybullet itself recomputes them from the shapes): the
@@ -230,8 +230,8 @@ std::string implausible_inertia(const Inertial& in, const Eigen::AlignedBox3d& b
   if (m(0) + m(1) < m(2) * (1 - 1e-6)) return "its principal moments break the triangle inequality";
   const double bound = in.mass * box.sizes().squaredNorm();
   if (m.maxCoeff() > bound)
-    return "a principal moment of " + short_number(m.maxCoeff()) + " kg m^2 is more than " + short_number(in.mass) +
-           " kg can have within " + short_number(box.sizes().norm()) + " m";
+    return "a principal moment of " + number_text(m.maxCoeff(), 3) + " kg m^2 is more than " + number_text(in.mass, 3) +
+           " kg can have within " + number_text(box.sizes().norm(), 3) + " m";
   if (!box.contains(in.com)) return "its centre of mass lies outside the collision geometry's extent";
   return "";
 }
@@ -263,17 +263,14 @@ void read_urdf_item(const Reader& r, const YAML::Node& e, LibraryItem& item, boo
   in.com = turn * in.com;
   in.inertia = turn.linear() * in.inertia * turn.linear().transpose() * (mass / declared);
   in.mass = mass;
-  Eigen::AlignedBox3d box;
-  for (const Geometry& g : item.parts)
-    for (const Vec3& p : part_points(g)) box.extend(p);
-  const std::string why = implausible_inertia(in, box);
+  const std::string why = implausible_inertia(in, parts_box(item.parts));
   if (why.empty()) {
     item.inertial = in;
     return;
   }
   r.warnings->push_back(yaml_location(r.file, e["urdf"]) + "the inertia of '" + file.string() + "' is not that of a " +
-                     short_number(mass) + " kg body of its size (" + why +
-                     "); object '" + item.name + "' uses the inertia of its collision geometry at uniform density");
+                        number_text(mass, 3) + " kg body of its size (" + why + "); object '" + item.name +
+                        "' uses the inertia of its collision geometry at uniform density");
 }
 
 std::map<std::string, LibraryItem> read_items(const Reader& r, const YAML::Node& root,

@@ -7,13 +7,13 @@
 #include <cstdlib>
 #include <mutex>
 #include <optional>
-#include <sstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/common/errors.h"
 #include "core/common/json.h"
+#include "densereward/number_text.h"
 
 namespace densereward {
 namespace {
@@ -136,7 +136,7 @@ void parse_item(const json& j, const RequestShape& shape, int max_side, const st
 Result<double> checked_reward(const Result<double>& r) {
   if (!r) return r;
   if (!std::isfinite(*r) || *r < 0.0 || *r > 1.0)
-    return Status::error("the scorer returned " + (std::ostringstream() << *r).str() + ", outside [0, 1]");
+    return Status::error("the scorer returned " + number_text(*r) + ", outside [0, 1]");
   return r;
 }
 

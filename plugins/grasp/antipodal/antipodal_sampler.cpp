@@ -13,13 +13,12 @@
 // Written by hand: no Debian package samples antipodal grasps (GPD and GraspNet are not packaged).
 #include <algorithm>
 #include <cmath>
-#include <iomanip>
 #include <map>
 #include <random>
-#include <sstream>
 #include <tuple>
 
 #include "densereward/grasp_sampler.h"
+#include "densereward/number_text.h"
 #include "densereward/plugin.h"
 
 namespace {
@@ -130,14 +129,14 @@ class AntipodalSampler final : public GraspSampler {
     }
     if (found.empty()) {
       // The object offers no antipodal pair: say which condition every sample failed.
-      std::ostringstream why;
-      why << kNoGrasp << "of " << samples_ << " sampled surface points, " << no_pair
-          << " had no point opposite within the " << std::setprecision(3) << max_width << " m opening and the "
-          << std::acos(cos_friction_) * 180.0 / M_PI << " degree friction cone (slanted or curved sides, or the "
-          << "object wider than the gripper), " << steep << " would close along a too steep axis (approach more than "
-          << std::acos(std::max(-1.0, std::min(1.0, min_vertical_))) * 180.0 / M_PI << " degrees from straight down), "
-          << colliding << " would put a finger into the object or the table";
-      return Status::error(why.str());
+      const auto degrees = [](double cosine) { return number_text(std::acos(std::clamp(cosine, -1.0, 1.0)) * 180.0 / M_PI, 3); };
+      return Status::error(std::string(kNoGrasp) + "of " + std::to_string(samples_) + " sampled surface points, " +
+                           std::to_string(no_pair) + " had no point opposite within the " + number_text(max_width, 3) +
+                           " m opening and the " + degrees(cos_friction_) +
+                           " degree friction cone (slanted or curved sides, or the object wider than the gripper), " +
+                           std::to_string(steep) + " would close along a too steep axis (approach more than " +
+                           degrees(min_vertical_) + " degrees from straight down), " + std::to_string(colliding) +
+                           " would put a finger into the object or the table");
     }
     std::sort(found.begin(), found.end(), [](const GraspCandidate& l, const GraspCandidate& r2) {
       return l.score > r2.score;

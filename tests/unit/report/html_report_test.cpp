@@ -169,6 +169,8 @@ TEST(HtmlReport, WritesPagesCurvesAndEpisodeRecords) {
   std::stringstream html;
   html << in.rdbuf();
   EXPECT_NE(html.str().find("<th scope=\"row\">time_linear</th>"), std::string::npos);
+  EXPECT_NE(html.str().find("<h2 id=\"evaluation-h\">Evaluation</h2>"), std::string::npos);
+  EXPECT_NE(html.str().find("<a href=\"#evaluation\">Evaluation</a>"), std::string::npos);
   EXPECT_NE(html.str().find("Episodes per source and failure mode"), std::string::npos);
 }
 
