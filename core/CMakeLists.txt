@@ -42,6 +42,7 @@ add_library(densereward_core SHARED
   pipeline/run_directory.cpp
   pipeline/merge.cpp
   dataset/hdf5_writer.cpp
+  dataset/ee_actions.cpp
   dataset/hdf5_attrs.cpp
   dataset/candidate_groups.cpp
   dataset/hdf5_shards.cpp

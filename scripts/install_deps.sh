@@ -9,7 +9,7 @@ packages=(
   libmujoco-dev libqhull-dev libbullet-dev libsimbody-dev
   liburdfdom-dev libconsole-bridge-dev libassimp-dev libopencv-dev
   libegl-dev libgl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri
-  libhdf5-dev zlib1g-dev python3-h5py nlohmann-json3-dev libcpp-httplib-dev
+  libhdf5-dev zlib1g-dev python3-h5py nlohmann-json3-dev libcpp-httplib-dev libssl-dev
   libfcl-dev libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libtorch-dev libonnx-dev libprotobuf-dev
@@ -17,9 +17,11 @@ packages=(
 # With --test: what only the test suite needs (the HTML report is checked in headless Chromium;
 # sharded runs are started with mpirun; the fuzz harnesses are built with clang and libFuzzer;
 # the fault-injection test finds worker processes with pgrep; the downloaded-assets test fetches
-# pybullet's wheel from PyPI with pip).
+# pybullet's wheel from PyPI with pip; the third-party readers run in a virtual environment; the
+# VLM client's https test makes its certificate with openssl).
 if [ "${1:-}" = "--test" ]; then
-  packages+=(chromium chromium-driver python3-selenium python3-pil python3-pip openmpi-bin clang libclang-rt-14-dev procps)
+  packages+=(chromium chromium-driver python3-selenium python3-pil python3-pip python3-venv openmpi-bin clang
+             libclang-rt-14-dev procps openssl)
 fi
 
 missing=()

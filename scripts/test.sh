@@ -7,6 +7,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh --test
 bash scripts/build.sh
+# The third-party readers' virtual environment (robomimic and torch; cached in ~/.cache/densereward),
+# made before ctest so that its first download is not inside a test's time limit.
+bash scripts/python_env.sh > /dev/null
 # Simbody's smooth and collision episodes are the two longest tests (8.5 and 7 minutes on 2 cores:
 # its integrator takes tiny steps while the hand jitters or presses into the table); they are left
 # to `ctest` in build/ so that the test command fits its hour. Its other modes run here.

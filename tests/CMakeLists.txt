@@ -54,8 +54,8 @@ densereward_test(failure_modes_test modes integration/failure_modes_test.cpp)
 densereward_test(mpc_test mpc integration/mpc_test.cpp)
 densereward_test(explore_test modes integration/explore_test.cpp)
 densereward_test(evaluation_test evaluation unit/evaluation/evaluator_test.cpp unit/evaluation/ablation_test.cpp
-  unit/evaluation/scene_overlap_test.cpp unit/dataset/candidate_groups_test.cpp unit/rl/reward_shaping_test.cpp
-  unit/scorers/openai_vlm_test.cpp)
+  unit/evaluation/scene_overlap_test.cpp unit/dataset/candidate_groups_test.cpp unit/dataset/ee_actions_test.cpp
+  unit/rl/reward_shaping_test.cpp unit/scorers/openai_vlm_test.cpp)
 densereward_test(report_test report unit/report/html_report_test.cpp)
 densereward_test(comparison_test pipeline unit/pipeline/source_comparison_test.cpp unit/pipeline/generator_parts_test.cpp)
 densereward_test(episode_tracker_test episode unit/episode/episode_tracker_test.cpp unit/episode/plausibility_test.cpp)
@@ -136,6 +136,13 @@ add_test(NAME registry_assets
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/registry_assets.sh $<TARGET_FILE:densereward>
     ${CMAKE_BINARY_DIR}/tests/registry_assets)
 set_tests_properties(registry_assets PROPERTIES LABELS assets TIMEOUT 900)
+
+# The datasets in the third-party tools that read them, in the test virtual environment
+# (scripts/python_env.sh; created on first use, minutes): robomimic's SequenceDataset and train.py.
+add_test(NAME robomimic_reads_and_trains
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/robomimic.sh $<TARGET_FILE:densereward>
+    ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/tests/robomimic)
+set_tests_properties(robomimic_reads_and_trains PROPERTIES LABELS readers TIMEOUT 1800)
 
 add_test(NAME isolation_fault_injection
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/isolation_test.sh $<TARGET_FILE:densereward>

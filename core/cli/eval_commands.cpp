@@ -72,9 +72,11 @@ int shape(Context& ctx, const std::string& dataset, const std::string& scorer_na
 }
 
 int export_swift_command(Context&, const std::string& dataset, const SwiftOptions& o, const std::string& out) {
-  const long n = export_swift_dataset(dataset, o, out);
-  std::cout << "wrote " << n << " samples to " << out << " (history " << o.history << ", stride " << o.stride
-            << " s, every " << o.every << " frames)\n";
+  const SwiftExport r = export_swift_dataset(dataset, o, out);
+  std::cout << "wrote " << r.samples << " samples of " << r.episodes << " episodes (split " << o.split.side << ") to "
+            << out << " (history " << o.history << ", stride " << o.stride << " s, every " << o.every
+            << " frames); the reward-model contract to " << r.contract_path
+            << " (give it to the openai_vlm scorer as scorer.contract)\n";
   return 0;
 }
 

@@ -377,6 +377,10 @@ void add_export_commands(CLI::App& app, Front& f) {
       ->check(CLI::Range(1, 100000));
   to_swift->add_option("--camera", swift.camera, "camera of the images")->capture_default_str();
   to_swift->add_option("--prompt", swift.prompt_file, "system prompt file")->capture_default_str();
+  to_swift->add_option("--split", swift.split.side, "all, train or test: a side of the dataset's seeded split (split.json)")
+      ->capture_default_str();
+  to_swift->add_option("--split-seed", swift.split.seed, "seed of the train/test split (when split.json is first drawn)")
+      ->capture_default_str();
   to_swift->callback([&f, a] { f.run([&](Context& c) { return cli::export_swift_command(c, a->dataset, a->swift, a->out); }); });
   CLI::App* to_onnx =
       exporter->add_subcommand("onnx", "a trained reward model as ONNX, for the `onnx` scorer and other runtimes");

@@ -30,6 +30,9 @@ void add_datasets(const H5::Group& g, const std::string& prefix, EpisodeChecksum
       continue;
     }
     H5::DataSet d = g.openDataSet(name);
+    // A virtual dataset (next_obs/) holds no data of its own: it shows frames of obs/, which are
+    // checked where they are stored.
+    if (d.getCreatePlist().getLayout() == H5D_VIRTUAL) continue;
     // Read in the native type of the stored one: the bytes the writer had in memory.
     const hid_t stored = H5Dget_type(d.getId());
     const hid_t native = H5Tget_native_type(stored, H5T_DIR_ASCEND);

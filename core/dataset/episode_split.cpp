@@ -14,6 +14,28 @@ namespace fs = std::filesystem;
 
 namespace densereward {
 
+bool in_test_split(std::uint64_t seed, double test_fraction, int index) {
+  const auto threshold = static_cast<std::uint64_t>(test_fraction * 1e6);
+  return splitmix64(seed * 1000003ULL + static_cast<std::uint64_t>(index)) % 1000000 < threshold;
+}
+
+SplitOptions dataset_split(const std::string& dir, SplitOptions defaults) {
+  const fs::path path = fs::path(dir) / "split.json";
+  if (!fs::exists(path)) return defaults;
+  std::ifstream in(path);
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    defaults.seed = j.at("seed").get<std::uint64_t>();
+    // Files written before the fraction was read back hold it too; 0.2 was the only default.
+    defaults.test_fraction = j.value("test_fraction", 0.2);
+    if (!(defaults.test_fraction >= 0.0 && defaults.test_fraction <= 1.0)) throw std::invalid_argument("test_fraction");
+    (void)j.at("test").size();
+  } catch (const std::exception& e) {
+    throw ConfigError(path.string() + ": not a split file (" + e.what() + "); delete it to draw the split again");
+  }
+  return defaults;
+}
+
 std::vector<int> split_indices(const DatasetReader& data, const SplitOptions& o) {
   if (o.side != "all" && o.side != "train" && o.side != "test")
     throw ConfigError("--split must be all, train or test, not '" + o.side + "'");
@@ -21,28 +43,22 @@ std::vector<int> split_indices(const DatasetReader& data, const SplitOptions& o)
   for (const auto& e : data.episodes()) all.push_back(e.index);
   if (o.side == "all") return all;
   const fs::path path = fs::path(data.dir()) / "split.json";
-  std::set<int> test;
-  if (fs::exists(path)) {
-    std::ifstream in(path);
-    try {
-      const nlohmann::json j = nlohmann::json::parse(in);
-      for (const auto& i : j.at("test")) test.insert(i.get<int>());
-    } catch (const nlohmann::json::exception& e) {
-      throw ConfigError(path.string() + ": not a split file (" + e.what() + "); delete it to draw the split again");
-    }
-  } else {
-    const auto threshold = static_cast<std::uint64_t>(o.test_fraction * 1e6);
+  const SplitOptions split = dataset_split(data.dir(), o);
+  if (!fs::exists(path)) {
+    // A record of the split: its seed and fraction, and the test episodes of the dataset as it
+    // is now (episodes added later, by a resumed run, fall by the same rule).
+    std::set<int> test;
     for (int i : all)
-      if (splitmix64(o.seed * 1000003ULL + static_cast<std::uint64_t>(i)) % 1000000 < threshold) test.insert(i);
+      if (in_test_split(split.seed, split.test_fraction, i)) test.insert(i);
     Json j;
-    j["seed"] = o.seed;
-    j["test_fraction"] = o.test_fraction;
+    j["seed"] = split.seed;
+    j["test_fraction"] = split.test_fraction;
     j["test"] = test;
     write_file_atomic(path.string(), json_text(j) + "\n");
   }
   std::vector<int> out;
   for (int i : all)
-    if ((o.side == "test") == (test.count(i) > 0)) out.push_back(i);
+    if ((o.side == "test") == in_test_split(split.seed, split.test_fraction, i)) out.push_back(i);
   return out;
 }
 

@@ -1,6 +1,8 @@
-// Attributes of HDF5 objects, as the project's files write and read them: strings as fixed-length
-// C strings (an empty one stored as " ", which robomimic's readers accept), scalars of native
-// types. Shared by the dataset shards and the candidate-group files.
+// Attributes of HDF5 objects, as the project's files write and read them: strings as
+// variable-length UTF-8 (h5py gives them back as `str`, so `attrs['instruction'] == '...'` holds;
+// an empty one is stored as " "), scalars of native types. Files written before 2026-12-21 hold
+// fixed-length byte strings, which read_string_attr reads too. Shared by the dataset shards and
+// the candidate-group files.
 #pragma once
 
 #include <H5Cpp.h>

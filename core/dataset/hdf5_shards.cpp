@@ -11,6 +11,8 @@
 
 #include "core/common/errors.h"
 #include "core/common/files.h"
+#include "core/dataset/hdf5_attrs.h"
+#include "core/dataset/hdf5_writer.h"
 
 namespace fs = std::filesystem;
 
@@ -45,9 +47,23 @@ void check_room(const std::string& tmp, const std::string& path, const std::vect
                    std::strerror(e) + "; is the disk full?)");
 }
 
+// mask/<name>: the demo names of a subset, as fixed-length byte strings (robomimic decodes each).
+void write_mask(H5::Group& mask, const std::string& name, const std::vector<std::string>& demos) {
+  size_t width = 1;
+  for (const std::string& d : demos) width = std::max(width, d.size());
+  std::vector<char> text(demos.size() * width, '\0');
+  for (size_t i = 0; i < demos.size(); ++i) std::copy(demos[i].begin(), demos[i].end(), text.begin() + static_cast<long>(i * width));
+  H5::StrType type(H5::PredType::C_S1, width);
+  type.setStrpad(H5T_STR_NULLPAD);
+  const hsize_t n = demos.size();
+  H5::DataSet d = mask.createDataSet(name, type, H5::DataSpace(1, &n));
+  if (n > 0) d.write(text.data(), type);
+}
+
 }  // namespace
 
-void assemble_shard(const std::string& path, const std::vector<EpisodeSource>& episodes, const std::string& env_args) {
+void assemble_shard(const std::string& path, const std::vector<EpisodeSource>& episodes, const std::string& env_args,
+                    const SplitOptions& split) {
   const std::string tmp = path + ".tmp";
   H5::Exception::dontPrint();
   try {
@@ -57,6 +73,8 @@ void assemble_shard(const std::string& path, const std::vector<EpisodeSource>& e
       H5::H5File out(tmp, H5F_ACC_TRUNC);
       H5::Group data = out.createGroup("data");
       std::map<std::string, H5::H5File> open;  // each source file opened once
+      std::map<std::string, std::vector<std::string>> masks;  // robomimic's filter keys
+      masks["train"], masks["valid"];
       for (const EpisodeSource& e : episodes) {
         auto it = open.find(e.file);
         if (it == open.end()) it = open.emplace(e.file, H5::H5File(e.file, H5F_ACC_RDONLY)).first;
@@ -66,12 +84,17 @@ void assemble_shard(const std::string& path, const std::vector<EpisodeSource>& e
         long long samples = 0;
         it->second.openGroup(name).openAttribute("num_samples").read(H5::PredType::NATIVE_INT64, &samples);
         total += samples;
+        const int index = std::stoi(e.group.substr(e.group.find('_') + 1));
+        masks[in_test_split(split.seed, split.test_fraction, index) ? "valid" : "train"].push_back(e.group);
+        const std::string mode = hdf5::read_string_attr(it->second.openGroup(name), "failure_mode");
+        if (!mode.empty() && mode.find('/') == std::string::npos && mode != "." && mode != "train" && mode != "valid")
+          masks[mode].push_back(e.group);
       }
-      H5::StrType type(H5::PredType::C_S1, env_args.empty() ? 1 : env_args.size());
-      data.createAttribute("env_args", type, H5::DataSpace(H5S_SCALAR)).write(type, env_args.empty() ? std::string(" ") : env_args);
-      const std::string version = "0.1.0";
-      H5::StrType vtype(H5::PredType::C_S1, version.size());
-      data.createAttribute("densereward_version", vtype, H5::DataSpace(H5S_SCALAR)).write(vtype, version);
+      hdf5::write_string_attr(data, "env_args", env_args);
+      hdf5::write_string_attr(data, "densereward_version", "0.1.0");
+      hdf5::write_string_attr(data, "image_convention", kImageConvention);
+      H5::Group mask = out.createGroup("mask");
+      for (const auto& [key, demos] : masks) write_mask(mask, key, demos);
       data.createAttribute("total", H5::PredType::NATIVE_INT64, H5::DataSpace(H5S_SCALAR))
           .write(H5::PredType::NATIVE_INT64, &total);
       out.flush(H5F_SCOPE_GLOBAL);

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "core/dataset/episode_split.h"
+
 namespace densereward {
 
 struct EpisodeSource {
@@ -15,7 +17,10 @@ struct EpisodeSource {
 };
 
 // Writes `path` (through `path`.tmp and a rename) holding the given episodes in order, with the
-// shard attributes (env_args, total frames). Throws RunError naming the file on any failure.
-void assemble_shard(const std::string& path, const std::vector<EpisodeSource>& episodes, const std::string& env_args);
+// shard attributes (env_args, total frames, image convention) and robomimic's masks of its demos:
+// mask/train and mask/valid (the test side of `split`, by in_test_split) and mask/<failure mode>.
+// Throws RunError naming the file on any failure.
+void assemble_shard(const std::string& path, const std::vector<EpisodeSource>& episodes, const std::string& env_args,
+                    const SplitOptions& split);
 
 }  // namespace densereward

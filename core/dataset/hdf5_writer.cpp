@@ -4,8 +4,9 @@
 
 #include "core/common/errors.h"
 #include "core/common/json.h"
-#include "core/dataset/hdf5_attrs.h"
+#include "core/dataset/ee_actions.h"
 #include "core/dataset/episode_checksum.h"
+#include "core/dataset/hdf5_attrs.h"
 
 namespace densereward {
 namespace {
@@ -29,6 +30,38 @@ void dataset(EpisodeChecksum& sum, const std::string& prefix, H5::Group& g, cons
   if (!data.empty()) d.write(data.data(), type);
 }
 
+// next_obs/<name>: a virtual dataset over obs/<name> one frame on (the last frame repeated, as
+// robomimic's own conversion scripts do), so robomimic's default `load_next_obs` finds it without
+// the frames being stored twice. Its source is named by its path in this file ("."), which stays
+// true when the episode group is copied into a shard or a merged dataset under the same name.
+void next_obs_view(H5::Group& next_obs, const std::string& obs_path, const std::string& name, const H5::DataType& type,
+                   const std::vector<hsize_t>& dims) {
+  const int rank = static_cast<int>(dims.size());
+  const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+  const hid_t view = H5Screate_simple(rank, dims.data(), nullptr);
+  const hid_t source = H5Screate_simple(rank, dims.data(), nullptr);
+  const std::string source_name = obs_path + "/" + name;
+  std::vector<hsize_t> start(dims.size(), 0), count = dims;
+  herr_t ok = 0;
+  auto map = [&](hsize_t to, hsize_t from, hsize_t rows) {
+    count[0] = rows;
+    start[0] = to;
+    ok |= H5Sselect_hyperslab(view, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+    start[0] = from;
+    ok |= H5Sselect_hyperslab(source, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+    ok |= H5Pset_virtual(dcpl, view, ".", source_name.c_str(), source);
+  };
+  if (dims[0] > 1) map(0, 1, dims[0] - 1);
+  if (dims[0] > 0) map(dims[0] - 1, dims[0] - 1, 1);
+  H5Sselect_all(view);
+  const hid_t d = ok < 0 ? -1 : H5Dcreate2(next_obs.getId(), name.c_str(), type.getId(), view, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+  H5Sclose(source);
+  H5Sclose(view);
+  H5Pclose(dcpl);
+  if (d < 0) throw H5::GroupIException("next_obs", "cannot create the view next_obs/" + name);
+  H5Dclose(d);
+}
+
 }  // namespace
 
 std::string events_json(const EventLog& events) {
@@ -38,8 +71,30 @@ std::string events_json(const EventLog& events) {
   return json_text(list);
 }
 
-std::string env_args_json(const std::string& config_digest, const std::string& source) {
-  return json_text(Json{{"config_digest", config_digest}, {"source", source}});
+std::string env_args_json(const std::string& config_digest, const std::string& source, double frame_hz) {
+  // robomimic's environment metadata (env_name, type, env_kwargs; type 2 is its Gym kind) with the
+  // action convention of `actions` in robosuite's controller terms, and the product's own keys.
+  const Json limits = {kPositionScale, kPositionScale, kPositionScale, kRotationScale, kRotationScale, kRotationScale};
+  Json negative = Json::array();
+  for (const auto& v : limits) negative.push_back(-v.get<double>());
+  const Json controller = {{"type", "OSC_POSE"},
+                           {"input_max", 1},
+                           {"input_min", -1},
+                           {"output_max", limits},
+                           {"output_min", negative},
+                           {"control_delta", true},
+                           {"frame", "world"},
+                           {"gripper", {{"open", -1}, {"closed", 1}}}};
+  const Json kwargs = {{"backend", source},
+                       {"config_digest", config_digest},
+                       {"control_freq", frame_hz},
+                       {"controller_configs", controller},
+                       {"joint_actions_key", "actions_joint"}};
+  return json_text(Json{{"env_name", "densereward/PickPlace-v0"},
+                        {"type", 2},
+                        {"env_kwargs", kwargs},
+                        {"config_digest", config_digest},
+                        {"source", source}});
 }
 
 struct Hdf5ShardWriter::Impl {
@@ -55,6 +110,7 @@ Hdf5ShardWriter::Hdf5ShardWriter(const std::string& path, const std::string& env
     impl_->data = impl_->file.createGroup("data");
     write_string_attr(impl_->data, "env_args", env_args);
     write_string_attr(impl_->data, "densereward_version", "0.1.0");
+    write_string_attr(impl_->data, "image_convention", kImageConvention);
     impl_->file.flush(H5F_SCOPE_GLOBAL);
   } catch (const H5::Exception& e) {
     throw RunError("cannot create dataset file '" + path + "': " + e.getDetailMsg());
@@ -120,7 +176,7 @@ void Hdf5ShardWriter::write(int index, const EpisodeResult& ep, const std::strin
       for (const Image& im : imgs) pixels.insert(pixels.end(), im.pixels.begin(), im.pixels.end());
       dataset(sum, "obs/", obs, ep.camera_names[c] + "_image", H5::PredType::NATIVE_UINT8, pixels, {T, h, w, 3}, true);
     }
-    std::vector<float> jp, jv, eef_pos, eef_quat, grip, obj_pos, obj_quat, actions, rewards, progress;
+    std::vector<float> jp, jv, eef_pos, eef_quat, grip, obj_pos, obj_quat, object, actions, rewards, progress;
     std::vector<double> states;
     std::vector<std::int8_t> phase;
     std::vector<std::uint8_t> dones, contacts;
@@ -135,6 +191,9 @@ void Hdf5ShardWriter::write(int index, const EpisodeResult& ep, const std::strin
       grip.push_back(static_cast<float>(f.gripper_opening));
       for (int i = 0; i < 3; ++i) obj_pos.push_back(static_cast<float>(f.object_pose.translation()[i]));
       for (double v : {qo.x(), qo.y(), qo.z(), qo.w()}) obj_quat.push_back(static_cast<float>(v));
+      for (int i = 0; i < 3; ++i) object.push_back(obj_pos[obj_pos.size() - 3 + static_cast<size_t>(i)]);
+      for (int i = 0; i < 4; ++i) object.push_back(obj_quat[obj_quat.size() - 4 + static_cast<size_t>(i)]);
+      for (int i = 0; i < 3; ++i) object.push_back(static_cast<float>(f.ee_pose.translation()[i] - f.object_pose.translation()[i]));
       for (hsize_t i = 0; i < adim; ++i)
         actions.push_back(static_cast<float>(static_cast<Eigen::Index>(i) < f.action.size() ? f.action[static_cast<Eigen::Index>(i)] : 0.0));
       rewards.push_back(static_cast<float>(f.reward));
@@ -157,7 +216,23 @@ void Hdf5ShardWriter::write(int index, const EpisodeResult& ep, const std::strin
     dataset(sum, "obs/", obs, "robot0_gripper_qpos", H5::PredType::NATIVE_FLOAT, grip, {T, 1});
     dataset(sum, "obs/", obs, "object_pos", H5::PredType::NATIVE_FLOAT, obj_pos, {T, 3});
     dataset(sum, "obs/", obs, "object_quat", H5::PredType::NATIVE_FLOAT, obj_quat, {T, 4});
-    dataset(sum, "", demo, "actions", H5::PredType::NATIVE_FLOAT, actions, {T, adim});
+    dataset(sum, "obs/", obs, "object", H5::PredType::NATIVE_FLOAT, object, {T, 10});
+    {
+      H5::Group next_obs = demo.createGroup("next_obs");
+      const std::string obs_path = "/data/demo_" + std::to_string(index) + "/obs";
+      for (hsize_t k = 0; k < obs.getNumObjs(); ++k) {
+        const std::string name = obs.getObjnameByIdx(k);
+        H5::DataSet d = obs.openDataSet(name);
+        const H5::DataSpace space = d.getSpace();
+        std::vector<hsize_t> dims(static_cast<size_t>(space.getSimpleExtentNdims()));
+        space.getSimpleExtentDims(dims.data());
+        next_obs_view(next_obs, obs_path, name, d.getDataType(), dims);
+      }
+    }
+    const EeActions ee = ee_delta_actions(r.frames);
+    dataset(sum, "", demo, "actions", H5::PredType::NATIVE_FLOAT, ee.values, {T, 7});
+    write_scalar_attr(demo, "actions_clipped_frames", H5::PredType::NATIVE_INT64, static_cast<long long>(ee.clipped_frames));
+    dataset(sum, "", demo, "actions_joint", H5::PredType::NATIVE_FLOAT, actions, {T, adim});
     dataset(sum, "", demo, "rewards", H5::PredType::NATIVE_FLOAT, rewards, {T});
     dataset(sum, "", demo, "dones", H5::PredType::NATIVE_UINT8, dones, {T});
     dataset(sum, "", demo, "states", H5::PredType::NATIVE_DOUBLE, states, {T, 2 * dof + 8});

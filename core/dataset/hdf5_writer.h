@@ -1,13 +1,19 @@
 // Writes episodes in the robomimic / LIBERO HDF5 layout, one file per shard of episodes:
 //
-//   data/                          attrs: total (frames), env_args (JSON), densereward_version
+//   data/                          attrs: total (frames), env_args (JSON: robomimic's env_name, type,
+//                                  env_kwargs with the action convention), densereward_version,
+//                                  image_convention ("opencv": row 0 is the top of the image)
 //     demo_N/                      attrs: num_samples, instruction, failure_mode, source, seed,
-//                                         config_digest, events (JSON), phases (JSON)
+//                                         config_digest, events (JSON), phases (JSON), ...
 //       obs/<camera>_image         (T, H, W, 3) uint8, chunked per frame, gzip
 //       obs/robot0_joint_pos       (T, dof)   obs/robot0_joint_vel (T, dof)
 //       obs/robot0_eef_pos (T, 3)  obs/robot0_eef_quat (T, 4, xyzw)  obs/robot0_gripper_qpos (T, 1)
 //       obs/object_pos (T, 3)      obs/object_quat (T, 4, xyzw)
-//       actions (T, dof + 1)       arm joint targets and the gripper opening command
+//       obs/object (T, 10)         object pos, quat (xyzw), eef pos - object pos (robosuite's "object")
+//       next_obs/<key>             obs/<key> one frame on (virtual datasets: no second copy)
+//       actions (T, 7)             end-effector deltas in robomimic's convention (core/dataset/ee_actions.h)
+//       actions_joint (T, dof + 1) arm joint targets and the gripper opening command in metres
+//   mask/train, mask/valid, mask/<mode>   demo names (written by assemble_shard, hdf5_shards.h)
 //       rewards (T,) float32       the dense label, 3 decimals
 //       dones (T,) uint8           1 on the last frame
 //       states (T, S) float64      joint pos, joint vel, opening, object pos + quat
@@ -50,7 +56,12 @@ class Hdf5ShardWriter {
 // JSON of an episode's events: [{"type": ..., "frame": ..., "time": ..., "detail": ...}, ...].
 std::string events_json(const EventLog& events);
 
-// The shards' env_args attribute: {"config_digest": ..., "source": ...}.
-std::string env_args_json(const std::string& config_digest, const std::string& source);
+// The shards' env_args attribute: robomimic's environment metadata ({"env_name", "type",
+// "env_kwargs"}) and the product's {"config_digest", "source"}.
+std::string env_args_json(const std::string& config_digest, const std::string& source, double frame_hz);
+
+// Which way up the stored camera frames are, in robosuite's terms: "opencv", row 0 is the top
+// (robosuite's "opengl" and LIBERO's files store them upside down).
+inline constexpr const char* kImageConvention = "opencv";
 
 }  // namespace densereward

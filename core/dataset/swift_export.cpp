@@ -10,13 +10,19 @@
 #include <sstream>
 
 #include "core/common/errors.h"
+#include "core/common/files.h"
 #include "core/common/json.h"
 
 namespace fs = std::filesystem;
 
 namespace densereward {
 
-long export_swift(const DatasetReader& data, const SwiftOptions& o, const std::string& jsonl) {
+std::string contract_path_of(const std::string& jsonl) {
+  const fs::path p(jsonl);
+  return (p.parent_path() / (p.stem().string() + ".contract.json")).string();
+}
+
+SwiftExport export_swift(const DatasetReader& data, const SwiftOptions& o, const std::string& jsonl) {
   if (o.history < 0 || o.history > 3) throw ConfigError("--history must be 0..3, not " + std::to_string(o.history));
   if (!(o.stride > 0)) throw ConfigError("--history-stride must be above 0 seconds");
   if (o.every < 1) throw ConfigError("--every must be at least 1");
@@ -24,8 +30,13 @@ long export_swift(const DatasetReader& data, const SwiftOptions& o, const std::s
   if (!pin) throw ConfigError("prompt file '" + o.prompt_file + "' cannot be read (--prompt)");
   std::stringstream ps;
   ps << pin.rdbuf();
-  std::string prompt = ps.str();
-  while (!prompt.empty() && (prompt.back() == '\n' || prompt.back() == ' ')) prompt.pop_back();
+  VlmContract contract;
+  contract.system_prompt = VlmContract::trim_prompt(ps.str());
+  contract.history = o.history;
+  contract.history_stride = o.stride;
+  contract.camera = o.camera;
+  const std::vector<int> chosen = split_indices(data, o.split);
+  const std::set<int> wanted(chosen.begin(), chosen.end());
 
   const fs::path out = fs::absolute(jsonl);
   const fs::path image_dir = out.parent_path() / (out.stem().string() + "_images");
@@ -35,11 +46,17 @@ long export_swift(const DatasetReader& data, const SwiftOptions& o, const std::s
   const fs::path tmp = out.string() + ".tmp";
   std::ofstream f(tmp);
   if (!f) throw RunError("cannot write '" + out.string() + "'");
-  long samples = 0;
+  SwiftExport result;
   for (const EpisodeSummary& e : data.episodes()) {
+    if (!wanted.count(e.index)) continue;
+    ++result.episodes;
     if (std::find(e.cameras.begin(), e.cameras.end(), o.camera) == e.cameras.end())
       throw ConfigError("episode " + e.group + " has no camera '" + o.camera + "' (--camera)");
     const std::vector<Image> frames = data.images(e, o.camera);
+    if (!frames.empty() && contract.image_width == 0) {
+      contract.image_width = frames[0].width;
+      contract.image_height = frames[0].height;
+    }
     const fs::path dir = image_dir / e.group;
     fs::create_directories(dir, ec);
     std::set<size_t> written;
@@ -52,8 +69,13 @@ long export_swift(const DatasetReader& data, const SwiftOptions& o, const std::s
         cv::Mat rgb(im.height, im.width, CV_8UC3, const_cast<std::uint8_t*>(im.pixels.data()));
         cv::Mat bgr;
         cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-        if (!cv::imwrite(p.string(), bgr, {cv::IMWRITE_JPEG_QUALITY, 92}))
-          throw RunError("cannot write '" + p.string() + "' (is the disk full?)");
+        // Encoded as the openai_vlm scorer encodes what it sends (cv::imencode at the contract's
+        // quality), so the fine-tuned model is queried with the same bytes it was trained on.
+        std::vector<unsigned char> jpeg;
+        cv::imencode(".jpg", bgr, jpeg, {cv::IMWRITE_JPEG_QUALITY, contract.jpeg_quality});
+        std::ofstream img(p, std::ios::binary);
+        img.write(reinterpret_cast<const char*>(jpeg.data()), static_cast<std::streamsize>(jpeg.size()));
+        if (!img) throw RunError("cannot write '" + p.string() + "' (is the disk full?)");
         written.insert(t);
       }
       return p.string();
@@ -65,23 +87,26 @@ long export_swift(const DatasetReader& data, const SwiftOptions& o, const std::s
       images.push_back(frame_path(t));
       std::string user;
       for (size_t i = 0; i < images.size(); ++i) user += "<image>";
-      user += "Task: " + e.instruction + ". Output the reward of the last frame.";
+      user += VlmContract::user_text(e.instruction);
       char answer[16];
       std::snprintf(answer, sizeof(answer), "%.3f", static_cast<double>(e.rewards[t]));
       Json sample;
-      sample["messages"] = Json::array({Json{{"role", "system"}, {"content", prompt}},
+      sample["messages"] = Json::array({Json{{"role", "system"}, {"content", contract.system_prompt}},
                                         Json{{"role", "user"}, {"content", user}},
                                         Json{{"role", "assistant"}, {"content", answer}}});
       sample["images"] = images;
       f << json_text(sample) << "\n";
-      ++samples;
+      ++result.samples;
     }
   }
   f.close();
   if (!f) throw RunError("cannot write '" + out.string() + "' (is the disk full?)");
+  // The contract first: a JSONL that can be seen has the contract it was made with beside it.
+  result.contract_path = contract_path_of(out.string());
+  write_file_atomic(result.contract_path, contract.to_json().dump(2) + "\n");
   fs::rename(tmp, out, ec);
   if (ec) throw RunError("cannot write '" + out.string() + "': " + ec.message());
-  return samples;
+  return result;
 }
 
 }  // namespace densereward

@@ -99,7 +99,9 @@ void Committer::write_shard(int f) {
     const auto it = done_.find(s);
     if (it != done_.end() && it->second.accepted) sources.push_back({dir_.pending_file(s), "demo_" + std::to_string(s)});
   }
-  assemble_shard(dir_.shard_file(f), sources, files_.env_args);
+  // The split of the run's directory (split.json's, when an earlier eval drew one), else the
+  // default `train` and `eval` use.
+  assemble_shard(dir_.shard_file(f), sources, files_.env_args, dataset_split(dir_.dir()));
   shard_written_[static_cast<size_t>(f)] = true;
   std::error_code ec;
   for (const EpisodeSource& e : sources) fs::remove(e.file, ec);

@@ -68,7 +68,7 @@ struct Generator::Impl {
 
   // What every episode file of this config carries.
   EpisodeFiles files(const std::string& previews_dir) const {
-    return EpisodeFiles{env_args_json(config.digest(), source), config.digest(), previews_dir, episode.frame_hz};
+    return EpisodeFiles{env_args_json(config.digest(), source, episode.frame_hz), config.digest(), previews_dir, episode.frame_hz};
   }
 };
 

@@ -10,6 +10,7 @@
 
 #include "core/common/errors.h"
 #include "core/common/files.h"
+#include "core/dataset/hdf5_attrs.h"
 #include "core/dataset/hdf5_reader.h"
 #include "core/dataset/hdf5_shards.h"
 #include "core/dataset/hdf5_writer.h"
@@ -155,12 +156,22 @@ MergeSummary merge_shards(const std::vector<std::string>& inputs, const std::str
 
   // Shards of the unsharded run's size, in slot order; previews linked.
   const int per_shard = first.settings.episodes_per_shard;
-  const std::string env_args = env_args_json(first.settings.config_digest, first.settings.source);
+  // The shards' own environment metadata, as the run wrote it (it names the control rate).
+  std::string env_args;
+  if (!slot_owner.empty()) {
+    const auto& [slot, owner] = *slot_owner.begin();
+    try {
+      H5::H5File f(owner->episodes.at(slot).file, H5F_ACC_RDONLY);
+      env_args = hdf5::read_string_attr(f.openGroup("data"), "env_args");
+    } catch (const H5::Exception& ex) {
+      throw RunError("cannot read the env_args of '" + owner->dir + "': " + ex.getDetailMsg());
+    }
+  }
   std::vector<EpisodeSource> batch;
   int file = 0, episodes = 0;
   for (const auto& [slot, owner] : slot_owner) {
     if (slot / per_shard != file && !batch.empty()) {
-      assemble_shard(out.shard_file(file), batch, env_args);
+      assemble_shard(out.shard_file(file), batch, env_args, SplitOptions{});
       batch.clear();
     }
     file = slot / per_shard;
@@ -171,7 +182,7 @@ MergeSummary merge_shards(const std::vector<std::string>& inputs, const std::str
       if (fs::exists(p)) link_or_copy(p.string(), (fs::path(out_dir) / "previews" / p.filename()).string());
     }
   }
-  if (!batch.empty()) assemble_shard(out.shard_file(file), batch, env_args);
+  if (!batch.empty()) assemble_shard(out.shard_file(file), batch, env_args, SplitOptions{});
 
   MergeSummary summary;
   summary.shards = static_cast<int>(shards.size());

@@ -7,7 +7,7 @@
 
 namespace densereward {
 
-long export_swift_dataset(const std::string& dataset, const SwiftOptions& options, const std::string& out) {
+SwiftExport export_swift_dataset(const std::string& dataset, const SwiftOptions& options, const std::string& out) {
   DatasetReader data(dataset);
   return export_swift(data, options, out);
 }

@@ -10,8 +10,8 @@
 
 namespace densereward {
 
-// Returns the number of samples written to `out`.
-long export_swift_dataset(const std::string& dataset, const SwiftOptions& options, const std::string& out);
+// What was written to `out` (samples, episodes, the contract beside it).
+SwiftExport export_swift_dataset(const std::string& dataset, const SwiftOptions& options, const std::string& out);
 
 // Throws RunError with the trainer's reason when it cannot.
 void export_model(Context& ctx, const std::string& model, const std::string& format, const std::string& trainer,

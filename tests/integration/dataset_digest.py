@@ -22,6 +22,12 @@ def arrays(group, prefix=""):
             yield prefix + name, item[()]
 
 
+def text(value):
+    """A string attribute: str (variable-length UTF-8) or bytes (the fixed-length strings of files
+    written before 2026-12-21)."""
+    return value.decode() if isinstance(value, bytes) else value
+
+
 def events_text(raw):
     """The events attribute by content: each event's type, frame, time to 6 significant digits
     (what the first writer stored) and detail, whatever the JSON's spacing or number format."""
@@ -45,9 +51,9 @@ def digest(directory):
                 index = int(name.split("_")[1])
                 if index in lines:
                     sys.exit(f"{directory}: {name} appears twice")
-                lines[index] = (f"{name} seed={int(a['seed'])} mode={a['failure_mode'].decode()} "
-                                f"frames={int(a['num_samples'])} instruction={a['instruction'].decode()!r} "
-                                f"events={events_text(a['events'].decode())} sha256={h.hexdigest()[:16]}")
+                lines[index] = (f"{name} seed={int(a['seed'])} mode={text(a['failure_mode'])} "
+                                f"frames={int(a['num_samples'])} instruction={text(a['instruction'])!r} "
+                                f"events={events_text(text(a['events']))} sha256={h.hexdigest()[:16]}")
     return [lines[k] for k in sorted(lines)]
 
 

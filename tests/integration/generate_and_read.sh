@@ -42,10 +42,12 @@ set -e
 "$cli" eval "$work/ds" --scorer oracle --out "$work/eval_oracle" > "$work/eval.txt"
 grep -q "| oracle | mujoco | 0.000 |" "$work/eval.txt" || { cat "$work/eval.txt"; exit 1; }
 ls "$work/eval_oracle/eval.csv" "$work/eval_oracle/eval.json" "$work/eval_oracle/plots/demo_0.png" > /dev/null
-"$cli" export swift "$work/ds" --history 2 --every 10 --out "$work/swift/train.jsonl" | grep -q "samples to"
+"$cli" export swift "$work/ds" --history 2 --every 10 --out "$work/swift/train.jsonl" \
+  | grep -q "samples of 3 episodes (split all) to .*train.jsonl .*the reward-model contract to .*train.contract.json"
 /usr/bin/python3 -c "
 import json, os, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]
+contract = json.load(open(sys.argv[1].replace('.jsonl', '.contract.json')))
 assert rows, 'no samples'
 for r in rows:
     assert set(r) == {'messages', 'images'}, r.keys()
@@ -54,8 +56,41 @@ for r in rows:
     assert r['messages'][1]['content'].count('<image>') == len(r['images']) == 3
     assert all(os.path.exists(p) for p in r['images'])
     float(r['messages'][2]['content'])
+    assert r['messages'][0]['content'] == contract['system_prompt']
+    assert r['messages'][1]['content'] == '<image>' * 3 + contract['user_text'].replace('{instruction}', r['messages'][1]['content'].split('Task: ')[1].split('. Output')[0])
+contract_keys = {'format', 'system_prompt', 'history', 'history_stride_s', 'image_encoding', 'jpeg_quality', 'image_size', 'camera'}
+assert contract_keys <= set(contract) and contract['history'] == 2 and contract['image_size'] == [224, 224], contract
 print('swift export: ok,', len(rows), 'samples')
 " "$work/swift/train.jsonl"
+# The openai_vlm scorer given the export's contract sends what the fine-tuned model was trained
+# on: for every frame, the JSONL sample's system prompt, its user text and the bytes of its image
+# files (a stand-in server logs the requests).
+"$cli" export swift "$work/ds" --history 2 --out "$work/swift_all/all.jsonl" > /dev/null
+/usr/bin/python3 "$(dirname "$0")/../fixtures/servers/fake_openai_server.py" --log "$work/requests.jsonl" > "$work/port.txt" &
+server=$!
+trap 'kill $server 2> /dev/null || true' EXIT
+for _ in $(seq 50); do [ -s "$work/port.txt" ] && break; sleep 0.1; done
+"$cli" eval "$work/ds" --scorer openai_vlm --set "scorer.url=http://127.0.0.1:$(cat "$work/port.txt")/v1" \
+  --set "scorer.contract=$work/swift_all/all.contract.json" --out "$work/eval_vlm" > "$work/eval_vlm.txt" 2>&1 \
+  || { cat "$work/eval_vlm.txt"; exit 1; }
+kill $server
+/usr/bin/python3 -c "
+import base64, collections, json, sys
+samples = collections.Counter()
+for line in open(sys.argv[1]):
+    s = json.loads(line)
+    images = tuple(open(p, 'rb').read() for p in s['images'])
+    samples[(s['messages'][0]['content'], s['messages'][1]['content'].replace('<image>', ''), images)] += 1
+sent = collections.Counter()
+for line in open(sys.argv[2]):
+    system, user = json.loads(line)['body']['messages']
+    parts = user['content']
+    images = tuple(base64.b64decode(p['image_url']['url'].split(',', 1)[1]) for p in parts if p['type'] == 'image_url')
+    sent[(system['content'], parts[-1]['text'], images)] += 1
+assert sum(sent.values()) == sum(samples.values()), (sum(sent.values()), sum(samples.values()))
+assert sent == samples, 'requests differ from the exported samples, e.g. ' + str(next(iter(sent - samples))[1])
+print('openai_vlm with the contract: all', sum(sent.values()), 'requests are the exported samples')
+" "$work/swift_all/all.jsonl" "$work/requests.jsonl"
 set +e
 "$cli" eval "$work" --scorer oracle > "$work/eval_bad.txt" 2>&1; rc=$?
 set -e

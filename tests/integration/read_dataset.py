@@ -34,8 +34,9 @@ def main():
                 for key in ("instruction", "failure_mode", "source", "seed", "config_digest", "events"):
                     if key not in demo.attrs:
                         fail(f"{name} lacks attribute {key}")
-                if demo.attrs["source"] != b"mujoco" and demo.attrs["source"] != "mujoco":
-                    fail(f"{name} source is {demo.attrs['source']}")
+                # Strings are str (variable-length UTF-8), so comparisons need no decode().
+                if demo.attrs["source"] != "mujoco" or not isinstance(demo.attrs["instruction"], str):
+                    fail(f"{name} source is {demo.attrs['source']!r}")
                 events = json.loads(demo.attrs["events"])
                 types = [e["type"] for e in events]
                 for t in ("contact", "lift_off", "move_start", "place_enter", "release"):
@@ -63,8 +64,15 @@ def main():
                     if img.chunks is None or img.compression != "gzip":
                         fail(f"{name} {cam}_image is not chunked and compressed")
                 actions, rewards, dones, states = demo["actions"], demo["rewards"], demo["dones"], demo["states"]
-                if actions.shape != (T, 8) or rewards.shape != (T,) or dones.shape != (T,) or states.shape[0] != T:
+                if actions.shape != (T, 7) or rewards.shape != (T,) or dones.shape != (T,) or states.shape[0] != T:
                     fail(f"{name} shapes: actions {actions.shape} rewards {rewards.shape} dones {dones.shape}")
+                if demo["actions_joint"].shape != (T, 8):
+                    fail(f"{name} actions_joint {demo['actions_joint'].shape}")
+                # next_obs (virtual datasets over obs) reads as obs one frame on.
+                for key in demo["obs"]:
+                    o, n = demo["obs"][key][()], demo["next_obs"][key][()]
+                    if not (np.array_equal(n[:-1], o[1:]) and np.array_equal(n[-1], o[-1])):
+                        fail(f"{name}: next_obs/{key} is not obs/{key} one frame on")
                 r = rewards[()]
                 if np.any(np.diff(r) < -1e-6):
                     fail(f"{name}: success rewards fall")
@@ -82,6 +90,11 @@ def main():
                     fail(f"{name}: phases go backwards in a success")
             if int(data.attrs["total"]) != total:
                 fail(f"{path}: total {data.attrs['total']} != {total}")
+            masks = sorted(x.decode() for k in ("train", "valid") for x in f["mask"][k][()])
+            if masks != sorted(data) or sorted(x.decode() for x in f["mask/success"][()]) != sorted(data):
+                fail(f"{path}: masks {masks} do not cover {sorted(data)} once")
+            if json.loads(data.attrs["env_args"])["env_name"] != "densereward/PickPlace-v0":
+                fail(f"{path}: env_args {data.attrs['env_args']}")
     if episodes != expected:
         fail(f"{episodes} episodes, expected {expected}")
     stats = json.load(open(os.path.join(root, "stats.json")))

@@ -7,8 +7,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <set>
 
 #include "core/dataset/hdf5_writer.h"
 #include "core/dataset/swift_export.h"
@@ -150,6 +152,15 @@ TEST(Evaluator, SplitIsFixedBySeedAndWrittenIntoTheDataset) {
   o.split = "train";
   const auto train = split_indices(data, o.split_options());
   EXPECT_EQ(a.size() + train.size(), 2u);
+  // Once drawn, the file's seed and fraction hold, whatever a later call asks for, and the rule
+  // places each episode by its index alone (as the shards' robomimic masks do).
+  o.split = "test";
+  o.split_seed = 77;
+  o.test_fraction = 0.9;
+  EXPECT_EQ(split_indices(data, o.split_options()), a);
+  for (int i : {0, 1})
+    EXPECT_EQ(std::count(a.begin(), a.end(), i) == 1, in_test_split(0, 0.5, i));
+  o.split = "train";
   // A damaged split file is named, never read as an empty test side.
   { std::ofstream(dir + "/split.json") << "{\"seed\": 0, \"test\": [1, "; }
   try {
@@ -169,7 +180,15 @@ TEST(SwiftExport, HasTheMsSwiftKeysAndOneImageTagPerImage) {
     o.history = history;
     o.prompt_file = std::string(DR_SOURCE_DIR) + "/configs/prompts/reward_prompt.txt";
     const std::string out = ::testing::TempDir() + "swift_test_" + std::to_string(history) + ".jsonl";
-    EXPECT_EQ(export_swift(data, o, out), 7);
+    const SwiftExport written = export_swift(data, o, out);
+    EXPECT_EQ(written.samples, 7);
+    // The contract beside it says what the samples show: the prompt, the history, the encoding.
+    const VlmContract c = VlmContract::load(written.contract_path);
+    EXPECT_EQ(written.contract_path, ::testing::TempDir() + "swift_test_" + std::to_string(history) + ".contract.json");
+    EXPECT_EQ(c.history, history);
+    EXPECT_DOUBLE_EQ(c.history_stride, 0.2);
+    EXPECT_EQ(c.image_encoding, "jpeg");
+    EXPECT_EQ(c.camera, "exterior");
     std::ifstream in(out);
     std::string line;
     int lines = 0;
@@ -189,6 +208,8 @@ TEST(SwiftExport, HasTheMsSwiftKeysAndOneImageTagPerImage) {
       EXPECT_EQ(user.rfind(tags + "Task: put the lemon in the bowl.", 0), 0u) << user;
       EXPECT_EQ(msg[2].at("role"), "assistant");
       EXPECT_TRUE(std::regex_match(msg[2].at("content").get<std::string>(), std::regex(R"([01]\.\d{3})")));
+      EXPECT_EQ(msg[0].at("content").get<std::string>(), c.system_prompt);
+      EXPECT_EQ(user.substr(tags.size()), VlmContract::user_text("put the lemon in the bowl"));
       const auto& images = j.at("images");
       ASSERT_EQ(images.size(), static_cast<size_t>(history + 1));
       for (const auto& image : images) EXPECT_TRUE(fs::exists(image.get<std::string>())) << image;
@@ -199,6 +220,32 @@ TEST(SwiftExport, HasTheMsSwiftKeysAndOneImageTagPerImage) {
   SwiftOptions bad;
   bad.history = 4;
   EXPECT_THROW(export_swift(data, bad, ::testing::TempDir() + "x.jsonl"), ConfigError);
+}
+
+TEST(SwiftExport, TheTrainAndTestSidesShareNoEpisode) {
+  const std::string dir = tiny_dataset();
+  DatasetReader data(dir);
+  SwiftOptions o;
+  o.prompt_file = std::string(DR_SOURCE_DIR) + "/configs/prompts/reward_prompt.txt";
+  o.split.test_fraction = 0.5;
+  std::map<std::string, std::set<std::string>> episodes;  // side -> episode image folders
+  long samples = 0;
+  for (const std::string side : {"train", "test"}) {
+    o.split.side = side;
+    const std::string out = ::testing::TempDir() + "swift_split_" + side + ".jsonl";
+    samples += export_swift(data, o, out).samples;
+    std::ifstream in(out);
+    for (std::string line; std::getline(in, line);)
+      for (const auto& image : nlohmann::json::parse(line).at("images"))
+        episodes[side].insert(fs::path(image.get<std::string>()).parent_path().filename().string());
+  }
+  EXPECT_EQ(samples, 7);  // every frame on one side
+  for (const std::string& e : episodes["train"]) EXPECT_EQ(episodes["test"].count(e), 0u) << e << " is on both sides";
+  // The sides are those of split.json, which `train` and `eval --split test` read.
+  SplitOptions test{"test", 0, 0.5};
+  std::set<std::string> eval_side;
+  for (int i : split_indices(data, test)) eval_side.insert("demo_" + std::to_string(i));
+  EXPECT_EQ(episodes["test"], eval_side);
 }
 
 // Episodes whose frames show one path of the hand towards the object (the same measured progress),
