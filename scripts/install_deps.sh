@@ -18,10 +18,10 @@ packages=(
 # sharded runs are started with mpirun; the fuzz harnesses are built with clang and libFuzzer;
 # the fault-injection test finds worker processes with pgrep; the downloaded-assets test fetches
 # pybullet's wheel from PyPI with pip; the third-party readers run in a virtual environment; the
-# VLM client's https test makes its certificate with openssl).
+# VLM client's https test makes its certificate with openssl; LeRobot's video decoder loads FFmpeg's libraries).
 if [ "${1:-}" = "--test" ]; then
   packages+=(chromium chromium-driver python3-selenium python3-pil python3-pip python3-venv openmpi-bin clang
-             libclang-rt-14-dev procps openssl)
+             libclang-rt-14-dev procps openssl libavdevice59)
 fi
 
 missing=()

@@ -11,7 +11,8 @@ cache=${XDG_CACHE_HOME:-$HOME/.cache}/densereward
 venv=$cache/venv-$key
 if [ ! -f "$venv/.complete" ]; then
   echo "python_env: creating $venv from $requirements (minutes the first time)" >&2
-  rm -rf "$venv"
+  # Environments of earlier requirements go (each is several GB).
+  rm -rf "$venv" "$cache"/venv-*
   mkdir -p "$cache"
   /usr/bin/python3 -m venv "$venv" >&2
   "$venv/bin/python" -m pip install --quiet --disable-pip-version-check --no-input -r "$requirements" >&2

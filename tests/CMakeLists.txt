@@ -138,11 +138,12 @@ add_test(NAME registry_assets
 set_tests_properties(registry_assets PROPERTIES LABELS assets TIMEOUT 900)
 
 # The datasets in the third-party tools that read them, in the test virtual environment
-# (scripts/python_env.sh; created on first use, minutes): robomimic's SequenceDataset and train.py.
-add_test(NAME robomimic_reads_and_trains
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/robomimic.sh $<TARGET_FILE:densereward>
-    ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/tests/robomimic)
-set_tests_properties(robomimic_reads_and_trains PROPERTIES LABELS readers TIMEOUT 1800)
+# (scripts/python_env.sh; created on first use, minutes): robomimic's SequenceDataset and train.py,
+# ms-swift's load_dataset.
+add_test(NAME third_party_readers
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/third_party_readers.sh $<TARGET_FILE:densereward>
+    ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/tests/third_party_readers)
+set_tests_properties(third_party_readers PROPERTIES LABELS readers TIMEOUT 1800)
 
 add_test(NAME isolation_fault_injection
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/isolation_test.sh $<TARGET_FILE:densereward>

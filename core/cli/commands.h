@@ -18,6 +18,7 @@ struct GenerateRequest;
 struct TrainRequest;
 struct EvaluateRequest;
 struct SwiftOptions;
+struct LerobotOptions;
 struct ServiceOptions;
 }  // namespace densereward
 
@@ -77,6 +78,7 @@ struct ShapeCommandOptions {
 };
 int shape(Context& ctx, const std::string& dataset, const std::string& scorer, const ShapeCommandOptions& o);
 int export_swift_command(Context& ctx, const std::string& dataset, const SwiftOptions& o, const std::string& out);
+int export_lerobot_command(Context& ctx, const std::string& dataset, const LerobotOptions& o, const std::string& out);
 
 // train, export onnx (train_commands.cpp); ablate (ablate_command.cpp)
 int train(Context& ctx, const TrainRequest& request);

@@ -80,4 +80,9 @@ int export_swift_command(Context&, const std::string& dataset, const SwiftOption
   return 0;
 }
 
+int export_lerobot_command(Context&, const std::string& dataset, const LerobotOptions& o, const std::string& out) {
+  export_lerobot_dataset(dataset, o, out);
+  return 0;
+}
+
 }  // namespace densereward::cli

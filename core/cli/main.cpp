@@ -10,6 +10,7 @@
 #include "core/cli/commands.h"
 #include "core/common/errors.h"
 #include "core/dataset/swift_export.h"
+#include "core/workflows/export.h"
 #include "core/service/reward_service.h"
 #include "core/workflows/evaluate.h"
 #include "core/workflows/generate.h"
@@ -100,6 +101,17 @@ std::string default_prompt_file() {
   return (std::filesystem::path(DENSEREWARD_CONFIG_DIR) / "prompts" / "reward_prompt.txt").string();
 }
 
+
+// The LeRobot exporter (a Python tool): installed beside the executable, else in the source tree.
+std::string default_lerobot_tool() {
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const auto installed = exe.parent_path() / ".." / "share" / "densereward" / "tools" / "lerobot_export.py";
+    if (std::filesystem::exists(installed, ec)) return installed.lexically_normal().string();
+  }
+  return (std::filesystem::path(DENSEREWARD_CONFIG_DIR) / ".." / "tools" / "lerobot_export.py").lexically_normal().string();
+}
 
 void add_plugins_commands(CLI::App& app, Front& f) {
   CLI::App* plugins = app.add_subcommand("plugins", "list and describe the available plugins");
@@ -360,6 +372,7 @@ void add_export_commands(CLI::App& app, Front& f) {
   struct Args {
     std::string dataset, out, model, trainer = "learned_trainer";
     densereward::SwiftOptions swift;
+    densereward::LerobotOptions lerobot;
   };
   auto a = std::make_shared<Args>();
   densereward::SwiftOptions& swift = a->swift;
@@ -382,6 +395,23 @@ void add_export_commands(CLI::App& app, Front& f) {
   to_swift->add_option("--split-seed", swift.split.seed, "seed of the train/test split (when split.json is first drawn)")
       ->capture_default_str();
   to_swift->callback([&f, a] { f.run([&](Context& c) { return cli::export_swift_command(c, a->dataset, a->swift, a->out); }); });
+  densereward::LerobotOptions& lr = a->lerobot;
+  lr.tool = default_lerobot_tool();
+  if (const char* py = std::getenv("DENSEREWARD_PYTHON"); py && *py) lr.python = py;
+  CLI::App* to_lerobot = exporter->add_subcommand("lerobot", "a LeRobot v3.0 dataset (parquet, H.264 videos, stats)");
+  to_lerobot->add_option("DATASET", a->dataset, "dataset directory")->required();
+  to_lerobot->add_option("--out", a->out, "the LeRobot dataset directory")->required();
+  to_lerobot->add_option("--split", lr.split.side, "all, train or test: a side of the dataset's seeded split")
+      ->capture_default_str();
+  to_lerobot->add_option("--split-seed", lr.split.seed, "seed of the train/test split (when split.json is first drawn)")
+      ->capture_default_str();
+  to_lerobot->add_option("--crf", lr.crf, "H.264 quality, lower is closer to the frames")->capture_default_str()
+      ->check(CLI::Range(0, 51));
+  to_lerobot->add_option("--python", lr.python, "Python with pyarrow, av and h5py (default: $DENSEREWARD_PYTHON or python3)")
+      ->capture_default_str();
+  to_lerobot->add_option("--tool", lr.tool, "the exporter script")->capture_default_str();
+  to_lerobot->add_flag("--overwrite", lr.overwrite, "replace a non-empty --out");
+  to_lerobot->callback([&f, a] { f.run([&](Context& c) { return cli::export_lerobot_command(c, a->dataset, a->lerobot, a->out); }); });
   CLI::App* to_onnx =
       exporter->add_subcommand("onnx", "a trained reward model as ONNX, for the `onnx` scorer and other runtimes");
   to_onnx->add_option("MODEL", a->model, "model file written by `densereward train`")->required();

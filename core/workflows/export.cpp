@@ -1,15 +1,49 @@
 #include "core/workflows/export.h"
 
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 
 #include "core/common/errors.h"
 #include "core/dataset/hdf5_reader.h"
+
+extern char** environ;
 
 namespace densereward {
 
 SwiftExport export_swift_dataset(const std::string& dataset, const SwiftOptions& options, const std::string& out) {
   DatasetReader data(dataset);
   return export_swift(data, options, out);
+}
+
+void export_lerobot_dataset(const std::string& dataset, const LerobotOptions& o, const std::string& out) {
+  DatasetReader data(dataset);
+  const std::vector<int> chosen = split_indices(data, o.split);
+  if (chosen.empty()) throw ConfigError("the " + o.split.side + " side of '" + dataset + "' holds no episode");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(o.tool, ec))
+    throw ConfigError("the LeRobot exporter '" + o.tool + "' is missing (--tool)");
+  std::string episodes;
+  for (int i : chosen) episodes += (episodes.empty() ? "" : ",") + std::to_string(i);
+  std::vector<std::string> args = {o.python, o.tool, dataset, "--out", out, "--episodes", episodes,
+                                   "--crf", std::to_string(o.crf)};
+  if (o.overwrite) args.push_back("--overwrite");
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int err = ::posix_spawnp(&pid, o.python.c_str(), nullptr, nullptr, argv.data(), environ);
+  if (err != 0) throw RunError("cannot run '" + o.python + "' (--python): " + std::strerror(err));
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw RunError("the LeRobot export failed (" + o.python + " " + o.tool + " exited " +
+                   (WIFEXITED(status) ? std::to_string(WEXITSTATUS(status)) : std::string("on a signal")) +
+                   "); it needs pyarrow, PyAV (av) and h5py, which `pip install lerobot` brings");
 }
 
 void export_model(Context& ctx, const std::string& model, const std::string& format, const std::string& trainer_name,

@@ -69,4 +69,23 @@ run_step("generate beside" "${prefix}/bin/densereward" generate "${prefix}/share
 if(NOT step_output MATCHES "\\| beside \\| 1 \\|")
   message(FATAL_ERROR "the beside mode did not produce its episode:\n${step_output}")
 endif()
+# The installed openai_vlm scorer finds the shipped prompt in the installed share/densereward
+# (not in the source tree it was built from): the prompt there is marked, and the request a
+# stand-in server receives from an evaluation run outside both trees carries the mark.
+file(APPEND "${configs}/prompts/reward_prompt.txt" "\nINSTALLED-PROMPT-MARK\n")
+set(log "${WORK_DIR}/vlm_requests.jsonl")
+file(WRITE "${WORK_DIR}/vlm_eval.sh" "cd \"$1\"
+python3 \"$2/tests/fixtures/servers/fake_openai_server.py\" --log vlm_requests.jsonl > port.txt &
+server=$!
+for i in $(seq 50); do [ -s port.txt ] && break; sleep 0.1; done
+\"$3/bin/densereward\" eval slip_dataset --scorer openai_vlm --set scorer.url=http://127.0.0.1:$(cat port.txt) --out vlm_eval
+rc=$?
+kill $server
+exit $rc
+")
+run_step("eval with openai_vlm" bash "${WORK_DIR}/vlm_eval.sh" "${WORK_DIR}" "${SOURCE_DIR}" "${prefix}")
+file(READ "${log}" requests)
+if(NOT requests MATCHES "INSTALLED-PROMPT-MARK")
+  message(FATAL_ERROR "the installed openai_vlm did not send the installed prompt:\n${step_output}")
+endif()
 message(STATUS "out-of-tree plugins built against the installed SDK and loaded through YAML")

@@ -11,6 +11,7 @@
 // nlohmann/json (header-only, Debian's nlohmann-json3-dev).
 #pragma once
 
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
