@@ -89,29 +89,21 @@ std::string unknown_command(CLI::App& app, int argc, char** argv) {
   return "";
 }
 
-// The shipped system prompt: next to an installed executable, else in the source tree it was
-// built from.
-std::string default_prompt_file() {
+// A file the project ships: under share/densereward/ next to an installed executable, else in the
+// source tree it was built from (`path` relative to both: "configs/prompts/reward_prompt.txt").
+std::string shipped_file(const std::string& path) {
   std::error_code ec;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (!ec) {
-    const auto installed = exe.parent_path() / ".." / "share" / "densereward" / "configs" / "prompts" / "reward_prompt.txt";
+    const auto installed = exe.parent_path() / ".." / "share" / "densereward" / path;
     if (std::filesystem::exists(installed, ec)) return installed.lexically_normal().string();
   }
-  return (std::filesystem::path(DENSEREWARD_CONFIG_DIR) / "prompts" / "reward_prompt.txt").string();
+  return (std::filesystem::path(DENSEREWARD_CONFIG_DIR) / ".." / path).lexically_normal().string();
 }
 
-
-// The LeRobot exporter (a Python tool): installed beside the executable, else in the source tree.
-std::string default_lerobot_tool() {
-  std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const auto installed = exe.parent_path() / ".." / "share" / "densereward" / "tools" / "lerobot_export.py";
-    if (std::filesystem::exists(installed, ec)) return installed.lexically_normal().string();
-  }
-  return (std::filesystem::path(DENSEREWARD_CONFIG_DIR) / ".." / "tools" / "lerobot_export.py").lexically_normal().string();
-}
+// The shipped system prompt, and the LeRobot exporter (a Python tool).
+std::string default_prompt_file() { return shipped_file("configs/prompts/reward_prompt.txt"); }
+std::string default_lerobot_tool() { return shipped_file("tools/lerobot_export.py"); }
 
 void add_plugins_commands(CLI::App& app, Front& f) {
   CLI::App* plugins = app.add_subcommand("plugins", "list and describe the available plugins");
