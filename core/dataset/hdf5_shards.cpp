@@ -73,8 +73,8 @@ void assemble_shard(const std::string& path, const std::vector<EpisodeSource>& e
       H5::H5File out(tmp, H5F_ACC_TRUNC);
       H5::Group data = out.createGroup("data");
       std::map<std::string, H5::H5File> open;  // each source file opened once
-      std::map<std::string, std::vector<std::string>> masks;  // robomimic's filter keys
-      masks["train"], masks["valid"];
+      // robomimic's filter keys; train and valid even when empty.
+      std::map<std::string, std::vector<std::string>> masks = {{"train", {}}, {"valid", {}}};
       for (const EpisodeSource& e : episodes) {
         auto it = open.find(e.file);
         if (it == open.end()) it = open.emplace(e.file, H5::H5File(e.file, H5F_ACC_RDONLY)).first;

@@ -13,7 +13,6 @@
 #include "core/dataset/hdf5_attrs.h"
 #include "core/dataset/hdf5_reader.h"
 #include "core/dataset/hdf5_shards.h"
-#include "core/dataset/hdf5_writer.h"
 
 namespace fs = std::filesystem;
 

@@ -235,9 +235,11 @@ TEST(SwiftExport, TheTrainAndTestSidesShareNoEpisode) {
     const std::string out = ::testing::TempDir() + "swift_split_" + side + ".jsonl";
     samples += export_swift(data, o, out).samples;
     std::ifstream in(out);
-    for (std::string line; std::getline(in, line);)
-      for (const auto& image : nlohmann::json::parse(line).at("images"))
+    for (std::string line; std::getline(in, line);) {
+      const nlohmann::json sample = nlohmann::json::parse(line);
+      for (const auto& image : sample.at("images"))
         episodes[side].insert(fs::path(image.get<std::string>()).parent_path().filename().string());
+    }
   }
   EXPECT_EQ(samples, 7);  // every frame on one side
   for (const std::string& e : episodes["train"]) EXPECT_EQ(episodes["test"].count(e), 0u) << e << " is on both sides";
