@@ -36,6 +36,7 @@ SwiftExport export_swift(const DatasetReader& data, const SwiftOptions& o, const
   contract.history_stride = o.stride;
   contract.camera = o.camera;
   const std::vector<int> chosen = split_indices(data, o.split);
+  if (chosen.empty()) throw ConfigError("the " + o.split.side + " side of '" + data.dir() + "' holds no episode");
   const std::set<int> wanted(chosen.begin(), chosen.end());
 
   const fs::path out = fs::absolute(jsonl);

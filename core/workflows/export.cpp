@@ -43,7 +43,7 @@ void export_lerobot_dataset(const std::string& dataset, const LerobotOptions& o,
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     throw RunError("the LeRobot export failed (" + o.python + " " + o.tool + " exited " +
                    (WIFEXITED(status) ? std::to_string(WEXITSTATUS(status)) : std::string("on a signal")) +
-                   "); it needs pyarrow, PyAV (av) and h5py, which `pip install lerobot` brings");
+                   "; its message is above; it needs pyarrow, PyAV (av) and h5py, which `pip install lerobot` brings)");
 }
 
 void export_model(Context& ctx, const std::string& model, const std::string& format, const std::string& trainer_name,

@@ -227,7 +227,7 @@ TEST(SwiftExport, TheTrainAndTestSidesShareNoEpisode) {
   DatasetReader data(dir);
   SwiftOptions o;
   o.prompt_file = std::string(DR_SOURCE_DIR) + "/configs/prompts/reward_prompt.txt";
-  o.split.test_fraction = 0.5;
+  o.split.test_fraction = 0.7;  // with split seed 0: demo_0 on the test side, demo_1 on the train side
   std::map<std::string, std::set<std::string>> episodes;  // side -> episode image folders
   long samples = 0;
   for (const std::string side : {"train", "test"}) {
@@ -244,10 +244,29 @@ TEST(SwiftExport, TheTrainAndTestSidesShareNoEpisode) {
   EXPECT_EQ(samples, 7);  // every frame on one side
   for (const std::string& e : episodes["train"]) EXPECT_EQ(episodes["test"].count(e), 0u) << e << " is on both sides";
   // The sides are those of split.json, which `train` and `eval --split test` read.
-  SplitOptions test{"test", 0, 0.5};
+  EXPECT_EQ(episodes["test"], std::set<std::string>{"demo_0"});
+  EXPECT_EQ(episodes["train"], std::set<std::string>{"demo_1"});
+  SplitOptions test{"test", 0, 0.7};
   std::set<std::string> eval_side;
   for (int i : split_indices(data, test)) eval_side.insert("demo_" + std::to_string(i));
   EXPECT_EQ(episodes["test"], eval_side);
+}
+
+TEST(SwiftExport, ASideWithoutEpisodesIsAnErrorNotAnEmptyFile) {
+  DatasetReader data(tiny_dataset());
+  SwiftOptions o;
+  o.prompt_file = std::string(DR_SOURCE_DIR) + "/configs/prompts/reward_prompt.txt";
+  o.split = SplitOptions{"test", 0, 0.0};  // nothing on the test side
+  const std::string out = ::testing::TempDir() + "swift_empty_side.jsonl";
+  fs::remove(out);
+  try {
+    export_swift(data, o, out);
+    ADD_FAILURE() << "an empty side was exported";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("the test side of '"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("' holds no episode"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(out));
 }
 
 // Episodes whose frames show one path of the hand towards the object (the same measured progress),
