@@ -8,6 +8,8 @@ set -euo pipefail
 cli=$1 src=$2 work=$3
 rm -rf "$work" && mkdir -p "$work"
 python=$(bash "$src/scripts/python_env.sh")
+# Everything is local: LeRobot and ms-swift must not reach the Hugging Face hub.
+export HF_HUB_OFFLINE=1 HF_DATASETS_OFFLINE=1
 # 84 x 84 frames (robomimic's usual size; its ResNet-18 trains on them on one CPU core).
 "$cli" generate "$src/configs/all_modes.yaml" --episodes 8 --episodes-per-shard 100 --no-previews --seed 5 \
   --out "$work/ds" --set cameras.0.width=84 --set cameras.0.height=84 --set cameras.1.width=84 \
