@@ -48,9 +48,7 @@ def main():
             fail(f"episode {episode_index}: metadata {meta[episode_index]['failure_mode']} {meta[episode_index]['seed']}")
         if meta[episode_index]["success"] != (g.attrs["failure_mode"] == "success"):
             fail(f"episode {episode_index}: success flag")
-        # Every frame of short episodes, a spread of frames of the rest (decoding is the cost).
-        picks = range(T) if T <= 40 else sorted(set(np.linspace(0, T - 1, 12).astype(int)))
-        for t in picks:
+        for t in range(T):  # every frame, each camera's decoded from its video
             item = ds[index + t]
             if int(item["episode_index"]) != episode_index or int(item["frame_index"]) != t:
                 fail(f"item {index + t} is episode {int(item['episode_index'])} frame {int(item['frame_index'])}")
