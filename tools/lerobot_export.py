@@ -212,7 +212,6 @@ def main():
         dof = first["obs/robot0_joint_pos"].shape[1]
         fps = round(1.0 / float(first.attrs.get("frame_dt", 0.05)))
         sizes = {c: first["obs"][c + "_image"].shape[1:3] for c in cameras}
-        env_args = json.loads(text(f["data"].attrs["env_args"]))
     joints = [f"joint_{i}" for i in range(dof)]
     features = {
         "observation.state": {"dtype": "float32", "shape": [dof + 8],
@@ -328,7 +327,9 @@ def main():
     dataset_stats = {k: jsonable(merge_stats([s[k] for s in all_stats])) for k in all_stats[0]}
     with open(os.path.join(meta, "stats.json"), "w") as f:
         json.dump(dataset_stats, f, indent=4)
-    info = {"codebase_version": "v3.0", "robot_type": env_args.get("env_kwargs", {}).get("robot"),
+    # The dataset does not name its robot (the URDF is in the run's config.yaml): null, as LeRobot
+    # writes for a dataset created without one.
+    info = {"codebase_version": "v3.0", "robot_type": None,
             "total_episodes": len(episodes), "total_frames": index, "total_tasks": len(tasks),
             "chunks_size": CHUNK_SIZE, "data_files_size_in_mb": DATA_FILE_MB, "video_files_size_in_mb": VIDEO_FILE_MB,
             "fps": fps, "splits": {"train": f"0:{len(episodes)}"},
