@@ -27,6 +27,7 @@ add_library(densereward_core SHARED
   planning/collision_scene.cpp
   episode/episode_options.cpp
   episode/contact_probe.cpp
+  episode/state_sample.cpp
   episode/episode_tracker.cpp
   episode/plausibility.cpp
   episode/episode_runner.cpp
@@ -65,6 +66,9 @@ add_library(densereward_core SHARED
   workflows/export.cpp
   workflows/ablate.cpp
   rl/reward_shaping.cpp
+  rl/rl_env_options.cpp
+  rl/rl_env.cpp
+  workflows/rl.cpp
   service/reward_service.cpp
   mpc/mpc_options.cpp
   mpc/mpc_runner.cpp
@@ -116,3 +120,9 @@ install(TARGETS densereward_core densereward
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/densereward/configs)
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/lerobot_export.py DESTINATION ${CMAKE_INSTALL_DATADIR}/densereward/tools)
+
+# The Python bindings, when pybind11 (Debian's pybind11-dev) and Python's headers are installed.
+option(DENSEREWARD_WITH_PYTHON "build the Python bindings (the densereward package) when pybind11 is installed" ON)
+if(DENSEREWARD_WITH_PYTHON)
+  add_subdirectory(python)
+endif()

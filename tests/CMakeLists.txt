@@ -145,6 +145,14 @@ add_test(NAME third_party_readers
     ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/tests/third_party_readers)
 set_tests_properties(third_party_readers PROPERTIES LABELS readers TIMEOUT 1800)
 
+# The Python bindings and the Gymnasium environment (with the bindings built: core/python/).
+if(TARGET _densereward)
+  add_test(NAME python_rl_env
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/rl_env_test.sh $<TARGET_FILE:densereward>
+      ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/python ${CMAKE_BINARY_DIR}/tests/python_rl_env)
+  set_tests_properties(python_rl_env PROPERTIES LABELS python TIMEOUT 900)
+endif()
+
 add_test(NAME isolation_fault_injection
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/isolation_test.sh $<TARGET_FILE:densereward>
     ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/configs/fault_mix.yaml ${FIXTURE_FAULTS_DIR} ${CMAKE_BINARY_DIR}/tests/isolation)

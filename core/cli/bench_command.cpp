@@ -29,6 +29,7 @@
 #include "core/config/pipeline_config.h"
 #include "core/episode/episode_options.h"
 #include "core/mpc/mpc_runner.h"
+#include "core/workflows/rl.h"
 #include "core/scene/world_factory.h"
 #include "densereward/physics_backend.h"
 #include "densereward/renderer.h"
@@ -306,6 +307,56 @@ int bench_mpc(Context& ctx, const std::string& file, const BenchOptions& o) {
   return 0;
 }
 
+// RL environment steps per second (core/rl/rl_env.h) of an rl: section as configured (images,
+// reward, scorer: --set rl.KEY / scorer.KEY), in this process on one core. The actions are a fixed
+// smooth sequence, a_i(t) = sin(0.1 t + 1.3 i) (tests/bench/rl_env_bench.py runs the same loop
+// through Python, for the binding's overhead); the episode after episode k plays the scene of seed k + 1.
+int bench_rl(Context& ctx, const std::string& file, const BenchOptions& o) {
+  RlSession session(ctx, file);
+  RlEnv& env = session.env();
+  using Clock = std::chrono::steady_clock;
+  std::uint64_t episode = 0;
+  int resets = 0;
+  env.reset(episode);
+  double reset_s = 0;
+  std::vector<double> a(4);
+  const auto t0 = Clock::now();
+  for (int t = 0; t < o.rl_steps; ++t) {
+    for (int i = 0; i < 4; ++i) a[static_cast<size_t>(i)] = std::sin(0.1 * t + 1.3 * i);
+    const RlStep s = env.step(a);
+    if (s.terminated || s.truncated) {
+      const auto r0 = Clock::now();
+      env.reset(++episode);
+      reset_s += std::chrono::duration<double>(Clock::now() - r0).count();
+      ++resets;
+    }
+  }
+  const double total = std::chrono::duration<double>(Clock::now() - t0).count();
+  const double sps = o.rl_steps / total;
+  const RlEnvOptions& ro = env.options();
+  std::ostringstream md;
+  md << "# densereward bench --rl: " << file << " (" << session.physics_name() << ", reward " << ro.reward
+     << (ro.reward == "sparse" ? std::string() : " with scorer " + ro.scorer) << ", cameras "
+     << (ro.cameras.empty() ? std::string("none") : std::to_string(ro.cameras.size()) + " at " + std::to_string(ro.image_size) + " px")
+     << ", " << ro.control_hz << " Hz)\n\n"
+     << "| env steps | resets | seconds | steps per second | of which resets (s) |\n|---|---|---|---|---|\n"
+     << "| " << o.rl_steps << " | " << resets << " | " << fmt(total, 2) << " | " << fmt(sps, 1) << " | " << fmt(reset_s, 2)
+     << " |\n";
+  const fs::path out(o.out_dir);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw RunError("cannot create '" + o.out_dir + "': " + ec.message());
+  write_file_atomic((out / "bench_rl.md").string(), md.str());
+  write_file_atomic((out / "bench_rl.json").string(),
+                    json_text(json{{"config", file}, {"steps", o.rl_steps}, {"resets", resets}, {"seconds", total},
+                                   {"steps_per_second", sps}, {"reset_seconds", reset_s}, {"reward", ro.reward},
+                                   {"cameras", ro.cameras}, {"image_size", ro.image_size}},
+                              2) +
+                        "\n");
+  std::cout << md.str() << "\nwrote bench_rl.md and bench_rl.json to " << o.out_dir << "\n";
+  return 0;
+}
+
 }  // namespace
 
 int bench(Context& ctx, const std::string& file, const BenchOptions& o) {
@@ -314,6 +365,7 @@ int bench(Context& ctx, const std::string& file, const BenchOptions& o) {
   // "alone" would not mean one core.
   ::setenv("LP_NUM_THREADS", "1", 0);
   if (o.mpc) return bench_mpc(ctx, file, o);
+  if (o.rl_steps > 0) return bench_rl(ctx, file, o);
   PipelineConfig cfg = ctx.load(file);
   const fs::path out(o.out_dir);
   std::error_code ec;

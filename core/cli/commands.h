@@ -64,6 +64,7 @@ struct BenchOptions {
   std::string out_dir = "out/bench";
   bool mpc = false;    // time MPC decision steps (CONFIG has an mpc: section) instead of generation
   int mpc_steps = 5;   // decision steps timed per input and lane count
+  int rl_steps = 0;    // > 0: time this many RL environment steps (CONFIG has an rl: section) instead
 };
 int bench(Context& ctx, const std::string& file, const BenchOptions& o);
 

@@ -234,6 +234,10 @@ void add_bench_command(CLI::App& app, Front& f) {
                   "--workers lanes, instead of generation");
   bench->add_option("--mpc-steps", o.mpc_steps, "MPC decision steps timed per input and lane count")
       ->capture_default_str()->check(CLI::Range(1, 1000));
+  bench->add_option("--rl", o.rl_steps,
+                    "time N steps of the RL environment (CONFIG: e.g. configs/rl.yaml, as configured with --set) "
+                    "instead of generation")
+      ->check(CLI::Range(1, 100000000));
   bench->add_option("--out", o.out_dir, "output directory (bench.md, bench.json)")->capture_default_str();
   add_override_option(*bench, f);
   bench->callback([&f, a] {

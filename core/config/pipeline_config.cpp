@@ -13,6 +13,7 @@
 #include "core/config/param_values.h"
 #include "core/episode/episode_options.h"
 #include "core/mpc/mpc_options.h"
+#include "core/rl/rl_env_options.h"
 #include "core/scene/scene_sampler.h"
 
 namespace fs = std::filesystem;
@@ -427,6 +428,12 @@ SlotSpec mpc_section() {
   return mpc;
 }
 
+SlotSpec rl_section() {
+  SlotSpec rl{"rl", "", false, "the reinforcement-learning environment (Python: densereward.Env)", rl_env_params(), {}};
+  rl.default_present = true;
+  return rl;
+}
+
 SlotSpec ablate_section() {
   SlotSpec ablate{"ablate", "", false, "the learned scorer's ablations (`densereward ablate`; the paper's section 4.5)",
                   {param_string("out", "out/ablate", "output directory: datasets, models, evaluations, tables"),
@@ -464,6 +471,7 @@ const std::vector<SlotSpec>& pipeline_slots() {
       cameras_section(),
       episode_section(),
       mpc_section(),
+      rl_section(),
       {"renderer", "renderer", false, "the renderer that draws every camera", {}, {}},
       {"grasp", "grasp", false, "the grasp candidate sampler", {}, {}},
       {"planner", "planner", false, "the joint-space motion planner", {}, {}},

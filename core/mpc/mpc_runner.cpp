@@ -9,6 +9,7 @@
 #include "core/common/errors.h"
 #include "core/episode/contact_probe.h"
 #include "core/episode/episode_tracker.h"
+#include "core/episode/state_sample.h"
 #include "core/scene/body_extent.h"
 
 namespace densereward {
@@ -58,7 +59,7 @@ struct MpcRunner::Episode {
   WorldSpec world;
   SceneInstance scene;
   int object = -1, container = -1, table = -1;
-  Vec3 container_centre = Vec3::Zero();  // its geometry's horizontal centre, in its frame
+  SampledBodies bodies;  // the target's and the container's names, the container's centre
   std::optional<ContactProbe> probe;
   int views = 0;             // scored cameras: renderer cameras 0..views-1; the video camera is `views`
   double control_dt = 0.01;  // seconds per control step
@@ -75,21 +76,7 @@ struct MpcRunner::Episode {
 
   // What a rollout measures of the lane's current state, for the tracker.
   StateSample sample(PhysicsBackend& physics, const EpisodeTracker& t, bool release) const {
-    const RobotState rs = physics.robot_state();
-    StateSample s;
-    s.time = physics.time();
-    s.ee_position = factory.kinematics().ee_pose(rs.arm_positions).translation();
-    s.object_position = physics.body_pose(world.bodies[static_cast<size_t>(object)].name)->translation();
-    s.container_position = *physics.body_pose(world.bodies[static_cast<size_t>(container)].name) * container_centre;
-    s.gripper_opening = rs.gripper_opening;
-    const std::vector<Contact> contacts = physics.contacts();
-    const ContactFacts f = probe->read(contacts);
-    s.finger_contacts = f.finger_contacts();
-    s.object_on_table = f.object_on_table;
-    s.colliding = f.colliding();
-    if (s.colliding && !t.in_collision()) s.collision_detail = probe->collision_text(contacts);
-    s.releasing = release;
-    return s;
+    return sample_state(physics, factory.kinematics(), bodies, *probe, t.in_collision(), release);
   }
 };
 
@@ -134,7 +121,10 @@ MpcEpisode MpcRunner::run(const std::string& task, std::uint64_t seed, Scorer* s
   e.world = factory_.make_for(seed, task, o_.container, e.scene);
   e.object = index_of(e.world, e.scene.target);
   e.container = index_of(e.world, e.scene.container);
-  if (e.container >= 0) e.container_centre = horizontal_centre(e.world.bodies[static_cast<size_t>(e.container)]);
+  if (e.object < 0 || e.container < 0) throw RunError("mpc: the scene of task '" + task + "' has no target or container");
+  e.bodies.object = e.scene.target;
+  e.bodies.container = e.scene.container;
+  e.bodies.container_centre = horizontal_centre(e.world.bodies[static_cast<size_t>(e.container)]);
   for (size_t i = 0; i < e.world.bodies.size(); ++i)
     if (e.world.bodies[i].role == BodySpec::Role::kTable) e.table = static_cast<int>(i);
   e.probe.emplace(e.world, e.object, e.table, episode_.impact_force);

@@ -37,6 +37,16 @@ std::string executable_dir() {
   return fs::path(std::string(buf.data(), static_cast<size_t>(n))).parent_path().string();
 }
 
+// The directory of the core library itself: a front that is not our executable (Python's
+// interpreter loading the bindings) finds the plugins beside the library it loaded.
+std::string core_library_dir() {
+  Dl_info info{};
+  if (::dladdr(reinterpret_cast<const void*>(&executable_dir), &info) == 0 || info.dli_fname == nullptr) return "";
+  std::error_code ec;
+  const fs::path lib = fs::weakly_canonical(fs::path(info.dli_fname), ec);
+  return ec ? "" : lib.parent_path().string();
+}
+
 std::vector<std::string> split_path_list(const std::string& text) {
   std::vector<std::string> out;
   std::stringstream ss(text);
@@ -80,6 +90,8 @@ std::vector<std::string> PluginRegistry::default_search_dirs(
     for (const auto& d : split_path_list(env)) add(d);
   const std::string exe = executable_dir();
   if (!exe.empty()) add((fs::path(exe) / ".." / DENSEREWARD_PLUGIN_SUBDIR).string());
+  const std::string lib = core_library_dir();  // <prefix>/lib
+  if (!lib.empty()) add((fs::path(lib) / ".." / DENSEREWARD_PLUGIN_SUBDIR).string());
   add(DENSEREWARD_INSTALL_PLUGIN_DIR);
   return dirs;
 }
@@ -281,6 +293,15 @@ const FactoryInfo& PluginRegistry::resolve(const std::string& kind, const std::s
         std::cerr << "warning: " << w << "\n";
       }
   } else {
+    if (named_first_ && !scanned_)
+      for (const std::string& dir : search_dirs_) {
+        const fs::path file = fs::path(dir) / ("densereward_" + name + ".so");
+        std::error_code ec;
+        if (!fs::is_regular_file(file, ec)) continue;
+        const LoadedLibrary& lib = load_library(file.string());
+        for (const FactoryInfo& f : lib.factories)
+          if (f.name == name && f.kind == kind) return f;
+      }
     scan();
     auto it = by_name_.find(name);
     if (it == by_name_.end() || it->second.empty()) {

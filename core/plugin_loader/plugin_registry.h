@@ -50,7 +50,7 @@ class PluginRegistry {
   PluginRegistry& operator=(const PluginRegistry&) = delete;
 
   // --plugin-path dirs, then DENSEREWARD_PLUGIN_PATH, then the install directory (next to the
-  // running executable, then the configured install prefix).
+  // running executable, then next to the core library, then the configured install prefix).
   static std::vector<std::string> default_search_dirs(const std::vector<std::string>& cli_dirs);
 
   [[nodiscard]] const std::vector<std::string>& search_dirs() const { return search_dirs_; }
@@ -83,6 +83,13 @@ class PluginRegistry {
                              const std::string& library = "", const std::string& base_dir = "",
                              const std::string& slot = "");
 
+  // With `on`, resolve() by name first tries the file named after the plugin, densereward_<name>.so,
+  // in the search directories, and loads every library only when none provides it. For a process
+  // that holds native libraries of its own: Python with pip's torch cannot also hold the libtorch
+  // the learned plugin links, so the bindings load only the libraries a config uses. The price: a
+  // name that two libraries register is not detected while no scan has run.
+  void set_named_first(bool on) { named_first_ = on; }
+
   // Creates an instance; Interface must match the factory's kind and interface version.
   template <class Interface>
   PluginPtr<Interface> create(const FactoryInfo& factory, const Params& params) const {
@@ -106,6 +113,7 @@ class PluginRegistry {
 
   std::vector<std::string> search_dirs_;
   bool scanned_ = false;
+  bool named_first_ = false;
   std::map<std::string, std::unique_ptr<LoadedLibrary>> libraries_;  // by absolute path
   // name -> libraries (paths) that register it
   std::map<std::string, std::vector<const FactoryInfo*>> by_name_;

@@ -7,6 +7,7 @@
 //   r_model alone.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 namespace densereward {
@@ -28,5 +29,14 @@ std::vector<double> shape_ppo(const std::vector<double>& r_sim, const std::vecto
                               const PpoShaping& options);
 
 std::vector<double> shape_dsrl(const std::vector<double>& r_model, bool success);
+
+// The same rules one step at a time, for a caller that scores as it goes (the RL environment);
+// the whole-episode functions above are made of these.
+// Step t (from 0) ends a chunk when it is a chunk's last step or the episode's last.
+bool ends_chunk(int t, int chunk, bool last_step);
+// `model`: the chunk's score when the step ends a chunk, nullopt otherwise.
+double ppo_step_reward(double r_sim, std::optional<double> model, const PpoShaping& options);
+// `final_success`: the step is the last of a successful episode.
+double dsrl_step_reward(double r_model, bool final_success);
 
 }  // namespace densereward

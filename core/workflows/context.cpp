@@ -14,7 +14,10 @@ Context::Context(std::vector<std::string> plugin_paths, std::vector<std::string>
 }
 
 PluginRegistry& Context::registry() {
-  if (!registry_) registry_ = std::make_shared<PluginRegistry>(PluginRegistry::default_search_dirs(plugin_paths_));
+  if (!registry_) {
+    registry_ = std::make_shared<PluginRegistry>(PluginRegistry::default_search_dirs(plugin_paths_));
+    registry_->set_named_first(named_first);
+  }
   return *registry_;
 }
 

@@ -47,6 +47,10 @@ class Context {
   // A trainer by name with its `trainer.KEY` overrides and `extra` ones after them.
   PluginPtr<RewardTrainer> make_trainer(const std::string& name, const std::vector<Override>& extra = {});
 
+  // Set before the registry is first used: load plugin libraries by their file names first
+  // (PluginRegistry::set_named_first; the Python front, whose process may hold pip's torch).
+  bool named_first = false;
+
   // The executable that serves `worker CONFIG` (the CLI sets its own); empty: no worker processes.
   std::string worker_executable;
   // Set by the front (e.g. on SIGINT): long workflows finish what is in flight, keep it, and end.

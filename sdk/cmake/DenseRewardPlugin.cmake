@@ -1,10 +1,13 @@
-# densereward_add_plugin(NAME SOURCES src... [LINK libs...])
+# densereward_add_plugin(NAME SOURCES src... [LINK libs...] [ALIASES plugin...])
 #
 # Builds a DenseReward plugin: a MODULE library named densereward_<NAME>.so, linked against the
 # SDK only, with hidden visibility (only the entry point is exported) and no undefined symbols,
 # installed to lib/densereward/plugins (override with DENSEREWARD_PLUGIN_INSTALL_DIR).
+# ALIASES: the library's other plugin names, each a symbolic link densereward_<alias>.so beside
+# it, so that a host that loads libraries by plugin name (the Python bindings) finds them without
+# loading every library.
 function(densereward_add_plugin NAME)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LINK" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;LINK;ALIASES" ${ARGN})
   if(NOT ARG_SOURCES)
     message(FATAL_ERROR "densereward_add_plugin(${NAME}): SOURCES is required")
   endif()
@@ -28,4 +31,11 @@ function(densereward_add_plugin NAME)
     set(DENSEREWARD_PLUGIN_INSTALL_DIR "lib/densereward/plugins")
   endif()
   install(TARGETS ${target} LIBRARY DESTINATION "${DENSEREWARD_PLUGIN_INSTALL_DIR}")
+  foreach(alias ${ARG_ALIASES})
+    add_custom_command(TARGET ${target} POST_BUILD
+      COMMAND ${CMAKE_COMMAND} -E create_symlink ${target}.so densereward_${alias}.so
+      WORKING_DIRECTORY $<TARGET_FILE_DIR:${target}> VERBATIM)
+    install(CODE "execute_process(COMMAND \${CMAKE_COMMAND} -E create_symlink ${target}.so densereward_${alias}.so
+      WORKING_DIRECTORY \$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${DENSEREWARD_PLUGIN_INSTALL_DIR})")
+  endforeach()
 endfunction()

@@ -1,1 +1,1 @@
-densereward_add_plugin(baselines SOURCES baseline_scorers.cpp)
+densereward_add_plugin(baselines SOURCES baseline_scorers.cpp ALIASES constant random time_linear)

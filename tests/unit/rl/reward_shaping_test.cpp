@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 namespace densereward {
 namespace {
 
@@ -29,6 +31,28 @@ TEST(DsrlShaping, MinusOnePlusModelAndTheFinalSuccessStepAlone) {
   EXPECT_EQ(shape_dsrl(m, true), (std::vector<double>{-0.9, -0.6, 0.9}));
   const auto failed = shape_dsrl(m, false);
   EXPECT_NEAR(failed.back(), -0.1, 1e-12);
+}
+
+// The step-at-a-time forms the RL environment uses give the whole-episode shaping step by step.
+TEST(StepRewards, AgreeWithTheWholeEpisodeShaping) {
+  const std::vector<double> r_sim{0, 0, 0, 0, 0, 0, 0, 1}, model{0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8};
+  PpoShaping o;
+  o.chunk = 3;
+  o.max_steps = 8;
+  const std::vector<int> ends = chunk_ends(8, 3);  // 2, 5, 7
+  std::vector<double> at_ends;
+  for (int t : ends) at_ends.push_back(model[static_cast<size_t>(t)]);
+  const std::vector<double> whole = shape_ppo(r_sim, at_ends, o);
+  for (int t = 0; t < 8; ++t) {
+    const bool end = ends_chunk(t, 3, t == 7);
+    EXPECT_EQ(end, std::find(ends.begin(), ends.end(), t) != ends.end()) << t;
+    const double step = ppo_step_reward(r_sim[static_cast<size_t>(t)], end ? std::optional<double>(model[static_cast<size_t>(t)]) : std::nullopt, o);
+    EXPECT_DOUBLE_EQ(step, whole[static_cast<size_t>(t)]) << t;
+  }
+  EXPECT_DOUBLE_EQ(whole[7], 1.0 + 3.0 / 8 * 0.8);
+  const std::vector<double> dsrl = shape_dsrl(model, true);
+  for (size_t t = 0; t < model.size(); ++t) EXPECT_DOUBLE_EQ(dsrl_step_reward(model[t], t + 1 == model.size()), dsrl[t]);
+  EXPECT_THROW(ends_chunk(0, 0, false), std::invalid_argument);
 }
 
 }  // namespace

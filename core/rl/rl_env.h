@@ -1,0 +1,125 @@
+// RlEnv: a reinforcement-learning environment over any physics backend plugin, the C++ side of
+// Python's `densereward.Env` (a gymnasium.Env; core/python/).
+//
+// reset(seed) builds the scene of that seed (the task picked from rl.tasks by a hash of the seed),
+// settles it and starts an EpisodeTracker, the one that labels the datasets. step(action) takes
+// the MPC action space: an end-effector translation (3 values in [-1, 1], times rl.max_translation
+// metres, orientation held) and a gripper command (> 0 closes, <= 0 opens; robosuite's sign),
+// drives it through IK and joint control for 1 / rl.control_hz seconds, feeding the tracker every
+// control step, and returns the observation, the reward of rl.reward, and what the tracker saw.
+// A scorer that needs images gets its cameras' frames at its input size with its history picked
+// by time from the episode's frames (densereward/history.h), as in evaluation and MPC.
+//
+// Errors: a non-finite action, or one outside [-1, 1] with rl.out_of_bounds = error, throws
+// std::invalid_argument (the episode goes on); step() after the episode ended, or a scorer that
+// fails, throws RunError and the episode is over until the next reset().
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/episode/contact_probe.h"
+#include "core/episode/episode_options.h"
+#include "core/episode/episode_tracker.h"
+#include "core/episode/state_sample.h"
+#include "core/rl/reward_shaping.h"
+#include "core/rl/rl_env_options.h"
+#include "core/scene/world_factory.h"
+#include "densereward/physics_backend.h"
+#include "densereward/renderer.h"
+#include "densereward/scorer.h"
+
+namespace densereward {
+
+struct RlObservation {
+  VecX joint_positions, joint_velocities;  // the arm's
+  double gripper_opening = 0;              // m between the fingers
+  Vec3 ee_position = Vec3::Zero();
+  Quat ee_orientation = Quat::Identity();
+  Vec3 object_position = Vec3::Zero();     // rl.privileged
+  Quat object_orientation = Quat::Identity();
+  std::vector<Image> images;               // rl.cameras, in order
+};
+
+struct RlEvent {
+  std::string type, detail;
+};
+
+struct RlStep {
+  RlObservation observation;
+  double reward = 0;
+  bool terminated = false, truncated = false;
+  // What the tracker saw.
+  std::string phase;
+  double progress = 0;                     // the dataset's label of the state (oracle progress)
+  std::vector<RlEvent> events;             // raised during this step, in order
+  bool success = false;                    // the goal holds now
+  bool collision = false, dropped = false; // in a collision stretch now; the object was dropped this episode
+  bool action_clipped = false;
+  std::optional<double> score;             // the scorer's score, when this step asked it
+  int step = 0;                            // steps taken in the episode
+};
+
+class RlEnv {
+ public:
+  // `renderer` may be null when neither rl.cameras nor the scorer needs images; `scorer` may be
+  // null for the sparse reward. Throws ConfigError for a missing camera or part.
+  RlEnv(const WorldFactory& factory, const RlEnvOptions& options, const EpisodeOptions& episode,
+        PhysicsBackend* physics, Renderer* renderer, Scorer* scorer, std::string scorer_name);
+  ~RlEnv();
+
+  // The observation of the settled scene, and its tracker state.
+  RlStep reset(std::uint64_t seed);
+  RlStep step(const std::vector<double>& action);
+
+  [[nodiscard]] const RlEnvOptions& options() const { return o_; }
+  [[nodiscard]] int arm_dof() const;
+  [[nodiscard]] const std::string& task() const { return task_; }
+  [[nodiscard]] const std::string& instruction() const { return scene_.instruction; }
+  [[nodiscard]] bool ended() const { return ended_; }
+  // Observation cameras' names, in order.
+  [[nodiscard]] const std::vector<std::string>& cameras() const { return o_.cameras; }
+
+ private:
+  RlObservation observe();
+  void render_frame();
+  [[nodiscard]] bool goal_reached(const StateSample& s) const;
+  double score_now();
+
+  const WorldFactory& factory_;
+  RlEnvOptions o_;
+  EpisodeOptions episode_;
+  PhysicsBackend* physics_;
+  Renderer* renderer_;
+  Scorer* scorer_;
+  std::string scorer_name_;
+  RlReward reward_;
+  PpoShaping ppo_;
+  std::vector<CameraSpec> cams_;  // the observation cameras, then the scorer's
+  int scorer_views_ = 0;          // the scorer's cameras: cams_[o_.cameras.size() ...]
+  int control_steps_ = 5;         // control steps per environment step
+
+  // The episode.
+  std::string task_;
+  WorldSpec world_;
+  SceneInstance scene_;
+  SampledBodies bodies_;
+  std::optional<ContactProbe> probe_;
+  std::optional<EpisodeTracker> tracker_;
+  VecX q_;                  // the commanded arm
+  double opening_ = 0.08;   // the commanded gripper
+  bool releasing_ = false;
+  double rest_z_ = 0;       // the object's resting height
+  int steps_ = 0;
+  bool ended_ = true, succeeded_ = false, dropped_ = false;
+  StateSample last_;
+  std::vector<double> times_;                // the scorer's timeline
+  std::vector<std::vector<Image>> frames_;   // [scorer view][frame]
+  std::vector<Image> obs_images_;            // the observation cameras' latest frames
+  std::vector<Pose> links_, bodies_poses_;
+};
+
+}  // namespace densereward

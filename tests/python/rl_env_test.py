@@ -1,0 +1,282 @@
+"""densereward's Python bindings and its Gymnasium environment, in the test virtual environment.
+
+Usage: rl_env_test.py SOURCE_DIR WORK_DIR DENSEREWARD_CLI   (PYTHONPATH holds <build>/python)
+"""
+import http.server
+import json
+import os
+import subprocess
+import sys
+import threading
+import unittest
+
+import gymnasium
+import numpy as np
+
+import densereward
+
+SRC, WORK, CLI = sys.argv[1], sys.argv[2], sys.argv[3]
+CONFIG = os.path.join(SRC, "configs", "rl.yaml")
+# One object keeps the scripted grasp simple; the scene still differs by seed.
+CAN = ["rl.tasks=[can]"]
+
+
+def make(*overrides, **kwargs):
+    return densereward.Env(CONFIG, overrides=CAN + list(overrides), **kwargs)
+
+
+def scripted(obs, stage):
+    """A scripted pick-and-lift from the privileged state: above the object, down, close, up.
+    `stage` is a dict the caller keeps across steps."""
+    ee, obj = obs["ee_pose"][:3].astype(float), obs["object_pose"][:3].astype(float)
+    s = stage.setdefault("name", "above")
+    if s == "above":
+        target, grip = obj + [0, 0, 0.10], -1.0
+        if np.linalg.norm(target - ee) < 0.01:
+            stage["name"] = "down"
+    elif s == "down":
+        target, grip = obj + [0, 0, 0.035], -1.0  # the fingertips around the can, the palm above it
+        if np.linalg.norm(target - ee) < 0.008:
+            stage["name"], stage["closing"] = "close", 0
+    elif s == "close":
+        target, grip = ee, 1.0
+        stage["closing"] += 1
+        if stage["closing"] >= 8:
+            stage["name"] = "up"
+    else:
+        target, grip = ee + [0, 0, 0.02], 1.0
+    return np.append(np.clip((target - ee) / 0.02, -1, 1), grip).astype(np.float32)
+
+
+def run_scripted(env, seed, steps=100):
+    obs, info = env.reset(seed=seed)
+    stage, out = {}, [(None, info)]
+    for _ in range(steps):
+        obs, r, term, trunc, info = env.step(scripted(obs, stage))
+        out.append((r, info))
+        if term or trunc:
+            break
+    return out
+
+
+class Bindings(unittest.TestCase):
+    def test_config_is_checked_and_names_a_bad_key(self):
+        cfg = densereward.Config(CONFIG, overrides=["rl.max_steps=50"])
+        self.assertIn("max_steps: 50", cfg.effective_yaml)
+        with self.assertRaises(densereward.ConfigError) as e:
+            densereward.Config(CONFIG, overrides=["rl.no_such_key=1"])
+        self.assertIn("no_such_key", str(e.exception))
+        with self.assertRaises(ValueError):  # ConfigError is a ValueError
+            densereward.Config(os.path.join(WORK, "missing.yaml"))
+
+    def test_dataset_episodes_are_numpy_and_scorers_score_them(self):
+        out = os.path.join(WORK, "ds")
+        subprocess.run([CLI, "generate", os.path.join(SRC, "configs", "default.yaml"), "--episodes", "2", "--no-previews",
+                        "--seed", "3", "--out", out, "--set", "cameras.0.width=32", "--set", "cameras.0.height=32",
+                        "--set", "cameras.1.width=32", "--set", "cameras.1.height=32"],
+                       check=True, capture_output=True)
+        data = densereward.Dataset(out)
+        self.assertEqual(len(data), 2)
+        ep = data[0]
+        self.assertEqual(ep["rewards"].shape, (ep["frames"],))
+        self.assertEqual(ep["ee_positions"].shape, (ep["frames"], 3))
+        frames = data.images(0, ep["cameras"][0])
+        self.assertEqual(frames.shape, (ep["frames"], 32, 32, 3))
+        self.assertEqual(frames.dtype, np.uint8)
+        with self.assertRaises(IndexError):
+            data[2]
+        oracle = densereward.Scorer("oracle")
+        t = ep["frames"] // 2
+        self.assertAlmostEqual(oracle.score(ep["instruction"], frames[t], privileged={"reward_label": float(ep["rewards"][t])}),
+                               float(ep["rewards"][t]), places=6)
+        with self.assertRaises(densereward.RunError) as e:  # the oracle needs privileged data
+            oracle.score(ep["instruction"], frames[t])
+        self.assertIn("privileged", str(e.exception))
+        linear = densereward.Scorer("time_linear")
+        self.assertAlmostEqual(linear.score("", frames[t], frame_index=5, episode_length=11), 0.5, places=6)
+
+
+class Environment(unittest.TestCase):
+    def test_check_env_passes_with_and_without_images(self):
+        from gymnasium.utils.env_checker import check_env
+        check_env(make(), skip_render_check=True)
+        env = make("rl.cameras=[exterior]", "rl.image_size=32", render_mode="rgb_array")
+        check_env(env, skip_render_check=False)
+        obs, _ = env.reset(seed=4)
+        self.assertEqual(obs["exterior"].shape, (32, 32, 3))
+        self.assertEqual(env.render().shape, (32, 32, 3))
+
+    def test_registered_ids_make_envs(self):
+        env = gymnasium.make("densereward/PickLift-v0", overrides=CAN + ["rl.max_steps=3"])
+        env.reset(seed=1)
+        for _ in range(3):
+            _, _, term, trunc, _ = env.step(env.action_space.sample())
+        self.assertTrue(trunc or term)
+
+    def test_vectorised_async_env_of_two(self):
+        venv = gymnasium.vector.AsyncVectorEnv([lambda: make("rl.max_steps=5") for _ in range(2)])
+        try:
+            obs, _ = venv.reset(seed=[11, 12])
+            self.assertEqual(obs["joint_state"].shape[0], 2)
+            self.assertFalse(np.array_equal(obs["object_pose"][0], obs["object_pose"][1]))  # two scenes
+            for _ in range(7):  # past the truncation: the vector env resets its envs itself
+                obs, rew, term, trunc, _ = venv.step(venv.action_space.sample())
+            self.assertEqual(rew.shape, (2,))
+        finally:
+            venv.close()
+
+    def test_same_seed_and_actions_give_the_same_trajectory(self):
+        rng = np.random.default_rng(0)
+        actions = rng.uniform(-1, 1, (25, 4)).astype(np.float32)
+        runs = []
+        for _ in range(2):
+            env = make()
+            obs, _ = env.reset(seed=21)
+            traj = [obs]
+            for a in actions:
+                traj.append(env.step(a)[0])
+            runs.append(traj)
+        for a, b in zip(*runs):
+            for key in a:
+                np.testing.assert_array_equal(a[key], b[key])
+        other = make()
+        obs, _ = other.reset(seed=22)
+        self.assertFalse(np.array_equal(obs["object_pose"], runs[0][0]["object_pose"]))
+
+
+class Rewards(unittest.TestCase):
+    """Each reward on the scripted grasp of one scene."""
+    SEED = 5
+
+    def test_sparse_is_one_on_the_success_step_and_ends_the_episode(self):
+        steps = run_scripted(make(), self.SEED)
+        rewards = [r for r, _ in steps[1:]]
+        self.assertTrue(steps[-1][1]["success"], "the scripted grasp lifts the can")
+        self.assertEqual(rewards[-1], 1.0)
+        self.assertEqual(sum(rewards[:-1]), 0.0)
+        events = [e for _, info in steps for e, _ in info["events"]]
+        self.assertIn("lift_off", events)
+
+    def test_dense_oracle_rises_through_the_grasp(self):
+        steps = run_scripted(make("rl.reward=dense"), self.SEED)
+        rewards = np.array([r for r, _ in steps[1:]])
+        progress = np.array([info["progress"] for _, info in steps[1:]])
+        np.testing.assert_allclose(rewards, progress, atol=1e-9)  # the oracle is the label
+        self.assertGreater(rewards[-1], 0.3)  # into Lift (the progress of Lift starts at 0.3)
+        self.assertGreater(rewards[-1], rewards[0] + 0.2)
+        phases = [info["phase"] for _, info in steps[1:]]
+        self.assertEqual(phases[-1], "lift")
+        self.assertIn("grasp", phases)
+
+    def test_ppo_scores_on_chunk_ends_and_adds_the_sparse_reward(self):
+        steps = run_scripted(make("rl.reward=ppo", "rl.chunk=5"), self.SEED)
+        beta = 5 / 100
+        last = len(steps) - 2
+        for t, (r, info) in enumerate(steps[1:]):
+            ends = (t + 1) % 5 == 0 or t == last
+            self.assertEqual(info["score"] is not None, ends, f"step {t}")
+            sparse = 1.0 if t == last else 0.0
+            expected = sparse + (beta * info["score"] if ends else 0.0)
+            self.assertAlmostEqual(r, expected, places=9, msg=f"step {t}")
+
+    def test_dsrl_is_minus_one_plus_score_and_the_final_success_the_score(self):
+        steps = run_scripted(make("rl.reward=dsrl"), self.SEED)
+        for r, info in steps[1:-1]:
+            self.assertAlmostEqual(r, -1.0 + info["score"], places=9)
+        r, info = steps[-1]
+        self.assertTrue(info["success"])
+        self.assertAlmostEqual(r, info["score"], places=9)
+
+
+class BadInput(unittest.TestCase):
+    def test_actions_outside_the_bounds_are_clipped_or_refused(self):
+        env = make()
+        env.reset(seed=1)
+        _, _, _, _, info = env.step([3.0, 0, 0, 0])
+        self.assertTrue(info["action_clipped"])
+        with self.assertRaises(ValueError) as e:
+            env.step([np.nan, 0, 0, 0])
+        self.assertIn("not finite", str(e.exception))
+        with self.assertRaises(ValueError):
+            env.step([0, 0, 0])
+        strict = make("rl.out_of_bounds=error")
+        strict.reset(seed=1)
+        with self.assertRaises(ValueError) as e:
+            strict.step([0, 1.5, 0, 0])
+        self.assertIn("outside [-1, 1]", str(e.exception))
+        strict.step([0, 0.5, 0, 0])  # the episode goes on
+
+    def test_step_after_the_end_is_an_error_until_reset(self):
+        env = make("rl.max_steps=2")
+        env.reset(seed=1)
+        env.step([0, 0, 0, 0])
+        _, _, _, trunc, _ = env.step([0, 0, 0, 0])
+        self.assertTrue(trunc)
+        with self.assertRaises(densereward.RunError) as e:
+            env.step([0, 0, 0, 0])
+        self.assertIn("reset()", str(e.exception))
+        env.reset(seed=1)
+        env.step([0, 0, 0, 0])
+
+    def test_a_scorer_failing_mid_episode_surfaces_and_reset_recovers(self):
+        answered = {"n": 0}
+
+        class Handler(http.server.BaseHTTPRequestHandler):
+            def do_POST(self):
+                self.rfile.read(int(self.headers["Content-Length"]))
+                answered["n"] += 1
+                if answered["n"] in (3, 4):  # the third and fourth requests fail
+                    self.send_response(500)
+                    self.end_headers()
+                    self.wfile.write(b"model crashed")
+                    return
+                body = json.dumps({"choices": [{"message": {"content": "0.25"}}]}).encode()
+                self.send_response(200)
+                self.send_header("Content-Type", "application/json")
+                self.send_header("Content-Length", str(len(body)))
+                self.end_headers()
+                self.wfile.write(body)
+
+            def log_message(self, *args):
+                pass
+
+        server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), Handler)
+        threading.Thread(target=server.serve_forever, daemon=True).start()
+        try:
+            url = f"http://127.0.0.1:{server.server_address[1]}"
+            env = make("rl.reward=dense", "rl.scorer=openai_vlm", f"scorer.url={url}", "scorer.retries=0",
+                       "cameras.0.width=32", "cameras.0.height=32")
+            env.reset(seed=2)
+            self.assertEqual(env.step([0, 0, 0, 0])[1], 0.25)
+            self.assertEqual(env.step([0, 0, 0, 0])[1], 0.25)
+            with self.assertRaises(densereward.RunError) as e:
+                env.step([0, 0, 0, 0])
+            self.assertIn("openai_vlm", str(e.exception))
+            self.assertIn("500", str(e.exception))
+            with self.assertRaises(densereward.RunError):  # the episode is over
+                env.step([0, 0, 0, 0])
+            env.reset(seed=2)
+            with self.assertRaises(densereward.RunError):  # the fourth request fails too
+                env.step([0, 0, 0, 0])
+            env.reset(seed=2)
+            self.assertEqual(env.step([0, 0, 0, 0])[1], 0.25)
+        finally:
+            server.shutdown()
+
+
+class Training(unittest.TestCase):
+    def test_a_short_ppo_run_completes(self):
+        from gymnasium.wrappers import FlattenObservation
+        from stable_baselines3 import PPO
+        env = FlattenObservation(make("rl.reward=dense", "rl.max_steps=50"))
+        model = PPO("MlpPolicy", env, n_steps=512, batch_size=128, n_epochs=2, seed=0, device="cpu", verbose=0)
+        model.learn(total_timesteps=2048)
+        obs, _ = env.reset(seed=3)
+        action, _ = model.predict(obs, deterministic=True)
+        self.assertEqual(action.shape, (4,))
+        self.assertTrue(np.all(np.abs(action) <= 1))
+
+
+if __name__ == "__main__":
+    os.makedirs(WORK, exist_ok=True)
+    unittest.main(argv=[sys.argv[0], "-v"])
