@@ -13,6 +13,7 @@ packages=(
   libfcl-dev libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libtorch-dev libonnx-dev libprotobuf-dev
+  pybind11-dev python3-dev python3-numpy
 )
 # With --test: what only the test suite needs (the HTML report is checked in headless Chromium;
 # sharded runs are started with mpirun; the fuzz harnesses are built with clang and libFuzzer;

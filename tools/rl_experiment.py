@@ -8,7 +8,8 @@ reward, and a held-out evaluation of the deterministic policy every --eval-every
 Rewards (--rewards):
   sparse   1 when the can is first held 5 cm up (the task's success), else 0
   oracle   dense: the dataset's label of the state (the oracle progress) every step
-  learned  dense: the learned reward model's score every step (needs --model; it sees its camera)
+  learned  dense: the learned reward model's score every step (--model: its ONNX export, run by the
+           `onnx` scorer; the model sees its camera, rendered by the env)
   ppo      the paper's PPO rule: sparse + beta * the learned model's score every chunk of 5 steps
            (beta = 5 / 100); with no --model, the oracle's
 Success is the same for every reward: the sparse reward's event. Evaluation scenes are seeded by
@@ -32,16 +33,24 @@ def eval_seed(k):
     return int.from_bytes(hashlib.sha256(f"rl-eval/{k}".encode()).digest()[:8], "little") >> 11
 
 
+def model_scorer(model):
+    """The learned model in a process that holds PyTorch (Stable-Baselines3) runs as its ONNX export
+    (the `onnx` scorer, OpenCV's DNN): the learned plugin's libtorch cannot share the process."""
+    if not model.endswith(".onnx"):
+        raise SystemExit(f"--model {model}: pass the model's ONNX export (densereward export onnx MODEL --out "
+                         "MODEL.onnx); the learned plugin's libtorch cannot share a process with PyTorch")
+    return ["rl.scorer=onnx", f"scorer.model={model}"]
+
+
 def reward_overrides(reward, model):
     if reward == "sparse":
         return ["rl.reward=sparse"]
     if reward == "oracle":
         return ["rl.reward=dense", "rl.scorer=oracle"]
     if reward == "learned":
-        return ["rl.reward=dense", "rl.scorer=learned", f"scorer.model={model}"]
+        return ["rl.reward=dense"] + model_scorer(model)
     if reward == "ppo":
-        scorer = ["rl.scorer=learned", f"scorer.model={model}"] if model else ["rl.scorer=oracle"]
-        return ["rl.reward=ppo", "rl.chunk=5"] + scorer
+        return ["rl.reward=ppo", "rl.chunk=5"] + (model_scorer(model) if model else ["rl.scorer=oracle"])
     raise SystemExit(f"unknown reward {reward!r} (sparse, oracle, learned, ppo)")
 
 
@@ -143,7 +152,7 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--out", required=True)
     p.add_argument("--config", default=None, help="pipeline config with an rl: section (default: the packaged rl.yaml)")
-    p.add_argument("--model", default="", help="learned reward model file (`densereward train`)")
+    p.add_argument("--model", default="", help="the learned reward model's ONNX export (`densereward export onnx`)")
     p.add_argument("--rewards", default="sparse,oracle,learned,ppo")
     p.add_argument("--seeds", default="0,1")
     p.add_argument("--steps", type=int, default=50000, help="env steps per run")

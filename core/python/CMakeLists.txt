@@ -31,7 +31,7 @@ endforeach()
 # Where the package finds its default configs: the source tree's here, the installed share/ there.
 set(DENSEREWARD_PACKAGE_CONFIG_DIR "${PROJECT_SOURCE_DIR}/configs")
 configure_file(densereward/_paths.py.in ${DENSEREWARD_PYTHON_DIR}/_paths.py @ONLY)
-set(DENSEREWARD_PACKAGE_CONFIG_DIR "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/densereward/configs")
+set(DENSEREWARD_PACKAGE_CONFIG_DIR "../../../../${CMAKE_INSTALL_DATADIR}/densereward/configs")  # from <prefix>/lib/python3/dist-packages/densereward
 configure_file(densereward/_paths.py.in ${CMAKE_CURRENT_BINARY_DIR}/install/_paths.py @ONLY)
 
 # <prefix>/lib/python3/dist-packages/densereward (Debian's layout for packages of every Python 3).

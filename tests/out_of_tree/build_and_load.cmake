@@ -88,4 +88,30 @@ file(READ "${log}" requests)
 if(NOT requests MATCHES "INSTALLED-PROMPT-MARK")
   message(FATAL_ERROR "the installed openai_vlm did not send the installed prompt:\n${step_output}")
 endif()
+# The installed Python package (when the bindings were built), run from outside both trees with the
+# test environment's Python: its module finds the installed core library, the plugins beside it
+# (an alias link among them: time_linear lives in the baselines library) and the installed configs.
+set(package "${prefix}/lib/python3/dist-packages")
+if(EXISTS "${package}/densereward")
+  run_step("test python" bash "${SOURCE_DIR}/scripts/python_env.sh")
+  string(STRIP "${step_output}" venv_python)
+  string(REGEX REPLACE ".*\n" "" venv_python "${venv_python}")
+  file(WRITE "${WORK_DIR}/installed_package.py" "import sys
+import densereward
+prefix = sys.argv[1]
+assert densereward.__file__.startswith(prefix), densereward.__file__
+assert densereward.default_config().startswith(prefix), densereward.default_config()
+env = densereward.Env(reward='dense')
+obs, info = env.reset(seed=1)
+obs, reward, *_ = env.step([0, 0, -1, -1])
+assert 0 <= reward <= 1 and info['phase'] == 'reach', (reward, info)
+assert densereward.Scorer('time_linear').score('', frame_index=1, episode_length=3) == 0.5
+print('installed package: ok')
+")
+  run_step("installed python package" ${CMAKE_COMMAND} -E chdir "${WORK_DIR}" ${CMAKE_COMMAND} -E env
+    "PYTHONPATH=${package}" ${venv_python} "${WORK_DIR}/installed_package.py" "${prefix}")
+  if(NOT step_output MATCHES "installed package: ok")
+    message(FATAL_ERROR "the installed Python package did not run:\n${step_output}")
+  endif()
+endif()
 message(STATUS "out-of-tree plugins built against the installed SDK and loaded through YAML")
