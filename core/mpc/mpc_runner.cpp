@@ -10,19 +10,12 @@
 #include "core/episode/contact_probe.h"
 #include "core/episode/episode_tracker.h"
 #include "core/episode/state_sample.h"
-#include "core/scene/body_extent.h"
 
 namespace densereward {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-int index_of(const WorldSpec& w, const std::string& name) {
-  for (size_t i = 0; i < w.bodies.size(); ++i)
-    if (w.bodies[i].name == name) return static_cast<int>(i);
-  return -1;
-}
 
 void add_times(MpcTimes& to, const MpcTimes& from) {
   to.restore += from.restore;
@@ -58,7 +51,7 @@ struct MpcRunner::Episode {
   const EpisodeOptions& episode;
   WorldSpec world;
   SceneInstance scene;
-  int object = -1, container = -1, table = -1;
+  int object = -1, table = -1;
   SampledBodies bodies;  // the target's and the container's names, the container's centre
   std::optional<ContactProbe> probe;
   int views = 0;             // scored cameras: renderer cameras 0..views-1; the video camera is `views`
@@ -119,14 +112,10 @@ MpcEpisode MpcRunner::run(const std::string& task, std::uint64_t seed, Scorer* s
   ep.seed = seed;
   Episode e(factory_, o_, episode_);
   e.world = factory_.make_for(seed, task, o_.container, e.scene);
-  e.object = index_of(e.world, e.scene.target);
-  e.container = index_of(e.world, e.scene.container);
-  if (e.object < 0 || e.container < 0) throw RunError("mpc: the scene of task '" + task + "' has no target or container");
-  e.bodies.object = e.scene.target;
-  e.bodies.container = e.scene.container;
-  e.bodies.container_centre = horizontal_centre(e.world.bodies[static_cast<size_t>(e.container)]);
-  for (size_t i = 0; i < e.world.bodies.size(); ++i)
-    if (e.world.bodies[i].role == BodySpec::Role::kTable) e.table = static_cast<int>(i);
+  const TrackedParts parts = tracked_parts(e.world, e.scene, "mpc: the scene of task '" + task + "'");
+  e.object = parts.object;
+  e.table = parts.table;
+  e.bodies = parts.bodies;
   e.probe.emplace(e.world, e.object, e.table, episode_.impact_force);
   e.control_dt = factory_.timestep() * factory_.steps_per_control();
   e.frame_every = std::max(1, static_cast<int>(std::lround(1.0 / (episode_.frame_hz * e.control_dt))));

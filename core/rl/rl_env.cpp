@@ -6,19 +6,12 @@
 
 #include "core/common/errors.h"
 #include "core/common/seed_hash.h"
-#include "core/scene/body_extent.h"
 #include "densereward/history.h"
 
 namespace densereward {
 namespace {
 
 constexpr std::uint64_t kRlTaskDomain = 0x726c7461736bULL;  // "rltask"
-
-int index_of(const WorldSpec& w, const std::string& name) {
-  for (size_t i = 0; i < w.bodies.size(); ++i)
-    if (w.bodies[i].name == name) return static_cast<int>(i);
-  return -1;
-}
 
 }  // namespace
 
@@ -151,13 +144,9 @@ RlStep RlEnv::reset(std::uint64_t seed) {
   ended_ = true;  // until the scene is built
   task_ = o_.tasks[static_cast<size_t>(derive_seed(kRlTaskDomain, seed, 0, 0) % o_.tasks.size())];
   world_ = factory_.make_for(seed, task_, o_.container, scene_);
-  const int object = index_of(world_, scene_.target), container = index_of(world_, scene_.container);
-  if (object < 0 || container < 0) throw RunError("rl: the scene of task '" + task_ + "' has no target or container");
-  int table = -1;
-  for (size_t i = 0; i < world_.bodies.size(); ++i)
-    if (world_.bodies[i].role == BodySpec::Role::kTable) table = static_cast<int>(i);
-  bodies_ = {scene_.target, scene_.container, horizontal_centre(world_.bodies[static_cast<size_t>(container)])};
-  probe_.emplace(world_, object, table, episode_.impact_force);
+  const TrackedParts parts = tracked_parts(world_, scene_, "rl: the scene of task '" + task_ + "'");
+  bodies_ = parts.bodies;
+  probe_.emplace(world_, parts.object, parts.table, episode_.impact_force);
   if (Status s = physics_->build(world_); !s) throw RunError(s.message());
   if (!cams_.empty())
     if (Status s = renderer_->build(world_, cams_); !s) throw RunError(s.message());
