@@ -49,10 +49,18 @@ RlEnv::RlEnv(const WorldFactory& factory, const RlEnvOptions& options, const Epi
     for (const std::string& n : names) {
       CameraSpec c = camera(n, "the scorer '" + scorer_name_ + "' sees it");
       if (size > 0) c.width = c.height = size;
-      c.name = "__scorer_" + c.name;  // the renderer's camera names must differ
-      cams_.push_back(c);
-      ++scorer_views_;
+      // An observation camera of the same name and size is rendered once for both.
+      int index = -1;
+      for (size_t k = 0; k < o_.cameras.size(); ++k)
+        if (o_.cameras[k] == n && cams_[k].width == c.width && cams_[k].height == c.height) index = static_cast<int>(k);
+      if (index < 0) {
+        c.name = "__scorer_" + c.name;  // the renderer's camera names must differ
+        index = static_cast<int>(cams_.size());
+        cams_.push_back(c);
+      }
+      scorer_cams_.push_back(index);
     }
+    scorer_views_ = static_cast<int>(scorer_cams_.size());
   }
   if (!cams_.empty() && renderer_ == nullptr)
     throw ConfigError("rl: cameras are rendered, but the config has no 'renderer'");
@@ -67,17 +75,12 @@ int RlEnv::arm_dof() const { return static_cast<int>(factory_.robot().home.size(
 void RlEnv::render_frame() {
   if (cams_.empty()) return;
   physics_->poses(links_, bodies_poses_);
-  const size_t obs = o_.cameras.size();
-  obs_images_.resize(obs);
-  for (size_t c = 0; c < cams_.size(); ++c) {
-    Image img;
-    if (Status s = renderer_->render(links_, bodies_poses_, static_cast<int>(c), img, nullptr); !s) throw RunError(s.message());
-    if (c < obs) {
-      obs_images_[c] = std::move(img);
-    } else {
-      frames_[c - obs].push_back(std::move(img));
-    }
-  }
+  rendered_.resize(cams_.size());
+  for (size_t c = 0; c < cams_.size(); ++c)
+    if (Status s = renderer_->render(links_, bodies_poses_, static_cast<int>(c), rendered_[c], nullptr); !s)
+      throw RunError(s.message());
+  for (int v = 0; v < scorer_views_; ++v)
+    frames_[static_cast<size_t>(v)].push_back(rendered_[static_cast<size_t>(scorer_cams_[static_cast<size_t>(v)])]);
   if (scorer_views_ > 0) times_.push_back(physics_->time());
 }
 
@@ -95,7 +98,7 @@ RlObservation RlEnv::observe() {
     ob.object_position = obj.translation();
     ob.object_orientation = Quat(obj.rotation());
   }
-  ob.images = obs_images_;
+  ob.images.assign(rendered_.begin(), rendered_.begin() + static_cast<std::ptrdiff_t>(std::min(rendered_.size(), o_.cameras.size())));
   return ob;
 }
 

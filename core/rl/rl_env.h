@@ -98,8 +98,9 @@ class RlEnv {
   std::string scorer_name_;
   RlReward reward_;
   PpoShaping ppo_;
-  std::vector<CameraSpec> cams_;  // the observation cameras, then the scorer's
-  int scorer_views_ = 0;          // the scorer's cameras: cams_[o_.cameras.size() ...]
+  std::vector<CameraSpec> cams_;  // the observation cameras, then the scorer's others
+  std::vector<int> scorer_cams_;  // the scorer's cameras, in its order: indices into cams_
+  int scorer_views_ = 0;
   int control_steps_ = 5;         // control steps per environment step
 
   // The episode.
@@ -118,7 +119,7 @@ class RlEnv {
   StateSample last_;
   std::vector<double> times_;                // the scorer's timeline
   std::vector<std::vector<Image>> frames_;   // [scorer view][frame]
-  std::vector<Image> obs_images_;            // the observation cameras' latest frames
+  std::vector<Image> rendered_;              // every camera's latest frame (cams_ order)
   std::vector<Pose> links_, bodies_poses_;
 };
 

@@ -21,6 +21,22 @@ CONFIG = os.path.join(SRC, "configs", "rl.yaml")
 CAN = ["rl.tasks=[can]"]
 
 
+DATASET = os.path.join(WORK, "ds")
+MODEL = os.path.join(WORK, "model.onnx")
+
+
+def setUpModule():
+    """A two-episode dataset at 32 px, and a learned model trained on it for a few steps, as ONNX."""
+    size = [f"cameras.{c}.{k}=32" for c in (0, 1) for k in ("width", "height")]
+    def cli(*args):
+        subprocess.run([CLI, *args], check=True, capture_output=True)
+    cli("generate", os.path.join(SRC, "configs", "default.yaml"), "--episodes", "2", "--no-previews", "--seed", "3",
+        "--out", DATASET, *[x for o in size for x in ("--set", o)])
+    cli("train", DATASET, "--out", os.path.join(WORK, "model.pt"), "--split", "all", "--epochs", "1", "--camera",
+        "exterior", "--set", "trainer.arch=v1", "--set", "trainer.size=32", "--set", "trainer.epoch_samples=64")
+    cli("export", "onnx", os.path.join(WORK, "model.pt"), "--out", MODEL)
+
+
 def make(*overrides, **kwargs):
     return densereward.Env(CONFIG, overrides=CAN + list(overrides), **kwargs)
 
@@ -70,12 +86,7 @@ class Bindings(unittest.TestCase):
             densereward.Config(os.path.join(WORK, "missing.yaml"))
 
     def test_dataset_episodes_are_numpy_and_scorers_score_them(self):
-        out = os.path.join(WORK, "ds")
-        subprocess.run([CLI, "generate", os.path.join(SRC, "configs", "default.yaml"), "--episodes", "2", "--no-previews",
-                        "--seed", "3", "--out", out, "--set", "cameras.0.width=32", "--set", "cameras.0.height=32",
-                        "--set", "cameras.1.width=32", "--set", "cameras.1.height=32"],
-                       check=True, capture_output=True)
-        data = densereward.Dataset(out)
+        data = densereward.Dataset(DATASET)
         self.assertEqual(len(data), 2)
         ep = data[0]
         self.assertEqual(ep["rewards"].shape, (ep["frames"],))
@@ -178,6 +189,17 @@ class Rewards(unittest.TestCase):
             sparse = 1.0 if t == last else 0.0
             expected = sparse + (beta * info["score"] if ends else 0.0)
             self.assertAlmostEqual(r, expected, places=9, msg=f"step {t}")
+
+    def test_a_learned_model_scores_the_frames_of_its_camera(self):
+        """The learned model (its ONNX export: this process holds PyTorch) sees the exterior camera at
+        its 32 px; an observation camera of the same name and size is the same render."""
+        learned = ["rl.reward=dense", "rl.scorer=onnx", f"scorer.model={MODEL}"]
+        alone = run_scripted(make(*learned), self.SEED)
+        shared = run_scripted(make(*learned, "rl.cameras=[exterior]", "rl.image_size=32"), self.SEED)
+        a, b = [r for r, _ in alone[1:]], [r for r, _ in shared[1:]]
+        self.assertEqual(a, b)
+        self.assertTrue(all(0 <= r <= 1 for r in a))
+        self.assertGreater(len(set(a)), 1)  # the score follows the frames
 
     def test_dsrl_is_minus_one_plus_score_and_the_final_success_the_score(self):
         steps = run_scripted(make("rl.reward=dsrl"), self.SEED)
