@@ -14,7 +14,8 @@ Rewards (--rewards):
            (beta = 5 / 100); with no --model, the oracle's
 Success is the same for every reward: the sparse reward's event. Evaluation scenes are seeded by
 hashing ("rl-eval", k), training scenes come from the env's own generator seeded by the run seed.
-Writes DIR/curves.json (every evaluation), DIR/results.md (the table) and DIR/curves.png.
+Writes DIR/runs/REWARD_SEED.json as each run ends (a rerun reuses them), then DIR/curves.json (every
+evaluation), DIR/results.md (the table) and DIR/curves.png.
 """
 import argparse
 import hashlib
@@ -23,6 +24,7 @@ import multiprocessing as mp
 import os
 import sys
 import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
 
 import numpy as np
 
@@ -172,10 +174,35 @@ def main():
          "eval_every": args.eval_every, "eval_episodes": args.eval_episodes, "task": args.task,
          "max_steps": args.max_steps}
     jobs = [{"reward": r, "seed": int(s), "args": a} for r in rewards for s in args.seeds.split(",")]
-    os.makedirs(args.out, exist_ok=True)
+    runs_dir = os.path.join(args.out, "runs")
+    os.makedirs(runs_dir, exist_ok=True)
     t0 = time.time()
-    with mp.get_context("spawn").Pool(args.jobs) as pool:
-        results = pool.map(run, jobs, chunksize=1)
+    # Each run's result is kept as it ends (DIR/runs/REWARD_SEED.json); a rerun with the same
+    # arguments reuses them and runs only what is missing.
+    def path(job):
+        return os.path.join(runs_dir, f"{job['reward']}_{job['seed']}.json")
+
+    results, todo = {}, []
+    for job in jobs:
+        if os.path.exists(path(job)):
+            with open(path(job)) as f:
+                kept = json.load(f)
+            if kept.get("args") == a:
+                results[path(job)] = kept
+                continue
+        todo.append(job)
+    if results:
+        print(f"reusing {len(results)} finished runs from {runs_dir}", flush=True)
+    with ProcessPoolExecutor(args.jobs, mp_context=mp.get_context("spawn")) as pool:
+        futures = {pool.submit(run, job): job for job in todo}
+        for done in as_completed(futures):
+            result = done.result()  # a run that failed (or a worker that died) ends the experiment here
+            result["args"] = a
+            with open(path(futures[done]) + ".tmp", "w") as f:
+                json.dump(result, f)
+            os.replace(path(futures[done]) + ".tmp", path(futures[done]))
+            results[path(futures[done])] = result
+    results = [results[path(job)] for job in jobs]
     with open(os.path.join(args.out, "curves.json"), "w") as f:
         json.dump({"args": a, "seeds": args.seeds, "results": results, "wall_s": time.time() - t0}, f, indent=1)
     md = table(results, rewards, args.steps)
