@@ -44,7 +44,10 @@ RlEnv::RlEnv(const WorldFactory& factory, const RlEnvOptions& options, const Epi
   }
   if (scorer_ != nullptr && reward_ != RlReward::kSparse && scorer_->needs_images()) {
     std::vector<std::string> names = scorer_->cameras();
-    if (names.empty()) names.push_back(o_.cameras.empty() ? std::string("exterior") : o_.cameras.front());
+    // A scorer that names no camera sees the first observation camera, else the config's first.
+    if (names.empty() && !o_.cameras.empty()) names.push_back(o_.cameras.front());
+    if (names.empty() && !factory_.cameras().empty()) names.push_back(factory_.cameras().front().name);
+    if (names.empty()) throw ConfigError("rl: the scorer '" + scorer_name_ + "' sees images, and the config has no camera");
     const int size = scorer_->preferred_image_size();
     for (const std::string& n : names) {
       CameraSpec c = camera(n, "the scorer '" + scorer_name_ + "' sees it");
@@ -136,7 +139,6 @@ double RlEnv::score_now() {
   }
   const Result<double> r = scorer_->score(in);
   if (!r) {
-    ended_ = true;
     throw RunError("scorer '" + scorer_name_ + "' failed at step " + std::to_string(steps_) + ": " + r.message() +
                    " (the episode is over; call reset())");
   }
@@ -202,6 +204,17 @@ RlStep RlEnv::step(const std::vector<double>& action) {
       out.action_clipped = true;
     }
   }
+  // Past this point the simulation has moved: whatever fails ends the episode.
+  try {
+    advance(a, out);
+  } catch (...) {
+    ended_ = true;
+    throw;
+  }
+  return out;
+}
+
+void RlEnv::advance(const std::vector<double>& a, RlStep& out) {
   const RobotKinematics& kin = factory_.kinematics();
   // The translation from the commanded pose (measured poses would let the arm's sag accumulate).
   Pose target = kin.ee_pose(q_);
@@ -221,10 +234,8 @@ RlStep RlEnv::step(const std::vector<double>& action) {
     const double f = static_cast<double>(k) / control_steps_;
     physics_->set_joint_targets(from + f * (goal - from), (goal - from) / dt);
     physics_->set_gripper(opening, episode_.grip_force);
-    if (Status s = physics_->step(factory_.steps_per_control()); !s) {
-      ended_ = true;
+    if (Status s = physics_->step(factory_.steps_per_control()); !s)
       throw RunError(s.message() + " (the episode is over; call reset())");
-    }
     last_ = sample_state(*physics_, kin, bodies_, *probe_, tracker_->in_collision(), releasing_);
     tracker_->update(last_, sink);
   }
@@ -261,7 +272,6 @@ RlStep RlEnv::step(const std::vector<double>& action) {
   out.collision = tracker_->in_collision();
   out.dropped = dropped_;
   out.step = steps_;
-  return out;
 }
 
 }  // namespace densereward

@@ -84,6 +84,8 @@ class RlEnv {
   [[nodiscard]] const std::vector<std::string>& cameras() const { return o_.cameras; }
 
  private:
+  // The step after the action's checks: IK, the control steps, the frame, the reward.
+  void advance(const std::vector<double>& action, RlStep& out);
   RlObservation observe();
   void render_frame();
   [[nodiscard]] bool goal_reached(const StateSample& s) const;
