@@ -105,7 +105,12 @@ def run(job):
     model = PPO("MlpPolicy", env, n_steps=1024, batch_size=256, seed=job["seed"], device="cpu", verbose=0)
     evaluate(0)
     model.learn(total_timesteps=a["steps"], callback=Every())
-    return {"reward": job["reward"], "seed": job["seed"], "curve": curve, "wall_s": time.time() - t0}
+    result = {"reward": job["reward"], "seed": job["seed"], "curve": curve, "wall_s": time.time() - t0, "args": a}
+    # Kept by the run itself as it ends (a rerun with the same arguments reuses it).
+    with open(job["path"] + ".tmp", "w") as f:
+        json.dump(result, f)
+    os.replace(job["path"] + ".tmp", job["path"])
+    return result
 
 
 def table(results, rewards, budget):
@@ -182,6 +187,9 @@ def main():
     def path(job):
         return os.path.join(runs_dir, f"{job['reward']}_{job['seed']}.json")
 
+    for job in jobs:
+        job["path"] = path(job)
+
     results, todo = {}, []
     for job in jobs:
         if os.path.exists(path(job)):
@@ -196,12 +204,7 @@ def main():
     with ProcessPoolExecutor(args.jobs, mp_context=mp.get_context("spawn")) as pool:
         futures = {pool.submit(run, job): job for job in todo}
         for done in as_completed(futures):
-            result = done.result()  # a run that failed (or a worker that died) ends the experiment here
-            result["args"] = a
-            with open(path(futures[done]) + ".tmp", "w") as f:
-                json.dump(result, f)
-            os.replace(path(futures[done]) + ".tmp", path(futures[done]))
-            results[path(futures[done])] = result
+            results[path(futures[done])] = done.result()  # a failed run (or a dead worker) raises here
     results = [results[path(job)] for job in jobs]
     with open(os.path.join(args.out, "curves.json"), "w") as f:
         json.dump({"args": a, "seeds": args.seeds, "results": results, "wall_s": time.time() - t0}, f, indent=1)

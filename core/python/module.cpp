@@ -138,6 +138,7 @@ py::dict info(const RlStep& s, const RlEnv& env) {
   d["dropped"] = s.dropped;
   d["action_clipped"] = s.action_clipped;
   d["score"] = s.score ? py::cast(*s.score) : py::none();
+  if (!s.physics_fault.empty()) d["physics_fault"] = s.physics_fault;
   d["step"] = s.step;
   return d;
 }

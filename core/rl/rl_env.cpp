@@ -182,7 +182,7 @@ RlStep RlEnv::reset(std::uint64_t seed) {
   render_frame();
   ended_ = false;
   RlStep out;
-  out.observation = observe();
+  out.observation = last_observation_ = observe();
   out.phase = phase_name(tracker_->phase());
   out.progress = std::clamp(tracker_->progress(), 0.0, 1.0);
   return out;
@@ -234,8 +234,19 @@ void RlEnv::advance(const std::vector<double>& a, RlStep& out) {
     const double f = static_cast<double>(k) / control_steps_;
     physics_->set_joint_targets(from + f * (goal - from), (goal - from) / dt);
     physics_->set_gripper(opening, episode_.grip_force);
-    if (Status s = physics_->step(factory_.steps_per_control()); !s)
-      throw RunError(s.message() + " (the episode is over; call reset())");
+    if (Status s = physics_->step(factory_.steps_per_control()); !s) {
+      // The engine gave up (an unstable state): the episode ends here, truncated, with the last
+      // good observation and no reward; info says why. Training goes on with the next reset.
+      out.physics_fault = s.message();
+      out.truncated = true;
+      out.observation = last_observation_;
+      out.phase = phase_name(tracker_->phase());
+      out.progress = std::clamp(tracker_->progress(), 0.0, 1.0);
+      out.dropped = dropped_;
+      out.step = ++steps_;
+      ended_ = true;
+      return;
+    }
     last_ = sample_state(*physics_, kin, bodies_, *probe_, tracker_->in_collision(), releasing_);
     tracker_->update(last_, sink);
   }
@@ -265,7 +276,7 @@ void RlEnv::advance(const std::vector<double>& a, RlStep& out) {
       break;
   }
   ended_ = last;
-  out.observation = observe();
+  out.observation = last_observation_ = observe();
   out.phase = phase_name(tracker_->phase());
   out.progress = std::clamp(tracker_->progress(), 0.0, 1.0);
   out.success = success;

@@ -12,7 +12,9 @@
 //
 // Errors: a non-finite action, or one outside [-1, 1] with rl.out_of_bounds = error, throws
 // std::invalid_argument (the episode goes on); step() after the episode ended, or a scorer that
-// fails, throws RunError and the episode is over until the next reset().
+// fails, throws RunError and the episode is over until the next reset(). An engine that gives up
+// mid-step (an unstable state) does not throw: the step is truncated with reward 0, the last good
+// observation and RlStep::physics_fault, so that a training run goes on with the next reset.
 #pragma once
 
 #include <cstdint>
@@ -60,6 +62,7 @@ struct RlStep {
   bool collision = false, dropped = false; // in a collision stretch now; the object was dropped this episode
   bool action_clipped = false;
   std::optional<double> score;             // the scorer's score, when this step asked it
+  std::string physics_fault;               // the engine's reason when it gave up (the step is truncated, reward 0)
   int step = 0;                            // steps taken in the episode
 };
 
@@ -121,6 +124,7 @@ class RlEnv {
   StateSample last_;
   std::vector<double> times_;                // the scorer's timeline
   std::vector<std::vector<Image>> frames_;   // [scorer view][frame]
+  RlObservation last_observation_;
   std::vector<Image> rendered_;              // every camera's latest frame (cams_ order)
   std::vector<Pose> links_, bodies_poses_;
 };

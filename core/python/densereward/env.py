@@ -11,7 +11,9 @@ dataset's label of the state), events of the step, success / is_success, collisi
 action_clipped, score (the scorer's, when the step asked it) and step.
 
 step() after the episode ended raises densereward.RunError; so does a scorer that fails, with its
-message, and the env is usable again after reset().
+message, and the env is usable again after reset(). An engine that gives up mid-step (an unstable
+state) ends the episode instead: truncated, reward 0, the last good observation, and its reason in
+info["physics_fault"].
 """
 import os
 
