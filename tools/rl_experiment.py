@@ -115,7 +115,7 @@ def run(job):
 
 def table(results, rewards, budget):
     lines = ["| reward | seeds | success rate at the end (mean +- sd) | best success rate (mean) | "
-             "mean max progress at the end | wall s per run |", "|---|---|---|---|---|---|"]
+             "mean max progress at the end (mean +- sd) | wall s per run |", "|---|---|---|---|---|---|"]
     for r in rewards:
         runs = [x for x in results if x["reward"] == r]
         if not runs:
@@ -124,7 +124,8 @@ def table(results, rewards, budget):
         best = np.array([max(c["success_rate"] for c in x["curve"]) for x in runs])
         prog = np.array([x["curve"][-1]["max_progress"] for x in runs])
         sd = f" +- {end.std(ddof=1):.2f}" if len(runs) > 1 else ""
-        lines.append(f"| {r} | {len(runs)} | {end.mean():.2f}{sd} | {best.mean():.2f} | {prog.mean():.3f} | "
+        psd = f" +- {prog.std(ddof=1):.3f}" if len(runs) > 1 else ""
+        lines.append(f"| {r} | {len(runs)} | {end.mean():.2f}{sd} | {best.mean():.2f} | {prog.mean():.3f}{psd} | "
                      f"{np.mean([x['wall_s'] for x in runs]):.0f} |")
     return "\n".join(lines) + f"\n\nBudget: {budget} env steps per run.\n"
 
@@ -209,7 +210,9 @@ def main():
     with open(os.path.join(args.out, "curves.json"), "w") as f:
         json.dump({"args": a, "seeds": args.seeds, "results": results, "wall_s": time.time() - t0}, f, indent=1)
     md = table(results, rewards, args.steps)
-    md += f"Wall time: {time.time() - t0:.0f} s for {len(jobs)} runs on {args.jobs} processes.\n"
+    md += (f"Wall time: the {len(jobs)} runs took {sum(x['wall_s'] for x in results):.0f} s of process time in all; "
+           f"this invocation {time.time() - t0:.0f} s on {args.jobs} processes"
+           f"{' (the rest reused from ' + runs_dir + ')' if len(todo) < len(jobs) else ''}.\n")
     with open(os.path.join(args.out, "results.md"), "w") as f:
         f.write(md)
     plot(results, rewards, os.path.join(args.out, "curves.png"))
