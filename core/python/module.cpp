@@ -57,11 +57,13 @@ py::array_t<std::uint8_t> image_array(const Image& img) {
   return a;
 }
 
-// A (H, W, 3) uint8 array as an ImageView; the array must outlive the view.
-ImageView image_view(const py::array& any, const char* what) {
-  const auto a = py::array_t<std::uint8_t, py::array::c_style>::ensure(any);
+// A (H, W, 3) uint8 array as an ImageView. A converted copy (another dtype or layout) is kept in
+// `keep`, which must outlive the view.
+ImageView image_view(const py::array& any, const char* what, std::vector<py::array>& keep) {
+  auto a = py::array_t<std::uint8_t, py::array::c_style>::ensure(any);
   if (!a || a.ndim() != 3 || a.shape(2) != 3)
     throw std::invalid_argument(std::string(what) + ": an image is a (height, width, 3) uint8 array");
+  keep.push_back(a);
   return {a.data(), static_cast<int>(a.shape(1)), static_cast<int>(a.shape(0)), 3, 0};
 }
 
@@ -242,15 +244,16 @@ PYBIND11_MODULE(_densereward, m) {
              std::vector<std::pair<std::vector<py::array>, py::array>> more, std::optional<py::dict> privileged,
              int frame_index, int episode_length) {
             ScoreInput in;
+            std::vector<py::array> keep;  // the arrays the views point into
             in.instruction = instruction;
             in.frame_index = frame_index;
             in.episode_length = episode_length;
-            if (!current.is_none()) in.current = image_view(current.cast<py::array>(), "current");
-            for (const py::array& h : history) in.history.push_back(image_view(h, "history"));
+            if (!current.is_none()) in.current = image_view(current.cast<py::array>(), "current", keep);
+            for (const py::array& h : history) in.history.push_back(image_view(h, "history", keep));
             for (const auto& [hist, cur] : more) {
               CameraFrames f;
-              for (const py::array& h : hist) f.history.push_back(image_view(h, "more history"));
-              f.current = image_view(cur, "more current");
+              for (const py::array& h : hist) f.history.push_back(image_view(h, "more history", keep));
+              f.current = image_view(cur, "more current", keep);
               in.more.push_back(std::move(f));
             }
             PrivilegedFrame p;

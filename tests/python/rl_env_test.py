@@ -103,6 +103,14 @@ class Bindings(unittest.TestCase):
         with self.assertRaises(densereward.RunError) as e:  # the oracle needs privileged data
             oracle.score(ep["instruction"], frames[t])
         self.assertIn("privileged", str(e.exception))
+        model = densereward.Scorer("onnx", overrides=[f"scorer.model={MODEL}"])
+        history = [frames[t - k] for k in range(model.history_length, 0, -1)]
+        flipped = frames[t][:, ::-1]  # a view with a negative stride: converted, kept alive while scored
+        a = model.score(ep["instruction"], flipped, history=history)
+        self.assertEqual(a, model.score(ep["instruction"], np.ascontiguousarray(flipped), history=history))
+        self.assertTrue(0 <= a <= 1)
+        with self.assertRaises(ValueError):
+            model.score(ep["instruction"], frames[t][:, :, 0], history=history)
         linear = densereward.Scorer("time_linear")
         self.assertAlmostEqual(linear.score("", frames[t], frame_index=5, episode_length=11), 0.5, places=6)
 
