@@ -248,6 +248,32 @@ class BadInput(unittest.TestCase):
         env.reset(seed=1)
         env.step([0, 0, 0, 0])
 
+    def test_an_engine_that_gives_up_truncates_the_episode(self):
+        """MuJoCo at 20 ms steps under 0.2 m random jumps becomes unstable now and then: the step is
+        truncated with reward 0, the last good observation and the reason; then reset works."""
+        env = make("physics.timestep=0.02", "physics.control_hz=50", "rl.max_translation=0.2", "rl.max_steps=300",
+                   "rl.reward=dense")
+        rng = np.random.default_rng(0)
+        info = {}
+        for seed in range(1, 12):
+            obs, _ = env.reset(seed=seed)
+            for _ in range(300):
+                prev = obs
+                obs, r, term, trunc, info = env.step(rng.uniform(-1, 1, 4))
+                if term or trunc:
+                    break
+            if "physics_fault" in info:
+                break
+        self.assertIn("unstable", info.get("physics_fault", "no fault in 11 episodes"))
+        self.assertTrue(trunc)
+        self.assertEqual(r, 0.0)
+        for key in obs:
+            np.testing.assert_array_equal(obs[key], prev[key])
+        with self.assertRaises(densereward.RunError):
+            env.step([0, 0, 0, 0])
+        env.reset(seed=1)
+        self.assertNotIn("physics_fault", env.step([0, 0, 0, 0])[4])
+
     def test_a_scorer_failing_mid_episode_surfaces_and_reset_recovers(self):
         answered = {"n": 0}
 
