@@ -82,6 +82,10 @@ class Bindings(unittest.TestCase):
         with self.assertRaises(densereward.ConfigError) as e:
             densereward.Config(CONFIG, overrides=["rl.no_such_key=1"])
         self.assertIn("no_such_key", str(e.exception))
+        with self.assertRaises(densereward.ConfigError) as e:  # a reward outside the choices, named with its key
+            densereward.Env(CONFIG, overrides=["rl.reward=shaped"])
+        self.assertIn("rl.reward", str(e.exception))
+        self.assertIn("shaped", str(e.exception))
         with self.assertRaises(ValueError):  # ConfigError is a ValueError
             densereward.Config(os.path.join(WORK, "missing.yaml"))
 
