@@ -180,6 +180,14 @@ class Rewards(unittest.TestCase):
         events = [e for _, info in steps for e, _ in info["events"]]
         self.assertIn("lift_off", events)
 
+    def test_the_scripted_grasp_lifts_on_every_physics_backend(self):
+        for physics in ("bullet", "simbody"):
+            with self.subTest(physics=physics):
+                steps = run_scripted(make(f"physics.plugin={physics}"), self.SEED)
+                self.assertTrue(steps[-1][1]["success"])
+                self.assertEqual(steps[-1][0], 1.0)
+                self.assertEqual(steps[-1][1]["phase"], "lift")
+
     def test_dense_oracle_rises_through_the_grasp(self):
         steps = run_scripted(make("rl.reward=dense"), self.SEED)
         rewards = np.array([r for r, _ in steps[1:]])
