@@ -16,7 +16,8 @@ here=$PWD
 # One instrumented build for the suite and the fuzzers: a build of the core and the plugins is
 # most of the test command's time on two cores. -O1 -g1: 40% less compile time than RelWithDebInfo,
 # and Eigen still inlined. The learned reward model is left out of this build: libtorch is not
-# instrumented, and its three translation units would double the build on two cores.
+# instrumented, and its three translation units would double the build on two cores. So are the
+# Python bindings: an instrumented module does not load into the uninstrumented interpreter.
 asan_build() {
   BUILD_DIR=build-asan BUILD_TYPE=Debug bash scripts/build.sh -DDENSEREWARD_FUZZ=ON -DDENSEREWARD_SANITIZE=OFF \
     -DDENSEREWARD_TSAN=OFF -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
