@@ -73,7 +73,7 @@ def run(job):
     curve = []
 
     def evaluate(steps):
-        successes, returns_progress = 0, []
+        successes, best_progress = 0, []
         for k in range(a["eval_episodes"]):
             obs, _ = eval_env.reset(seed=eval_seed(k))
             best = 0.0
@@ -84,11 +84,11 @@ def run(job):
                 if term or trunc:
                     break
             successes += bool(info["success"])
-            returns_progress.append(best)
+            best_progress.append(best)
         curve.append({"steps": steps, "success_rate": successes / a["eval_episodes"],
-                      "max_progress": float(np.mean(returns_progress)), "wall_s": time.time() - t0})
+                      "max_progress": float(np.mean(best_progress)), "wall_s": time.time() - t0})
         print(f"{job['reward']} seed {job['seed']}: {steps} steps, success {successes}/{a['eval_episodes']}, "
-              f"mean max progress {np.mean(returns_progress):.3f} ({time.time() - t0:.0f} s)", flush=True)
+              f"mean max progress {np.mean(best_progress):.3f} ({time.time() - t0:.0f} s)", flush=True)
 
     class Every(BaseCallback):
         def __init__(self):

@@ -53,10 +53,6 @@ RlEnvOptions rl_env_options(const Params& s) {
   o.alpha = s.get_double("alpha");
   o.beta = s.get_double("beta");
   if (o.tasks.empty()) throw ConfigError("rl.tasks: name at least one target object");
-  if (o.goal != "lift" && o.goal != "place") throw ConfigError("rl.goal: '" + o.goal + "' is neither 'lift' nor 'place'");
-  if (o.out_of_bounds != "clip" && o.out_of_bounds != "error")
-    throw ConfigError("rl.out_of_bounds: '" + o.out_of_bounds + "' is neither 'clip' nor 'error'");
-  rl_reward(o.reward);
   return o;
 }
 

@@ -39,7 +39,8 @@ struct RlEnvOptions {
 };
 
 ParamList rl_env_params();
-// Reads a checked `rl:` section; ConfigError for a reward, goal or out_of_bounds outside their choices.
+// Reads a checked `rl:` section (goal, reward and out_of_bounds are declared choices, refused by
+// the config loader); ConfigError for an empty task list.
 RlEnvOptions rl_env_options(const Params& section);
 RlReward rl_reward(const std::string& name);
 
