@@ -21,6 +21,7 @@ add_library(densereward_core SHARED
   robot/robot_loader.cpp
   kinematics/robot_kinematics.cpp
   scene/body_extent.cpp
+  scene/appearance.cpp
   scene/object_library.cpp
   scene/scene_sampler.cpp
   scene/world_factory.cpp

@@ -127,16 +127,31 @@ Alone engine_and_renderer_alone(Context& ctx, const PipelineConfig& cfg, const B
   for (int i = 0; i < controls; ++i)
     if (Status s = physics->step(per_control); !s) throw RunError("physics step: " + s.message());
   a.step_s = since(t0) / (controls * per_control);
-  std::vector<Pose> links, bodies;
-  physics->poses(links, bodies);
-  if (Status s = renderer->build(world, factory.cameras()); !s) throw RunError("renderer build: " + s.message());
-  Image image;
-  const int cams = static_cast<int>(factory.cameras().size());
-  for (int c = 0; c < cams; ++c) (void)renderer->render(links, bodies, c, image, nullptr);  // warm up
-  t0 = Clock::now();
-  for (int i = 0; i < o.renders; ++i)
-    if (Status s = renderer->render(links, bodies, i % cams, image, nullptr); !s) throw RunError("render: " + s.message());
-  a.render_s = since(t0) / o.renders;
+  // Rendering over the scenes of seeds 1-8 (an appearance draw differs scene by scene: textures,
+  // lights and shadows), each drawn as it rests at the start.
+  constexpr int kSceneSeeds = 8;
+  double render_s = 0;
+  int renders = 0;
+  for (int k = 1; k <= kSceneSeeds; ++k) {
+    SceneInstance sk;
+    const WorldSpec wk = k == 1 ? world : factory.make(static_cast<std::uint64_t>(k), sk);
+    if (k > 1)
+      if (Status s = physics->build(wk); !s) throw RunError("physics build: " + s.message());
+    const std::vector<CameraSpec>& cams = k == 1 ? scene.cameras : sk.cameras;
+    std::vector<Pose> links, bodies;
+    physics->poses(links, bodies);
+    if (Status s = renderer->build(wk, cams); !s) throw RunError("renderer build: " + s.message());
+    Image image;
+    const int n = static_cast<int>(cams.size());
+    for (int c = 0; c < n; ++c) (void)renderer->render(links, bodies, c, image, nullptr);  // warm up
+    const int count = std::max(1, o.renders / kSceneSeeds);
+    t0 = Clock::now();
+    for (int i = 0; i < count; ++i)
+      if (Status s = renderer->render(links, bodies, i % n, image, nullptr); !s) throw RunError("render: " + s.message());
+    render_s += since(t0);
+    renders += count;
+  }
+  a.render_s = render_s / renders;
   a.width = factory.cameras().front().width;
   a.height = factory.cameras().front().height;
   return a;

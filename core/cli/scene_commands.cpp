@@ -53,7 +53,7 @@ int scene_render(Context& ctx, const std::string& file, std::uint64_t seed, cons
   // Let objects settle on the table for 0.2 s so the picture is a physical state.
   if (Status s = physics->step(static_cast<int>(0.2 / factory.timestep())); !s) throw RunError(s.message());
   auto renderer = registry.create<Renderer>(*renderer_block.factory, renderer_block.params);
-  if (Status s = renderer->build(world, factory.cameras()); !s) throw RunError(s.message());
+  if (Status s = renderer->build(world, scene.cameras); !s) throw RunError(s.message());
 
   std::error_code ec;
   fs::create_directories(out_dir, ec);
@@ -66,10 +66,11 @@ int scene_render(Context& ctx, const std::string& file, std::uint64_t seed, cons
             {"instruction", scene.instruction},
             {"object", scene.target_kind},
             {"container", scene.container_kind},
+            {"appearance", Json::parse(scene.appearance)},
             {"cameras", Json::array()},
             {"bodies", Json::object()}};
-  for (size_t c = 0; c < factory.cameras().size(); ++c) {
-    const CameraSpec& cam = factory.cameras()[c];
+  for (size_t c = 0; c < scene.cameras.size(); ++c) {
+    const CameraSpec& cam = scene.cameras[c];
     Image rgb;
     DepthImage depth;
     if (Status s = renderer->render(links, bodies, static_cast<int>(c), rgb, &depth); !s)
@@ -99,7 +100,7 @@ int scene_render(Context& ctx, const std::string& file, std::uint64_t seed, cons
   for (size_t b = 0; b < world.bodies.size(); ++b) json["bodies"][world.bodies[b].name] = pose_json(bodies[b]);
   write_file_atomic((fs::path(out_dir) / "scene.json").string(), json_text(json, 2) + "\n");
   std::cout << "instruction: " << scene.instruction << "\n"
-            << "wrote " << factory.cameras().size() << " camera(s) (RGB + depth in mm) and scene.json to "
+            << "wrote " << scene.cameras.size() << " camera(s) (RGB + depth in mm) and scene.json to "
             << out_dir << "\n";
   return 0;
 }

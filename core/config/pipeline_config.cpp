@@ -14,6 +14,7 @@
 #include "core/episode/episode_options.h"
 #include "core/mpc/mpc_options.h"
 #include "core/rl/rl_env_options.h"
+#include "core/scene/appearance.h"
 #include "core/scene/scene_sampler.h"
 
 namespace fs = std::filesystem;
@@ -402,6 +403,14 @@ SlotSpec scene_section() {
   return scene;
 }
 
+SlotSpec appearance_section() {
+  SlotSpec appearance{"appearance", "", false,
+                      "what the cameras see, drawn per episode: textures, materials, lights, camera jitter (all off by default)",
+                      appearance_params(), {}};
+  appearance.default_present = true;
+  return appearance;
+}
+
 SlotSpec cameras_section() {
   SlotSpec cameras{"cameras", "", true, "the cameras, rendered at every labelled frame",
                    {param_string("name", "camera", "camera name: images are <name>_image"),
@@ -468,6 +477,7 @@ const std::vector<SlotSpec>& pipeline_slots() {
        {}},
       robot_section(),
       scene_section(),
+      appearance_section(),
       cameras_section(),
       episode_section(),
       mpc_section(),
@@ -490,6 +500,7 @@ WorldConfig PipelineConfig::world() const {
   w.base_dir = base_dir();
   w.robot = require("robot").extras;
   w.scene = require("scene").extras;
+  if (const ConfigBlock* appearance = slot("appearance")) w.appearance = appearance->extras;
   for (const ConfigBlock& c : slot_list("cameras")) w.cameras.push_back({c.slot, c.extras});
   if (const ConfigBlock* physics = slot("physics")) w.physics = physics->extras;
   return w;

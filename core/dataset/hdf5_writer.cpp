@@ -165,6 +165,31 @@ void Hdf5ShardWriter::write(int index, const EpisodeResult& ep, const std::strin
     }
     write_string_attr(demo, "object", ep.scene.target_kind);
     write_string_attr(demo, "container", ep.scene.container_kind);
+    // What the appearance draw chose (textures, colours, materials, lights, cameras), as JSON.
+    if (!ep.scene.appearance.empty()) write_string_attr(demo, "appearance", ep.scene.appearance);
+    // Each camera's pinhole model as it drew this episode: K (3 x 3, pixels, OpenCV's convention:
+    // x right, y down, z forward, pixel centres at whole numbers) and per frame the camera's pose
+    // in the world (4 x 4, world_from_camera). Cameras jittered per episode differ episode by episode.
+    if (!ep.camera_intrinsics.empty()) {
+      H5::Group cams = demo.createGroup("cameras");
+      for (size_t c = 0; c < ep.camera_intrinsics.size() && c < ep.camera_names.size(); ++c) {
+        const std::string& name = ep.camera_names[c];
+        H5::Group g = cams.createGroup(name);
+        const CameraIntrinsics& k = ep.camera_intrinsics[c];
+        const std::vector<double> K{k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1};
+        dataset(sum, "cameras/" + name + "/", g, "intrinsics", H5::PredType::NATIVE_DOUBLE, K, {3, 3});
+        std::vector<double> poses;
+        const auto& frames = ep.camera_poses[c];
+        poses.reserve(frames.size() * 16);
+        for (const Pose& p : frames)
+          for (int r = 0; r < 4; ++r)
+            for (int col = 0; col < 4; ++col) poses.push_back(p.matrix()(r, col));
+        dataset(sum, "cameras/" + name + "/", g, "extrinsics", H5::PredType::NATIVE_DOUBLE, poses,
+                {static_cast<hsize_t>(frames.size()), 4, 4});
+        write_scalar_attr(g, "width", H5::PredType::NATIVE_INT64, static_cast<long long>(k.width));
+        write_scalar_attr(g, "height", H5::PredType::NATIVE_INT64, static_cast<long long>(k.height));
+      }
+    }
 
     H5::Group obs = demo.createGroup("obs");
     for (size_t c = 0; c < ep.camera_names.size(); ++c) {

@@ -43,6 +43,10 @@ struct EpisodeResult {
   std::map<std::string, double> notes;
   std::vector<std::string> camera_names;
   std::vector<std::vector<Image>> images;  // [camera][frame]
+  // What each camera was when its frames were drawn: its intrinsics and, per frame, its pose in
+  // the world (x right, y down, z forward), a mounted camera moving with its link.
+  std::vector<CameraIntrinsics> camera_intrinsics;   // [camera]
+  std::vector<std::vector<Pose>> camera_poses;        // [camera][frame]
   SceneInstance scene;
   StageTimes times;
 };

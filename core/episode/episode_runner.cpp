@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <optional>
 #include <random>
@@ -100,13 +101,14 @@ class Episode {
     start.object_half_height = out_.scene.object_half_height;
     tracker_.emplace(thresholds, ProgressWeights{}, start);
 
-    std::vector<CameraSpec> cams = f_.cameras();
+    std::vector<CameraSpec> cams = out_.scene.cameras;
     for (const auto& c : cams) out_.camera_names.push_back(c.name);
     const size_t dataset_cams = cams.size();
     for (const CameraSpec& c : grasp_cameras()) cams.push_back(c);
     t0 = Clock::now();
     if (Status s = p_.renderer->build(world_, cams); !s) throw Reject{std::string(kRendererBuildFailed) + s.message()};
     out_.images.assign(dataset_cams, {});
+    check_in_view(dataset_cams);
     out_.times.rendering += seconds_since(t0);
 
     if (p_.mode->drives_arm()) {
@@ -187,6 +189,29 @@ class Episode {
     object_table_ = f.object_on_table;
     robot_scene_ = f.robot_scene;
     arm_object_ = f.arm_object;
+  }
+
+  // A world camera whose drawn pose or field of view leaves the object outside its image (or
+  // within the scene's view margin of its border) would record an episode that shows nothing.
+  void check_in_view(size_t cameras) {
+    for (size_t c = 0; c < cameras; ++c) {
+      const CameraSpec& spec = out_.scene.cameras[c];
+      if (spec.mount != "world") continue;
+      Image scratch;
+      ++out_.times.renders;
+      if (Status s = p_.renderer->render(poses_links_, poses_bodies_, static_cast<int>(c), scratch, nullptr); !s)
+        throw Reject{"renderer: " + s.message()};
+      const CameraIntrinsics k = p_.renderer->intrinsics(static_cast<int>(c));
+      const Vec3 p = p_.renderer->camera_pose(static_cast<int>(c)).inverse() * object_pose_.translation();
+      const double u = p.z() > 0 ? k.fx * p.x() / p.z() + k.cx : -1, v = p.z() > 0 ? k.fy * p.y() / p.z() + k.cy : -1;
+      const double mu = out_.scene.view_margin * k.width, mv = out_.scene.view_margin * k.height;
+      if (p.z() <= 0 || u < mu || u > k.width - 1 - mu || v < mv || v > k.height - 1 - mv) {
+        char detail[200];
+        std::snprintf(detail, sizeof(detail), "camera %s: the object's centre is at (%.0f, %.0f) px of %d x %d%s",
+                      spec.name.c_str(), u, v, k.width, k.height, p.z() <= 0 ? " (behind the camera)" : "");
+        throw Reject{"object out of view", detail};
+      }
+    }
   }
 
   // ---- grasping ----------------------------------------------------------------------------
@@ -603,14 +628,18 @@ class Episode {
 
   void render_frames() {
     const auto t0 = Clock::now();
+    out_.camera_intrinsics.clear();
+    out_.camera_poses.assign(out_.images.size(), {});
     for (size_t c = 0; c < out_.images.size(); ++c) {
       out_.images[c].reserve(frame_links_.size());
+      out_.camera_intrinsics.push_back(p_.renderer->intrinsics(static_cast<int>(c)));
       for (size_t t = 0; t < frame_links_.size(); ++t) {
         Image img;
         ++out_.times.renders;
         if (Status s = p_.renderer->render(frame_links_[t], frame_bodies_[t], static_cast<int>(c), img, nullptr); !s)
           throw Reject{"renderer: " + s.message()};
         out_.images[c].push_back(std::move(img));
+        out_.camera_poses[c].push_back(p_.renderer->camera_pose(static_cast<int>(c)));
       }
     }
     out_.times.rendering += seconds_since(t0);

@@ -123,7 +123,7 @@ MpcEpisode MpcRunner::run(const std::string& task, std::uint64_t seed, Scorer* s
 
   // Cameras: the scorer's (at its input size, when it says one), then the video camera.
   auto camera = [&](const std::string& name) -> CameraSpec {
-    for (const CameraSpec& c : factory_.cameras())
+    for (const CameraSpec& c : e.scene.cameras)  // the config's cameras, as this episode's appearance drew them
       if (c.name == name) return c;
     throw ConfigError("mpc: no camera named '" + name + "' in 'cameras'" +
                       (name == o_.camera ? std::string(" (mpc.camera)") : " (the scorer sees it)"));

@@ -6,6 +6,7 @@
 
 #include "core/common/errors.h"
 #include "core/common/seed_hash.h"
+#include "core/scene/appearance.h"
 #include "densereward/history.h"
 
 namespace densereward {
@@ -41,6 +42,7 @@ RlEnv::RlEnv(const WorldFactory& factory, const RlEnvOptions& options, const Epi
     CameraSpec c = camera(n, "rl.cameras");
     c.width = c.height = o_.image_size;
     cams_.push_back(c);
+    cam_sources_.push_back(n);
   }
   if (scorer_ != nullptr && reward_ != RlReward::kSparse && scorer_->needs_images()) {
     std::vector<std::string> names = scorer_->cameras();
@@ -60,6 +62,7 @@ RlEnv::RlEnv(const WorldFactory& factory, const RlEnvOptions& options, const Epi
         c.name = "__scorer_" + c.name;  // the renderer's camera names must differ
         index = static_cast<int>(cams_.size());
         cams_.push_back(c);
+        cam_sources_.push_back(n);
       }
       scorer_cams_.push_back(index);
     }
@@ -153,6 +156,7 @@ RlStep RlEnv::reset(std::uint64_t seed) {
   bodies_ = parts.bodies;
   probe_.emplace(world_, parts.object, parts.table, episode_.impact_force);
   if (Status s = physics_->build(world_); !s) throw RunError(s.message());
+  for (size_t k = 0; k < cams_.size(); ++k) cams_[k] = as_drawn(cams_[k], cam_sources_[k], scene_);
   if (!cams_.empty())
     if (Status s = renderer_->build(world_, cams_); !s) throw RunError(s.message());
   const RobotKinematics& kin = factory_.kinematics();

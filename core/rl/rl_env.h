@@ -104,6 +104,7 @@ class RlEnv {
   RlReward reward_;
   PpoShaping ppo_;
   std::vector<CameraSpec> cams_;  // the observation cameras, then the scorer's others
+  std::vector<std::string> cam_sources_;  // the config camera each of cams_ is (placed as each episode draws it)
   std::vector<int> scorer_cams_;  // the scorer's cameras, in its order: indices into cams_
   int scorer_views_ = 0;
   int control_steps_ = 5;         // control steps per environment step

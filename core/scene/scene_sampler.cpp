@@ -84,8 +84,6 @@ ParamList scene_params() {
           param_doubles("workspace_y", pair(d.workspace_y), -2.0, 2.0, "range of object y (m)"),
           param_double("clearance", d.clearance, 0.0, 1.0, "free space between objects (m)"),
           param_int("placement_tries", d.placement_tries, 1, 100000, "tries before a scene is refused"),
-          param_bool("randomize_colors", d.randomize_colors, "jitter every colour from the seed"),
-          param_bool("randomize_light", d.randomize_light, "move and dim the light from the seed"),
           param_strings("instruction_templates", d.instruction_templates,
                         "instruction templates: {object}, {container}, {prep}")};
 }
@@ -109,8 +107,6 @@ SceneOptions scene_options(const Params& s) {
     throw ConfigError("scene.workspace_x / workspace_y must be [low, high]");
   o.clearance = s.get_double("clearance");
   o.placement_tries = static_cast<int>(s.get_int("placement_tries"));
-  o.randomize_colors = s.get_bool("randomize_colors");
-  o.randomize_light = s.get_bool("randomize_light");
   o.instruction_templates = s.get_strings("instruction_templates");
   return o;
 }
@@ -199,26 +195,6 @@ SceneInstance sample_scene(const SceneOptions& o, const ObjectLibrary& library,
   s.target_kind = target_kind;
   s.container_kind = container_kind;
   s.object_half_height = -target.bottom;
-
-  if (o.randomize_colors) {
-    std::mt19937_64 crng(mix(seed, 2));
-    std::uniform_real_distribution<float> jitter(-0.15f, 0.15f);
-    for (BodySpec& b : s.bodies)
-      for (Geometry& g : b.visuals.empty() ? b.geoms : b.visuals)
-        for (int k = 0; k < 3; ++k) g.rgba[k] = std::clamp(g.rgba[k] + jitter(crng), 0.0f, 1.0f);
-  }
-  LightSpec key;
-  key.position = Vec3(0.6, -0.4, 1.6);
-  key.direction = Vec3(-0.1, 0.2, -1.0);
-  key.diffuse = {0.6f, 0.6f, 0.6f};
-  if (o.randomize_light) {
-    std::mt19937_64 lrng(mix(seed, 3));
-    std::uniform_real_distribution<double> u(-0.4, 0.4);
-    key.position += Vec3(u(lrng), u(lrng), 0.5 * u(lrng));
-    const float level = static_cast<float>(0.6 + 0.5 * u(lrng));
-    key.diffuse = {level, level, level};
-  }
-  s.lights.push_back(key);
 
   // An empty list of templates stands for the first default one.
   const std::vector<std::string> first_default{SceneOptions{}.instruction_templates.front()};

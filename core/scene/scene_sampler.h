@@ -1,6 +1,7 @@
 // Samples a tabletop scene from the episode's seed: a target object, a goal container and
-// optional distractors at random, non-overlapping, reachable poses with random yaw, an
-// instruction from the templates, and optional colour and light randomisation.
+// optional distractors at random, non-overlapping, reachable poses with random yaw, and an
+// instruction from the templates. How it looks (materials, lights, cameras) is drawn after it by
+// apply_appearance (appearance.h).
 #pragma once
 
 #include <cstdint>
@@ -10,6 +11,7 @@
 #include "core/kinematics/robot_kinematics.h"
 #include "core/scene/object_library.h"
 #include "densereward/params.h"
+#include "densereward/renderer.h"
 #include "densereward/world.h"
 
 namespace densereward {
@@ -28,8 +30,6 @@ struct SceneOptions {
   Eigen::Vector2d workspace_y{-0.3, 0.3};
   double clearance = 0.03;  // free space between footprints
   int placement_tries = 200;
-  bool randomize_colors = false;
-  bool randomize_light = false;
   std::vector<std::string> instruction_templates{  // "{object}", "{container}", "{prep}"
       "put the {object} {prep} the {container}", "place the {object} {prep} the {container}",
       "pick up the {object} and put it {prep} the {container}"};
@@ -42,7 +42,13 @@ SceneOptions scene_options(const Params& section);
 
 struct SceneInstance {
   std::vector<BodySpec> bodies;  // table, floor, container, target object, distractors
+  // Drawn by apply_appearance: the lights, the episode's cameras (the config's, jittered), the
+  // offset on the robot's colours, and a JSON record of all it drew.
   std::vector<LightSpec> lights;
+  std::vector<CameraSpec> cameras;
+  Eigen::Vector3f robot_rgb_offset = Eigen::Vector3f::Zero();
+  std::string appearance;
+  double view_margin = 0.0;  // share of the image the object must lie inside every world camera
   std::string target;            // body name of the target object
   std::string container;         // body name of the goal container
   std::string target_kind, container_kind;  // library names

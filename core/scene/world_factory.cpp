@@ -1,5 +1,6 @@
 #include "core/scene/world_factory.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -82,6 +83,11 @@ WorldFactory::WorldFactory(const WorldConfig& config)
     cameras_.push_back(cam);
   }
 
+  if (config.appearance) {
+    appearance_ = appearance_options(*config.appearance);
+    textures_ = TextureSet(appearance_, config.base_dir);
+  }
+
   if (config.physics) {
     timestep_ = config.physics->get_double("timestep");
     const double control_dt = 1.0 / config.physics->get_double("control_hz");
@@ -100,17 +106,23 @@ WorldSpec WorldFactory::make_for(std::uint64_t seed, const std::string& object, 
   (void)library_.object(object, "mpc.tasks");
   (void)library_.container(container, "mpc.container");
   scene = sample_scene(o, library_, *kinematics_, seed);
+  apply_appearance(appearance_, textures_, cameras_, seed, scene);
   return world_of(scene);
 }
 
 WorldSpec WorldFactory::make(std::uint64_t seed, SceneInstance& scene) const {
   scene = sample_scene(scene_, library_, *kinematics_, seed);
+  apply_appearance(appearance_, textures_, cameras_, seed, scene);
   return world_of(scene);
 }
 
 WorldSpec WorldFactory::world_of(const SceneInstance& scene) const {
   WorldSpec w;
   w.robot = robot_;
+  if (!scene.robot_rgb_offset.isZero())
+    for (LinkSpec& l : w.robot.links)
+      for (Geometry& g : l.visuals)
+        for (int k = 0; k < 3; ++k) g.rgba[k] = std::clamp(g.rgba[k] + scene.robot_rgb_offset[k], 0.0f, 1.0f);
   w.bodies = scene.bodies;
   w.lights = scene.lights;
   w.timestep = timestep_;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/kinematics/robot_kinematics.h"
+#include "core/scene/appearance.h"
 #include "core/scene/object_library.h"
 #include "core/scene/scene_sampler.h"
 #include "core/scene/world_config.h"
@@ -22,7 +23,8 @@ class WorldFactory {
   // Throws ConfigError for a bad robot, library or camera section.
   explicit WorldFactory(const WorldConfig& config);
 
-  // The world of one episode; `scene` receives what was sampled.
+  // The world of one episode; `scene` receives what was sampled and drawn (its cameras included:
+  // every renderer of the episode takes scene.cameras, not cameras()).
   [[nodiscard]] WorldSpec make(std::uint64_t seed, SceneInstance& scene) const;
   // The same with the target object and the container fixed (MPC tasks).
   [[nodiscard]] WorldSpec make_for(std::uint64_t seed, const std::string& object, const std::string& container,
@@ -31,7 +33,9 @@ class WorldFactory {
   [[nodiscard]] const RobotSpec& robot() const { return robot_; }
   [[nodiscard]] const RobotKinematics& kinematics() const { return *kinematics_; }
   [[nodiscard]] const ObjectLibrary& library() const { return library_; }
+  // The cameras as configured (before the appearance's jitter).
   [[nodiscard]] const std::vector<CameraSpec>& cameras() const { return cameras_; }
+  [[nodiscard]] const AppearanceOptions& appearance() const { return appearance_; }
   [[nodiscard]] double timestep() const { return timestep_; }
   [[nodiscard]] int steps_per_control() const { return steps_per_control_; }
 
@@ -42,6 +46,8 @@ class WorldFactory {
   std::unique_ptr<RobotKinematics> kinematics_;
   SceneOptions scene_;      // (before library_: the library's file is one of its keys)
   ObjectLibrary library_;
+  AppearanceOptions appearance_;
+  TextureSet textures_;
   std::vector<CameraSpec> cameras_;
   double timestep_ = 0.002;
   int steps_per_control_ = 5;

@@ -37,7 +37,7 @@ const std::string kFixtures = std::string(DR_FIXTURE_CONFIG_DIR) + "/";
 TEST(Cli, VersionAndHelp) {
   CliRun v = run("--version");
   EXPECT_EQ(v.code, 0);
-  EXPECT_NE(v.output.find("plugin ABI 1.0"), std::string::npos) << v.output;
+  EXPECT_NE(v.output.find("plugin ABI 2.0"), std::string::npos) << v.output;
   CliRun h = run("--help");
   EXPECT_EQ(h.code, 0);
   EXPECT_NE(h.output.find("plugins"), std::string::npos) << h.output;

@@ -1,6 +1,7 @@
 #include "mjcf_builder.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -43,8 +44,83 @@ std::string MeshAssets::add(const TriangleMesh& mesh) {
   return name;
 }
 
+std::string MaterialAssets::image_texture(const std::shared_ptr<const Image>& image, bool cube) {
+  for (const ImageTexture& t : images_)
+    if (t.image == image && t.cube == cube) return t.name;
+  ImageTexture t{"tex" + std::to_string(textures_++), image, cube, std::min(image->width, image->height)};
+  if (cube)
+    assets_ << "<texture name=\"" << t.name << "\" type=\"cube\" builtin=\"flat\" width=\"" << t.size
+            << "\" height=\"" << t.size << "\" rgb1=\"1 1 1\"/>\n";
+  else
+    assets_ << "<texture name=\"" << t.name << "\" type=\"2d\" builtin=\"flat\" width=\"" << image->width
+            << "\" height=\"" << image->height << "\" rgb1=\"1 1 1\"/>\n";
+  images_.push_back(t);
+  return t.name;
+}
+
+std::string MaterialAssets::add(const Material& mat, Geometry::Type type) {
+  const bool cube = type != Geometry::Type::kBox && type != Geometry::Type::kPlane;
+  const Texture& tx = mat.texture;
+  auto rgb = [](const Eigen::Vector3f& c) {
+    return number_text(c.x()) + " " + number_text(c.y()) + " " + number_text(c.z());
+  };
+  std::string texture;
+  if (tx.kind == Texture::Kind::kImage) {
+    if (!tx.image || tx.image->channels != 3 || tx.image->width < 1 || tx.image->height < 1 ||
+        tx.image->pixels.size() != static_cast<size_t>(tx.image->width) * tx.image->height * 3)
+      throw std::runtime_error("texture '" + tx.name + "' has no RGB image");
+    texture = image_texture(tx.image, cube);
+  } else if (tx.kind != Texture::Kind::kNone) {
+    texture = "tex" + std::to_string(textures_++);
+    assets_ << "<texture name=\"" << texture << "\" type=\"" << (cube ? "cube" : "2d") << "\" width=\"128\" height=\"128\" ";
+    if (tx.kind == Texture::Kind::kChecker)
+      assets_ << "builtin=\"checker\" rgb1=\"" << rgb(tx.rgb1) << "\" rgb2=\"" << rgb(tx.rgb2) << "\"";
+    else if (tx.kind == Texture::Kind::kGradient)
+      assets_ << "builtin=\"gradient\" rgb1=\"" << rgb(tx.rgb1) << "\" rgb2=\"" << rgb(tx.rgb2) << "\"";
+    else
+      assets_ << "builtin=\"flat\" rgb1=\"" << rgb(tx.rgb1) << "\" mark=\"random\" random=\"" << number_text(tx.noise)
+              << "\" markrgb=\"" << rgb(tx.rgb2) << "\"";
+    assets_ << "/>\n";
+  }
+  const std::string name = "mat" + std::to_string(materials_++);
+  assets_ << "<material name=\"" << name << "\" specular=\"" << number_text(mat.specular) << "\" shininess=\""
+          << number_text(mat.shininess) << "\" reflectance=\"" << number_text(mat.reflectance) << "\"";
+  if (!texture.empty())
+    assets_ << " texture=\"" << texture << "\" texuniform=\"true\" texrepeat=\"" << number_text(tx.repeat) << " "
+            << number_text(tx.repeat) << "\"";
+  assets_ << "/>\n";
+  return name;
+}
+
+void MaterialAssets::fill_images(mjModel* m) const {
+  for (const ImageTexture& t : images_) {
+    const int id = mj_name2id(m, mjOBJ_TEXTURE, t.name.c_str());
+    if (id < 0) throw std::runtime_error("texture '" + t.name + "' missing from the compiled model");
+    mjtByte* out = m->tex_rgb + m->tex_adr[id];
+    const Image& im = *t.image;
+    const int want_w = t.cube ? t.size : im.width, want_h = t.cube ? 6 * t.size : im.height;
+    if (m->tex_width[id] != want_w || m->tex_height[id] != want_h)
+      throw std::runtime_error("texture '" + t.name + "' compiled as " + std::to_string(m->tex_width[id]) + " x " +
+                               std::to_string(m->tex_height[id]) + " texels, not " + std::to_string(want_w) + " x " +
+                               std::to_string(want_h));
+    if (!t.cube) {
+      // OpenGL's first texel row is the bottom of the image.
+      const size_t row = static_cast<size_t>(im.width) * 3;
+      for (int y = 0; y < im.height; ++y)
+        std::memcpy(out + static_cast<size_t>(y) * row, im.pixels.data() + static_cast<size_t>(im.height - 1 - y) * row, row);
+      continue;
+    }
+    // Every face of the cube: the image's central square, the same on all six.
+    const int n = t.size, x0 = (im.width - n) / 2, y0 = (im.height - n) / 2;
+    for (int face = 0; face < 6; ++face)
+      for (int y = 0; y < n; ++y)
+        std::memcpy(out + (static_cast<size_t>(face) * n + y) * n * 3,
+                    im.pixels.data() + (static_cast<size_t>(y0 + y) * im.width + x0) * 3, static_cast<size_t>(n) * 3);
+  }
+}
+
 std::string geom_xml(const Geometry& g, const std::string& name, const std::string& extra,
-                     MeshAssets& assets) {
+                     MeshAssets& assets, MaterialAssets* materials) {
   std::ostringstream os;
   os << "<geom";
   if (!name.empty()) os << " name=\"" << name << "\"";
@@ -68,6 +144,7 @@ std::string geom_xml(const Geometry& g, const std::string& name, const std::stri
       os << " type=\"plane\" size=\"5 5 0.1\"";
       break;
   }
+  if (materials != nullptr && !g.material.is_default()) os << " material=\"" << materials->add(g.material, g.type) << "\"";
   os << " " << pose_attrs(g.origin) << " rgba=\"" << rgba_text(g.rgba) << "\" " << extra << "/>";
   return os.str();
 }

@@ -5,6 +5,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -26,14 +27,41 @@ class MeshAssets {
   std::ostringstream assets_;
 };
 
+// Collects <texture> and <material> assets while geoms are written (the renderer's; physics
+// models carry no materials). MJCF has no way to give a texture's texels inline, so an image
+// texture is declared as a flat builtin of the image's size and its texels are copied into the
+// compiled model (fill_images) before the renderer uploads it.
+class MaterialAssets {
+ public:
+  // Returns the material name for `m` on a geom of `type` (boxes and planes get 2D textures
+  // projected from above, other shapes a cube texture shrink-wrapped around them).
+  std::string add(const Material& m, Geometry::Type type);
+  [[nodiscard]] std::string xml() const { return assets_.str(); }
+  // Copies every image texture's texels into `m` (compiled from xml()).
+  void fill_images(mjModel* m) const;
+
+ private:
+  struct ImageTexture {
+    std::string name;
+    std::shared_ptr<const Image> image;
+    bool cube = false;
+    int size = 0;  // cube: the side of each face
+  };
+  std::string image_texture(const std::shared_ptr<const Image>& image, bool cube);
+  std::vector<ImageTexture> images_;
+  std::ostringstream assets_;
+  int textures_ = 0, materials_ = 0;
+};
+
 std::string vec_text(const Vec3& v);
 std::string pose_attrs(const Pose& p);  // pos="..." quat="..."
 std::string rgba_text(const Eigen::Vector4f& c);
 
 // A <geom .../> element for `g` with extra attributes (contype, friction, ...). `name` may be
 // empty. Planes become a large thin box so that every engine agrees on the table's extent.
+// With `materials`, a geom whose material is not the default one gets it.
 std::string geom_xml(const Geometry& g, const std::string& name, const std::string& extra,
-                     MeshAssets& assets);
+                     MeshAssets& assets, MaterialAssets* materials = nullptr);
 
 // An <inertial .../> element: the inertia tensor is diagonalised (principal axes in quat) and
 // nudged to satisfy the triangle inequality MuJoCo checks. Empty when mass is zero.

@@ -146,7 +146,7 @@ Status MujocoRenderer::render(const std::vector<Pose>& links, const std::vector<
     cam.type = mjCAMERA_FIXED;
     cam.fixedcamid = camera;
     mjv_updateScene(m_, d_, &opt_, nullptr, &cam, mjCAT_ALL, &scn_);
-    scn_.flags[mjRND_SHADOW] = shadows_ ? 1 : 0;
+    scn_.flags[mjRND_SHADOW] = scene_shadows_ ? 1 : 0;
     scn_.flags[mjRND_REFLECTION] = reflections_ ? 1 : 0;
     scn_.flags[mjRND_SKYBOX] = skybox_ ? 1 : 0;
     const mjrRect viewport{0, 0, c.width, c.height};
@@ -239,6 +239,7 @@ Status MujocoRenderer::build_impl(const WorldSpec& world, const std::vector<Came
   release();
   cameras_ = cameras;
   mjcf::MeshAssets assets;
+  mjcf::MaterialAssets materials;
   std::ostringstream bodies;
   int width = 0, height = 0;
   for (const auto& c : cameras) {
@@ -260,7 +261,7 @@ Status MujocoRenderer::build_impl(const WorldSpec& world, const std::vector<Came
     bodies << "<body name=\"" << name << "\" mocap=\"true\">\n";
     int k = 0;
     for (const Geometry& g : geoms)
-      bodies << "  " << mjcf::geom_xml(g, name + "_v" + std::to_string(k++), no_collide, assets) << "\n";
+      bodies << "  " << mjcf::geom_xml(g, name + "_v" + std::to_string(k++), no_collide, assets, &materials) << "\n";
     bodies << "</body>\n";
   };
   for (const LinkSpec& l : world.robot.links) write_body(l.name, l.visuals);
@@ -271,11 +272,16 @@ Status MujocoRenderer::build_impl(const WorldSpec& world, const std::vector<Came
   for (size_t i = 0; i < cameras.size(); ++i)
     cams << "<body name=\"__camera" << i << "\" mocap=\"true\">" << camera_xml(cameras[i]) << "</body>\n";
   std::ostringstream lights;
-  for (const LightSpec& l : world.lights)
+  scene_shadows_ = shadows_;
+  for (const LightSpec& l : world.lights) {
+    const bool cast = shadows_ || l.cast_shadow;
+    scene_shadows_ = scene_shadows_ || cast;
     lights << "<light pos=\"" << mjcf::vec_text(l.position) << "\" dir=\""
            << mjcf::vec_text(l.direction.normalized()) << "\" diffuse=\"" << l.diffuse.x() << " "
-           << l.diffuse.y() << " " << l.diffuse.z() << "\" castshadow=\"" << (shadows_ ? "true" : "false")
-           << "\" directional=\"false\"/>\n";
+           << l.diffuse.y() << " " << l.diffuse.z() << "\" specular=\"" << l.specular.x() << " " << l.specular.y()
+           << " " << l.specular.z() << "\" castshadow=\"" << (cast ? "true" : "false") << "\" directional=\""
+           << (l.directional ? "true" : "false") << "\"/>\n";
+  }
   std::ostringstream xml;
   xml << "<mujoco model=\"densereward_visual\">\n"
       << "<compiler angle=\"radian\"/>\n"
@@ -286,7 +292,7 @@ Status MujocoRenderer::build_impl(const WorldSpec& world, const std::vector<Came
       << "<quality offsamples=\"" << multisample_ << "\" shadowsize=\"" << shadow_size_ << "\"/>"
       << "<headlight ambient=\"0.35 0.35 0.35\" diffuse=\"0.4 0.4 0.4\" specular=\"0.1 0.1 0.1\"/>"
       << "<map znear=\"0.01\" zfar=\"50\"/></visual>\n"
-      << "<asset>\n" << assets.xml()
+      << "<asset>\n" << assets.xml() << materials.xml()
       << "<texture name=\"sky\" type=\"skybox\" builtin=\"gradient\" rgb1=\"" << background_[0] << " "
       << background_[1] << " " << background_[2] << "\" rgb2=\"0.1 0.1 0.12\" width=\"64\" height=\"64\"/>\n"
       << "</asset>\n"
@@ -295,6 +301,7 @@ Status MujocoRenderer::build_impl(const WorldSpec& world, const std::vector<Came
   Result<mjModel*> compiled = mjcf::compile(xml.str());
   if (!compiled) return Status::error("mujoco_gl: " + compiled.message());
   m_ = *compiled;
+  materials.fill_images(m_);
   // Fog colour doubles as the clear colour of the offscreen buffer.
   m_->vis.rgba.fog[0] = static_cast<float>(background_[0]);
   m_->vis.rgba.fog[1] = static_cast<float>(background_[1]);

@@ -80,6 +80,7 @@ class MujocoRenderer final : public Renderer {
   Status build_impl(const WorldSpec& world, const std::vector<CameraSpec>& cameras);
 
   bool shadows_, reflections_;
+  bool scene_shadows_ = false;  // shadows_, or a light of this world casts one
   int multisample_;
   bool skybox_;
   int shadow_size_;

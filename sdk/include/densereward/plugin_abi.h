@@ -30,7 +30,7 @@ extern "C" {
  * when something is only added. A host accepts a plugin whose minor is at most its own (an older
  * plugin lacks nothing the host needs) and refuses a newer minor (that plugin may rely on what this
  * host does not have). */
-#define DENSEREWARD_ABI_MAJOR 1
+#define DENSEREWARD_ABI_MAJOR 2
 #define DENSEREWARD_ABI_MINOR 0
 
 #define DENSEREWARD_PLUGIN_ENTRY_SYMBOL "densereward_plugin_entry"

@@ -22,6 +22,27 @@ struct TriangleMesh {
   std::string source;                     // file it came from, for messages
 };
 
+// How a surface looks to a renderer (physics engines ignore it). The defaults are MuJoCo's default
+// material: a renderer draws a Geometry with a default Material exactly as one without.
+struct Texture {
+  enum class Kind { kNone, kChecker, kGradient, kNoise, kImage };
+  Kind kind = Kind::kNone;
+  std::string name;  // what was drawn, for records and messages ("checker", "textures/wood.png")
+  // kChecker: the two squares; kGradient: from rgb1 to rgb2; kNoise: rgb1 with `noise` of the texels rgb2.
+  Eigen::Vector3f rgb1{1.0f, 1.0f, 1.0f}, rgb2{0.0f, 0.0f, 0.0f};
+  float noise = 0.0f;
+  std::shared_ptr<const Image> image;  // kImage: RGB texels, top row first
+  float repeat = 1.0f;                 // tiles per metre, the same in the world whatever the body's size
+};
+
+struct Material {
+  Texture texture;
+  float specular = 0.5f, shininess = 0.5f, reflectance = 0.0f;  // each in [0, 1]
+  [[nodiscard]] bool is_default() const {
+    return texture.kind == Texture::Kind::kNone && specular == 0.5f && shininess == 0.5f && reflectance == 0.0f;
+  }
+};
+
 struct Geometry {
   enum class Type { kBox, kSphere, kCylinder, kCapsule, kMesh, kPlane };
   Type type = Type::kBox;
@@ -30,7 +51,8 @@ struct Geometry {
   Vec3 size = Vec3::Zero();
   std::shared_ptr<const TriangleMesh> mesh;  // kMesh only
   Pose origin = Pose::Identity();            // in the owning link or body frame
-  Eigen::Vector4f rgba{0.7f, 0.7f, 0.7f, 1.0f};
+  Eigen::Vector4f rgba{0.7f, 0.7f, 0.7f, 1.0f};  // multiplies the texture's colours when there is one
+  Material material;
   std::string name;
 };
 
@@ -90,7 +112,10 @@ struct BodySpec {
 struct LightSpec {
   Vec3 position{0, 0, 3};
   Vec3 direction{0, 0, -1};
-  Eigen::Vector3f diffuse{0.7f, 0.7f, 0.7f};
+  Eigen::Vector3f diffuse{0.7f, 0.7f, 0.7f};  // colour times intensity
+  Eigen::Vector3f specular{0.3f, 0.3f, 0.3f};
+  bool directional = false;  // a sun (direction only) rather than a spotlight at `position`
+  bool cast_shadow = false;  // drawn only by a renderer with shadows available
 };
 
 struct WorldSpec {

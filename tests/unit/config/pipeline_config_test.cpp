@@ -106,7 +106,7 @@ TEST_F(PipelineConfigTest, NegativeWeightRefused) {
 TEST_F(PipelineConfigTest, UnknownSectionSuggests) {
   const std::string msg = error_of("schema_version: 1\nphyics: { plugin: mujoco }\n");
   EXPECT_EQ(msg.rfind("test.yaml:2:1: unknown section 'phyics' (did you mean 'physics'?); valid sections: "
-                      "schema_version, physics, robot, scene, cameras, episode, mpc, rl, renderer, grasp, planner, modes, scorer", 0), 0u) << msg;
+                      "schema_version, physics, robot, scene, appearance, cameras, episode, mpc, rl, renderer, grasp, planner, modes, scorer", 0), 0u) << msg;
 }
 
 TEST_F(PipelineConfigTest, UnknownPluginIsAnErrorAtItsLine) {

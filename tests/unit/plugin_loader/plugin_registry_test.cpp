@@ -93,14 +93,14 @@ TEST(PluginRegistry, RefusesLibraryWithoutEntrySymbol) {
 TEST(PluginRegistry, RefusesOtherAbiMajor) {
   PluginRegistry r({});
   const std::string msg = refusal([&] { r.load_library(broken("abi_major")); });
-  EXPECT_NE(msg.find("was built for plugin ABI 2.0 but this host speaks ABI 1.0 (major versions differ)"),
+  EXPECT_NE(msg.find("was built for plugin ABI 3.0 but this host speaks ABI 2.0 (major versions differ)"),
             std::string::npos) << msg;
 }
 
 TEST(PluginRegistry, RefusesNewerAbiMinor) {
   PluginRegistry r({});
   const std::string msg = refusal([&] { r.load_library(broken("abi_minor")); });
-  EXPECT_NE(msg.find("needs plugin ABI 1.1, newer than this host's ABI 1.0"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("needs plugin ABI 2.1, newer than this host's ABI 2.0"), std::string::npos) << msg;
 }
 
 TEST(PluginRegistry, RefusesOtherToolchain) {
