@@ -44,7 +44,8 @@ find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
 target_link_libraries(cli_test PRIVATE opencv_core opencv_imgcodecs)
 densereward_test(kinematics_test kinematics unit/kinematics/robot_kinematics_test.cpp
   unit/robot/robot_loader_test.cpp)
-densereward_test(scene_test scene unit/scene/scene_test.cpp unit/scene/body_extent_test.cpp)
+densereward_test(scene_test scene unit/scene/scene_test.cpp unit/scene/body_extent_test.cpp
+  unit/scene/appearance_options_test.cpp)
 densereward_test(planner_test planning unit/planning/planner_test.cpp)
 densereward_test(episode_test episode integration/episode_test.cpp)
 # Whole episodes of every mode on every engine; Simbody's smooth and collision episodes take
@@ -61,6 +62,7 @@ densereward_test(comparison_test pipeline unit/pipeline/source_comparison_test.c
 densereward_test(episode_tracker_test episode unit/episode/episode_tracker_test.cpp unit/episode/plausibility_test.cpp)
 densereward_test(physics_test physics integration/physics_backend_test.cpp)
 densereward_test(renderer_test renderer integration/renderer_test.cpp)
+densereward_test(appearance_test renderer integration/appearance_test.cpp)
 
 # A plugin built in another directory against an installed SDK, then loaded through YAML.
 add_test(NAME out_of_tree_plugin

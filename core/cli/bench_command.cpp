@@ -53,7 +53,10 @@ struct Child {
 
 // Runs `densereward ARGS...` (this executable) with its output in `log`, on the first `cores`
 // CPUs (0: wherever the system puts it); reads its stats.json.
-Child run_child(const std::vector<std::string>& args, const fs::path& out_dir, const fs::path& log, int cores) {
+// `accept_failure`: a child that exits non-zero after writing its stats.json is a result (an object
+// of the library sweep that no attempt could pick), not an error of the benchmark.
+Child run_child(const std::vector<std::string>& args, const fs::path& out_dir, const fs::path& log, int cores,
+                bool accept_failure = false) {
   // The child inherits this process's CPU affinity: narrow it for the spawn, then restore.
   cpu_set_t saved, pinned;
   const bool pin = cores > 0 && ::sched_getaffinity(0, sizeof(saved), &saved) == 0 && cores <= CPU_COUNT(&saved);
@@ -88,7 +91,9 @@ Child run_child(const std::vector<std::string>& args, const fs::path& out_dir, c
   out.wall = since(t0);
   out.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   out.peak_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;
-  if (out.code != 0) throw RunError("benchmark run failed (exit " + std::to_string(out.code) + "); see '" + log.string() + "'");
+  std::error_code ec;
+  if (out.code != 0 && !(accept_failure && fs::exists(out_dir / "stats.json", ec)))
+    throw RunError("benchmark run failed (exit " + std::to_string(out.code) + "); see '" + log.string() + "'");
   std::ifstream in(out_dir / "stats.json");
   out.stats = json::parse(in);
   return out;
@@ -372,6 +377,83 @@ int bench_rl(Context& ctx, const std::string& file, const BenchOptions& o) {
   return 0;
 }
 
+// The library sweep: `generate` of N success episodes for every object of the config's library, one
+// object at a time (scene.objects set to it), and the share of attempts each one turned into an
+// accepted episode, with its commonest rejection.
+int bench_library(Context& ctx, const std::string& file, const BenchOptions& o) {
+  PipelineConfig cfg = ctx.load(file);
+  bool has_success = false;
+  for (const ConfigBlock& b : cfg.slot_list("modes")) has_success = has_success || b.plugin == "success";
+  if (!has_success) throw ConfigError(file + ": bench --library generates success episodes; 'modes' has no success mode");
+  const WorldFactory factory(cfg.world());
+  const ObjectLibrary& library = factory.library();
+  const fs::path out(o.out_dir);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw RunError("cannot create '" + o.out_dir + "': " + ec.message());
+  std::vector<std::string> common{"generate", file, "--overwrite", "--no-previews", "--modes", "success"};
+  for (const auto& p : ctx.plugin_paths()) common.insert(common.end(), {"--plugin-path", p});
+  for (const auto& s : ctx.override_texts()) common.insert(common.end(), {"--set", s});
+  const int workers = o.workers.empty() ? 1 : *std::max_element(o.workers.begin(), o.workers.end());
+  const std::vector<std::string> names = library.object_names();
+  json rows = json::array();
+  long accepted_total = 0;
+  for (size_t i = 0; i < names.size(); ++i) {
+    const std::string& name = names[i];
+    const fs::path dir = out / ("object_" + name);
+    std::vector<std::string> args = common;
+    args.insert(args.end(), {"--episodes-per-mode", std::to_string(o.library_episodes), "--workers", std::to_string(workers),
+                             "--set", "scene.objects=[" + name + "]", "--out", dir.string()});
+    std::cerr << "bench: library " << (i + 1) << "/" << names.size() << ", " << name << " ...\n";
+    const Child c = run_child(args, dir, out / ("object_" + name + ".log"), 0, true);
+    const json& st = c.stats;
+    const long accepted = st.at("episodes").get<long>(), attempts = st.at("attempts").get<long>();
+    accepted_total += accepted;
+    std::string commonest;
+    long most = 0;
+    for (const auto& [why, n] : st.at("rejections").items())
+      if (n.get<long>() > most) {
+        most = n.get<long>();
+        commonest = why;
+      }
+    const LibraryItem& item = library.object(name, "scene.objects");
+    rows.push_back({{"object", name},
+                    {"display_name", item.display_name},
+                    {"mass_kg", item.inertial.mass},
+                    {"accepted", accepted},
+                    {"attempts", attempts},
+                    {"acceptance", attempts > 0 ? json(static_cast<double>(accepted) / attempts) : json(nullptr)},
+                    {"commonest_rejection", commonest},
+                    {"wall_seconds", c.wall}});
+  }
+  std::ostringstream md;
+  md << "# densereward bench --library: " << file << " (" << cfg.require("physics").plugin << ", " << names.size()
+     << " objects of " << library.source() << ", " << o.library_episodes << " success episode(s) each)\n\n"
+     << "| object | display name | mass (kg) | accepted | attempts | acceptance | commonest rejection |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  std::vector<std::string> below;
+  for (const json& r : rows) {
+    const bool rated = !r["acceptance"].is_null();
+    md << "| " << r["object"].get<std::string>() << " | " << r["display_name"].get<std::string>() << " | "
+       << fmt(r["mass_kg"].get<double>(), 3) << " | " << r["accepted"] << " | " << r["attempts"] << " | "
+       << (rated ? fmt(r["acceptance"].get<double>(), 2) : std::string("n/a")) << " | "
+       << r["commonest_rejection"].get<std::string>() << " |\n";
+    if (!rated || r["acceptance"].get<double>() < 0.5) below.push_back(r["object"].get<std::string>());
+  }
+  md << "\nObjects below 50% acceptance: " << (below.empty() ? std::string("none") : "") ;
+  for (size_t i = 0; i < below.size(); ++i) md << (i ? ", " : "") << below[i];
+  md << "\n";
+  write_file_atomic((out / "library.md").string(), md.str());
+  write_file_atomic((out / "library.json").string(),
+                    json_text(json{{"config", file}, {"episodes_per_object", o.library_episodes}, {"objects", rows}}, 2) + "\n");
+  std::cout << md.str() << "\nwrote library.md and library.json to " << o.out_dir << "\n";
+  if (accepted_total == 0) {
+    std::cerr << "bench --library: no object gave an accepted episode\n";
+    return 1;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int bench(Context& ctx, const std::string& file, const BenchOptions& o) {
@@ -381,6 +463,7 @@ int bench(Context& ctx, const std::string& file, const BenchOptions& o) {
   ::setenv("LP_NUM_THREADS", "1", 0);
   if (o.mpc) return bench_mpc(ctx, file, o);
   if (o.rl_steps > 0) return bench_rl(ctx, file, o);
+  if (o.library_episodes > 0) return bench_library(ctx, file, o);
   PipelineConfig cfg = ctx.load(file);
   const fs::path out(o.out_dir);
   std::error_code ec;

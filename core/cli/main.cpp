@@ -238,6 +238,10 @@ void add_bench_command(CLI::App& app, Front& f) {
                     "time N steps of the RL environment (CONFIG: e.g. configs/rl.yaml, as configured with --set) "
                     "instead of generation")
       ->check(CLI::Range(1, 100000000));
+  bench->add_option("--library", o.library_episodes,
+                    "the library sweep: N success episodes of every object of the library (one generate each, "
+                    "--workers' largest count), acceptance per object in library.md")
+      ->check(CLI::Range(1, 100000));
   bench->add_option("--out", o.out_dir, "output directory (bench.md, bench.json)")->capture_default_str();
   add_override_option(*bench, f);
   bench->callback([&f, a] {

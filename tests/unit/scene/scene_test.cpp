@@ -39,9 +39,9 @@ SceneOptions options() {
   return o;
 }
 
-TEST(ObjectLibrary, HasTwentyGraspableObjectsIncludingMeshes) {
+TEST(ObjectLibrary, HasSixtyGraspableObjectsIncludingMeshes) {
   const auto names = library().object_names();
-  EXPECT_GE(names.size(), 20u);
+  EXPECT_GE(names.size(), 60u);
   int meshes = 0;
   for (const auto& n : names) {
     const LibraryItem& item = library().object(n, "test");
@@ -52,7 +52,7 @@ TEST(ObjectLibrary, HasTwentyGraspableObjectsIncludingMeshes) {
     // Inertia is positive definite.
     EXPECT_GT(item.inertial.inertia.determinant(), 0) << n;
   }
-  EXPECT_GE(meshes, 3);
+  EXPECT_GE(meshes, 15);
   EXPECT_EQ(library().container("plate", "test").preposition, "on");
   EXPECT_EQ(library().object("soup_can", "test").display_name, "soup can");
 }
@@ -64,7 +64,7 @@ TEST(ObjectLibrary, UnknownNamesListTheAvailableOnes) {
   } catch (const ConfigError& e) {
     const std::string msg = e.what();
     EXPECT_EQ(msg.rfind("scene.objects: no object named 'unicorn'", 0), 0u) << msg;
-    EXPECT_NE(msg.find("available: apple, ball, banana"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("available: apple, avocado, ball, banana"), std::string::npos) << msg;
   }
 }
 
