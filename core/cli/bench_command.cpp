@@ -480,6 +480,12 @@ int bench(Context& ctx, const std::string& file, const BenchOptions& o) {
                         {"width", alone.width}, {"height", alone.height}};
   std::cerr << "bench: engine " << fmt(1e6 * alone.step_s) << " us/step, renderer " << fmt(1e3 * alone.render_s)
             << " ms/image\n";
+  if (o.alone_only) {
+    write_file_atomic((out / "bench.json").string(), json_text(report, 2) + "\n");
+    std::cout << "physics step " << fmt(1e6 * alone.step_s) << " us; render one " << alone.width << "x" << alone.height
+              << " image " << fmt(1e3 * alone.render_s, 3) << " ms (scenes of seeds 1-8)\nwrote bench.json to " << o.out_dir << "\n";
+    return 0;
+  }
   std::vector<std::string> common{"generate", file, "--overwrite"};
   if (!o.previews) common.push_back("--no-previews");
   for (const auto& p : ctx.plugin_paths()) common.insert(common.end(), {"--plugin-path", p});

@@ -65,6 +65,7 @@ struct BenchOptions {
   bool mpc = false;    // time MPC decision steps (CONFIG has an mpc: section) instead of generation
   int mpc_steps = 5;   // decision steps timed per input and lane count
   int rl_steps = 0;    // > 0: time this many RL environment steps (CONFIG has an rl: section) instead
+  bool alone_only = false;   // time the engine and the renderer alone; no pipeline runs
   int library_episodes = 0;  // > 0: the library sweep, this many success episodes of every object
 };
 int bench(Context& ctx, const std::string& file, const BenchOptions& o);

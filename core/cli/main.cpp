@@ -238,6 +238,9 @@ void add_bench_command(CLI::App& app, Front& f) {
                     "time N steps of the RL environment (CONFIG: e.g. configs/rl.yaml, as configured with --set) "
                     "instead of generation")
       ->check(CLI::Range(1, 100000000));
+  bench->add_flag("--alone", o.alone_only,
+                  "time the physics engine and the renderer alone (render: scenes of seeds 1-8), without the "
+                  "pipeline runs: e.g. configs/randomized.yaml against configs/default.yaml");
   bench->add_option("--library", o.library_episodes,
                     "the library sweep: N success episodes of every object of the library (one generate each, "
                     "--workers' largest count), acceptance per object in library.md")
