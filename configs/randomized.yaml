@@ -26,12 +26,12 @@ appearance:
   robot_color_jitter: 0.25
   specular: [0.1, 0.9]
   shininess: [0.1, 0.9]
-  lights: [1, 3]
+  lights: [1, 2]
   light_intensity: [0.35, 0.8]
   light_color_jitter: 0.15
   light_position_jitter: 0.4
   directional_share: 0.2
-  shadow_share: 0.3
+  shadow_share: 0.15
   camera_position_jitter: 0.08
   camera_target_jitter: 0.04
   camera_fovy_jitter: 4
