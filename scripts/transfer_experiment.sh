@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# Does appearance randomisation help a reward model on appearances it has never seen? One
+# resumable experiment (issue 22's transfer experiment):
+#
+#   1. two training sets of the same size, all six modes: plain scenes (configs/all_modes.yaml) and
+#      randomised scenes (configs/randomized.yaml); three test sets: plain, randomised, and the held-out
+#      appearance set (configs/randomized_heldout.yaml: objects, image textures and an exterior camera
+#      pose neither training set has). Every set has its own run seed, so no two share a scene (`eval`
+#      refuses a test set that shares one with a model's training set). Cameras at 96 px, the default
+#      model's input size.
+#   2. the learned model (the default architecture) trained on each training set with SEEDS trainer seeds;
+#   3. every model evaluated on every test set: MAE (all frames) and VOC (success episodes);
+#   4. OUT/transfer.md: the table, mean +- sd over the trainer seeds, and the randomised model's cost
+#      in distribution (its MAE on plain scenes minus the plain model's).
+#
+# What is already in OUT is reused. It is a benchmark, not a test (about an hour on 2 cores).
+# Usage: scripts/transfer_experiment.sh [OUT] (environment: TRAIN_PER_MODE, TEST_PER_MODE, SEEDS,
+#        EPOCHS, EPOCH_SAMPLES, WORKERS, DENSEREWARD)
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+out=$(realpath -m "${1:-$root/out/transfer}")
+cli=${DENSEREWARD:-$root/build/bin/densereward}
+train_per_mode=${TRAIN_PER_MODE:-12}
+test_per_mode=${TEST_PER_MODE:-4}
+seeds=${SEEDS:-"0 1"}
+epochs=${EPOCHS:-8}
+epoch_samples=${EPOCH_SAMPLES:-6000}
+workers=${WORKERS:-2}
+small=(--set cameras.0.width=96 --set cameras.0.height=96 --set cameras.1.width=96 --set cameras.1.height=96)
+mkdir -p "$out/data" "$out/models" "$out/eval"
+start=$(date +%s)
+log() { echo "[transfer $(( $(date +%s) - start )) s] $*" >&2; }
+
+dataset() {  # NAME CONFIG SEED EPISODES_PER_MODE
+  local dir=$out/data/$1
+  if [ -f "$dir/stats.json" ] && ! [ -d "$dir/pending" ]; then log "using $dir"; return; fi
+  log "generating $dir"
+  if [ -f "$dir/run.json" ]; then
+    "$cli" generate "$root/configs/$2" --resume "$dir" --workers "$workers"
+  else
+    "$cli" generate "$root/configs/$2" --episodes-per-mode "$4" --seed "$3" --workers "$workers" --no-previews \
+      "${small[@]}" --out "$dir"
+  fi
+}
+dataset plain_train all_modes.yaml 2201 "$train_per_mode"
+dataset randomized_train randomized.yaml 2202 "$train_per_mode"
+dataset plain_test all_modes.yaml 2203 "$test_per_mode"
+dataset randomized_test randomized.yaml 2204 "$test_per_mode"
+dataset heldout_test randomized_heldout.yaml 2205 "$test_per_mode"
+
+# Two trainings at once, one thread each (the trainer's speed per thread is nearly flat on 2 cores).
+pids=()
+for train in plain randomized; do
+  for seed in $seeds; do
+    model=$out/models/${train}_s$seed.pt
+    [ -f "$model" ] && continue
+    log "training $train, trainer seed $seed"
+    "$cli" train "$out/data/${train}_train" --out "$model" --split all --epochs "$epochs" \
+      --set trainer.seed="$seed" --set trainer.threads=1 --set trainer.epoch_samples="$epoch_samples" \
+      > "$out/models/${train}_s$seed.log" 2>&1 &
+    pids+=($!)
+    if [ "${#pids[@]}" -ge "$workers" ]; then wait "${pids[0]}"; pids=("${pids[@]:1}"); fi
+  done
+done
+for p in "${pids[@]}"; do wait "$p"; done
+
+for train in plain randomized; do
+  for seed in $seeds; do
+    for test in plain randomized heldout; do
+      dir=$out/eval/${train}_s${seed}_on_$test
+      [ -f "$dir/eval.json" ] && continue
+      log "evaluating $train (seed $seed) on $test"
+      "$cli" eval "$out/data/${test}_test" --split all --scorer learned --set scorer.model="$out/models/${train}_s$seed.pt" \
+        --out "$dir" --plots-per-mode 0 > "$dir.log" 2>&1
+    done
+  done
+done
+/usr/bin/python3 "$root/scripts/transfer_summary.py" "$out" $seeds > "$out/transfer.md"
+log "wrote $out/transfer.md"
+cat "$out/transfer.md"
