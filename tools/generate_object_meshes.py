@@ -115,7 +115,7 @@ def write_ply(path, verts, faces):
 
 
 def main():
-    v, f = torus(0.018, 0.013)
+    v, f = torus(0.017, 0.014)
     write_obj(OUT + "donut.obj", v, f)
     pear = [(0.001, -0.045), (0.022, -0.043), (0.032, -0.033), (0.034, -0.02), (0.031, -0.005),
             (0.024, 0.01), (0.018, 0.025), (0.016, 0.035), (0.012, 0.043), (0.004, 0.048)]
@@ -147,7 +147,7 @@ def main():
     pepper = [(0.001, -0.038), (0.02, -0.037), (0.028, -0.028), (0.031, -0.01), (0.03, 0.01), (0.026, 0.026),
               (0.014, 0.034), (0.005, 0.036), (0.004, 0.048), (0.001, 0.048)]
     write_stl(OUT + "bell_pepper.stl", *lobed(pepper, 32, 4, 0.08))
-    write_obj(OUT + "tape_roll.obj", *torus(0.021, 0.012, 40, 12))
+    write_obj(OUT + "tape_roll.obj", *torus(0.018, 0.0135, 40, 12))
     # Prisms.
     write_ply(OUT + "hex_prism.ply", *prism(regular(6, 0.026), -0.045, 0.045))
     write_obj(OUT + "triangle_prism.obj", *prism(regular(3, 0.036, math.pi / 2), -0.02, 0.02))
