@@ -1,5 +1,7 @@
 #include "core/dataset/hdf5_reader.h"
 
+#include <cstring>
+
 #include <H5Cpp.h>
 
 #include <algorithm>
@@ -98,6 +100,7 @@ DatasetReader::DatasetReader(const std::string& dir) : dir_(dir) {
         demo.openAttribute("seed").read(H5::PredType::NATIVE_UINT64, &seed);
         e.seed = seed;
         // Datasets written before frame_dt was stored were all recorded at 20 Hz.
+        if (demo.attrExists("appearance")) e.appearance = read_string_attr(demo, "appearance");
         if (demo.attrExists("frame_dt")) demo.openAttribute("frame_dt").read(H5::PredType::NATIVE_DOUBLE, &e.frame_dt);
         if (!(e.frame_dt > 0) || e.frame_dt > 60)
           throw RunError("cannot read dataset shard '" + p.string() + "': " + e.group + " has frame_dt " +
@@ -157,6 +160,52 @@ std::vector<Image> DatasetReader::images(const EpisodeSummary& e, const std::str
     }
   } catch (const H5::Exception& ex) {
     throw RunError("cannot read " + camera + " frames of " + e.group + " in '" + e.shard + "': " + ex.getDetailMsg());
+  }
+  return out;
+}
+
+StoredCamera DatasetReader::camera(const EpisodeSummary& e, const std::string& camera) const {
+  const std::string where = "camera '" + camera + "' of " + e.group + " in '" + e.shard + "'";
+  StoredCamera out;
+  try {
+    H5::H5File f(e.shard, H5F_ACC_RDONLY);
+    const std::string base = "data/" + e.group + "/cameras/" + camera;
+    if (!f.nameExists("data/" + e.group + "/cameras") || !f.nameExists(base))
+      throw RunError(where + ": no stored parameters (datasets written before 2026-12-21 have none)");
+    auto read = [&](const std::string& name, std::vector<hsize_t> want) {
+      H5::DataSet d = f.openDataSet(base + "/" + name);
+      const H5::DataSpace space = d.getSpace();
+      std::vector<hsize_t> dims(static_cast<size_t>(space.getSimpleExtentNdims()));
+      space.getSimpleExtentDims(dims.data());
+      if (dims.size() != want.size()) throw RunError(where + ": '" + name + "' has the wrong shape");
+      for (size_t k = 0; k < dims.size(); ++k)
+        if (want[k] != 0 && dims[k] != want[k]) throw RunError(where + ": '" + name + "' has the wrong shape");
+      const std::vector<unsigned char> bytes = read_checked(d, H5T_NATIVE_DOUBLE, where);
+      std::vector<double> v(bytes.size() / sizeof(double));
+      std::memcpy(v.data(), bytes.data(), v.size() * sizeof(double));
+      return v;
+    };
+    const std::vector<double> K = read("intrinsics", {3, 3});
+    out.intrinsics.fx = K[0];
+    out.intrinsics.cx = K[2];
+    out.intrinsics.fy = K[4];
+    out.intrinsics.cy = K[5];
+    H5::Group g = f.openGroup(base);
+    long long w = 0, h = 0;
+    if (g.attrExists("width")) g.openAttribute("width").read(H5::PredType::NATIVE_INT64, &w);
+    if (g.attrExists("height")) g.openAttribute("height").read(H5::PredType::NATIVE_INT64, &h);
+    out.intrinsics.width = static_cast<int>(w);
+    out.intrinsics.height = static_cast<int>(h);
+    const std::vector<double> E = read("extrinsics", {0, 4, 4});
+    for (size_t t = 0; t + 16 <= E.size(); t += 16) {
+      Eigen::Matrix4d M;
+      for (int i = 0; i < 16; ++i) M(i / 4, i % 4) = E[t + static_cast<size_t>(i)];
+      Pose p;
+      p.matrix() = M;
+      out.poses.push_back(p);
+    }
+  } catch (const H5::Exception& ex) {
+    throw RunError("cannot read " + where + ": " + ex.getDetailMsg());
   }
   return out;
 }

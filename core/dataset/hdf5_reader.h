@@ -31,6 +31,15 @@ struct EpisodeSummary {
   // The failure mode's curve anchors ("failure": the frame its failure happened), from the
   // "curve_anchors" attribute; nullopt for a dataset written before it was stored.
   std::optional<std::map<std::string, int>> curve_anchors;
+  // What the appearance draw chose (the "appearance" attribute, JSON); empty before it was stored.
+  std::string appearance;
+};
+
+// A camera as it drew an episode (cameras/<name>/ of the episode group): K in pixels and the
+// camera's pose in the world at every frame (x right, y down, z forward).
+struct StoredCamera {
+  CameraIntrinsics intrinsics;
+  std::vector<Pose> poses;
 };
 
 // The shard files of a dataset directory: regular files named *.hdf5, sorted (a directory of that
@@ -46,6 +55,9 @@ class DatasetReader {
   [[nodiscard]] const std::string& dir() const { return dir_; }
   // All frames of one camera of an episode, in order.
   [[nodiscard]] std::vector<Image> images(const EpisodeSummary& episode, const std::string& camera) const;
+  // The stored parameters of one camera of an episode; RunError naming the episode and file when the
+  // episode has none (written before 2026-12-21) or they are damaged.
+  [[nodiscard]] StoredCamera camera(const EpisodeSummary& episode, const std::string& camera) const;
 
  private:
   std::string dir_;

@@ -80,6 +80,7 @@ py::dict episode_dict(const EpisodeSummary& e) {
   d["object"] = e.object;
   d["container"] = e.container;
   d["cameras"] = e.cameras;
+  d["appearance"] = e.appearance;  // JSON text ("" for a plain dataset of before 2026-12-21)
   d["rewards"] = array(e.rewards);
   d["progress"] = array(e.progress);
   d["phases"] = array(e.phases);
@@ -223,7 +224,32 @@ PYBIND11_MODULE(_densereward, m) {
             for (const Image& f : frames) out = std::copy(f.pixels.begin(), f.pixels.end(), out);
             return a;
           },
-          py::arg("episode"), py::arg("camera"), "every frame of one camera of an episode, (T, H, W, 3) uint8");
+          py::arg("episode"), py::arg("camera"), "every frame of one camera of an episode, (T, H, W, 3) uint8")
+      .def(
+          "camera",
+          [](const BoundDataset& d, py::ssize_t i, const std::string& camera) {
+            const auto& eps = d.reader->episodes();
+            if (i < 0 || i >= static_cast<py::ssize_t>(eps.size())) throw py::index_error("no episode " + std::to_string(i));
+            const StoredCamera c = d.reader->camera(eps[static_cast<size_t>(i)], camera);
+            py::array_t<double> K({py::ssize_t{3}, py::ssize_t{3}});
+            double* k = K.mutable_data();
+            const double values[9] = {c.intrinsics.fx, 0, c.intrinsics.cx, 0, c.intrinsics.fy, c.intrinsics.cy, 0, 0, 1};
+            std::copy(values, values + 9, k);
+            py::array_t<double> E({static_cast<py::ssize_t>(c.poses.size()), py::ssize_t{4}, py::ssize_t{4}});
+            double* e = E.mutable_data();
+            for (const Pose& p : c.poses)
+              for (int r = 0; r < 4; ++r)
+                for (int col = 0; col < 4; ++col) *e++ = p.matrix()(r, col);
+            py::dict out;
+            out["intrinsics"] = K;
+            out["extrinsics"] = E;
+            out["width"] = c.intrinsics.width;
+            out["height"] = c.intrinsics.height;
+            return out;
+          },
+          py::arg("episode"), py::arg("camera"),
+          "the camera as it drew the episode: intrinsics (3, 3) K in pixels, extrinsics (T, 4, 4) world_from_camera per "
+          "frame (x right, y down, z forward), width, height");
 
   py::class_<BoundScorer>(m, "Scorer", "a scorer plugin; its keys as scorer.KEY=VALUE overrides")
       .def(py::init([](const std::string& name, std::vector<std::string> overrides, std::vector<std::string> plugin_paths) {

@@ -100,6 +100,22 @@ class Bindings(unittest.TestCase):
         self.assertEqual(frames.dtype, np.uint8)
         with self.assertRaises(IndexError):
             data[2]
+        # The cameras as they drew the episode: the exterior camera stands still and projects the
+        # hand's position inside its image; the wrist camera rides on the hand.
+        cam = data.camera(0, "exterior")
+        self.assertEqual(cam["intrinsics"].shape, (3, 3))
+        self.assertEqual(cam["extrinsics"].shape, (ep["frames"], 4, 4))
+        self.assertEqual((cam["width"], cam["height"]), (32, 32))
+        np.testing.assert_array_equal(cam["extrinsics"][0], cam["extrinsics"][-1])
+        hand = np.append(ep["ee_positions"][0], 1.0)
+        x, y, z = (np.linalg.inv(cam["extrinsics"][0]) @ hand)[:3]
+        u, v, _ = cam["intrinsics"] @ np.array([x / z, y / z, 1.0])
+        self.assertTrue(z > 0 and 0 <= u < 32 and 0 <= v < 32, (u, v, z))
+        wrist = data.camera(0, "wrist")["extrinsics"]
+        self.assertGreater(np.abs(wrist[0] - wrist[-1]).max(), 0.01)
+        self.assertIn('"lights"', ep["appearance"])
+        with self.assertRaises(densereward.RunError):
+            data.camera(0, "no_such_camera")
         oracle = densereward.Scorer("oracle")
         t = ep["frames"] // 2
         self.assertAlmostEqual(oracle.score(ep["instruction"], frames[t], privileged={"reward_label": float(ep["rewards"][t])}),
