@@ -14,6 +14,8 @@ def metric(train, test, key):
     for s in seeds:
         with open(f"{out}/eval/{train}_s{s}_on_{test}/eval.json") as f:
             v = json.load(f)[key]
+        if isinstance(v, dict):  # MAE: per source and mode; every frame of the set
+            v = v["all"]["all"]
         if v is not None:
             values.append(v)
     return values
