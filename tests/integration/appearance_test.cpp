@@ -168,10 +168,12 @@ TEST(Appearance, StoredCamerasProjectAPointToWhereItIsDrawn) {
   marker.pose.translation() = P;
   Geometry ball;
   ball.type = Geometry::Type::kSphere;
-  ball.size = Vec3(0.012, 0, 0);
+  ball.size = Vec3(0.03, 0, 0);
   ball.rgba = {1, 1, 1, 1};
   marker.geoms.push_back(ball);
   world.bodies.push_back(marker);
+  // The marker's own pixels only: a light of this draw may cast its shadow onto the table.
+  for (LightSpec& l : world.lights) l.cast_shadow = false;
   auto engine = r.make<PhysicsBackend>("physics");
   ASSERT_TRUE(engine->build(world).is_ok());
   std::vector<Pose> links, bodies;
@@ -194,7 +196,7 @@ TEST(Appearance, StoredCamerasProjectAPointToWhereItIsDrawn) {
         ++n;
       }
     }
-  ASSERT_GT(n, 4) << "the marker is not in view";
+  ASSERT_GT(n, 12) << "the marker is not in view";
   const Vec3 c = world_from_camera.inverse() * P;
   const double u = K[0] * c.x() / c.z() + K[2], v = K[4] * c.y() / c.z() + K[5];
   EXPECT_NEAR(sx / n, u, 1.0);
