@@ -29,6 +29,7 @@
 #include "core/config/pipeline_config.h"
 #include "core/episode/episode_options.h"
 #include "core/mpc/mpc_runner.h"
+#include "core/pipeline/source_comparison.h"
 #include "core/workflows/rl.h"
 #include "core/scene/world_factory.h"
 #include "densereward/physics_backend.h"
@@ -409,13 +410,7 @@ int bench_library(Context& ctx, const std::string& file, const BenchOptions& o) 
     const json& st = c.stats;
     const long accepted = st.at("episodes").get<long>(), attempts = st.at("attempts").get<long>();
     accepted_total += accepted;
-    std::string commonest;
-    long most = 0;
-    for (const auto& [why, n] : st.at("rejections").items())
-      if (n.get<long>() > most) {
-        most = n.get<long>();
-        commonest = why;
-      }
+    const std::string commonest = most_common_rejection(st).first;
     const LibraryItem& item = library.object(name, "scene.objects");
     rows.push_back({{"object", name},
                     {"display_name", item.display_name},

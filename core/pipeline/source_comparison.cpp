@@ -124,17 +124,18 @@ std::string compare_runs_markdown(const std::vector<std::string>& run_dirs) {
     return t > 0 ? number(s.value("steps", 0.0) / t, 4) : std::string("–");
   });
   row("most common rejection", [](const json& s) {
-    std::string best = "none";
-    long n = 0;
-    const json rejections = s.value("rejections", json::object());
-    for (const auto& [reason, count] : rejections.items())
-      if (count.get<long>() > n) {
-        n = count.get<long>();
-        best = reason + " (" + std::to_string(n) + ")";
-      }
-    return best;
+    const auto [reason, n] = most_common_rejection(s);
+    return n > 0 ? reason + " (" + std::to_string(n) + ")" : std::string("none");
   });
   return os.str();
+}
+
+std::pair<std::string, long> most_common_rejection(const nlohmann::json& stats) {
+  std::pair<std::string, long> best{"", 0};
+  const nlohmann::json rejections = stats.value("rejections", nlohmann::json::object());
+  for (const auto& [reason, count] : rejections.items())
+    if (count.get<long>() > best.second) best = {reason, count.get<long>()};
+  return best;
 }
 
 }  // namespace densereward

@@ -236,7 +236,9 @@ void apply_appearance(const AppearanceOptions& o, const TextureSet& textures, co
   scene.lights.clear();
   const int n_lights = static_cast<int>(std::lround(d.uniform(o.lights.x(), o.lights.y() + 1 - 1e-9) - 0.5));
   Json lights = Json::array();
-  const Vec3 table_centre(0.45, 0.0, 0.0);
+  Vec3 table_centre(0.45, 0.0, 0.0);  // the fill lights aim at the middle of the table top
+  for (const BodySpec& b : scene.bodies)
+    if (b.role == BodySpec::Role::kTable) table_centre = Vec3(b.pose.translation().x(), b.pose.translation().y(), scene.table_height);
   for (int i = 0; i < std::max(1, n_lights); ++i) {
     LightSpec l;
     if (i == 0) {
