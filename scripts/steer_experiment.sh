@@ -9,7 +9,9 @@
 #   3. the learned model, architecture v2 (the default), v2rank (v2 trained on the groups too),
 #      v2dagger (v2 trained on those groups and on groups recorded with v2rank steering), v2daggerN
 #      (DAgger round N: the groups of every earlier round and those recorded with round N-1's
-#      model steering) and v1 (the control row), each trained with SEEDS trainer seeds;
+#      model steering) and v1 (the control row), each trained with SEEDS trainer seeds; with
+#      FINETUNE_EPOCHS set, a DAgger round fine-tunes the model that steered it (trainer.init) for
+#      that many epochs at FINETUNE_LR instead of training from scratch;
 #   4. every model evaluated on the test set (MAE per mode, VOC, the label floor beside them);
 #   5. MPC (configs/mpc.yaml) with every model, and the rows oracle_label, oracle_distance, random,
 #      time_linear and ideal on the same seeds;
@@ -22,8 +24,8 @@
 # Usage: scripts/steer_experiment.sh [OUT] (environment: TRAIN_EPISODES, TEST_EPISODES, SEEDS,
 #        ARCHS (variants: v2, v2rank, v2dagger, v2dagger2, ..., v1, v1rank; a DAgger round after the
 #        variants it is steered by: v2rank before v2dagger, v2dagger before v2dagger2),
-#        EPOCHS, EPOCH_SAMPLES, MPC_EPISODES,
-#        GROUP_EPISODES, WORKERS, DENSEREWARD)
+#        EPOCHS, EPOCH_SAMPLES, FINETUNE_EPOCHS (default: none, rounds train from scratch),
+#        FINETUNE_LR (default 0.0003), MPC_EPISODES, GROUP_EPISODES, WORKERS, DENSEREWARD)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 out=$(realpath -m "${1:-$root/out/steer}")
@@ -36,6 +38,8 @@ epochs=${EPOCHS:-8}
 epoch_samples=${EPOCH_SAMPLES:-20000}
 mpc_episodes=${MPC_EPISODES:-10}
 group_episodes=${GROUP_EPISODES:-5}
+finetune_epochs=${FINETUNE_EPOCHS:-}
+finetune_lr=${FINETUNE_LR:-0.0003}
 workers=${WORKERS:-2}
 mkdir -p "$out/models" "$out/eval" "$out/mpc" "$out/groups"
 start=$(date +%s)
@@ -105,6 +109,11 @@ for variant in $archs; do
         extra+=(--groups "$own")
       done
     fi
+    variant_epochs=$epochs
+    if (( round > 0 )) && [ -n "$finetune_epochs" ]; then  # fine-tune the model that steered this round
+      variant_epochs=$finetune_epochs
+      extra+=(--set trainer.init="$out/models/$by.pt" --set trainer.learning_rate="$finetune_lr")
+    fi
     name=${variant}_seed$seed
     model=$out/models/$name.pt
     models+=("$name")
@@ -112,7 +121,7 @@ for variant in $archs; do
     resume=()
     [ -d "$model.checkpoints" ] && ls "$model.checkpoints"/epoch_*.pt > /dev/null 2>&1 && resume=(--resume)
     log "training $name"
-    "$cli" train "$out/data/train" --out "$model" --split all --epochs "$epochs" "${resume[@]}" \
+    "$cli" train "$out/data/train" --out "$model" --split all --epochs "$variant_epochs" "${resume[@]}" \
       --set trainer.arch="$arch" --set trainer.seed="$seed" --set trainer.threads="$(nproc)" \
       --set trainer.epoch_samples="$epoch_samples" "${extra[@]}"
   done

@@ -120,11 +120,13 @@ TrainOutcome train_plan(Context& ctx, const PipelineConfig& cfg, const Plan& pla
   // The trainer: the config's block, or the learned trainer's defaults.
   const ConfigBlock* block = cfg.slot("trainer");
   PluginPtr<RewardTrainer> trainer;
+  Params params;
   if (block == nullptr) {
     trainer = ctx.with_overrides({}).make_trainer("learned_trainer", {{"trainer.history", std::to_string(plan.history)},
-                                                                       {"trainer.seed", std::to_string(plan.seed)}});
+                                                                       {"trainer.seed", std::to_string(plan.seed)}},
+                                                  &params);
   } else {
-    Params params = block->params;
+    params = block->params;
     params.set("history", static_cast<std::int64_t>(plan.history));
     if (params.has("seed")) params.set("seed", static_cast<std::int64_t>(plan.seed));
     trainer = ctx.registry().create<RewardTrainer>(*block->factory, params);
@@ -138,6 +140,7 @@ TrainOutcome train_plan(Context& ctx, const PipelineConfig& cfg, const Plan& pla
   const bool resume = fs::exists(checkpoints, ec) && !fs::is_empty(checkpoints, ec);
   TrainOutcome t = train_model(ctx, *trainer, a.train_dataset, sel, model.string(), checkpoints, resume, true);
   if (t.result.stopped) throw RunError("ablate: interrupted; run the same command again to continue");
+  inherit_start_model(params, t);
   write_training_record(record, a.train_dataset, block ? block->plugin : "learned_trainer", *trainer, t);
   return t;
 }

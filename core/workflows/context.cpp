@@ -65,7 +65,8 @@ PluginPtr<Scorer> Context::make_scorer(const std::string& name, const std::vecto
   return reg.create<Scorer>(*b.factory, b.params);
 }
 
-PluginPtr<RewardTrainer> Context::make_trainer(const std::string& name, const std::vector<Override>& extra) {
+PluginPtr<RewardTrainer> Context::make_trainer(const std::string& name, const std::vector<Override>& extra,
+                                               Params* params) {
   std::vector<Override> overrides{{"trainer.plugin", name}};
   overrides.insert(overrides.end(), overrides_.begin(), overrides_.end());
   overrides.insert(overrides.end(), extra.begin(), extra.end());
@@ -73,6 +74,7 @@ PluginPtr<RewardTrainer> Context::make_trainer(const std::string& name, const st
   PipelineConfig cfg =
       PipelineConfig::parse("schema_version: 1\n", "--trainer " + name, fs::current_path().string(), overrides, reg);
   const ConfigBlock& b = cfg.require("trainer");
+  if (params != nullptr) *params = b.params;
   return reg.create<RewardTrainer>(*b.factory, b.params);
 }
 

@@ -44,8 +44,10 @@ class Context {
   // every scorer of the command; with more than one, each gets only the keys it declares (a key
   // none declares is an error).
   PluginPtr<Scorer> make_scorer(const std::string& name, const std::vector<std::string>& together = {});
-  // A trainer by name with its `trainer.KEY` overrides and `extra` ones after them.
-  PluginPtr<RewardTrainer> make_trainer(const std::string& name, const std::vector<Override>& extra = {});
+  // A trainer by name with its `trainer.KEY` overrides and `extra` ones after them; `params`, when
+  // given, receives the parameters it was made with.
+  PluginPtr<RewardTrainer> make_trainer(const std::string& name, const std::vector<Override>& extra = {},
+                                        Params* params = nullptr);
 
   // Set before the registry is first used: load plugin libraries by their file names first
   // (PluginRegistry::set_named_first; the Python front, whose process may hold pip's torch).

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "core/common/errors.h"
 #include "core/common/files.h"
@@ -53,6 +54,7 @@ void write_training_record(const std::string& path, const std::string& dataset, 
                   {"seconds", r.seconds},
                   {"samples_per_second", r.samples_per_second},
                   {"peak_rss_mb", t.peak_rss_mb},
+                  {"init", t.init},
                   {"scene_seeds", t.data.seeds}};
   write_file_atomic(path, json_text(j, 2) + "\n");
 }
@@ -85,6 +87,7 @@ TrainOutcome read_training_record(const std::string& path) {
     t.result.samples_per_second = j.at("samples_per_second");
     t.peak_rss_mb = j.at("peak_rss_mb");
     t.dataset = j.value("dataset", "");
+    t.init = j.value("init", "");
     // Records written before seeds were kept have none: nothing to compare a test set with.
     t.data.seeds = j.value("scene_seeds", std::vector<std::uint64_t>{});
   } catch (const nlohmann::json::exception& e) {
@@ -101,6 +104,22 @@ std::optional<SceneSet> training_scenes(const std::string& model) {
   if (t.data.seeds.empty()) return std::nullopt;
   return SceneSet{(t.dataset.empty() ? std::string("the dataset") : t.dataset) + " (training set of " + model + ")",
                   t.data.seeds, {}};
+}
+
+void inherit_start_model(const Params& trainer_params, TrainOutcome& outcome) {
+  if (!trainer_params.has("init")) return;
+  outcome.init = trainer_params.get_string("init");
+  if (outcome.init.empty()) return;
+  const std::optional<SceneSet> start = training_scenes(outcome.init);
+  if (!start) {
+    std::fprintf(stderr, "train: the start model '%s' has no training record with its scenes; "
+                 "the scenes it was trained on cannot be checked against test sets\n", outcome.init.c_str());
+    return;
+  }
+  std::vector<std::uint64_t>& seeds = outcome.data.seeds;
+  const std::set<std::uint64_t> have(seeds.begin(), seeds.end());
+  for (std::uint64_t s : std::set<std::uint64_t>(start->seeds.begin(), start->seeds.end()))
+    if (!have.count(s)) seeds.push_back(s);
 }
 
 TrainOutcome train_model(Context& ctx, RewardTrainer& trainer, const std::string& dataset,
@@ -159,9 +178,11 @@ TrainOutcome train(Context& ctx, const TrainRequest& o) {
   std::vector<Override> extra;
   if (o.history >= 0) extra.push_back({"trainer.history", std::to_string(o.history)});
   if (o.epochs > 0) extra.push_back({"trainer.epochs", std::to_string(o.epochs)});
-  auto trainer = ctx.make_trainer(o.trainer, extra);
+  Params params;
+  auto trainer = ctx.make_trainer(o.trainer, extra, &params);
   const std::string checkpoints = o.checkpoints.empty() ? o.out + ".checkpoints" : o.checkpoints;
   TrainOutcome t = train_model(ctx, *trainer, o.dataset, o.selection, o.out, checkpoints, o.resume, false);
+  inherit_start_model(params, t);
   if (!t.result.stopped) write_training_record(o.out + ".json", o.dataset, o.trainer, *trainer, t);
   return t;
 }

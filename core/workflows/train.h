@@ -19,6 +19,7 @@ struct TrainOutcome {
   TrainingDataSummary data;
   TrainingResult result;  // result.stopped: the context's stop flag ended training after a batch
   std::vector<std::string> groups;  // candidate-group files trained on
+  std::string init;                 // the model training started from (a trainer's `init`), or empty
   double peak_rss_mb = 0;
 };
 
@@ -41,6 +42,12 @@ TrainOutcome train(Context& ctx, const TrainRequest& request);
 TrainOutcome train_model(Context& ctx, RewardTrainer& trainer, const std::string& dataset,
                          const TrainingSelection& selection, const std::string& model, const std::string& checkpoints,
                          bool resume, bool quiet);
+
+// A trainer that fine-tunes names the model it starts from in a string parameter `init` (the
+// convention of the learned trainer). That model's training scenes are the new model's too: they
+// join `outcome.data.seeds` from its record, so `eval` and `mpc` still refuse them. A start model
+// without a record is named on stderr (its scenes cannot be checked).
+void inherit_start_model(const Params& trainer_params, TrainOutcome& outcome);
 
 // OUT.json beside a model; read back by `ablate` to reuse a model.
 void write_training_record(const std::string& path, const std::string& dataset, const std::string& trainer_name,

@@ -7,6 +7,7 @@
 
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -225,6 +226,56 @@ TEST_F(LearnedModel, TrainingIsDeterministicAndResumesExactly) {
   const TrainingResult s = quick_train(trainer("{ " + opts + ", epochs: 2 }"), dir + "/s.pt", dir + "/s", false, &stop);
   EXPECT_TRUE(s.stopped);
   EXPECT_FALSE(fs::exists(dir + "/s.pt"));
+}
+
+// `init`: training starts from a model's weights. With a learning rate too small to move them, one
+// step from the fixture's model keeps its scores, while the same step from seeded random weights
+// does not; a start model of other inputs, or none at that path, is refused naming `init`.
+TEST_F(LearnedModel, FineTuningStartsFromTheInitModel) {
+  const std::string dir = scratch("init");
+  const std::string common = "plugin: learned_trainer, epochs: 1, epoch_samples: 64, batch: 64, "
+                             "learning_rate: 0.000001, seed: 5";
+  const std::string opts = common + ", size: 64";
+  quick_train(trainer("{ " + opts + ", init: " + kModel + " }"), dir + "/tuned.pt", dir + "/tuned", false);
+  quick_train(trainer("{ " + opts + " }"), dir + "/fresh.pt", dir + "/fresh", false);
+  auto base = scorer("{ plugin: learned, model: " + kModel + " }");
+  auto tuned = scorer("{ plugin: learned, model: " + dir + "/tuned.pt }");
+  auto fresh = scorer("{ plugin: learned, model: " + dir + "/fresh.pt }");
+  const std::vector<double> b = all_predictions(eval_test_split(*base, "base"));
+  const std::vector<double> t = all_predictions(eval_test_split(*tuned, "tuned"));
+  const std::vector<double> f = all_predictions(eval_test_split(*fresh, "fresh"));
+  ASSERT_EQ(b.size(), t.size());
+  ASSERT_EQ(b.size(), f.size());
+  ASSERT_FALSE(b.empty());
+  double to_tuned = 0, to_fresh = 0;
+  for (size_t i = 0; i < b.size(); ++i) {
+    to_tuned += std::abs(t[i] - b[i]) / static_cast<double>(b.size());
+    to_fresh += std::abs(f[i] - b[i]) / static_cast<double>(b.size());
+  }
+  EXPECT_LT(to_tuned, 0.02) << "fine-tuned scores moved from the start model's";
+  EXPECT_GT(to_fresh, 0.05) << "a fresh model scores like the trained one: the comparison shows nothing";
+
+  // A start model of another input size: refused when training starts, naming both.
+  DatasetReader data(kDataset);
+  auto other = trainer("{ " + common + ", size: 96, init: " + kModel + " }");
+  feed_trainer(data, *other, TrainingSelection{});
+  TrainingJob job;
+  job.model_path = dir + "/x.pt";
+  job.checkpoint_dir = dir + "/x";
+  const Result<TrainingResult> r = other->train(job);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.message().find("init: '" + kModel + "' is a model of v2"), std::string::npos) << r.message();
+  EXPECT_NE(r.message().find("size 64, text_dim 64; this training is v2"), std::string::npos) << r.message();
+  EXPECT_FALSE(fs::exists(dir + "/x.pt"));
+  // No file at that path: refused when the trainer is made.
+  try {
+    trainer("{ " + opts + ", init: " + dir + "/missing.pt }");
+    ADD_FAILURE() << "a missing init model was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("init: the model file '" + dir + "/missing.pt' does not exist"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST_F(LearnedModel, BadModelFilesGetClearErrors) {
@@ -453,6 +504,22 @@ TEST_F(LearnedModel, CandidateGroupsFromMpcTrainTheRankingLoss) {
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("the MPC episodes of"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("(training set of " + model + ")"), std::string::npos) << r.output;
+
+  // A model fine-tuned from it without the groups was still trained on their scenes: its record
+  // inherits them, and it is refused on them too.
+  const std::string tuned = dir + "/tuned.pt";
+  r = cli("train " + kDataset + " --out " + tuned + " --epochs 1 --set trainer.size=64 --set trainer.epoch_samples=64 " +
+          "--set trainer.init=" + model);
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream tuned_in(tuned + ".json");
+  const nlohmann::json tuned_record = nlohmann::json::parse(tuned_in);
+  EXPECT_EQ(tuned_record.at("init").get<std::string>(), model);
+  EXPECT_EQ(tuned_record.at("train_groups").get<int>(), 0);
+  const auto tuned_seeds = tuned_record.at("scene_seeds").get<std::vector<std::uint64_t>>();
+  EXPECT_NE(std::find(tuned_seeds.begin(), tuned_seeds.end(), reader.groups()[0].seed), tuned_seeds.end());
+  r = cli("mpc " + mpc_args + "--scorer learned --set scorer.model=" + tuned + " --out " + dir + "/mpc3");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("(training set of " + tuned + ")"), std::string::npos) << r.output;
 
   // Groups of another history than the trainer's.
   r = cli(train_args(dir + "/other.pt") + " --history 1");

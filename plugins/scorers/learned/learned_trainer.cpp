@@ -97,6 +97,9 @@ ParamList LearnedTrainer::declare_params() {
           param_double("rank_gap", 0.002, 0.0, 1.0, "label difference below which two candidates are not ranked"),
           param_double("rank_temperature", 0.01, 1e-4, 1.0, "softness of the ranking loss's hinge (reward units)"),
           param_int("seed", 0, 0, {}, "seed of the initial weights and of the sample order"),
+          param_string("init", "",
+                       "a model file to start from instead of seeded random weights (e.g. the previous DAgger "
+                       "round's); its architecture and inputs must be this training's"),
           param_int("threads", 1, 1, 256, "CPU threads libtorch may use")};
 }
 
@@ -119,7 +122,8 @@ LearnedTrainer::LearnedTrainer(const Params& p)
       rank_weight_(p.get_double("rank_weight")),
       rank_gap_(p.get_double("rank_gap")),
       rank_temperature_(p.get_double("rank_temperature")),
-      seed_(static_cast<std::uint64_t>(p.get_int("seed"))) {
+      seed_(static_cast<std::uint64_t>(p.get_int("seed"))),
+      init_(p.get_string("init")) {
   if (arch_ != "v1" && arch_ != "v2") throw std::invalid_argument("arch: '" + arch_ + "' is neither v1 nor v2");
   if (schedule_ != "cosine" && schedule_ != "constant")
     throw std::invalid_argument("schedule: '" + schedule_ + "' is neither cosine nor constant");
@@ -137,6 +141,9 @@ LearnedTrainer::LearnedTrainer(const Params& p)
   } catch (const std::exception& e) {
     throw std::invalid_argument(std::string("size: ") + e.what());
   }
+  std::error_code ec;
+  if (!init_.empty() && !fs::is_regular_file(init_, ec))
+    throw std::invalid_argument("init: the model file '" + init_ + "' does not exist");
 }
 
 LearnedTrainer::~LearnedTrainer() = default;
@@ -294,7 +301,8 @@ std::string LearnedTrainer::fingerprint() const {
      << spec_.text_dim << ", batch " << batch_ << ", learning_rate " << learning_rate_ << ", weight_decay "
      << weight_decay_ << ", dropout " << dropout_ << ", shift " << shift_ << ", brightness " << brightness_
      << ", epoch_samples "
-     << epoch_samples_ << ", seed " << seed_ << "; " << episodes_.size() << " episodes, " << train_.size()
+     << epoch_samples_ << ", seed " << seed_ << (init_.empty() ? std::string() : ", init " + init_) << "; "
+     << episodes_.size() << " episodes, " << train_.size()
      << " training and " << validation_.size() << " validation frames, label sum " << label_sum;
   if (!groups_.empty()) {
     double group_sum = 0;
@@ -317,6 +325,15 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
     return std::make_unique<torch::optim::AdamW>(
         n->parameters(), torch::optim::AdamWOptions(learning_rate_).weight_decay(weight_decay_));
   };
+  if (!init_.empty() && !job.resume) {  // a resumed run's weights come from its checkpoint
+    RewardNet start = load_model(init_);
+    if (start->arch != arch_ || start->spec.describe() != spec_.describe() || start->spec.text_dim != spec_.text_dim)
+      return Status::error("init: '" + init_ + "' is a model of " + start->arch + ", " + start->spec.describe() +
+                           ", text_dim " + std::to_string(start->spec.text_dim) + "; this training is " + arch_ +
+                           ", " + spec_.describe() + ", text_dim " + std::to_string(spec_.text_dim));
+    net = start;
+    net->drop->options.p(dropout_);
+  }
   std::unique_ptr<torch::optim::AdamW> optimizer = make_optimizer(net);
   // The best epoch's model so far (a model file's bytes), kept as best.pt beside the checkpoints.
   std::string best_model;

@@ -13,6 +13,8 @@
 // the `learned` scorer loads: the epoch with the lowest validation MAE. Deterministic for a seed and thread count: the network's initial weights come from
 // torch's seeded generator, and each epoch's sample order, augmentation and dropout masks from
 // generators seeded by the epoch, so a resumed run continues exactly where the killed one stood.
+// With `init`, training starts from a model file's weights (fine-tuning, e.g. a DAgger round on
+// the previous round's model) instead of the seeded initial ones.
 #pragma once
 
 #include <memory>
@@ -82,6 +84,7 @@ class LearnedTrainer final : public RewardTrainer {
   int group_batch_, group_candidates_;
   double rank_weight_, rank_gap_, rank_temperature_;
   std::uint64_t seed_;
+  std::string init_;  // a model file to start from, or empty
   std::vector<Episode> episodes_;
   std::vector<Sample> train_, validation_;
   std::vector<Group> groups_;
