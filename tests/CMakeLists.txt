@@ -61,6 +61,8 @@ densereward_test(report_test report unit/report/html_report_test.cpp)
 densereward_test(comparison_test pipeline unit/pipeline/source_comparison_test.cpp unit/pipeline/generator_parts_test.cpp)
 densereward_test(episode_tracker_test episode unit/episode/episode_tracker_test.cpp unit/episode/plausibility_test.cpp)
 densereward_test(physics_test physics integration/physics_backend_test.cpp)
+densereward_test(mujoco_prefilter_test physics unit/plugins/mujoco_prefilter_test.cpp)
+target_link_libraries(mujoco_prefilter_test PRIVATE densereward_mujoco_backend_impl)
 densereward_test(renderer_test renderer integration/renderer_test.cpp)
 densereward_test(appearance_test renderer integration/appearance_test.cpp)
 

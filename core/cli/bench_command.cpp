@@ -304,7 +304,7 @@ int bench_mpc(Context& ctx, const std::string& file, const BenchOptions& o) {
   for (Case& c : cases)
     for (const int lanes : o.workers) {
       const OwnedLanes l = make_lanes(registry, cfg, lanes);
-      MpcRunner runner(factory, mo, eo, l.lanes, pb.plugin);
+      MpcRunner runner(factory, mo, eo, l.lanes, l.video.get(), pb.plugin);
       std::cerr << "bench: MPC, " << c.what << ", " << lanes << " lane(s) ...\n";
       (void)runner.run(mo.tasks.front(), derive_seed(kMpcSeedDomain, mo.seed, 0, 0), c.scorer.get());
       const MpcTimes& t = runner.times();
@@ -452,11 +452,14 @@ int bench_library(Context& ctx, const std::string& file, const BenchOptions& o) 
 }  // namespace
 
 int bench(Context& ctx, const std::string& file, const BenchOptions& o) {
+  if (o.mpc) {  // rendered as `mpc` renders (draw_in_lane_threads)
+    draw_in_lane_threads();
+    return bench_mpc(ctx, file, o);
+  }
   // One rasteriser thread per renderer, here and in every child run (unless the caller chose):
   // llvmpipe would otherwise spread one worker's rendering over every core, and "per worker" and
   // "alone" would not mean one core.
   ::setenv("LP_NUM_THREADS", "1", 0);
-  if (o.mpc) return bench_mpc(ctx, file, o);
   if (o.rl_steps > 0) return bench_rl(ctx, file, o);
   if (o.library_episodes > 0) return bench_library(ctx, file, o);
   PipelineConfig cfg = ctx.load(file);

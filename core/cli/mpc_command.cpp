@@ -83,7 +83,7 @@ int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& s
   const ConfigBlock& pb = cfg.require("physics");
   const EpisodeOptions episode = episode_options(cfg.require("episode").extras);
   const OwnedLanes lanes = make_lanes(registry, cfg, o.workers);
-  MpcRunner runner(factory, o, episode, lanes.lanes, pb.plugin);
+  MpcRunner runner(factory, o, episode, lanes.lanes, lanes.video.get(), pb.plugin);
   std::error_code ec;
   fs::create_directories(fs::path(out_dir) / "videos", ec);
   if (ec) throw RunError("cannot create '" + out_dir + "': " + ec.message());

@@ -54,7 +54,7 @@ struct MpcRunner::Episode {
   int object = -1, table = -1;
   SampledBodies bodies;  // the target's and the container's names, the container's centre
   std::optional<ContactProbe> probe;
-  int views = 0;             // scored cameras: renderer cameras 0..views-1; the video camera is `views`
+  int views = 0;             // scored cameras: the lanes' renderer cameras 0..views-1
   double control_dt = 0.01;  // seconds per control step
   int frame_every = 5;       // control steps per timeline frame
   int action_steps = 40;     // control steps per candidate
@@ -90,9 +90,10 @@ struct Rollout {
 }  // namespace
 
 MpcRunner::MpcRunner(const WorldFactory& factory, const MpcOptions& options, const EpisodeOptions& episode,
-                     std::vector<MpcLane> lanes, const std::string& physics_name)
-    : factory_(factory), o_(options), episode_(episode), lanes_(std::move(lanes)) {
+                     std::vector<MpcLane> lanes, Renderer* video, const std::string& physics_name)
+    : factory_(factory), o_(options), episode_(episode), lanes_(std::move(lanes)), video_(video) {
   if (lanes_.empty()) throw ConfigError("mpc needs at least one physics backend and renderer");
+  if (video_ == nullptr) throw ConfigError("mpc needs a renderer for the video camera");
   for (const MpcLane& l : lanes_)
     if (l.physics == nullptr || l.renderer == nullptr || l.physics->state() == nullptr)
       throw ConfigError("mpc needs a physics backend that can save and restore its full state; '" + physics_name +
@@ -165,13 +166,12 @@ MpcEpisode MpcRunner::run(const std::string& task, std::uint64_t seed, Scorer* s
     }
   }
   e.views = static_cast<int>(cams.size());
-  CameraSpec video = camera(o_.camera);
-  video.name = "__video_" + video.name;  // the renderer's camera names must differ
-  cams.push_back(video);
   for (const MpcLane& lane : lanes_) {
     if (Status s = lane.physics->build(e.world); !s) throw RunError(s.message());
+    if (e.views == 0) continue;  // nothing is scored from images: the lanes draw nothing
     if (Status s = lane.renderer->build(e.world, cams); !s) throw RunError(s.message());
   }
+  if (Status s = video_->build(e.world, {camera(o_.camera)}); !s) throw RunError(s.message());
   const RobotKinematics& kin = factory_.kinematics();
   PhysicsBackend& main = *lanes_[0].physics;
   e.q = e.world.robot.home;
@@ -204,7 +204,7 @@ MpcEpisode MpcRunner::run(const std::string& task, std::uint64_t seed, Scorer* s
   e.frames.assign(static_cast<size_t>(e.views), {});
   e.times.push_back(main.time());
   for (int v = 0; v < e.views; ++v) render(*lanes_[0].renderer, main, v, e.frames[static_cast<size_t>(v)].emplace_back(), times_.render);
-  render(*lanes_[0].renderer, main, e.views, ep.frames.emplace_back(), times_.render);
+  render(*video_, main, 0, ep.frames.emplace_back(), times_.render);
 
   // One candidate's rollout on `lane` (its own pose buffers: lanes run at once).
   auto rollout = [&](MpcLane& lane, const Candidate& c, const std::vector<int>& render_at, bool record, MpcTimes& t) {
@@ -431,7 +431,7 @@ MpcEpisode MpcRunner::run(const std::string& task, std::uint64_t seed, Scorer* s
     s.distance = done.outcome.distance;
     s.label = done.outcome.label;
     ep.d_min = std::min(ep.d_min, done.outcome.distance);
-    render(*lanes_[0].renderer, main, e.views, ep.frames.emplace_back(), times_.render);
+    render(*video_, main, 0, ep.frames.emplace_back(), times_.render);
     times_.execute_wall += since(x0);
     ep.steps.push_back(std::move(s));
     ++times_.decisions;

@@ -104,9 +104,12 @@ struct MpcLane {
 
 class MpcRunner {
  public:
-  // Throws ConfigError when there is no lane or a backend cannot save and restore state.
+  // `video` draws the video camera (mpc.camera at its configured size) after every executed
+  // step; the lanes' renderers draw only the scored cameras, at the scorer's size, so they
+  // tessellate for that size (mujoco_gl's `slices`). Throws ConfigError when there is no lane or
+  // video renderer, or a backend cannot save and restore state.
   MpcRunner(const WorldFactory& factory, const MpcOptions& options, const EpisodeOptions& episode,
-            std::vector<MpcLane> lanes, const std::string& physics_name);
+            std::vector<MpcLane> lanes, Renderer* video, const std::string& physics_name);
   ~MpcRunner();
 
   // One episode of `task` with `scorer`; without one, `builtin` chooses. With `groups`, every
@@ -124,6 +127,7 @@ class MpcRunner {
   MpcOptions o_;
   EpisodeOptions episode_;
   std::vector<MpcLane> lanes_;
+  Renderer* video_;
   MpcTimes times_;
 };
 

@@ -21,10 +21,11 @@ struct Mpc {
     const ConfigBlock& r = config.require("renderer");
     physics = registry.create<PhysicsBackend>(*p.factory, p.params);
     renderer = registry.create<Renderer>(*r.factory, r.params);
+    video = registry.create<Renderer>(*r.factory, r.params);
     options = mpc_options(config.require("mpc").extras);
     episode = episode_options(config.require("episode").extras);
   }
-  MpcRunner runner() { return MpcRunner(factory, options, episode, {{physics.get(), renderer.get()}}, "mujoco"); }
+  MpcRunner runner() { return MpcRunner(factory, options, episode, {{physics.get(), renderer.get()}}, video.get(), "mujoco"); }
   PluginPtr<PhysicsBackend> physics_again() {
     const ConfigBlock& p = config.require("physics");
     return registry.create<PhysicsBackend>(*p.factory, p.params);
@@ -43,7 +44,7 @@ struct Mpc {
   PipelineConfig config;
   WorldFactory factory;
   PluginPtr<PhysicsBackend> physics;
-  PluginPtr<Renderer> renderer;
+  PluginPtr<Renderer> renderer, video;
   MpcOptions options;
   EpisodeOptions episode;
 };
@@ -179,7 +180,7 @@ TEST(Mpc, LanesChangeNothingButTheTime) {
   auto renderer2 = m.renderer_again();
   MpcRunner one = m.runner();
   MpcRunner two(m.factory, m.options, m.episode, {{m.physics.get(), m.renderer.get()}, {physics2.get(), renderer2.get()}},
-                "mujoco");
+                m.video.get(), "mujoco");
   auto oracle = m.scorer("oracle");
   Brightness brightness;
   for (Scorer* s : {static_cast<Scorer*>(oracle.get()), static_cast<Scorer*>(&brightness)}) {

@@ -2,6 +2,7 @@
 // metric depth that back-projects onto the table, cameras that ride on their link.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <thread>
 
@@ -185,6 +186,41 @@ TEST(Renderer, RenderersInTwoThreadsDrawTheSameImages) {
   for (int k = 0; k < 2; ++k) {
     EXPECT_EQ(errors[static_cast<size_t>(k)], "") << k;
     EXPECT_EQ(got[static_cast<size_t>(k)].pixels, expected.pixels) << "thread " << k;
+  }
+}
+
+// Spheres and cylinders get fewer segments in small images (the `slices` parameter's default,
+// for MPC's candidates at a scorer's input size): a 96 px frame then looks like one drawn with
+// MuJoCo's 28 segments to within a grey level on average, while at 224 px (datasets) nothing
+// changes at all.
+TEST(Renderer, SmallImagesDrawFewerSegmentsAndLookTheSame) {
+  auto& pl = pipeline();
+  const WorldSpec world = pl.world(17);
+  PluginPtr<PhysicsBackend> physics = pl.physics();
+  ASSERT_TRUE(physics->build(world).is_ok());
+  std::vector<Pose> links, bodies;
+  physics->poses(links, bodies);
+  auto draw = [&](int side, std::int64_t slices, int cam) {
+    Params p = pl.config.require("renderer").params;
+    p.set("slices", slices);
+    PluginPtr<Renderer> r = pl.registry.create<Renderer>(*pl.config.require("renderer").factory, p);
+    std::vector<CameraSpec> cams = pl.factory.cameras();
+    for (CameraSpec& c : cams) c.width = c.height = side;
+    Status s = r->build(world, cams);
+    Image img;
+    if (s) s = r->render(links, bodies, cam, img, nullptr);
+    EXPECT_TRUE(s.is_ok()) << s.message();
+    return img;
+  };
+  for (int cam = 0; cam < 2; ++cam) {
+    EXPECT_EQ(draw(224, 0, cam).pixels, draw(224, 28, cam).pixels) << "camera " << cam;
+    const Image fewer = draw(96, 0, cam), full = draw(96, 28, cam);
+    ASSERT_EQ(fewer.pixels.size(), full.pixels.size());
+    double sum = 0;
+    for (size_t i = 0; i < full.pixels.size(); ++i) sum += std::abs(int(fewer.pixels[i]) - int(full.pixels[i]));
+    const double mean = sum / static_cast<double>(full.pixels.size());
+    EXPECT_GT(mean, 0.0) << "camera " << cam << ": the 96 px frame was drawn with the default segments";
+    EXPECT_LT(mean, 1.0) << "camera " << cam << ": fewer segments changed the 96 px frame by " << mean << " grey levels";
   }
 }
 

@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "collision_prefilter.h"
 #include "mjcf_builder.h"
 #include "densereward/number_text.h"
 
@@ -94,10 +95,12 @@ MujocoBackend::MujocoBackend(const Params& p) {
   o_.damping_per_effort = p.get_double("damping_per_effort");
   o_.armature = p.get_double("armature");
   mjcf::install_error_handlers();
+  mujoco_prefilter::install();
 }
 
 MujocoBackend::MujocoBackend(const MujocoOptions& options) : o_(options) {
   mjcf::install_error_handlers();
+  mujoco_prefilter::install();
 }
 
 MujocoBackend::~MujocoBackend() { release(); }

@@ -90,6 +90,9 @@ ParamList MujocoRenderer::declare_params() {
           param_int("multisample", 0, 0, 16, "MSAA samples of the offscreen buffer (0 = off)"),
           param_bool("skybox", false, "draw a sky gradient behind the scene"),
           param_int("shadow_size", 1024, 256, 8192, "shadow map size when shadows are on"),
+          param_int("slices", 0, 0, 256,
+                    "segments around a sphere or cylinder (0: from the largest camera, MuJoCo's 28 at "
+                    "224 px and above, fewer below at the same chord error in pixels)"),
           param_doubles("background", {0.55, 0.6, 0.68}, 0.0, 1.0,
                         "RGB of everything behind the scene")};
 }
@@ -97,6 +100,7 @@ MujocoRenderer::MujocoRenderer(const Params& p)
     : shadows_(p.get_bool("shadows")), reflections_(p.get_bool("reflections")),
       multisample_(static_cast<int>(p.get_int("multisample"))), skybox_(p.get_bool("skybox")),
       shadow_size_(static_cast<int>(p.get_int("shadow_size"))),
+      slices_(static_cast<int>(p.get_int("slices"))),
       background_(p.get_doubles("background")) {
   if (background_.size() != 3) throw std::invalid_argument("background needs 3 values (RGB)");
   mjcf::install_error_handlers();
@@ -221,6 +225,18 @@ std::string MujocoRenderer::camera_xml(const CameraSpec& c) {
          mjcf::vec_text(right) + " " + mjcf::vec_text(up) + "\" fovy=\"" + number_text(c.fovy_deg) + "\"/>";
 }
 
+Tessellation MujocoRenderer::tessellation(int slices, int largest_side) {
+  // MuJoCo's defaults (28 slices, 16 stacks) at 224 px. A polygon of n sides is off its circle
+  // by r (1 - cos(pi / n)), about r pi^2 / (2 n^2): in pixels that grows with the image's side
+  // and falls with n^2, so n ~ sqrt(side) keeps the error of the default at 224 px. Drawing on
+  // a CPU renderer costs about as much per vertex as per pixel at these sizes, so a 96 px image
+  // of 18 x 10 segments renders in about half the time of 28 x 16.
+  constexpr int kSlices = 28, kStacks = 16, kSide = 224;
+  if (slices > 0) return {slices, std::max(3, static_cast<int>(std::lround(slices * double(kStacks) / kSlices)))};
+  const double f = std::sqrt(std::min(1.0, static_cast<double>(largest_side) / kSide));
+  return {std::max(8, static_cast<int>(std::lround(kSlices * f))), std::max(6, static_cast<int>(std::lround(kStacks * f)))};
+}
+
 void MujocoRenderer::release() {
   if (context_ready_) {
     const EglContext::Bound bound(egl_);
@@ -282,6 +298,8 @@ Status MujocoRenderer::build_impl(const WorldSpec& world, const std::vector<Came
            << " " << l.specular.z() << "\" castshadow=\"" << (cast ? "true" : "false") << "\" directional=\""
            << (l.directional ? "true" : "false") << "\"/>\n";
   }
+  tessellation_ = tessellation(slices_, std::max(width, height));
+  const Tessellation& tess = tessellation_;
   std::ostringstream xml;
   xml << "<mujoco model=\"densereward_visual\">\n"
       << "<compiler angle=\"radian\"/>\n"
@@ -289,7 +307,8 @@ Status MujocoRenderer::build_impl(const WorldSpec& world, const std::vector<Came
       // camera sees fingers a few centimetres away whatever the size of the scene.
       << "<statistic extent=\"1\" center=\"0.4 0 0.2\"/>\n"
       << "<visual><global offwidth=\"" << width << "\" offheight=\"" << height << "\"/>"
-      << "<quality offsamples=\"" << multisample_ << "\" shadowsize=\"" << shadow_size_ << "\"/>"
+      << "<quality offsamples=\"" << multisample_ << "\" shadowsize=\"" << shadow_size_ << "\" numslices=\""
+      << tess.slices << "\" numstacks=\"" << tess.stacks << "\"/>"
       << "<headlight ambient=\"0.35 0.35 0.35\" diffuse=\"0.4 0.4 0.4\" specular=\"0.1 0.1 0.1\"/>"
       << "<map znear=\"0.01\" zfar=\"50\"/></visual>\n"
       << "<asset>\n" << assets.xml() << materials.xml()

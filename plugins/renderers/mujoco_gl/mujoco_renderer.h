@@ -49,6 +49,12 @@ class EglContext {
   EGLContext context_ = EGL_NO_CONTEXT;
 };
 
+// Segments of MuJoCo's spheres, cylinders and capsules: around (slices) and along (stacks).
+struct Tessellation {
+  int slices = 28, stacks = 16;
+  bool operator==(const Tessellation& o) const { return slices == o.slices && stacks == o.stacks; }
+};
+
 class MujocoRenderer final : public Renderer {
  public:
   using Interface = Renderer;
@@ -64,6 +70,11 @@ class MujocoRenderer final : public Renderer {
                 Image& rgb, DepthImage* depth) override;
   CameraIntrinsics intrinsics(int camera) const override;
   Pose camera_pose(int camera) const override;
+
+  // The segments a build draws with: `slices` when positive (stacks in MuJoCo's proportion),
+  // otherwise from the largest camera's side (see the `slices` parameter).
+  static Tessellation tessellation(int slices, int largest_side);
+  [[nodiscard]] const Tessellation& tessellation() const { return tessellation_; }
 
   // For the benchmark that draws the same model with MuJoCo's API directly.
   [[nodiscard]] const mjModel* model() const { return m_; }
@@ -84,6 +95,8 @@ class MujocoRenderer final : public Renderer {
   int multisample_;
   bool skybox_;
   int shadow_size_;
+  int slices_;
+  Tessellation tessellation_;
   std::vector<double> background_;
   std::vector<CameraSpec> cameras_;
   std::vector<int> camera_link_;  // robot link index a camera is mounted on, -1 for the world
