@@ -5,6 +5,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "collision_prefilter.h"
 #include "mjcf_builder.h"
