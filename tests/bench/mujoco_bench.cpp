@@ -78,6 +78,7 @@ Params fast_renderer_params() {
   p.set("skybox", false);
   p.set("shadow_size", std::int64_t{1024});
   p.set("background", std::vector<double>{0.55, 0.6, 0.68});
+  p.set("slices", std::int64_t{0});
   return p;
 }
 
@@ -100,6 +101,27 @@ void BM_RenderRgbd(benchmark::State& state) { render_bench(state, true); }
 BENCHMARK(BM_RenderRgb)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RenderRgbd)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// Both cameras at a scorer's input size (MPC's candidates), with the segments that size gets
+// (slices 0) and with MuJoCo's 28: range(0) is the side, range(1) the slices.
+void BM_RenderSmall(benchmark::State& state) {
+  Setup& s = setup();
+  Params p = fast_renderer_params();
+  p.set("slices", static_cast<std::int64_t>(state.range(1)));
+  MujocoRenderer r(p);
+  std::vector<CameraSpec> cams = s.factory.cameras();
+  for (CameraSpec& c : cams) c.width = c.height = static_cast<int>(state.range(0));
+  if (!r.build(s.world, cams)) std::abort();
+  std::vector<Pose> links, bodies;
+  Image rgb;
+  for (auto _ : state) {
+    s.physics->poses(links, bodies);
+    for (int cam = 0; cam < static_cast<int>(cams.size()); ++cam) benchmark::DoNotOptimize(r.render(links, bodies, cam, rgb, nullptr));
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(cams.size()));
+  state.SetLabel(std::to_string(r.tessellation().slices) + " x " + std::to_string(r.tessellation().stacks) + " segments");
+}
+BENCHMARK(BM_RenderSmall)->Args({96, 0})->Args({96, 28})->Args({64, 0})->Args({64, 28})->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // MuJoCo's API drawing the renderer's own model in its own context: the plugin's overhead is
 // the difference from BM_RenderRgb.
 void BM_MujocoRenderTwinDirect(benchmark::State& state) {
@@ -116,6 +138,8 @@ void BM_MujocoRenderTwinDirect(benchmark::State& state) {
   cam.fixedcamid = 0;
   std::vector<unsigned char> rgb(224 * 224 * 3);
   const mjrRect vp{0, 0, 224, 224};
+  const EglContext::Bound bound(r.egl());  // render() binds and releases it each time
+  if (!bound.status()) std::abort();
   for (auto _ : state) {
     mjv_updateScene(r.model(), r.data(), r.options(), nullptr, &cam, mjCAT_ALL, r.scene());
     r.scene()->flags[mjRND_SHADOW] = 0;
@@ -135,6 +159,8 @@ void BM_MujocoRenderDirect(benchmark::State& state) {
   mj_forward(m, d);
   EglContext egl;
   if (!egl.create()) std::abort();
+  const EglContext::Bound bound(egl);
+  if (!bound.status()) std::abort();
   mjvScene scn;
   mjvOption opt;
   mjrContext con;

@@ -82,6 +82,7 @@ class MujocoRenderer final : public Renderer {
   [[nodiscard]] mjrContext* gl_context() { return &con_; }
   [[nodiscard]] mjvScene* scene() { return &scn_; }
   [[nodiscard]] mjvOption* options() { return &opt_; }
+  [[nodiscard]] const EglContext& egl() const { return egl_; }  // bind it (Bound) to draw directly
 
  private:
   static std::string camera_xml(const CameraSpec& c);
