@@ -52,7 +52,6 @@ class EglContext {
 // Segments of MuJoCo's spheres, cylinders and capsules: around (slices) and along (stacks).
 struct Tessellation {
   int slices = 28, stacks = 16;
-  bool operator==(const Tessellation& o) const { return slices == o.slices && stacks == o.stacks; }
 };
 
 class MujocoRenderer final : public Renderer {
