@@ -38,7 +38,7 @@ def main():
         if not runs:
             continue
         cells = [mean_sd([r[t]["mean"] for r in runs]) for t in tasks]
-        print(f"| learned {arch} ({len(runs)} seeds) | " + " | ".join(cells) + f" | {mean_sd([r['avg'] for r in runs])} | "
+        print(f"| learned {arch} ({len(runs)} seed{'s' if len(runs) != 1 else ''}) | " + " | ".join(cells) + f" | {mean_sd([r['avg'] for r in runs])} | "
               + mean_sd([r.get("mean_spread") for r in runs]) + " |")
     print("\nEvaluation on the test set (another run seed: no scene shared with training), MAE (lower is "
           "better) beside the label floor of the same history, VOC on success episodes (higher is better).\n")
@@ -51,7 +51,7 @@ def main():
             continue
         modes = modes or sorted(k for k in evals[0]["mae"]["all"] if k != "all")
         floor = evals[0].get("label_floor") or {}
-        rows.append((f"learned {arch} ({len(evals)} seeds)", [mean_sd([e["mae"]["all"].get(m) for e in evals]) for m in ["all"] + modes],
+        rows.append((f"learned {arch} ({len(evals)} seed{'s' if len(evals) != 1 else ''})", [mean_sd([e["mae"]["all"].get(m) for e in evals]) for m in ["all"] + modes],
                      mean_sd([e["voc"] for e in evals]), floor))
     for b in ("time_linear", "constant"):
         p = out / "eval" / b / "eval.json"
