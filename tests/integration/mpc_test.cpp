@@ -173,6 +173,30 @@ class Brightness final : public Scorer {
   }
 };
 
+// The scorer sees its cameras at its own size while the video keeps mpc.camera's configured size
+// (the video has a renderer of its own); MPC without one is refused.
+class SizeRecorder final : public Scorer {
+ public:
+  [[nodiscard]] int preferred_image_size() const override { return 48; }
+  Result<double> score(const ScoreInput& in) override {
+    sizes.push_back(in.current.width);
+    return 0.5;
+  }
+  std::vector<int> sizes;
+};
+TEST(Mpc, ScorerSeesItsSizeAndTheVideoTheCamerasSize) {
+  Mpc m;
+  MpcRunner runner = m.runner();
+  SizeRecorder r;
+  const MpcEpisode ep = runner.run("cup", 3, &r);
+  ASSERT_FALSE(r.sizes.empty());
+  EXPECT_TRUE(std::all_of(r.sizes.begin(), r.sizes.end(), [](int w) { return w == 48; }));
+  ASSERT_EQ(ep.frames.size(), ep.steps.size() + 1);
+  for (const Image& f : ep.frames) EXPECT_EQ(f.width, 224);
+  EXPECT_THROW(MpcRunner(m.factory, m.options, m.episode, {{m.physics.get(), m.renderer.get()}}, nullptr, "mujoco"),
+               ConfigError);
+}
+
 // Several lanes give the episode one lane gives, rendered images included.
 TEST(Mpc, LanesChangeNothingButTheTime) {
   Mpc m;
