@@ -20,10 +20,11 @@ namespace {
 
 using hdf5::read_string_attr;
 
+// `of`: whose dataset it is, for the error ("demo_3 in 'dir/data_000.hdf5'").
 template <class T>
-std::vector<T> read_all(const H5::Group& g, const std::string& name, const H5::PredType& type) {
+std::vector<T> read_all(const H5::Group& g, const std::string& name, const H5::PredType& type, const std::string& of) {
   H5::DataSet d = g.openDataSet(name);
-  const std::vector<unsigned char> bytes = read_checked(d, type.getId(), "'" + name + "'");
+  const std::vector<unsigned char> bytes = read_checked(d, type.getId(), "'" + name + "' of " + of);
   std::vector<T> out(bytes.size() / sizeof(T));
   std::copy(bytes.begin(), bytes.end(), reinterpret_cast<unsigned char*>(out.data()));
   return out;
@@ -88,6 +89,7 @@ DatasetReader::DatasetReader(const std::string& dir) : dir_(dir) {
                          " is not named demo_N");
         e.index = std::stoi(digits);
         H5::Group demo = data.openGroup(e.group);
+        const std::string of = e.group + " in '" + p.string() + "'";
         e.instruction = read_string_attr(demo, "instruction");
         e.failure_mode = read_string_attr(demo, "failure_mode");
         e.source = read_string_attr(demo, "source");
@@ -105,20 +107,20 @@ DatasetReader::DatasetReader(const std::string& dir) : dir_(dir) {
         if (!(e.frame_dt > 0) || e.frame_dt > 60)
           throw RunError("cannot read dataset shard '" + p.string() + "': " + e.group + " has frame_dt " +
                          std::to_string(e.frame_dt) + " s");
-        e.rewards = read_all<float>(demo, "rewards", H5::PredType::NATIVE_FLOAT);
-        e.progress = read_all<float>(demo, "progress", H5::PredType::NATIVE_FLOAT);
-        e.phases = read_all<std::int8_t>(demo, "phase", H5::PredType::NATIVE_INT8);
+        e.rewards = read_all<float>(demo, "rewards", H5::PredType::NATIVE_FLOAT, of);
+        e.progress = read_all<float>(demo, "progress", H5::PredType::NATIVE_FLOAT, of);
+        e.phases = read_all<std::int8_t>(demo, "phase", H5::PredType::NATIVE_INT8, of);
         e.frames = static_cast<int>(e.rewards.size());
         if (e.progress.size() != e.rewards.size() || e.phases.size() != e.rewards.size())
           throw RunError("cannot read dataset shard '" + p.string() + "': " + e.group + " has " +
                          std::to_string(e.rewards.size()) + " rewards but " + std::to_string(e.progress.size()) +
                          " progress values and " + std::to_string(e.phases.size()) + " phases");
         H5::Group obs = demo.openGroup("obs");
-        const auto ee = read_all<float>(obs, "robot0_eef_pos", H5::PredType::NATIVE_FLOAT);
-        const auto obj = read_all<float>(obs, "object_pos", H5::PredType::NATIVE_FLOAT);
+        const auto ee = read_all<float>(obs, "robot0_eef_pos", H5::PredType::NATIVE_FLOAT, of);
+        const auto obj = read_all<float>(obs, "object_pos", H5::PredType::NATIVE_FLOAT, of);
         for (size_t k = 0; k + 2 < ee.size(); k += 3) e.ee_positions.emplace_back(ee[k], ee[k + 1], ee[k + 2]);
         for (size_t k = 0; k + 2 < obj.size(); k += 3) e.object_positions.emplace_back(obj[k], obj[k + 1], obj[k + 2]);
-        e.gripper = read_all<float>(obs, "robot0_gripper_qpos", H5::PredType::NATIVE_FLOAT);
+        e.gripper = read_all<float>(obs, "robot0_gripper_qpos", H5::PredType::NATIVE_FLOAT, of);
         for (hsize_t k = 0; k < obs.getNumObjs(); ++k) {
           const std::string n = obs.getObjnameByIdx(k);
           const std::string suffix = "_image";

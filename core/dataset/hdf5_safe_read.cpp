@@ -33,7 +33,18 @@ std::string hdf5_failure(const H5::Exception& e) {
 size_t checked_elements(const H5::DataSet& d, size_t element_size, const std::string& where) {
   const hssize_t n = d.getSpace().getSimpleExtentNpoints();
   const double claimed = static_cast<double>(n) * static_cast<double>(element_size);
-  const double stored = static_cast<double>(d.getStorageSize());
+  const hsize_t stored_bytes = d.getStorageSize();
+  // A damaged layout message can claim any storage size (4 GB at an address past the end, found by
+  // tests/fuzz/fuzz_hdf5_reader: the read then fails, but only after the buffer was allocated and
+  // zeroed); no dataset of this project's files stores more than the file holds.
+  hsize_t file_bytes = 0;
+  const hid_t file = H5Iget_file_id(d.getId());
+  const bool sized = file >= 0 && H5Fget_filesize(file, &file_bytes) >= 0;
+  if (file >= 0) H5Fclose(file);
+  if (sized && stored_bytes > file_bytes)
+    throw RunError(where + " claims to store " + std::to_string(stored_bytes) + " bytes in a file of " +
+                   std::to_string(file_bytes) + " (the file is damaged)");
+  const double stored = static_cast<double>(stored_bytes);
   // More bytes than deflate's best ratio (1032:1) of what is stored cannot be true; a compact
   // dataset stores exactly what it claims.
   const bool compact = d.getCreatePlist().getLayout() == H5D_COMPACT;

@@ -1,7 +1,8 @@
 // Reading a dataset's bytes from a shard that may be damaged. HDF5 1.10 (Debian 12) trusts a
 // file's sizes in places: a damaged dimension makes a reader allocate terabytes, a compact
 // dataset shorter than its dataspace is over-read, a deflated chunk that inflates short is
-// over-read (all found by tests/fuzz/fuzz_hdf5_reader). These checks come first, so such a file
+// over-read, a layout that claims more storage than the file holds has its buffer made and zeroed
+// before the read fails (all found by tests/fuzz/fuzz_hdf5_reader). These checks come first, so such a file
 // gives a RunError naming it; the chunks the writer makes are inflated here with zlib.
 #pragma once
 
