@@ -109,9 +109,7 @@ int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& s
     scenes.seeds.push_back(derive_seed(kMpcSeedDomain, o.seed, static_cast<std::uint64_t>(e), 0));
     scenes.episodes.push_back("episode " + std::to_string(e));
   }
-  for (const Override& ov : ctx.overrides())
-    if (ov.path == "scorer.model")
-      if (const auto trained = training_scenes(ov.value)) refuse_shared_scenes(*trained, scenes);
+  refuse_models_trained_on(ctx, scenes);
   std::optional<CandidateGroupWriter> groups;
   if (!groups_file.empty())
     groups.emplace(groups_file, record_shape(o), "densereward mpc " + file + " (mpc.seed " + std::to_string(o.seed) + ")");

@@ -55,10 +55,7 @@ Evaluation evaluate_scorers(Context& ctx, const EvaluateRequest& r) {
   DatasetReader data(r.dataset);
   // A model tested on scenes it was trained on reports an optimistic error: refused before scoring.
   const std::vector<int> evaluated = split_indices(data, r.options.split_options());
-  for (const Override& o : ctx.overrides())
-    if (o.path == "scorer.model")
-      if (const auto trained = training_scenes(o.value))
-        refuse_shared_scenes(*trained, scene_set(data, "test set", &evaluated));
+  refuse_models_trained_on(ctx, scene_set(data, "test set", &evaluated));
   const bool several = r.scorers.size() > 1;
   Evaluation out;
   for (size_t i = 0; i < scorers.size(); ++i) {

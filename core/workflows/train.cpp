@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include <yaml-cpp/yaml.h>
+
 #include "core/common/errors.h"
 #include "core/common/files.h"
 #include "core/common/json.h"
@@ -104,6 +106,21 @@ std::optional<SceneSet> training_scenes(const std::string& model) {
   if (t.data.seeds.empty()) return std::nullopt;
   return SceneSet{(t.dataset.empty() ? std::string("the dataset") : t.dataset) + " (training set of " + model + ")",
                   t.data.seeds, {}};
+}
+
+void refuse_models_trained_on(const Context& ctx, const SceneSet& scenes) {
+  std::vector<std::string> models;
+  for (const Override& o : ctx.overrides()) {
+    if (o.path == "scorer.model") models.push_back(o.value);
+    if (o.path != "scorer.ensemble") continue;
+    try {
+      for (const YAML::Node& n : YAML::Load(o.value)) models.push_back(n.as<std::string>());
+    } catch (const YAML::Exception& e) {
+      throw ConfigError("--set " + o.text() + ": scorer.ensemble is a list of model files ([a.pt, b.pt]): " + e.msg);
+    }
+  }
+  for (const std::string& m : models)
+    if (const auto trained = training_scenes(m)) refuse_shared_scenes(*trained, scenes);
 }
 
 void inherit_start_model(const Params& trainer_params, TrainOutcome& outcome) {

@@ -57,5 +57,9 @@ TrainOutcome read_training_record(const std::string& path);
 // The scenes a model was trained on, from MODEL.json beside `model` (nullopt when there is no
 // record, or one written before seeds were kept), for refuse_shared_scenes.
 std::optional<SceneSet> training_scenes(const std::string& model);
+// refuse_shared_scenes for every model the run's `--set scorer.model=FILE` and
+// `--set scorer.ensemble=[FILE, ...]` name, against the scenes it will score (`eval`, `mpc`).
+// Throws ConfigError for an ensemble value that is not a list of files.
+void refuse_models_trained_on(const Context& ctx, const SceneSet& scenes);
 
 }  // namespace densereward

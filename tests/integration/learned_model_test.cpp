@@ -278,6 +278,39 @@ TEST_F(LearnedModel, FineTuningStartsFromTheInitModel) {
   }
 }
 
+// scorer.ensemble: the score is the mean of the models' rewards; a member of other inputs or no
+// file is refused, naming it.
+TEST_F(LearnedModel, AnEnsembleScoresTheMeanOfItsModels) {
+  const std::string dir = scratch("ensemble");
+  const std::string common = "plugin: learned_trainer, epochs: 1, epoch_samples: 64, batch: 64, seed: 11";
+  quick_train(trainer("{ " + common + ", size: 64 }"), dir + "/other.pt", dir + "/other", false);
+  auto a = scorer("{ plugin: learned, model: " + kModel + " }");
+  auto b = scorer("{ plugin: learned, model: " + dir + "/other.pt }");
+  auto ab = scorer("{ plugin: learned, model: " + kModel + ", ensemble: [" + dir + "/other.pt] }");
+  EXPECT_EQ(ab->history_length(), a->history_length());
+  EXPECT_EQ(ab->cameras(), a->cameras());
+  const std::vector<double> pa = all_predictions(eval_test_split(*a, "a"));
+  const std::vector<double> pb = all_predictions(eval_test_split(*b, "b"));
+  const std::vector<double> pab = all_predictions(eval_test_split(*ab, "ab"));
+  ASSERT_FALSE(pa.empty());
+  ASSERT_EQ(pa.size(), pb.size());
+  ASSERT_EQ(pa.size(), pab.size());
+  double apart = 0;
+  for (size_t i = 0; i < pa.size(); ++i) {
+    apart += std::abs(pa[i] - pb[i]) / static_cast<double>(pa.size());
+    EXPECT_NEAR(pab[i], 0.5 * (pa[i] + pb[i]), 1e-5) << i;
+  }
+  EXPECT_GT(apart, 0.02) << "the two models score alike: the mean shows nothing";
+
+  quick_train(trainer("{ " + common + ", size: 96 }"), dir + "/large.pt", dir + "/large", false);
+  std::string e = scorer_error("{ plugin: learned, model: " + kModel + ", ensemble: [" + dir + "/large.pt] }");
+  EXPECT_NE(e.find("scorer.ensemble: " + dir + "/large.pt is a model of v2"), std::string::npos) << e;
+  EXPECT_NE(e.find("size 96"), std::string::npos) << e;
+  EXPECT_NE(e.find(kModel + " (scorer.model) is v2"), std::string::npos) << e;
+  e = scorer_error("{ plugin: learned, model: " + kModel + ", ensemble: [" + dir + "/missing.pt] }");
+  EXPECT_NE(e.find(dir + "/missing.pt: model file does not exist"), std::string::npos) << e;
+}
+
 TEST_F(LearnedModel, BadModelFilesGetClearErrors) {
   const std::string dir = scratch("bad");
   std::string e = scorer_error("{ plugin: learned, model: " + dir + "/missing.pt }");
@@ -450,6 +483,13 @@ TEST_F(LearnedModel, ATestSetSharingATrainingSceneIsRefused) {
   EXPECT_FALSE(fs::exists(dir + "/eval.md"));
   r = cli("eval " + kDataset + " --scorer learned --split test --set scorer.model=" + kModel + " --out " + dir);
   EXPECT_EQ(r.code, 0) << r.output;
+  // The same model as a member of an ensemble, beside a copy with no training record.
+  fs::copy_file(kModel, dir + "/copy.pt");
+  r = cli("eval " + kDataset + " --scorer learned --split all --set scorer.model=" + dir + "/copy.pt" +
+          " --set 'scorer.ensemble=[" + kModel + "]' --out " + dir + "/ensemble");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("(training set of " + kModel + ")"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir + "/ensemble/eval.md"));
 }
 
 }  // namespace

@@ -116,6 +116,10 @@ void check_scorer_keys(const Params& p, const InputSpec& model, const std::strin
 std::string model_path(const Params& params, const std::string& what) {
   const std::string& path = params.get_string("model");
   if (path.empty()) throw std::invalid_argument("scorer.model: this scorer needs " + what);
+  return config_relative(params, path);
+}
+
+std::string config_relative(const Params& params, const std::string& path) {
   if (params.base_dir.empty() || std::filesystem::path(path).is_absolute()) return path;
   return (std::filesystem::path(params.base_dir) / path).lexically_normal().string();
 }

@@ -58,6 +58,9 @@ void check_scorer_keys(const Params& params, const InputSpec& model, const std::
 // The scorer's `model` key, resolved against the directory of the config it came from. Throws
 // std::invalid_argument when it is empty (`what` says which file the scorer takes).
 std::string model_path(const Params& params, const std::string& what);
+// A file named in `params`, resolved like `model`: against the directory of the config it came
+// from, unless absolute.
+std::string config_relative(const Params& params, const std::string& path);
 
 // One frame resized to S x S, as 8-bit RGB (S * S * 3, row-major): what the trainer keeps.
 std::vector<std::uint8_t> resize_frame(const ImageView& frame, int size);

@@ -12,6 +12,7 @@ namespace {
 using namespace densereward;
 using densereward::learned::LearnedTrainer;
 using densereward::learned::RewardNet;
+using densereward::reward_inputs::InputSpec;
 
 class LearnedScorer final : public Scorer {
  public:
@@ -20,6 +21,9 @@ class LearnedScorer final : public Scorer {
   static constexpr const char* kDoc = "the learned visual reward model (libtorch, CPU); `densereward train` makes its model";
   static ParamList declare_params() {
     return {param_string("model", "", "model file written by `densereward train`"),
+            param_strings("ensemble", {},
+                          "more model files of the same architecture and inputs as `model`: the score is the mean "
+                          "of all their rewards (less of any one training's noise; each costs a forward pass)"),
             param_int("history", -1, -1, 3, "history frames the model must take (-1: whatever it was trained with)"),
             param_double("history_stride", -1.0, -1.0, 60.0,
                          "seconds between history frames the model must take (-1: what it was trained with)"),
@@ -42,6 +46,17 @@ class LearnedScorer final : public Scorer {
                                   std::to_string(net_->spec.history) +
                                   " history frames (leave scorer.history at -1 to take the model's)");
     reward_inputs::check_scorer_keys(p, net_->spec, path_);
+    for (const std::string& name : p.get_strings("ensemble")) {
+      const std::string file = reward_inputs::config_relative(p, name);
+      RewardNet member = learned::load_model(file);
+      const InputSpec& a = member->spec;
+      const InputSpec& b = net_->spec;
+      if (member->arch != net_->arch || a.describe() != b.describe() || a.text_dim != b.text_dim)
+        throw std::invalid_argument("scorer.ensemble: " + file + " is a model of " + member->arch + ", " + a.describe() +
+                                    ", text_dim " + std::to_string(a.text_dim) + "; " + path_ + " (scorer.model) is " +
+                                    net_->arch + ", " + b.describe() + ", text_dim " + std::to_string(b.text_dim));
+      members_.push_back(member);
+    }
     torch::set_num_threads(static_cast<int>(p.get_int("threads")));
   }
 
@@ -58,7 +73,12 @@ class LearnedScorer final : public Scorer {
       torch::InferenceMode inference;
       const torch::Tensor f = torch::from_blob(frames.data(), {n, spec.channels(), spec.size, spec.size});
       const torch::Tensor t = torch::from_blob(text.data(), {n, spec.text_dim});
-      const torch::Tensor r = net_->forward(f, t).contiguous();
+      torch::Tensor r = net_->forward(f, t);
+      if (!members_.empty()) {
+        for (RewardNet& m : members_) r = r + m->forward(f, t);
+        r = r / static_cast<double>(members_.size() + 1);
+      }
+      r = r.contiguous();
       return std::vector<float>(r.data_ptr<float>(), r.data_ptr<float>() + n);
     });
   }
@@ -68,6 +88,7 @@ class LearnedScorer final : public Scorer {
   int batch_;
   bool native_size_;
   RewardNet net_{nullptr};
+  std::vector<RewardNet> members_;  // scorer.ensemble: averaged with net_
 };
 
 }  // namespace
