@@ -11,7 +11,9 @@
 #      (DAgger round N: the groups of every earlier round and those recorded with round N-1's
 #      model steering) and v1 (the control row), each trained with SEEDS trainer seeds; with
 #      FINETUNE_EPOCHS set, a DAgger round fine-tunes the model that steered it (trainer.init) for
-#      that many epochs at FINETUNE_LR instead of training from scratch;
+#      that many epochs at FINETUNE_LR instead of training from scratch; with ENSEMBLE set, one more
+#      row per trainer seed, "ensemble", scores with those variants' models of the seed together
+#      (scorer.ensemble: the mean of their rewards);
 #   4. every model evaluated on the test set (MAE per mode, VOC, the label floor beside them);
 #   5. MPC (configs/mpc.yaml) with every model, and the rows oracle_label, oracle_distance, random,
 #      time_linear and ideal on the same seeds;
@@ -25,7 +27,8 @@
 #        ARCHS (variants: v2, v2rank, v2dagger, v2dagger2, ..., v1, v1rank; a DAgger round after the
 #        variants it is steered by: v2rank before v2dagger, v2dagger before v2dagger2),
 #        EPOCHS, EPOCH_SAMPLES, FINETUNE_EPOCHS (default: none, rounds train from scratch),
-#        FINETUNE_LR (default 0.0003), MPC_EPISODES, GROUP_EPISODES, WORKERS, DENSEREWARD)
+#        FINETUNE_LR (default 0.0003), ENSEMBLE (variants of ARCHS, e.g. "v2rank v2dagger"),
+#        MPC_EPISODES, GROUP_EPISODES, WORKERS, DENSEREWARD)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 out=$(realpath -m "${1:-$root/out/steer}")
@@ -40,6 +43,7 @@ mpc_episodes=${MPC_EPISODES:-10}
 group_episodes=${GROUP_EPISODES:-5}
 finetune_epochs=${FINETUNE_EPOCHS:-}
 finetune_lr=${FINETUNE_LR:-0.0003}
+ensemble=${ENSEMBLE:-}
 workers=${WORKERS:-2}
 mkdir -p "$out/models" "$out/eval" "$out/mpc" "$out/groups"
 start=$(date +%s)
@@ -87,6 +91,7 @@ dagger_groups() {  # MODEL_NAME MPC_SEED: the groups recorded with that model st
 }
 
 models=()
+declare -A scoring  # a row's scorer settings: its model file, and an ensemble's other members
 steering() {  # ARCH ROUND: the variant whose model steers DAgger round ROUND
   case $2 in 1) echo "$1rank" ;; 2) echo "$1dagger" ;; *) echo "$1dagger$(($2 - 1))" ;; esac
 }
@@ -117,6 +122,7 @@ for variant in $archs; do
     name=${variant}_seed$seed
     model=$out/models/$name.pt
     models+=("$name")
+    scoring[$name]="--set scorer.model=$model"
     if [ -f "$model" ] && [ -f "$model.json" ]; then log "using $model"; continue; fi
     resume=()
     [ -d "$model.checkpoints" ] && ls "$model.checkpoints"/epoch_*.pt > /dev/null 2>&1 && resume=(--resume)
@@ -127,12 +133,25 @@ for variant in $archs; do
   done
 done
 
+if [ -n "$ensemble" ]; then
+  for seed in $seeds; do
+    members=()
+    for variant in $ensemble; do
+      [[ " $archs " == *" $variant "* ]] || { echo "ENSEMBLE: '$variant' is not one of ARCHS ($archs)" >&2; exit 2; }
+      members+=("$out/models/${variant}_seed$seed.pt")
+    done
+    rest=$(IFS=,; echo "${members[*]:1}")
+    models+=("ensemble_seed$seed")
+    scoring[ensemble_seed$seed]="--set scorer.model=${members[0]} --set scorer.ensemble=[$rest]"
+  done
+fi
+
 for name in "${models[@]}"; do
   dir=$out/eval/$name
   if [ -f "$dir/eval.json" ]; then continue; fi
   log "evaluating $name"
-  "$cli" eval "$out/data/test" --scorer learned --set scorer.model="$out/models/$name.pt" --out "$dir" \
-    --plots-per-mode 0 > /dev/null
+  # shellcheck disable=SC2086  # the settings are words without spaces (paths of OUT)
+  "$cli" eval "$out/data/test" --scorer learned ${scoring[$name]} --out "$dir" --plots-per-mode 0 > /dev/null
 done
 for base in time_linear constant; do
   [ -f "$out/eval/$base/eval.json" ] || "$cli" eval "$out/data/test" --scorer $base --out "$out/eval/$base" --plots-per-mode 0 > /dev/null
@@ -142,7 +161,8 @@ for name in "${models[@]}"; do
   dir=$out/mpc/$name
   if [ -f "$dir/mpc.json" ]; then continue; fi
   log "MPC: $name"
-  "$cli" mpc "$root/configs/mpc.yaml" --scorer learned --set scorer.model="$out/models/$name.pt" --out "$dir" \
+  # shellcheck disable=SC2086
+  "$cli" mpc "$root/configs/mpc.yaml" --scorer learned ${scoring[$name]} --out "$dir" \
     --no-videos --set mpc.episodes="$mpc_episodes" > /dev/null
 done
 # The rows without a model last: the learned rows' figures come first in a long run.
