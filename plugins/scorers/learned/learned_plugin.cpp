@@ -12,7 +12,6 @@ namespace {
 using namespace densereward;
 using densereward::learned::LearnedTrainer;
 using densereward::learned::RewardNet;
-using densereward::reward_inputs::InputSpec;
 
 class LearnedScorer final : public Scorer {
  public:
@@ -49,12 +48,11 @@ class LearnedScorer final : public Scorer {
     for (const std::string& name : p.get_strings("ensemble")) {
       const std::string file = reward_inputs::config_relative(p, name);
       RewardNet member = learned::load_model(file);
-      const InputSpec& a = member->spec;
-      const InputSpec& b = net_->spec;
-      if (member->arch != net_->arch || a.describe() != b.describe() || a.text_dim != b.text_dim)
-        throw std::invalid_argument("scorer.ensemble: " + file + " is a model of " + member->arch + ", " + a.describe() +
-                                    ", text_dim " + std::to_string(a.text_dim) + "; " + path_ + " (scorer.model) is " +
-                                    net_->arch + ", " + b.describe() + ", text_dim " + std::to_string(b.text_dim));
+      const std::string have = learned::describe_inputs(member->arch, member->spec);
+      const std::string want = learned::describe_inputs(net_->arch, net_->spec);
+      if (have != want)
+        throw std::invalid_argument("scorer.ensemble: " + file + " is a model of " + have + "; " + path_ +
+                                    " (scorer.model) is " + want);
       members_.push_back(member);
     }
     torch::set_num_threads(static_cast<int>(p.get_int("threads")));
@@ -74,11 +72,8 @@ class LearnedScorer final : public Scorer {
       const torch::Tensor f = torch::from_blob(frames.data(), {n, spec.channels(), spec.size, spec.size});
       const torch::Tensor t = torch::from_blob(text.data(), {n, spec.text_dim});
       torch::Tensor r = net_->forward(f, t);
-      if (!members_.empty()) {
-        for (RewardNet& m : members_) r = r + m->forward(f, t);
-        r = r / static_cast<double>(members_.size() + 1);
-      }
-      r = r.contiguous();
+      for (RewardNet& m : members_) r = r + m->forward(f, t);
+      r = (r / static_cast<double>(members_.size() + 1)).contiguous();  // one model: divided by 1, exactly
       return std::vector<float>(r.data_ptr<float>(), r.data_ptr<float>() + n);
     });
   }

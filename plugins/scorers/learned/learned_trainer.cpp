@@ -327,10 +327,8 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
   };
   if (!init_.empty() && !job.resume) {  // a resumed run's weights come from its checkpoint
     RewardNet start = load_model(init_);
-    if (start->arch != arch_ || start->spec.describe() != spec_.describe() || start->spec.text_dim != spec_.text_dim)
-      return Status::error("init: '" + init_ + "' is a model of " + start->arch + ", " + start->spec.describe() +
-                           ", text_dim " + std::to_string(start->spec.text_dim) + "; this training is " + arch_ +
-                           ", " + spec_.describe() + ", text_dim " + std::to_string(spec_.text_dim));
+    const std::string have = describe_inputs(start->arch, start->spec), want = describe_inputs(arch_, spec_);
+    if (have != want) return Status::error("init: '" + init_ + "' is a model of " + have + "; this training is " + want);
     net = start;
     net->drop->options.p(dropout_);
   }

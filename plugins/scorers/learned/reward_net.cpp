@@ -141,6 +141,10 @@ RewardNet read_model(torch::serialize::InputArchive& archive, const std::string&
   return net;
 }
 
+std::string describe_inputs(const std::string& arch, const InputSpec& spec) {
+  return arch + ", " + spec.describe() + ", text_dim " + std::to_string(spec.text_dim);
+}
+
 RewardNet load_model(const std::string& path) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw std::runtime_error(path + ": model file does not exist");

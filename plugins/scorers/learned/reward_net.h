@@ -58,6 +58,10 @@ struct RewardNetImpl : torch::nn::Module {
 };
 TORCH_MODULE(RewardNet);
 
+// "v2, history 2, stride 0.2 s, cameras exterior+wrist, size 96, text_dim 64": what a model takes;
+// two models with the same text take the same inputs (fine-tuning's start model, an ensemble).
+std::string describe_inputs(const std::string& arch, const InputSpec& spec);
+
 // Throws std::runtime_error when S is not a multiple of 16 (four stride-2 layers).
 void check_spec(const InputSpec& spec);
 
