@@ -82,6 +82,38 @@ TEST(Explore, GoalDirectedStepsReachTheObjectAndAreReproducible) {
   EXPECT_EQ(a.images[0].back().pixels, b.images[0].back().pixels);
 }
 
+// Every episode heads for a decoy: goal-directed steps take the hand down to the object's height
+// 10-30 cm beside it, where it closes on nothing; the label stays that of a distant reach. Episodes
+// without decoys are unchanged by the option (no random draw is spent on it).
+TEST(Explore, ADecoyTakesTheHandLowAwayFromTheObjectWithALowLabel) {
+  Explore x({{"modes.0.goal_share_min", "1"}, {"modes.0.goal_share_max", "1"}, {"modes.0.decoy_share", "1"},
+             {"modes.0.decoy_distance", "[0.15, 0.25]"}});
+  Explore plain({{"modes.0.goal_share_min", "1"}, {"modes.0.goal_share_max", "1"}});
+  for (std::uint64_t seed = 5; seed <= 6; ++seed) {
+    const EpisodeResult r = x.run(seed);
+    ASSERT_TRUE(r.accepted) << r.reject_reason;
+    const auto& f = r.record.frames;
+    const double start = distance(f.front());
+    double closest = 1e9, lowest = 1e9, top = 0;
+    for (const FrameRecord& fr : f) {
+      closest = std::min(closest, distance(fr));
+      lowest = std::min(lowest, fr.ee_pose.translation().z() - fr.object_pose.translation().z());
+      top = std::max(top, fr.reward);
+      EXPECT_EQ(fr.phase, Phase::kReach) << "seed " << seed << ": the hand never takes the object";
+    }
+    EXPECT_LT(lowest, 0.05) << "seed " << seed << ": the hand comes down to the object's height";
+    EXPECT_GT(closest, 0.09) << "seed " << seed << ": it stays beside the object (decoy 0.15-0.25 m away)";
+    EXPECT_LT(top, 0.2 * (1 - 0.09 / start) + 1e-3) << "seed " << seed << ": the label of a reach that stopped short";
+    bool closed = false;
+    for (size_t t = 1; t < f.size(); ++t) closed = closed || f[t].gripper_opening < 0.5 * f.front().gripper_opening;
+    EXPECT_TRUE(closed) << "seed " << seed << ": the gripper closes on nothing at the decoy";
+    const EpisodeResult near = plain.run(seed);
+    double reached = 1e9;
+    for (const FrameRecord& fr : near.record.frames) reached = std::min(reached, distance(fr));
+    EXPECT_LT(reached + 0.05, closest) << "seed " << seed << ": without a decoy the same scene's hand comes closer";
+  }
+}
+
 // What `generate` makes of the config: the error names the file, the block and the key.
 TEST(Explore, AStepThatDoesNotFitTheWorkspaceIsRefusedNamingTheKey) {
   PluginRegistry registry({DR_PLUGIN_DIR});

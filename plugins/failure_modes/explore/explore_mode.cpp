@@ -6,11 +6,16 @@
 // action moves towards what the task needs next (the object; up, once it is held; above the
 // container, once lifted) and toggles the gripper where the task would (closing at the object,
 // opening over the container or when closed on nothing). Actions that would take the TCP out of
-// the workspace box are not drawn. The episodes are labelled with `follow` by default: the same
-// phase-aware progress as every other episode, falling where the hand moves away.
+// the workspace box are not drawn. With `decoy_share`, that share of the episodes heads for a decoy
+// instead of the object: a point at the object's height, `decoy_distance` away from it on the
+// table, where a goal-directed action closes the gripper on nothing (and opens it again). Those
+// episodes put the hand low over the table away from the object, a state a planned approach never
+// reaches and MPC does. The episodes are labelled with `follow` by default: the same phase-aware
+// progress as every other episode, falling where the hand moves away.
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -41,6 +46,8 @@ class ExploreMode final : public FailureMode {
             param_double("goal_share_max", 1.0, 0.0, 1.0, "largest share of goal-directed actions in an episode"),
             param_double("grasp_distance", 0.035, 0.0, 0.5, "TCP-object distance at which a goal-directed action closes (m)"),
             param_double("carry_height", 0.15, 0.0, 1.0, "height above the container a held object is carried to (m)"),
+            param_double("decoy_share", 0.0, 0.0, 1.0, "share of episodes whose goal-directed actions head for a decoy, not the object"),
+            param_doubles("decoy_distance", {0.1, 0.3}, 0.0, 5.0, "horizontal distance range of a decoy from the object (m)"),
             param_doubles("x_range", {0.2, 0.8}, -5.0, 5.0, "workspace: TCP x range (m)"),
             param_doubles("y_range", {-0.45, 0.45}, -5.0, 5.0, "workspace: TCP y range (m)"),
             param_doubles("z_range", {0.02, 0.6}, -5.0, 5.0, "workspace: TCP height range above the table top (m)")};
@@ -53,10 +60,16 @@ class ExploreMode final : public FailureMode {
         share_lo_(p.get_double("goal_share_min")),
         share_hi_(p.get_double("goal_share_max")),
         grasp_distance_(p.get_double("grasp_distance")),
-        carry_height_(p.get_double("carry_height")) {
+        carry_height_(p.get_double("carry_height")),
+        decoy_share_(p.get_double("decoy_share")) {
     if (share_lo_ > share_hi_)
       throw std::invalid_argument("goal_share_min (" + number_text(share_lo_) + ") is above goal_share_max (" +
                                   number_text(share_hi_) + ")");
+    const std::vector<double> dd = p.get_doubles("decoy_distance");
+    if (dd.size() != 2 || !(dd[0] <= dd[1]))
+      throw std::invalid_argument("decoy_distance must be [low, high] with low <= high");
+    decoy_lo_ = dd[0];
+    decoy_hi_ = dd[1];
     const char* names[3] = {"x_range", "y_range", "z_range"};
     for (int a = 0; a < 3; ++a) {
       const std::vector<double> r = p.get_doubles(names[a]);
@@ -79,6 +92,15 @@ class ExploreMode final : public FailureMode {
     done_ = 0;
     open_ = true;
     open_width_ = ctx.gripper_opening;
+    decoy_.reset();
+    if (decoy_share_ > 0 && uniform(*ctx.rng) < decoy_share_) {  // no draw without decoys: episodes as before
+      const Vec3 obj = ctx.object_pose.translation();
+      const double angle = 2 * M_PI * uniform(*ctx.rng);
+      const double r = decoy_lo_ + (decoy_hi_ - decoy_lo_) * uniform(*ctx.rng);
+      Vec3 d = obj + r * Vec3(std::cos(angle), std::sin(angle), 0.0);
+      for (int a = 0; a < 2; ++a) d[a] = std::clamp(d[a], lo_[a], hi_[a]);  // in the workspace box
+      decoy_ = d;
+    }
   }
 
   std::optional<ArmAction> next_action(EpisodeContext& ctx) override {
@@ -142,7 +164,7 @@ class ExploreMode final : public FailureMode {
     const bool closed = !open_;
     const bool touching = ctx.phase >= Phase::kGrasp;
     ArmAction toggle{Vec3::Zero(), true, action_time_};
-    Vec3 goal = obj;
+    Vec3 goal = decoy_ && !touching ? *decoy_ : obj;
     if (ctx.phase >= Phase::kLift) {
       // Carrying: above the container, then open there.
       goal = ctx.container_pose * ctx.container_centre + Vec3(0, 0, carry_height_);
@@ -152,7 +174,7 @@ class ExploreMode final : public FailureMode {
       // touched): open again.
       if (!touching || ctx.gripper_opening < 0.1 * open_width_) return toggle;
       goal = ee + Vec3(0, 0, 2 * step_);
-    } else if ((ee - obj).norm() < grasp_distance_) {
+    } else if ((ee - goal).norm() < grasp_distance_) {
       return toggle;
     }
     double best = 1e300;
@@ -169,8 +191,10 @@ class ExploreMode final : public FailureMode {
   }
 
   int steps_;
-  double step_, action_time_, share_lo_, share_hi_, grasp_distance_, carry_height_;
+  double step_, action_time_, share_lo_, share_hi_, grasp_distance_, carry_height_, decoy_share_;
+  double decoy_lo_ = 0, decoy_hi_ = 0;
   std::array<double, 3> lo_{}, hi_{};
+  std::optional<Vec3> decoy_;  // this episode's decoy, if it has one
   double share_ = 0.5, open_width_ = 0.08;
   int done_ = 0;
   bool open_ = true;
