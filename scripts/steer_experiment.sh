@@ -28,6 +28,8 @@
 #        variants it is steered by: v2rank before v2dagger, v2dagger before v2dagger2),
 #        EPOCHS, EPOCH_SAMPLES, FINETUNE_EPOCHS (default: none, rounds train from scratch),
 #        FINETUNE_LR (default 0.0003), ENSEMBLE (variants of ARCHS, e.g. "v2rank v2dagger"),
+#        TRAIN_SET (KEY=VALUE words: `--set`s of the training set's generation only, e.g.
+#        "modes.6.weight=12 modes.6.decoy_share=0.5"; the test set stays configs/steer.yaml's),
 #        MPC_EPISODES, GROUP_EPISODES, WORKERS, DENSEREWARD)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -56,10 +58,12 @@ dataset() {  # NAME SEED EPISODES
   if [ -f "$dir/run.json" ]; then
     "$cli" generate "$root/configs/steer.yaml" --resume "$dir" --workers "$workers"
   else
-    "$cli" generate "$root/configs/steer.yaml" --episodes "$3" --seed "$2" --workers "$workers" --no-previews --out "$dir"
+    "$cli" generate "$root/configs/steer.yaml" --episodes "$3" --seed "$2" --workers "$workers" --no-previews --out "$dir" "${@:4}"
   fi
 }
-dataset train 1 "$train_episodes"
+train_set=()
+for kv in ${TRAIN_SET:-}; do train_set+=(--set "$kv"); done  # word-split: settings without spaces
+dataset train 1 "$train_episodes" "${train_set[@]}"
 dataset test 2 "$test_episodes"
 
 # Candidate groups on scenes of mpc.seed 101 (the evaluation's is 1; `mpc` refuses a model trained
