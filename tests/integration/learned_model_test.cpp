@@ -301,6 +301,14 @@ TEST_F(LearnedModel, AnEnsembleScoresTheMeanOfItsModels) {
     EXPECT_NEAR(pab[i], 0.5 * (pa[i] + pb[i]), 1e-5) << i;
   }
   EXPECT_GT(apart, 0.02) << "the two models score alike: the mean shows nothing";
+  // The ONNX scorer's ensemble of the same two models, exported, scores alike.
+  auto t = trainer("{ plugin: learned_trainer }");
+  ASSERT_TRUE(t->export_model(kModel, "onnx", dir + "/a.onnx"));
+  ASSERT_TRUE(t->export_model(dir + "/other.pt", "onnx", dir + "/other.onnx"));
+  auto onnx_ab = scorer("{ plugin: onnx, model: " + dir + "/a.onnx, ensemble: [" + dir + "/other.onnx] }");
+  const std::vector<double> po = all_predictions(eval_test_split(*onnx_ab, "onnx_ab"));
+  ASSERT_EQ(po.size(), pab.size());
+  for (size_t i = 0; i < po.size(); ++i) EXPECT_NEAR(po[i], pab[i], 1e-4) << i;
 
   quick_train(trainer("{ " + common + ", size: 96 }"), dir + "/large.pt", dir + "/large", false);
   std::string e = scorer_error("{ plugin: learned, model: " + kModel + ", ensemble: [" + dir + "/large.pt] }");
@@ -309,6 +317,11 @@ TEST_F(LearnedModel, AnEnsembleScoresTheMeanOfItsModels) {
   EXPECT_NE(e.find(kModel + " (scorer.model) is v2"), std::string::npos) << e;
   e = scorer_error("{ plugin: learned, model: " + kModel + ", ensemble: [" + dir + "/missing.pt] }");
   EXPECT_NE(e.find(dir + "/missing.pt: model file does not exist"), std::string::npos) << e;
+  ASSERT_TRUE(t->export_model(dir + "/large.pt", "onnx", dir + "/large.onnx"));
+  e = scorer_error("{ plugin: onnx, model: " + dir + "/a.onnx, ensemble: [" + dir + "/large.onnx] }");
+  EXPECT_NE(e.find("scorer.ensemble: " + dir + "/large.onnx takes"), std::string::npos) << e;
+  EXPECT_NE(e.find("size 96"), std::string::npos) << e;
+  EXPECT_NE(e.find(dir + "/a.onnx (scorer.model) takes"), std::string::npos) << e;
 }
 
 TEST_F(LearnedModel, BadModelFilesGetClearErrors) {

@@ -7,13 +7,16 @@
 // from the metadata entries that `densereward export onnx` writes ("densereward.cameras",
 // "densereward.history_stride_s"), else from the `cameras` and `history_stride` keys (one camera,
 // 0.2 s when neither says). The graph is read once with ONNX's protobuf classes for those shapes
-// and metadata, then handed to OpenCV.
+// and metadata, then handed to OpenCV. With `ensemble`, more such files of the same inputs score
+// beside it and the score is the mean of their rewards, as the `learned` scorer's ensemble.
 #include <onnx/onnx_pb.h>
 
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
+#include <string>
+#include <vector>
 #include <opencv2/dnn.hpp>
 
 #include "densereward/plugin.h"
@@ -85,6 +88,12 @@ GraphInputs read_graph(const std::string& path) {
   return g;
 }
 
+// One loaded graph: OpenCV's net and the names of its two inputs.
+struct OnnxModel {
+  cv::dnn::Net net;
+  std::string frames, text;
+};
+
 class OnnxScorer final : public Scorer {
  public:
   using Interface = Scorer;
@@ -92,6 +101,9 @@ class OnnxScorer final : public Scorer {
   static constexpr const char* kDoc = "a reward model in ONNX format, run with OpenCV's DNN module";
   static ParamList declare_params() {
     return {param_string("model", "", "the .onnx file"),
+            param_strings("ensemble", {},
+                          "more .onnx files of the same inputs as `model`: the score is the mean of all their "
+                          "rewards (each costs a forward pass)"),
             param_int("history", -1, -1, 16, "history frames the model must take (-1: whatever its input shape says)"),
             param_double("history_stride", -1.0, -1.0, 60.0,
                          "seconds between history frames (-1: the model's metadata, else 0.2)"),
@@ -101,37 +113,21 @@ class OnnxScorer final : public Scorer {
 
   explicit OnnxScorer(const Params& p) : batch_(static_cast<int>(p.get_int("batch"))) {
     const std::string path = reward_inputs::model_path(p, "an .onnx file");
-    GraphInputs g = read_graph(path);
-    spec_ = g.spec;
-    frames_name_ = g.frames;
-    text_name_ = g.instruction;
-    // Cameras and stride from the metadata when the exporter wrote them, else from the keys.
-    if (g.metadata.count("densereward.history")) {
-      const reward_inputs::InputSpec meta = reward_inputs::from_metadata(g.metadata, path);
-      spec_.stride = meta.stride;
-      spec_.cameras = meta.cameras;
-      reward_inputs::check_scorer_keys(p, spec_, path);
-    } else {
-      const double stride = p.get_double("history_stride");
-      spec_.stride = stride > 0 ? stride : kDefaultHistoryStride;
-      spec_.cameras = p.get_strings("cameras");
-    }
-    if (g.channels % (3 * spec_.views()) != 0)
-      throw std::invalid_argument(path + ": its frames input has " + std::to_string(g.channels) + " channels, not 3(H+1) for each of " +
-                                  std::to_string(spec_.views()) + " cameras");
-    spec_.history = g.channels / (3 * spec_.views()) - 1;
+    models_.push_back(load(p, path, &spec_));
     const int wanted = static_cast<int>(p.get_int("history"));
     if (wanted >= 0 && wanted != spec_.history)
       throw std::invalid_argument("scorer.history is " + std::to_string(wanted) + " but " + path + " takes " +
                                   std::to_string(spec_.history) + " history frames (its input has " +
                                   std::to_string(spec_.channels()) + " channels)");
-    try {
-      net_ = cv::dnn::readNetFromONNX(g.for_opencv.data(), g.for_opencv.size());
-    } catch (const cv::Exception& e) {
-      throw std::invalid_argument(path + ": OpenCV's DNN module cannot load it: " + e.err);
+    const std::string want = inputs_of(spec_);
+    for (const std::string& name : p.get_strings("ensemble")) {
+      const std::string file = reward_inputs::config_relative(p, name);
+      reward_inputs::InputSpec member;
+      models_.push_back(load(p, file, &member));
+      if (inputs_of(member) != want)
+        throw std::invalid_argument("scorer.ensemble: " + file + " takes " + inputs_of(member) + "; " + path +
+                                    " (scorer.model) takes " + want);
     }
-    net_.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
-    net_.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
   }
 
   [[nodiscard]] int history_length() const override { return spec_.history; }
@@ -145,23 +141,69 @@ class OnnxScorer final : public Scorer {
     return reward_inputs::score_in_batches(inputs, spec_, batch_, [&](std::vector<float>& frames, std::vector<float>& text, int n) {
       const int fshape[] = {n, spec_.channels(), spec_.size, spec_.size};
       const int tshape[] = {n, spec_.text_dim};
-      cv::Mat r;
-      try {
-        net_.setInput(cv::Mat(4, fshape, CV_32F, frames.data()), frames_name_);
-        net_.setInput(cv::Mat(2, tshape, CV_32F, text.data()), text_name_);
-        r = net_.forward();
-      } catch (const cv::Exception& ex) {
-        throw std::runtime_error("OpenCV DNN: " + ex.err);
+      std::vector<float> sum(static_cast<size_t>(n), 0.0f);
+      for (OnnxModel& m : models_) {
+        cv::Mat r;
+        try {
+          m.net.setInput(cv::Mat(4, fshape, CV_32F, frames.data()), m.frames);
+          m.net.setInput(cv::Mat(2, tshape, CV_32F, text.data()), m.text);
+          r = m.net.forward();
+        } catch (const cv::Exception& ex) {
+          throw std::runtime_error("OpenCV DNN: " + ex.err);
+        }
+        if (r.total() != static_cast<size_t>(n))
+          throw std::runtime_error("the model gave " + std::to_string(r.total()) + " rewards for " + std::to_string(n) +
+                                   " inputs");
+        for (int i = 0; i < n; ++i) sum[static_cast<size_t>(i)] += r.ptr<float>()[i];
       }
-      return std::vector<float>(r.ptr<float>(), r.ptr<float>() + r.total());
+      if (models_.size() > 1)
+        for (float& v : sum) v /= static_cast<float>(models_.size());
+      return sum;
     });
   }
 
  private:
+  // What a model takes, for comparing an ensemble's members: "history 2, stride 0.2 s, cameras
+  // exterior+wrist, size 96, text 64".
+  static std::string inputs_of(const reward_inputs::InputSpec& s) {
+    return s.describe() + ", size " + std::to_string(s.size) + ", text " + std::to_string(s.text_dim);
+  }
+
+  // Loads `path` and fills `spec` from its input shapes and metadata (or the scorer's keys).
+  static OnnxModel load(const Params& p, const std::string& path, reward_inputs::InputSpec* spec) {
+    GraphInputs g = read_graph(path);
+    *spec = g.spec;
+    // Cameras and stride from the metadata when the exporter wrote them, else from the keys.
+    if (g.metadata.count("densereward.history")) {
+      const reward_inputs::InputSpec meta = reward_inputs::from_metadata(g.metadata, path);
+      spec->stride = meta.stride;
+      spec->cameras = meta.cameras;
+      reward_inputs::check_scorer_keys(p, *spec, path);
+    } else {
+      const double stride = p.get_double("history_stride");
+      spec->stride = stride > 0 ? stride : kDefaultHistoryStride;
+      spec->cameras = p.get_strings("cameras");
+    }
+    if (g.channels % (3 * spec->views()) != 0)
+      throw std::invalid_argument(path + ": its frames input has " + std::to_string(g.channels) + " channels, not 3(H+1) for each of " +
+                                  std::to_string(spec->views()) + " cameras");
+    spec->history = g.channels / (3 * spec->views()) - 1;
+    OnnxModel m;
+    m.frames = g.frames;
+    m.text = g.instruction;
+    try {
+      m.net = cv::dnn::readNetFromONNX(g.for_opencv.data(), g.for_opencv.size());
+    } catch (const cv::Exception& e) {
+      throw std::invalid_argument(path + ": OpenCV's DNN module cannot load it: " + e.err);
+    }
+    m.net.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
+    m.net.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
+    return m;
+  }
+
   reward_inputs::InputSpec spec_;
-  std::string frames_name_, text_name_;
   int batch_;
-  cv::dnn::Net net_;
+  std::vector<OnnxModel> models_;  // scorer.model, then scorer.ensemble's
 };
 
 }  // namespace
