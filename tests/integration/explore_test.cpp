@@ -92,6 +92,9 @@ TEST(Explore, ADecoyTakesTheHandLowAwayFromTheObjectWithALowLabel) {
   for (std::uint64_t seed = 5; seed <= 6; ++seed) {
     const EpisodeResult r = x.run(seed);
     ASSERT_TRUE(r.accepted) << r.reject_reason;
+    ASSERT_EQ(r.notes.count("decoy_distance"), 1u) << "seed " << seed;
+    EXPECT_GE(r.notes.at("decoy_distance"), 0.0);
+    EXPECT_LE(r.notes.at("decoy_distance"), 0.25 + 1e-9);
     const auto& f = r.record.frames;
     const double start = distance(f.front());
     double closest = 1e9, lowest = 1e9, top = 0;
@@ -108,6 +111,7 @@ TEST(Explore, ADecoyTakesTheHandLowAwayFromTheObjectWithALowLabel) {
     for (size_t t = 1; t < f.size(); ++t) closed = closed || f[t].gripper_opening < 0.5 * f.front().gripper_opening;
     EXPECT_TRUE(closed) << "seed " << seed << ": the gripper closes on nothing at the decoy";
     const EpisodeResult near = plain.run(seed);
+    EXPECT_EQ(near.notes.count("decoy_distance"), 0u);
     double reached = 1e9;
     for (const FrameRecord& fr : near.record.frames) reached = std::min(reached, distance(fr));
     EXPECT_LT(reached + 0.05, closest) << "seed " << seed << ": without a decoy the same scene's hand comes closer";

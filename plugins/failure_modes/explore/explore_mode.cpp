@@ -10,7 +10,7 @@
 // instead of the object: a point at the object's height, `decoy_distance` away from it on the
 // table, where a goal-directed action closes the gripper on nothing (and opens it again). Those
 // episodes put the hand low over the table away from the object, a state a planned approach never
-// reaches and MPC does. The episodes are labelled with `follow` by default: the same phase-aware
+// reaches and MPC does; such an episode's notes hold `decoy_distance`. The episodes are labelled with `follow` by default: the same phase-aware
 // progress as every other episode, falling where the hand moves away.
 #include <algorithm>
 #include <array>
@@ -100,6 +100,7 @@ class ExploreMode final : public FailureMode {
       Vec3 d = obj + r * Vec3(std::cos(angle), std::sin(angle), 0.0);
       for (int a = 0; a < 2; ++a) d[a] = std::clamp(d[a], lo_[a], hi_[a]);  // in the workspace box
       decoy_ = d;
+      ctx.notes["decoy_distance"] = (d - obj).head<2>().norm();  // in the episode's notes attribute
     }
   }
 
