@@ -10,8 +10,9 @@
 // instead of the object: a point at the object's height, `decoy_distance` away from it on the
 // table, where a goal-directed action closes the gripper on nothing (and opens it again). Those
 // episodes put the hand low over the table away from the object, a state a planned approach never
-// reaches and MPC does; such an episode's notes hold `decoy_distance`. The episodes are labelled with `follow` by default: the same phase-aware
-// progress as every other episode, falling where the hand moves away.
+// reaches and MPC does; such an episode's notes hold `decoy_distance`. The episodes are labelled
+// with `follow` by default: the same phase-aware progress as every other episode, falling where
+// the hand moves away.
 #include <algorithm>
 #include <array>
 #include <cmath>
