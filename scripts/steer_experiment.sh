@@ -22,6 +22,8 @@
 # What is already in OUT is reused: a dataset is resumed, a finished model or evaluation kept, a
 # training with checkpoints resumed. It is a benchmark, not a test: on 2 cores it takes hours (the
 # README states the measured wall time).
+# Run it from a copy of the tree that nobody edits meanwhile (e.g. `git worktree add`): bash reads a
+# script as it runs, so an edit breaks the run in progress.
 #
 # Usage: scripts/steer_experiment.sh [OUT] (environment: TRAIN_EPISODES, TEST_EPISODES, SEEDS,
 #        ARCHS (variants: v2, v2rank, v2dagger, v2dagger2, ..., v1, v1rank; a DAgger round after the
