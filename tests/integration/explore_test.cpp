@@ -83,8 +83,8 @@ TEST(Explore, GoalDirectedStepsReachTheObjectAndAreReproducible) {
 }
 
 // Every episode heads for a decoy: goal-directed steps take the hand down to the object's height
-// 10-30 cm beside it, where it closes on nothing; the label stays that of a distant reach. Episodes
-// without decoys are unchanged by the option (no random draw is spent on it).
+// 15-25 cm beside it, where it closes on nothing; the label stays that of a reach that stopped
+// short; without decoys the same scene's hand comes closer.
 TEST(Explore, ADecoyTakesTheHandLowAwayFromTheObjectWithALowLabel) {
   Explore x({{"modes.0.goal_share_min", "1"}, {"modes.0.goal_share_max", "1"}, {"modes.0.decoy_share", "1"},
              {"modes.0.decoy_distance", "[0.15, 0.25]"}});
