@@ -57,6 +57,8 @@ std::string InputSpec::describe() const {
          std::to_string(size);
 }
 
+std::string InputSpec::describe_inputs() const { return describe() + ", text_dim " + std::to_string(text_dim); }
+
 std::map<std::string, std::string> to_metadata(const InputSpec& s) {
   std::map<std::string, std::string> m;
   m[kHistory] = std::to_string(s.history);

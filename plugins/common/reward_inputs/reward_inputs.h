@@ -37,8 +37,11 @@ struct InputSpec {
   [[nodiscard]] int channels_per_view() const { return 3 * (history + 1); }
   [[nodiscard]] int channels() const { return channels_per_view() * views(); }
   [[nodiscard]] long frame_floats() const { return static_cast<long>(channels()) * size * size; }
-  // "history 2, stride 0.2 s, cameras exterior+wrist": for messages.
+  // "history 2, stride 0.2 s, cameras exterior+wrist, size 96": for messages.
   [[nodiscard]] std::string describe() const;
+  // describe() and ", text_dim 64": all a model takes; two models with the same text take the same
+  // inputs (an ensemble's members, fine-tuning's start model).
+  [[nodiscard]] std::string describe_inputs() const;
 };
 
 // Metadata as key/value strings ("densereward.history" = "2", ...) and back. from_metadata throws

@@ -142,7 +142,7 @@ RewardNet read_model(torch::serialize::InputArchive& archive, const std::string&
 }
 
 std::string describe_inputs(const std::string& arch, const InputSpec& spec) {
-  return arch + ", " + spec.describe() + ", text_dim " + std::to_string(spec.text_dim);
+  return arch + ", " + spec.describe_inputs();
 }
 
 RewardNet load_model(const std::string& path) {

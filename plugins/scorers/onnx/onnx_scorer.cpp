@@ -119,13 +119,13 @@ class OnnxScorer final : public Scorer {
       throw std::invalid_argument("scorer.history is " + std::to_string(wanted) + " but " + path + " takes " +
                                   std::to_string(spec_.history) + " history frames (its input has " +
                                   std::to_string(spec_.channels()) + " channels)");
-    const std::string want = inputs_of(spec_);
+    const std::string want = spec_.describe_inputs();
     for (const std::string& name : p.get_strings("ensemble")) {
       const std::string file = reward_inputs::config_relative(p, name);
       reward_inputs::InputSpec member;
       models_.push_back(load(p, file, &member));
-      if (inputs_of(member) != want)
-        throw std::invalid_argument("scorer.ensemble: " + file + " takes " + inputs_of(member) + "; " + path +
+      if (member.describe_inputs() != want)
+        throw std::invalid_argument("scorer.ensemble: " + file + " takes " + member.describe_inputs() + "; " + path +
                                     " (scorer.model) takes " + want);
     }
   }
@@ -163,12 +163,6 @@ class OnnxScorer final : public Scorer {
   }
 
  private:
-  // What a model takes, for comparing an ensemble's members: "history 2, stride 0.2 s, cameras
-  // exterior+wrist, size 96, text 64".
-  static std::string inputs_of(const reward_inputs::InputSpec& s) {
-    return s.describe() + ", size " + std::to_string(s.size) + ", text " + std::to_string(s.text_dim);
-  }
-
   // Loads `path` and fills `spec` from its input shapes and metadata (or the scorer's keys).
   static OnnxModel load(const Params& p, const std::string& path, reward_inputs::InputSpec* spec) {
     GraphInputs g = read_graph(path);
