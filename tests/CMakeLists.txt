@@ -213,6 +213,13 @@ if(DENSEREWARD_LEARNED)
   densereward_project_warnings(reward_net_test)
   gtest_discover_tests(reward_net_test PROPERTIES LABELS learned DISCOVERY_MODE PRE_TEST)
 
+  # The trainer's layout of candidate groups (header-only, no libtorch).
+  add_executable(group_frames_test unit/plugins/group_frames_test.cpp)
+  target_include_directories(group_frames_test PRIVATE ${PROJECT_SOURCE_DIR}/plugins/scorers/learned)
+  target_link_libraries(group_frames_test PRIVATE GTest::gtest GTest::gtest_main)
+  densereward_project_warnings(group_frames_test)
+  gtest_discover_tests(group_frames_test PROPERTIES LABELS learned DISCOVERY_MODE PRE_TEST)
+
   # Benchmark (not run by ctest): build/bin/learned_bench
   if(DENSEREWARD_BUILD_BENCHMARKS)
     add_executable(learned_bench bench/learned_bench.cpp)

@@ -209,17 +209,18 @@ Status LearnedTrainer::add_group(const TrainingGroup& g) {
   out.validation = g.validation;
   out.labels.assign(g.labels.begin(), g.labels.end());
   out.text = reward_inputs::instruction_features(g.instruction, spec_.text_dim);
-  out.pixels.reserve(g.frames.size() * F * per);
+  std::vector<std::vector<std::uint8_t>> small;
+  small.reserve(g.frames.size() * F);
   for (size_t c = 0; c < g.frames.size(); ++c) {
     if (g.frames[c].size() != F)
       return Status::error("candidate " + std::to_string(c) + " has " + std::to_string(g.frames[c].size()) +
                            " frames, not " + std::to_string(F));
     for (const ImageView& f : g.frames[c]) {
       if (f.empty() || f.channels != 3) return Status::error("a frame of candidate " + std::to_string(c) + " is not RGB");
-      const auto small = reward_inputs::resize_frame(f, spec_.size);
-      out.pixels.insert(out.pixels.end(), small.begin(), small.end());
+      small.push_back(reward_inputs::resize_frame(f, spec_.size));
     }
   }
+  out.frames = GroupFrames(small, F, per);
   (g.validation ? validation_groups_ : train_groups_).push_back(static_cast<int>(groups_.size()));
   groups_.push_back(std::move(out));
   return Status::ok();
@@ -229,12 +230,11 @@ void LearnedTrainer::fill_group(const Group& g, const std::vector<int>& picks, f
                                 float* labels, int dx, int dy, float gain) const {
   const int S = spec_.size;
   const long plane = 3L * S * S;
-  const size_t per = static_cast<size_t>(S) * S * 3;
   const size_t F = static_cast<size_t>(spec_.channels() / 3);
   for (size_t i = 0; i < picks.size(); ++i) {
-    const std::uint8_t* px = g.pixels.data() + static_cast<size_t>(picks[i]) * F * per;
     for (size_t f = 0; f < F; ++f)
-      put_frame(px + f * per, S, frames + (static_cast<long>(i * F + f)) * plane, dx, dy, gain);
+      put_frame(g.frames.frame(static_cast<size_t>(picks[i]), f), S, frames + (static_cast<long>(i * F + f)) * plane, dx,
+                dy, gain);
     std::copy(g.text.begin(), g.text.end(), text + static_cast<long>(i) * spec_.text_dim);
     labels[i] = g.labels[static_cast<size_t>(picks[i])];
   }

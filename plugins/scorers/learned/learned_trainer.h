@@ -9,7 +9,8 @@
 // them, group_candidates candidates each (a seeded draw; the same shift and brightness for all of a
 // group, as one camera sees them all), with the squared error on their labels and the pairwise
 // ranking loss (reward_net.h) weighted by rank_weight; validation groups are measured by the share
-// of candidate pairs put in their labels' order. It writes the model file
+// of candidate pairs put in their labels' order; a frame all of a group's candidates share is kept
+// once (group_frames.h). It writes the model file
 // the `learned` scorer loads: the epoch with the lowest validation MAE. Deterministic for a seed and thread count: the network's initial weights come from
 // torch's seeded generator, and each epoch's sample order, augmentation and dropout masks from
 // generators seeded by the epoch, so a resumed run continues exactly where the killed one stood.
@@ -24,6 +25,7 @@
 
 #include "densereward/params.h"
 #include "densereward/reward_trainer.h"
+#include "group_frames.h"
 #include "reward_inputs.h"
 
 namespace densereward::learned {
@@ -58,7 +60,7 @@ class LearnedTrainer final : public RewardTrainer {
     int episode, frame;
   };
   struct Group {
-    std::vector<std::uint8_t> pixels;  // candidates x (views x (H + 1)) x S x S x 3
+    GroupFrames frames;  // candidates x (views x (H + 1)) frames of S x S x 3
     std::vector<float> labels, text;
     bool validation = false;
   };
