@@ -19,14 +19,17 @@ class GroupFrames {
  public:
   GroupFrames() = default;
   // frames[c * per_candidate + f]: candidate c's frame f, `per` bytes each.
-  GroupFrames(const std::vector<std::vector<std::uint8_t>>& frames, std::size_t per_candidate, std::size_t per)
+  GroupFrames(const std::vector<std::vector<std::uint8_t>>& frames, std::size_t per_candidate,
+              std::size_t per)
       : per_(per), slot_(per_candidate) {
     if (per_candidate == 0 || frames.size() % per_candidate != 0)
-      throw std::invalid_argument("GroupFrames: " + std::to_string(frames.size()) + " frames are not whole candidates of " +
+      throw std::invalid_argument("GroupFrames: " + std::to_string(frames.size()) +
+                                  " frames are not whole candidates of " +
                                   std::to_string(per_candidate));
     for (const auto& f : frames)
-      if (f.size() != per) throw std::invalid_argument("GroupFrames: a frame of " + std::to_string(f.size()) +
-                                                       " bytes, not " + std::to_string(per));
+      if (f.size() != per)
+        throw std::invalid_argument("GroupFrames: a frame of " + std::to_string(f.size()) +
+                                    " bytes, not " + std::to_string(per));
     const std::size_t K = frames.size() / per_candidate;
     long own = 0, shared = 0;
     for (std::size_t f = 0; f < per_candidate; ++f) {
@@ -44,7 +47,9 @@ class GroupFrames {
     own_.reserve(K * own_per_candidate_ * per);
     for (std::size_t c = 0; c < K; ++c)
       for (std::size_t f = 0; f < per_candidate; ++f)
-        if (slot_[f] >= 0) own_.insert(own_.end(), frames[c * per_candidate + f].begin(), frames[c * per_candidate + f].end());
+        if (slot_[f] >= 0)
+          own_.insert(own_.end(), frames[c * per_candidate + f].begin(),
+                      frames[c * per_candidate + f].end());
   }
 
   // Candidate c's frame f (`per` bytes).
@@ -59,7 +64,8 @@ class GroupFrames {
 
  private:
   std::size_t per_ = 0, own_per_candidate_ = 0;
-  std::vector<long> slot_;  // per frame: >= 0 its index among a candidate's own; < 0: -1 - its index in shared_
+  // Per frame: >= 0 its index among a candidate's own frames; < 0: -1 - its index in shared_.
+  std::vector<long> slot_;
   std::vector<std::uint8_t> own_, shared_;
 };
 

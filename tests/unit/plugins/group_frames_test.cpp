@@ -15,21 +15,25 @@ constexpr std::size_t kPer = 12 * 12 * 3;
 
 // Candidate c's frame f: distinct bytes for every (c, f), except the frames in `shared`, which are
 // the same for every candidate.
-std::vector<std::vector<std::uint8_t>> frames(std::size_t K, std::size_t F, const std::vector<std::size_t>& shared) {
+std::vector<std::vector<std::uint8_t>> frames(std::size_t K, std::size_t F,
+                                              const std::vector<std::size_t>& shared) {
   std::vector<std::vector<std::uint8_t>> out;
   for (std::size_t c = 0; c < K; ++c)
     for (std::size_t f = 0; f < F; ++f) {
       const bool same = std::find(shared.begin(), shared.end(), f) != shared.end();
       std::vector<std::uint8_t> px(kPer);
-      for (std::size_t i = 0; i < kPer; ++i) px[i] = static_cast<std::uint8_t>((same ? 0 : c * 31) + f * 7 + i * 3);
+      for (std::size_t i = 0; i < kPer; ++i)
+        px[i] = static_cast<std::uint8_t>((same ? 0 : c * 31) + f * 7 + i * 3);
       out.push_back(std::move(px));
     }
   return out;
 }
 
-void expect_every_frame_back(const GroupFrames& g, const std::vector<std::vector<std::uint8_t>>& in, std::size_t F) {
+void expect_every_frame_back(const GroupFrames& g, const std::vector<std::vector<std::uint8_t>>& in,
+                             std::size_t F) {
   for (std::size_t k = 0; k < in.size(); ++k)
-    ASSERT_EQ(std::memcmp(g.frame(k / F, k % F), in[k].data(), kPer), 0) << "candidate " << k / F << " frame " << k % F;
+    ASSERT_EQ(std::memcmp(g.frame(k / F, k % F), in[k].data(), kPer), 0)
+        << "candidate " << k / F << " frame " << k % F;
 }
 
 TEST(GroupFrames, FramesEveryCandidateSharesAreKeptOnceAndAllComeBackExactly) {
