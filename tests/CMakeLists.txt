@@ -170,6 +170,14 @@ add_test(NAME verify_damaged_shards
     ${CMAKE_CURRENT_SOURCE_DIR}/fuzz ${CMAKE_BINARY_DIR}/tests/verify_damaged)
 set_tests_properties(verify_damaged_shards PROPERTIES LABELS dataset TIMEOUT 300)
 
+# The learned trainer's layout of candidate groups: header-only and without libtorch, so it is built
+# (and run under the sanitizers' build) even where the learned model is not.
+add_executable(group_frames_test unit/plugins/group_frames_test.cpp)
+target_include_directories(group_frames_test PRIVATE ${PROJECT_SOURCE_DIR}/plugins/scorers/learned)
+target_link_libraries(group_frames_test PRIVATE GTest::gtest GTest::gtest_main)
+densereward_project_warnings(group_frames_test)
+gtest_discover_tests(group_frames_test PROPERTIES LABELS learned DISCOVERY_MODE PRE_TEST)
+
 # The learned reward model (when built): a small generated dataset and a model trained on its train
 # split by the CLI are CTest fixtures the tests share; reward_net_test links the network itself.
 if(DENSEREWARD_LEARNED)
@@ -212,13 +220,6 @@ if(DENSEREWARD_LEARNED)
   target_include_directories(reward_net_test SYSTEM PRIVATE ${_torch_includes})
   densereward_project_warnings(reward_net_test)
   gtest_discover_tests(reward_net_test PROPERTIES LABELS learned DISCOVERY_MODE PRE_TEST)
-
-  # The trainer's layout of candidate groups (header-only, no libtorch).
-  add_executable(group_frames_test unit/plugins/group_frames_test.cpp)
-  target_include_directories(group_frames_test PRIVATE ${PROJECT_SOURCE_DIR}/plugins/scorers/learned)
-  target_link_libraries(group_frames_test PRIVATE GTest::gtest GTest::gtest_main)
-  densereward_project_warnings(group_frames_test)
-  gtest_discover_tests(group_frames_test PROPERTIES LABELS learned DISCOVERY_MODE PRE_TEST)
 
   # Benchmark (not run by ctest): build/bin/learned_bench
   if(DENSEREWARD_BUILD_BENCHMARKS)
