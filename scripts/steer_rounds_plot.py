@@ -47,13 +47,14 @@ def main():
 
     fig, ax = plt.subplots(figsize=(7.5, 4.2), dpi=110)
     xs = list(range(len(rounds)))
-    evaluation = [load(a.out / "mpc" / name / "mpc.json")["rows"]["learned"] for _, name in rounds]
+    runs = [load(a.out / "mpc" / name / "mpc.json") for _, name in rounds]
+    evaluation = [j["rows"]["learned"] for j in runs]
     tasks = [t for t, v in evaluation[0].items() if isinstance(v, dict)]
     for k, t in enumerate(tasks):
         ax.scatter(xs, [r[t]["mean"] for r in evaluation], s=14, alpha=0.45, marker="s^v"[k % 3],
                    label=f"{t} (evaluation's scenes)")
     ax.plot(xs, [r["avg"] for r in evaluation], "o-", color="black", lw=2,
-            label=f"mean over {', '.join(tasks)}: evaluation's scenes (mpc.seed {load(a.out / 'mpc' / rounds[0][1] / 'mpc.json')['seed']})")
+            label=f"mean over {', '.join(tasks)}: evaluation's scenes (mpc.seed {runs[0]['seed']})")
     other_x, other_y = [], []
     for x, (_, name) in zip(xs, rounds):
         for path in [a.out / "groups" / f"mpc_{name}" / "mpc.json"] + [d / name / "mpc.json" for d in a.more]:
