@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -243,12 +244,38 @@ TEST(CliMpc, WritesTheTableAndItsJsonWithTheRunSeed) {
   EXPECT_LT(d_min, 1.0);
   EXPECT_DOUBLE_EQ(can.at("mean").get<double>(), d_min);
   EXPECT_TRUE(can.at("sd").is_null()) << "one episode has no spread";
+  EXPECT_TRUE(j.at("rows").at("ideal").at("avg_se_scenes").is_null()) << "nor one scene a standard error";
   EXPECT_GT(j.at("ms_per_decision").at("without_scorer").get<double>(), 0.0);
   std::ifstream md(out + "/mpc.md");
   const std::string table((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
   EXPECT_NE(table.find("| ideal | "), std::string::npos) << table;
   EXPECT_NE(table.find(" | 100.0% |"), std::string::npos) << "every candidate scored: " << table;
   EXPECT_DOUBLE_EQ(j.at("rows").at("ideal").at("candidates_scored").get<double>(), 1.0);
+}
+
+// Episode k of every task starts from scene k, so the Avg's uncertainty is over the scenes: the
+// standard error of the scenes' averages over the tasks (not of the episodes taken one by one).
+TEST(CliMpc, TheAverageCarriesItsStandardErrorOverTheScenes) {
+  const std::string out = ::testing::TempDir() + "cli_mpc_scenes";
+  std::filesystem::remove_all(out);
+  CliRun r = run("mpc " + kConfigs + "mpc.yaml --scorer ideal --no-videos --out " + out +
+                 " --set mpc.episodes=2 --set mpc.steps=1 --set 'mpc.tasks=[can, cup]'");
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream f(out + "/mpc.json");
+  const nlohmann::json j = nlohmann::json::parse(f);
+  const nlohmann::json& row = j.at("rows").at("ideal");
+  const auto can = row.at("can").at("d_min").get<std::vector<double>>();
+  const auto cup = row.at("cup").at("d_min").get<std::vector<double>>();
+  ASSERT_EQ(can.size(), 2u);
+  ASSERT_EQ(cup.size(), 2u);
+  const double scene0 = (can[0] + cup[0]) / 2, scene1 = (can[1] + cup[1]) / 2;
+  EXPECT_NEAR(row.at("avg").get<double>(), (scene0 + scene1) / 2, 1e-12);
+  // Two scenes: sd |a - b| / sqrt 2, over sqrt 2.
+  EXPECT_NEAR(row.at("avg_se_scenes").get<double>(), std::abs(scene0 - scene1) / 2, 1e-12);
+  EXPECT_GT(std::abs(scene0 - scene1), 1e-4) << "the two scenes start apart: " << j.dump();
+  std::ifstream md(out + "/mpc.md");
+  const std::string table((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(table.find("Avg +- its standard error over the 2 scenes"), std::string::npos) << table;
 }
 
 // A scorer that fails on every candidate steered nothing: its row says n/a (not the start
