@@ -160,7 +160,8 @@ int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& s
   // outcomes are correlated within a scene: the Avg's uncertainty is that over the scenes, the
   // standard error of the mean of the scenes' averages over the tasks.
   md << std::fixed << std::setprecision(3) << "# MPC: mean d_min (m) +- sd over " << o.episodes
-     << " episodes, lower is better\n\nEpisode k of every task starts from scene k; Avg +- its standard error over the "
+     << " episodes, lower is better\n\nEpisode k of every task starts from scene k; Avg +- its "
+        "standard error over the "
      << o.episodes << " scenes.\n\n| scorer";
   for (const auto& t : o.tasks) md << " | " << t;
   md << " | Avg | mean score spread per step | candidates scored |\n|---";
@@ -184,12 +185,14 @@ int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& s
     avg /= static_cast<double>(o.tasks.size());
     std::vector<double> scene_avg(static_cast<size_t>(o.episodes), 0.0);
     for (const auto& t : o.tasks)
-      for (size_t e = 0; e < scene_avg.size(); ++e) scene_avg[e] += row.d_min.at(t).at(e) / static_cast<double>(o.tasks.size());
+      for (size_t e = 0; e < scene_avg.size(); ++e)
+        scene_avg[e] += row.d_min.at(t).at(e) / static_cast<double>(o.tasks.size());
     const double avg_se = mean_sd(scene_avg).second / std::sqrt(static_cast<double>(o.episodes));
     const double spread = row.steps ? row.spread_sum / static_cast<double>(row.steps) : std::nan("");
     const double scored = row.candidates ? static_cast<double>(row.candidates - row.failed) / static_cast<double>(row.candidates)
                                          : std::nan("");
-    md << " | " << cell(avg) << (row.measured() && !std::isnan(avg_se) ? " +- " + metric_text(avg_se) : "") << " | "
+    md << " | " << cell(avg)
+       << (row.measured() && !std::isnan(avg_se) ? " +- " + metric_text(avg_se) : "") << " | "
        << cell(spread) << " | "
        << (std::isnan(scored) ? "n/a" : metric_text(100.0 * scored, 1) + "%") << " |\n";
     rows[name]["avg"] = number(avg);

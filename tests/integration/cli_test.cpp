@@ -244,7 +244,8 @@ TEST(CliMpc, WritesTheTableAndItsJsonWithTheRunSeed) {
   EXPECT_LT(d_min, 1.0);
   EXPECT_DOUBLE_EQ(can.at("mean").get<double>(), d_min);
   EXPECT_TRUE(can.at("sd").is_null()) << "one episode has no spread";
-  EXPECT_TRUE(j.at("rows").at("ideal").at("avg_se_scenes").is_null()) << "nor one scene a standard error";
+  EXPECT_TRUE(j.at("rows").at("ideal").at("avg_se_scenes").is_null())
+      << "nor one scene a standard error";
   EXPECT_GT(j.at("ms_per_decision").at("without_scorer").get<double>(), 0.0);
   std::ifstream md(out + "/mpc.md");
   const std::string table((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
