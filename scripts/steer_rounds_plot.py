@@ -22,7 +22,7 @@ def scene_se(row, tasks):
     """The standard error of a row's mean over its scenes: episode k of every task is scene k."""
     scenes = [sum(v) / len(tasks) for v in zip(*[row[t]["d_min"] for t in tasks])]
     if len(scenes) < 2:
-        return 0.0
+        return float("nan")  # undefined over one scene: no error bar is drawn
     m = sum(scenes) / len(scenes)
     return (sum((x - m) ** 2 for x in scenes) / (len(scenes) - 1) / len(scenes)) ** 0.5
 
