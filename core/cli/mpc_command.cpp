@@ -155,6 +155,15 @@ int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& s
     // The sample sd; undefined (NaN, "n/a") over one episode.
     return std::pair<double, double>{m, v.size() > 1 ? std::sqrt(q / static_cast<double>(v.size() - 1)) : std::nan("")};
   };
+  // A scene's d_min averaged over the tasks (episode k of every task is scene k).
+  const auto scene_means = [&](const Row& row) {
+    std::vector<double> v(static_cast<size_t>(o.episodes), 0.0);
+    for (const auto& t : o.tasks)
+      for (size_t e = 0; e < v.size(); ++e)
+        v[e] += row.d_min.at(t).at(e) / static_cast<double>(o.tasks.size());
+    return v;
+  };
+  std::map<std::string, std::vector<double>> scene_avgs;
   std::ostringstream md;
   // Episode k of every task starts from scene k (the same seed, another object), so a row's
   // outcomes are correlated within a scene: the Avg's uncertainty is that over the scenes, the
@@ -183,10 +192,7 @@ int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& s
       rows[name][t] = {{"mean", number(m)}, {"sd", number(sd)}, {"d_min", row.measured() ? Json(row.d_min.at(t)) : Json::array()}};
     }
     avg /= static_cast<double>(o.tasks.size());
-    std::vector<double> scene_avg(static_cast<size_t>(o.episodes), 0.0);
-    for (const auto& t : o.tasks)
-      for (size_t e = 0; e < scene_avg.size(); ++e)
-        scene_avg[e] += row.d_min.at(t).at(e) / static_cast<double>(o.tasks.size());
+    const std::vector<double>& scene_avg = scene_avgs[name] = scene_means(row);
     const double avg_se = mean_sd(scene_avg).second / std::sqrt(static_cast<double>(o.episodes));
     const double spread = row.steps ? row.spread_sum / static_cast<double>(row.steps) : std::nan("");
     const double scored = row.candidates ? static_cast<double>(row.candidates - row.failed) / static_cast<double>(row.candidates)
@@ -197,6 +203,7 @@ int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& s
        << (std::isnan(scored) ? "n/a" : metric_text(100.0 * scored, 1) + "%") << " |\n";
     rows[name]["avg"] = number(avg);
     rows[name]["avg_se_scenes"] = number(avg_se);
+    rows[name]["scenes"] = row.measured() ? Json(scene_avg) : Json::array();
     rows[name]["mean_spread"] = number(spread);
     rows[name]["candidates_scored"] = std::isnan(scored) ? Json(nullptr) : Json(scored);
     if (!row.measured()) {
@@ -206,6 +213,23 @@ int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& s
     }
   }
   json["rows"] = rows;
+  json["scene_seeds"] = scenes.seeds;
+  // The scenes one by one, so that the ones every scorer fails on can be told from noise and
+  // looked at (their videos).
+  md << "\nScenes: d_min averaged over the tasks (videos/SCORER_TASK_k.mp4 are scene k's "
+        "episodes).\n\n| scene | seed";
+  for (const std::string& name : scorers) md << " | " << name;
+  md << " |\n|---|---";
+  for (size_t i = 0; i < scorers.size(); ++i) md << "|---";
+  md << "|\n";
+  for (int e = 0; e < o.episodes; ++e) {
+    md << "| " << e << " | " << scenes.seeds[static_cast<size_t>(e)];
+    for (const std::string& name : scorers)
+      md << " | "
+         << (table[name].measured() ? metric_text(scene_avgs[name][static_cast<size_t>(e)])
+                                    : std::string("n/a"));
+    md << " |\n";
+  }
   const MpcTimes& t = runner.times();
   if (t.decisions) {
     const double per = 1000.0 / t.decisions;

@@ -277,6 +277,18 @@ TEST(CliMpc, TheAverageCarriesItsStandardErrorOverTheScenes) {
   std::ifstream md(out + "/mpc.md");
   const std::string table((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
   EXPECT_NE(table.find("Avg +- its standard error over the 2 scenes"), std::string::npos) << table;
+  // The scenes one by one: their seeds, and each row's average over the tasks.
+  const auto seeds = j.at("scene_seeds").get<std::vector<std::uint64_t>>();
+  ASSERT_EQ(seeds.size(), 2u);
+  EXPECT_NE(seeds[0], seeds[1]);
+  const auto scenes = row.at("scenes").get<std::vector<double>>();
+  ASSERT_EQ(scenes.size(), 2u);
+  EXPECT_NEAR(scenes[0], scene0, 1e-12);
+  EXPECT_NEAR(scenes[1], scene1, 1e-12);
+  char line[128];
+  std::snprintf(line, sizeof line, "| 1 | %llu | %.3f |", static_cast<unsigned long long>(seeds[1]),
+                scene1);
+  EXPECT_NE(table.find(line), std::string::npos) << line << " in " << table;
 }
 
 // A scorer that fails on every candidate steered nothing: its row says n/a (not the start
@@ -297,6 +309,11 @@ TEST(CliMpc, AScorerThatScoredNothingIsNotAMeasurement) {
   const nlohmann::json j = nlohmann::json::parse(f);
   EXPECT_TRUE(j.at("rows").at("flaky").at("can").at("mean").is_null()) << j.dump();
   EXPECT_TRUE(j.at("rows").at("flaky").at("avg").is_null());
+  EXPECT_TRUE(j.at("rows").at("flaky").at("scenes").empty())
+      << "no scene of it was measured either";
+  const std::string scene0 =
+      "| 0 | " + std::to_string(j.at("scene_seeds").at(0).get<std::uint64_t>()) + " | n/a | ";
+  EXPECT_NE(table.find(scene0), std::string::npos) << scene0 << " in " << table;
   EXPECT_FALSE(j.at("rows").at("ideal").at("avg").is_null()) << "the other rows are still measured";
 }
 
