@@ -105,6 +105,12 @@ add_test(NAME reward_service
     ${PROJECT_SOURCE_DIR}/sdk/examples/reward_service_client ${FIXTURE_SCORER_DIR})
 set_tests_properties(reward_service PROPERTIES LABELS service TIMEOUT 120)
 
+# scripts/mpc_scenes.py over a real MPC run: its scene table equals the scenes' averages mpc wrote.
+add_test(NAME mpc_scenes_script
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/mpc_scenes_test.py $<TARGET_FILE:densereward>
+    ${PROJECT_SOURCE_DIR}/configs/mpc.yaml ${PROJECT_SOURCE_DIR}/scripts/mpc_scenes.py ${CMAKE_BINARY_DIR}/tests/mpc_scenes)
+set_tests_properties(mpc_scenes_script PROPERTIES LABELS mpc TIMEOUT 300)
+
 # The HTML report opened from file:// in headless Chromium (Debian's chromium + chromedriver,
 # driven by python3-selenium).
 add_test(NAME report_in_chromium
