@@ -118,6 +118,36 @@ TEST(Explore, ADecoyTakesTheHandLowAwayFromTheObjectWithALowLabel) {
   }
 }
 
+// Every episode's decoy is the container: goal-directed steps take the hand over the plate, down
+// to the object's height, and the label stays that of a reach that stopped short, as where MPC's
+// learned rows go to the plate instead of the object.
+TEST(Explore, AContainerDecoyTakesTheHandToThePlateWithALowLabel) {
+  Explore x({{"modes.0.goal_share_min", "1"},
+             {"modes.0.goal_share_max", "1"},
+             {"modes.0.decoy_share", "1"},
+             {"modes.0.container_decoy_share", "1"}});
+  for (std::uint64_t seed = 5; seed <= 6; ++seed) {
+    const EpisodeResult r = x.run(seed);
+    ASSERT_TRUE(r.accepted) << r.reject_reason;
+    ASSERT_EQ(r.notes.count("decoy_container"), 1u) << "seed " << seed;
+    const Vec3 plate = r.record.container_pose * r.record.container_centre;
+    const auto& f = r.record.frames;
+    const Vec3 obj = f.front().object_pose.translation();
+    EXPECT_NEAR(r.notes.at("decoy_distance"), (plate - obj).head<2>().norm(), 1e-9);
+    double over = 1e9, closest = 1e9, top = 0;
+    for (const FrameRecord& fr : f) {
+      const Vec3 ee = fr.ee_pose.translation();
+      over = std::min(over, (ee - Vec3(plate.x(), plate.y(), obj.z())).norm());
+      closest = std::min(closest, distance(fr));
+      top = std::max(top, fr.reward);
+    }
+    EXPECT_LT(over, 0.06) << "seed " << seed << ": the hand comes down over the plate";
+    EXPECT_GT(closest, 0.09) << "seed " << seed << ": and stays away from the object";
+    EXPECT_LT(top, 0.2 * (1 - closest / distance(f.front())) + 1e-3)
+        << "seed " << seed << ": a reach that stopped short";
+  }
+}
+
 // What `generate` makes of the config: the error names the file, the block and the key.
 TEST(Explore, AStepThatDoesNotFitTheWorkspaceIsRefusedNamingTheKey) {
   PluginRegistry registry({DR_PLUGIN_DIR});

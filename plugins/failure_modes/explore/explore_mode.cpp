@@ -10,9 +10,12 @@
 // instead of the object: a point at the object's height, `decoy_distance` away from it on the
 // table, where a goal-directed action closes the gripper on nothing (and opens it again). Those
 // episodes put the hand low over the table away from the object, a state a planned approach never
-// reaches and MPC does; such an episode's notes hold `decoy_distance`. The episodes are labelled
-// with `follow` by default: the same phase-aware progress as every other episode, falling where
-// the hand moves away.
+// reaches and MPC does; such an episode's notes hold `decoy_distance`. With
+// `container_decoy_share`, that share of the decoys is the container itself (its centre, at the
+// object's height): the hand goes to the plate instead of the object, the failure MPC's learned
+// rows show where the plate lies on the way to the object; those episodes' notes also hold
+// `decoy_container` = 1. The episodes are labelled with `follow` by default: the same phase-aware
+// progress as every other episode, falling where the hand moves away.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -49,6 +52,8 @@ class ExploreMode final : public FailureMode {
             param_double("carry_height", 0.15, 0.0, 1.0, "height above the container a held object is carried to (m)"),
             param_double("decoy_share", 0.0, 0.0, 1.0, "share of episodes whose goal-directed actions head for a decoy, not the object"),
             param_doubles("decoy_distance", {0.1, 0.3}, 0.0, 5.0, "horizontal distance range of a decoy from the object (m)"),
+            param_double("container_decoy_share", 0.0, 0.0, 1.0,
+                         "share of the decoys that are the container (its centre, at the object's height)"),
             param_doubles("x_range", {0.2, 0.8}, -5.0, 5.0, "workspace: TCP x range (m)"),
             param_doubles("y_range", {-0.45, 0.45}, -5.0, 5.0, "workspace: TCP y range (m)"),
             param_doubles("z_range", {0.02, 0.6}, -5.0, 5.0, "workspace: TCP height range above the table top (m)")};
@@ -62,7 +67,8 @@ class ExploreMode final : public FailureMode {
         share_hi_(p.get_double("goal_share_max")),
         grasp_distance_(p.get_double("grasp_distance")),
         carry_height_(p.get_double("carry_height")),
-        decoy_share_(p.get_double("decoy_share")) {
+        decoy_share_(p.get_double("decoy_share")),
+        container_decoy_share_(p.get_double("container_decoy_share")) {
     if (share_lo_ > share_hi_)
       throw std::invalid_argument("goal_share_min (" + number_text(share_lo_) + ") is above goal_share_max (" +
                                   number_text(share_hi_) + ")");
@@ -99,6 +105,12 @@ class ExploreMode final : public FailureMode {
       const double angle = 2 * M_PI * uniform(*ctx.rng);
       const double r = decoy_lo_ + (decoy_hi_ - decoy_lo_) * uniform(*ctx.rng);
       Vec3 d = obj + r * Vec3(std::cos(angle), std::sin(angle), 0.0);
+      // No draw without container decoys: the point decoys' episodes stay as they were.
+      if (container_decoy_share_ > 0 && uniform(*ctx.rng) < container_decoy_share_) {
+        const Vec3 c = ctx.container_pose * ctx.container_centre;
+        d = Vec3(c.x(), c.y(), obj.z());
+        ctx.notes["decoy_container"] = 1.0;
+      }
       for (int a = 0; a < 2; ++a) d[a] = std::clamp(d[a], lo_[a], hi_[a]);  // in the workspace box
       decoy_ = d;
       ctx.notes["decoy_distance"] = (d - obj).head<2>().norm();  // in the episode's notes attribute
@@ -194,6 +206,7 @@ class ExploreMode final : public FailureMode {
 
   int steps_;
   double step_, action_time_, share_lo_, share_hi_, grasp_distance_, carry_height_, decoy_share_;
+  double container_decoy_share_;
   double decoy_lo_ = 0, decoy_hi_ = 0;
   std::array<double, 3> lo_{}, hi_{};
   std::optional<Vec3> decoy_;  // this episode's decoy, if it has one
