@@ -216,8 +216,9 @@ int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& s
   json["scene_seeds"] = scenes.seeds;
   // The scenes one by one, so that the ones every scorer fails on can be told from noise and
   // looked at (their videos).
-  md << "\nScenes: d_min averaged over the tasks (videos/SCORER_TASK_k.mp4 are scene k's "
-        "episodes).\n\n| scene | seed";
+  md << "\nScenes: d_min averaged over the tasks"
+     << (videos ? " (videos/SCORER_TASK_k.mp4 are scene k's episodes)" : "")
+     << ".\n\n| scene | seed";
   for (const std::string& name : scorers) md << " | " << name;
   md << " |\n|---|---";
   for (size_t i = 0; i < scorers.size(); ++i) md << "|---";
