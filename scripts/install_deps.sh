@@ -11,7 +11,7 @@ packages=(
   libegl-dev libgl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri
   libhdf5-dev zlib1g-dev python3-h5py nlohmann-json3-dev libcpp-httplib-dev libssl-dev
   libfcl-dev libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libblas3 liblapack3
   libtorch-dev libonnx-dev libprotobuf-dev
   pybind11-dev python3-dev python3-numpy
 )

@@ -23,6 +23,16 @@ done
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 recorded="$root/tests/fixtures/digests"
+# Simbody calls LAPACK, and OpenBLAS (which takes the libblas.so.3 and liblapack.so.3 alternatives
+# over when installed) rounds otherwise than the reference BLAS, with kernels that differ by CPU: the
+# same seed gives other Simbody episodes. The digests are of the reference libraries (Debian's
+# libblas3 and liblapack3), so the runs load those whichever the alternatives name.
+triplet=$(gcc -dumpmachine 2>/dev/null || echo x86_64-linux-gnu)
+reference_blas="/usr/lib/$triplet/blas:/usr/lib/$triplet/lapack"
+for lib in "/usr/lib/$triplet/blas/libblas.so.3" "/usr/lib/$triplet/lapack/liblapack.so.3"; do
+  [ -e "$lib" ] || { echo "behaviour_digests.sh: $lib is missing; the digests are of the reference BLAS and LAPACK (apt-get install libblas3 liblapack3)" >&2; exit 2; }
+done
+export LD_LIBRARY_PATH="$reference_blas${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 rm -rf "$work" && mkdir -p "$work"
 small=(--no-previews --seed 7 --episodes-per-mode 1 --set cameras.0.width=32 --set cameras.0.height=32
        --set cameras.1.width=32 --set cameras.1.height=32)
