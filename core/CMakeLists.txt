@@ -58,6 +58,7 @@ add_library(densereward_core SHARED
   dataset/scene_overlap.cpp
   evaluation/evaluator.cpp
   evaluation/label_floor.cpp
+  evaluation/occlusion.cpp
   training/training_data.cpp
   workflows/ablation.cpp
   workflows/context.cpp
@@ -105,6 +106,7 @@ add_executable(densereward
   cli/eval_commands.cpp
   cli/serve_command.cpp
   cli/mpc_command.cpp
+  cli/explain_command.cpp
   cli/report_command.cpp
   cli/bench_command.cpp
   cli/train_commands.cpp

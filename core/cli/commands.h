@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/evaluation/occlusion.h"
 #include "core/workflows/context.h"
 
 namespace densereward {
@@ -95,6 +96,15 @@ int serve(Context& ctx, const std::string& scorer, const ServiceOptions& options
 // mpc (mpc_command.cpp); with `groups`, every decision's candidates are written there.
 int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& scorers, const std::string& out_dir,
         bool videos, const std::string& groups = "");
+// explain (explain_command.cpp): a candidate-group recording's rank correlations, and for the
+// groups asked for a scorer's scores and occlusion maps.
+struct ExplainOptions {
+  std::string groups_file, out = "explain", scorer;
+  std::vector<int> groups;
+  OcclusionOptions occlusion;
+  int scale = 3;  // the picture's frames are drawn this many times their size
+};
+int explain(Context& ctx, const ExplainOptions& options);
 // report (report_command.cpp)
 int report(Context& ctx, const std::string& dataset, const std::vector<std::string>& eval_dirs, const std::string& out,
            int page_size);

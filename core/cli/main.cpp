@@ -371,6 +371,26 @@ void add_mpc_command(CLI::App& app, Front& f) {
   });
 }
 
+void add_explain_command(CLI::App& app, Front& f) {
+  auto o = std::make_shared<cli::ExplainOptions>();
+  CLI::App* explain = app.add_subcommand(
+      "explain", "what MPC's recorded candidates show: rank correlations per step; a scorer's occlusion maps");
+  explain->add_option("GROUPS", o->groups_file, "candidate-group file (`mpc --record-groups`)")->required();
+  explain->add_option("--group", o->groups,
+                      "group index (groups.csv lists them): score its candidates again with --scorer and draw maps "
+                      "(repeatable)");
+  explain->add_option("--scorer", o->scorer, "scorer plugin to explain (keys: --set scorer.KEY=VALUE)");
+  explain->add_option("--patch", o->occlusion.patch, "side of the hidden square (px of the recorded frames)")
+      ->capture_default_str();
+  explain->add_option("--stride", o->occlusion.stride, "step between hidden squares (px)")->capture_default_str();
+  explain->add_option("--scale", o->scale, "the picture draws frames this many times their size")
+      ->check(CLI::Range(1, 16))
+      ->capture_default_str();
+  explain->add_option("--out", o->out, "output directory")->capture_default_str();
+  add_override_option(*explain, f);
+  explain->callback([&f, o] { f.run([&](Context& c) { return cli::explain(c, *o); }); });
+}
+
 void add_export_commands(CLI::App& app, Front& f) {
   struct Args {
     std::string dataset, out, model, trainer = "learned_trainer";
@@ -507,6 +527,7 @@ int main(int argc, char** argv) {
   add_shape_command(app, f);
   add_serve_command(app, f);
   add_mpc_command(app, f);
+  add_explain_command(app, f);
   add_export_commands(app, f);
   add_train_command(app, f);
   add_ablate_command(app, f);

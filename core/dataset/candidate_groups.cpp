@@ -122,6 +122,8 @@ void CandidateGroupWriter::write(const CandidateGroup& g) {
     hdf5::write_scalar_attr(group, "episode", H5::PredType::NATIVE_INT32, g.episode);
     hdf5::write_scalar_attr(group, "step", H5::PredType::NATIVE_INT32, g.step);
     hdf5::write_scalar_attr(group, "chosen", H5::PredType::NATIVE_INT32, g.chosen);
+    hdf5::write_scalar_attr(group, "frame_index", H5::PredType::NATIVE_INT32, g.frame_index);
+    hdf5::write_scalar_attr(group, "episode_length", H5::PredType::NATIVE_INT32, g.episode_length);
     const auto k = static_cast<hsize_t>(K);
     write_array(group, "frames", H5::PredType::NATIVE_UINT8, pixels,
                 {k, static_cast<hsize_t>(F), static_cast<hsize_t>(S), static_cast<hsize_t>(S), 3}, true);
@@ -180,6 +182,9 @@ CandidateGroupReader::CandidateGroupReader(const std::string& path) : path_(path
       g.episode = read_scalar<int>(gr, "episode", H5::PredType::NATIVE_INT32, at);
       g.step = read_scalar<int>(gr, "step", H5::PredType::NATIVE_INT32, at);
       g.chosen = read_scalar<int>(gr, "chosen", H5::PredType::NATIVE_INT32, at);
+      if (gr.attrExists("frame_index")) g.frame_index = read_scalar<int>(gr, "frame_index", H5::PredType::NATIVE_INT32, at);
+      if (gr.attrExists("episode_length"))
+        g.episode_length = read_scalar<int>(gr, "episode_length", H5::PredType::NATIVE_INT32, at);
       g.labels = read_array<float>(gr, "labels", H5::PredType::NATIVE_FLOAT, at);
       g.distances = read_array<float>(gr, "distances", H5::PredType::NATIVE_FLOAT, at);
       g.scores = read_array<float>(gr, "scores", H5::PredType::NATIVE_FLOAT, at);

@@ -5,7 +5,9 @@
 //   /                 attrs: format ("densereward-candidate-groups-1"), cameras (JSON list),
 //                            history, history_stride_s, size, source (what recorded it)
 //   groups/group_N/   attrs: task, instruction, chooser (the row that picked), seed (the MPC
-//                            episode's scene seed), episode, step, chosen (candidate index)
+//                            episode's scene seed), episode, step, chosen (candidate index),
+//                            frame_index and episode_length (the scorer's ScoreInput; files of
+//                            earlier releases lack them, read as 0: unknown)
 //     frames          (K, V * (H + 1), S, S, 3) uint8: per candidate, each camera's history
 //                     (oldest first) then its current frame; chunked per candidate, gzip
 //     labels          (K,) float32   the label of the state each candidate reached
@@ -40,6 +42,7 @@ struct CandidateGroup {
   std::string task, instruction, chooser;
   std::uint64_t seed = 0;
   int episode = 0, step = 0, chosen = -1;
+  int frame_index = 0, episode_length = 0;       // as the scorer's ScoreInput had them
   std::vector<float> labels, distances, scores;  // one per candidate
   std::vector<std::vector<Image>> frames;        // [candidate][shape.frames_per_candidate()]
 };

@@ -325,6 +325,10 @@ MpcEpisode MpcRunner::run(const std::string& task, std::uint64_t seed, Scorer* s
       return own[static_cast<size_t>(std::find(render_at.begin(), render_at.end(), k) - render_at.begin())];
     };
 
+    // The candidates' place in the timeline, as a scorer's input has it: the current frame's index
+    // and the episode's length in timeline frames when it runs all its steps (time_linear's T).
+    const int frame_index = static_cast<int>(times.size()) - 1;
+    const int episode_length = 1 + o_.steps * static_cast<int>(steps_of_frames.size());
     if (scorer) {  // all candidates in one batch, with the executed history
       std::vector<PrivilegedFrame> privileged(candidates.size());
       std::vector<ScoreInput> inputs(candidates.size());
@@ -335,9 +339,8 @@ MpcEpisode MpcRunner::run(const std::string& task, std::uint64_t seed, Scorer* s
         privileged[i].reward_label = c.label;
         ScoreInput& in = inputs[i];
         in.instruction = e.scene.instruction;
-        in.frame_index = static_cast<int>(times.size()) - 1;
-        // The episode's length in timeline frames when it runs all its steps (time_linear's T).
-        in.episode_length = 1 + o_.steps * static_cast<int>(steps_of_frames.size());
+        in.frame_index = frame_index;
+        in.episode_length = episode_length;
         in.privileged = &privileged[i];
         for (int v = 0; sees && v < e.views; ++v) {  // a scorer that sees no images gets none
           std::vector<ImageView> history;
@@ -395,6 +398,8 @@ MpcEpisode MpcRunner::run(const std::string& task, std::uint64_t seed, Scorer* s
       g.seed = seed;
       g.step = step;
       g.chosen = s.chosen;
+      g.frame_index = frame_index;
+      g.episode_length = episode_length;
       for (size_t i = 0; i < candidates.size(); ++i) {
         const CandidateOutcome& c = s.candidates[i];
         g.labels.push_back(static_cast<float>(c.label));
