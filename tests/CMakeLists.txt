@@ -55,9 +55,10 @@ densereward_test(failure_modes_test modes integration/failure_modes_test.cpp)
 densereward_test(mpc_test mpc integration/mpc_test.cpp)
 densereward_test(explore_test modes integration/explore_test.cpp)
 densereward_test(evaluation_test evaluation unit/evaluation/evaluator_test.cpp unit/evaluation/ablation_test.cpp
-  unit/evaluation/scene_overlap_test.cpp unit/dataset/candidate_groups_test.cpp unit/dataset/damaged_shard_test.cpp
-  unit/dataset/ee_actions_test.cpp
+  unit/evaluation/scene_overlap_test.cpp unit/evaluation/occlusion_test.cpp unit/dataset/candidate_groups_test.cpp
+  unit/dataset/damaged_shard_test.cpp unit/dataset/ee_actions_test.cpp
   unit/rl/reward_shaping_test.cpp unit/scorers/openai_vlm_test.cpp)
+target_link_libraries(evaluation_test PRIVATE opencv_core opencv_imgcodecs)  # the occlusion picture is read back
 densereward_test(report_test report unit/report/html_report_test.cpp)
 densereward_test(comparison_test pipeline unit/pipeline/source_comparison_test.cpp unit/pipeline/generator_parts_test.cpp)
 densereward_test(episode_tracker_test episode unit/episode/episode_tracker_test.cpp unit/episode/plausibility_test.cpp)

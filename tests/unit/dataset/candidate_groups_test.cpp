@@ -25,6 +25,8 @@ CandidateGroup group(int candidates, std::uint8_t base) {
   g.episode = 3;
   g.step = 7;
   g.chosen = candidates - 1;
+  g.frame_index = 57;
+  g.episode_length = 121;
   for (int c = 0; c < candidates; ++c) {
     g.labels.push_back(0.1f * static_cast<float>(c));
     g.distances.push_back(0.3f - 0.01f * static_cast<float>(c));
@@ -63,6 +65,8 @@ TEST(CandidateGroups, WhatIsWrittenReadsBackExactly) {
   EXPECT_EQ(got.episode, 3);
   EXPECT_EQ(got.step, 7);
   EXPECT_EQ(got.chosen, 2);
+  EXPECT_EQ(got.frame_index, 57);
+  EXPECT_EQ(got.episode_length, 121);
   EXPECT_EQ(got.labels, want.labels);
   EXPECT_EQ(got.distances, want.distances);
   EXPECT_EQ(got.scores, want.scores);
