@@ -139,9 +139,14 @@ int explain(Context& ctx, const ExplainOptions& o) {
                         "' sees history " + std::to_string(scorer->history_length()) + ", stride " +
                         number(scorer->history_stride(), 3) + " s");
   }
+  if (!o.groups.empty()) {  // the options fit the file's frames (checked here, before anything is written)
+    patch_corners(shape.size, o.occlusion.patch, o.occlusion.stride);
+  }
   fs::create_directories(o.out);
   write_file_atomic((fs::path(o.out) / "groups.csv").string(), groups_csv(reader));
   std::string md = episodes_markdown(reader);
+  const std::string md_file = (fs::path(o.out) / "explain.md").string();
+  write_file_atomic(md_file, md);  // and again after each group: a group that fails keeps the ones before it
   std::cout << md;
 
   for (int k : o.groups) {
@@ -172,8 +177,17 @@ int explain(Context& ctx, const ExplainOptions& o) {
     }
     const std::vector<Result<double>> scored = scorer->score_batch(inputs);
     std::vector<float> scores(K, std::nanf(""));
-    for (size_t c = 0; c < K && c < scored.size(); ++c)
-      if (scored[c]) scores[c] = static_cast<float>(*scored[c]);
+    std::string first_failure;
+    for (size_t c = 0; c < K && c < scored.size(); ++c) {
+      if (scored[c]) {
+        scores[c] = static_cast<float>(*scored[c]);
+      } else if (first_failure.empty()) {
+        first_failure = scored[c].message();
+      }
+    }
+    if (std::none_of(scores.begin(), scores.end(), [](float v) { return std::isfinite(v); }))
+      throw RunError("scorer '" + o.scorer + "' scored none of group " + std::to_string(k) + "'s " + std::to_string(K) +
+                     " candidates (first reason: " + first_failure + ")");
     size_t preferred = 0;
     for (size_t c = 0; c < K; ++c)
       if (std::isfinite(scores[c]) && (!std::isfinite(scores[preferred]) || scores[c] > scores[preferred])) preferred = c;
@@ -253,6 +267,7 @@ int explain(Context& ctx, const ExplainOptions& o) {
                        {"score", maybe(scores[c])}});
     }
     md += table.str();
+    write_file_atomic(md_file, md);
     const Json doc{{"groups_file", o.groups_file},
                              {"group", k},
                              {"task", g.task},
@@ -269,7 +284,6 @@ int explain(Context& ctx, const ExplainOptions& o) {
     write_file_atomic(stem + ".json", json_text(doc, 1) + "\n");
     std::cout << table.str() << "\nwrote " << stem << ".png and " << stem << ".json\n";
   }
-  write_file_atomic((fs::path(o.out) / "explain.md").string(), md);
   std::cout << "\nwrote groups.csv and explain.md to " << o.out << "\n";
   return 0;
 }

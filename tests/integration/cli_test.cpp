@@ -317,4 +317,81 @@ TEST(CliMpc, AScorerThatScoredNothingIsNotAMeasurement) {
   EXPECT_FALSE(j.at("rows").at("ideal").at("avg").is_null()) << "the other rows are still measured";
 }
 
+// `explain` over a recording of MPC's candidates: every group's rank correlation (oracle_label
+// orders its candidates as their labels do: 1), a scorer's maps of a group, honest n/a where the
+// scores cannot order anything, and bad input refused before anything is written.
+TEST(CliExplain, RankCorrelationsMapsAndBadInput) {
+  const std::string dir = ::testing::TempDir() + "cli_explain";
+  std::filesystem::remove_all(dir);
+  const std::string groups = dir + "/groups.h5";
+  CliRun r = run("mpc " + kConfigs + "mpc.yaml --scorer oracle_label --no-videos --out " + dir + "/mpc" +
+                 " --set mpc.episodes=1 --set mpc.steps=2 --set 'mpc.tasks=[can]' --set mpc.workers=1" +
+                 " --set mpc.record_size=32 --set 'mpc.record_cameras=[exterior]' --set mpc.record_history=0" +
+                 " --record-groups " + groups);
+  ASSERT_EQ(r.code, 0) << r.output;
+
+  r = run("explain " + groups + " --out " + dir + "/list");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("| oracle_label | can | 0 | "), std::string::npos) << r.output;
+  std::ifstream csv(dir + "/list/groups.csv");
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line.substr(line.rfind(',') + 1), "rank_correlation");
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    EXPECT_EQ(line.substr(line.rfind(',') + 1), "1.000") << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 2);
+
+  // The flaky fixture scores every candidate of a step alike (0.5): nothing to order, nothing hidden
+  // changes it.
+  const std::string fixtures = "--plugin-path " + std::string(DR_FIXTURE_SCORER_DIR) + " ";
+  r = run(fixtures + "explain " + groups + " --group 1 --scorer flaky --patch 8 --stride 8 --out " + dir + "/maps");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("flaky's scores now n/a"), std::string::npos) << r.output;
+  std::ifstream jf(dir + "/maps/group_1.json");
+  const nlohmann::json j = nlohmann::json::parse(jf);
+  EXPECT_TRUE(j.at("rank_correlation").is_null());
+  EXPECT_EQ(j.at("rank_correlation_recorded").get<double>(), 1.0);
+  ASSERT_EQ(j.at("candidates").size(), 28u);
+  EXPECT_EQ(j.at("candidates")[0].at("score").get<double>(), 0.5);
+  ASSERT_FALSE(j.at("maps").empty());
+  for (const auto& m : j.at("maps")) {
+    EXPECT_EQ(m.at("camera").get<std::string>(), "exterior");
+    EXPECT_EQ(m.at("base").get<double>(), 0.5);
+    EXPECT_EQ(m.at("drop").size(), 16u);  // 4 x 4 patches of 8 px over 32 px
+    for (const auto& d : m.at("drop")) EXPECT_EQ(d.get<double>(), 0.0);
+  }
+  const cv::Mat png = cv::imread(dir + "/maps/group_1.png", cv::IMREAD_COLOR);
+  EXPECT_FALSE(png.empty());
+
+  // A scorer that scores none of them fails the run, keeping the listing it wrote.
+  r = run(fixtures + "explain " + groups + " --group 0 --scorer flaky --set scorer.every_frame=true --out " + dir +
+          "/failing");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("scorer 'flaky' scored none of group 0's 28 candidates (first reason: fixture: every frame)"),
+            std::string::npos) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/failing/groups.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/failing/explain.md"));
+
+  // Bad input: nothing is written.
+  struct Bad {
+    std::string args, says;
+  };
+  const std::vector<Bad> bad = {
+      {groups + " --group 2 --scorer flaky", "--group 2: '" + groups + "' holds groups 0..1 (2)"},
+      {groups + " --group 0", "--group needs --scorer"},
+      {groups + " --group 0 --scorer oracle", "scorer 'oracle' reads no images"},
+      {groups + " --group 0 --scorer flaky --patch 40", "occlusion patch 40 px does not fit frames of 32 px"},
+      {kConfigs + "mpc.yaml", "is not a candidate-group file"},
+  };
+  for (const Bad& b : bad) {
+    r = run(fixtures + "explain " + b.args + " --out " + dir + "/bad");
+    EXPECT_EQ(r.code, 2) << b.args << ": " << r.output;
+    EXPECT_NE(r.output.find(b.says), std::string::npos) << b.args << ": " << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/bad")) << b.args;
+  }
+}
+
 }  // namespace

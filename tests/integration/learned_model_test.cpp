@@ -11,7 +11,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "core/config/pipeline_config.h"
 #include "core/dataset/candidate_groups.h"
@@ -550,6 +552,31 @@ TEST_F(LearnedModel, CandidateGroupsFromMpcTrainTheRankingLoss) {
   const auto seeds = record.at("scene_seeds").get<std::vector<std::uint64_t>>();
   EXPECT_NE(std::find(seeds.begin(), seeds.end(), reader.groups()[0].seed), seeds.end());
   EXPECT_EQ(record.at("groups").get<std::vector<std::string>>(), std::vector<std::string>{groups});
+
+  // `explain` draws a model's occlusion maps of a group (the fixture's model: the one-epoch model
+  // above scores every candidate 0): both cameras it sees, each map's base the candidate's score,
+  // and hiding some part of a frame moves the score.
+  r = cli("explain " + groups + " --group 3 --scorer learned --set scorer.model=" + kModel +
+          " --patch 16 --stride 16 --out " + dir + "/explain");
+  ASSERT_EQ(r.code, 0) << r.output;
+  {
+    std::ifstream jf(dir + "/explain/group_3.json");
+    const nlohmann::json j = nlohmann::json::parse(jf);
+    std::map<int, double> score;
+    for (const auto& c : j.at("candidates")) score[c.at("candidate").get<int>()] = c.at("score").get<double>();
+    ASSERT_EQ(score.size(), 28u);
+    std::set<std::string> cameras;
+    double largest = 0;
+    for (const auto& m : j.at("maps")) {
+      cameras.insert(m.at("camera").get<std::string>());
+      EXPECT_DOUBLE_EQ(m.at("base").get<double>(), score.at(m.at("candidate").get<int>()));
+      ASSERT_EQ(m.at("drop").size(), 16u);
+      for (const auto& d : m.at("drop")) largest = std::max(largest, std::abs(d.get<double>()));
+    }
+    EXPECT_EQ(cameras, (std::set<std::string>{"exterior", "wrist"}));
+    EXPECT_GT(largest, 0.0);
+    EXPECT_TRUE(fs::exists(dir + "/explain/group_3.png"));
+  }
 
   // Steering the model through the scenes it was trained on is refused; another mpc.seed passes
   // the check (the episodes are not run here: --set mpc.seed=... with a scorer would take minutes).
