@@ -64,15 +64,15 @@ std::string groups_csv(const CandidateGroupReader& r) {
 // explain.md's first part: a row per episode (chooser, task, scene), its rank correlation step by step.
 std::string episodes_markdown(const CandidateGroupReader& r) {
   struct Row {
-    std::vector<double> ranks, distances;
+    std::map<int, std::pair<double, double>> steps;  // step -> rank correlation, distance after it
     std::uint64_t seed = 0;
   };
+  // (The file keeps its groups in the order of their names, group_10 before group_2: sorted here by step.)
   std::map<std::tuple<std::string, std::string, int>, Row> rows;
   for (const CandidateGroup& g : r.groups()) {
     Row& row = rows[{g.chooser, g.task, g.episode}];
     row.seed = g.seed;
-    row.ranks.push_back(ranking(g.scores, g.labels));
-    row.distances.push_back(g.distances.at(static_cast<size_t>(g.chosen)));
+    row.steps[g.step] = {ranking(g.scores, g.labels), g.distances.at(static_cast<size_t>(g.chosen))};
   }
   std::ostringstream os;
   os << "# Candidate groups of " << r.path() << "\n\n" << r.groups().size() << " groups (" << r.shape().describe()
@@ -85,16 +85,17 @@ std::string episodes_markdown(const CandidateGroupReader& r) {
     double sum = 0;
     int n = 0;
     std::string per, dist;
-    for (size_t i = 0; i < row.ranks.size(); ++i) {
-      if (!std::isnan(row.ranks[i])) {
-        sum += row.ranks[i];
+    for (const auto& [step, value] : row.steps) {
+      const auto [rank, distance] = value;
+      if (!std::isnan(rank)) {
+        sum += rank;
         ++n;
       }
-      per += (i ? " " : "") + number(row.ranks[i], 2);
-      dist += (i ? " " : "") + number(row.distances[i], 2);
+      per += (per.empty() ? "" : " ") + number(rank, 2);
+      dist += (dist.empty() ? "" : " ") + number(distance, 2);
     }
     os << "| " << std::get<0>(key) << " | " << std::get<1>(key) << " | " << std::get<2>(key) << " | " << row.seed << " | "
-       << row.ranks.size() << " | " << number(n ? sum / n : kNotMeasured, 2) << " | " << per << " | " << dist << " |\n";
+       << row.steps.size() << " | " << number(n ? sum / n : kNotMeasured, 2) << " | " << per << " | " << dist << " |\n";
   }
   return os.str();
 }

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -178,22 +179,44 @@ void write_occlusion_picture(const std::string& path, const std::vector<Occlusio
   int tile = 0;
   for (const OcclusionPanel& p : panels)
     for (const ImageView& f : p.frames) tile = std::max(tile, f.width * scale);
-  const int caption = 34, legend = 22, gap = 8;
+  const int legend = 22, gap = 8, line = 15;
   const int column = 2 * tile + gap;
+  // Captions wrapped to the column: at "; ", and between words where a line would not fit.
+  std::vector<std::vector<std::string>> captions;
+  size_t most_lines = 1;
+  for (const OcclusionPanel& p : panels) {
+    std::vector<std::string>& lines = captions.emplace_back();
+    std::string rest = p.caption;
+    while (!rest.empty()) {
+      const size_t cut = rest.find("; ");
+      std::string part = rest.substr(0, cut);
+      rest = cut == std::string::npos ? "" : rest.substr(cut + 2);
+      std::string current;
+      std::istringstream words(part);
+      for (std::string w; words >> w;) {
+        const std::string longer = current.empty() ? w : current + " " + w;
+        int base = 0;
+        if (!current.empty() && cv::getTextSize(longer, cv::FONT_HERSHEY_PLAIN, 1.0, 1, &base).width > column - gap - 4) {
+          lines.push_back(current);
+          current = w;
+        } else {
+          current = longer;
+        }
+      }
+      if (!current.empty()) lines.push_back(current);
+    }
+    most_lines = std::max(most_lines, lines.size());
+  }
+  const int caption = static_cast<int>(most_lines) * line + 4;
   cv::Mat canvas(caption + static_cast<int>(views) * tile + legend, static_cast<int>(panels.size()) * column,
                  CV_8UC3, cv::Scalar(255, 255, 255));
   const std::array<double, 3> red{220, 30, 30}, blue{30, 70, 220};  // RGB
   for (size_t c = 0; c < panels.size(); ++c) {
     const OcclusionPanel& p = panels[c];
     const int x0 = static_cast<int>(c) * column;
-    // The caption on two lines when it is long: split at the last "; " that fits.
-    std::string first = p.caption, second;
-    if (const size_t cut = first.find("; "); cut != std::string::npos) {
-      second = first.substr(cut + 2);
-      first = first.substr(0, cut);
-    }
-    cv::putText(canvas, first, cv::Point(x0 + 4, 14), cv::FONT_HERSHEY_PLAIN, 1.0, cv::Scalar(0, 0, 0), 1);
-    cv::putText(canvas, second, cv::Point(x0 + 4, 29), cv::FONT_HERSHEY_PLAIN, 1.0, cv::Scalar(0, 0, 0), 1);
+    for (size_t l = 0; l < captions[c].size(); ++l)
+      cv::putText(canvas, captions[c][l], cv::Point(x0 + 4, 14 + line * static_cast<int>(l)), cv::FONT_HERSHEY_PLAIN, 1.0,
+                  cv::Scalar(0, 0, 0), 1);
     for (size_t v = 0; v < views && v < p.frames.size(); ++v) {
       const ImageView& f = p.frames[v];
       cv::Mat rgb(f.height, f.width, CV_8UC3, const_cast<std::uint8_t*>(f.data), f.stride());

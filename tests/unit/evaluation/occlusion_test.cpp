@@ -178,7 +178,7 @@ TEST(Occlusion, ThePictureIsAPngOfAColumnPerPanel) {
   const cv::Mat im = cv::imread(path, cv::IMREAD_COLOR);
   ASSERT_FALSE(im.empty());
   EXPECT_EQ(im.cols, 2 * (2 * 2 * kSize + 8));
-  EXPECT_EQ(im.rows, 34 + 2 * 2 * kSize + 22);
+  EXPECT_EQ(im.rows, 2 * 15 + 4 + 2 * 2 * kSize + 22);  // the caption's two lines, the cameras, the legend
   // Beside the square, where the patches that hid it reach, the map is drawn red (OpenCV reads
   // BGR) over the grey frame; the frame itself is drawn grey there.
   const cv::Vec3b over = im.at<cv::Vec3b>(34 + 2 * 14, 2 * kSize + 2 * 28);
