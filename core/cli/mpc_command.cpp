@@ -88,7 +88,7 @@ int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& s
   fs::create_directories(fs::path(out_dir) / "videos", ec);
   if (ec) throw RunError("cannot create '" + out_dir + "': " + ec.message());
   std::ofstream log(fs::path(out_dir) / "mpc_log.csv");
-  log << "scorer,task,episode,seed,step,chosen,score,spread,score_sd,distance,label,failed_candidates\n";
+  log << "scorer,task,episode,seed,step,chosen,score,spread,score_sd,distance,label,failed_candidates,rank_correlation\n";
   // The plugins among the rows (the built-ins take no scorer.KEY).
   std::vector<std::string> plugins;
   for (const std::string& name : scorers)
@@ -97,6 +97,8 @@ int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& s
     std::map<std::string, std::vector<double>> d_min;  // per task, per episode
     double spread_sum = 0;
     long steps = 0;
+    double rank_sum = 0;  // over the steps whose rank correlation is defined
+    long ranked_steps = 0;
     long candidates = 0, failed = 0;  // candidates rolled out, and those the scorer failed on
     std::string first_failure;
     // A scorer that scored no candidate steered nothing: its d_min is not a measurement.
@@ -137,9 +139,14 @@ int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& s
           row.candidates += static_cast<long>(s.candidates.size());
           row.spread_sum += s.spread;
           ++row.steps;
+          if (!std::isnan(s.rank_correlation)) {
+            row.rank_sum += s.rank_correlation;
+            ++row.ranked_steps;
+          }
           log << name << "," << task << "," << e << "," << seed << "," << k << "," << s.chosen << ","
               << (s.chosen >= 0 ? std::to_string(s.candidates[static_cast<size_t>(s.chosen)].score) : "") << "," << s.spread << ","
-              << s.score_sd << "," << s.distance << "," << s.label << "," << ep.failed_candidates << "\n";
+              << s.score_sd << "," << s.distance << "," << s.label << "," << ep.failed_candidates << ","
+              << metric_text(s.rank_correlation) << "\n";
         }
         if (videos) write_mpc_video(fs::path(out_dir) / "videos" / (name + "_" + task + "_" + std::to_string(e) + ".mp4"), ep, name);
         std::cerr << name << " " << task << " episode " << e << ": d_min " << std::fixed << std::setprecision(3) << ep.d_min
@@ -173,8 +180,8 @@ int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& s
         "standard error over the "
      << o.episodes << " scenes.\n\n| scorer";
   for (const auto& t : o.tasks) md << " | " << t;
-  md << " | Avg | mean score spread per step | candidates scored |\n|---";
-  for (size_t i = 0; i <= o.tasks.size() + 2; ++i) md << "|---";
+  md << " | Avg | mean score spread per step | mean rank correlation per step | candidates scored |\n|---";
+  for (size_t i = 0; i <= o.tasks.size() + 3; ++i) md << "|---";
   md << "|\n";
   int status = 0;
   Json json{{"seed", o.seed}, {"episodes", o.episodes}, {"steps", o.steps}, {"workers", runner.lanes()}};
@@ -195,16 +202,18 @@ int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& s
     const std::vector<double>& scene_avg = scene_avgs[name] = scene_means(row);
     const double avg_se = mean_sd(scene_avg).second / std::sqrt(static_cast<double>(o.episodes));
     const double spread = row.steps ? row.spread_sum / static_cast<double>(row.steps) : std::nan("");
+    const double rank = row.ranked_steps ? row.rank_sum / static_cast<double>(row.ranked_steps) : std::nan("");
     const double scored = row.candidates ? static_cast<double>(row.candidates - row.failed) / static_cast<double>(row.candidates)
                                          : std::nan("");
     md << " | " << cell(avg)
        << (row.measured() && !std::isnan(avg_se) ? " +- " + metric_text(avg_se) : "") << " | "
-       << cell(spread) << " | "
+       << cell(spread) << " | " << cell(rank) << " | "
        << (std::isnan(scored) ? "n/a" : metric_text(100.0 * scored, 1) + "%") << " |\n";
     rows[name]["avg"] = number(avg);
     rows[name]["avg_se_scenes"] = number(avg_se);
     rows[name]["scenes"] = row.measured() ? Json(scene_avg) : Json::array();
     rows[name]["mean_spread"] = number(spread);
+    rows[name]["mean_rank_correlation"] = number(rank);
     rows[name]["candidates_scored"] = std::isnan(scored) ? Json(nullptr) : Json(scored);
     if (!row.measured()) {
       std::cerr << "error: scorer '" << name << "' scored none of the " << row.candidates << " candidates (first reason: "

@@ -10,6 +10,7 @@
 #include "core/episode/contact_probe.h"
 #include "core/episode/episode_tracker.h"
 #include "core/episode/state_sample.h"
+#include "core/evaluation/evaluator.h"
 
 namespace densereward {
 namespace {
@@ -391,6 +392,13 @@ MpcEpisode MpcRunner::run(const std::string& task, std::uint64_t seed, Scorer* s
     }
     s.spread = hi - lo;
     s.score_sd = n > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * sum / n) / (n - 1))) : 0.0;
+    std::vector<double> scored_scores, scored_labels;
+    for (const CandidateOutcome& c : s.candidates)
+      if (c.scored) {
+        scored_scores.push_back(c.score);
+        scored_labels.push_back(c.label);
+      }
+    s.rank_correlation = spearman(scored_scores, scored_labels);
     if (groups && s.chosen >= 0) {
       CandidateGroup g;
       g.task = task;

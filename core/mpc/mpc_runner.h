@@ -68,6 +68,9 @@ struct MpcStep {
   double label = 0;     // the label after executing it
   // The scored candidates' scores: the best minus the worst, and their standard deviation.
   double spread = 0, score_sd = 0;
+  // The Spearman correlation of the scored candidates' scores with their labels (ties averaged):
+  // 1 when the scorer orders them as the labels do; NaN when either is constant (nothing to order).
+  double rank_correlation = 0;
 };
 
 struct MpcEpisode {

@@ -252,6 +252,11 @@ TEST(CliMpc, WritesTheTableAndItsJsonWithTheRunSeed) {
   EXPECT_NE(table.find("| ideal | "), std::string::npos) << table;
   EXPECT_NE(table.find(" | 100.0% |"), std::string::npos) << "every candidate scored: " << table;
   EXPECT_DOUBLE_EQ(j.at("rows").at("ideal").at("candidates_scored").get<double>(), 1.0);
+  // The true distance orders the candidates much as their labels do (not exactly: the label is
+  // the phase-aware progress, not the distance).
+  const double rank = j.at("rows").at("ideal").at("mean_rank_correlation").get<double>();
+  EXPECT_GT(rank, 0.5);
+  EXPECT_LE(rank, 1.0);
 }
 
 // Episode k of every task starts from scene k, so the Avg's uncertainty is over the scenes: the
@@ -304,7 +309,7 @@ TEST(CliMpc, AScorerThatScoredNothingIsNotAMeasurement) {
             std::string::npos) << r.output;
   std::ifstream md(out + "/mpc.md");
   const std::string table((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
-  EXPECT_NE(table.find("| flaky | n/a | n/a | n/a | 0.0% |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| flaky | n/a | n/a | n/a | n/a | 0.0% |"), std::string::npos) << table;
   std::ifstream f(out + "/mpc.json");
   const nlohmann::json j = nlohmann::json::parse(f);
   EXPECT_TRUE(j.at("rows").at("flaky").at("can").at("mean").is_null()) << j.dump();
@@ -330,6 +335,16 @@ TEST(CliExplain, RankCorrelationsMapsAndBadInput) {
                  " --record-groups " + groups);
   ASSERT_EQ(r.code, 0) << r.output;
 
+  {  // the mpc run's own figure: oracle_label orders every step's candidates as their labels do
+    std::ifstream f(dir + "/mpc/mpc.json");
+    EXPECT_EQ(nlohmann::json::parse(f).at("rows").at("oracle_label").at("mean_rank_correlation").get<double>(), 1.0);
+    std::ifstream log(dir + "/mpc/mpc_log.csv");
+    std::string header, first;
+    std::getline(log, header);
+    std::getline(log, first);
+    EXPECT_EQ(header.substr(header.rfind(',') + 1), "rank_correlation");
+    EXPECT_EQ(first.substr(first.rfind(',') + 1), "1.000") << first;
+  }
   r = run("explain " + groups + " --out " + dir + "/list");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("| oracle_label | can | 0 | "), std::string::npos) << r.output;
