@@ -192,6 +192,7 @@ void feed_groups(const std::vector<std::string>& files, RewardTrainer& trainer, 
         for (const Image& im : candidate) views.push_back(im.view());
       }
       tg.labels = g.labels;
+      tg.distances = g.distances;
       tg.validation = validation.count(scene_draw(g)) > 0;
       if (const Status st = trainer.add_group(tg); !st)
         throw RunError(file + " group " + std::to_string(k) + ": the trainer refuses it: " + st.message());

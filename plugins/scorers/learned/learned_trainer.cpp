@@ -96,6 +96,10 @@ ParamList LearnedTrainer::declare_params() {
           param_double("rank_weight", 1.0, 0.0, 1000.0, "weight of the pairwise ranking loss over a group's candidates"),
           param_double("rank_gap", 0.002, 0.0, 1.0, "label difference below which two candidates are not ranked"),
           param_double("rank_temperature", 0.01, 1e-4, 1.0, "softness of the ranking loss's hinge (reward units)"),
+          param_double("rank_tie_slope", 0.0, 0.0, 100.0,
+                       "the ranking loss orders a group's candidates labelled 0 (their labels tie) by their distance "
+                       "to the object, -slope x (metres farther than the closest of them) (0: not at all; the reach's "
+                       "label falls 0.2 / start distance per metre, about 0.4)"),
           param_int("seed", 0, 0, {}, "seed of the initial weights and of the sample order"),
           param_string("init", "",
                        "a model file to start from instead of seeded random weights (e.g. the previous DAgger "
@@ -122,6 +126,7 @@ LearnedTrainer::LearnedTrainer(const Params& p)
       rank_weight_(p.get_double("rank_weight")),
       rank_gap_(p.get_double("rank_gap")),
       rank_temperature_(p.get_double("rank_temperature")),
+      rank_tie_slope_(p.get_double("rank_tie_slope")),
       seed_(static_cast<std::uint64_t>(p.get_int("seed"))),
       init_(p.get_string("init")) {
   if (arch_ != "v1" && arch_ != "v2") throw std::invalid_argument("arch: '" + arch_ + "' is neither v1 nor v2");
@@ -208,6 +213,10 @@ Status LearnedTrainer::add_group(const TrainingGroup& g) {
   Group out;
   out.validation = g.validation;
   out.labels.assign(g.labels.begin(), g.labels.end());
+  if (!g.distances.empty() && g.distances.size() != g.labels.size())
+    return Status::error("a group has " + std::to_string(g.labels.size()) + " labels and " +
+                         std::to_string(g.distances.size()) + " distances");
+  out.rank_keys = rank_keys(g.labels, g.distances, rank_tie_slope_);
   out.text = reward_inputs::instruction_features(g.instruction, spec_.text_dim);
   std::vector<std::vector<std::uint8_t>> small;
   small.reserve(g.frames.size() * F);
@@ -227,7 +236,7 @@ Status LearnedTrainer::add_group(const TrainingGroup& g) {
 }
 
 void LearnedTrainer::fill_group(const Group& g, const std::vector<int>& picks, float* frames, float* text,
-                                float* labels, int dx, int dy, float gain) const {
+                                float* labels, float* keys, int dx, int dy, float gain) const {
   const int S = spec_.size;
   const long plane = 3L * S * S;
   const size_t F = static_cast<size_t>(spec_.channels() / 3);
@@ -237,6 +246,7 @@ void LearnedTrainer::fill_group(const Group& g, const std::vector<int>& picks, f
                 dy, gain);
     std::copy(g.text.begin(), g.text.end(), text + static_cast<long>(i) * spec_.text_dim);
     labels[i] = g.labels[static_cast<size_t>(picks[i])];
+    if (keys != nullptr) keys[i] = g.rank_keys[static_cast<size_t>(picks[i])];
   }
 }
 
@@ -312,6 +322,8 @@ std::string LearnedTrainer::fingerprint() const {
        << " validation groups, label sum " << group_sum << ", group_batch " << group_batch_ << ", group_candidates "
        << group_candidates_ << ", rank_weight " << rank_weight_ << ", rank_gap " << rank_gap_ << ", rank_temperature "
        << rank_temperature_;
+    // Only when set, so that the trainings of earlier releases keep their fingerprint (and resume).
+    if (rank_tie_slope_ > 0) os << ", rank_tie_slope " << rank_tie_slope_;
   }
   return os.str();
 }
@@ -407,7 +419,8 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
       torch::Tensor frames = torch::empty({K, spec_.channels(), spec_.size, spec_.size});
       torch::Tensor text = torch::empty({K, spec_.text_dim});
       torch::Tensor labels = torch::empty({K});
-      fill_group(g, all, frames.data_ptr<float>(), text.data_ptr<float>(), labels.data_ptr<float>(), 0, 0, 1.0f);
+      fill_group(g, all, frames.data_ptr<float>(), text.data_ptr<float>(), labels.data_ptr<float>(), nullptr, 0, 0,
+                 1.0f);
       const OrderAgreement a = order_agreement(net->forward(frames, text).view({1, K}), labels.view({1, K}), rank_gap_);
       agree += a.agree;
       pairs += a.pairs;
@@ -469,7 +482,7 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
       // With groups: group_batch of them, group_candidates candidates each (a seeded draw), in the
       // same forward pass as the frames (batch normalisation sees one batch).
       std::vector<long> group_sizes;
-      torch::Tensor gframes, gtext, glabels;
+      torch::Tensor gframes, gtext, glabels, gkeys;
       if (with_groups) {
         std::vector<const Group*> chosen;
         std::vector<std::vector<int>> picks;
@@ -498,10 +511,11 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
         gframes = torch::empty({total, C, S, S});
         gtext = torch::empty({total, D});
         glabels = torch::empty({total, 1});
+        gkeys = torch::empty({total, 1});
         long at = 0;
         for (size_t k = 0; k < chosen.size(); ++k) {
           fill_group(*chosen[k], picks[k], gframes.data_ptr<float>() + at * C * S * S, gtext.data_ptr<float>() + at * D,
-                     glabels.data_ptr<float>() + at, shifts[k][0], shifts[k][1], gains[k]);
+                     glabels.data_ptr<float>() + at, gkeys.data_ptr<float>() + at, shifts[k][0], shifts[k][1], gains[k]);
           at += group_sizes[k];
         }
       }
@@ -523,13 +537,13 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
           loss = loss + aux_weight_ * (phase_loss + value_loss);
         }
       }
-      if (with_groups) {  // the squared error on the candidates' labels, and their order
+      if (with_groups) {  // the squared error on the candidates' labels, and their order (by their rank keys)
         const torch::Tensor gpred = all_predicted.slice(0, B);
         torch::Tensor rank = torch::zeros({});
         long at = 0;
         for (long K : group_sizes) {
           rank = rank + pairwise_rank_loss(gpred.slice(0, at, at + K).view({1, K}),
-                                           glabels.slice(0, at, at + K).view({1, K}), rank_gap_, rank_temperature_);
+                                           gkeys.slice(0, at, at + K).view({1, K}), rank_gap_, rank_temperature_);
           at += K;
         }
         loss = loss + torch::mse_loss(gpred, glabels) +

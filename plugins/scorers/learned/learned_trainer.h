@@ -62,12 +62,14 @@ class LearnedTrainer final : public RewardTrainer {
   struct Group {
     GroupFrames frames;  // candidates x (views x (H + 1)) frames of S x S x 3
     std::vector<float> labels, text;
+    std::vector<float> rank_keys;  // what the ranking loss orders them by (reward_net.h: rank_keys)
     bool validation = false;
   };
   // The frames of candidates `picks` of group `g` into `frames` (one input each), their labels into
-  // `labels` and the instruction into `text`; with (dx, dy, gain) applied to all.
-  void fill_group(const Group& g, const std::vector<int>& picks, float* frames, float* text, float* labels, int dx,
-                  int dy, float gain) const;
+  // `labels`, their rank keys into `keys` (when not null) and the instruction into `text`; with
+  // (dx, dy, gain) applied to all.
+  void fill_group(const Group& g, const std::vector<int>& picks, float* frames, float* text, float* labels, float* keys,
+                  int dx, int dy, float gain) const;
   // Fills `frames` (B x C x S x S), `text` (B x D) and `labels` for samples[begin, end); with
   // `augment`, each sample's frames are shifted and their brightness scaled by draws from it.
   // `aux` (B x (1 + kAuxValues): the phase, then the scaled values; phase -1 when the
@@ -84,7 +86,7 @@ class LearnedTrainer final : public RewardTrainer {
   long epoch_samples_;
   double learning_rate_, weight_decay_, dropout_, brightness_, aux_weight_, warmup_;
   int group_batch_, group_candidates_;
-  double rank_weight_, rank_gap_, rank_temperature_;
+  double rank_weight_, rank_gap_, rank_temperature_, rank_tie_slope_;
   std::uint64_t seed_;
   std::string init_;  // a model file to start from, or empty
   std::vector<Episode> episodes_;

@@ -3,8 +3,10 @@
 #include <onnx/checker.h>
 #include <onnx/onnx_pb.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -344,6 +346,17 @@ torch::Tensor pairwise_rank_loss(const torch::Tensor& scores, const torch::Tenso
   const torch::Tensor total = weight.sum();
   const torch::Tensor per_pair = temperature * torch::nn::functional::softplus(-d / temperature);
   return (weight * per_pair).sum() / total.clamp_min(1e-12);
+}
+
+std::vector<float> rank_keys(std::span<const float> labels, std::span<const float> distances, double slope) {
+  std::vector<float> keys(labels.begin(), labels.end());
+  if (!(slope > 0) || distances.size() != labels.size()) return keys;
+  float closest = std::numeric_limits<float>::infinity();
+  for (size_t i = 0; i < labels.size(); ++i)
+    if (labels[i] <= 0.0f) closest = std::min(closest, distances[i]);
+  for (size_t i = 0; i < labels.size(); ++i)
+    if (labels[i] <= 0.0f) keys[i] = static_cast<float>(-slope * static_cast<double>(distances[i] - closest));
+  return keys;
 }
 
 OrderAgreement order_agreement(const torch::Tensor& scores, const torch::Tensor& labels, double min_gap) {

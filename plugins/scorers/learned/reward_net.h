@@ -27,6 +27,7 @@
 #include <torch/torch.h>
 
 #include <map>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -73,6 +74,11 @@ void check_spec(const InputSpec& spec);
 // count most. Averaged over the weights; 0 (still a graph of scores) when no pair qualifies.
 torch::Tensor pairwise_rank_loss(const torch::Tensor& scores, const torch::Tensor& labels, double min_gap,
                                  double temperature);
+// What the ranking loss orders a group's candidates by: their labels, except that with `slope` > 0
+// and distances given, the candidates whose label is 0 (the reach's progress is 0 at and beyond its
+// start distance, so their labels tie) are ordered by their distance to the object: the closest
+// keeps 0, the others -slope x (how much farther they are). Labels above 0 are kept as they are.
+std::vector<float> rank_keys(std::span<const float> labels, std::span<const float> distances, double slope);
 // The pairs of [G, K] scores and labels whose labels differ by more than min_gap, and how many of
 // them the scores order as the labels do (a tie in the scores counts as half).
 struct OrderAgreement {

@@ -65,7 +65,10 @@ struct TrainingGroup {
   // its current frame: cameras.size() * (history + 1) images.
   std::vector<std::vector<ImageView>> frames;
   std::span<const float> labels;  // one per candidate
-  bool validation = false;        // held out: measured every epoch, never trained on
+  // One per candidate: the end effector's distance to the object after it (m); empty when the
+  // recording does not say. Privileged, for training only (e.g. to order candidates whose labels tie).
+  std::span<const float> distances;
+  bool validation = false;  // held out: measured every epoch, never trained on
 };
 
 struct TrainingProgress {
@@ -106,8 +109,8 @@ struct TrainingResult {
 class RewardTrainer {
  public:
   static constexpr const char* kKind = "trainer";
-  // 2: history_stride() in seconds, cameras(), states; 3: add_group(), val_rank
-  static constexpr std::uint32_t kInterfaceVersion = 3;
+  // 2: history_stride() in seconds, cameras(), states; 3: add_group(), val_rank; 4: TrainingGroup::distances
+  static constexpr std::uint32_t kInterfaceVersion = 4;
 
   RewardTrainer() = default;
   RewardTrainer(const RewardTrainer&) = delete;

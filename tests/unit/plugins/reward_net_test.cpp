@@ -161,6 +161,26 @@ TEST(RankLoss, PenalisesPairsOutOfTheirLabelsOrderAndIgnoresNearTies) {
   EXPECT_DOUBLE_EQ(a.agree, 2.5);  // (0, 2) and (1, 2) in order, (0, 1) tied
 }
 
+// Candidates labelled 0 (beyond the reach's start distance) tie; with a slope the ranking loss
+// orders them by their distance, and leaves every other label as it is.
+TEST(RankLoss, CandidatesTiedAtZeroAreOrderedByTheirDistanceWhenAsked) {
+  const std::vector<float> labels{0.05f, 0.0f, 0.0f, 0.0f}, distances{0.30f, 0.50f, 0.55f, 0.60f};
+  EXPECT_EQ(rank_keys(labels, distances, 0.0), labels);
+  EXPECT_EQ(rank_keys(labels, {}, 0.4), labels);
+  const std::vector<float> keys = rank_keys(labels, distances, 0.4);
+  ASSERT_EQ(keys.size(), 4u);
+  EXPECT_EQ(keys[0], 0.05f);
+  EXPECT_EQ(keys[1], 0.0f);  // the closest of the tied ones
+  EXPECT_NEAR(keys[2], -0.02f, 1e-6);
+  EXPECT_NEAR(keys[3], -0.04f, 1e-6);
+  // Scores that order the best one first and the tied ones backwards: by their labels nothing is
+  // wrong; by the keys the three tied ones are out of order.
+  const torch::Tensor scores = torch::tensor({0.9f, 0.1f, 0.2f, 0.3f}).view({1, 4});
+  const double tau = 0.01;
+  EXPECT_LT(pairwise_rank_loss(scores, torch::tensor(labels).view({1, 4}), 0.002, tau).item<double>(), 1e-6);
+  EXPECT_GT(pairwise_rank_loss(scores, torch::tensor(keys).view({1, 4}), 0.002, tau).item<double>(), 0.01);
+}
+
 // A toy group: frames with a bright square whose column sets the label (further right, higher).
 // The network, trained with the ranking loss alone, learns to order a group it was trained on and
 // one it never saw (the square in other rows, on another background).
