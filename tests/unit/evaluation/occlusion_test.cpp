@@ -63,6 +63,13 @@ struct Input {
   }
 };
 
+OcclusionOptions patches(int patch, int stride) {
+  OcclusionOptions o;
+  o.patch = patch;
+  o.stride = stride;
+  return o;
+}
+
 bool overlaps(int x, int y, int patch) { return x < 36 && x + patch > 30 && y < 18 && y + patch > 12; }
 
 TEST(Occlusion, PatchCornersReachTheFarEdge) {
@@ -76,9 +83,7 @@ TEST(Occlusion, PatchCornersReachTheFarEdge) {
 TEST(Occlusion, OnlyPatchesOverWhatTheScorerReadsLowerItsScore) {
   Input x;
   SquareScorer scorer(0, false);
-  OcclusionOptions o;
-  o.patch = 8;
-  o.stride = 4;
+  OcclusionOptions o = patches(8, 4);
   o.batch = 7;  // batches that do not divide the patches
   const std::vector<OcclusionMap> maps = occlusion_maps(scorer, x.in, o);
   ASSERT_EQ(maps.size(), 2u);
@@ -116,9 +121,7 @@ TEST(Occlusion, OnlyPatchesOverWhatTheScorerReadsLowerItsScore) {
 TEST(Occlusion, AnotherCamerasHistoryFrameIsHiddenToo) {
   Input x;
   SquareScorer scorer(1, true);
-  OcclusionOptions o;
-  o.patch = 12;
-  o.stride = 6;
+  OcclusionOptions o = patches(12, 6);
   const std::vector<OcclusionMap> maps = occlusion_maps(scorer, x.in, o);
   ASSERT_EQ(maps.size(), 2u);
   for (double d : maps[0].drop) EXPECT_EQ(d, 0.0);
@@ -130,9 +133,7 @@ TEST(Occlusion, AnotherCamerasHistoryFrameIsHiddenToo) {
 TEST(Occlusion, FailedScoresAreHolesAndAFailingInputIsAnError) {
   Input x;
   SquareScorer scorer(0, false, 0.95);  // hiding any of the square makes it fail
-  OcclusionOptions o;
-  o.patch = 8;
-  o.stride = 8;
+  OcclusionOptions o = patches(8, 8);
   const std::vector<OcclusionMap> maps = occlusion_maps(scorer, x.in, o);
   const OcclusionMap& m = maps[0];
   EXPECT_GT(m.failed, 0);
@@ -165,9 +166,7 @@ TEST(Occlusion, FailedScoresAreHolesAndAFailingInputIsAnError) {
 TEST(Occlusion, ThePictureIsAPngOfAColumnPerPanel) {
   Input x;
   SquareScorer scorer(0, false);
-  OcclusionOptions o;
-  o.patch = 8;
-  o.stride = 4;
+  OcclusionOptions o = patches(8, 4);
   OcclusionPanel p;
   p.caption = "candidate 0; score 0.98";
   p.frames = {x.in.current, x.in.more[0].current};
