@@ -569,7 +569,9 @@ TEST_F(LearnedModel, CandidateGroupsFromMpcTrainTheRankingLoss) {
     double largest = 0;
     for (const auto& m : j.at("maps")) {
       cameras.insert(m.at("camera").get<std::string>());
-      EXPECT_DOUBLE_EQ(m.at("base").get<double>(), score.at(m.at("candidate").get<int>()));
+      // The map's base is the candidate scored alone, the table's score the candidate in its batch of
+      // 28: the same up to float rounding.
+      EXPECT_NEAR(m.at("base").get<double>(), score.at(m.at("candidate").get<int>()), 1e-5);
       ASSERT_EQ(m.at("drop").size(), 16u);
       for (const auto& d : m.at("drop")) largest = std::max(largest, std::abs(d.get<double>()));
     }
