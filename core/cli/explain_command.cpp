@@ -2,8 +2,8 @@
 // scorer. For every group: how well the chooser's scores ordered the candidates (the Spearman
 // correlation of its 28 scores with the 28 labels), in groups.csv and, per episode, explain.md. For
 // the groups asked for: a scorer's score of every candidate again, and occlusion maps
-// (core/evaluation/occlusion.h) of the chosen candidate, the one the scorer prefers and the one with
-// the best label, as group_K.png and group_K.json.
+// (core/evaluation/occlusion.h) of the chosen candidate, the one the scorer prefers and the one
+// with the best label, as group_K.png and group_K.json.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -47,39 +47,48 @@ Json maybe(double v) { return std::isfinite(v) ? Json(v) : Json(); }
 // groups.csv: a line per group.
 std::string groups_csv(const CandidateGroupReader& r) {
   std::ostringstream os;
-  os << "group,task,seed,episode,step,chooser,chosen,chosen_score,chosen_label,best_label,chosen_distance_m,"
+  os << "group,task,seed,episode,step,chooser,chosen,chosen_score,chosen_label,best_label,chosen_"
+        "distance_m,"
         "closest_distance_m,rank_correlation\n";
   for (size_t k = 0; k < r.groups().size(); ++k) {
     const CandidateGroup& g = r.groups()[k];
     const size_t c = static_cast<size_t>(g.chosen);
-    os << k << "," << g.task << "," << g.seed << "," << g.episode << "," << g.step << "," << g.chooser << "," << g.chosen
-       << "," << number(g.scores.at(c), 4) << "," << number(g.labels.at(c), 4) << "," << number(g.labels[best_label(g)], 4)
-       << "," << number(g.distances.at(c), 4) << ","
+    os << k << "," << g.task << "," << g.seed << "," << g.episode << "," << g.step << ","
+       << g.chooser << "," << g.chosen << "," << number(g.scores.at(c), 4) << ","
+       << number(g.labels.at(c), 4) << "," << number(g.labels[best_label(g)], 4) << ","
+       << number(g.distances.at(c), 4) << ","
        << number(*std::min_element(g.distances.begin(), g.distances.end()), 4) << ","
        << number(ranking(g.scores, g.labels)) << "\n";
   }
   return os.str();
 }
 
-// explain.md's first part: a row per episode (chooser, task, scene), its rank correlation step by step.
+// explain.md's first part: a row per episode (chooser, task, scene), its rank correlation step by
+// step.
 std::string episodes_markdown(const CandidateGroupReader& r) {
   struct Row {
     std::map<int, std::pair<double, double>> steps;  // step -> rank correlation, distance after it
     std::uint64_t seed = 0;
   };
-  // (The file keeps its groups in the order of their names, group_10 before group_2: sorted here by step.)
+  // (The file keeps its groups in the order of their names, group_10 before group_2: sorted here by
+  // step.)
   std::map<std::tuple<std::string, std::string, int>, Row> rows;
   for (const CandidateGroup& g : r.groups()) {
     Row& row = rows[{g.chooser, g.task, g.episode}];
     row.seed = g.seed;
-    row.steps[g.step] = {ranking(g.scores, g.labels), g.distances.at(static_cast<size_t>(g.chosen))};
+    row.steps[g.step] = {ranking(g.scores, g.labels),
+                         g.distances.at(static_cast<size_t>(g.chosen))};
   }
   std::ostringstream os;
-  os << "# Candidate groups of " << r.path() << "\n\n" << r.groups().size() << " groups (" << r.shape().describe()
-     << "), recorded by " << r.source() << ".\n\n"
-     << "The rank correlation of a step is the Spearman correlation of the chooser's scores of its candidates with "
-        "their labels: 1 when it orders them as the labels do, n/a when the labels or scores are all equal.\n\n"
-     << "| chooser | task | episode | scene seed | steps | mean rank correlation | rank correlation per step | "
+  os << "# Candidate groups of " << r.path() << "\n\n"
+     << r.groups().size() << " groups (" << r.shape().describe() << "), recorded by " << r.source()
+     << ".\n\n"
+     << "The rank correlation of a step is the Spearman correlation of the chooser's scores of its "
+        "candidates with "
+        "their labels: 1 when it orders them as the labels do, n/a when the labels or scores are "
+        "all equal.\n\n"
+     << "| chooser | task | episode | scene seed | steps | mean rank correlation | rank "
+        "correlation per step | "
         "distance after each step (m) |\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& [key, row] : rows) {
     double sum = 0;
@@ -94,8 +103,9 @@ std::string episodes_markdown(const CandidateGroupReader& r) {
       per += (per.empty() ? "" : " ") + number(rank, 2);
       dist += (dist.empty() ? "" : " ") + number(distance, 2);
     }
-    os << "| " << std::get<0>(key) << " | " << std::get<1>(key) << " | " << std::get<2>(key) << " | " << row.seed << " | "
-       << row.steps.size() << " | " << number(n ? sum / n : kNotMeasured, 2) << " | " << per << " | " << dist << " |\n";
+    os << "| " << std::get<0>(key) << " | " << std::get<1>(key) << " | " << std::get<2>(key)
+       << " | " << row.seed << " | " << row.steps.size() << " | "
+       << number(n ? sum / n : kNotMeasured, 2) << " | " << per << " | " << dist << " |\n";
   }
   return os.str();
 }
@@ -103,6 +113,40 @@ std::string episodes_markdown(const CandidateGroupReader& r) {
 // The file's frame index of camera `camera`'s frame `j` (history oldest first, current last).
 size_t frame_slot(const GroupShape& shape, size_t camera, int j) {
   return camera * static_cast<size_t>(shape.history + 1) + static_cast<size_t>(j);
+}
+
+// The scorer's input of each of group g's candidates, from its frames (the file's `shape`) of
+// the cameras the scorer sees (indices into the file's cameras, in the scorer's order);
+// `privileged` keeps what the inputs point to.
+std::vector<ScoreInput> candidate_inputs(const CandidateGroup& g,
+                                         const std::vector<std::vector<Image>>& frames,
+                                         const GroupShape& shape,
+                                         const std::vector<size_t>& cameras,
+                                         std::vector<PrivilegedFrame>& privileged) {
+  privileged.assign(frames.size(), PrivilegedFrame{});
+  std::vector<ScoreInput> inputs(frames.size());
+  for (size_t c = 0; c < frames.size(); ++c) {
+    privileged[c].reward_label = g.labels[c];
+    privileged[c].ee_object_distance = g.distances[c];
+    ScoreInput& in = inputs[c];
+    in.instruction = g.instruction;
+    in.frame_index = g.frame_index;
+    in.episode_length = g.episode_length;
+    in.privileged = &privileged[c];
+    for (size_t v = 0; v < cameras.size(); ++v) {
+      std::vector<ImageView> history;
+      for (int j = 0; j < shape.history; ++j)
+        history.push_back(frames[c][frame_slot(shape, cameras[v], j)].view());
+      const ImageView current = frames[c][frame_slot(shape, cameras[v], shape.history)].view();
+      if (v == 0) {
+        in.history = history;
+        in.current = current;
+      } else {
+        in.more.push_back({history, current});
+      }
+    }
+  }
+  return inputs;
 }
 
 }  // namespace
@@ -113,8 +157,9 @@ int explain(Context& ctx, const ExplainOptions& o) {
   const size_t count = reader.groups().size();
   for (int k : o.groups)
     if (k < 0 || static_cast<size_t>(k) >= count)
-      throw ConfigError("--group " + std::to_string(k) + ": '" + o.groups_file + "' holds groups 0.." +
-                        std::to_string(static_cast<long>(count) - 1) + " (" + std::to_string(count) + ")");
+      throw ConfigError("--group " + std::to_string(k) + ": '" + o.groups_file +
+                        "' holds groups 0.." + std::to_string(static_cast<long>(count) - 1) + " (" +
+                        std::to_string(count) + ")");
   if (!o.groups.empty() && o.scorer.empty())
     throw ConfigError("--group needs --scorer: the scorer whose maps to draw");
   // The scorer, and which of the file's cameras it sees, in its order.
@@ -124,58 +169,43 @@ int explain(Context& ctx, const ExplainOptions& o) {
   if (!o.groups.empty()) {
     scorer = ctx.make_scorer(o.scorer);
     if (!scorer->needs_images())
-      throw ConfigError("scorer '" + o.scorer + "' reads no images: hiding parts of them cannot change its score");
+      throw ConfigError("scorer '" + o.scorer +
+                        "' reads no images: hiding parts of them cannot change its score");
     std::vector<std::string> names = scorer->cameras();
     if (names.empty()) names.push_back(shape.cameras.front());
     for (const std::string& n : names) {
       const auto at = std::find(shape.cameras.begin(), shape.cameras.end(), n);
       if (at == shape.cameras.end())
-        throw ConfigError("scorer '" + o.scorer + "' sees camera '" + n + "'; '" + o.groups_file + "' holds " +
-                          shape.describe());
+        throw ConfigError("scorer '" + o.scorer + "' sees camera '" + n + "'; '" + o.groups_file +
+                          "' holds " + shape.describe());
       cameras.push_back(static_cast<size_t>(at - shape.cameras.begin()));
       camera_names.push_back(n);
     }
-    if (scorer->history_length() != shape.history || std::abs(scorer->history_stride() - shape.history_stride) > 1e-9)
-      throw ConfigError("'" + o.groups_file + "': its groups hold " + shape.describe() + "; scorer '" + o.scorer +
-                        "' sees history " + std::to_string(scorer->history_length()) + ", stride " +
+    if (scorer->history_length() != shape.history ||
+        std::abs(scorer->history_stride() - shape.history_stride) > 1e-9)
+      throw ConfigError("'" + o.groups_file + "': its groups hold " + shape.describe() +
+                        "; scorer '" + o.scorer + "' sees history " +
+                        std::to_string(scorer->history_length()) + ", stride " +
                         number(scorer->history_stride(), 3) + " s");
   }
-  if (!o.groups.empty()) {  // the options fit the file's frames (checked here, before anything is written)
+  if (!o.groups.empty()) {  // the options fit the file's frames (checked here, before anything is
+                            // written)
     patch_corners(shape.size, o.occlusion.patch, o.occlusion.stride);
   }
   fs::create_directories(o.out);
   write_file_atomic((fs::path(o.out) / "groups.csv").string(), groups_csv(reader));
   std::string md = episodes_markdown(reader);
   const std::string md_file = (fs::path(o.out) / "explain.md").string();
-  write_file_atomic(md_file, md);  // and again after each group: a group that fails keeps the ones before it
+  // Written now and again after each group: a group that fails keeps the ones before it.
+  write_file_atomic(md_file, md);
   std::cout << md;
 
   for (int k : o.groups) {
     const CandidateGroup& g = reader.groups()[static_cast<size_t>(k)];
     const std::vector<std::vector<Image>> frames = reader.frames(static_cast<size_t>(k));
     const size_t K = frames.size();
-    std::vector<PrivilegedFrame> privileged(K);
-    std::vector<ScoreInput> inputs(K);
-    for (size_t c = 0; c < K; ++c) {
-      privileged[c].reward_label = g.labels[c];
-      privileged[c].ee_object_distance = g.distances[c];
-      ScoreInput& in = inputs[c];
-      in.instruction = g.instruction;
-      in.frame_index = g.frame_index;
-      in.episode_length = g.episode_length;
-      in.privileged = &privileged[c];
-      for (size_t v = 0; v < cameras.size(); ++v) {
-        std::vector<ImageView> history;
-        for (int j = 0; j < shape.history; ++j) history.push_back(frames[c][frame_slot(shape, cameras[v], j)].view());
-        const ImageView current = frames[c][frame_slot(shape, cameras[v], shape.history)].view();
-        if (v == 0) {
-          in.history = history;
-          in.current = current;
-        } else {
-          in.more.push_back({history, current});
-        }
-      }
-    }
+    std::vector<PrivilegedFrame> privileged;
+    const std::vector<ScoreInput> inputs = candidate_inputs(g, frames, shape, cameras, privileged);
     const std::vector<Result<double>> scored = scorer->score_batch(inputs);
     std::vector<float> scores(K, std::nanf(""));
     std::string first_failure;
@@ -187,13 +217,17 @@ int explain(Context& ctx, const ExplainOptions& o) {
       }
     }
     if (std::none_of(scores.begin(), scores.end(), [](float v) { return std::isfinite(v); }))
-      throw RunError("scorer '" + o.scorer + "' scored none of group " + std::to_string(k) + "'s " + std::to_string(K) +
-                     " candidates (first reason: " + first_failure + ")");
+      throw RunError("scorer '" + o.scorer + "' scored none of group " + std::to_string(k) + "'s " +
+                     std::to_string(K) + " candidates (first reason: " + first_failure + ")");
     size_t preferred = 0;
     for (size_t c = 0; c < K; ++c)
-      if (std::isfinite(scores[c]) && (!std::isfinite(scores[preferred]) || scores[c] > scores[preferred])) preferred = c;
-    // The candidates to draw: the chosen one, the scorer's favourite, the best by label (once each).
-    std::vector<std::pair<size_t, std::string>> drawn{{static_cast<size_t>(g.chosen), "chosen by " + g.chooser}};
+      if (std::isfinite(scores[c]) &&
+          (!std::isfinite(scores[preferred]) || scores[c] > scores[preferred]))
+        preferred = c;
+    // The candidates to draw: the chosen one, the scorer's favourite, the best by label (once
+    // each).
+    std::vector<std::pair<size_t, std::string>> drawn{
+        {static_cast<size_t>(g.chosen), "chosen by " + g.chooser}};
     auto add = [&](size_t c, const std::string& why) {
       for (auto& [i, text] : drawn)
         if (i == c) {
@@ -209,15 +243,16 @@ int explain(Context& ctx, const ExplainOptions& o) {
     Json maps = Json::array();
     for (const auto& [c, why] : drawn) {
       if (!scored[c]) {
-        std::cerr << "warning: group " << k << " candidate " << c << " does not score (" << scored[c].message()
-                  << "); no map\n";
+        std::cerr << "warning: group " << k << " candidate " << c << " does not score ("
+                  << scored[c].message() << "); no map\n";
         continue;
       }
       const std::vector<OcclusionMap> m = occlusion_maps(*scorer, inputs[c], o.occlusion);
       OcclusionPanel p;
       std::ostringstream cap;
-      cap << "candidate " << c << " (" << why << ")" << "; score " << number(scores[c]) << ", label "
-          << number(g.labels[c]) << ", " << number(g.distances[c]) << " m";
+      cap << "candidate " << c << " (" << why << ")"
+          << "; score " << number(scores[c]) << ", label " << number(g.labels[c]) << ", "
+          << number(g.distances[c]) << " m";
       p.caption = cap.str();
       p.frames.push_back(inputs[c].current);
       for (const CameraFrames& more : inputs[c].more) p.frames.push_back(more.current);
@@ -227,18 +262,20 @@ int explain(Context& ctx, const ExplainOptions& o) {
         Json drop = Json::array();
         for (double d : one.drop) drop.push_back(maybe(d));
         const int s = one.strongest();
-        maps.push_back({{"candidate", c},
-                        {"why", why},
-                        {"camera", camera_names[static_cast<size_t>(one.camera)]},
-                        {"base", one.base},
-                        {"patch", one.patch},
-                        {"xs", one.xs},
-                        {"ys", one.ys},
-                        {"drop", drop},
-                        {"failed", one.failed},
-                        {"strongest", s < 0 ? Json() : Json({{"x", one.xs[static_cast<size_t>(s) % one.xs.size()]},
-                                                                                  {"y", one.ys[static_cast<size_t>(s) / one.xs.size()]},
-                                                                                  {"drop", one.drop[static_cast<size_t>(s)]}})}});
+        maps.push_back(
+            {{"candidate", c},
+             {"why", why},
+             {"camera", camera_names[static_cast<size_t>(one.camera)]},
+             {"base", one.base},
+             {"patch", one.patch},
+             {"xs", one.xs},
+             {"ys", one.ys},
+             {"drop", drop},
+             {"failed", one.failed},
+             {"strongest", s < 0 ? Json()
+                                 : Json({{"x", one.xs[static_cast<size_t>(s) % one.xs.size()]},
+                                         {"y", one.ys[static_cast<size_t>(s) / one.xs.size()]},
+                                         {"drop", one.drop[static_cast<size_t>(s)]}})}});
       }
     }
     const std::string stem = (fs::path(o.out) / ("group_" + std::to_string(k))).string();
@@ -246,14 +283,16 @@ int explain(Context& ctx, const ExplainOptions& o) {
 
     Json cands = Json::array();
     std::ostringstream table;
-    table << "\n## Group " << k << ": " << g.task << ", scene seed " << g.seed << ", episode " << g.episode << ", step "
-          << g.step << "\n\n"
-          << "Chosen by " << g.chooser << ": candidate " << g.chosen << ". Rank correlation with the labels: "
-          << "the recorded scores " << number(ranking(g.scores, g.labels)) << ", " << o.scorer << "'s scores now "
-          << number(ranking(scores, g.labels)) << ". Maps: group_" << k << ".png (patch " << o.occlusion.patch
-          << " px, stride " << o.occlusion.stride << " px).\n\n"
-          << "| candidate | label | distance (m) | recorded score (" << g.chooser << ") | score again (" << o.scorer
-          << ") | |\n"
+    table << "\n## Group " << k << ": " << g.task << ", scene seed " << g.seed << ", episode "
+          << g.episode << ", step " << g.step << "\n\n"
+          << "Chosen by " << g.chooser << ": candidate " << g.chosen
+          << ". Rank correlation with the labels: "
+          << "the recorded scores " << number(ranking(g.scores, g.labels)) << ", " << o.scorer
+          << "'s scores now " << number(ranking(scores, g.labels)) << ". Maps: group_" << k
+          << ".png (patch " << o.occlusion.patch << " px, stride " << o.occlusion.stride
+          << " px).\n\n"
+          << "| candidate | label | distance (m) | recorded score (" << g.chooser
+          << ") | score again (" << o.scorer << ") | |\n"
           << "|---|---|---|---|---|---|\n";
     for (size_t c = 0; c < K; ++c) {
       std::string mark;
@@ -270,18 +309,18 @@ int explain(Context& ctx, const ExplainOptions& o) {
     md += table.str();
     write_file_atomic(md_file, md);
     const Json doc{{"groups_file", o.groups_file},
-                             {"group", k},
-                             {"task", g.task},
-                             {"seed", g.seed},
-                             {"episode", g.episode},
-                             {"step", g.step},
-                             {"chooser", g.chooser},
-                             {"chosen", g.chosen},
-                             {"scorer", o.scorer},
-                             {"rank_correlation_recorded", maybe(ranking(g.scores, g.labels))},
-                             {"rank_correlation", maybe(ranking(scores, g.labels))},
-                             {"candidates", cands},
-                             {"maps", maps}};
+                   {"group", k},
+                   {"task", g.task},
+                   {"seed", g.seed},
+                   {"episode", g.episode},
+                   {"step", g.step},
+                   {"chooser", g.chooser},
+                   {"chosen", g.chosen},
+                   {"scorer", o.scorer},
+                   {"rank_correlation_recorded", maybe(ranking(g.scores, g.labels))},
+                   {"rank_correlation", maybe(ranking(scores, g.labels))},
+                   {"candidates", cands},
+                   {"maps", maps}};
     write_file_atomic(stem + ".json", json_text(doc, 1) + "\n");
     std::cout << table.str() << "\nwrote " << stem << ".png and " << stem << ".json\n";
   }

@@ -4,10 +4,10 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 
 #include "core/common/errors.h"
 
@@ -51,7 +51,8 @@ Image owned_copy(const ImageView& v) {
   const size_t row = static_cast<size_t>(v.width) * static_cast<size_t>(v.channels);
   im.pixels.resize(row * static_cast<size_t>(v.height));
   for (int y = 0; y < v.height; ++y)
-    std::copy_n(v.data + static_cast<size_t>(y) * v.stride(), row, im.pixels.begin() + static_cast<long>(row * static_cast<size_t>(y)));
+    std::copy_n(v.data + static_cast<size_t>(y) * v.stride(), row,
+                im.pixels.begin() + static_cast<long>(row * static_cast<size_t>(y)));
   return im;
 }
 
@@ -72,7 +73,9 @@ void fill_patch(Image& im, int x0, int y0, int patch, const std::vector<std::uin
   for (int y = y0; y < std::min(im.height, y0 + patch); ++y)
     for (int x = x0; x < std::min(im.width, x0 + patch); ++x)
       for (int c = 0; c < im.channels; ++c)
-        im.pixels[(static_cast<size_t>(y) * static_cast<size_t>(im.width) + static_cast<size_t>(x)) * static_cast<size_t>(im.channels) +
+        im.pixels[(static_cast<size_t>(y) * static_cast<size_t>(im.width) +
+                   static_cast<size_t>(x)) *
+                      static_cast<size_t>(im.channels) +
                   static_cast<size_t>(c)] = colour[static_cast<size_t>(c)];
 }
 
@@ -80,10 +83,11 @@ void fill_patch(Image& im, int x0, int y0, int patch, const std::vector<std::uin
 
 std::vector<int> patch_corners(int size, int patch, int stride) {
   if (patch < 1 || patch > size)
-    throw ConfigError("occlusion patch " + std::to_string(patch) + " px does not fit frames of " + std::to_string(size) +
-                      " px (1.." + std::to_string(size) + ")");
+    throw ConfigError("occlusion patch " + std::to_string(patch) + " px does not fit frames of " +
+                      std::to_string(size) + " px (1.." + std::to_string(size) + ")");
   if (stride < 1 || stride > size)
-    throw ConfigError("occlusion stride " + std::to_string(stride) + " px is not in 1.." + std::to_string(size));
+    throw ConfigError("occlusion stride " + std::to_string(stride) + " px is not in 1.." +
+                      std::to_string(size));
   std::vector<int> out;
   for (int x = 0; x + patch <= size; x += stride) out.push_back(x);
   if (out.back() != size - patch) out.push_back(size - patch);
@@ -99,7 +103,8 @@ std::vector<double> OcclusionMap::per_pixel() const {
       if (std::isnan(d)) continue;
       for (int y = ys[r]; y < std::min(height, ys[r] + patch); ++y)
         for (int x = xs[c]; x < std::min(width, xs[c] + patch); ++x) {
-          const size_t i = static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x);
+          const size_t i =
+              static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x);
           sum[i] += d;
           ++count[i];
         }
@@ -111,11 +116,13 @@ std::vector<double> OcclusionMap::per_pixel() const {
 int OcclusionMap::strongest() const {
   int best = -1;
   for (size_t i = 0; i < drop.size(); ++i)
-    if (!std::isnan(drop[i]) && (best < 0 || drop[i] > drop[static_cast<size_t>(best)])) best = static_cast<int>(i);
+    if (!std::isnan(drop[i]) && (best < 0 || drop[i] > drop[static_cast<size_t>(best)]))
+      best = static_cast<int>(i);
   return best;
 }
 
-std::vector<OcclusionMap> occlusion_maps(Scorer& scorer, const ScoreInput& input, const OcclusionOptions& o) {
+std::vector<OcclusionMap> occlusion_maps(Scorer& scorer, const ScoreInput& input,
+                                         const OcclusionOptions& o) {
   if (o.batch < 1) throw ConfigError("occlusion batch must be at least 1");
   const Result<double> base = scorer.score(input);
   if (!base) throw RunError("the input does not score: " + base.message());
@@ -126,7 +133,8 @@ std::vector<OcclusionMap> occlusion_maps(Scorer& scorer, const ScoreInput& input
     for (const ImageView& f : frames)
       if (f.empty() || f.width != frames.back().width || f.height != frames.back().height ||
           f.channels != frames.back().channels)
-        throw ConfigError("occlusion: camera " + std::to_string(v) + "'s frames are empty or differ in size");
+        throw ConfigError("occlusion: camera " + std::to_string(v) +
+                          "'s frames are empty or differ in size");
     OcclusionMap m;
     m.camera = v;
     m.width = frames.back().width;
@@ -150,7 +158,8 @@ std::vector<OcclusionMap> occlusion_maps(Scorer& scorer, const ScoreInput& input
       for (size_t k = 0; k < n; ++k) {
         const size_t p = first + k;
         const int x0 = m.xs[p % m.xs.size()], y0 = m.ys[p / m.xs.size()];
-        for (size_t f = 0; f < hidden[k].size(); ++f) fill_patch(hidden[k][f], x0, y0, o.patch, colours[f]);
+        for (size_t f = 0; f < hidden[k].size(); ++f)
+          fill_patch(hidden[k][f], x0, y0, o.patch, colours[f]);
         set_camera_frames(inputs[k], v, hidden[k]);
       }
       const std::vector<Result<double>> scores = scorer.score_batch(inputs);
@@ -196,7 +205,9 @@ void write_occlusion_picture(const std::string& path, const std::vector<Occlusio
       for (std::string w; words >> w;) {
         const std::string longer = current.empty() ? w : current + " " + w;
         int base = 0;
-        if (!current.empty() && cv::getTextSize(longer, cv::FONT_HERSHEY_PLAIN, 1.0, 1, &base).width > column - gap - 4) {
+        if (!current.empty() &&
+            cv::getTextSize(longer, cv::FONT_HERSHEY_PLAIN, 1.0, 1, &base).width >
+                column - gap - 4) {
           lines.push_back(current);
           current = w;
         } else {
@@ -208,15 +219,15 @@ void write_occlusion_picture(const std::string& path, const std::vector<Occlusio
     most_lines = std::max(most_lines, lines.size());
   }
   const int caption = static_cast<int>(most_lines) * line + 4;
-  cv::Mat canvas(caption + static_cast<int>(views) * tile + legend, static_cast<int>(panels.size()) * column,
-                 CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::Mat canvas(caption + static_cast<int>(views) * tile + legend,
+                 static_cast<int>(panels.size()) * column, CV_8UC3, cv::Scalar(255, 255, 255));
   const std::array<double, 3> red{220, 30, 30}, blue{30, 70, 220};  // RGB
   for (size_t c = 0; c < panels.size(); ++c) {
     const OcclusionPanel& p = panels[c];
     const int x0 = static_cast<int>(c) * column;
     for (size_t l = 0; l < captions[c].size(); ++l)
-      cv::putText(canvas, captions[c][l], cv::Point(x0 + 4, 14 + line * static_cast<int>(l)), cv::FONT_HERSHEY_PLAIN, 1.0,
-                  cv::Scalar(0, 0, 0), 1);
+      cv::putText(canvas, captions[c][l], cv::Point(x0 + 4, 14 + line * static_cast<int>(l)),
+                  cv::FONT_HERSHEY_PLAIN, 1.0, cv::Scalar(0, 0, 0), 1);
     for (size_t v = 0; v < views && v < p.frames.size(); ++v) {
       const ImageView& f = p.frames[v];
       cv::Mat rgb(f.height, f.width, CV_8UC3, const_cast<std::uint8_t*>(f.data), f.stride());
@@ -229,7 +240,8 @@ void write_occlusion_picture(const std::string& path, const std::vector<Occlusio
         cv::Mat small(m.height, m.width, CV_64F);
         for (int y = 0; y < m.height; ++y)
           for (int x = 0; x < m.width; ++x) {
-            const double d = px[static_cast<size_t>(y) * static_cast<size_t>(m.width) + static_cast<size_t>(x)];
+            const double d =
+                px[static_cast<size_t>(y) * static_cast<size_t>(m.width) + static_cast<size_t>(x)];
             small.at<double>(y, x) = std::isnan(d) ? 0.0 : d / most;
           }
         cv::Mat weight;
@@ -241,20 +253,22 @@ void write_occlusion_picture(const std::string& path, const std::vector<Occlusio
             const std::array<double, 3>& col = w >= 0 ? red : blue;
             cv::Vec3b& px3 = over.at<cv::Vec3b>(y, x);
             for (int k = 0; k < 3; ++k)
-              px3[k] = cv::saturate_cast<std::uint8_t>(px3[k] * (1 - a) + col[static_cast<size_t>(k)] * a);
+              px3[k] = cv::saturate_cast<std::uint8_t>(px3[k] * (1 - a) +
+                                                       col[static_cast<size_t>(k)] * a);
           }
       }
       const int y0 = caption + static_cast<int>(v) * tile;
       big.copyTo(canvas(cv::Rect(x0, y0, tile, tile)));
       over.copyTo(canvas(cv::Rect(x0 + tile, y0, tile, tile)));
       if (v < camera_names.size())
-        cv::putText(canvas, camera_names[v], cv::Point(x0 + 4, y0 + 14), cv::FONT_HERSHEY_PLAIN, 1.0,
-                    cv::Scalar(255, 255, 255), 1);
+        cv::putText(canvas, camera_names[v], cv::Point(x0 + 4, y0 + 14), cv::FONT_HERSHEY_PLAIN,
+                    1.0, cv::Scalar(255, 255, 255), 1);
     }
   }
-  cv::putText(canvas,
-              cv::format("red: hiding it lowers the score, blue: raises it; full colour = %.3f", most),
-              cv::Point(4, canvas.rows - 6), cv::FONT_HERSHEY_PLAIN, 1.0, cv::Scalar(0, 0, 0), 1);
+  cv::putText(
+      canvas,
+      cv::format("red: hiding it lowers the score, blue: raises it; full colour = %.3f", most),
+      cv::Point(4, canvas.rows - 6), cv::FONT_HERSHEY_PLAIN, 1.0, cv::Scalar(0, 0, 0), 1);
   cv::Mat bgr;
   cv::cvtColor(canvas, bgr, cv::COLOR_RGB2BGR);
   bool ok = false;

@@ -15,17 +15,17 @@
 namespace densereward {
 
 struct OcclusionOptions {
-  int patch = 16;   // side of the hidden square (pixels of the camera's frames)
-  int stride = 8;   // step between patches; the last row and column reach the far edges
-  int batch = 32;   // inputs per score_batch call
+  int patch = 16;  // side of the hidden square (pixels of the camera's frames)
+  int stride = 8;  // step between patches; the last row and column reach the far edges
+  int batch = 32;  // inputs per score_batch call
 };
 
 struct OcclusionMap {
   int camera = 0;             // 0: the input's history/current; k >= 1: input.more[k - 1]
   int width = 0, height = 0;  // the camera's frame size
   int patch = 0;
-  double base = 0.0;          // the input's score as it is
-  std::vector<int> xs, ys;    // left and top edges of the patches
+  double base = 0.0;        // the input's score as it is
+  std::vector<int> xs, ys;  // left and top edges of the patches
   // drop[row * xs.size() + col]: base minus the score with patch (xs[col], ys[row]) hidden; NaN
   // where that score failed. Positive: what the patch hides raised the score.
   std::vector<double> drop;
@@ -46,12 +46,13 @@ std::vector<int> patch_corners(int size, int patch, int stride);
 // One map per camera of `input` (its current frame, then `more`'s). Throws RunError with the
 // scorer's reason when `input` itself fails to score, ConfigError when the options do not fit the
 // frames or a camera's frames differ in size.
-std::vector<OcclusionMap> occlusion_maps(Scorer& scorer, const ScoreInput& input, const OcclusionOptions& options);
+std::vector<OcclusionMap> occlusion_maps(Scorer& scorer, const ScoreInput& input,
+                                         const OcclusionOptions& options);
 
 // A column of an explanation picture: a caption, and per camera the current frame and its map.
 struct OcclusionPanel {
   std::string caption;
-  std::vector<ImageView> frames;  // the current frame of each camera
+  std::vector<ImageView> frames;   // the current frame of each camera
   std::vector<OcclusionMap> maps;  // the same cameras' maps
 };
 

@@ -22,7 +22,8 @@ Image frame_with_square(int x, int y, int side) {
   im.width = im.height = kSize;
   im.pixels.assign(static_cast<size_t>(kSize) * kSize * 3, 100);
   for (int r = y; r < y + side; ++r)
-    for (int c = x; c < x + side; ++c) im.pixels[(static_cast<size_t>(r) * kSize + static_cast<size_t>(c)) * 3] = 250;
+    for (int c = x; c < x + side; ++c)
+      im.pixels[(static_cast<size_t>(r) * kSize + static_cast<size_t>(c)) * 3] = 250;
   return im;
 }
 
@@ -31,15 +32,18 @@ Image frame_with_square(int x, int y, int side) {
 // With `fail_below`, a score below it is an error instead.
 class SquareScorer final : public Scorer {
  public:
-  SquareScorer(int view, bool history, double fail_below = -1) : view_(view), history_(history), fail_below_(fail_below) {}
+  SquareScorer(int view, bool history, double fail_below = -1)
+      : view_(view), history_(history), fail_below_(fail_below) {}
   [[nodiscard]] int history_length() const override { return 1; }
   Result<double> score(const ScoreInput& in) override {
     ++calls;
-    const ImageView& f = view_ == 0 ? (history_ ? in.history.at(0) : in.current)
-                                    : (history_ ? in.more.at(0).history.at(0) : in.more.at(0).current);
+    const ImageView& f = view_ == 0
+                             ? (history_ ? in.history.at(0) : in.current)
+                             : (history_ ? in.more.at(0).history.at(0) : in.more.at(0).current);
     double sum = 0;
     for (int r = 12; r < 18; ++r)
-      for (int c = 30; c < 36; ++c) sum += f.data[static_cast<size_t>(r) * f.stride() + static_cast<size_t>(c) * 3];
+      for (int c = 30; c < 36; ++c)
+        sum += f.data[static_cast<size_t>(r) * f.stride() + static_cast<size_t>(c) * 3];
     const double s = sum / (36 * 255.0);
     if (s < fail_below_) return Status::error("too dark to score");
     return s;
@@ -70,7 +74,9 @@ OcclusionOptions patches(int patch, int stride) {
   return o;
 }
 
-bool overlaps(int x, int y, int patch) { return x < 36 && x + patch > 30 && y < 18 && y + patch > 12; }
+bool overlaps(int x, int y, int patch) {
+  return x < 36 && x + patch > 30 && y < 18 && y + patch > 12;
+}
 
 TEST(Occlusion, PatchCornersReachTheFarEdge) {
   EXPECT_EQ(patch_corners(96, 16, 8), (std::vector<int>{0, 8, 16, 24, 32, 40, 48, 56, 64, 72, 80}));
@@ -106,7 +112,8 @@ TEST(Occlusion, OnlyPatchesOverWhatTheScorerReadsLowerItsScore) {
   // The strongest patch covers the whole square.
   const int s = m.strongest();
   ASSERT_GE(s, 0);
-  const int sx = m.xs[static_cast<size_t>(s) % m.xs.size()], sy = m.ys[static_cast<size_t>(s) / m.xs.size()];
+  const int sx = m.xs[static_cast<size_t>(s) % m.xs.size()],
+            sy = m.ys[static_cast<size_t>(s) / m.xs.size()];
   EXPECT_TRUE(sx <= 30 && sx + 8 >= 36 && sy <= 12 && sy + 8 >= 18) << sx << "," << sy;
   // The other camera holds nothing the scorer reads.
   for (double d : maps[1].drop) EXPECT_EQ(d, 0.0);
@@ -153,13 +160,16 @@ TEST(Occlusion, FailedScoresAreHolesAndAFailingInputIsAnError) {
   EXPECT_TRUE(std::isnan(m.per_pixel()[14 * kSize + 32]));
 
   Input dark;
-  dark.frames[1] = frame_with_square(0, 40, 4);  // the scorer's square is grey: it fails on the input itself
+  dark.frames[1] =
+      frame_with_square(0, 40, 4);  // the scorer's square is grey: it fails on the input itself
   dark.in.current = dark.frames[1].view();
   try {
     occlusion_maps(scorer, dark.in, o);
     FAIL() << "no error";
   } catch (const RunError& e) {
-    EXPECT_NE(std::string(e.what()).find("the input does not score: too dark to score"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("the input does not score: too dark to score"),
+              std::string::npos)
+        << e.what();
   }
 }
 
@@ -177,7 +187,8 @@ TEST(Occlusion, ThePictureIsAPngOfAColumnPerPanel) {
   const cv::Mat im = cv::imread(path, cv::IMREAD_COLOR);
   ASSERT_FALSE(im.empty());
   EXPECT_EQ(im.cols, 2 * (2 * 2 * kSize + 8));
-  EXPECT_EQ(im.rows, 2 * 15 + 4 + 2 * 2 * kSize + 22);  // the caption's two lines, the cameras, the legend
+  EXPECT_EQ(im.rows,
+            2 * 15 + 4 + 2 * 2 * kSize + 22);  // the caption's two lines, the cameras, the legend
   // Beside the square, where the patches that hid it reach, the map is drawn red (OpenCV reads
   // BGR) over the grey frame; the frame itself is drawn grey there.
   const cv::Vec3b over = im.at<cv::Vec3b>(34 + 2 * 14, 2 * kSize + 2 * 28);
