@@ -79,6 +79,31 @@ void fill_patch(Image& im, int x0, int y0, int patch, const std::vector<std::uin
                   static_cast<size_t>(c)] = colour[static_cast<size_t>(c)];
 }
 
+// A caption's lines: cut at "; ", and between words where a line would be wider than `width` px.
+std::vector<std::string> wrap_caption(const std::string& caption, int width) {
+  std::vector<std::string> lines;
+  std::string rest = caption;
+  while (!rest.empty()) {
+    const size_t cut = rest.find("; ");
+    std::istringstream words(rest.substr(0, cut));
+    rest = cut == std::string::npos ? "" : rest.substr(cut + 2);
+    std::string current;
+    for (std::string w; words >> w;) {
+      const std::string longer = current.empty() ? w : current + " " + w;
+      int base = 0;
+      if (!current.empty() &&
+          cv::getTextSize(longer, cv::FONT_HERSHEY_PLAIN, 1.0, 1, &base).width > width) {
+        lines.push_back(current);
+        current = w;
+      } else {
+        current = longer;
+      }
+    }
+    if (!current.empty()) lines.push_back(current);
+  }
+  return lines;
+}
+
 }  // namespace
 
 std::vector<int> patch_corners(int size, int patch, int stride) {
@@ -185,41 +210,22 @@ void write_occlusion_picture(const std::string& path, const std::vector<Occlusio
       for (double d : m.drop)
         if (!std::isnan(d)) most = std::max(most, std::abs(d));
   const size_t views = panels[0].frames.size();
-  int tile = 0;
+  int tile = 0, tile_h = 0;  // the largest frame, scaled
   for (const OcclusionPanel& p : panels)
-    for (const ImageView& f : p.frames) tile = std::max(tile, f.width * scale);
+    for (const ImageView& f : p.frames) {
+      tile = std::max(tile, f.width * scale);
+      tile_h = std::max(tile_h, f.height * scale);
+    }
   const int legend = 22, gap = 8, line = 15;
   const int column = 2 * tile + gap;
-  // Captions wrapped to the column: at "; ", and between words where a line would not fit.
   std::vector<std::vector<std::string>> captions;
   size_t most_lines = 1;
   for (const OcclusionPanel& p : panels) {
-    std::vector<std::string>& lines = captions.emplace_back();
-    std::string rest = p.caption;
-    while (!rest.empty()) {
-      const size_t cut = rest.find("; ");
-      std::string part = rest.substr(0, cut);
-      rest = cut == std::string::npos ? "" : rest.substr(cut + 2);
-      std::string current;
-      std::istringstream words(part);
-      for (std::string w; words >> w;) {
-        const std::string longer = current.empty() ? w : current + " " + w;
-        int base = 0;
-        if (!current.empty() &&
-            cv::getTextSize(longer, cv::FONT_HERSHEY_PLAIN, 1.0, 1, &base).width >
-                column - gap - 4) {
-          lines.push_back(current);
-          current = w;
-        } else {
-          current = longer;
-        }
-      }
-      if (!current.empty()) lines.push_back(current);
-    }
-    most_lines = std::max(most_lines, lines.size());
+    captions.push_back(wrap_caption(p.caption, column - gap - 4));
+    most_lines = std::max(most_lines, captions.back().size());
   }
   const int caption = static_cast<int>(most_lines) * line + 4;
-  cv::Mat canvas(caption + static_cast<int>(views) * tile + legend,
+  cv::Mat canvas(caption + static_cast<int>(views) * tile_h + legend,
                  static_cast<int>(panels.size()) * column, CV_8UC3, cv::Scalar(255, 255, 255));
   const std::array<double, 3> red{220, 30, 30}, blue{30, 70, 220};  // RGB
   for (size_t c = 0; c < panels.size(); ++c) {
@@ -232,7 +238,7 @@ void write_occlusion_picture(const std::string& path, const std::vector<Occlusio
       const ImageView& f = p.frames[v];
       cv::Mat rgb(f.height, f.width, CV_8UC3, const_cast<std::uint8_t*>(f.data), f.stride());
       cv::Mat big;
-      cv::resize(rgb, big, cv::Size(tile, tile), 0, 0, cv::INTER_LINEAR);
+      cv::resize(rgb, big, cv::Size(tile, tile_h), 0, 0, cv::INTER_LINEAR);
       cv::Mat over = big.clone();
       if (v < p.maps.size() && most > 0) {
         const OcclusionMap& m = p.maps[v];
@@ -245,8 +251,8 @@ void write_occlusion_picture(const std::string& path, const std::vector<Occlusio
             small.at<double>(y, x) = std::isnan(d) ? 0.0 : d / most;
           }
         cv::Mat weight;
-        cv::resize(small, weight, cv::Size(tile, tile), 0, 0, cv::INTER_LINEAR);
-        for (int y = 0; y < tile; ++y)
+        cv::resize(small, weight, cv::Size(tile, tile_h), 0, 0, cv::INTER_LINEAR);
+        for (int y = 0; y < tile_h; ++y)
           for (int x = 0; x < tile; ++x) {
             const double w = weight.at<double>(y, x);
             const double a = 0.7 * std::min(1.0, std::abs(w));
@@ -257,9 +263,9 @@ void write_occlusion_picture(const std::string& path, const std::vector<Occlusio
                                                        col[static_cast<size_t>(k)] * a);
           }
       }
-      const int y0 = caption + static_cast<int>(v) * tile;
-      big.copyTo(canvas(cv::Rect(x0, y0, tile, tile)));
-      over.copyTo(canvas(cv::Rect(x0 + tile, y0, tile, tile)));
+      const int y0 = caption + static_cast<int>(v) * tile_h;
+      big.copyTo(canvas(cv::Rect(x0, y0, tile, tile_h)));
+      over.copyTo(canvas(cv::Rect(x0 + tile, y0, tile, tile_h)));
       if (v < camera_names.size())
         cv::putText(canvas, camera_names[v], cv::Point(x0 + 4, y0 + 14), cv::FONT_HERSHEY_PLAIN,
                     1.0, cv::Scalar(255, 255, 255), 1);
