@@ -157,11 +157,15 @@ int explain(Context& ctx, const ExplainOptions& o) {
   const size_t count = reader.groups().size();
   for (int k : o.groups)
     if (k < 0 || static_cast<size_t>(k) >= count)
-      throw ConfigError("--group " + std::to_string(k) + ": '" + o.groups_file +
-                        "' holds groups 0.." + std::to_string(static_cast<long>(count) - 1) + " (" +
-                        std::to_string(count) + ")");
+      throw ConfigError("--group " + std::to_string(k) + ": '" + o.groups_file + "' holds " +
+                        (count == 0 ? std::string("no groups")
+                                    : "groups 0.." + std::to_string(count - 1) + " (" +
+                                          std::to_string(count) + ")"));
   if (!o.groups.empty() && o.scorer.empty())
     throw ConfigError("--group needs --scorer: the scorer whose maps to draw");
+  if (o.groups.empty() && !o.scorer.empty())
+    throw ConfigError(
+        "--scorer needs --group: the groups (groups.csv lists them) to score again and map");
   // The scorer, and which of the file's cameras it sees, in its order.
   PluginPtr<Scorer> scorer;
   std::vector<size_t> cameras;
@@ -187,10 +191,8 @@ int explain(Context& ctx, const ExplainOptions& o) {
                         "; scorer '" + o.scorer + "' sees history " +
                         std::to_string(scorer->history_length()) + ", stride " +
                         number(scorer->history_stride(), 3) + " s");
-  }
-  if (!o.groups.empty()) {  // the options fit the file's frames (checked here, before anything is
-                            // written)
-    patch_corners(shape.size, o.occlusion.patch, o.occlusion.stride);
+    patch_corners(shape.size, o.occlusion.patch,
+                  o.occlusion.stride);  // throws when they do not fit
   }
   fs::create_directories(o.out);
   write_file_atomic((fs::path(o.out) / "groups.csv").string(), groups_csv(reader));

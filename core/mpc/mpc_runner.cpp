@@ -380,9 +380,12 @@ MpcEpisode MpcRunner::run(const std::string& task, std::uint64_t seed, Scorer* s
     }
     double lo = 0, hi = 0, sum = 0, sum2 = 0;
     int n = 0;
+    std::vector<double> scored_scores, scored_labels;  // for the rank correlation
     for (size_t i = 0; i < s.candidates.size(); ++i) {
       const CandidateOutcome& c = s.candidates[i];
       if (!c.scored) continue;
+      scored_scores.push_back(c.score);
+      scored_labels.push_back(c.label);
       lo = n == 0 ? c.score : std::min(lo, c.score);
       hi = n == 0 ? c.score : std::max(hi, c.score);
       sum += c.score;
@@ -392,12 +395,6 @@ MpcEpisode MpcRunner::run(const std::string& task, std::uint64_t seed, Scorer* s
     }
     s.spread = hi - lo;
     s.score_sd = n > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * sum / n) / (n - 1))) : 0.0;
-    std::vector<double> scored_scores, scored_labels;
-    for (const CandidateOutcome& c : s.candidates)
-      if (c.scored) {
-        scored_scores.push_back(c.score);
-        scored_labels.push_back(c.label);
-      }
     s.rank_correlation = spearman(scored_scores, scored_labels);
     if (groups && s.chosen >= 0) {
       CandidateGroup g;

@@ -397,6 +397,7 @@ TEST(CliExplain, RankCorrelationsMapsAndBadInput) {
   const std::vector<Bad> bad = {
       {groups + " --group 2 --scorer flaky", "--group 2: '" + groups + "' holds groups 0..1 (2)"},
       {groups + " --group 0", "--group needs --scorer"},
+      {groups + " --scorer flaky", "--scorer needs --group"},
       {groups + " --group 0 --scorer oracle", "scorer 'oracle' reads no images"},
       {groups + " --group 0 --scorer flaky --patch 40", "occlusion patch 40 px does not fit frames of 32 px"},
       {kConfigs + "mpc.yaml", "is not a candidate-group file"},
