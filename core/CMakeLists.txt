@@ -14,6 +14,7 @@ find_package(ZLIB REQUIRED)
 
 add_library(densereward_core SHARED
   common/files.cpp
+  common/statistics.cpp
   plugin_loader/plugin_registry.cpp
   config/param_values.cpp
   config/pipeline_config.cpp
@@ -28,7 +29,7 @@ add_library(densereward_core SHARED
   planning/collision_scene.cpp
   episode/episode_options.cpp
   episode/contact_probe.cpp
-  episode/state_sample.cpp
+  episode/arm_session.cpp
   episode/episode_tracker.cpp
   episode/plausibility.cpp
   episode/episode_runner.cpp

@@ -9,9 +9,9 @@
 #include <random>
 #include <set>
 
-#include "core/episode/contact_probe.h"
-#include "core/episode/episode_tracker.h"
+#include "core/episode/arm_session.h"
 #include "core/episode/plausibility.h"
+#include "core/scene/body_extent.h"
 #include "core/planning/collision_scene.h"
 
 namespace densereward {
@@ -22,11 +22,8 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-struct Reject {
-  explicit Reject(std::string why, std::string numbers = "") : reason(std::move(why)), detail(std::move(numbers)) {}
-  std::string reason;  // a stable key (EpisodeResult::reject_reason)
-  std::string detail;  // its numbers, if any
-};
+// A rejection: a stable key (EpisodeResult::reject_reason) and its numbers, if any.
+using Reject = AttemptRejected;
 
 // Top surface height of a static body (container) above its origin, from its geometry.
 double top_of(const BodySpec& b) {
@@ -47,66 +44,56 @@ class Episode {
  public:
   Episode(const WorldFactory& f, const EpisodeOptions& o, EpisodePlugins& p, std::uint64_t seed,
           const std::string& mode, EpisodeResult& out)
-      : f_(f), o_(o), p_(p), seed_(seed), out_(out), rng_(seed ^ 0x5eedULL) {
+      : f_(f), o_(o), p_(p), seed_(seed), out_(out), rng_(seed ^ 0x5eedULL), session_(f, o, *p.physics) {
     out_.record.failure_mode = mode;
     out_.record.seed = seed;
   }
 
-  void run() {
-    auto t0 = Clock::now();
-    world_ = f_.make(seed_, out_.scene);
-    out_.record.instruction = out_.scene.instruction;
-    out_.times.scene += seconds_since(t0);
-    const RobotSpec& robot = world_.robot;
-    object_ = index_of(out_.scene.target);
-    container_ = index_of(out_.scene.container);
-    for (size_t i = 0; i < world_.bodies.size(); ++i)
-      if (world_.bodies[i].role == BodySpec::Role::kTable) table_ = static_cast<int>(i);
-    probe_.emplace(world_, object_, table_, o_.impact_force);
+  // What the attempt leaves however it ended: the scene drawn and the session's times.
+  void collect() {
+    if (out_.scene.target.empty()) out_.scene = session_.scene();
+    if (out_.record.instruction.empty()) out_.record.instruction = session_.scene().instruction;
+    const SessionTimes& t = session_.times();
+    out_.times.scene += t.scene;
+    out_.times.physics += t.physics;
+    out_.times.ik += t.ik;
+    out_.times.labelling += t.sampling;
+    out_.times.steps += t.steps;
+  }
 
-    t0 = Clock::now();
-    if (Status s = p_.physics->build(world_); !s) throw Reject{std::string(kPhysicsBuildFailed) + s.message()};
-    out_.times.physics += seconds_since(t0);
+  void run() {
+    // The scene, built, settled and read at rest; the world's bodies where they settled.
+    session_.start(seed_);
+    out_.scene = session_.scene();
+    out_.record.instruction = out_.scene.instruction;
+    world_ = session_.world();
+    object_ = session_.parts().object;
+    container_ = session_.parts().container;
+    table_ = session_.parts().table;
     ctx_.seed = seed_;
     ctx_.rng = &rng_;
-    ctx_.control_dt = f_.timestep() * f_.steps_per_control();
-    frame_every_ = std::max(1, static_cast<int>(std::lround(1.0 / (o_.frame_hz * ctx_.control_dt))));
+    ctx_.control_dt = session_.control_dt();
+    frame_every_ = session_.steps_per_frame();
     out_.record.frame_dt = frame_every_ * ctx_.control_dt;
     out_.record.source = "";
     out_.record.table_height = out_.scene.table_height;
     out_.record.object_half_height = out_.scene.object_half_height;
-
-    // Settle, then take the scene as it rests.
-    q_cmd_ = robot.home;
-    opening_cmd_ = f_.kinematics().max_opening();
-    hold(o_.settle_time, false);
-    read_state();
-    probe_->set_baseline(contacts_);
-    out_.record.object_initial_pose = object_pose_;
+    check_physics();
+    out_.record.object_initial_pose = object_pose();
     out_.record.container_pose = body_pose(container_);
-    if (container_ >= 0) container_centre_ = horizontal_centre(world_.bodies[static_cast<size_t>(container_)]);
-    out_.record.container_centre = container_centre_;
-    if (container_ >= 0)
-      for (int k = 0; k < 3; ++k) {
-        const auto [lo, hi] = extent_along(world_.bodies[static_cast<size_t>(container_)], Pose::Identity(), Vec3::Unit(k));
-        out_.container_size[k] = hi - lo;
-      }
+    out_.record.container_centre = session_.parts().container_centre;
+    for (int k = 0; k < 3; ++k) {
+      const auto [lo, hi] = extent_along(world_.bodies[static_cast<size_t>(container_)], Pose::Identity(), Vec3::Unit(k));
+      out_.container_size[k] = hi - lo;
+    }
     for (size_t i = 0; i < world_.bodies.size(); ++i) world_.bodies[i].pose = body_pose(static_cast<int>(i));
-    TrackerThresholds thresholds;
-    thresholds.d_place = o_.d_place;
-    thresholds.lift_height = o_.lift_height;
-    TrackerStart start;
-    start.object_position = object_pose_.translation();
-    start.ee_object_distance = (ee_pose_.translation() - object_pose_.translation()).norm();
-    start.object_half_height = out_.scene.object_half_height;
-    tracker_.emplace(thresholds, ProgressWeights{}, start);
 
     std::vector<CameraSpec> cams = out_.scene.cameras;
     for (const auto& c : cams) out_.camera_names.push_back(c.name);
     const size_t dataset_cams = cams.size();
     for (const CameraSpec& c : grasp_cameras()) cams.push_back(c);
-    t0 = Clock::now();
-    if (Status s = p_.renderer->build(world_, cams); !s) throw Reject{std::string(kRendererBuildFailed) + s.message()};
+    const auto t0 = Clock::now();
+    if (Status s = p_.renderer->build(world_, cams); !s) throw Reject(std::string(kRendererBuildFailed) + s.message());
     out_.images.assign(dataset_cams, {});
     check_in_view(dataset_cams);
     out_.times.rendering += seconds_since(t0);
@@ -117,7 +104,7 @@ class Episode {
     }
     p_.mode->on_episode_start(ctx_);
     const std::vector<GraspCandidate> candidates = sample_grasps(static_cast<int>(dataset_cams));
-    if (candidates.empty()) throw Reject{"no grasp"};
+    if (candidates.empty()) throw Reject("no grasp");
 
     scene_ = std::make_unique<CollisionScene>(f_.kinematics(), world_.bodies, o_.collision_padding);
     choose_grasp(candidates);
@@ -131,64 +118,50 @@ class Episode {
       run_segment(s);
     }
     // After an early end the scene is shown for a second: the failure's consequence is recorded.
-    hold(end_ ? 1.0 : 0.5, true);
+    hold(end_ ? 1.0 : 0.5);
     if (frames().back().time < now()) capture();
     label();
   }
 
  private:
   std::vector<FrameRecord>& frames() { return out_.record.frames; }
-  double now() const { return p_.physics->time(); }
-  int index_of(const std::string& name) const {
-    for (size_t i = 0; i < world_.bodies.size(); ++i)
-      if (world_.bodies[i].name == name) return static_cast<int>(i);
-    return -1;
-  }
-  Pose body_pose(int i) const { return poses_bodies_.empty() ? world_.bodies[static_cast<size_t>(i)].pose
-                                                             : poses_bodies_[static_cast<size_t>(i)]; }
+  double now() const { return session_.time(); }
+  // The state as last read (ArmSession::read).
+  const ArmReading& reading() const { return session_.reading(); }
+  const Pose& object_pose() const { return reading().object; }
+  const Pose& ee_pose() const { return reading().ee; }
+  const ContactFacts& facts() const { return reading().facts; }
+  const Pose& body_pose(int i) const { return reading().bodies[static_cast<size_t>(i)]; }
+  const VecX& q_cmd() const { return session_.target(); }
 
   // ---- state and contacts ----------------------------------------------------------------
   // The object's physics, from its geometry and motion (core/episode/plausibility.h): through the
   // table (its highest point below the top while over it: an engine fault, never data; falling
   // off the table's edge is not), into it, or moving as nothing in the scene could move it.
-  void check_physics(const ContactFacts& f) {
+  void check_physics() {
+    const ContactFacts& f = facts();
     double penetration = f.object_penetration;
     if (table_ >= 0) {
       const BodySpec& t = world_.bodies[static_cast<size_t>(table_)];
-      const Vec3 p = object_pose_.translation();
+      const Vec3 p = object_pose().translation();
       for (const Geometry& g : t.geoms) {
         if (g.type != Geometry::Type::kBox) continue;
         const Vec3 local = (t.pose * g.origin).inverse() * p;
         if (std::abs(local.x()) >= 0.5 * g.size.x() - 0.01 || std::abs(local.y()) >= 0.5 * g.size.y() - 0.01) continue;
-        const auto [lowest, highest] = z_extent(world_.bodies[static_cast<size_t>(object_)], object_pose_);
+        const auto [lowest, highest] = z_extent(world_.bodies[static_cast<size_t>(object_)], object_pose());
         const double top = out_.scene.table_height;
         if (highest < top - 0.01)
-          throw Reject{implausible::kTunnelled, "its highest point " + std::to_string(top - highest) + " m below the top"};
+          throw Reject(implausible::kTunnelled, "its highest point " + std::to_string(top - highest) + " m below the top");
         penetration = std::max(penetration, top - lowest);  // sunk into the table top
       }
     }
-    if (auto bad = plausibility_.sample(now(), object_pose_, f.finger_contacts() > 0 || f.arm_object, penetration))
-      throw Reject{bad->key, bad->detail};
+    if (auto bad = plausibility_.sample(now(), object_pose(), f.finger_contacts() > 0 || f.arm_object, penetration))
+      throw Reject(bad->key, bad->detail);
   }
 
   void read_state() {
-    const RobotState s = p_.physics->robot_state();
-    q_ = s.arm_positions;
-    qd_ = s.arm_velocities;
-    opening_ = s.gripper_opening;
-    p_.physics->poses(poses_links_, poses_bodies_);
-    ee_pose_ = f_.kinematics().ee_pose(q_);
-    object_pose_ = poses_bodies_[static_cast<size_t>(object_)];
-    for (int i = 0; i < q_.size(); ++i)
-      if (!std::isfinite(q_[i])) throw Reject{"physics unstable"};
-    if (!object_pose_.matrix().allFinite()) throw Reject{"physics unstable: the object's pose is not finite"};
-    contacts_ = p_.physics->contacts();
-    const ContactFacts f = probe_->read(contacts_);
-    check_physics(f);
-    finger_contact_ = f.finger_contacts();
-    object_table_ = f.object_on_table;
-    robot_scene_ = f.robot_scene;
-    arm_object_ = f.arm_object;
+    session_.read();
+    check_physics();
   }
 
   // A world camera whose drawn pose or field of view leaves the object outside its image (or
@@ -199,17 +172,17 @@ class Episode {
       if (spec.mount != "world") continue;
       Image scratch;
       ++out_.times.renders;
-      if (Status s = p_.renderer->render(poses_links_, poses_bodies_, static_cast<int>(c), scratch, nullptr); !s)
-        throw Reject{"renderer: " + s.message()};
+      if (Status s = p_.renderer->render(reading().links, reading().bodies, static_cast<int>(c), scratch, nullptr); !s)
+        throw Reject("renderer: " + s.message());
       const CameraIntrinsics k = p_.renderer->intrinsics(static_cast<int>(c));
-      const Vec3 p = p_.renderer->camera_pose(static_cast<int>(c)).inverse() * object_pose_.translation();
+      const Vec3 p = p_.renderer->camera_pose(static_cast<int>(c)).inverse() * object_pose().translation();
       const double u = p.z() > 0 ? k.fx * p.x() / p.z() + k.cx : -1, v = p.z() > 0 ? k.fy * p.y() / p.z() + k.cy : -1;
       const double mu = out_.scene.view_margin * k.width, mv = out_.scene.view_margin * k.height;
       if (p.z() <= 0 || u < mu || u > k.width - 1 - mu || v < mv || v > k.height - 1 - mv) {
         char detail[200];
         std::snprintf(detail, sizeof(detail), "camera %s: the object's centre is at (%.0f, %.0f) px of %d x %d%s",
                       spec.name.c_str(), u, v, k.width, k.height, p.z() <= 0 ? " (behind the camera)" : "");
-        throw Reject{"object out of view", detail};
+        throw Reject("object out of view", detail);
       }
     }
   }
@@ -217,7 +190,7 @@ class Episode {
   // ---- grasping ----------------------------------------------------------------------------
   std::vector<CameraSpec> grasp_cameras() const {
     std::vector<CameraSpec> out;
-    const Vec3 target = object_pose_.translation();
+    const Vec3 target = object_pose().translation();
     for (int i = 0; i < o_.grasp_views; ++i) {
       CameraSpec c;
       c.name = "__grasp" + std::to_string(i);
@@ -240,15 +213,15 @@ class Episode {
     std::vector<Image> rgb(static_cast<size_t>(o_.grasp_views));
     std::vector<DepthImage> depth(rgb.size()), hidden(rgb.size());
     std::vector<std::vector<std::uint8_t>> masks(rgb.size());
-    std::vector<Pose> bodies_hidden = poses_bodies_;
+    std::vector<Pose> bodies_hidden = reading().bodies;
     bodies_hidden[static_cast<size_t>(object_)].translation() += Vec3(0, 0, -50);
     for (int i = 0; i < o_.grasp_views; ++i) {
       const int cam = first_view + i;
       Image scratch;
       out_.times.renders += 2;
-      if (!p_.renderer->render(poses_links_, poses_bodies_, cam, rgb[i], &depth[i]) ||
-          !p_.renderer->render(poses_links_, bodies_hidden, cam, scratch, &hidden[i]))
-        throw Reject{"renderer failed on a grasp view"};
+      if (!p_.renderer->render(reading().links, reading().bodies, cam, rgb[i], &depth[i]) ||
+          !p_.renderer->render(reading().links, bodies_hidden, cam, scratch, &hidden[i]))
+        throw Reject("renderer failed on a grasp view");
       // The target's pixels: where removing it changes the depth.
       masks[i].resize(depth[i].metres.size());
       for (size_t k = 0; k < masks[i].size(); ++k)
@@ -267,8 +240,8 @@ class Episode {
     out_.times.grasp += seconds_since(t0);
     if (!r) {
       const std::string& why = r.message();
-      if (why.rfind(GraspSampler::kNoGrasp, 0) == 0) throw Reject{"no grasp", why.substr(std::strlen(GraspSampler::kNoGrasp))};
-      throw Reject{"grasp sampler: " + why};
+      if (why.rfind(GraspSampler::kNoGrasp, 0) == 0) throw Reject("no grasp", why.substr(std::strlen(GraspSampler::kNoGrasp)));
+      throw Reject("grasp sampler: " + why);
     }
     return *r;
   }
@@ -292,23 +265,24 @@ class Episode {
       if (!scene_->is_valid(qpre.q, true)) continue;
       scene_->set_ignored({obj});
       if (!scene_->is_valid(qgrasp.q, true)) continue;
-      tracker_->set_grasp_width(c.width);
+      session_.tracker().set_grasp_width(c.width);
       q_pregrasp_ = qpre.q;
       q_grasp_ = qgrasp.q;
       out_.times.ik += seconds_since(t0);
       return;
     }
     out_.times.ik += seconds_since(t0);
-    throw Reject{"no feasible grasp"};
+    throw Reject("no feasible grasp");
   }
 
   // ---- segments ----------------------------------------------------------------------------
   void run_segment(Segment s) {
     ctx_.segment = s;
+    session_.set_returning(o_.return_home && s == Segment::kReturn);
     const std::string& obj = world_.bodies[static_cast<size_t>(object_)].name;
     // The planning scene sees the bodies where they are now.
     for (size_t i = 0; i < world_.bodies.size(); ++i)
-      if (world_.bodies[i].dynamic) scene_->set_body_pose(world_.bodies[i].name, poses_bodies_[i]);
+      if (world_.bodies[i].dynamic) scene_->set_body_pose(world_.bodies[i].name, reading().bodies[i]);
     for (int attempt = 0; attempt < 3 && !end_; ++attempt) {
       if (attempt > 0) back_off();
       replan_ = false;
@@ -318,58 +292,58 @@ class Episode {
           return;
         case Segment::kApproach:
           scene_->set_ignored({});
-          scene_->set_gripper_opening(opening_cmd_);
-          execute(plan(s, q_cmd_, q_pregrasp_, false));
+          scene_->set_gripper_opening(session_.opening());
+          execute(plan(s, q_cmd(), q_pregrasp_, false));
           break;
         case Segment::kDescend:
           scene_->set_ignored({obj});
-          execute(plan(s, q_cmd_, q_grasp_, true));
+          execute(plan(s, q_cmd(), q_grasp_, true));
           break;
         case Segment::kLift: {
           scene_->set_ignored({obj});
-          Pose up = f_.kinematics().ee_pose(q_cmd_);
+          Pose up = f_.kinematics().ee_pose(q_cmd());
           up.translation().z() += o_.lift_height;
-          execute(plan(s, q_cmd_, ik(up, q_cmd_), true));
+          execute(plan(s, q_cmd(), ik(up, q_cmd()), true));
           break;
         }
         case Segment::kTransport: {
           scene_->set_ignored({});
-          scene_->attach(obj, q_);
+          scene_->attach(obj, reading().robot.arm_positions);
           const Pose c = body_pose(container_);
-          const Vec3 centre = c * container_centre_;  // over the container's region, wherever its origin lies
-          const double bottom_below_tcp = ee_pose_.translation().z() - lowest_object_point();
-          Pose above = f_.kinematics().ee_pose(q_cmd_);
+          const Vec3 centre = c * session_.parts().container_centre;  // over the container's region, wherever its origin lies
+          const double bottom_below_tcp = ee_pose().translation().z() - lowest_object_point();
+          Pose above = f_.kinematics().ee_pose(q_cmd());
           above.translation().x() = centre.x();
           above.translation().y() = centre.y();
           above.translation().z() = c.translation().z() + top_of(world_.bodies[static_cast<size_t>(container_)]) +
                                     o_.transport_clearance + bottom_below_tcp;
-          execute(plan(s, q_cmd_, ik(above, q_cmd_), false));
+          execute(plan(s, q_cmd(), ik(above, q_cmd()), false));
           break;
         }
         case Segment::kRelease: {
           scene_->set_ignored({obj, world_.bodies[static_cast<size_t>(container_)].name});
           const Pose c = body_pose(container_);
-          const double bottom_below_tcp = ee_pose_.translation().z() - lowest_object_point();
-          Pose down = f_.kinematics().ee_pose(q_cmd_);
+          const double bottom_below_tcp = ee_pose().translation().z() - lowest_object_point();
+          Pose down = f_.kinematics().ee_pose(q_cmd());
           down.translation().z() = c.translation().z() + top_of(world_.bodies[static_cast<size_t>(container_)]) +
                                    0.01 + bottom_below_tcp;
-          down.translation().z() = std::min(down.translation().z(), f_.kinematics().ee_pose(q_cmd_).translation().z());
-          execute(plan(s, q_cmd_, ik(down, q_cmd_), true));
+          down.translation().z() = std::min(down.translation().z(), f_.kinematics().ee_pose(q_cmd()).translation().z());
+          execute(plan(s, q_cmd(), ik(down, q_cmd()), true));
           if (!replan_ && !end_) {
-            releasing_ = true;
-            opening_cmd_ = f_.kinematics().max_opening();
-            hold(0.5, true);
+            session_.set_releasing(true);
+            session_.set_opening(f_.kinematics().max_opening());
+            hold(0.5);
             scene_->detach();
           }
           break;
         }
         case Segment::kReturn: {
           scene_->set_ignored({obj});
-          Pose up = f_.kinematics().ee_pose(q_cmd_);
+          Pose up = f_.kinematics().ee_pose(q_cmd());
           up.translation().z() += 0.08;
-          execute(plan(s, q_cmd_, ik(up, q_cmd_), true));
+          execute(plan(s, q_cmd(), ik(up, q_cmd()), true));
           scene_->set_ignored({});
-          execute(plan(s, q_cmd_, world_.robot.home, false));
+          execute(plan(s, q_cmd(), world_.robot.home, false));
           break;
         }
       }
@@ -379,7 +353,7 @@ class Episode {
       }
       add_event(events::kReplan, segment_name(s));
     }
-    if (replan_) throw Reject{"replanning did not clear the " + std::string(segment_name(s))};
+    if (replan_) throw Reject("replanning did not clear the " + std::string(segment_name(s)));
   }
 
   // ---- a mode that drives the arm -----------------------------------------------------------
@@ -396,52 +370,38 @@ class Episode {
       if (!a) break;
       act(*a);
     }
-    hold(0.5, true);
+    hold(0.5);
     if (frames().back().time < now()) capture();
     label();
   }
 
   void act(const ArmAction& a) {
     if (!(a.duration > 0) || !std::isfinite(a.duration) || !a.translation.allFinite())
-      throw Reject{"the failure mode's action is not finite or has no duration"};
-    const RobotKinematics& kin = f_.kinematics();
-    VecX goal = q_cmd_;
-    if (a.toggle_gripper) {
-      const bool open = opening_cmd_ > kin.max_opening() / 2;
-      // Opening the hand on a lifted object is a release, not a drop.
-      if (open == false && tracker_->phase() >= Phase::kLift) releasing_ = true;
-      opening_cmd_ = open ? 0.0 : kin.max_opening();
-    } else {
-      Pose target = kin.ee_pose(q_cmd_);
-      target.translation() += a.translation;
-      const auto t0 = Clock::now();
-      const auto r = kin.solve_ik(target, q_cmd_);
-      out_.times.ik += seconds_since(t0);
-      if (r.ok) goal = r.q;  // out of reach: the arm stays where it is
+      throw Reject("the failure mode's action is not finite or has no duration");
+    const ArmMotion m = session_.motion(a);
+    session_.begin(m);
+    for (int k = 1; k <= m.steps && !replan_; ++k) {
+      const JointCommand c = m.at(k);
+      control_step(c.positions, c.velocities);
     }
-    Trajectory t;
-    t.times = {0.0, a.duration};
-    t.positions = {q_cmd_, goal};
-    const VecX v = (goal - q_cmd_) / a.duration;
-    t.velocities = {v, v};
-    follow(t);
+    session_.finish(m);
   }
 
   // Before a replan: lift the hand 5 cm straight up from where it is, whatever it touches.
   void back_off() {
-    q_cmd_ = q_;
-    Pose up = f_.kinematics().ee_pose(q_);
+    session_.set_target(reading().robot.arm_positions);
+    Pose up = f_.kinematics().ee_pose(reading().robot.arm_positions);
     up.translation().z() += 0.05;
     PlanRequest r;
-    r.start = q_;
-    r.goal = ik(up, q_);
+    r.start = reading().robot.arm_positions;
+    r.goal = ik(up, reading().robot.arm_positions);
     r.cartesian_line = true;
     r.avoid_collisions = false;
     r.max_velocity = f_.kinematics().velocity_limits();
     const auto t0 = Clock::now();
     Result<Trajectory> t = p_.planner->plan(*scene_, r);
     out_.times.planning += seconds_since(t0);
-    if (!t) throw Reject{"no plan to back off after a collision: " + t.message()};
+    if (!t) throw Reject("no plan to back off after a collision: " + t.message());
     replan_ = false;
     execute(*t);
   }
@@ -450,7 +410,7 @@ class Episode {
     const auto t0 = Clock::now();
     const auto r = f_.kinematics().solve_ik(target, seed);
     out_.times.ik += seconds_since(t0);
-    if (!r.ok) throw Reject{"no IK for the " + std::string(segment_name(ctx_.segment)) + " target"};
+    if (!r.ok) throw Reject("no IK for the " + std::string(segment_name(ctx_.segment)) + " target");
     return r.q;
   }
 
@@ -472,14 +432,14 @@ class Episode {
     if (!t) {
       std::string why = t.message();
       if (!scene_->is_valid(to, r.avoid_collisions)) why += " (" + scene_->first_collision(to) + ")";
-      throw Reject{"no plan for " + std::string(segment_name(s)) + ": " + why};
+      throw Reject("no plan for " + std::string(segment_name(s)) + ": " + why);
     }
     return *t;
   }
 
   void execute(const Trajectory& t) {
     follow(t);
-    if (!replan_ && !end_) hold(0.1, true);
+    if (!replan_ && !end_) hold(0.1);
   }
 
   // The trajectory's positions and velocities, interpolated at every control step.
@@ -501,70 +461,60 @@ class Episode {
 
   void close_gripper() {
     if (end_) return;
-    opening_cmd_ = 0.0;
-    hold(o_.close_time, true);
+    session_.set_opening(0.0);
+    hold(o_.close_time);
     read_state();
-    if (finger_contact_ < 2)  // both fingers must touch the object once the gripper has closed
-      add_event(events::kMissedGrasp, "gripper closed to " + std::to_string(opening_) + " m");
+    if (facts().finger_contacts() < 2)  // both fingers must touch the object once the gripper has closed
+      add_event(events::kMissedGrasp, "gripper closed to " + std::to_string(reading().robot.gripper_opening) + " m");
   }
 
-  void hold(double duration, bool record) {
+  // The commanded state held for `duration`, every control step recorded.
+  void hold(double duration) {
     const double end = now() + duration;
-    while (now() < end - 1e-9) {
-      if (record) control_step(q_cmd_, VecX::Zero(q_cmd_.size()));
-      else {
-        p_.physics->set_joint_targets(q_cmd_, VecX::Zero(q_cmd_.size()));
-        p_.physics->set_gripper(opening_cmd_, o_.grip_force);
-        step();
-      }
-    }
+    while (now() < end - 1e-9) control_step(q_cmd(), VecX::Zero(q_cmd().size()));
   }
 
   void step() {
-    const auto t0 = Clock::now();
-    out_.times.steps += f_.steps_per_control();
-    if (Status st = p_.physics->step(f_.steps_per_control()); !st) throw Reject{"physics unstable: " + st.message()};
-    out_.times.physics += seconds_since(t0);
-    if (now() > o_.max_duration) throw Reject{"episode too long"};
+    session_.step();
+    if (now() > o_.max_duration) throw Reject("episode too long");
   }
 
   void control_step(const VecX& q, const VecX& v) {
     if (steps_ % frame_every_ == 0 && steps_ > 0) capture();
-    JointCommand cmd{q, v, opening_cmd_};
+    JointCommand cmd{q, v, session_.opening()};
     sync_context();
     p_.mode->on_control(ctx_, cmd);
     if (!cmd.positions.allFinite() || !cmd.velocities.allFinite() || !std::isfinite(cmd.gripper_opening))
-      throw Reject{"physics fault: a joint command is not finite (after the failure mode's on_control)"};
-    q_cmd_ = cmd.positions;
+      throw Reject("physics fault: a joint command is not finite (after the failure mode's on_control)");
+    session_.set_target(cmd.positions);
     if (!frames().empty() && frames().back().action.size() == 0) {
-      VecX a(q_cmd_.size() + 1);
-      a << q_cmd_, cmd.gripper_opening;
+      VecX a(q_cmd().size() + 1);
+      a << q_cmd(), cmd.gripper_opening;
       frames().back().action = a;
     }
-    p_.physics->set_joint_targets(cmd.positions, cmd.velocities);
-    p_.physics->set_gripper(cmd.gripper_opening, o_.grip_force);
+    session_.command(cmd);
     step();
     ++steps_;
     read_state();
-    detect_events();
+    session_.track([this](const char* type, const std::string& detail) { add_event(type, detail); });
   }
 
   void sync_context() {
     ctx_.time = now();
-    ctx_.phase = tracker_ ? tracker_->phase() : Phase::kReach;
-    ctx_.ee_pose = ee_pose_;
-    ctx_.object_pose = object_pose_;
-    ctx_.joint_positions = q_;
-    ctx_.gripper_opening = opening_;
+    ctx_.phase = session_.tracker().phase();
+    ctx_.ee_pose = ee_pose();
+    ctx_.object_pose = object_pose();
+    ctx_.joint_positions = reading().robot.arm_positions;
+    ctx_.gripper_opening = reading().robot.gripper_opening;
     ctx_.table_height = out_.scene.table_height;
     ctx_.container_pose = body_pose(container_);
-    ctx_.container_centre = container_centre_;
+    ctx_.container_centre = session_.parts().container_centre;
     ctx_.scene = scene_.get();
   }
 
   // The target's lowest point, from its resting offset (objects are carried upright).
   double lowest_object_point() const {
-    return object_pose_.translation().z() - out_.scene.object_half_height;
+    return object_pose().translation().z() - out_.scene.object_half_height;
   }
 
   // ---- events, phases, progress ------------------------------------------------------------
@@ -579,50 +529,25 @@ class Episode {
     if (r == Reaction::kEnd) end_ = true;
   }
 
-  // The state the tracker measures phases, events and progress from.
-  StateSample sample() const {
-    StateSample s;
-    s.time = now();
-    s.ee_position = ee_pose_.translation();
-    s.object_position = object_pose_.translation();
-    s.container_position = body_pose(container_) * container_centre_;
-    s.gripper_opening = opening_;
-    s.finger_contacts = finger_contact_;
-    s.object_on_table = object_table_;
-    s.colliding = robot_scene_ || arm_object_;
-    if (s.colliding && !tracker_->in_collision()) s.collision_detail = contact_text();  // only when it starts
-    s.releasing = releasing_;
-    s.returning = o_.return_home && ctx_.segment == Segment::kReturn;
-    return s;
-  }
-
-  void detect_events() {
-    tracker_->update(sample(), [this](const char* type, const std::string& detail) { add_event(type, detail); });
-  }
-
-  std::string contact_text() const {
-    return probe_->collision_text(contacts_);
-  }
-
   void capture() {
     const auto t0 = Clock::now();
     FrameRecord f;
     f.time = now();
-    f.phase = tracker_ ? tracker_->phase() : Phase::kReach;
-    f.progress = tracker_ ? tracker_->progress() : 0.0;
-    f.joint_positions = q_;
-    f.joint_velocities = qd_;
-    f.ee_pose = ee_pose_;
-    f.object_pose = object_pose_;
-    f.gripper_opening = opening_;
-    f.gripper_object_contact = finger_contact_ > 0;
-    f.object_table_contact = object_table_;
-    f.robot_scene_contact = robot_scene_;
+    f.phase = session_.tracker().phase();
+    f.progress = session_.tracker().progress();
+    f.joint_positions = reading().robot.arm_positions;
+    f.joint_velocities = reading().robot.arm_velocities;
+    f.ee_pose = ee_pose();
+    f.object_pose = object_pose();
+    f.gripper_opening = reading().robot.gripper_opening;
+    f.gripper_object_contact = facts().finger_contacts() > 0;
+    f.object_table_contact = facts().object_on_table;
+    f.robot_scene_contact = facts().robot_scene;
     frames().push_back(std::move(f));
     // Images are a pure function of the poses: keep the poses now and render only episodes that
     // pass the validity check.
-    frame_links_.push_back(poses_links_);
-    frame_bodies_.push_back(poses_bodies_);
+    frame_links_.push_back(reading().links);
+    frame_bodies_.push_back(reading().bodies);
     out_.times.labelling += seconds_since(t0);
   }
 
@@ -637,7 +562,7 @@ class Episode {
         Image img;
         ++out_.times.renders;
         if (Status s = p_.renderer->render(frame_links_[t], frame_bodies_[t], static_cast<int>(c), img, nullptr); !s)
-          throw Reject{"renderer: " + s.message()};
+          throw Reject("renderer: " + s.message());
         out_.images[c].push_back(std::move(img));
         out_.camera_poses[c].push_back(p_.renderer->camera_pose(static_cast<int>(c)));
       }
@@ -648,8 +573,8 @@ class Episode {
   void label() {
     const auto t0 = Clock::now();
     if (!frames().empty() && frames().back().action.size() == 0) {
-      VecX a(q_cmd_.size() + 1);
-      a << q_cmd_, opening_cmd_;
+      VecX a(q_cmd().size() + 1);
+      a << q_cmd(), session_.opening();
       frames().back().action = a;
     }
     // Events detected after the last frame point at it.
@@ -660,7 +585,7 @@ class Episode {
       clamped.add(e);
     }
     out_.record.events = clamped;
-    completed_ = tracker_->in_container(sample()) && tracker_->released();
+    completed_ = session_.tracker().in_container(session_.sample()) && session_.tracker().released();
     out_.notes = ctx_.notes;
     const Verdict v = p_.mode->validate(out_.record);
     out_.accepted = v.accepted;
@@ -671,7 +596,7 @@ class Episode {
     }
     const CurveRequest req = p_.mode->curve(out_.record);
     RewardCurve* curve = p_.curve;
-    if (curve == nullptr) throw Reject{"no reward curve for mode " + out_.record.failure_mode};
+    if (curve == nullptr) throw Reject("no reward curve for mode " + out_.record.failure_mode);
     std::vector<double> progress;
     for (const FrameRecord& f : frames()) progress.push_back(f.progress);
     CurveInput in;
@@ -683,8 +608,8 @@ class Episode {
     in.frame_dt = out_.record.frame_dt;
     in.task_completed = completed_;
     Result<std::vector<double>> labels = curve->label(in);
-    if (!labels) throw Reject{"reward curve: " + labels.message()};
-    if (labels->size() != frames().size()) throw Reject{"reward curve returned the wrong number of labels"};
+    if (!labels) throw Reject("reward curve: " + labels.message());
+    if (labels->size() != frames().size()) throw Reject("reward curve returned the wrong number of labels");
     for (size_t i = 0; i < frames().size(); ++i)
       frames()[i].reward = std::round(std::clamp((*labels)[i], 0.0, 1.0) * 1000.0) / 1000.0;
     out_.times.labelling += seconds_since(t0);
@@ -697,25 +622,17 @@ class Episode {
   std::uint64_t seed_;
   EpisodeResult& out_;
   std::mt19937_64 rng_;
+  ArmSession session_;
   EpisodeContext ctx_;
-  WorldSpec world_;
+  WorldSpec world_;  // the session's, its bodies where they settled
   std::unique_ptr<CollisionScene> scene_;
   int object_ = -1, container_ = -1, table_ = -1;
-  Vec3 container_centre_ = Vec3::Zero();  // the container's geometry's horizontal centre, in its frame (Place is measured to it)
   int frame_every_ = 5;
   long steps_ = 0;
-  VecX q_, qd_, q_cmd_, q_pregrasp_, q_grasp_;
-  double opening_ = 0, opening_cmd_ = 0;
-  Pose ee_pose_ = Pose::Identity(), object_pose_ = Pose::Identity();
-  std::vector<Pose> poses_links_, poses_bodies_;
+  VecX q_pregrasp_, q_grasp_;
   std::vector<std::vector<Pose>> frame_links_, frame_bodies_;  // per labelled frame
-  std::vector<Contact> contacts_;
-  std::optional<ContactProbe> probe_;
-  int finger_contact_ = 0;
-  bool object_table_ = false, robot_scene_ = false, arm_object_ = false;
-  std::optional<EpisodeTracker> tracker_;  // made once the scene has settled
   PlausibilityCheck plausibility_{o_.plausibility};
-  bool releasing_ = false, replan_ = false, completed_ = false, end_ = false;
+  bool replan_ = false, completed_ = false, end_ = false;
 };
 
 }  // namespace
@@ -723,14 +640,15 @@ class Episode {
 EpisodeResult EpisodeRunner::run(std::uint64_t seed, const std::string& mode_name,
                                  EpisodePlugins& plugins) const {
   EpisodeResult out;
+  Episode e(factory_, o_, plugins, seed, mode_name, out);
   try {
-    Episode e(factory_, o_, plugins, seed, mode_name, out);
     e.run();
   } catch (const Reject& r) {
     out.accepted = false;
     out.reject_reason = r.reason;
     out.reject_detail = r.detail;
   }
+  e.collect();
   return out;
 }
 

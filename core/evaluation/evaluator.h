@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/statistics.h"
 #include "core/dataset/episode_split.h"
 #include "core/dataset/hdf5_reader.h"
 #include "densereward/scorer.h"
@@ -23,10 +24,6 @@ struct EvalOptions {
   [[nodiscard]] SplitOptions split_options() const { return {split, split_seed, test_fraction}; }
 };
 
-// A metric over no frames or episodes: NaN, never 0 (a 0 MAE would read as a perfect scorer).
-inline constexpr double kNotMeasured = std::numeric_limits<double>::quiet_NaN();
-// "0.123" with `digits` decimals, or "n/a" for kNotMeasured.
-std::string metric_text(double v, int digits = 3);
 
 struct EpisodeScore {
   int index = 0;
@@ -61,14 +58,6 @@ struct EvalReport {
   // "scorer 'NAME' scored none of the N frames (first reason: ...)"
   [[nodiscard]] std::string scored_nothing_text() const;
 };
-
-// Spearman rank correlation (average ranks for ties) and Pearson correlation; kNotMeasured when
-// undefined (fewer than two values, or one of them constant), never 0.
-double spearman(const std::vector<double>& a, const std::vector<double>& b);
-// Value-order correlation: the Spearman correlation of predictions with time (ties share their
-// average rank, so a plateau in a rising one costs a little; a constant prediction has none).
-double value_order_correlation(const std::vector<double>& predictions);
-double pearson(const std::vector<double>& a, const std::vector<double>& b);
 
 EvalReport evaluate(const DatasetReader& data, Scorer& scorer, const std::string& scorer_name,
                     const EvalOptions& options);

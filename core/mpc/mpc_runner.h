@@ -1,9 +1,11 @@
 // Reward-guided model-predictive control, the paper's protocol (its section 4.2, appendix C).
 //
-// Each decision step saves the full simulator state; each of 28 candidates (the 27 end-effector
-// translations of {-d, 0, +d}^3 with the orientation fixed, and one zero-motion gripper toggle) is
-// executed from that state through IK and joint control, rendered and scored (one batch call);
-// the state is restored and the best candidate executed. The metric is d_min = min_t |p_ee - p_obj|.
+// Each decision step saves the whole state of the arm session (core/episode/arm_session.h: the
+// simulator's, the tracker's, the commanded arm); each of the 28 candidate actions
+// (densereward/arm_action.h: the 27 end-effector translations of {-d, 0, +d}^3 with the orientation
+// fixed, and one zero-motion gripper toggle) is executed from that state, as an action of the
+// exploration source or the RL environment is, rendered and scored (one batch call); the state is
+// restored and the best candidate executed. The metric is d_min = min_t |p_ee - p_obj|.
 //
 // What a scorer sees is what it saw in training: frames of its cameras at its input size, its
 // history picked by time (densereward/history.h) from a timeline recorded at the dataset frame
@@ -29,21 +31,16 @@
 #include <vector>
 
 #include "core/dataset/candidate_groups.h"
+#include "core/episode/arm_session.h"
 #include "core/episode/episode_options.h"
 #include "core/mpc/mpc_options.h"
 #include "core/scene/world_factory.h"
+#include "densereward/arm_action.h"
 #include "densereward/physics_backend.h"
 #include "densereward/renderer.h"
 #include "densereward/scorer.h"
 
 namespace densereward {
-
-struct Candidate {
-  Vec3 delta = Vec3::Zero();  // TCP translation; zero with toggle for the gripper candidate
-  bool toggle = false;
-};
-// The 28 candidates in a fixed order: the 27 translations (x fastest), then the toggle.
-std::vector<Candidate> mpc_candidates(double d);
 
 // How a step chooses when there is no scorer.
 enum class MpcBuiltin { kIdeal, kOracleLabel, kOracleDistance };
@@ -126,6 +123,19 @@ class MpcRunner {
 
  private:
   struct Episode;
+  struct Rollout;
+  // The named steps of run(): the episode's scene on every lane and its scored cameras; one
+  // decision's rollouts, scores and choice; the chosen candidate executed.
+  void open(Episode& e, Scorer* scorer, bool recording);
+  std::vector<Rollout> roll_out(Episode& e, const ArmSession::Snapshot& from);
+  void score(Episode& e, const std::vector<Rollout>& rolled, Scorer* scorer, MpcBuiltin builtin, MpcStep& s,
+             MpcEpisode& ep);
+  CandidateGroup group_of(const Episode& e, const std::vector<Rollout>& rolled, const MpcStep& s, int step) const;
+  void execute(Episode& e, const ArmSession::Snapshot& from, MpcStep& s, MpcEpisode& ep);
+  // Frame `index` of the decision's extended timeline as candidate `own` sees it on view v: the
+  // executed past, then its own motion.
+  static const Image& frame_at(const Episode& e, const Rollout& own, int v, size_t index);
+
   const WorldFactory& factory_;
   MpcOptions o_;
   EpisodeOptions episode_;

@@ -14,6 +14,11 @@ namespace {
 
 constexpr std::uint64_t kRlTaskDomain = 0x726c7461736bULL;  // "rltask"
 
+PhysicsBackend* checked(PhysicsBackend* physics) {
+  if (physics == nullptr) throw ConfigError("rl: no physics backend");
+  return physics;
+}
+
 }  // namespace
 
 RlEnv::RlEnv(const WorldFactory& factory, const RlEnvOptions& options, const EpisodeOptions& episode,
@@ -25,8 +30,8 @@ RlEnv::RlEnv(const WorldFactory& factory, const RlEnvOptions& options, const Epi
       renderer_(renderer),
       scorer_(scorer),
       scorer_name_(std::move(scorer_name)),
-      reward_(rl_reward(options.reward)) {
-  if (physics_ == nullptr) throw ConfigError("rl: no physics backend");
+      reward_(rl_reward(options.reward)),
+      session_(factory, episode_, *checked(physics)) {
   if (reward_ != RlReward::kSparse && scorer_ == nullptr)
     throw ConfigError("rl.reward " + o_.reward + " needs a scorer (rl.scorer)");
   ppo_.chunk = o_.chunk;
@@ -80,48 +85,51 @@ int RlEnv::arm_dof() const { return static_cast<int>(factory_.robot().home.size(
 
 void RlEnv::render_frame() {
   if (cams_.empty()) return;
-  physics_->poses(links_, bodies_poses_);
+  const ArmReading& r = session_.reading();
   rendered_.resize(cams_.size());
   for (size_t c = 0; c < cams_.size(); ++c)
-    if (Status s = renderer_->render(links_, bodies_poses_, static_cast<int>(c), rendered_[c], nullptr); !s)
+    if (Status s = renderer_->render(r.links, r.bodies, static_cast<int>(c), rendered_[c], nullptr); !s)
       throw RunError(s.message());
   for (int v = 0; v < scorer_views_; ++v)
     frames_[static_cast<size_t>(v)].push_back(rendered_[static_cast<size_t>(scorer_cams_[static_cast<size_t>(v)])]);
-  if (scorer_views_ > 0) times_.push_back(physics_->time());
+  if (scorer_views_ > 0) times_.push_back(session_.time());
 }
 
 RlObservation RlEnv::observe() {
+  const ArmReading& r = session_.reading();
   RlObservation ob;
-  const RobotState rs = physics_->robot_state();
-  ob.joint_positions = rs.arm_positions;
-  ob.joint_velocities = rs.arm_velocities;
-  ob.gripper_opening = rs.gripper_opening;
-  const Pose ee = factory_.kinematics().ee_pose(rs.arm_positions);
-  ob.ee_position = ee.translation();
-  ob.ee_orientation = Quat(ee.rotation());
+  ob.joint_positions = r.robot.arm_positions;
+  ob.joint_velocities = r.robot.arm_velocities;
+  ob.gripper_opening = r.robot.gripper_opening;
+  ob.ee_position = r.ee.translation();
+  ob.ee_orientation = Quat(r.ee.rotation());
   if (o_.privileged) {
-    const Pose obj = *physics_->body_pose(bodies_.object);
-    ob.object_position = obj.translation();
-    ob.object_orientation = Quat(obj.rotation());
+    ob.object_position = r.object.translation();
+    ob.object_orientation = Quat(r.object.rotation());
   }
   ob.images.assign(rendered_.begin(), rendered_.begin() + static_cast<std::ptrdiff_t>(std::min(rendered_.size(), o_.cameras.size())));
   return ob;
 }
 
-bool RlEnv::goal_reached(const StateSample& s) const {
-  if (o_.goal == "place") return tracker_->released() && tracker_->in_container(s);
-  return s.finger_contacts > 0 && tracker_->object_held(s) && s.object_position.z() - rest_z_ >= o_.lift_height;
+bool RlEnv::goal_reached() const {
+  const StateSample s = session_.sample();
+  const EpisodeTracker& t = session_.tracker();
+  if (o_.goal == "place") return t.released() && t.in_container(s);
+  return s.finger_contacts > 0 && t.object_held(s) &&
+         s.object_position.z() - session_.rest_pose().translation().z() >= o_.lift_height;
 }
 
 double RlEnv::score_now() {
+  const StateSample last = session_.sample();
+  const EpisodeTracker& t = session_.tracker();
   PrivilegedFrame privileged;
-  privileged.progress = tracker_->progress();
-  privileged.reward_label = std::clamp(tracker_->progress(), 0.0, 1.0);
-  privileged.ee_object_distance = (last_.ee_position - last_.object_position).norm();
-  privileged.object_container_distance = (last_.object_position - last_.container_position).norm();
-  privileged.object_in_gripper = last_.finger_contacts > 0 && tracker_->object_held(last_);
+  privileged.progress = t.progress();
+  privileged.reward_label = std::clamp(t.progress(), 0.0, 1.0);
+  privileged.ee_object_distance = (last.ee_position - last.object_position).norm();
+  privileged.object_container_distance = (last.object_position - last.container_position).norm();
+  privileged.object_in_gripper = last.finger_contacts > 0 && t.object_held(last);
   ScoreInput in;
-  in.instruction = scene_.instruction;
+  in.instruction = session_.scene().instruction;
   in.frame_index = steps_;
   in.episode_length = o_.max_steps + 1;
   in.privileged = &privileged;
@@ -151,34 +159,10 @@ double RlEnv::score_now() {
 RlStep RlEnv::reset(std::uint64_t seed) {
   ended_ = true;  // until the scene is built
   task_ = o_.tasks[static_cast<size_t>(derive_seed(kRlTaskDomain, seed, 0, 0) % o_.tasks.size())];
-  world_ = factory_.make_for(seed, task_, o_.container, scene_);
-  const TrackedParts parts = tracked_parts(world_, scene_, "rl: the scene of task '" + task_ + "'");
-  bodies_ = parts.bodies;
-  probe_.emplace(world_, parts.object, parts.table, episode_.impact_force);
-  if (Status s = physics_->build(world_); !s) throw RunError(s.message());
-  for (size_t k = 0; k < cams_.size(); ++k) cams_[k] = as_drawn(cams_[k], cam_sources_[k], scene_);
+  session_.start(seed, task_, o_.container, "rl: the scene of task '" + task_ + "'");
+  for (size_t k = 0; k < cams_.size(); ++k) cams_[k] = as_drawn(cams_[k], cam_sources_[k], session_.scene());
   if (!cams_.empty())
-    if (Status s = renderer_->build(world_, cams_); !s) throw RunError(s.message());
-  const RobotKinematics& kin = factory_.kinematics();
-  q_ = world_.robot.home;
-  opening_ = kin.max_opening();
-  releasing_ = false;
-  physics_->set_joint_targets(q_, VecX::Zero(q_.size()));
-  physics_->set_gripper(opening_, episode_.grip_force);
-  if (Status s = physics_->step(static_cast<int>(std::lround(episode_.settle_time / factory_.timestep()))); !s)
-    throw RunError(s.message());
-  probe_->set_baseline(physics_->contacts());
-  const Vec3 obj0 = physics_->body_pose(scene_.target)->translation();
-  rest_z_ = obj0.z();
-  TrackerThresholds thresholds;
-  thresholds.d_place = episode_.d_place;
-  thresholds.lift_height = episode_.lift_height;
-  TrackerStart start;
-  start.object_position = obj0;
-  start.ee_object_distance = (kin.ee_pose(physics_->robot_state().arm_positions).translation() - obj0).norm();
-  start.object_half_height = scene_.object_half_height;
-  tracker_.emplace(thresholds, ProgressWeights{}, start);
-  last_ = sample_state(*physics_, kin, bodies_, *probe_, false, false);
+    if (Status s = renderer_->build(session_.world(), cams_); !s) throw RunError(s.message());
   steps_ = 0;
   succeeded_ = dropped_ = false;
   times_.clear();
@@ -187,8 +171,8 @@ RlStep RlEnv::reset(std::uint64_t seed) {
   ended_ = false;
   RlStep out;
   out.observation = last_observation_ = observe();
-  out.phase = phase_name(tracker_->phase());
-  out.progress = std::clamp(tracker_->progress(), 0.0, 1.0);
+  out.phase = phase_name(session_.tracker().phase());
+  out.progress = std::clamp(session_.tracker().progress(), 0.0, 1.0);
   return out;
 }
 
@@ -219,48 +203,31 @@ RlStep RlEnv::step(const std::vector<double>& action) {
 }
 
 void RlEnv::advance(const std::vector<double>& a, RlStep& out) {
-  const RobotKinematics& kin = factory_.kinematics();
-  // The translation from the commanded pose (measured poses would let the arm's sag accumulate).
-  Pose target = kin.ee_pose(q_);
-  target.translation() += o_.max_translation * Vec3(a[0], a[1], a[2]);
-  VecX goal = q_;
-  if (const auto ik = kin.solve_ik(target, q_); ik.ok) goal = ik.q;  // an unreachable target leaves the arm still
-  const bool close = a[3] > 0;
-  const double opening = close ? 0.0 : kin.max_opening();
-  if (!close && opening_ < kin.max_opening() / 2 && tracker_->phase() >= Phase::kLift) releasing_ = true;
-  const VecX from = q_;
   const double dt = control_steps_ * factory_.timestep() * factory_.steps_per_control();
+  const ArmMotion m = session_.motion(o_.max_translation * Vec3(a[0], a[1], a[2]), a[3] > 0, dt);
   auto sink = [&](const char* type, const std::string& detail) {
     out.events.push_back({type, detail});
     if (std::string(type) == "drop") dropped_ = true;
   };
-  for (int k = 1; k <= control_steps_; ++k) {
-    const double f = static_cast<double>(k) / control_steps_;
-    physics_->set_joint_targets(from + f * (goal - from), (goal - from) / dt);
-    physics_->set_gripper(opening, episode_.grip_force);
-    if (Status s = physics_->step(factory_.steps_per_control()); !s) {
-      // The engine gave up (an unstable state): the episode ends here, truncated, with the last
-      // good observation and no reward; info says why. Training goes on with the next reset.
-      out.physics_fault = s.message();
-      out.truncated = true;
-      out.observation = last_observation_;
-      out.phase = phase_name(tracker_->phase());
-      out.progress = std::clamp(tracker_->progress(), 0.0, 1.0);
-      out.dropped = dropped_;
-      out.step = ++steps_;
-      ended_ = true;
-      return;
-    }
-    last_ = sample_state(*physics_, kin, bodies_, *probe_, tracker_->in_collision(), releasing_);
-    tracker_->update(last_, sink);
+  try {
+    session_.run(m, sink);
+  } catch (const AttemptRejected& fault) {
+    // The engine gave up (an unstable state): the episode ends here, truncated, with the last
+    // good observation and no reward; info says why. Training goes on with the next reset.
+    out.physics_fault = fault.what();
+    out.truncated = true;
+    out.observation = last_observation_;
+    out.phase = phase_name(session_.tracker().phase());
+    out.progress = std::clamp(session_.tracker().progress(), 0.0, 1.0);
+    out.dropped = dropped_;
+    out.step = ++steps_;
+    ended_ = true;
+    return;
   }
-  physics_->set_joint_targets(goal, VecX::Zero(goal.size()));
-  q_ = goal;
-  opening_ = opening;
   ++steps_;
   render_frame();
 
-  const bool success = goal_reached(last_);
+  const bool success = goal_reached();
   const bool first_success = success && !succeeded_;
   succeeded_ = succeeded_ || success;
   out.terminated = success && o_.terminate_on_success;
@@ -281,10 +248,10 @@ void RlEnv::advance(const std::vector<double>& a, RlStep& out) {
   }
   ended_ = last;
   out.observation = last_observation_ = observe();
-  out.phase = phase_name(tracker_->phase());
-  out.progress = std::clamp(tracker_->progress(), 0.0, 1.0);
+  out.phase = phase_name(session_.tracker().phase());
+  out.progress = std::clamp(session_.tracker().progress(), 0.0, 1.0);
   out.success = success;
-  out.collision = tracker_->in_collision();
+  out.collision = session_.tracker().in_collision();
   out.dropped = dropped_;
   out.step = steps_;
 }

@@ -1,12 +1,13 @@
 // RlEnv: a reinforcement-learning environment over any physics backend plugin, the C++ side of
 // Python's `densereward.Env` (a gymnasium.Env; core/python/).
 //
-// reset(seed) builds the scene of that seed (the task picked from rl.tasks by a hash of the seed),
-// settles it and starts an EpisodeTracker, the one that labels the datasets. step(action) takes
-// the MPC action space: an end-effector translation (3 values in [-1, 1], times rl.max_translation
-// metres, orientation held) and a gripper command (> 0 closes, <= 0 opens; robosuite's sign),
-// drives it through IK and joint control for 1 / rl.control_hz seconds, feeding the tracker every
-// control step, and returns the observation, the reward of rl.reward, and what the tracker saw.
+// reset(seed) starts the arm session (core/episode/arm_session.h) in the scene of that seed (the
+// task picked from rl.tasks by a hash of the seed): built, settled, its EpisodeTracker, the one that
+// labels the datasets, started. step(action) takes the MPC action space: an end-effector translation
+// (3 values in [-1, 1], times rl.max_translation metres, orientation held) and a gripper command
+// (> 0 closes, <= 0 opens; robosuite's sign), which the session executes as it executes MPC's
+// candidates, for 1 / rl.control_hz seconds, feeding the tracker every control step; it returns the
+// observation, the reward of rl.reward, and what the tracker saw.
 // A scorer that needs images gets its cameras' frames at its input size with its history picked
 // by time from the episode's frames (densereward/history.h), as in evaluation and MPC.
 //
@@ -23,10 +24,8 @@
 #include <string>
 #include <vector>
 
-#include "core/episode/contact_probe.h"
+#include "core/episode/arm_session.h"
 #include "core/episode/episode_options.h"
-#include "core/episode/episode_tracker.h"
-#include "core/episode/state_sample.h"
 #include "core/rl/reward_shaping.h"
 #include "core/rl/rl_env_options.h"
 #include "core/scene/world_factory.h"
@@ -81,7 +80,7 @@ class RlEnv {
   [[nodiscard]] const RlEnvOptions& options() const { return o_; }
   [[nodiscard]] int arm_dof() const;
   [[nodiscard]] const std::string& task() const { return task_; }
-  [[nodiscard]] const std::string& instruction() const { return scene_.instruction; }
+  [[nodiscard]] const std::string& instruction() const { return session_.scene().instruction; }
   [[nodiscard]] bool ended() const { return ended_; }
   // Observation cameras' names, in order.
   [[nodiscard]] const std::vector<std::string>& cameras() const { return o_.cameras; }
@@ -91,7 +90,7 @@ class RlEnv {
   void advance(const std::vector<double>& action, RlStep& out);
   RlObservation observe();
   void render_frame();
-  [[nodiscard]] bool goal_reached(const StateSample& s) const;
+  [[nodiscard]] bool goal_reached() const;
   double score_now();
 
   const WorldFactory& factory_;
@@ -111,23 +110,13 @@ class RlEnv {
 
   // The episode.
   std::string task_;
-  WorldSpec world_;
-  SceneInstance scene_;
-  SampledBodies bodies_;
-  std::optional<ContactProbe> probe_;
-  std::optional<EpisodeTracker> tracker_;
-  VecX q_;                  // the commanded arm
-  double opening_ = 0.08;   // the commanded gripper
-  bool releasing_ = false;
-  double rest_z_ = 0;       // the object's resting height
+  ArmSession session_;
   int steps_ = 0;
   bool ended_ = true, succeeded_ = false, dropped_ = false;
-  StateSample last_;
   std::vector<double> times_;                // the scorer's timeline
   std::vector<std::vector<Image>> frames_;   // [scorer view][frame]
   RlObservation last_observation_;
   std::vector<Image> rendered_;              // every camera's latest frame (cams_ order)
-  std::vector<Pose> links_, bodies_poses_;
 };
 
 }  // namespace densereward

@@ -50,14 +50,18 @@ struct Mpc {
 };
 
 TEST(Mpc, TwentyEightCandidates) {
-  const auto c = mpc_candidates(0.05);
+  const auto c = candidate_actions(0.05, 0.4);
   ASSERT_EQ(c.size(), 28u);
-  EXPECT_TRUE(c.back().toggle);
+  ASSERT_EQ(static_cast<int>(c.size()), kCandidateActions);
+  EXPECT_TRUE(c.back().toggle_gripper);
   for (size_t i = 0; i < 27; ++i) {
-    EXPECT_FALSE(c[i].toggle);
-    EXPECT_NEAR(c[i].delta.cwiseAbs().maxCoeff(), i == 13 ? 0.0 : 0.05, 1e-12);
-    for (size_t j = 0; j < i; ++j) EXPECT_FALSE(c[i].delta.isApprox(c[j].delta)) << i << " " << j;
+    EXPECT_FALSE(c[i].toggle_gripper);
+    EXPECT_EQ(c[i].duration, 0.4);
+    EXPECT_NEAR(c[i].translation.cwiseAbs().maxCoeff(), i == 13 ? 0.0 : 0.05, 1e-12);
+    for (size_t j = 0; j < i; ++j) EXPECT_FALSE(c[i].translation.isApprox(c[j].translation)) << i << " " << j;
   }
+  EXPECT_EQ(c[1].translation.x(), 0.0) << "x varies fastest: candidate 1 is (0, -d, -d)";
+  EXPECT_EQ(c[1].translation.y(), -0.05);
 }
 
 TEST(Mpc, IdealIsTheLowerBoundAndTheOracleSteersTowardTheObject) {

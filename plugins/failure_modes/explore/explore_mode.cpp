@@ -1,5 +1,5 @@
 // explore: the exploration source. Instead of a planned pick-and-place the mode drives the arm
-// itself in the MPC action space (core/mpc/mpc_runner.h): from the home pose, `steps` actions,
+// itself in the MPC action space (densereward/arm_action.h): from the home pose, `steps` actions,
 // each a TCP translation of {-step, 0, +step}^3 with the orientation kept or a gripper toggle,
 // running `action_time` seconds. Each episode draws its share of goal-directed actions from
 // [goal_share_min, goal_share_max]; the others are drawn uniformly from the 28. A goal-directed
@@ -137,15 +137,8 @@ class ExploreMode final : public FailureMode {
   }
 
  private:
-  // The 27 translations (x fastest) and the toggle, as MPC orders its candidates.
-  std::vector<ArmAction> actions() const {
-    std::vector<ArmAction> out;
-    for (int z = -1; z <= 1; ++z)
-      for (int y = -1; y <= 1; ++y)
-        for (int x = -1; x <= 1; ++x) out.push_back({Vec3(x * step_, y * step_, z * step_), false, action_time_});
-    out.push_back({Vec3::Zero(), true, action_time_});
-    return out;
-  }
+  // MPC's 28 candidates (densereward/arm_action.h), with this mode's step and duration.
+  std::vector<ArmAction> actions() const { return candidate_actions(step_, action_time_); }
 
   // How far `p` lies outside the workspace box (0 inside).
   double outside(const Vec3& p, double table) const {

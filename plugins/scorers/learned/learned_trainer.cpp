@@ -328,11 +328,79 @@ std::string LearnedTrainer::fingerprint() const {
   return os.str();
 }
 
+// One training run's state: the network and its optimiser, the result so far, the best epoch's model.
+struct LearnedTrainer::Run {
+  Run(const reward_inputs::InputSpec& spec, const std::string& arch, double dropout) : net(spec, arch, dropout) {}
+  RewardNet net;
+  std::unique_ptr<torch::optim::AdamW> optimizer;
+  TrainingResult result;
+  std::string fingerprint;
+  std::string best_model;  // the best epoch's model so far (a model file's bytes), kept as best.pt
+  double best_mae = std::numeric_limits<double>::infinity();
+  long steps_per_epoch = 0, total_steps = 0;
+};
+
+// The draws of one epoch, each generator seeded by the epoch alone, so that a resumed run draws
+// what the killed one would have: the sample order, the augmentation, the groups and their order.
+struct LearnedTrainer::Epoch {
+  Epoch(std::uint64_t seed, int epoch)
+      : rng(seed * 1000003ULL + static_cast<std::uint64_t>(epoch)),
+        augment(seed * 1000033ULL + static_cast<std::uint64_t>(epoch) * 7919ULL + 1),
+        group_rng(seed * 1000039ULL + static_cast<std::uint64_t>(epoch) * 104729ULL + 3) {}
+  std::mt19937_64 rng, augment, group_rng;
+  std::vector<Sample> samples;
+  std::vector<std::size_t> group_order;
+  size_t group_cursor = 0;
+};
+
 Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
   if (train_.empty()) return Status::error("no training frames: every episode given is a validation episode");
   torch::set_num_threads(threads_);
   torch::manual_seed(seed_);
-  RewardNet net(spec_, arch_, dropout_);
+  Run run(spec_, arch_, dropout_);
+  begin(run, job);
+  const auto start = std::chrono::steady_clock::now();
+  long trained = 0;
+  double train_seconds = 0;
+  for (int epoch = run.result.resumed_at_epoch + 1; epoch <= epochs_; ++epoch) {
+    const auto epoch_start = std::chrono::steady_clock::now();
+    TrainingProgress pr;
+    const long done = train_epoch(run, job, epoch, pr);
+    if (run.result.stopped) break;
+    const double epoch_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_start).count();
+    train_seconds += epoch_seconds;
+    trained += done;
+    run.result.epoch_loss.push_back(pr.loss);
+    run.result.epoch_val_mae.push_back(validation_mae(run));
+    if (!validation_groups_.empty()) run.result.epoch_val_rank.push_back(validation_order(run));
+    run.result.epochs_done = epoch;
+    end_epoch(run, job, epoch);
+    if (job.progress) {
+      pr.val_mae = run.result.epoch_val_mae.back();
+      pr.val_rank = run.result.epoch_val_rank.empty() ? -1.0 : run.result.epoch_val_rank.back();
+      pr.samples_per_second = epoch_seconds > 0 ? static_cast<double>(done) / epoch_seconds : 0.0;
+      pr.epoch_done = true;
+      job.progress(pr);
+    }
+  }
+  TrainingResult& result = run.result;
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.samples_per_second = train_seconds > 0 ? static_cast<double>(trained) / train_seconds : 0.0;
+  if (result.epochs_done == 0) result.epochs_done = result.resumed_at_epoch;
+  if (!result.stopped) {
+    if (run.best_model.empty()) run.best_model = model_bytes(run.net);  // resumed after the last epoch
+    write_file(job.model_path, run.best_model);
+  }
+  return result;
+} catch (const c10::Error& e) {
+  return Status::error(e.what_without_backtrace());
+} catch (const std::exception& e) {
+  return Status::error(e.what());
+}
+
+// The network and optimiser to start from: seeded weights, a start model's (`init`), or the last
+// checkpoint's when resuming. Throws std::runtime_error with the user's message.
+void LearnedTrainer::begin(Run& run, const TrainingJob& job) const {
   auto make_optimizer = [&](RewardNet& n) {
     return std::make_unique<torch::optim::AdamW>(
         n->parameters(), torch::optim::AdamWOptions(learning_rate_).weight_decay(weight_decay_));
@@ -340,51 +408,50 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
   if (!init_.empty() && !job.resume) {  // a resumed run's weights come from its checkpoint
     RewardNet start = load_model(init_);
     const std::string have = describe_inputs(start->arch, start->spec), want = describe_inputs(arch_, spec_);
-    if (have != want) return Status::error("init: '" + init_ + "' is a model of " + have + "; this training is " + want);
-    net = start;
-    net->drop->options.p(dropout_);
+    if (have != want) throw std::runtime_error("init: '" + init_ + "' is a model of " + have + "; this training is " + want);
+    run.net = start;
+    run.net->drop->options.p(dropout_);
   }
-  std::unique_ptr<torch::optim::AdamW> optimizer = make_optimizer(net);
-  // The best epoch's model so far (a model file's bytes), kept as best.pt beside the checkpoints.
-  std::string best_model;
-  double best_mae = std::numeric_limits<double>::infinity();
-  TrainingResult result;
+  run.optimizer = make_optimizer(run.net);
+  TrainingResult& result = run.result;
   result.train_samples = epoch_samples_ > 0 ? epoch_samples_ : static_cast<long>(train_.size());
   result.validation_samples = static_cast<long>(validation_.size());
-  const std::string print = fingerprint();
+  run.fingerprint = fingerprint();
+  run.steps_per_epoch = (result.train_samples + batch_ - 1) / batch_;
+  run.total_steps = run.steps_per_epoch * epochs_;
 
   std::error_code ec;
   if (!job.checkpoint_dir.empty()) {
     fs::create_directories(job.checkpoint_dir, ec);
-    if (ec) return Status::error("cannot create checkpoint directory '" + job.checkpoint_dir + "': " + ec.message());
+    if (ec) throw std::runtime_error("cannot create checkpoint directory '" + job.checkpoint_dir + "': " + ec.message());
   }
   const auto found = checkpoints(job.checkpoint_dir);
   if (job.resume && found.empty())
-    return Status::error("nothing to resume: no checkpoint (epoch_N.pt) in '" + job.checkpoint_dir + "'");
+    throw std::runtime_error("nothing to resume: no checkpoint (epoch_N.pt) in '" + job.checkpoint_dir + "'");
   if (!job.resume && !found.empty())
-    return Status::error("'" + job.checkpoint_dir + "' holds checkpoints of another run (up to " +
-                         found.rbegin()->second.filename().string() +
-                         "); resume it, or give another checkpoint directory");
+    throw std::runtime_error("'" + job.checkpoint_dir + "' holds checkpoints of another run (up to " +
+                             found.rbegin()->second.filename().string() +
+                             "); resume it, or give another checkpoint directory");
   if (job.resume) {
     const fs::path& last = found.rbegin()->second;
     torch::serialize::InputArchive archive;
     try {
       archive.load_from(last.string());
     } catch (const c10::Error& e) {
-      return Status::error(last.string() + ": cannot read the checkpoint: " + e.what_without_backtrace());
+      throw std::runtime_error(last.string() + ": cannot read the checkpoint: " + e.what_without_backtrace());
     }
     const auto meta = read_strings(
         archive, {"train.epoch", "train.fingerprint", "train.loss", "train.val_mae", "train.best_epoch", "train.val_rank"});
-    if (meta.size() < 5) return Status::error(last.string() + ": not a checkpoint of the learned trainer");
-    if (meta.at("train.fingerprint") != print)
-      return Status::error(last.string() + " was made by another run:\n  it: " + meta.at("train.fingerprint") +
-                           "\n  this run: " + print);
-    net = read_model(archive, last.string());
-    net->drop->options.p(dropout_);
-    optimizer = make_optimizer(net);
+    if (meta.size() < 5) throw std::runtime_error(last.string() + ": not a checkpoint of the learned trainer");
+    if (meta.at("train.fingerprint") != run.fingerprint)
+      throw std::runtime_error(last.string() + " was made by another run:\n  it: " + meta.at("train.fingerprint") +
+                               "\n  this run: " + run.fingerprint);
+    run.net = read_model(archive, last.string());
+    run.net->drop->options.p(dropout_);
+    run.optimizer = make_optimizer(run.net);
     torch::serialize::InputArchive optimizer_archive;
     archive.read("optimizer", optimizer_archive);
-    optimizer->load(optimizer_archive);
+    run.optimizer->load(optimizer_archive);
     result.resumed_at_epoch = std::stoi(meta.at("train.epoch"));
     result.epoch_loss = split_doubles(meta.at("train.loss"));
     result.epoch_val_mae = split_doubles(meta.at("train.val_mae"));
@@ -393,253 +460,233 @@ Result<TrainingResult> LearnedTrainer::train(const TrainingJob& job) try {
     if (result.best_epoch > 0) {
       const fs::path best = fs::path(job.checkpoint_dir) / "best.pt";
       std::ifstream in(best, std::ios::binary);
-      best_model.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-      if (best_model.empty())
-        return Status::error(best.string() + ": missing or unreadable; the run cannot be resumed without it");
-      best_mae = result.epoch_val_mae[static_cast<size_t>(result.best_epoch - 1)];
+      run.best_model.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+      if (run.best_model.empty())
+        throw std::runtime_error(best.string() + ": missing or unreadable; the run cannot be resumed without it");
+      run.best_mae = result.epoch_val_mae[static_cast<size_t>(result.best_epoch - 1)];
     }
   }
-  net->train();
+  run.net->train();
+}
 
-  const int C = spec_.channels(), S = spec_.size, D = spec_.text_dim;
-  const bool with_aux = arch_ == "v2" && aux_weight_ > 0;
-  const bool with_groups = group_batch_ > 0 && !train_groups_.empty();
-  // The share of the validation groups' candidate pairs the network puts in their labels' order.
-  auto validation_order = [&]() -> double {
-    if (validation_groups_.empty()) return -1.0;
-    torch::NoGradGuard no_grad;
-    net->eval();
-    double agree = 0;
-    long pairs = 0;
-    for (int index : validation_groups_) {
-      const Group& g = groups_[static_cast<size_t>(index)];
-      const long K = static_cast<long>(g.labels.size());
-      std::vector<int> all(static_cast<size_t>(K));
-      for (int c = 0; c < K; ++c) all[static_cast<size_t>(c)] = c;
-      torch::Tensor frames = torch::empty({K, spec_.channels(), spec_.size, spec_.size});
-      torch::Tensor text = torch::empty({K, spec_.text_dim});
-      torch::Tensor labels = torch::empty({K});
-      fill_group(g, all, frames.data_ptr<float>(), text.data_ptr<float>(), labels.data_ptr<float>(), nullptr, 0, 0,
-                 1.0f);
-      const OrderAgreement a = order_agreement(net->forward(frames, text).view({1, K}), labels.view({1, K}), rank_gap_);
-      agree += a.agree;
-      pairs += a.pairs;
+// One epoch of optimiser steps: every training frame in a seeded order (or a seeded draw of
+// epoch_samples), batch by batch. Returns the samples trained on, `pr` holding the mean loss; sets
+// result.stopped when the job's stop flag ended it.
+long LearnedTrainer::train_epoch(Run& run, const TrainingJob& job, int epoch, TrainingProgress& pr) const {
+  Epoch ep(seed_, epoch);
+  torch::manual_seed(seed_ * 1000037ULL + static_cast<std::uint64_t>(epoch));  // this epoch's dropout masks
+  std::vector<std::size_t> order(train_.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  shuffle(order, ep.rng);
+  // This epoch's groups in a seeded order, taken group_batch at a time, cycling.
+  ep.group_order.resize(train_groups_.size());
+  for (size_t i = 0; i < ep.group_order.size(); ++i) ep.group_order[i] = i;
+  shuffle(ep.group_order, ep.group_rng);
+  const long n = run.result.train_samples;
+  ep.samples.reserve(static_cast<size_t>(n));
+  for (long i = 0; i < n; ++i)
+    ep.samples.push_back(train_[i < static_cast<long>(order.size()) ? order[static_cast<size_t>(i)]
+                                                                    : static_cast<size_t>(ep.rng() % train_.size())]);
+  pr.epoch = epoch;
+  pr.epochs = epochs_;
+  pr.samples_per_epoch = n;
+  pr.val_mae = run.result.epoch_val_mae.empty() ? -1.0 : run.result.epoch_val_mae.back();
+  pr.val_rank = run.result.epoch_val_rank.empty() ? -1.0 : run.result.epoch_val_rank.back();
+  const auto epoch_start = std::chrono::steady_clock::now();
+  double loss_sum = 0;
+  long done = 0;
+  int batches = 0;
+  for (size_t b = 0; b < ep.samples.size(); b += static_cast<size_t>(batch_)) {
+    if (job.stop != nullptr && job.stop->load()) {
+      run.result.stopped = true;
+      break;
     }
-    net->train();
-    return pairs > 0 ? agree / static_cast<double>(pairs) : -1.0;
-  };
-  const long steps_per_epoch = (result.train_samples + batch_ - 1) / batch_;
-  const long total_steps = steps_per_epoch * epochs_;
-  const auto start = std::chrono::steady_clock::now();
-  long trained = 0;
-  double train_seconds = 0;
-  for (int epoch = result.resumed_at_epoch + 1; epoch <= epochs_; ++epoch) {
-    // This epoch's samples: every training frame in a seeded order, or a seeded draw of epoch_samples.
-    std::mt19937_64 rng(seed_ * 1000003ULL + static_cast<std::uint64_t>(epoch));
-    std::mt19937_64 augment(seed_ * 1000033ULL + static_cast<std::uint64_t>(epoch) * 7919ULL + 1);
-    torch::manual_seed(seed_ * 1000037ULL + static_cast<std::uint64_t>(epoch));  // this epoch's dropout masks
-    std::vector<std::size_t> order(train_.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-    shuffle(order, rng);
-    // This epoch's groups in a seeded order, taken group_batch at a time, cycling.
-    std::mt19937_64 group_rng(seed_ * 1000039ULL + static_cast<std::uint64_t>(epoch) * 104729ULL + 3);
-    std::vector<std::size_t> group_order(train_groups_.size());
-    for (size_t i = 0; i < group_order.size(); ++i) group_order[i] = i;
-    shuffle(group_order, group_rng);
-    size_t group_cursor = 0;
-    std::vector<Sample> samples;
-    const long n = result.train_samples;
-    samples.reserve(static_cast<size_t>(n));
-    for (long i = 0; i < n; ++i)
-      samples.push_back(train_[i < static_cast<long>(order.size()) ? order[static_cast<size_t>(i)]
-                                                                   : static_cast<size_t>(rng() % train_.size())]);
-    TrainingProgress pr;
-    pr.epoch = epoch;
-    pr.epochs = epochs_;
-    pr.samples_per_epoch = n;
-    pr.val_mae = result.epoch_val_mae.empty() ? -1.0 : result.epoch_val_mae.back();
-    pr.val_rank = result.epoch_val_rank.empty() ? -1.0 : result.epoch_val_rank.back();
-    const auto epoch_start = std::chrono::steady_clock::now();
-    double loss_sum = 0;
-    long done = 0;
-    int batches = 0;
-    for (size_t b = 0; b < samples.size(); b += static_cast<size_t>(batch_)) {
-      if (job.stop != nullptr && job.stop->load()) {
-        result.stopped = true;
-        break;
-      }
-      const size_t e = std::min(samples.size(), b + static_cast<size_t>(batch_));
-      const long B = static_cast<long>(e - b);
-      torch::Tensor frames = torch::empty({B, C, S, S});
-      torch::Tensor text = torch::empty({B, D});
-      torch::Tensor labels = torch::empty({B, 1});
-      torch::Tensor aux = torch::empty({B, 1 + kAuxValues});
-      fill(samples, b, e, frames.data_ptr<float>(), text.data_ptr<float>(), labels.data_ptr<float>(),
-           aux.data_ptr<float>(), shift_ > 0 || brightness_ > 0 ? &augment : nullptr);
-      const double rate = rate_at((epoch - 1) * steps_per_epoch + batches, total_steps);
-      for (auto& group : optimizer->param_groups())
-        static_cast<torch::optim::AdamWOptions&>(group.options()).lr(rate);
-      // With groups: group_batch of them, group_candidates candidates each (a seeded draw), in the
-      // same forward pass as the frames (batch normalisation sees one batch).
-      std::vector<long> group_sizes;
-      torch::Tensor gframes, gtext, glabels, gkeys;
-      if (with_groups) {
-        std::vector<const Group*> chosen;
-        std::vector<std::vector<int>> picks;
-        std::vector<std::array<int, 2>> shifts;
-        std::vector<float> gains;  // one view of each group: all its candidates seen by one camera
-        long total = 0;
-        for (int k = 0; k < group_batch_; ++k) {
-          const Group& g = groups_[static_cast<size_t>(train_groups_[group_order[group_cursor++ % group_order.size()]])];
-          std::vector<std::size_t> order(g.labels.size());
-          for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-          shuffle(order, group_rng);
-          std::vector<int> pick;
-          for (size_t i = 0; i < std::min(order.size(), static_cast<size_t>(group_candidates_)); ++i)
-            pick.push_back(static_cast<int>(order[i]));
-          const auto span = static_cast<std::uint64_t>(2 * shift_ + 1);
-          const int dx = static_cast<int>(group_rng() % span) - shift_;
-          const int dy = static_cast<int>(group_rng() % span) - shift_;
-          gains.push_back(
-              static_cast<float>(1.0 + brightness_ * (2.0 * static_cast<double>(group_rng() >> 11) * 0x1.0p-53 - 1.0)));
-          shifts.push_back({dx, dy});
-          total += static_cast<long>(pick.size());
-          group_sizes.push_back(static_cast<long>(pick.size()));
-          chosen.push_back(&g);
-          picks.push_back(std::move(pick));
-        }
-        gframes = torch::empty({total, C, S, S});
-        gtext = torch::empty({total, D});
-        glabels = torch::empty({total, 1});
-        gkeys = torch::empty({total, 1});
-        long at = 0;
-        for (size_t k = 0; k < chosen.size(); ++k) {
-          fill_group(*chosen[k], picks[k], gframes.data_ptr<float>() + at * C * S * S, gtext.data_ptr<float>() + at * D,
-                     glabels.data_ptr<float>() + at, gkeys.data_ptr<float>() + at, shifts[k][0], shifts[k][1], gains[k]);
-          at += group_sizes[k];
-        }
-      }
-      optimizer->zero_grad();
-      const auto [all_predicted, all_aux] =
-          with_groups ? net->forward_all(torch::cat({frames, gframes}), torch::cat({text, gtext}))
-                      : net->forward_all(frames, text);
-      const torch::Tensor predicted = all_predicted.slice(0, 0, B);
-      torch::Tensor loss = torch::mse_loss(predicted, labels);
-      if (with_aux) {
-        const torch::Tensor aux_out = all_aux.slice(0, 0, B);
-        const torch::Tensor phase = aux.select(1, 0).to(torch::kLong);
-        const torch::Tensor known = phase.ge(0);
-        if (known.any().item<bool>()) {
-          const torch::Tensor phase_loss = torch::nn::functional::cross_entropy(
-              aux_out.slice(1, 0, kAuxPhases).index({known}), phase.index({known}));
-          const torch::Tensor value_loss = torch::mse_loss(aux_out.slice(1, kAuxPhases, kAuxPhases + kAuxValues).index({known}),
-                                                           aux.slice(1, 1, 1 + kAuxValues).index({known}));
-          loss = loss + aux_weight_ * (phase_loss + value_loss);
-        }
-      }
-      if (with_groups) {  // the squared error on the candidates' labels, and their order (by their rank keys)
-        const torch::Tensor gpred = all_predicted.slice(0, B);
-        torch::Tensor rank = torch::zeros({});
-        long at = 0;
-        for (long K : group_sizes) {
-          rank = rank + pairwise_rank_loss(gpred.slice(0, at, at + K).view({1, K}),
-                                           gkeys.slice(0, at, at + K).view({1, K}), rank_gap_, rank_temperature_);
-          at += K;
-        }
-        loss = loss + torch::mse_loss(gpred, glabels) +
-               rank_weight_ * rank / static_cast<double>(group_sizes.size());
-      }
-      loss.backward();
-      optimizer->step();
-      loss_sum += loss.item<double>() * static_cast<double>(B);
-      done += B;
-      if (++batches % 16 == 0 && job.progress) {
-        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_start).count();
-        pr.samples = done;
-        pr.loss = loss_sum / static_cast<double>(done);
-        pr.samples_per_second = s > 0 ? static_cast<double>(done) / s : 0.0;
-        job.progress(pr);
-      }
-    }
-    if (result.stopped) break;
-    const double epoch_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_start).count();
-    train_seconds += epoch_seconds;
-    trained += done;
-    result.epoch_loss.push_back(loss_sum / static_cast<double>(std::max(1L, done)));
-
-    double abs_sum = 0;
-    if (!validation_.empty()) {
-      torch::NoGradGuard no_grad;
-      net->eval();
-      constexpr size_t kChunk = 256;
-      for (size_t b = 0; b < validation_.size(); b += kChunk) {
-        const size_t e = std::min(validation_.size(), b + kChunk);
-        const long B = static_cast<long>(e - b);
-        torch::Tensor frames = torch::empty({B, C, S, S});
-        torch::Tensor text = torch::empty({B, D});
-        torch::Tensor labels = torch::empty({B, 1});
-        fill(validation_, b, e, frames.data_ptr<float>(), text.data_ptr<float>(), labels.data_ptr<float>(), nullptr,
-             nullptr);
-        abs_sum += (net->forward(frames, text) - labels).abs().sum().item<double>();
-      }
-      net->train();
-    }
-    result.epoch_val_mae.push_back(validation_.empty() ? -1.0 : abs_sum / static_cast<double>(validation_.size()));
-    if (!validation_groups_.empty()) result.epoch_val_rank.push_back(validation_order());
-    result.epochs_done = epoch;
-    const bool best = validation_.empty() || result.epoch_val_mae.back() < best_mae;
-    if (best) {
-      best_mae = result.epoch_val_mae.back();
-      result.best_epoch = epoch;
-      best_model = model_bytes(net);
-      if (!job.checkpoint_dir.empty())
-        write_file((fs::path(job.checkpoint_dir) / "best.pt").string(), best_model);
-    }
-
-    if (!job.checkpoint_dir.empty()) {
-      torch::serialize::OutputArchive archive;
-      write_model(archive, net,
-                  {{"train.epoch", std::to_string(epoch)},
-                   {"train.fingerprint", print},
-                   {"train.loss", join(result.epoch_loss)},
-                   {"train.val_mae", join(result.epoch_val_mae)},
-                   {"train.best_epoch", std::to_string(result.best_epoch)},
-                   {"train.val_rank", join(result.epoch_val_rank)}});
-      torch::serialize::OutputArchive optimizer_archive;
-      optimizer->save(optimizer_archive);
-      archive.write("optimizer", optimizer_archive);
-      char name[32];
-      std::snprintf(name, sizeof(name), "epoch_%04d.pt", epoch);
-      const fs::path path = fs::path(job.checkpoint_dir) / name;
-      std::ostringstream bytes;
-      archive.save_to(bytes);
-      write_file(path.string(), bytes.str());
-      // Two checkpoints are kept: the newest, and the one before in case the newest is damaged.
-      for (const auto& [k, old] : checkpoints(job.checkpoint_dir))
-        if (k < epoch - 1) fs::remove(old, ec);
-    }
-    if (job.progress) {
+    const size_t e = std::min(ep.samples.size(), b + static_cast<size_t>(batch_));
+    const long B = static_cast<long>(e - b);
+    const double rate = rate_at((epoch - 1) * run.steps_per_epoch + batches, run.total_steps);
+    loss_sum += train_batch(run, ep, b, e, rate) * static_cast<double>(B);
+    done += B;
+    if (++batches % 16 == 0 && job.progress) {
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_start).count();
       pr.samples = done;
-      pr.loss = result.epoch_loss.back();
-      pr.val_mae = result.epoch_val_mae.back();
-      pr.val_rank = result.epoch_val_rank.empty() ? -1.0 : result.epoch_val_rank.back();
-      pr.samples_per_second = epoch_seconds > 0 ? static_cast<double>(done) / epoch_seconds : 0.0;
-      pr.epoch_done = true;
+      pr.loss = loss_sum / static_cast<double>(done);
+      pr.samples_per_second = s > 0 ? static_cast<double>(done) / s : 0.0;
       job.progress(pr);
     }
   }
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  result.samples_per_second = train_seconds > 0 ? static_cast<double>(trained) / train_seconds : 0.0;
-  if (result.epochs_done == 0) result.epochs_done = result.resumed_at_epoch;
-  if (!result.stopped) {
-    if (best_model.empty()) best_model = model_bytes(net);  // resumed after the last epoch
-    write_file(job.model_path, best_model);
+  pr.samples = done;
+  pr.loss = loss_sum / static_cast<double>(std::max(1L, done));
+  return done;
+}
+
+// One optimiser step on samples [b, e) of the epoch at learning rate `rate` (with groups: group_batch
+// of them, group_candidates candidates each, in the same forward pass: batch normalisation sees one
+// batch); returns the step's loss.
+double LearnedTrainer::train_batch(Run& run, Epoch& ep, size_t b, size_t e, double rate) const {
+  const int C = spec_.channels(), S = spec_.size, D = spec_.text_dim;
+  const bool with_aux = arch_ == "v2" && aux_weight_ > 0;
+  const bool with_groups = group_batch_ > 0 && !train_groups_.empty();
+  const long B = static_cast<long>(e - b);
+  torch::Tensor frames = torch::empty({B, C, S, S});
+  torch::Tensor text = torch::empty({B, D});
+  torch::Tensor labels = torch::empty({B, 1});
+  torch::Tensor aux = torch::empty({B, 1 + kAuxValues});
+  fill(ep.samples, b, e, frames.data_ptr<float>(), text.data_ptr<float>(), labels.data_ptr<float>(),
+       aux.data_ptr<float>(), shift_ > 0 || brightness_ > 0 ? &ep.augment : nullptr);
+  for (auto& group : run.optimizer->param_groups())
+    static_cast<torch::optim::AdamWOptions&>(group.options()).lr(rate);
+  std::vector<long> group_sizes;
+  torch::Tensor gframes, gtext, glabels, gkeys;
+  if (with_groups) {
+    std::vector<const Group*> chosen;
+    std::vector<std::vector<int>> picks;
+    std::vector<std::array<int, 2>> shifts;
+    std::vector<float> gains;  // one view of each group: all its candidates seen by one camera
+    long total = 0;
+    for (int k = 0; k < group_batch_; ++k) {
+      const Group& g =
+          groups_[static_cast<size_t>(train_groups_[ep.group_order[ep.group_cursor++ % ep.group_order.size()]])];
+      std::vector<std::size_t> order(g.labels.size());
+      for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+      shuffle(order, ep.group_rng);
+      std::vector<int> pick;
+      for (size_t i = 0; i < std::min(order.size(), static_cast<size_t>(group_candidates_)); ++i)
+        pick.push_back(static_cast<int>(order[i]));
+      const auto span = static_cast<std::uint64_t>(2 * shift_ + 1);
+      const int dx = static_cast<int>(ep.group_rng() % span) - shift_;
+      const int dy = static_cast<int>(ep.group_rng() % span) - shift_;
+      gains.push_back(
+          static_cast<float>(1.0 + brightness_ * (2.0 * static_cast<double>(ep.group_rng() >> 11) * 0x1.0p-53 - 1.0)));
+      shifts.push_back({dx, dy});
+      total += static_cast<long>(pick.size());
+      group_sizes.push_back(static_cast<long>(pick.size()));
+      chosen.push_back(&g);
+      picks.push_back(std::move(pick));
+    }
+    gframes = torch::empty({total, C, S, S});
+    gtext = torch::empty({total, D});
+    glabels = torch::empty({total, 1});
+    gkeys = torch::empty({total, 1});
+    long at = 0;
+    for (size_t k = 0; k < chosen.size(); ++k) {
+      fill_group(*chosen[k], picks[k], gframes.data_ptr<float>() + at * C * S * S, gtext.data_ptr<float>() + at * D,
+                 glabels.data_ptr<float>() + at, gkeys.data_ptr<float>() + at, shifts[k][0], shifts[k][1], gains[k]);
+      at += group_sizes[k];
+    }
   }
-  return result;
-} catch (const c10::Error& e) {
-  return Status::error(e.what_without_backtrace());
-} catch (const std::exception& e) {
-  return Status::error(e.what());
+  run.optimizer->zero_grad();
+  const auto [all_predicted, all_aux] =
+      with_groups ? run.net->forward_all(torch::cat({frames, gframes}), torch::cat({text, gtext}))
+                  : run.net->forward_all(frames, text);
+  const torch::Tensor predicted = all_predicted.slice(0, 0, B);
+  torch::Tensor loss = torch::mse_loss(predicted, labels);
+  if (with_aux) {
+    const torch::Tensor aux_out = all_aux.slice(0, 0, B);
+    const torch::Tensor phase = aux.select(1, 0).to(torch::kLong);
+    const torch::Tensor known = phase.ge(0);
+    if (known.any().item<bool>()) {
+      const torch::Tensor phase_loss = torch::nn::functional::cross_entropy(
+          aux_out.slice(1, 0, kAuxPhases).index({known}), phase.index({known}));
+      const torch::Tensor value_loss = torch::mse_loss(aux_out.slice(1, kAuxPhases, kAuxPhases + kAuxValues).index({known}),
+                                                       aux.slice(1, 1, 1 + kAuxValues).index({known}));
+      loss = loss + aux_weight_ * (phase_loss + value_loss);
+    }
+  }
+  if (with_groups) {  // the squared error on the candidates' labels, and their order (by their rank keys)
+    const torch::Tensor gpred = all_predicted.slice(0, B);
+    torch::Tensor rank = torch::zeros({});
+    long at = 0;
+    for (long K : group_sizes) {
+      rank = rank + pairwise_rank_loss(gpred.slice(0, at, at + K).view({1, K}), gkeys.slice(0, at, at + K).view({1, K}),
+                                       rank_gap_, rank_temperature_);
+      at += K;
+    }
+    loss = loss + torch::mse_loss(gpred, glabels) + rank_weight_ * rank / static_cast<double>(group_sizes.size());
+  }
+  loss.backward();
+  run.optimizer->step();
+  return loss.item<double>();
+}
+
+// The mean absolute error on the validation frames (-1 without any).
+double LearnedTrainer::validation_mae(Run& run) const {
+  if (validation_.empty()) return -1.0;
+  const int C = spec_.channels(), S = spec_.size, D = spec_.text_dim;
+  double abs_sum = 0;
+  torch::NoGradGuard no_grad;
+  run.net->eval();
+  constexpr size_t kChunk = 256;
+  for (size_t b = 0; b < validation_.size(); b += kChunk) {
+    const size_t e = std::min(validation_.size(), b + kChunk);
+    const long B = static_cast<long>(e - b);
+    torch::Tensor frames = torch::empty({B, C, S, S});
+    torch::Tensor text = torch::empty({B, D});
+    torch::Tensor labels = torch::empty({B, 1});
+    fill(validation_, b, e, frames.data_ptr<float>(), text.data_ptr<float>(), labels.data_ptr<float>(), nullptr,
+         nullptr);
+    abs_sum += (run.net->forward(frames, text) - labels).abs().sum().item<double>();
+  }
+  run.net->train();
+  return abs_sum / static_cast<double>(validation_.size());
+}
+
+// The share of the validation groups' candidate pairs the network puts in their labels' order.
+double LearnedTrainer::validation_order(Run& run) const {
+  if (validation_groups_.empty()) return -1.0;
+  torch::NoGradGuard no_grad;
+  run.net->eval();
+  double agree = 0;
+  long pairs = 0;
+  for (int index : validation_groups_) {
+    const Group& g = groups_[static_cast<size_t>(index)];
+    const long K = static_cast<long>(g.labels.size());
+    std::vector<int> all(static_cast<size_t>(K));
+    for (int c = 0; c < K; ++c) all[static_cast<size_t>(c)] = c;
+    torch::Tensor frames = torch::empty({K, spec_.channels(), spec_.size, spec_.size});
+    torch::Tensor text = torch::empty({K, spec_.text_dim});
+    torch::Tensor labels = torch::empty({K});
+    fill_group(g, all, frames.data_ptr<float>(), text.data_ptr<float>(), labels.data_ptr<float>(), nullptr, 0, 0, 1.0f);
+    const OrderAgreement a = order_agreement(run.net->forward(frames, text).view({1, K}), labels.view({1, K}), rank_gap_);
+    agree += a.agree;
+    pairs += a.pairs;
+  }
+  run.net->train();
+  return pairs > 0 ? agree / static_cast<double>(pairs) : -1.0;
+}
+
+// After an epoch: its model kept when its validation MAE is the best so far (best.pt), and a
+// checkpoint written (the newest two are kept).
+void LearnedTrainer::end_epoch(Run& run, const TrainingJob& job, int epoch) const {
+  TrainingResult& result = run.result;
+  const bool best = validation_.empty() || result.epoch_val_mae.back() < run.best_mae;
+  if (best) {
+    run.best_mae = result.epoch_val_mae.back();
+    result.best_epoch = epoch;
+    run.best_model = model_bytes(run.net);
+    if (!job.checkpoint_dir.empty()) write_file((fs::path(job.checkpoint_dir) / "best.pt").string(), run.best_model);
+  }
+  if (job.checkpoint_dir.empty()) return;
+  torch::serialize::OutputArchive archive;
+  write_model(archive, run.net,
+              {{"train.epoch", std::to_string(epoch)},
+               {"train.fingerprint", run.fingerprint},
+               {"train.loss", join(result.epoch_loss)},
+               {"train.val_mae", join(result.epoch_val_mae)},
+               {"train.best_epoch", std::to_string(result.best_epoch)},
+               {"train.val_rank", join(result.epoch_val_rank)}});
+  torch::serialize::OutputArchive optimizer_archive;
+  run.optimizer->save(optimizer_archive);
+  archive.write("optimizer", optimizer_archive);
+  char name[32];
+  std::snprintf(name, sizeof(name), "epoch_%04d.pt", epoch);
+  const fs::path path = fs::path(job.checkpoint_dir) / name;
+  std::ostringstream bytes;
+  archive.save_to(bytes);
+  write_file(path.string(), bytes.str());
+  // Two checkpoints are kept: the newest, and the one before in case the newest is damaged.
+  std::error_code ec;
+  for (const auto& [k, old] : checkpoints(job.checkpoint_dir))
+    if (k < epoch - 1) fs::remove(old, ec);
 }
 
 Status LearnedTrainer::export_model(const std::string& model_path, const std::string& format,

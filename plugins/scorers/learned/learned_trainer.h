@@ -76,6 +76,15 @@ class LearnedTrainer final : public RewardTrainer {
   // episode has no states) may be null.
   void fill(const std::vector<Sample>& samples, size_t begin, size_t end, float* frames, float* text,
             float* labels, float* aux, std::mt19937_64* augment) const;
+  // The named steps of train() (learned_trainer.cpp).
+  struct Run;
+  struct Epoch;
+  void begin(Run& run, const TrainingJob& job) const;
+  long train_epoch(Run& run, const TrainingJob& job, int epoch, TrainingProgress& progress) const;
+  double train_batch(Run& run, Epoch& epoch, size_t begin, size_t end, double rate) const;
+  double validation_mae(Run& run) const;
+  double validation_order(Run& run) const;
+  void end_epoch(Run& run, const TrainingJob& job, int epoch) const;
   // The learning rate of optimiser step `step` of `total`.
   [[nodiscard]] double rate_at(long step, long total) const;
   [[nodiscard]] std::string fingerprint() const;

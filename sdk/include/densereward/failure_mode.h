@@ -26,6 +26,7 @@
 #include <string>
 #include <string_view>
 
+#include "densereward/arm_action.h"
 #include "densereward/episode.h"
 #include "densereward/motion_planner.h"
 #include "densereward/grasp_sampler.h"
@@ -81,16 +82,6 @@ struct JointCommand {
   VecX positions;
   VecX velocities;
   double gripper_opening = 0.0;
-};
-
-// One action of a mode that drives the arm: the TCP moved by `translation` (world frame, the
-// orientation kept) through IK and a joint-space line over `duration` (a target out of reach
-// leaves the arm where it is), or, with `toggle_gripper`, the gripper opened when it is commanded
-// closed and closed when open, the arm held for `duration`.
-struct ArmAction {
-  Vec3 translation = Vec3::Zero();
-  bool toggle_gripper = false;
-  double duration = 0.4;  // seconds
 };
 
 // What the runner does after an event: go on; replan the current segment from the current state
