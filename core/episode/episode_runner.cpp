@@ -82,11 +82,12 @@ class Episode {
     out_.record.object_initial_pose = object_pose();
     out_.record.container_pose = body_pose(container_);
     out_.record.container_centre = session_.parts().container_centre;
-    for (int k = 0; k < 3; ++k) {
-      const auto [lo, hi] = extent_along(world_.bodies[static_cast<size_t>(container_)], Pose::Identity(), Vec3::Unit(k));
-      out_.container_size[k] = hi - lo;
-    }
+    out_.container_size = body_size(world_.bodies[static_cast<size_t>(container_)]);
     for (size_t i = 0; i < world_.bodies.size(); ++i) world_.bodies[i].pose = body_pose(static_cast<int>(i));
+    ctx_.object_size = body_size(world_.bodies[static_cast<size_t>(object_)]);
+    ctx_.object_half_height = out_.scene.object_half_height;
+    ctx_.container_size = out_.container_size;
+    ctx_.gripper = f_.gripper();
 
     std::vector<CameraSpec> cams = out_.scene.cameras;
     for (const auto& c : cams) out_.camera_names.push_back(c.name);
@@ -103,6 +104,7 @@ class Episode {
       return;
     }
     p_.mode->on_episode_start(ctx_);
+    honour_rejection("on_episode_start");
     const std::vector<GraspCandidate> candidates = sample_grasps(static_cast<int>(dataset_cams));
     if (candidates.empty()) throw Reject("no grasp");
 
@@ -254,6 +256,7 @@ class Episode {
     for (GraspCandidate c : candidates) {
       if (tried++ >= o_.max_candidates_tried) break;
       p_.mode->on_grasp_selected(ctx_, c);
+      honour_rejection("on_grasp_selected");
       Pose pre = c.pose;
       pre.translation() -= o_.pregrasp_distance * c.pose.linear().col(2);
       const auto qpre = f_.kinematics().solve_ik(pre, world_.robot.home);
@@ -363,10 +366,12 @@ class Episode {
     scene_ = std::make_unique<CollisionScene>(f_.kinematics(), world_.bodies, o_.collision_padding);
     sync_context();
     p_.mode->on_episode_start(ctx_);
+    honour_rejection("on_episode_start");
     capture();  // frame 0
     while (!end_) {
       sync_context();
       const std::optional<ArmAction> a = p_.mode->next_action(ctx_);
+      honour_rejection("next_action");
       if (!a) break;
       act(*a);
     }
@@ -423,6 +428,7 @@ class Episode {
     r.max_velocity = f_.kinematics().velocity_limits();
     sync_context();
     p_.mode->on_plan_request(ctx_, s, r);
+    honour_rejection("on_plan_request");
     const auto t0 = Clock::now();
     Result<Trajectory> t = p_.planner->plan(*scene_, r);
     const double dt = seconds_since(t0);
@@ -484,6 +490,7 @@ class Episode {
     JointCommand cmd{q, v, session_.opening()};
     sync_context();
     p_.mode->on_control(ctx_, cmd);
+    honour_rejection("on_control");
     if (!cmd.positions.allFinite() || !cmd.velocities.allFinite() || !std::isfinite(cmd.gripper_opening))
       throw Reject("physics fault: a joint command is not finite (after the failure mode's on_control)");
     session_.set_target(cmd.positions);
@@ -517,6 +524,15 @@ class Episode {
     return object_pose().translation().z() - out_.scene.object_half_height;
   }
 
+  // A hook that called ctx.reject() ends the attempt with its reason.
+  void honour_rejection(const char* hook) const {
+    if (!ctx_.rejected) return;
+    if (ctx_.rejection.empty())
+      throw Reject("a failure mode ended an attempt without a reason",
+                   "failure mode '" + out_.record.failure_mode + "' called EpisodeContext::reject(\"\") in " + hook);
+    throw Reject(ctx_.rejection);
+  }
+
   // ---- events, phases, progress ------------------------------------------------------------
   int frame_index() const { return static_cast<int>(out_.record.frames.size()); }
 
@@ -525,6 +541,7 @@ class Episode {
     out_.record.events.add(e);
     sync_context();
     const Reaction r = p_.mode->on_event(ctx_, e);
+    honour_rejection("on_event");
     if (r == Reaction::kReplan) replan_ = true;
     if (r == Reaction::kEnd) end_ = true;
   }

@@ -57,4 +57,56 @@ Vec3 horizontal_centre(const BodySpec& body) {
   return c;
 }
 
+Vec3 body_size(const BodySpec& body) {
+  Vec3 size = Vec3::Zero();
+  for (int k = 0; k < 3; ++k) {
+    const auto [lo, hi] = extent_along(body, Pose::Identity(), Vec3::Unit(k));
+    if (std::isfinite(lo) && std::isfinite(hi)) size[k] = hi - lo;
+  }
+  return size;
+}
+
+GripperGeometry gripper_geometry(const RobotKinematics& kin) {
+  GripperGeometry g;
+  g.max_opening = kin.max_opening();
+  const RobotSpec& robot = kin.spec();
+  const std::vector<Pose> links = kin.link_poses(robot.home, kin.finger_position(kin.max_opening()));
+  const Pose ee = kin.ee_pose(robot.home);
+  const Vec3 approach = ee.linear().col(2);
+  // The closing direction: the first finger joint's axis, in the world.
+  Vec3 closing = ee.linear().col(1);
+  auto link_index = [&](const std::string& name) {
+    for (size_t i = 0; i < robot.links.size(); ++i)
+      if (robot.links[i].name == name) return static_cast<int>(i);
+    return -1;
+  };
+  std::vector<int> fingers;
+  for (const JointSpec& j : robot.joints) {
+    const bool listed = std::find(robot.finger_joints.begin(), robot.finger_joints.end(), j.name) != robot.finger_joints.end();
+    const bool mimics = !j.mimic_joint.empty() && std::find(robot.finger_joints.begin(), robot.finger_joints.end(),
+                                                            j.mimic_joint) != robot.finger_joints.end();
+    if (!listed && !mimics) continue;
+    const int child = link_index(j.child), parent = link_index(j.parent);
+    if (child < 0) continue;
+    fingers.push_back(child);
+    if (listed && parent >= 0 && fingers.size() == 1)
+      closing = (links[static_cast<size_t>(parent)] * j.origin).linear() * j.axis.normalized();
+  }
+  const Vec3 across = approach.cross(closing).normalized();
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo, width = 0;
+  for (int f : fingers) {
+    BodySpec pad;
+    pad.geoms = robot.links[static_cast<size_t>(f)].collisions;
+    const Pose& at = links[static_cast<size_t>(f)];
+    const auto [a, b] = extent_along(pad, at, approach);
+    lo = std::min(lo, a);
+    hi = std::max(hi, b);
+    const auto [c, d] = extent_along(pad, at, across);
+    if (std::isfinite(c) && std::isfinite(d)) width = std::max(width, d - c);
+  }
+  if (std::isfinite(lo) && std::isfinite(hi) && hi > lo) g.finger_depth = hi - lo;
+  if (width > 0) g.finger_width = width;
+  return g;
+}
+
 }  // namespace densereward

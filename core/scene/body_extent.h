@@ -6,6 +6,8 @@
 
 #include <utility>
 
+#include "core/kinematics/robot_kinematics.h"
+#include "densereward/grasp_sampler.h"
 #include "densereward/types.h"
 #include "densereward/world.h"
 
@@ -22,5 +24,14 @@ inline std::pair<double, double> z_extent(const BodySpec& body, const Pose& pose
 // The centre of the body's geometry in x and y, in the body's frame (z 0: the origin's height is
 // kept): the offset from its origin to the middle of the region it covers (0 within a micrometre).
 Vec3 horizontal_centre(const BodySpec& body);
+
+// The body's extents along its own x, y and z (m): 0 where it has no geometry.
+Vec3 body_size(const BodySpec& body);
+
+// The gripper as its finger links' collision geometry shows it, with the hand open at the home pose:
+// the largest opening, the pads' depth along the TCP's approach axis (z) and their width across the
+// approach and the closing direction (a finger joint's axis). Without finger geometry the depth and
+// width keep GripperGeometry's defaults.
+GripperGeometry gripper_geometry(const RobotKinematics& kinematics);
 
 }  // namespace densereward

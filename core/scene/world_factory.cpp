@@ -1,5 +1,7 @@
 #include "core/scene/world_factory.h"
 
+#include "core/scene/body_extent.h"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -58,6 +60,7 @@ WorldFactory::WorldFactory(const WorldConfig& config)
   robot_ = load_robot(ro);
   check_robot_for_episodes(robot_, ro.urdf);
   kinematics_ = std::make_unique<RobotKinematics>(robot_);
+  gripper_ = gripper_geometry(*kinematics_);
 
   for (const WorldConfig::Camera& c : config.cameras) {
     CameraSpec cam;

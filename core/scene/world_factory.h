@@ -13,6 +13,7 @@
 #include "core/scene/object_library.h"
 #include "core/scene/scene_sampler.h"
 #include "core/scene/world_config.h"
+#include "densereward/grasp_sampler.h"
 #include "densereward/renderer.h"
 #include "densereward/world.h"
 
@@ -32,6 +33,8 @@ class WorldFactory {
 
   [[nodiscard]] const RobotSpec& robot() const { return robot_; }
   [[nodiscard]] const RobotKinematics& kinematics() const { return *kinematics_; }
+  // The gripper's opening and finger pads, measured from the robot (body_extent.h).
+  [[nodiscard]] const GripperGeometry& gripper() const { return gripper_; }
   [[nodiscard]] const ObjectLibrary& library() const { return library_; }
   // The cameras as configured (before the appearance's jitter).
   [[nodiscard]] const std::vector<CameraSpec>& cameras() const { return cameras_; }
@@ -44,6 +47,7 @@ class WorldFactory {
 
   RobotSpec robot_;
   std::unique_ptr<RobotKinematics> kinematics_;
+  GripperGeometry gripper_;
   SceneOptions scene_;      // (before library_: the library's file is one of its keys)
   ObjectLibrary library_;
   AppearanceOptions appearance_;

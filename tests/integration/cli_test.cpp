@@ -119,6 +119,29 @@ TEST(Cli, AWorldTheEngineRefusesOnEverySeedStopsTheRunAtOnce) {
   EXPECT_EQ(r.output.find("given up after"), std::string::npos) << r.output;
 }
 
+// A failure mode's hook ends an attempt with EpisodeContext::reject: the reason is counted like the
+// runner's own; an empty reason is named as the mode's mistake, with the hook.
+TEST(Cli, AHookEndsAnAttemptWithItsReason) {
+  for (const std::string fault : {"reject", "reject_empty"}) {
+    const std::string out = ::testing::TempDir() + "cli_" + fault;
+    std::filesystem::remove_all(out);
+    CliRun r = run("--plugin-path " + std::string(DR_FIXTURE_FAULTS_DIR) + " generate " + kConfigs +
+                   "default.yaml --set 'modes=[{plugin: fault, fault: " + fault + "}]' --episodes 1 --max-attempts 2 "
+                   "--workers 1 --no-previews --out " + out);
+    EXPECT_EQ(r.code, 1) << r.output;  // every attempt ended: nothing was made
+    std::ifstream in(out + "/stats.json");
+    const auto stats = nlohmann::json::parse(in);
+    const std::string text = stats.dump();
+    if (fault == "reject") {
+      EXPECT_NE(text.find("\"fault fixture: ended during the lift\""), std::string::npos) << text;
+    } else {
+      EXPECT_NE(text.find("a failure mode ended an attempt without a reason"), std::string::npos) << text;
+      EXPECT_NE(text.find("failure mode 'fault' called EpisodeContext::reject(\\\"\\\") in on_control"), std::string::npos)
+          << text;
+    }
+  }
+}
+
 TEST(Cli, MisspelledKeyGivesFileLineAndValidKeys) {
   CliRun r = run("config check " + kFixtures + "misspelled.yaml");
   EXPECT_EQ(r.code, 2);

@@ -69,6 +69,18 @@ run_step("generate beside" "${prefix}/bin/densereward" generate "${prefix}/share
 if(NOT step_output MATCHES "\\| beside \\| 1 \\|")
   message(FATAL_ERROR "the beside mode did not produce its episode:\n${step_output}")
 endif()
+# An example written from the SDK's docs alone (sdk/examples/push_mode) that moves the hand somewhere
+# new: it drives the arm from the geometry EpisodeContext gives and pushes the object across the table.
+set(push_build "${WORK_DIR}/push_build")
+run_step("configure push" ${CMAKE_COMMAND} -S "${prefix}/share/densereward/examples/push_mode"
+  -B "${push_build}" -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_CXX_COMPILER=${CXX_COMPILER} -DCMAKE_BUILD_TYPE=Release)
+run_step("build push" ${CMAKE_COMMAND} --build "${push_build}")
+run_step("generate push" "${prefix}/bin/densereward" generate "${prefix}/share/densereward/configs/default.yaml"
+  --set "modes=[{plugin: push, library: ${push_build}/densereward_push.so}]" --episodes 1 --no-previews
+  --out "${WORK_DIR}/push_dataset")
+if(NOT step_output MATCHES "\\| push \\| 1 \\|")
+  message(FATAL_ERROR "the push mode did not produce its episode:\n${step_output}")
+endif()
 # The installed openai_vlm scorer finds the shipped prompt in the installed share/densereward
 # (not in the source tree it was built from): the prompt there is marked, and the request a
 # stand-in server receives from an evaluation run outside both trees carries the mark.

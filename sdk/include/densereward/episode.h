@@ -3,7 +3,7 @@
 // Phases and events are measured from simulation state by the core (Grasp starts at the first
 // gripper-object contact, Lift when the object leaves the table, Place when the end-effector enters
 // `d_place` of the container's centre with the object held), never read from the plan; what each
-// one means exactly is written in one place, core/episode/episode_tracker.h. Event types are
+// one means exactly, with its thresholds, is written in one place, densereward/label.h. Event types are
 // strings so that an out-of-tree failure mode can add its own ("wrong_container") without an SDK
 // change; the ones the core emits are listed in `events::`.
 #pragma once

@@ -16,7 +16,30 @@
 //    accepts, or rejects with a short reason that the statistics count ("object lifted").
 //  - curve() names the default reward curve and the anchor frames it needs; the config may pair the
 //    mode with another curve.
-//  - One instance serves one worker; hooks are called from that worker's thread only.
+//  - One instance serves one worker; hooks are called from that worker's thread only. An instance
+//    runs many episodes in turn: state a mode keeps in its members for one episode (a drawn
+//    offset, a counter) is set again in on_episode_start, and validate() and curve() may read it
+//    (they are called on the same instance, right after that episode's hooks).
+//
+// When the hooks run, in order, for one attempt (one seed):
+//  1. on_episode_start, once: the scene has settled and its cameras are built; `ctx` holds the
+//     poses at rest and the episode's geometry (object, container and gripper sizes).
+//  2. on_grasp_selected, once per grasp candidate tried, in the sampler's order (at most
+//     episode.max_candidates_tried), until one has an IK solution for its pre-grasp and grasp
+//     poses that is free of collisions; the grasp the episode uses is the last one it was given.
+//  3. on_plan_request, once per planned motion: Approach, Descend, Lift, Transport, Release (and
+//     Return twice with episode.return_home); again for a segment replanned after kReplan, at most
+//     three times per segment. Close is not planned.
+//  4. on_control before every joint command (every control step, physics.control_hz), through
+//     every motion and hold, including the closing of the gripper and the hold after the end.
+//  5. on_event inside the control step that detected the event (densereward/label.h lists them),
+//     in the order they are detected; its Reaction takes effect when the current motion stops.
+//  6. validate(), once, on the finished record; then curve(), once, if it was accepted.
+// A mode that drives the arm gets on_episode_start, then next_action() until it answers nullopt
+// (each action's control steps calling on_control and on_event), then validate() and curve().
+// Any hook may end the attempt with ctx.reject("reason"): the runner stops as soon as the hook
+// returns and the attempt is rejected with that reason, counted in the statistics like the
+// runner's own ("no IK for the detour"); the slot then tries its next seed.
 #pragma once
 
 #include <cstdint>
@@ -75,6 +98,25 @@ struct EpisodeContext {
   Vec3 container_centre = Vec3::Zero();  // its region's horizontal centre, in its frame (EpisodeRecord's)
   const PlanningScene* scene = nullptr;
   std::map<std::string, double> notes;  // values a mode wants recorded with the episode
+
+  // The episode's geometry, fixed once the scene has settled: the target object's extents along
+  // its own x, y and z (m) and the height of its origin above the table at rest; the container's
+  // extents along its own axes; the gripper (its largest opening, and the finger pads' depth along
+  // the approach and width across it, measured from the robot's finger links).
+  Vec3 object_size = Vec3::Zero();
+  double object_half_height = 0.0;
+  Vec3 container_size = Vec3::Zero();
+  GripperGeometry gripper;
+
+  // Ends the attempt from any hook with a short, stable reason the statistics count. An empty
+  // reason is refused: the attempt is then rejected as "a failure mode ended an attempt without a
+  // reason", naming the hook.
+  void reject(std::string reason) {
+    rejected = true;
+    rejection = std::move(reason);
+  }
+  bool rejected = false;
+  std::string rejection;
 };
 
 // One control command about to be sent to the backend.
@@ -114,7 +156,8 @@ struct CurveRequest {
 class FailureMode {
  public:
   static constexpr const char* kKind = "failure_mode";
-  static constexpr std::uint32_t kInterfaceVersion = 2;  // 2: drives_arm(), next_action()
+  // 2: drives_arm(), next_action(); 3: EpisodeContext's geometry and reject(), arm_action.h
+  static constexpr std::uint32_t kInterfaceVersion = 3;
 
   FailureMode() = default;
   FailureMode(const FailureMode&) = delete;

@@ -1,12 +1,16 @@
 // Everything a plugin author needs, in one include.
 #pragma once
 
+#include "densereward/arm_action.h"
 #include "densereward/curve_math.h"
 #include "densereward/episode.h"
 #include "densereward/episode_checks.h"
 #include "densereward/failure_mode.h"
 #include "densereward/grasp_sampler.h"
+#include "densereward/history.h"
+#include "densereward/label.h"
 #include "densereward/motion_planner.h"
+#include "densereward/number_text.h"
 #include "densereward/params.h"
 #include "densereward/physics_backend.h"
 #include "densereward/plugin.h"

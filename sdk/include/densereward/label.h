@@ -1,0 +1,87 @@
+// What the label measures: the definitions and thresholds behind every frame's phase, events and
+// progress, for a plugin author who writes a failure mode, a curve or a validity check.
+//
+// The core's EpisodeTracker (core/episode/episode_tracker.h) is fed one state sample per control
+// step and applies exactly the rules below; it takes its thresholds and progress shares from the
+// two structs of this header, so the numbers printed here are the ones it uses. Every episode
+// source measures the same way (planned episodes, modes that drive the arm, MPC's candidates, the
+// RL environment), from simulation state, never from the plan.
+//
+// Contacts (read from the physics backend's contact list after every control step):
+//  - finger contact: a finger link (the child link of a finger joint or of a joint mimicking one)
+//    touches the target object. StateSample::finger_contacts counts the finger links doing so.
+//  - collision: a robot link touches a scene body (table, container, distractor) where it did not
+//    when the scene came to rest (the contacts present after settling are the baseline, e.g. a
+//    base standing on the table); or a robot link that is not a finger touches the object (the arm,
+//    the palm); or a finger pushes the object harder than episode.impact_force (40 N): a strike.
+//    Consecutive colliding samples are one stretch: `collision` at its first, `collision_end` at
+//    the first sample after it.
+//
+// Phases (Phase, and the integer `phase` dataset of the HDF5 layout: reach 0, grasp 1, lift 2,
+// move 3, place 4, return 5). A phase never goes back.
+//  - Grasp starts at the first sample with a finger contact (event `contact`).
+//  - Lift starts when, after that contact, the object is off the table (it does not touch it), at
+//    least `lift_rise` above where it rested, with a finger still on it (event `lift_off`). An
+//    object tipped or bumped against a finger so that its centre rises gives `lift_off` too.
+//  - Move starts when the lifted object has travelled `move_travel` horizontally from where it
+//    left the table (event `move_start`).
+//  - Place starts when, during Move, the TCP is within `d_place` (horizontally) of the container's
+//    centre (the horizontal centre of its geometry, wherever its origin lies) with the object still
+//    held: within `held_radius` of the TCP and never dropped (event `place_enter`). A hand that
+//    arrives without the object stays in Move, its progress where the object lies.
+//  - Return starts, with episode.return_home, in the runner's Return segment after the release.
+// Events besides those:
+//  - `release`: the first sample without finger contact once the gripper was opened on the lifted
+//    object, the object within `container_radius` (horizontally) of the container's centre;
+//    `release_away` the same moment farther from it (the distance in its detail).
+//  - `drop`: the first sample after lift-off, before any release, with no finger contact and the
+//    object farther than `held_radius` from the TCP.
+//  - `missed_grasp`: the planned gripper closed without both fingers on the object (the runner).
+//  - `replan`, `recovered`: a segment replanned after a failure mode's Reaction::kReplan, and its
+//    replanned execution finished (the runner).
+//  "In the container" (the last share of Place, and the `success` check) means the object within
+//  `container_radius` of the container's centre horizontally, below its origin's height plus
+//  `container_height`, and not touched by a finger.
+//
+// Progress in [0, 1] (FrameRecord::progress, the `progress` dataset): each phase owns a share,
+// ProgressWeights below. Inside a phase:
+//  - Reach: the fraction of the start's TCP-to-object distance closed;
+//  - Grasp: half for the fingers closing from their opening at first contact to the grasp width
+//    (less `grasp_margin`), a quarter for each finger touching;
+//  - Lift: the object's rise over `lift_height`;
+//  - Move: the fraction of the object's horizontal distance to the container (at Move's start) closed;
+//  - Place: `lowered` of it for lowering the object from where Place began to resting in the
+//    container, `released` once the gripper let go, all of it when the object is inside.
+// A reward curve (reward_curve.h) turns progress and events into r_t.
+//
+// The HDF5 layout per episode (data/demo_N): `phase` (int8, the codes above), `progress` (float),
+// `contacts` (uint8, T x 3: finger-object, object-table, robot-scene), `rewards` (r_t, 3
+// decimals), and the attribute `events`: a JSON list of {"type", "frame" (the labelled frame at or
+// after the event), "time" (simulated seconds), "detail" (free text: which bodies, how far)}.
+#pragma once
+
+namespace densereward {
+
+struct TrackerThresholds {
+  double lift_rise = 0.005;         // m above the resting position: the object has left the table
+  double move_travel = 0.02;        // m travelled horizontally after lift-off: transport has begun
+  double d_place = 0.06;            // m, TCP to container horizontally: Place begins (episode.d_place)
+  double held_radius = 0.08;        // m, object centre to TCP: still in the hand
+  double container_radius = 0.08;   // m, object centre to container centre horizontally: inside it
+  double container_height = 0.12;   // m: inside the container means its centre below container z + this
+  double lift_height = 0.12;        // m: a lift this high completes the Lift phase's progress (episode.lift_height)
+  double grasp_margin = 0.01;       // m: the gripper is closed when the opening is this below the grasp width
+};
+
+// Each phase's share of the progress: it starts at `<phase>_start` and spans `<phase>_span`
+// (Reach 0-0.2, Grasp 0.2-0.3, Lift 0.3-0.45, Move 0.45-0.85, Place 0.85-1).
+struct ProgressWeights {
+  double reach_span = 0.2;
+  double grasp_start = 0.2, grasp_span = 0.1;
+  double lift_start = 0.3, lift_span = 0.15;
+  double move_start = 0.45, move_span = 0.4;
+  double place_start = 0.85, place_span = 0.15;
+  double lowered = 0.8, released = 0.9, in_container = 0.1;  // shares of Place
+};
+
+}  // namespace densereward
