@@ -11,6 +11,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(fcl REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # plugin libraries' digests (core/common/files.h)
 
 add_library(densereward_core SHARED
   common/files.cpp
@@ -89,13 +90,17 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp
 target_include_directories(densereward_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(densereward_core PUBLIC DenseReward::sdk yaml-cpp ${CMAKE_DL_LIBS}
   PRIVATE urdfdom::urdfdom_model assimp::assimp fcl opencv_core opencv_imgproc opencv_imgcodecs
-  opencv_videoio nlohmann_json::nlohmann_json PkgConfig::HTTPLIB ZLIB::ZLIB)
+  opencv_videoio nlohmann_json::nlohmann_json PkgConfig::HTTPLIB ZLIB::ZLIB OpenSSL::Crypto)
 target_include_directories(densereward_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(densereward_core PUBLIC ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
 target_compile_definitions(densereward_core PRIVATE
   DENSEREWARD_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${DENSEREWARD_PLUGIN_SUBDIR}"
   DENSEREWARD_PLUGIN_SUBDIR="${DENSEREWARD_PLUGIN_SUBDIR}")
 densereward_project_warnings(densereward_core)
+# Where shipped_file() finds the source tree's configs when nothing is installed; one file only, so
+# that the absolute path keeps ccache's other entries valid in any clone.
+set_source_files_properties(common/files.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON
+  COMPILE_DEFINITIONS DENSEREWARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(densereward
   cli/main.cpp
@@ -114,8 +119,7 @@ add_executable(densereward
   cli/ablate_command.cpp)
 target_link_libraries(densereward PRIVATE densereward_core CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs
   opencv_videoio)
-target_compile_definitions(densereward PRIVATE DENSEREWARD_VERSION="${PROJECT_VERSION}"
-  DENSEREWARD_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs")
+target_compile_definitions(densereward PRIVATE DENSEREWARD_VERSION="${PROJECT_VERSION}")
 set_target_properties(densereward PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 densereward_project_warnings(densereward)
 

@@ -169,7 +169,7 @@ json pipeline_per_mode(const PipelineConfig& cfg, const std::vector<std::string>
   const fs::path out(o.out_dir);
   json per_mode = json::array();
   for (const ConfigBlock& b : cfg.slot_list("modes")) {
-    const std::string& m = b.plugin;
+    const std::string m = b.label();
     const fs::path dir = out / ("mode_" + m);
     std::vector<std::string> args = common;
     args.insert(args.end(), {"--modes", m, "--episodes-per-mode", std::to_string(o.episodes_per_mode), "--workers", "1",

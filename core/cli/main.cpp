@@ -9,6 +9,7 @@
 
 #include "core/cli/commands.h"
 #include "core/common/errors.h"
+#include "core/common/files.h"
 #include "core/dataset/swift_export.h"
 #include "core/workflows/export.h"
 #include "core/service/reward_service.h"
@@ -17,9 +18,6 @@
 #include "core/workflows/train.h"
 #include "densereward/plugin_abi.h"
 
-#ifndef DENSEREWARD_CONFIG_DIR
-#define DENSEREWARD_CONFIG_DIR "configs"
-#endif
 #ifndef DENSEREWARD_VERSION
 #define DENSEREWARD_VERSION "0.0.0"
 #endif
@@ -89,16 +87,11 @@ std::string unknown_command(CLI::App& app, int argc, char** argv) {
   return "";
 }
 
-// A file the project ships: under share/densereward/ next to an installed executable, else in the
-// source tree it was built from (`path` relative to both: "configs/prompts/reward_prompt.txt").
+// A file the project ships (densereward::shipped_file), or its path in the source tree's layout
+// when neither the installed share/ nor the source tree has it (the error then names that path).
 std::string shipped_file(const std::string& path) {
-  std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const auto installed = exe.parent_path() / ".." / "share" / "densereward" / path;
-    if (std::filesystem::exists(installed, ec)) return installed.lexically_normal().string();
-  }
-  return (std::filesystem::path(DENSEREWARD_CONFIG_DIR) / ".." / path).lexically_normal().string();
+  const std::string found = densereward::shipped_file(path);
+  return found.empty() ? path : found;
 }
 
 // The shipped system prompt, and the LeRobot exporter (a Python tool).

@@ -1,6 +1,8 @@
 #include "core/common/files.h"
 
+#include <dlfcn.h>
 #include <fcntl.h>
+#include <openssl/evp.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -8,12 +10,49 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include "core/common/errors.h"
 
 namespace fs = std::filesystem;
 
 namespace densereward {
+
+std::string shipped_file(const std::string& relative) {
+  std::vector<fs::path> tried;
+  Dl_info info{};
+  if (::dladdr(reinterpret_cast<void*>(&shipped_file), &info) != 0 && info.dli_fname != nullptr)
+    tried.push_back(fs::path(info.dli_fname).parent_path() / ".." / "share" / "densereward" / relative);
+  tried.push_back(fs::path(DENSEREWARD_SOURCE_DIR) / relative);
+  for (const fs::path& p : tried) {
+    std::error_code ec;
+    if (fs::exists(p, ec)) return fs::weakly_canonical(p, ec).string();
+  }
+  return "";
+}
+
+std::string sha256_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw RunError("cannot read '" + path + "' to take its digest");
+  EVP_MD_CTX* ctx = EVP_MD_CTX_new();
+  EVP_DigestInit_ex(ctx, EVP_sha256(), nullptr);
+  std::vector<char> buf(1 << 16);
+  while (in) {
+    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    EVP_DigestUpdate(ctx, buf.data(), static_cast<size_t>(in.gcount()));
+  }
+  unsigned char md[EVP_MAX_MD_SIZE];
+  unsigned int n = 0;
+  EVP_DigestFinal_ex(ctx, md, &n);
+  EVP_MD_CTX_free(ctx);
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (unsigned int i = 0; i < n; ++i) {
+    out += hex[md[i] >> 4];
+    out += hex[md[i] & 15];
+  }
+  return out;
+}
 
 void sync_file(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDONLY);

@@ -20,6 +20,14 @@ void link_or_copy(const std::string& from, const std::string& to);
 // Writes all of `text` to the descriptor (retrying short writes and EINTR); false on an error.
 bool write_all(int fd, const std::string& text);
 
+// A file the project ships (`relative` to the source tree's root: "configs/objects/library.yaml"):
+// under share/densereward/ beside the installed core library, else in the source tree the core was
+// built from; empty when neither has it.
+std::string shipped_file(const std::string& relative);
+
+// The SHA-256 of a file's bytes, in hex. Throws RunError naming the file when it cannot be read.
+std::string sha256_file(const std::string& path);
+
 // Resident memory (MB) of process `pid` (0: this one) now, from /proc; 0 when it is gone.
 double resident_mb(int pid = 0);
 

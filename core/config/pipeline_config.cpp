@@ -16,6 +16,7 @@
 #include "core/rl/rl_env_options.h"
 #include "core/scene/appearance.h"
 #include "core/scene/scene_sampler.h"
+#include "densereward/failure_mode.h"
 
 namespace fs = std::filesystem;
 
@@ -171,6 +172,37 @@ void apply_override(YAML::Node& root, const Override& o) {
   }
 }
 
+// The modes' labels (ConfigBlock::label) are what their episodes record: no two blocks may share
+// one, a plugin taken from a `library:` that another library also registers must be named apart
+// from it, and a `name:` may not be another failure mode plugin's name.
+void check_mode_labels(const std::vector<ConfigBlock>& blocks, const YAML::Node& list, const Locator& loc,
+                       const PluginRegistry& registry) {
+  for (size_t i = 0; i < blocks.size(); ++i) {
+    const ConfigBlock& b = blocks[i];
+    const std::string path = "modes." + std::to_string(i);
+    const std::string label = b.label();
+    for (size_t j = 0; j < i; ++j)
+      if (blocks[j].label() == label)
+        fail(loc, list[i], path,
+             "modes[" + std::to_string(j) + "] and modes[" + std::to_string(i) + "] are both labelled '" + label +
+                 "': a dataset never mixes two modes under one label; give one of them a 'name:' of its own");
+    if (label == b.plugin) {
+      const std::vector<const FactoryInfo*> others = registry.others_named(*b.factory);
+      if (!others.empty())
+        fail(loc, list[i], path,
+             "plugin '" + b.plugin + "' from '" + b.factory->library_path + "' has the name of the failure mode in '" +
+                 others.front()->library_path + "'; its episodes would be labelled as that mode's: give this block "
+                 "a 'name:' of its own (e.g. name: " + b.plugin + "_custom)");
+      continue;
+    }
+    for (const FactoryInfo* f : registry.named(FailureMode::kKind, label))
+      if (f != b.factory)
+        fail(loc, list[i], path,
+             "name '" + label + "' is the name of the failure mode in '" + f->library_path + "'; the episodes of '" +
+                 b.plugin + "' would be labelled as that mode's: choose another name");
+  }
+}
+
 class Checker {
  public:
   Checker(const Locator& loc, PluginRegistry& registry, std::string base_dir)
@@ -242,6 +274,7 @@ class Checker {
           std::end(kReservedKeys))
         continue;
       given.insert(k);
+      b.where[k] = loc_.at(v, kp);
       if (const ParamSpec* e = find_spec(spec.extras, k)) {
         b.extras.set(k, value(v, *e, kp, "'" + slot + "'"));
       } else if (const SlotSpec* c = find_child(spec, k)) {
@@ -283,6 +316,7 @@ class Checker {
                "unknown key '" + k + "' in '" + slot + "'" + suggestion(k, valid) +
                    "; valid keys: " + join(valid));
         b.extras.set(k, value(v, *e, child_path(path, k), "'" + slot + "'"));
+        b.where[k] = loc_.at(v, child_path(path, k));
         given.insert(k);
       }
     }
@@ -497,9 +531,12 @@ const std::vector<SlotSpec>& pipeline_slots() {
 
 WorldConfig PipelineConfig::world() const {
   WorldConfig w;
+  w.source = source();
   w.base_dir = base_dir();
   w.robot = require("robot").extras;
   w.scene = require("scene").extras;
+  for (const char* section : {"robot", "scene"})
+    for (const auto& [key, where] : require(section).where) w.where[std::string(section) + "." + key] = where;
   if (const ConfigBlock* appearance = slot("appearance")) w.appearance = appearance->extras;
   for (const ConfigBlock& c : slot_list("cameras")) w.cameras.push_back({c.slot, c.extras});
   if (const ConfigBlock* physics = slot("physics")) w.physics = physics->extras;
@@ -575,6 +612,7 @@ PipelineConfig PipelineConfig::parse(const std::string& text, const std::string&
       for (size_t i = 0; i < node.size(); ++i)
         blocks.push_back(checker.block(node[i], *spec, key + "[" + std::to_string(i) + "]",
                                        key + "." + std::to_string(i)));
+      if (key == "modes") check_mode_labels(blocks, node, loc, registry);
       cfg.lists_[key] = std::move(blocks);
     } else {
       cfg.slots_[key] = checker.block(node, *spec, key, key);

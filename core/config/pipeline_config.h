@@ -39,7 +39,12 @@ struct ConfigBlock {
   Params params;
   Params extras;  // slot-level keys (a mode's `weight`), or all the keys of a core section
   std::vector<ConfigBlock> children;         // nested plugin blocks such as a mode's `curve`
+  // Where each key given in the config came from: "FILE:LINE:COL: " or "--set KEY=VALUE: ".
+  std::map<std::string, std::string> where;
   [[nodiscard]] const ConfigBlock* child(const std::string& key) const;
+  // What the block's output is labelled with: its `name:` when it has one, its plugin's name
+  // otherwise (a mode's episodes record it as their failure_mode, mask/<label> lists them).
+  [[nodiscard]] std::string label() const { return params.instance_name != slot ? params.instance_name : plugin; }
 };
 
 // What a slot of the schema accepts.

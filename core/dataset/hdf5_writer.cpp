@@ -129,7 +129,7 @@ Hdf5ShardWriter::~Hdf5ShardWriter() {
   }
 }
 
-void Hdf5ShardWriter::write(int index, const EpisodeResult& ep, const std::string& digest) {
+void Hdf5ShardWriter::write(int index, const EpisodeResult& ep, const std::string& digest, const PluginOrigin* mode) {
   const EpisodeRecord& r = ep.record;
   const auto T = static_cast<hsize_t>(r.frames.size());
   const hsize_t dof = T ? static_cast<hsize_t>(r.frames[0].joint_positions.size()) : 0;
@@ -143,6 +143,11 @@ void Hdf5ShardWriter::write(int index, const EpisodeResult& ep, const std::strin
     write_scalar_attr(demo, "seed", H5::PredType::NATIVE_UINT64, static_cast<unsigned long long>(r.seed));
     write_scalar_attr(demo, "frame_dt", H5::PredType::NATIVE_DOUBLE, r.frame_dt);  // seconds between frames
     write_string_attr(demo, "config_digest", digest);
+    if (mode != nullptr) {  // which plugin made it: a dataset never mixes two modes under one label
+      write_string_attr(demo, "mode_plugin", mode->plugin);
+      write_string_attr(demo, "mode_library", mode->library);
+      write_string_attr(demo, "mode_library_sha256", mode->sha256);
+    }
     write_string_attr(demo, "events", events_json(r.events));
     write_string_attr(demo, "curve_anchors", json_text(Json(ep.curve_anchors)));
     write_string_attr(demo, "notes", json_text(Json(ep.notes)));

@@ -3,8 +3,9 @@
 //   data/                          attrs: total (frames), env_args (JSON: robomimic's env_name, type,
 //                                  env_kwargs with the action convention), densereward_version,
 //                                  image_convention ("opencv": row 0 is the top of the image)
-//     demo_N/                      attrs: num_samples, instruction, failure_mode, source, seed,
-//                                         config_digest, events (JSON), phases (JSON), ...
+//     demo_N/                      attrs: num_samples, instruction, failure_mode (the mode block's
+//                                         label), source, seed, config_digest, events (JSON),
+//                                         mode_plugin, mode_library, mode_library_sha256, ...
 //       obs/<camera>_image         (T, H, W, 3) uint8, chunked per frame, gzip
 //       obs/robot0_joint_pos       (T, dof)   obs/robot0_joint_vel (T, dof)
 //       obs/robot0_eef_pos (T, 3)  obs/robot0_eef_quat (T, 4, xyzw)  obs/robot0_gripper_qpos (T, 1)
@@ -32,6 +33,11 @@
 
 namespace densereward {
 
+// The plugin that made an episode: its name, its library's path and the SHA-256 of that file.
+struct PluginOrigin {
+  std::string plugin, library, sha256;
+};
+
 class Hdf5ShardWriter {
  public:
   // Creates (truncates) `path`; throws RunError when it cannot.
@@ -40,8 +46,10 @@ class Hdf5ShardWriter {
   Hdf5ShardWriter(const Hdf5ShardWriter&) = delete;
   Hdf5ShardWriter& operator=(const Hdf5ShardWriter&) = delete;
 
-  // Appends demo_<index>; throws RunError naming the file on a write error.
-  void write(int index, const EpisodeResult& episode, const std::string& config_digest);
+  // Appends demo_<index>, with the attributes mode_plugin, mode_library and mode_library_sha256
+  // when `mode` is given; throws RunError naming the file on a write error.
+  void write(int index, const EpisodeResult& episode, const std::string& config_digest,
+             const PluginOrigin* mode = nullptr);
   [[nodiscard]] int episodes() const { return episodes_; }
   [[nodiscard]] const std::string& path() const { return path_; }
 

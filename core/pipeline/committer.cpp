@@ -33,7 +33,8 @@ void write_episode_files(const std::string& pending_tmp, int slot, const Episode
   if (!f.previews_dir.empty()) write_previews(f.previews_dir, slot, ep, f.fps);
   {
     Hdf5ShardWriter w(pending_tmp, f.env_args);
-    w.write(slot, ep, f.digest);
+    const auto origin = f.modes.find(ep.record.failure_mode);
+    w.write(slot, ep, f.digest, origin == f.modes.end() ? nullptr : &origin->second);
   }
   sync_file(pending_tmp);
 }

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/dataset/hdf5_writer.h"
 #include "core/episode/episode_result.h"
 #include "core/pipeline/run_directory.h"
 #include "core/pipeline/slot_plan.h"
@@ -24,6 +25,7 @@ struct EpisodeFiles {
   std::string digest;        // the config digest each episode records
   std::string previews_dir;  // "" for no previews
   double fps = 20;           // of the preview videos
+  std::map<std::string, PluginOrigin> modes;  // by mode label: the plugin each episode records
 };
 
 // Step 1: the episode in `pending_tmp` (synced to disk) and its previews.

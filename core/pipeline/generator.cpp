@@ -52,7 +52,8 @@ struct Generator::Impl {
     mix.config = cfg.source();
     double total = 0;
     for (const ConfigBlock& b : cfg.slot_list("modes")) {
-      mix.names.push_back(b.plugin);
+      mix.names.push_back(b.label());
+      origins[b.label()] = {b.plugin, b.factory->library_path, sha256_file(b.factory->library_path)};
       mix.weights.push_back(b.extras.get_double("weight"));
       total += mix.weights.back();
     }
@@ -68,8 +69,10 @@ struct Generator::Impl {
 
   // What every episode file of this config carries.
   EpisodeFiles files(const std::string& previews_dir) const {
-    return EpisodeFiles{env_args_json(config.digest(), source, episode.frame_hz), config.digest(), previews_dir, episode.frame_hz};
+    return EpisodeFiles{env_args_json(config.digest(), source, episode.frame_hz), config.digest(), previews_dir,
+                        episode.frame_hz, origins};
   }
+  std::map<std::string, PluginOrigin> origins;  // each mode's plugin, by label
 };
 
 Generator::Generator(const PipelineConfig& config, PluginRegistry& registry)

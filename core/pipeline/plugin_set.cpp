@@ -52,7 +52,7 @@ std::unique_ptr<PluginSet> make_plugin_set(const PipelineConfig& config, PluginR
   set->planner = make("planner", std::type_identity<MotionPlanner>{});
   for (const ConfigBlock& b : config.slot_list("modes")) {
     PluginSet::Mode m;
-    m.name = b.plugin;
+    m.name = b.label();
     set->libraries.push_back({b.factory->library_path, b.factory->kind, b.factory->name});
     m.mode = create<FailureMode>(registry, config, b, *b.factory, b.params);
     if (const ConfigBlock* c = b.child("curve")) {

@@ -208,6 +208,21 @@ void PluginRegistry::scan() {
   }
 }
 
+std::vector<const FactoryInfo*> PluginRegistry::named(const std::string& kind, const std::string& name) const {
+  std::vector<const FactoryInfo*> out;
+  if (auto it = by_name_.find(name); it != by_name_.end())
+    for (const FactoryInfo* f : it->second)
+      if (f->kind == kind) out.push_back(f);
+  return out;
+}
+
+std::vector<const FactoryInfo*> PluginRegistry::others_named(const FactoryInfo& f) const {
+  std::vector<const FactoryInfo*> out;
+  for (const FactoryInfo* other : named(f.kind, f.name))
+    if (other->library_path != f.library_path) out.push_back(other);
+  return out;
+}
+
 std::vector<const FactoryInfo*> PluginRegistry::factories() const {
   std::vector<const FactoryInfo*> out;
   for (const auto& [path, lib] : libraries_)

@@ -72,6 +72,11 @@ class PluginRegistry {
   // shadows one of the same kind and name found in the search directories.
   [[nodiscard]] const std::vector<std::string>& warnings() const { return warnings_; }
 
+  // The factories of `f`'s kind and name that other libraries register (found by scan() or loaded).
+  [[nodiscard]] std::vector<const FactoryInfo*> others_named(const FactoryInfo& f) const;
+  // The factories of a kind and name, from any library.
+  [[nodiscard]] std::vector<const FactoryInfo*> named(const std::string& kind, const std::string& name) const;
+
   // Every factory found by scan() and by explicit loads, sorted by kind then name.
   [[nodiscard]] std::vector<const FactoryInfo*> factories() const;
 

@@ -1,13 +1,13 @@
 #include "core/scene/world_factory.h"
 
-#include "core/scene/body_extent.h"
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 
 #include "core/common/errors.h"
+#include "core/common/files.h"
 #include "core/robot/robot_loader.h"
+#include "core/scene/body_extent.h"
 
 namespace fs = std::filesystem;
 
@@ -17,6 +17,24 @@ namespace {
 std::string resolve(const std::string& base_dir, const std::string& path) {
   if (path.empty() || fs::path(path).is_absolute() || base_dir.empty()) return path;
   return (fs::path(base_dir) / path).lexically_normal().string();
+}
+
+// The file a config key names (a relative path starts at the config's folder). When it does not
+// exist: a ConfigError naming the key and its line, and where the shipped file of that name lies (a
+// config copied out of configs/ no longer finds the robots and objects beside it).
+std::string config_file(const WorldConfig& c, const std::string& key, const std::string& value) {
+  const std::string path = resolve(c.base_dir, value);
+  std::error_code ec;
+  if (path.empty() || fs::exists(path, ec)) return path;
+  const bool relative = !fs::path(value).is_absolute();
+  std::string msg = c.place(key) + ": '" + value + "'" +
+                    (relative ? " (relative to the config's folder, " + c.base_dir + ")" : std::string()) +
+                    " does not exist";
+  const std::string shipped = relative ? shipped_file("configs/" + value) : std::string();
+  if (!shipped.empty())
+    msg += "; the shipped one is " + shipped + ": set " + key + " to that path, or copy the shipped folder " +
+           fs::path(shipped).parent_path().string() + " beside the config";
+  throw ConfigError(msg);
 }
 
 Vec3 vec3(const Params& p, const std::string& key, const std::string& where) {
@@ -44,12 +62,12 @@ void check_robot_for_episodes(const RobotSpec& robot, const std::string& urdf) {
 }  // namespace
 
 WorldFactory::WorldFactory(const WorldConfig& config)
-    : scene_(scene_options(config.scene)), library_(ObjectLibrary::load(resolve(config.base_dir, scene_.object_library))) {
+    : scene_(scene_options(config.scene)), library_(ObjectLibrary::load(config_file(config, "scene.object_library", scene_.object_library))) {
   for (const auto& n : scene_.objects) (void)library_.object(n, "scene.objects");
   for (const auto& n : scene_.containers) (void)library_.container(n, "scene.containers");
   const Params& r = config.robot;
   RobotOptions ro;
-  ro.urdf = resolve(config.base_dir, r.get_string("urdf"));
+  ro.urdf = config_file(config, "robot.urdf", r.get_string("urdf"));
   ro.ee_link = r.get_string("ee_link");
   ro.arm_joints = r.get_strings("arm_joints");
   ro.finger_joints = r.get_strings("finger_joints");

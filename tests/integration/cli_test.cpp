@@ -101,7 +101,19 @@ TEST(Cli, ConfigCheckRunsTheChecksGenerateRuns) {
                              std::filesystem::copy_options::overwrite_existing);
   CliRun moved = run("config check " + copy + "/default.yaml");
   EXPECT_EQ(moved.code, 2) << moved.output;
-  EXPECT_NE(moved.output.find("does not exist"), std::string::npos) << moved.output;
+  EXPECT_NE(moved.output.find(copy + "/default.yaml: scene.object_library (its default): 'objects/library.yaml' "
+                              "(relative to the config's folder, " + copy + ") does not exist; the shipped one is " +
+                              std::string(DR_SOURCE_DIR) + "/configs/objects/library.yaml"),
+            std::string::npos) << moved.output;
+  // Given in the file: named with its line, and where the shipped robots are.
+  std::ofstream(copy + "/robot.yaml") << "schema_version: 1\nscene: { object_library: " << kConfigs
+                                      << "objects/library.yaml }\nrobot:\n  urdf: robots/panda.urdf\n";
+  CliRun robot = run("config check " + copy + "/robot.yaml");
+  EXPECT_EQ(robot.code, 2) << robot.output;
+  EXPECT_NE(robot.output.find(copy + "/robot.yaml:4:9: robot.urdf: 'robots/panda.urdf'"), std::string::npos)
+      << robot.output;
+  EXPECT_NE(robot.output.find("the shipped one is " + std::string(DR_SOURCE_DIR) + "/configs/robots/panda.urdf"),
+            std::string::npos) << robot.output;
 }
 
 // A world the engine refuses whatever the seed (here a renderer that builds none): the run stops

@@ -3,6 +3,7 @@
 Checks the robomimic/LIBERO layout, shapes, types, per-episode attributes and the success labels.
 Usage: read_dataset.py DATASET_DIR EXPECTED_EPISODES"""
 import glob
+import hashlib
 import json
 import os
 import sys
@@ -37,6 +38,13 @@ def main():
                 # Strings are str (variable-length UTF-8), so comparisons need no decode().
                 if demo.attrs["source"] != "mujoco" or not isinstance(demo.attrs["instruction"], str):
                     fail(f"{name} source is {demo.attrs['source']!r}")
+                # The plugin that made it: its library, and that file's SHA-256 as it is on disk now.
+                library = demo.attrs["mode_library"]
+                if demo.attrs["mode_plugin"] != demo.attrs["failure_mode"] or not os.path.isfile(library):
+                    fail(f"{name}: mode_plugin {demo.attrs['mode_plugin']!r}, mode_library {library!r}")
+                with open(library, "rb") as lib:
+                    if hashlib.sha256(lib.read()).hexdigest() != demo.attrs["mode_library_sha256"]:
+                        fail(f"{name}: mode_library_sha256 is not the digest of {library}")
                 events = json.loads(demo.attrs["events"])
                 types = [e["type"] for e in events]
                 for t in ("contact", "lift_off", "move_start", "place_enter", "release"):

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 namespace densereward {
 namespace {
 
@@ -170,7 +172,7 @@ TEST_F(PipelineConfigTest, OverridesChangeValuesAndCreateKeys) {
   PipelineConfig cfg2 = parse(kGood, {"scorer={plugin: random, seed: 4}"});
   EXPECT_EQ(cfg2.slot("scorer")->params.get_int("seed"), 4);
   // Appending to a list.
-  PipelineConfig cfg3 = parse(kGood, {"modes.1={plugin: success, weight: 2}"});
+  PipelineConfig cfg3 = parse(kGood, {"modes.1={plugin: miss, weight: 2}"});
   EXPECT_EQ(cfg3.slot_list("modes").size(), 2u);
 }
 
@@ -219,6 +221,34 @@ TEST_F(PipelineConfigTest, ShippedConfigsAreValid) {
     SCOPED_TRACE(name);
     EXPECT_NO_THROW(PipelineConfig::load(std::string(DR_SOURCE_DIR) + "/configs/" + name, {}, registry_));
   }
+}
+
+// A mode's label (its name:, else its plugin's name) is what its episodes record: two blocks never
+// share one, a plugin from a `library:` that shadows a shipped one needs a name of its own, and a
+// name may not be another mode plugin's.
+TEST_F(PipelineConfigTest, ModeLabelsAreUniqueAndNeverAnotherModes) {
+  const ConfigBlock named = parse("schema_version: 1\nmodes:\n  - plugin: success\n  - { plugin: success, name: careful }\n")
+                                .slot_list("modes")[1];
+  EXPECT_EQ(named.label(), "careful");
+  EXPECT_EQ(parse(kGood).slot_list("modes")[0].label(), "success");
+  EXPECT_NE(error_of("schema_version: 1\nmodes:\n  - plugin: success\n  - plugin: success\n")
+                .find("test.yaml:4:5: modes[0] and modes[1] are both labelled 'success'"),
+            std::string::npos);
+  EXPECT_NE(error_of("schema_version: 1\nmodes:\n  - { plugin: success, name: miss }\n")
+                .find("test.yaml:3:5: name 'miss' is the name of the failure mode in '"),
+            std::string::npos);
+  // A copy of the shipped miss mode, taken by library: from elsewhere, shadows the shipped one.
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "shadowing_mode";
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path copy = dir / "densereward_miss_copy.so";
+  std::filesystem::copy_file(std::string(DR_PLUGIN_DIR) + "/densereward_miss.so", copy,
+                             std::filesystem::copy_options::overwrite_existing);
+  const std::string shadowing = "schema_version: 1\nmodes:\n  - { plugin: miss, library: " + copy.string() + " }\n";
+  const std::string e = error_of(shadowing);
+  EXPECT_NE(e.find("test.yaml:3:5: plugin 'miss' from '" + copy.string() + "' has the name of the failure mode in '"),
+            std::string::npos) << e;
+  EXPECT_NE(e.find("give this block a 'name:' of its own (e.g. name: miss_custom)"), std::string::npos) << e;
+  EXPECT_EQ(parse(shadowing, {"modes.0.name=my_miss"}).slot_list("modes")[0].label(), "my_miss");
 }
 
 }  // namespace
