@@ -73,6 +73,9 @@ add_library(densereward_core SHARED
   rl/rl_env_options.cpp
   rl/rl_env.cpp
   workflows/rl.cpp
+  workflows/mpc.cpp
+  workflows/explain.cpp
+  workflows/bench.cpp
   service/reward_service.cpp
   mpc/mpc_options.cpp
   mpc/mpc_runner.cpp

@@ -11,7 +11,6 @@
 #include <string>
 #include <vector>
 
-#include "core/evaluation/occlusion.h"
 #include "core/workflows/context.h"
 
 namespace densereward {
@@ -21,6 +20,9 @@ struct EvaluateRequest;
 struct SwiftOptions;
 struct LerobotOptions;
 struct ServiceOptions;
+struct MpcRequest;
+struct ExplainOptions;
+struct BenchOptions;
 }  // namespace densereward
 
 namespace densereward::cli {
@@ -55,20 +57,6 @@ int compare(Context& ctx, const std::vector<std::string>& runs, const std::strin
 int inspect(Context& ctx, const std::string& dir);
 
 // bench (bench_command.cpp)
-struct BenchOptions {
-  int episodes_per_mode = 2;
-  std::vector<int> workers{1, 2};
-  int steps = 5000;   // physics steps timed alone
-  int renders = 200;  // images timed alone
-  bool previews = false;
-  bool pin = true;  // run N workers on N cores (sched_setaffinity)
-  std::string out_dir = "out/bench";
-  bool mpc = false;    // time MPC decision steps (CONFIG has an mpc: section) instead of generation
-  int mpc_steps = 5;   // decision steps timed per input and lane count
-  int rl_steps = 0;    // > 0: time this many RL environment steps (CONFIG has an rl: section) instead
-  bool alone_only = false;   // time the engine and the renderer alone; no pipeline runs
-  int library_episodes = 0;  // > 0: the library sweep, this many success episodes of every object
-};
 int bench(Context& ctx, const std::string& file, const BenchOptions& o);
 
 // eval, shape, export swift (eval_commands.cpp)
@@ -93,17 +81,10 @@ int ablate(Context& ctx, const std::string& file);
 // serve (serve_command.cpp): the bearer token comes from `token_file` or
 // $DENSEREWARD_SERVICE_TOKEN, never from an argument.
 int serve(Context& ctx, const std::string& scorer, const ServiceOptions& options, const std::string& token_file);
-// mpc (mpc_command.cpp); with `groups`, every decision's candidates are written there.
-int mpc(Context& ctx, const std::string& file, const std::vector<std::string>& scorers, const std::string& out_dir,
-        bool videos, const std::string& groups = "");
+// mpc (mpc_command.cpp)
+int mpc(Context& ctx, const MpcRequest& request);
 // explain (explain_command.cpp): a candidate-group recording's rank correlations, and for the
 // groups asked for a scorer's scores and occlusion maps.
-struct ExplainOptions {
-  std::string groups_file, out = "explain", scorer;
-  std::vector<int> groups;
-  OcclusionOptions occlusion;
-  int scale = 3;  // the picture's frames are drawn this many times their size
-};
 int explain(Context& ctx, const ExplainOptions& options);
 // report (report_command.cpp)
 int report(Context& ctx, const std::string& dataset, const std::vector<std::string>& eval_dirs, const std::string& out,

@@ -15,6 +15,9 @@
 #include "core/service/reward_service.h"
 #include "core/workflows/evaluate.h"
 #include "core/workflows/generate.h"
+#include "core/workflows/bench.h"
+#include "core/workflows/explain.h"
+#include "core/workflows/mpc.h"
 #include "core/workflows/train.h"
 #include "densereward/plugin_abi.h"
 
@@ -204,11 +207,11 @@ void add_generate_command(CLI::App& app, Front& f) {
 void add_bench_command(CLI::App& app, Front& f) {
   struct Args {
     std::string file;
-    cli::BenchOptions options;
+    densereward::BenchOptions options;
     bool no_pin = false;
   };
   auto a = std::make_shared<Args>();
-  cli::BenchOptions& o = a->options;
+  densereward::BenchOptions& o = a->options;
   CLI::App* bench = app.add_subcommand(
       "bench", "measure engine, renderer, the pipeline per mode and generate with 1..N workers, side by side");
   bench->add_option("CONFIG", a->file, "pipeline YAML")->required();
@@ -341,31 +344,33 @@ void add_serve_command(CLI::App& app, Front& f) {
 
 void add_mpc_command(CLI::App& app, Front& f) {
   struct Args {
-    std::string file, scorer_a, scorer_b, out = "out/mpc", groups;
-    std::vector<std::string> scorers;
+    densereward::MpcRequest request;
+    std::string scorer_a, scorer_b;
     bool no_videos = false;
   };
   auto a = std::make_shared<Args>();
+  densereward::MpcRequest& r = a->request;
   CLI::App* mpc = app.add_subcommand("mpc", "model-predictive control with scorers: the paper's Table 2 (d_min)");
-  mpc->add_option("CONFIG", a->file, "pipeline YAML with an mpc: section")->required();
-  mpc->add_option("--scorer", a->scorers, "scorer plugin, or a built-in: ideal, oracle_label, oracle_distance (repeatable: one row each)");
+  mpc->add_option("CONFIG", r.config, "pipeline YAML with an mpc: section")->required();
+  mpc->add_option("--scorer", r.scorers, "scorer plugin, or a built-in: ideal, oracle_label, oracle_distance (repeatable: one row each)");
   mpc->add_option("--scorer-a", a->scorer_a, "first scorer of a comparison on identical seeds");
   mpc->add_option("--scorer-b", a->scorer_b, "second scorer of the comparison");
-  mpc->add_option("--out", a->out, "output directory")->capture_default_str();
+  mpc->add_option("--out", r.out_dir, "output directory")->capture_default_str();
   mpc->add_flag("--no-videos", a->no_videos, "skip the MP4 of each episode");
-  mpc->add_option("--record-groups", a->groups,
+  mpc->add_option("--record-groups", r.groups_file,
                   "write every decision's candidates (frames as mpc.record_* says, labels) to this HDF5 file, for "
                   "`train --groups`")->type_name("FILE");
   add_override_option(*mpc, f);
   mpc->callback([&f, a] {
-    if (!a->scorer_a.empty()) a->scorers.push_back(a->scorer_a);
-    if (!a->scorer_b.empty()) a->scorers.push_back(a->scorer_b);
-    f.run([&](Context& c) { return cli::mpc(c, a->file, a->scorers, a->out, !a->no_videos, a->groups); });
+    if (!a->scorer_a.empty()) a->request.scorers.push_back(a->scorer_a);
+    if (!a->scorer_b.empty()) a->request.scorers.push_back(a->scorer_b);
+    a->request.videos = !a->no_videos;
+    f.run([&](Context& c) { return cli::mpc(c, a->request); });
   });
 }
 
 void add_explain_command(CLI::App& app, Front& f) {
-  auto o = std::make_shared<cli::ExplainOptions>();
+  auto o = std::make_shared<densereward::ExplainOptions>();
   CLI::App* explain = app.add_subcommand(
       "explain", "what MPC's recorded candidates show: rank correlations per step; a scorer's occlusion maps");
   explain->add_option("GROUPS", o->groups_file, "candidate-group file (`mpc --record-groups`)")->required();

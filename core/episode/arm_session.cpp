@@ -1,22 +1,13 @@
 #include "core/episode/arm_session.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
+#include "core/common/stopwatch.h"
 #include "core/episode/episode_result.h"
 #include "core/scene/body_extent.h"
 
 namespace densereward {
-namespace {
-
-using SessionClock = std::chrono::steady_clock;
-double seconds_from(SessionClock::time_point t0) {
-  return std::chrono::duration<double>(SessionClock::now() - t0).count();
-}
-
-}  // namespace
-
 TrackedParts tracked_parts(const WorldSpec& world, const SceneInstance& scene, const std::string& what) {
   TrackedParts p;
   for (size_t i = 0; i < world.bodies.size(); ++i) {
@@ -40,14 +31,14 @@ ArmSession::ArmSession(const WorldFactory& factory, const EpisodeOptions& option
 
 void ArmSession::start(std::uint64_t seed, const std::string& object, const std::string& container,
                        const std::string& what) {
-  auto t0 = SessionClock::now();
+  auto t0 = SteadyClock::now();
   world_ = object.empty() ? factory_.make(seed, scene_) : factory_.make_for(seed, object, container, scene_);
-  times_.scene += seconds_from(t0);
+  times_.scene += seconds_since(t0);
   parts_ = tracked_parts(world_, scene_, what);
   probe_.emplace(world_, parts_.object, parts_.table, o_.impact_force);
-  t0 = SessionClock::now();
+  t0 = SteadyClock::now();
   if (Status s = physics_.build(world_); !s) throw AttemptRejected(std::string(kPhysicsBuildFailed) + s.message());
-  times_.physics += seconds_from(t0);
+  times_.physics += seconds_since(t0);
 
   // Settle with the arm at home and the hand open, then take the scene as it rests.
   target_ = world_.robot.home;
@@ -77,9 +68,9 @@ void ArmSession::join(const ArmSession& other) {
   parts_ = other.parts_;
   probe_ = other.probe_;
   rest_ = other.rest_;
-  const auto t0 = SessionClock::now();
+  const auto t0 = SteadyClock::now();
   if (Status s = physics_.build(world_); !s) throw AttemptRejected(std::string(kPhysicsBuildFailed) + s.message());
-  times_.physics += seconds_from(t0);
+  times_.physics += seconds_since(t0);
 }
 
 void ArmSession::command(const JointCommand& c) {
@@ -88,14 +79,14 @@ void ArmSession::command(const JointCommand& c) {
 }
 
 void ArmSession::step() {
-  const auto t0 = SessionClock::now();
+  const auto t0 = SteadyClock::now();
   times_.steps += factory_.steps_per_control();
   if (Status s = physics_.step(factory_.steps_per_control()); !s) throw AttemptRejected("physics unstable: " + s.message());
-  times_.physics += seconds_from(t0);
+  times_.physics += seconds_since(t0);
 }
 
 const ArmReading& ArmSession::read() {
-  const auto t0 = SessionClock::now();
+  const auto t0 = SteadyClock::now();
   ArmReading& r = reading_;
   r.robot = physics_.robot_state();
   physics_.poses(r.links, r.bodies);
@@ -106,7 +97,7 @@ const ArmReading& ArmSession::read() {
   if (!r.object.matrix().allFinite()) throw AttemptRejected("physics unstable: the object's pose is not finite");
   r.contacts = physics_.contacts();
   r.facts = probe_->read(r.contacts);
-  times_.sampling += seconds_from(t0);
+  times_.sampling += seconds_since(t0);
   return r;
 }
 
@@ -128,9 +119,9 @@ StateSample ArmSession::sample() const {
 }
 
 void ArmSession::track(const EpisodeTracker::EventSink& sink) {
-  const auto t0 = SessionClock::now();
+  const auto t0 = SteadyClock::now();
   tracker_->update(sample(), sink);
-  times_.sampling += seconds_from(t0);
+  times_.sampling += seconds_since(t0);
 }
 
 int ArmSession::steps_per_frame() const {
@@ -155,12 +146,12 @@ ArmMotion ArmSession::line_to(const VecX& goal, double opening, double duration)
 }
 
 VecX ArmSession::solve(const Vec3& translation, bool& reached) {
-  const auto t0 = SessionClock::now();
+  const auto t0 = SteadyClock::now();
   // From the commanded pose: measured poses would let the arm's sag accumulate.
   Pose goal = kinematics().ee_pose(target_);
   goal.translation() += translation;
   const auto ik = kinematics().solve_ik(goal, target_);
-  times_.ik += seconds_from(t0);
+  times_.ik += seconds_since(t0);
   reached = ik.ok;
   return ik.ok ? ik.q : target_;  // out of reach: the arm stays where it is
 }

@@ -9,6 +9,7 @@
 #include <random>
 #include <set>
 
+#include "core/common/stopwatch.h"
 #include "core/episode/arm_session.h"
 #include "core/episode/plausibility.h"
 #include "core/scene/body_extent.h"
@@ -17,10 +18,7 @@
 namespace densereward {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+using Clock = SteadyClock;
 
 // A rejection: a stable key (EpisodeResult::reject_reason) and its numbers, if any.
 using Reject = AttemptRejected;

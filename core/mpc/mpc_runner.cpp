@@ -1,20 +1,17 @@
 #include "core/mpc/mpc_runner.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <optional>
 #include <thread>
 
 #include "core/common/errors.h"
 #include "core/common/statistics.h"
+#include "core/common/stopwatch.h"
 #include "densereward/history.h"
 
 namespace densereward {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // The tracker's events of a rollout are not recorded: a candidate's label is its progress.
 void ignore_event(const char*, const std::string&) {}
@@ -83,9 +80,9 @@ namespace {
 
 // Renders camera `cam` of `r` at the session's last read.
 void draw(Renderer& r, const ArmSession& s, int cam, Image& out, double& seconds) {
-  const auto t0 = Clock::now();
+  const auto t0 = SteadyClock::now();
   if (Status st = r.render(s.reading().links, s.reading().bodies, cam, out, nullptr); !st) throw RunError(st.message());
-  seconds += since(t0);
+  seconds += seconds_since(t0);
 }
 
 }  // namespace
@@ -218,15 +215,15 @@ std::vector<MpcRunner::Rollout> MpcRunner::roll_out(Episode& e, const ArmSession
   std::vector<Rollout> rolled(e.candidates.size());
   std::vector<double> restore(lanes_.size(), 0.0), render(lanes_.size(), 0.0);
   std::vector<std::exception_ptr> errors(lanes_.size());
-  const auto r0 = Clock::now();
+  const auto r0 = SteadyClock::now();
   auto work = [&](size_t lane) {
     try {
       ArmSession& session = e.lanes[lane];
       Renderer& renderer = *lanes_[lane].renderer;
       for (size_t i = lane; i < e.candidates.size(); i += lanes_.size()) {
-        const auto t0 = Clock::now();
+        const auto t0 = SteadyClock::now();
         session.restore(from);
-        restore[lane] += since(t0);
+        restore[lane] += seconds_since(t0);
         Rollout& out = rolled[i];
         out.images.assign(static_cast<size_t>(e.views), {});
         size_t next = 0;
@@ -257,7 +254,7 @@ std::vector<MpcRunner::Rollout> MpcRunner::roll_out(Episode& e, const ArmSession
     for (size_t l = 0; l < lanes_.size(); ++l) threads.emplace_back(work, l);
     for (std::thread& t : threads) t.join();
   }
-  times_.rollout_wall += since(r0);
+  times_.rollout_wall += seconds_since(r0);
   for (size_t l = 0; l < lanes_.size(); ++l) {
     times_.restore += restore[l];
     times_.render += render[l];
@@ -310,9 +307,9 @@ void MpcRunner::score(Episode& e, const std::vector<Rollout>& rolled, Scorer* sc
         }
       }
     }
-    const auto t0 = Clock::now();
+    const auto t0 = SteadyClock::now();
     const std::vector<Result<double>> scores = scorer->score_batch(inputs);
-    times_.scorer += since(t0);
+    times_.scorer += seconds_since(t0);
     for (size_t i = 0; i < scores.size(); ++i) {
       s.candidates[i].scored = scores[i].is_ok();
       if (scores[i]) s.candidates[i].score = *scores[i];
@@ -376,7 +373,7 @@ CandidateGroup MpcRunner::group_of(const Episode& e, const std::vector<Rollout>&
 // The chosen candidate executed from `from` on lane 0, its timeline frames recorded as it moves;
 // the episode's state is where it ends.
 void MpcRunner::execute(Episode& e, const ArmSession::Snapshot& from, MpcStep& s, MpcEpisode& ep) {
-  const auto x0 = Clock::now();
+  const auto x0 = SteadyClock::now();
   ArmSession& main = e.main();
   main.restore(from);
   const ArmMotion m = main.motion(e.candidates[static_cast<size_t>(s.chosen)]);
@@ -391,7 +388,7 @@ void MpcRunner::execute(Episode& e, const ArmSession::Snapshot& from, MpcStep& s
   s.label = std::clamp(main.tracker().progress(), 0.0, 1.0);
   ep.d_min = std::min(ep.d_min, s.distance);
   draw(*video_, main, 0, ep.frames.emplace_back(), times_.render);
-  times_.execute_wall += since(x0);
+  times_.execute_wall += seconds_since(x0);
 }
 
 }  // namespace densereward

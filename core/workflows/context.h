@@ -6,12 +6,17 @@
 //   evaluate.h   scorers on a dataset -> MAE/VOC tables, per-episode files and plots
 //   ablate.h     the learned scorer's ablations, generating and training what is missing
 //   export.h     a dataset as ms-swift JSONL; a trained model as ONNX
+//   rl.h         the RL environment of a config, with its plugins
+//   mpc.h        MPC with scorers on identical scenes: the Table 2 shape, logs, videos, groups
+//   explain.h    what a recording of MPC's candidates shows about a scorer (occlusion maps)
+//   bench.h      the benchmarks: engine and renderer alone, the pipeline, MPC, RL, the library
 //
 // A Context is what every workflow starts from: where plugins are found, the `--set` overrides,
 // and the program that serves worker processes. Its registry is made on first use and kept.
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -22,6 +27,10 @@
 #include "densereward/scorer.h"
 
 namespace densereward {
+
+// Lines a long workflow reports as it goes ("mpc: cup episode 3: d_min 0.08 m"); the CLI prints
+// them on stderr. May be empty.
+using Log = std::function<void(const std::string&)>;
 
 class Context {
  public:

@@ -1,0 +1,327 @@
+#include "core/workflows/explain.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+#include "core/common/errors.h"
+#include "core/common/files.h"
+#include "core/common/json.h"
+#include "core/dataset/candidate_groups.h"
+#include "core/common/statistics.h"
+
+namespace fs = std::filesystem;
+
+namespace densereward {
+namespace {
+
+// The Spearman correlation of scores with labels over the candidates that scored.
+double ranking(const std::vector<float>& scores, const std::vector<float>& labels) {
+  std::vector<double> s, l;
+  for (size_t i = 0; i < scores.size() && i < labels.size(); ++i)
+    if (std::isfinite(scores[i])) {
+      s.push_back(scores[i]);
+      l.push_back(labels[i]);
+    }
+  return spearman(s, l);
+}
+
+size_t best_label(const CandidateGroup& g) {
+  return static_cast<size_t>(std::max_element(g.labels.begin(), g.labels.end()) - g.labels.begin());
+}
+
+std::string number(double v, int digits = 3) { return metric_text(v, digits); }
+// A measurement in JSON: null where nothing was measured (NaN).
+Json maybe(double v) { return std::isfinite(v) ? Json(v) : Json(); }
+
+// groups.csv: a line per group.
+std::string groups_csv(const CandidateGroupReader& r) {
+  std::ostringstream os;
+  os << "group,task,seed,episode,step,chooser,chosen,chosen_score,chosen_label,best_label,chosen_"
+        "distance_m,"
+        "closest_distance_m,rank_correlation\n";
+  for (size_t k = 0; k < r.groups().size(); ++k) {
+    const CandidateGroup& g = r.groups()[k];
+    const size_t c = static_cast<size_t>(g.chosen);
+    os << k << "," << g.task << "," << g.seed << "," << g.episode << "," << g.step << ","
+       << g.chooser << "," << g.chosen << "," << number(g.scores.at(c), 4) << ","
+       << number(g.labels.at(c), 4) << "," << number(g.labels[best_label(g)], 4) << ","
+       << number(g.distances.at(c), 4) << ","
+       << number(*std::min_element(g.distances.begin(), g.distances.end()), 4) << ","
+       << number(ranking(g.scores, g.labels)) << "\n";
+  }
+  return os.str();
+}
+
+// explain.md's first part: a row per episode (chooser, task, scene), its rank correlation step by
+// step.
+std::string episodes_markdown(const CandidateGroupReader& r) {
+  struct Row {
+    std::map<int, std::pair<double, double>> steps;  // step -> rank correlation, distance after it
+    std::uint64_t seed = 0;
+  };
+  // (The file keeps its groups in the order of their names, group_10 before group_2: sorted here by
+  // step.)
+  std::map<std::tuple<std::string, std::string, int>, Row> rows;
+  for (const CandidateGroup& g : r.groups()) {
+    Row& row = rows[{g.chooser, g.task, g.episode}];
+    row.seed = g.seed;
+    row.steps[g.step] = {ranking(g.scores, g.labels),
+                         g.distances.at(static_cast<size_t>(g.chosen))};
+  }
+  std::ostringstream os;
+  os << "# Candidate groups of " << r.path() << "\n\n"
+     << r.groups().size() << " groups (" << r.shape().describe() << "), recorded by " << r.source()
+     << ".\n\n"
+     << "The rank correlation of a step is the Spearman correlation of the chooser's scores of its "
+        "candidates with "
+        "their labels: 1 when it orders them as the labels do, n/a when the labels or scores are "
+        "all equal.\n\n"
+     << "| chooser | task | episode | scene seed | steps | mean rank correlation | rank "
+        "correlation per step | "
+        "distance after each step (m) |\n|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [key, row] : rows) {
+    double sum = 0;
+    int n = 0;
+    std::string per, dist;
+    for (const auto& [step, value] : row.steps) {
+      const auto [rank, distance] = value;
+      if (!std::isnan(rank)) {
+        sum += rank;
+        ++n;
+      }
+      per += (per.empty() ? "" : " ") + number(rank, 2);
+      dist += (dist.empty() ? "" : " ") + number(distance, 2);
+    }
+    os << "| " << std::get<0>(key) << " | " << std::get<1>(key) << " | " << std::get<2>(key)
+       << " | " << row.seed << " | " << row.steps.size() << " | "
+       << number(n ? sum / n : kNotMeasured, 2) << " | " << per << " | " << dist << " |\n";
+  }
+  return os.str();
+}
+
+// The file's frame index of camera `camera`'s frame `j` (history oldest first, current last).
+size_t frame_slot(const GroupShape& shape, size_t camera, int j) {
+  return camera * static_cast<size_t>(shape.history + 1) + static_cast<size_t>(j);
+}
+
+// The scorer's input of each of group g's candidates, from its frames (the file's `shape`) of
+// the cameras the scorer sees (indices into the file's cameras, in the scorer's order);
+// `privileged` keeps what the inputs point to.
+std::vector<ScoreInput> candidate_inputs(const CandidateGroup& g,
+                                         const std::vector<std::vector<Image>>& frames,
+                                         const GroupShape& shape,
+                                         const std::vector<size_t>& cameras,
+                                         std::vector<PrivilegedFrame>& privileged) {
+  privileged.assign(frames.size(), PrivilegedFrame{});
+  std::vector<ScoreInput> inputs(frames.size());
+  for (size_t c = 0; c < frames.size(); ++c) {
+    privileged[c].reward_label = g.labels[c];
+    privileged[c].ee_object_distance = g.distances[c];
+    ScoreInput& in = inputs[c];
+    in.instruction = g.instruction;
+    in.frame_index = g.frame_index;
+    in.episode_length = g.episode_length;
+    in.privileged = &privileged[c];
+    for (size_t v = 0; v < cameras.size(); ++v) {
+      std::vector<ImageView> history;
+      for (int j = 0; j < shape.history; ++j)
+        history.push_back(frames[c][frame_slot(shape, cameras[v], j)].view());
+      const ImageView current = frames[c][frame_slot(shape, cameras[v], shape.history)].view();
+      if (v == 0) {
+        in.history = history;
+        in.current = current;
+      } else {
+        in.more.push_back({history, current});
+      }
+    }
+  }
+  return inputs;
+}
+
+}  // namespace
+
+ExplainReport explain(Context& ctx, const ExplainOptions& o, const Log& log) {
+  const CandidateGroupReader reader(o.groups_file);
+  const GroupShape& shape = reader.shape();
+  const size_t count = reader.groups().size();
+  for (int k : o.groups)
+    if (k < 0 || static_cast<size_t>(k) >= count)
+      throw ConfigError("--group " + std::to_string(k) + ": '" + o.groups_file + "' holds " +
+                        (count == 0 ? std::string("no groups")
+                                    : "groups 0.." + std::to_string(count - 1) + " (" +
+                                          std::to_string(count) + ")"));
+  if (!o.groups.empty() && o.scorer.empty())
+    throw ConfigError("--group needs --scorer: the scorer whose maps to draw");
+  if (o.groups.empty() && !o.scorer.empty())
+    throw ConfigError(
+        "--scorer needs --group: the groups (groups.csv lists them) to score again and map");
+  // The scorer, and which of the file's cameras it sees, in its order.
+  PluginPtr<Scorer> scorer;
+  std::vector<size_t> cameras;
+  std::vector<std::string> camera_names;
+  if (!o.groups.empty()) {
+    scorer = ctx.make_scorer(o.scorer);
+    if (!scorer->needs_images())
+      throw ConfigError("scorer '" + o.scorer +
+                        "' reads no images: hiding parts of them cannot change its score");
+    std::vector<std::string> names = scorer->cameras();
+    if (names.empty()) names.push_back(shape.cameras.front());
+    for (const std::string& n : names) {
+      const auto at = std::find(shape.cameras.begin(), shape.cameras.end(), n);
+      if (at == shape.cameras.end())
+        throw ConfigError("scorer '" + o.scorer + "' sees camera '" + n + "'; '" + o.groups_file +
+                          "' holds " + shape.describe());
+      cameras.push_back(static_cast<size_t>(at - shape.cameras.begin()));
+      camera_names.push_back(n);
+    }
+    if (scorer->history_length() != shape.history ||
+        std::abs(scorer->history_stride() - shape.history_stride) > 1e-9)
+      throw ConfigError("'" + o.groups_file + "': its groups hold " + shape.describe() +
+                        "; scorer '" + o.scorer + "' sees history " +
+                        std::to_string(scorer->history_length()) + ", stride " +
+                        number(scorer->history_stride(), 3) + " s");
+    patch_corners(shape.size, o.occlusion.patch,
+                  o.occlusion.stride);  // throws when they do not fit
+  }
+  fs::create_directories(o.out);
+  write_file_atomic((fs::path(o.out) / "groups.csv").string(), groups_csv(reader));
+  std::string md = episodes_markdown(reader);
+  const std::string md_file = (fs::path(o.out) / "explain.md").string();
+  // Written now and again after each group: a group that fails keeps the ones before it.
+  write_file_atomic(md_file, md);
+  ExplainReport report;
+
+  for (int k : o.groups) {
+    const CandidateGroup& g = reader.groups()[static_cast<size_t>(k)];
+    const std::vector<std::vector<Image>> frames = reader.frames(static_cast<size_t>(k));
+    const size_t K = frames.size();
+    std::vector<PrivilegedFrame> privileged;
+    const std::vector<ScoreInput> inputs = candidate_inputs(g, frames, shape, cameras, privileged);
+    const std::vector<Result<double>> scored = scorer->score_batch(inputs);
+    std::vector<float> scores(K, std::nanf(""));
+    std::string first_failure;
+    for (size_t c = 0; c < K && c < scored.size(); ++c) {
+      if (scored[c]) {
+        scores[c] = static_cast<float>(*scored[c]);
+      } else if (first_failure.empty()) {
+        first_failure = scored[c].message();
+      }
+    }
+    if (std::none_of(scores.begin(), scores.end(), [](float v) { return std::isfinite(v); }))
+      throw RunError("scorer '" + o.scorer + "' scored none of group " + std::to_string(k) + "'s " +
+                     std::to_string(K) + " candidates (first reason: " + first_failure + ")");
+    size_t preferred = 0;
+    for (size_t c = 0; c < K; ++c)
+      if (std::isfinite(scores[c]) &&
+          (!std::isfinite(scores[preferred]) || scores[c] > scores[preferred]))
+        preferred = c;
+    // The candidates to draw: the chosen one, the scorer's favourite, the best by label (once
+    // each).
+    std::vector<std::pair<size_t, std::string>> drawn{
+        {static_cast<size_t>(g.chosen), "chosen by " + g.chooser}};
+    auto add = [&](size_t c, const std::string& why) {
+      for (auto& [i, text] : drawn)
+        if (i == c) {
+          text += ", " + why;
+          return;
+        }
+      drawn.emplace_back(c, why);
+    };
+    if (std::isfinite(scores[preferred])) add(preferred, o.scorer + "'s highest");
+    add(best_label(g), "best label");
+
+    std::vector<OcclusionPanel> panels;
+    Json maps = Json::array();
+    for (const auto& [c, why] : drawn) {
+      if (!scored[c]) {
+        if (log)
+          log("warning: group " + std::to_string(k) + " candidate " + std::to_string(c) + " does not score (" +
+              scored[c].message() + "); no map");
+        continue;
+      }
+      const std::vector<OcclusionMap> m = occlusion_maps(*scorer, inputs[c], o.occlusion);
+      OcclusionPanel p;
+      std::ostringstream cap;
+      cap << "candidate " << c << " (" << why << ")"
+          << "; score " << number(scores[c]) << ", label " << number(g.labels[c]) << ", "
+          << number(g.distances[c]) << " m";
+      p.caption = cap.str();
+      p.frames.push_back(inputs[c].current);
+      for (const CameraFrames& more : inputs[c].more) p.frames.push_back(more.current);
+      p.maps = m;
+      panels.push_back(p);
+      for (const OcclusionMap& one : m) {
+        Json drop = Json::array();
+        for (double d : one.drop) drop.push_back(maybe(d));
+        const int s = one.strongest();
+        maps.push_back(
+            {{"candidate", c},
+             {"why", why},
+             {"camera", camera_names[static_cast<size_t>(one.camera)]},
+             {"base", one.base},
+             {"patch", one.patch},
+             {"xs", one.xs},
+             {"ys", one.ys},
+             {"drop", drop},
+             {"failed", one.failed},
+             {"strongest", s < 0 ? Json()
+                                 : Json({{"x", one.xs[static_cast<size_t>(s) % one.xs.size()]},
+                                         {"y", one.ys[static_cast<size_t>(s) / one.xs.size()]},
+                                         {"drop", one.drop[static_cast<size_t>(s)]}})}});
+      }
+    }
+    const std::string stem = (fs::path(o.out) / ("group_" + std::to_string(k))).string();
+    if (!panels.empty()) write_occlusion_picture(stem + ".png", panels, camera_names, o.scale);
+
+    Json cands = Json::array();
+    std::ostringstream table;
+    table << "\n## Group " << k << ": " << g.task << ", scene seed " << g.seed << ", episode "
+          << g.episode << ", step " << g.step << "\n\n"
+          << "Chosen by " << g.chooser << ": candidate " << g.chosen
+          << ". Rank correlation with the labels: "
+          << "the recorded scores " << number(ranking(g.scores, g.labels)) << ", " << o.scorer
+          << "'s scores now " << number(ranking(scores, g.labels)) << ". Maps: group_" << k
+          << ".png (patch " << o.occlusion.patch << " px, stride " << o.occlusion.stride
+          << " px).\n\n"
+          << "| candidate | label | distance (m) | recorded score (" << g.chooser
+          << ") | score again (" << o.scorer << ") | |\n"
+          << "|---|---|---|---|---|---|\n";
+    for (size_t c = 0; c < K; ++c) {
+      std::string mark;
+      for (const auto& [i, why] : drawn)
+        if (i == c) mark = why;
+      table << "| " << c << " | " << number(g.labels[c]) << " | " << number(g.distances[c]) << " | "
+            << number(g.scores[c]) << " | " << number(scores[c]) << " | " << mark << " |\n";
+      cands.push_back({{"candidate", c},
+                       {"label", g.labels[c]},
+                       {"distance", g.distances[c]},
+                       {"recorded_score", maybe(g.scores[c])},
+                       {"score", maybe(scores[c])}});
+    }
+    md += table.str();
+    write_file_atomic(md_file, md);
+    const Json doc{{"groups_file", o.groups_file},
+                   {"group", k},
+                   {"task", g.task},
+                   {"seed", g.seed},
+                   {"episode", g.episode},
+                   {"step", g.step},
+                   {"chooser", g.chooser},
+                   {"chosen", g.chosen},
+                   {"scorer", o.scorer},
+                   {"rank_correlation_recorded", maybe(ranking(g.scores, g.labels))},
+                   {"rank_correlation", maybe(ranking(scores, g.labels))},
+                   {"candidates", cands},
+                   {"maps", maps}};
+    write_file_atomic(stem + ".json", json_text(doc, 1) + "\n");
+    if (log) log("group " + std::to_string(k) + ": wrote " + stem + ".png and " + stem + ".json");
+  }
+  report.markdown = md;
+  return report;
+}
+
+}  // namespace densereward
