@@ -62,6 +62,7 @@ add_library(densereward_core SHARED
   evaluation/label_floor.cpp
   evaluation/occlusion.cpp
   training/training_data.cpp
+  training/ablation_options.cpp
   workflows/ablation.cpp
   workflows/context.cpp
   workflows/generate.cpp

@@ -16,6 +16,7 @@
 #include "core/rl/rl_env_options.h"
 #include "core/scene/appearance.h"
 #include "core/scene/scene_sampler.h"
+#include "core/training/ablation_options.h"
 #include "densereward/failure_mode.h"
 
 namespace fs = std::filesystem;
@@ -404,128 +405,44 @@ const ConfigBlock* ConfigBlock::child(const std::string& key) const {
 
 namespace {
 
-// The sections of schema version 1, one function each. The sections read by one part of the core
-// declare their keys beside the struct that holds them (episode_options.h, mpc_options.h,
-// scene_sampler.h), so that each default is written once.
-SlotSpec curve_section() {
-  SlotSpec curve{"curve", "reward_curve", false,
-                 "reward curve of this mode (default: the curve the mode names)", {}, {}};
-  return curve;
-}
-
-SlotSpec robot_section() {
-  const double pi = 3.14159265358979323846;
-  SlotSpec robot{"robot", "", false, "the robot: URDF, end-effector, gripper, home pose",
-                 {param_string("urdf", "robots/panda.urdf", "robot URDF, relative to this config file"),
-                  param_string("ee_link", "panda_tcp", "tool centre point link"),
-                  param_strings("arm_joints", {},
-                                "controlled arm joints (empty: every moving joint from base to ee_link)"),
-                  param_strings("finger_joints", {"panda_finger_joint1"},
-                                "prismatic gripper joints (mimic joints of these follow them)"),
-                  param_doubles("home", {0, -pi / 4, 0, -3 * pi / 4, 0, pi / 2, pi / 4}, {}, {},
-                                "arm joint positions at the start of an episode (rad)"),
-                  param_doubles("base_position", {0, 0, 0}, {}, {}, "robot base in the world (m)"),
-                  param_double("base_yaw", 0.0, -pi, pi, "robot base rotation about z (rad)")},
-                 {}};
-  robot.default_present = true;
-  return robot;
-}
-
-SlotSpec scene_section() {
-  SlotSpec scene{"scene", "", false, "the tabletop: objects, containers, placement", scene_params(), {}};
-  scene.default_present = true;
-  return scene;
-}
-
-SlotSpec appearance_section() {
-  SlotSpec appearance{"appearance", "", false,
-                      "what the cameras see, drawn per episode: textures, materials, lights, camera jitter (all off by default)",
-                      appearance_params(), {}};
-  appearance.default_present = true;
-  return appearance;
-}
-
-SlotSpec cameras_section() {
-  SlotSpec cameras{"cameras", "", true, "the cameras, rendered at every labelled frame",
-                   {param_string("name", "camera", "camera name: images are <name>_image"),
-                    param_int("width", 224, 16, 4096, "image width (px)"),
-                    param_int("height", 224, 16, 4096, "image height (px)"),
-                    param_double("fovy", 45.0, 5.0, 150.0, "vertical field of view (deg)"),
-                    param_string("mount", "world", "'world' or the robot link the camera is fixed to"),
-                    param_doubles("position", {1.2, 0.0, 0.6}, {}, {}, "camera position in the mount frame (m)"),
-                    param_doubles("target", {0.45, 0.0, 0.05}, {}, {}, "point looked at, in the mount frame (m)"),
-                    param_doubles("up", {0, 0, 1}, {}, {}, "image up direction, in the mount frame")},
-                   {}};
-  return cameras;
-}
-
-SlotSpec episode_section() {
-  SlotSpec episode{"episode", "", false, "how an episode is executed and labelled", episode_params(), {}};
-  episode.default_present = true;
-  return episode;
-}
-
-SlotSpec mpc_section() {
-  SlotSpec mpc{"mpc", "", false, "model-predictive control with a scorer (the paper's section 4.2)", mpc_params(), {}};
-  mpc.default_present = true;
-  return mpc;
-}
-
-SlotSpec rl_section() {
-  SlotSpec rl{"rl", "", false, "the reinforcement-learning environment (Python: densereward.Env)", rl_env_params(), {}};
-  rl.default_present = true;
-  return rl;
-}
-
-SlotSpec ablate_section() {
-  SlotSpec ablate{"ablate", "", false, "the learned scorer's ablations (`densereward ablate`; the paper's section 4.5)",
-                  {param_string("out", "out/ablate", "output directory: datasets, models, evaluations, tables"),
-                   param_string("train_config", "all_modes.yaml", "pipeline config of the training dataset"),
-                   param_int("train_episodes_per_mode", 20, 1, 100000, "training episodes of every mode"),
-                   param_int("seed", 1, 0, {}, "generation seed of the training dataset"),
-                   param_strings("test_configs", {"all_modes.yaml", "bullet.yaml", "simbody.yaml"},
-                                 "pipeline configs of the test datasets, one per source; the first is in-source"),
-                   param_doubles("test_episodes_per_mode", {4, 4, 2}, 1, 100000,
-                                 "test episodes of every mode, per test config (the last repeats)"),
-                   param_int("test_seed", 100001, 0, {}, "generation seed of every test dataset (the same scenes on each engine)"),
-                   param_doubles("history", {0, 1, 2, 3}, 0, 3, "history lengths of the history ablation"),
-                   param_int("default_history", 2, 0, 3, "history of the failure-data and cross-source runs"),
-                   param_doubles("trainer_seeds", {0, 1, 2}, 0, 1e9,
-                                 "trainer seeds: every run is trained once per seed; the tables give mean +- sd"),
-                   param_int("workers", 2, 1, 1024, "generation workers"),
-                   param_string("camera", "exterior", "camera the model sees"),
-                   param_string("scorer", "learned", "scorer plugin that reads the trained models (its `model` key)"),
-                   param_strings("baselines", {"oracle", "time_linear", "constant"}, "scorers in the eval table beside the learned one")},
-                  {}};
-  ablate.default_present = true;
-  return ablate;
+// A core section from the table its owner declares (core/common/option_table.h): filled with its
+// defaults when the file leaves it out.
+template <class Options>
+SlotSpec section_of(const OptionTable<Options>& table, bool list = false) {
+  SlotSpec s{table.section(), "", list, table.doc(), table.params(), {}};
+  s.default_present = !list;
+  return s;
 }
 
 }  // namespace
 
+// The sections of schema version 1. A core section's keys are declared by the part of the core that
+// reads it, beside its struct (episode/episode_options.h, mpc/mpc_options.h, rl/rl_env_options.h,
+// scene/scene_sampler.h, scene/appearance.h, scene/world_config.h, training/ablation_options.h);
+// a plugin slot's keys by its plugin.
 const std::vector<SlotSpec>& pipeline_slots() {
-  static const std::vector<SlotSpec> slots{
-      {"physics", "physics", false, "the physics backend (simulator source)",
-       {param_double("timestep", 0.002, 1e-4, 0.02, "physics step (s)"),
-        param_double("control_hz", 100.0, 1.0, 2000.0, "rate at which joint commands are sent (Hz)")},
-       {}},
-      robot_section(),
-      scene_section(),
-      appearance_section(),
-      cameras_section(),
-      episode_section(),
-      mpc_section(),
-      rl_section(),
-      {"renderer", "renderer", false, "the renderer that draws every camera", {}, {}},
-      {"grasp", "grasp", false, "the grasp candidate sampler", {}, {}},
-      {"planner", "planner", false, "the joint-space motion planner", {}, {}},
-      {"modes", "failure_mode", true, "the mix of failure modes to generate",
-       {param_double("weight", 1.0, 0.0, {}, "relative share of this mode in the mix")},
-       {curve_section()}},
-      {"scorer", "scorer", false, "the reward model used by eval, mpc and serve", {}, {}},
-      {"trainer", "trainer", false, "the reward-model trainer used by train and ablate", {}, {}},
-      ablate_section(),
-  };
+  static const std::vector<SlotSpec> slots = [] {
+    SlotSpec physics{"physics", "physics", false, physics_table().doc(), physics_table().params(), {}};
+    SlotSpec curve{"curve", "reward_curve", false, "reward curve of this mode (default: the curve the mode names)", {}, {}};
+    return std::vector<SlotSpec>{
+        physics,
+        section_of(robot_table()),
+        section_of(scene_table()),
+        section_of(appearance_table()),
+        section_of(camera_table(), true),
+        section_of(episode_table()),
+        section_of(mpc_table()),
+        section_of(rl_env_table()),
+        {"renderer", "renderer", false, "the renderer that draws every camera", {}, {}},
+        {"grasp", "grasp", false, "the grasp candidate sampler", {}, {}},
+        {"planner", "planner", false, "the joint-space motion planner", {}, {}},
+        {"modes", "failure_mode", true, "the mix of failure modes to generate",
+         {param_double("weight", 1.0, 0.0, {}, "relative share of this mode in the mix")}, {curve}},
+        {"scorer", "scorer", false, "the reward model used by eval, mpc and serve", {}, {}},
+        {"trainer", "trainer", false, "the reward-model trainer used by train and ablate", {}, {}},
+        section_of(ablate_table()),
+    };
+  }();
   return slots;
 }
 
@@ -627,6 +544,19 @@ PipelineConfig PipelineConfig::parse(const std::string& text, const std::string&
   for (const SlotSpec& s : pipeline_slots())
     if (cfg.slots_.count(s.key) || cfg.lists_.count(s.key)) cfg.order_.push_back(s.key);
   return cfg;
+}
+
+ConfigBlock PipelineConfig::block(const std::string& key, const std::vector<Override>& overrides,
+                                  const std::string& name, const std::string& base_dir, PluginRegistry& registry) {
+  const SlotSpec* spec = nullptr;
+  for (const SlotSpec& s : pipeline_slots())
+    if (s.key == key && !s.list) spec = &s;
+  if (spec == nullptr) throw ConfigError(name + ": '" + key + "' is not a single block of the config");
+  Locator loc(name, overrides);
+  YAML::Node root(YAML::NodeType::Map);
+  for (const Override& o : overrides) apply_override(root, o);
+  Checker checker(loc, registry, base_dir);
+  return checker.block(root[key], *spec, key, key);
 }
 
 const ConfigBlock* PipelineConfig::slot(const std::string& key) const {

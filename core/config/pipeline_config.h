@@ -72,6 +72,12 @@ class PipelineConfig {
                               const std::string& base_dir, const std::vector<Override>& overrides,
                               PluginRegistry& registry);
 
+  // One block of slot `key` built from `overrides` alone (`key.plugin=NAME`, `key.KEY=VALUE`, as
+  // `--scorer NAME --set scorer.KEY=VALUE` give them) and checked like a block of a file; `name`
+  // stands for the file in messages, relative paths start at `base_dir`. Throws ConfigError.
+  static ConfigBlock block(const std::string& key, const std::vector<Override>& overrides, const std::string& name,
+                           const std::string& base_dir, PluginRegistry& registry);
+
   [[nodiscard]] const std::string& source() const { return source_; }
   [[nodiscard]] const std::string& base_dir() const { return base_dir_; }
 

@@ -1,9 +1,10 @@
 // The `episode:` section: how an episode is executed and labelled. The struct's initialisers are
-// the section's defaults, and episode_params() declares the section's keys from them, so each
-// default is written once.
+// the section's defaults; its table (core/common/option_table.h) declares the keys from them, so
+// each key, default and doc is written once.
 #pragma once
 
 #include "core/episode/plausibility.h"
+#include "core/common/option_table.h"
 #include "densereward/params.h"
 
 namespace densereward {
@@ -27,7 +28,8 @@ struct EpisodeOptions {
   PlausibilityLimits plausibility;    // max_object_speed, ... (core/episode/plausibility.h)
 };
 
-// The section's keys: types, defaults (from EpisodeOptions{}), ranges and docs.
+// The section's table: its keys (types, defaults from EpisodeOptions{}, ranges, docs), reader and JSON.
+const OptionTable<EpisodeOptions>& episode_table();
 ParamList episode_params();
 // Reads a checked `episode:` section.
 EpisodeOptions episode_options(const Params& section);

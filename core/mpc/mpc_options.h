@@ -1,11 +1,13 @@
 // The `mpc:` section: model-predictive control with a scorer (the paper's section 4.2). The
-// struct's initialisers are the section's defaults; mpc_params() declares the keys from them.
+// struct's initialisers are the section's defaults; its table (core/common/option_table.h)
+// declares the keys from them.
 #pragma once
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "core/common/option_table.h"
 #include "densereward/params.h"
 
 namespace densereward {
@@ -28,7 +30,8 @@ struct MpcOptions {
   double record_stride = 0.2;                         // seconds
 };
 
-// The section's keys: types, defaults (from MpcOptions{}), ranges and docs.
+// The section's table: its keys (types, defaults from MpcOptions{}, ranges, docs), reader and JSON.
+const OptionTable<MpcOptions>& mpc_table();
 ParamList mpc_params();
 // Reads a checked `mpc:` section.
 MpcOptions mpc_options(const Params& section);

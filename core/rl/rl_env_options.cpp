@@ -4,26 +4,37 @@
 
 namespace densereward {
 
-ParamList rl_env_params() {
-  const RlEnvOptions d;
-  return {param_strings("tasks", d.tasks, "target objects; reset(seed) picks one of them by the seed"),
-          param_string("container", d.container, "the container on the table"),
-          param_choice("goal", d.goal, {"lift", "place"}, "lift (the object held lift_height above its rest) or place (in the container, let go)"),
-          param_double("lift_height", d.lift_height, 0.005, 0.5, "goal lift: how high the held object must rise (m)"),
-          param_double("control_hz", d.control_hz, 1.0, 200.0, "environment steps per simulated second"),
-          param_int("max_steps", d.max_steps, 1, 100000, "steps before an episode is truncated"),
-          param_double("max_translation", d.max_translation, 0.001, 0.2, "end-effector motion per axis for an action of 1 (m)"),
-          param_bool("terminate_on_success", d.terminate_on_success, "end the episode when the goal is reached"),
-          param_choice("out_of_bounds", d.out_of_bounds, {"clip", "error"}, "actions outside [-1, 1]: clip them (info action_clipped) or refuse them"),
-          param_bool("privileged", d.privileged, "put the object's pose in the observation"),
-          param_strings("cameras", d.cameras, "cameras whose images are in the observation"),
-          param_int("image_size", d.image_size, 16, 1024, "side of the observation images (px)"),
-          param_choice("reward", d.reward, {"sparse", "dense", "ppo", "dsrl"}, "sparse, dense (the scorer's score), ppo or dsrl (the paper's rules)"),
-          param_string("scorer", d.scorer, "scorer plugin of the dense, ppo and dsrl rewards (its keys: --set scorer.KEY=...)"),
-          param_int("chunk", d.chunk, 1, 100000, "ppo: steps per scored chunk (C)"),
-          param_double("alpha", d.alpha, 0.0, 1e6, "ppo: weight of the sparse reward"),
-          param_double("beta", d.beta, -1.0, 1e6, "ppo: weight of the score (-1: chunk / max_steps)")};
+const OptionTable<RlEnvOptions>& rl_env_table() {
+  using O = RlEnvOptions;
+  static const OptionTable<O> table =
+      OptionTable<O>("rl", "the reinforcement-learning environment (Python: densereward.Env)")
+          .texts("tasks", &O::tasks, "target objects; reset(seed) picks one of them by the seed")
+          .text("container", &O::container, "the container on the table")
+          .choice("goal", &O::goal, {"lift", "place"},
+                  "lift (the object held lift_height above its rest) or place (in the container, let go)")
+          .number("lift_height", &O::lift_height, 0.005, 0.5, "goal lift: how high the held object must rise (m)")
+          .number("control_hz", &O::control_hz, 1.0, 200.0, "environment steps per simulated second")
+          .integer("max_steps", &O::max_steps, 1, 100000, "steps before an episode is truncated")
+          .number("max_translation", &O::max_translation, 0.001, 0.2, "end-effector motion per axis for an action of 1 (m)")
+          .flag("terminate_on_success", &O::terminate_on_success, "end the episode when the goal is reached")
+          .choice("out_of_bounds", &O::out_of_bounds, {"clip", "error"},
+                  "actions outside [-1, 1]: clip them (info action_clipped) or refuse them")
+          .flag("privileged", &O::privileged, "put the object's pose in the observation")
+          .texts("cameras", &O::cameras, "cameras whose images are in the observation")
+          .integer("image_size", &O::image_size, 16, 1024, "side of the observation images (px)")
+          .choice("reward", &O::reward, {"sparse", "dense", "ppo", "dsrl"},
+                  "sparse, dense (the scorer's score), ppo or dsrl (the paper's rules)")
+          .text("scorer", &O::scorer, "scorer plugin of the dense, ppo and dsrl rewards (its keys: --set scorer.KEY=...)")
+          .integer("chunk", &O::chunk, 1, 100000, "ppo: steps per scored chunk (C)")
+          .number("alpha", &O::alpha, 0.0, 1e6, "ppo: weight of the sparse reward")
+          .number("beta", &O::beta, -1.0, 1e6, "ppo: weight of the score (-1: chunk / max_steps)")
+          .check([](const O& o) {
+            if (o.tasks.empty()) throw ConfigError("rl.tasks: name at least one target object");
+          });
+  return table;
 }
+
+ParamList rl_env_params() { return rl_env_table().params(); }
 
 RlReward rl_reward(const std::string& name) {
   if (name == "sparse") return RlReward::kSparse;
@@ -33,27 +44,6 @@ RlReward rl_reward(const std::string& name) {
   throw ConfigError("rl.reward: '" + name + "' is none of sparse, dense, ppo, dsrl");
 }
 
-RlEnvOptions rl_env_options(const Params& s) {
-  RlEnvOptions o;
-  o.tasks = s.get_strings("tasks");
-  o.container = s.get_string("container");
-  o.goal = s.get_string("goal");
-  o.lift_height = s.get_double("lift_height");
-  o.control_hz = s.get_double("control_hz");
-  o.max_steps = static_cast<int>(s.get_int("max_steps"));
-  o.max_translation = s.get_double("max_translation");
-  o.terminate_on_success = s.get_bool("terminate_on_success");
-  o.out_of_bounds = s.get_string("out_of_bounds");
-  o.privileged = s.get_bool("privileged");
-  o.cameras = s.get_strings("cameras");
-  o.image_size = static_cast<int>(s.get_int("image_size"));
-  o.reward = s.get_string("reward");
-  o.scorer = s.get_string("scorer");
-  o.chunk = static_cast<int>(s.get_int("chunk"));
-  o.alpha = s.get_double("alpha");
-  o.beta = s.get_double("beta");
-  if (o.tasks.empty()) throw ConfigError("rl.tasks: name at least one target object");
-  return o;
-}
+RlEnvOptions rl_env_options(const Params& section) { return rl_env_table().read(section); }
 
 }  // namespace densereward

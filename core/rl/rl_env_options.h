@@ -1,11 +1,12 @@
 // The `rl:` section: the reinforcement-learning environment (core/rl/rl_env.h; Python's
-// densereward.Env). The struct's initialisers are the section's defaults; rl_env_params() declares
-// the keys from them.
+// densereward.Env). The struct's initialisers are the section's defaults; its table
+// (core/common/option_table.h) declares the keys from them.
 #pragma once
 
 #include <string>
 #include <vector>
 
+#include "core/common/option_table.h"
 #include "densereward/params.h"
 
 namespace densereward {
@@ -38,6 +39,8 @@ struct RlEnvOptions {
   double beta = -1.0;                  // ppo: weight of the score (-1: chunk / max_steps)
 };
 
+// The section's table: its keys (types, defaults from RlEnvOptions{}, ranges, docs), reader and JSON.
+const OptionTable<RlEnvOptions>& rl_env_table();
 ParamList rl_env_params();
 // Reads a checked `rl:` section (goal, reward and out_of_bounds are declared choices, refused by
 // the config loader); ConfigError for an empty task list.

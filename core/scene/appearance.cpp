@@ -70,88 +70,53 @@ Texture draw_texture(const std::string& name, const TextureSet& set, const Eigen
   return t;
 }
 
-void check_range(const Eigen::Vector2d& r, const std::string& key, double lo, double hi) {
-  if (r.x() > r.y())
-    throw ConfigError("appearance." + key + ": [" + std::to_string(r.x()) + ", " + std::to_string(r.y()) +
-                      "] is given high to low (write [min, max])");
-  if (r.x() < lo || r.y() > hi)
-    throw ConfigError("appearance." + key + " must lie within [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-}
-
 }  // namespace
 
-ParamList appearance_params() {
-  const AppearanceOptions d;
-  auto pair = [](const Eigen::Vector2d& v) { return std::vector<double>{v.x(), v.y()}; };
-  return {
-      param_strings("table_textures", d.table_textures,
-                    "textures drawn for the table: checker, gradient, noise or image files (relative to this config)"),
-      param_strings("floor_textures", d.floor_textures, "textures drawn for the floor"),
-      param_strings("object_textures", d.object_textures, "textures drawn for objects and containers"),
-      param_double("object_texture_share", d.object_texture_share, 0.0, 1.0,
-                   "share of objects and containers that get one of object_textures"),
-      param_doubles("table_texture_repeat", pair(d.table_texture_repeat), 0.01, 1000.0,
-                    "[min, max] texture tiles per metre on the table and floor"),
-      param_doubles("object_texture_repeat", pair(d.object_texture_repeat), 0.01, 1000.0,
-                    "[min, max] texture tiles per metre on objects"),
-      param_double("color_jitter", d.color_jitter, 0.0, 1.0, "+- on every RGB channel of the scene's bodies"),
-      param_double("robot_color_jitter", d.robot_color_jitter, 0.0, 1.0, "+- on the robot's RGB (one offset per episode)"),
-      param_doubles("specular", pair(d.specular), 0.0, 1.0, "[min, max] specular of the scene's materials"),
-      param_doubles("shininess", pair(d.shininess), 0.0, 1.0, "[min, max] shininess of the scene's materials"),
-      param_doubles("reflectance", pair(d.reflectance), 0.0, 1.0,
-                    "[min, max] reflectance of the table (drawn when the renderer's reflections are on)"),
-      param_doubles("lights", pair(d.lights), 1.0, 8.0, "[min, max] number of lights"),
-      param_doubles("light_intensity", pair(d.light_intensity), 0.0, 2.0, "[min, max] diffuse level of each light"),
-      param_double("light_color_jitter", d.light_color_jitter, 0.0, 1.0, "+- on each light's RGB"),
-      param_double("light_position_jitter", d.light_position_jitter, 0.0, 2.0, "+- metres per axis on the key light"),
-      param_double("directional_share", d.directional_share, 0.0, 1.0, "share of lights that are suns (direction only)"),
-      param_double("shadow_share", d.shadow_share, 0.0, 1.0, "share of lights that cast shadows"),
-      param_double("camera_position_jitter", d.camera_position_jitter, 0.0, 1.0,
-                   "+- metres per axis on each world camera's position"),
-      param_double("camera_target_jitter", d.camera_target_jitter, 0.0, 1.0,
-                   "+- metres per axis on the point each world camera looks at"),
-      param_double("camera_fovy_jitter", d.camera_fovy_jitter, 0.0, 40.0, "+- degrees on each world camera's field of view"),
-      param_double("view_margin", d.view_margin, 0.0, 0.45,
-                   "the object's centre must lie this share of the image inside every world camera, or the episode "
-                   "is rejected (object out of view)")};
+const OptionTable<AppearanceOptions>& appearance_table() {
+  using O = AppearanceOptions;
+  static const OptionTable<O> table =
+      OptionTable<O>("appearance",
+                     "what the cameras see, drawn per episode: textures, materials, lights, camera jitter (all off by default)")
+          .texts("table_textures", &O::table_textures,
+                 "textures drawn for the table: checker, gradient, noise or image files (relative to this config)")
+          .texts("floor_textures", &O::floor_textures, "textures drawn for the floor")
+          .texts("object_textures", &O::object_textures, "textures drawn for objects and containers")
+          .number("object_texture_share", &O::object_texture_share, 0.0, 1.0,
+                  "share of objects and containers that get one of object_textures")
+          .vector("table_texture_repeat", &O::table_texture_repeat, 0.01, 1000.0,
+                  "[min, max] texture tiles per metre on the table and floor", true)
+          .vector("object_texture_repeat", &O::object_texture_repeat, 0.01, 1000.0,
+                  "[min, max] texture tiles per metre on objects", true)
+          .number("color_jitter", &O::color_jitter, 0.0, 1.0, "+- on every RGB channel of the scene's bodies")
+          .number("robot_color_jitter", &O::robot_color_jitter, 0.0, 1.0, "+- on the robot's RGB (one offset per episode)")
+          .vector("specular", &O::specular, 0.0, 1.0, "[min, max] specular of the scene's materials", true)
+          .vector("shininess", &O::shininess, 0.0, 1.0, "[min, max] shininess of the scene's materials", true)
+          .vector("reflectance", &O::reflectance, 0.0, 1.0,
+                  "[min, max] reflectance of the table (drawn when the renderer's reflections are on)", true)
+          .vector("lights", &O::lights, 1.0, 8.0, "[min, max] number of lights", true)
+          .vector("light_intensity", &O::light_intensity, 0.0, 2.0, "[min, max] diffuse level of each light", true)
+          .number("light_color_jitter", &O::light_color_jitter, 0.0, 1.0, "+- on each light's RGB")
+          .number("light_position_jitter", &O::light_position_jitter, 0.0, 2.0, "+- metres per axis on the key light")
+          .number("directional_share", &O::directional_share, 0.0, 1.0, "share of lights that are suns (direction only)")
+          .number("shadow_share", &O::shadow_share, 0.0, 1.0, "share of lights that cast shadows")
+          .number("camera_position_jitter", &O::camera_position_jitter, 0.0, 1.0,
+                  "+- metres per axis on each world camera's position")
+          .number("camera_target_jitter", &O::camera_target_jitter, 0.0, 1.0,
+                  "+- metres per axis on the point each world camera looks at")
+          .number("camera_fovy_jitter", &O::camera_fovy_jitter, 0.0, 40.0, "+- degrees on each world camera's field of view")
+          .number("view_margin", &O::view_margin, 0.0, 0.45,
+                  "the object's centre must lie this share of the image inside every world camera, or the episode "
+                  "is rejected (object out of view)")
+          .check([](const O& o) {
+            if (o.lights.x() != std::floor(o.lights.x()) || o.lights.y() != std::floor(o.lights.y()))
+              throw ConfigError("appearance.lights: the number of lights is a whole number, got [" +
+                                std::to_string(o.lights.x()) + ", " + std::to_string(o.lights.y()) + "]");
+          });
+  return table;
 }
 
-AppearanceOptions appearance_options(const Params& s) {
-  AppearanceOptions o;
-  auto range = [&](const std::string& key, double lo, double hi) {
-    const auto& v = s.get_doubles(key);
-    if (v.size() != 2)
-      throw ConfigError("appearance." + key + " needs 2 numbers [min, max], got " + std::to_string(v.size()));
-    const Eigen::Vector2d r(v[0], v[1]);
-    check_range(r, key, lo, hi);
-    return r;
-  };
-  o.table_textures = s.get_strings("table_textures");
-  o.floor_textures = s.get_strings("floor_textures");
-  o.object_textures = s.get_strings("object_textures");
-  o.object_texture_share = s.get_double("object_texture_share");
-  o.table_texture_repeat = range("table_texture_repeat", 0.01, 1000);
-  o.object_texture_repeat = range("object_texture_repeat", 0.01, 1000);
-  o.color_jitter = s.get_double("color_jitter");
-  o.robot_color_jitter = s.get_double("robot_color_jitter");
-  o.specular = range("specular", 0, 1);
-  o.shininess = range("shininess", 0, 1);
-  o.reflectance = range("reflectance", 0, 1);
-  o.lights = range("lights", 1, 8);
-  if (o.lights.x() != std::floor(o.lights.x()) || o.lights.y() != std::floor(o.lights.y()))
-    throw ConfigError("appearance.lights: the number of lights is a whole number, got [" + std::to_string(o.lights.x()) +
-                      ", " + std::to_string(o.lights.y()) + "]");
-  o.light_intensity = range("light_intensity", 0, 2);
-  o.light_color_jitter = s.get_double("light_color_jitter");
-  o.light_position_jitter = s.get_double("light_position_jitter");
-  o.directional_share = s.get_double("directional_share");
-  o.shadow_share = s.get_double("shadow_share");
-  o.camera_position_jitter = s.get_double("camera_position_jitter");
-  o.camera_target_jitter = s.get_double("camera_target_jitter");
-  o.camera_fovy_jitter = s.get_double("camera_fovy_jitter");
-  o.view_margin = s.get_double("view_margin");
-  return o;
-}
+ParamList appearance_params() { return appearance_table().params(); }
+AppearanceOptions appearance_options(const Params& section) { return appearance_table().read(section); }
 
 TextureSet::TextureSet(const AppearanceOptions& o, const std::string& base_dir) {
   for (const auto& [key, names] : {std::pair<const char*, const std::vector<std::string>*>{"table_textures", &o.table_textures},

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/option_table.h"
 #include "densereward/params.h"
 #include "densereward/renderer.h"
 #include "densereward/world.h"
@@ -47,6 +48,8 @@ struct AppearanceOptions {
   double view_margin = 0.05;  // the object must project this share of the image inside every world camera
 };
 
+// The section's table: its keys (types, defaults from AppearanceOptions{}, ranges, docs), reader and JSON.
+const OptionTable<AppearanceOptions>& appearance_table();
 ParamList appearance_params();
 // Reads a checked `appearance:` section: ConfigError naming `appearance.KEY` for a range given
 // high to low or a light count that is not a whole number.

@@ -71,45 +71,26 @@ Pose top_down(const Vec3& p, double yaw) {
 
 }  // namespace
 
-ParamList scene_params() {
-  const SceneOptions d;
-  auto pair = [](const Eigen::Vector2d& v) { return std::vector<double>{v.x(), v.y()}; };
-  return {param_string("object_library", d.object_library, "object and container library, relative to this config file"),
-          param_strings("objects", d.objects, "candidate target objects (and distractors)"),
-          param_strings("containers", d.containers, "candidate goal containers"),
-          param_int("distractors", d.distractors, 0, 6, "extra objects on the table"),
-          param_doubles("table_size", pair(d.table_size), 0.2, 5.0, "table top x, y (m); top at z = 0"),
-          param_doubles("table_center", pair(d.table_center), -5.0, 5.0, "table centre x, y (m)"),
-          param_doubles("workspace_x", pair(d.workspace_x), -2.0, 2.0, "range of object x (m)"),
-          param_doubles("workspace_y", pair(d.workspace_y), -2.0, 2.0, "range of object y (m)"),
-          param_double("clearance", d.clearance, 0.0, 1.0, "free space between objects (m)"),
-          param_int("placement_tries", d.placement_tries, 1, 100000, "tries before a scene is refused"),
-          param_strings("instruction_templates", d.instruction_templates,
-                        "instruction templates: {object}, {container}, {prep}")};
+const OptionTable<SceneOptions>& scene_table() {
+  using O = SceneOptions;
+  static const OptionTable<O> table =
+      OptionTable<O>("scene", "the tabletop: objects, containers, placement")
+          .text("object_library", &O::object_library, "object and container library, relative to this config file")
+          .texts("objects", &O::objects, "candidate target objects (and distractors)")
+          .texts("containers", &O::containers, "candidate goal containers")
+          .integer("distractors", &O::distractors, 0, 6, "extra objects on the table")
+          .vector("table_size", &O::table_size, 0.2, 5.0, "table top x, y (m); top at z = 0")
+          .vector("table_center", &O::table_center, -5.0, 5.0, "table centre x, y (m)")
+          .vector("workspace_x", &O::workspace_x, -2.0, 2.0, "range of object x (m)", true)
+          .vector("workspace_y", &O::workspace_y, -2.0, 2.0, "range of object y (m)", true)
+          .number("clearance", &O::clearance, 0.0, 1.0, "free space between objects (m)")
+          .integer("placement_tries", &O::placement_tries, 1, 100000, "tries before a scene is refused")
+          .texts("instruction_templates", &O::instruction_templates, "instruction templates: {object}, {container}, {prep}");
+  return table;
 }
 
-SceneOptions scene_options(const Params& s) {
-  auto vec2 = [&](const std::string& key) {
-    const auto& v = s.get_doubles(key);
-    if (v.size() != 2) throw ConfigError("scene." + key + " needs 2 numbers, got " + std::to_string(v.size()));
-    return Eigen::Vector2d(v[0], v[1]);
-  };
-  SceneOptions o;
-  o.object_library = s.get_string("object_library");
-  o.objects = s.get_strings("objects");
-  o.containers = s.get_strings("containers");
-  o.distractors = static_cast<int>(s.get_int("distractors"));
-  o.table_size = vec2("table_size");
-  o.table_center = vec2("table_center");
-  o.workspace_x = vec2("workspace_x");
-  o.workspace_y = vec2("workspace_y");
-  if (o.workspace_x.x() > o.workspace_x.y() || o.workspace_y.x() > o.workspace_y.y())
-    throw ConfigError("scene.workspace_x / workspace_y must be [low, high]");
-  o.clearance = s.get_double("clearance");
-  o.placement_tries = static_cast<int>(s.get_int("placement_tries"));
-  o.instruction_templates = s.get_strings("instruction_templates");
-  return o;
-}
+ParamList scene_params() { return scene_table().params(); }
+SceneOptions scene_options(const Params& section) { return scene_table().read(section); }
 
 SceneInstance sample_scene(const SceneOptions& o, const ObjectLibrary& library,
                            const RobotKinematics& kin, std::uint64_t seed) {

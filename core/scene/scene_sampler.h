@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/option_table.h"
 #include "core/kinematics/robot_kinematics.h"
 #include "core/scene/object_library.h"
 #include "densereward/params.h"
@@ -35,7 +36,8 @@ struct SceneOptions {
       "pick up the {object} and put it {prep} the {container}"};
 };
 
-// The section's keys: types, defaults (from SceneOptions{}), ranges and docs.
+// The section's table: its keys (types, defaults from SceneOptions{}, ranges, docs), reader and JSON.
+const OptionTable<SceneOptions>& scene_table();
 ParamList scene_params();
 // Reads a checked `scene:` section (ConfigError for a workspace range given high to low).
 SceneOptions scene_options(const Params& section);

@@ -37,12 +37,6 @@ std::string config_file(const WorldConfig& c, const std::string& key, const std:
   throw ConfigError(msg);
 }
 
-Vec3 vec3(const Params& p, const std::string& key, const std::string& where) {
-  const auto& v = p.get_doubles(key);
-  if (v.size() != 3) throw ConfigError(where + "." + key + " needs 3 numbers, got " + std::to_string(v.size()));
-  return Vec3(v[0], v[1], v[2]);
-}
-
 // What an arm needs for pick-and-place episodes beyond being a valid URDF, and the names it must not
 // share with the scene (the engines' world body; the bodies the scene sampler makes). Errors no
 // seed can change: refused here, before the first attempt (and by `config check`), never retried.
@@ -61,36 +55,74 @@ void check_robot_for_episodes(const RobotSpec& robot, const std::string& urdf) {
 
 }  // namespace
 
+const OptionTable<RobotSection>& robot_table() {
+  using O = RobotSection;
+  static const OptionTable<O> table =
+      OptionTable<O>("robot", "the robot: URDF, end-effector, gripper, home pose")
+          .text("urdf", &O::urdf, "robot URDF, relative to this config file")
+          .text("ee_link", &O::ee_link, "tool centre point link")
+          .texts("arm_joints", &O::arm_joints, "controlled arm joints (empty: every moving joint from base to ee_link)")
+          .texts("finger_joints", &O::finger_joints, "prismatic gripper joints (mimic joints of these follow them)")
+          .numbers("home", &O::home, {}, {}, "arm joint positions at the start of an episode (rad)")
+          .vector("base_position", &O::base_position, {}, {}, "robot base in the world (m)")
+          .number("base_yaw", &O::base_yaw, -O::kPi, O::kPi, "robot base rotation about z (rad)");
+  return table;
+}
+
+const OptionTable<CameraSection>& camera_table() {
+  using O = CameraSection;
+  static const OptionTable<O> table =
+      OptionTable<O>("cameras", "the cameras, rendered at every labelled frame")
+          .text("name", &O::name, "camera name: images are <name>_image")
+          .integer("width", &O::width, 16, 4096, "image width (px)")
+          .integer("height", &O::height, 16, 4096, "image height (px)")
+          .number("fovy", &O::fovy, 5.0, 150.0, "vertical field of view (deg)")
+          .text("mount", &O::mount, "'world' or the robot link the camera is fixed to")
+          .vector("position", &O::position, {}, {}, "camera position in the mount frame (m)")
+          .vector("target", &O::target, {}, {}, "point looked at, in the mount frame (m)")
+          .vector("up", &O::up, {}, {}, "image up direction, in the mount frame");
+  return table;
+}
+
+const OptionTable<PhysicsSection>& physics_table() {
+  using O = PhysicsSection;
+  static const OptionTable<O> table =
+      OptionTable<O>("physics", "the physics backend (simulator source)")
+          .number("timestep", &O::timestep, 1e-4, 0.02, "physics step (s)")
+          .number("control_hz", &O::control_hz, 1.0, 2000.0, "rate at which joint commands are sent (Hz)");
+  return table;
+}
+
 WorldFactory::WorldFactory(const WorldConfig& config)
     : scene_(scene_options(config.scene)), library_(ObjectLibrary::load(config_file(config, "scene.object_library", scene_.object_library))) {
   for (const auto& n : scene_.objects) (void)library_.object(n, "scene.objects");
   for (const auto& n : scene_.containers) (void)library_.container(n, "scene.containers");
-  const Params& r = config.robot;
+  const RobotSection r = robot_table().read(config.robot);
   RobotOptions ro;
-  ro.urdf = config_file(config, "robot.urdf", r.get_string("urdf"));
-  ro.ee_link = r.get_string("ee_link");
-  ro.arm_joints = r.get_strings("arm_joints");
-  ro.finger_joints = r.get_strings("finger_joints");
-  ro.home = r.get_doubles("home");
+  ro.urdf = config_file(config, "robot.urdf", r.urdf);
+  ro.ee_link = r.ee_link;
+  ro.arm_joints = r.arm_joints;
+  ro.finger_joints = r.finger_joints;
+  ro.home = r.home;
   ro.base_pose = Pose::Identity();
-  ro.base_pose.translation() = vec3(r, "base_position", "robot");
-  ro.base_pose.linear() = Eigen::AngleAxisd(r.get_double("base_yaw"), Vec3::UnitZ()).toRotationMatrix();
+  ro.base_pose.translation() = r.base_position;
+  ro.base_pose.linear() = Eigen::AngleAxisd(r.base_yaw, Vec3::UnitZ()).toRotationMatrix();
   robot_ = load_robot(ro);
   check_robot_for_episodes(robot_, ro.urdf);
   kinematics_ = std::make_unique<RobotKinematics>(robot_);
   gripper_ = gripper_geometry(*kinematics_);
 
   for (const WorldConfig::Camera& c : config.cameras) {
+    const CameraSection section = camera_table().read(c.keys, c.slot);
     CameraSpec cam;
-    const Params& p = c.keys;
-    cam.name = p.get_string("name");
-    cam.width = static_cast<int>(p.get_int("width"));
-    cam.height = static_cast<int>(p.get_int("height"));
-    cam.fovy_deg = p.get_double("fovy");
-    cam.mount = p.get_string("mount");
-    cam.position = vec3(p, "position", c.slot);
-    cam.target = vec3(p, "target", c.slot);
-    cam.up = vec3(p, "up", c.slot);
+    cam.name = section.name;
+    cam.width = section.width;
+    cam.height = section.height;
+    cam.fovy_deg = section.fovy;
+    cam.mount = section.mount;
+    cam.position = section.position;
+    cam.target = section.target;
+    cam.up = section.up;
     if ((cam.target - cam.position).norm() < 1e-9)
       throw ConfigError(c.slot + ": position and target are the same point");
     if (cam.mount != "world") {
@@ -110,8 +142,9 @@ WorldFactory::WorldFactory(const WorldConfig& config)
   }
 
   if (config.physics) {
-    timestep_ = config.physics->get_double("timestep");
-    const double control_dt = 1.0 / config.physics->get_double("control_hz");
+    const PhysicsSection p = physics_table().read(*config.physics);
+    timestep_ = p.timestep;
+    const double control_dt = 1.0 / p.control_hz;
     steps_per_control_ = static_cast<int>(std::lround(control_dt / timestep_));
     if (steps_per_control_ < 1 || std::abs(steps_per_control_ * timestep_ - control_dt) > 1e-9)
       throw ConfigError("physics.control_hz: the control period (" + std::to_string(control_dt) +

@@ -9,6 +9,7 @@
 #include "core/common/files.h"
 #include "core/dataset/hdf5_reader.h"
 #include "core/dataset/scene_overlap.h"
+#include "core/training/ablation_options.h"
 #include "core/workflows/evaluate.h"
 #include "core/workflows/generate.h"
 #include "core/workflows/train.h"
@@ -35,24 +36,20 @@ struct Plan {
 // Step 1: the training and test datasets, named by their source.
 void make_datasets(Context& plain, const PipelineConfig& cfg, const fs::path& out, Ablation& a,
                    const std::function<void(const Progress&)>& progress) {
-  const Params& p = cfg.require("ablate").extras;
+  const AblateOptions o = ablate_options(cfg.require("ablate").extras);
   const std::string base = cfg.base_dir();
-  const int workers = static_cast<int>(p.get_int("workers"));
-  const std::vector<std::string> test_configs = p.get_strings("test_configs");
-  const std::vector<double> test_counts = p.get_doubles("test_episodes_per_mode");
-  if (test_configs.empty())
-    throw ConfigError(cfg.source() + ": ablate.test_configs is empty; name at least the in-source config");
-  if (test_counts.empty()) throw ConfigError(cfg.source() + ": ablate.test_episodes_per_mode is empty");
+  const int workers = o.workers;
+  const std::vector<std::string>& test_configs = o.test_configs;
+  const std::vector<double>& test_counts = o.test_episodes_per_mode;
   auto source_of = [&](const std::string& config) { return plain.load(config).require("physics").plugin; };
   auto ensure = [&](const std::string& config, const std::string& dir, int per_mode, std::uint64_t seed) {
     if (!ensure_dataset(plain, config, dir, per_mode, seed, workers, progress))
       std::cerr << "ablate: using the dataset in " << dir << "\n";
   };
-  const std::string train_config = resolve(p.get_string("train_config"), base);
+  const std::string train_config = resolve(o.train_config, base);
   a.train_source = source_of(train_config);
   a.train_dataset = (out / "data" / ("train_" + a.train_source)).string();
-  ensure(train_config, a.train_dataset, static_cast<int>(p.get_int("train_episodes_per_mode")),
-         static_cast<std::uint64_t>(p.get_int("seed")));
+  ensure(train_config, a.train_dataset, o.train_episodes_per_mode, o.seed);
   for (size_t i = 0; i < test_configs.size(); ++i) {
     const std::string config = resolve(test_configs[i], base);
     const std::string source = source_of(config);
@@ -73,11 +70,11 @@ void make_datasets(Context& plain, const PipelineConfig& cfg, const fs::path& ou
 // Step 2's list: every history length, the default one on success episodes only, and the
 // size-matched control (every mode, but only as many episodes in all as the success-only run has,
 // so that "with failures" is not also "with more data").
-std::vector<Plan> make_plans(const Params& p, const Ablation& a) {
+std::vector<Plan> make_plans(const AblateOptions& o, const Ablation& a) {
   std::vector<Plan> plans;
   const int h = a.default_history;
   bool default_listed = false;
-  for (double x : p.get_doubles("history")) {
+  for (double x : o.history) {
     plans.push_back({"h" + std::to_string(static_cast<int>(x)), static_cast<int>(x), true});
     default_listed = default_listed || static_cast<int>(x) == h;
   }
@@ -92,13 +89,12 @@ std::vector<Plan> make_plans(const Params& p, const Ablation& a) {
   plans.push_back({"h" + std::to_string(h) + "_size_matched", h, true, k});
   // Every plan once per trainer seed.
   std::vector<Plan> seeded;
-  for (double s : p.get_doubles("trainer_seeds"))
+  for (double s : o.trainer_seeds)
     for (Plan plan : plans) {
       plan.seed = static_cast<std::uint64_t>(s);
       plan.name += "_seed" + std::to_string(plan.seed);
       seeded.push_back(plan);
     }
-  if (seeded.empty()) throw ConfigError("ablate.trainer_seeds is empty; name at least one trainer seed");
   return seeded;
 }
 
@@ -132,7 +128,7 @@ TrainOutcome train_plan(Context& ctx, const PipelineConfig& cfg, const Plan& pla
     trainer = ctx.registry().create<RewardTrainer>(*block->factory, params);
   }
   TrainingSelection sel;
-  sel.camera = cfg.require("ablate").extras.get_string("camera");
+  sel.camera = ablate_options(cfg.require("ablate").extras).camera;
   sel.split = "all";  // the test sets are separate datasets
   if (!plan.failures) sel.modes = {"success"};
   sel.episodes_per_mode = plan.per_mode;
@@ -149,22 +145,22 @@ TrainOutcome train_plan(Context& ctx, const PipelineConfig& cfg, const Plan& pla
 
 Ablation ablate(Context& ctx, const std::string& file, const std::function<void(const Progress&)>& progress) {
   const PipelineConfig cfg = ctx.load(file);
-  const Params& p = cfg.require("ablate").extras;
-  const fs::path out = p.get_string("out");
-  const std::string camera = p.get_string("camera");
+  const AblateOptions o = ablate_options(cfg.require("ablate").extras);
+  const fs::path out = o.out;
+  const std::string camera = o.camera;
   // Generation and scorers see none of this command's --set keys (they are the ablate config's).
   Context plain = ctx.with_overrides({});
 
   Ablation a;
   std::vector<std::string> unscored;  // evaluations that scored no frame
   a.out_dir = out.string();
-  a.test_seed = static_cast<std::uint64_t>(p.get_int("test_seed"));
-  a.default_history = static_cast<int>(p.get_int("default_history"));
+  a.test_seed = o.test_seed;
+  a.default_history = o.default_history;
   make_datasets(plain, cfg, out, a, progress);
   const std::string in_source = a.test_sources.front();
   EvalOptions eo;
   eo.camera = camera;
-  for (const Plan& plan : make_plans(p, a)) {
+  for (const Plan& plan : make_plans(o, a)) {
     const fs::path model = out / "models" / (plan.name + ".pt");
     const TrainOutcome t = train_plan(ctx, cfg, plan, a, model);
     AblationRun run;
@@ -177,11 +173,11 @@ Ablation ablate(Context& ctx, const std::string& file, const std::function<void(
     run.training = t.result;
     run.peak_rss_mb = t.peak_rss_mb;
     Context with_model = ctx.with_overrides({"scorer.model=" + fs::absolute(model).string()});
-    auto scorer = with_model.make_scorer(p.get_string("scorer"));
+    auto scorer = with_model.make_scorer(o.scorer);
     for (const std::string& source : a.test_sources) {
       if (source != in_source && !(plan.failures && plan.per_mode == 0 && plan.history == a.default_history)) continue;
       const DatasetReader data(a.test_datasets[source]);
-      run.tests[source] = evaluate_into(data, *scorer, p.get_string("scorer"), eo,
+      run.tests[source] = evaluate_into(data, *scorer, o.scorer, eo,
                                         (out / "eval" / (plan.name + "_on_" + source)).string(), 0);
       if (run.tests[source].scored_nothing())
         unscored.push_back("row " + plan.name + " on " + source + ": " + run.tests[source].scored_nothing_text());
@@ -189,7 +185,7 @@ Ablation ablate(Context& ctx, const std::string& file, const std::function<void(
     }
     a.runs.push_back(std::move(run));
   }
-  for (const std::string& name : p.get_strings("baselines")) {
+  for (const std::string& name : o.baselines) {
     auto scorer = plain.make_scorer(name);
     for (const std::string& source : a.test_sources) {
       const DatasetReader data(a.test_datasets[source]);

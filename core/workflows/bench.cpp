@@ -365,8 +365,7 @@ BenchReport bench_rl(Context& ctx, const std::string& file, const BenchOptions& 
   write_file_atomic((out / "bench_rl.md").string(), md.str());
   write_file_atomic((out / "bench_rl.json").string(),
                     json_text(json{{"config", file}, {"steps", o.rl_steps}, {"resets", resets}, {"seconds", total},
-                                   {"steps_per_second", sps}, {"reset_seconds", reset_s}, {"reward", ro.reward},
-                                   {"cameras", ro.cameras}, {"image_size", ro.image_size}},
+                                   {"steps_per_second", sps}, {"reset_seconds", reset_s}, {"rl", rl_env_table().json(ro)}},
                               2) +
                         "\n");
   return {md.str() + "\nwrote bench_rl.md and bench_rl.json to " + o.out_dir + "\n", 0, ""};

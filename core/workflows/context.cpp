@@ -59,9 +59,7 @@ PluginPtr<Scorer> Context::make_scorer(const std::string& name, const std::vecto
     }
     overrides.push_back(o);
   }
-  PipelineConfig cfg =
-      PipelineConfig::parse("schema_version: 1\n", "--scorer " + name, fs::current_path().string(), overrides, reg);
-  const ConfigBlock& b = cfg.require("scorer");
+  const ConfigBlock b = PipelineConfig::block("scorer", overrides, "--scorer " + name, fs::current_path().string(), reg);
   return reg.create<Scorer>(*b.factory, b.params);
 }
 
@@ -71,9 +69,7 @@ PluginPtr<RewardTrainer> Context::make_trainer(const std::string& name, const st
   overrides.insert(overrides.end(), overrides_.begin(), overrides_.end());
   overrides.insert(overrides.end(), extra.begin(), extra.end());
   PluginRegistry& reg = registry();
-  PipelineConfig cfg =
-      PipelineConfig::parse("schema_version: 1\n", "--trainer " + name, fs::current_path().string(), overrides, reg);
-  const ConfigBlock& b = cfg.require("trainer");
+  const ConfigBlock b = PipelineConfig::block("trainer", overrides, "--trainer " + name, fs::current_path().string(), reg);
   if (params != nullptr) *params = b.params;
   return reg.create<RewardTrainer>(*b.factory, b.params);
 }

@@ -128,7 +128,8 @@ void write_tables(const fs::path& out, const MpcOptions& o, const std::vector<st
   md << " | Avg | mean score spread per step | mean rank correlation per step | candidates scored |\n|---";
   for (size_t i = 0; i <= o.tasks.size() + 3; ++i) md << "|---";
   md << "|\n";
-  Json json{{"seed", o.seed}, {"episodes", o.episodes}, {"steps", o.steps}, {"workers", runner.lanes()}};
+  Json json{{"seed", o.seed}, {"episodes", o.episodes}, {"steps", o.steps}, {"workers", runner.lanes()},
+            {"mpc", mpc_table().json(o)}};
   Json rows = Json::object();
   std::map<std::string, std::vector<double>> scene_avgs;
   for (const std::string& name : scorers) {
