@@ -420,6 +420,21 @@ SlotSpec section_of(const OptionTable<Options>& table, bool list = false) {
 // reads it, beside its struct (episode/episode_options.h, mpc/mpc_options.h, rl/rl_env_options.h,
 // scene/scene_sampler.h, scene/appearance.h, scene/world_config.h, training/ablation_options.h);
 // a plugin slot's keys by its plugin.
+void check_slots(const std::vector<SlotSpec>& slots) {
+  std::map<std::string, const SlotSpec*> seen;
+  for (const SlotSpec& s : slots) {
+    if (const auto it = seen.find(s.key); it != seen.end())
+      throw ConfigError("the config schema declares the section '" + s.key + "' twice: '" + it->second->doc + "' and '" +
+                        s.doc + "'");
+    seen[s.key] = &s;
+    std::set<std::string> keys;
+    for (const ParamSpec& p : s.extras)
+      if (!keys.insert(p.name).second)
+        throw ConfigError("the config schema declares the key '" + s.key + "." + p.name + "' twice");
+    check_slots(s.children);
+  }
+}
+
 const std::vector<SlotSpec>& pipeline_slots() {
   static const std::vector<SlotSpec> slots = [] {
     SlotSpec physics{"physics", "physics", false, physics_table().doc(), physics_table().params(), {}};
@@ -443,6 +458,8 @@ const std::vector<SlotSpec>& pipeline_slots() {
         section_of(ablate_table()),
     };
   }();
+  static const bool checked = (check_slots(slots), true);
+  (void)checked;
   return slots;
 }
 

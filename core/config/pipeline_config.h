@@ -58,8 +58,11 @@ struct SlotSpec {
   bool default_present = false;  // a core section filled with defaults when the file omits it
 };
 
-// The top-level slots of schema version 1.
+// The top-level slots of schema version 1 (checked with check_slots when first made).
 const std::vector<SlotSpec>& pipeline_slots();
+// Refuses a schema in which two owners declare one section, or one section a key twice (the
+// sections' owners declare them independently): ConfigError naming both.
+void check_slots(const std::vector<SlotSpec>& slots);
 
 class PipelineConfig {
  public:

@@ -5,6 +5,8 @@
 
 #include <filesystem>
 
+#include "core/episode/episode_options.h"
+
 namespace densereward {
 namespace {
 
@@ -249,6 +251,29 @@ TEST_F(PipelineConfigTest, ModeLabelsAreUniqueAndNeverAnotherModes) {
             std::string::npos) << e;
   EXPECT_NE(e.find("give this block a 'name:' of its own (e.g. name: miss_custom)"), std::string::npos) << e;
   EXPECT_EQ(parse(shadowing, {"modes.0.name=my_miss"}).slot_list("modes")[0].label(), "my_miss");
+}
+
+// Sections are declared by their owners independently: two owners of one section, or one key
+// declared twice, are refused naming them; the shipped schema has neither.
+TEST_F(PipelineConfigTest, ASectionOrKeyDeclaredTwiceIsRefused) {
+  EXPECT_NO_THROW(check_slots(pipeline_slots()));
+  std::vector<SlotSpec> twice = pipeline_slots();
+  twice.push_back(SlotSpec{"mpc", "", false, "another owner's mpc", {}, {}});
+  try {
+    check_slots(twice);
+    ADD_FAILURE() << "two mpc sections were accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("declares the section 'mpc' twice"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("another owner's mpc"), std::string::npos) << e.what();
+  }
+  std::vector<SlotSpec> key_twice{SlotSpec{"episode", "", false, "episode", episode_params(), {}}};
+  key_twice[0].extras.push_back(param_double("frame_hz", 10, 1, 100, "again"));
+  try {
+    check_slots(key_twice);
+    ADD_FAILURE() << "episode.frame_hz declared twice was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("declares the key 'episode.frame_hz' twice"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
