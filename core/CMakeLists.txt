@@ -74,6 +74,7 @@ add_library(densereward_core SHARED
   rl/rl_env_options.cpp
   rl/rl_env.cpp
   workflows/rl.cpp
+  workflows/check.cpp
   workflows/mpc.cpp
   workflows/explain.cpp
   workflows/bench.cpp
@@ -106,8 +107,9 @@ densereward_project_warnings(densereward_core)
 set_source_files_properties(common/files.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON
   COMPILE_DEFINITIONS DENSEREWARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-add_executable(densereward
-  cli/main.cpp
+# The commands (a static library, so that their unit tests link them), and the program that parses
+# the arguments (CLI11 stays in main.cpp: it is slow to compile).
+add_library(densereward_cli STATIC
   cli/interrupt.cpp
   cli/plugin_commands.cpp
   cli/config_commands.cpp
@@ -121,8 +123,11 @@ add_executable(densereward
   cli/bench_command.cpp
   cli/train_commands.cpp
   cli/ablate_command.cpp)
-target_link_libraries(densereward PRIVATE densereward_core CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs
+target_link_libraries(densereward_cli PUBLIC densereward_core PRIVATE opencv_core opencv_imgproc opencv_imgcodecs
   opencv_videoio)
+densereward_project_warnings(densereward_cli)
+add_executable(densereward cli/main.cpp)
+target_link_libraries(densereward PRIVATE densereward_cli CLI11::CLI11)
 target_compile_definitions(densereward PRIVATE DENSEREWARD_VERSION="${PROJECT_VERSION}")
 set_target_properties(densereward PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 densereward_project_warnings(densereward)

@@ -62,7 +62,7 @@ case "${1:-}" in
     echo "== generate, 2 worker processes, a segfaulting plugin in the mix =="
     "$cli" "${common[@]}" --workers 2 --isolation process --set modes.1.fault=segv --set modes.1.every=3 --out "$work/processes"
     echo "== the reward service under load =="
-    /usr/bin/python3 tests/integration/service_test.py "$cli" sdk/examples/reward_service_client build-tsan/tests/fixtures/scorers
+    /usr/bin/python3 tests/integration/service/service_test.py "$cli" sdk/examples/reward_service_client build-tsan/tests/fixtures/scorers
     ;;
   *)
     echo "usage: scripts/sanitizers.sh asan|asan-build|tsan" >&2

@@ -32,41 +32,59 @@ function(densereward_test name label)
     set(cost COST ${${name}_COST})
   endif()
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} ${cost} DISCOVERY_MODE PRE_TEST)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # "unit/support/...", "integration/support/..."
 endfunction()
 
-densereward_test(plugin_registry_test loader unit/plugin_loader/plugin_registry_test.cpp)
+# Unit tests mirror the source tree (tests/unit/core/M/F_test.cpp tests core/M/F.{h,cpp},
+# tests/unit/plugins/K/P/F_test.cpp plugins/K/P/F.*, tests/unit/sdk/H_test.cpp
+# sdk/include/densereward/H.h; tests/layout_test.py checks it); integration tests are grouped by feature
+# in tests/integration/. One executable per area keeps the links few.
+densereward_test(plugin_registry_test loader unit/core/plugin_loader/plugin_registry_test.cpp)
 densereward_test(pipeline_config_test config
-  unit/config/pipeline_config_test.cpp unit/config/param_values_test.cpp)
-densereward_test(plugins_test plugins unit/plugins/curves_test.cpp unit/plugins/scorers_test.cpp unit/plugins/history_test.cpp
-  unit/plugins/success_mode_test.cpp)
-densereward_test(cli_test cli integration/cli_test.cpp)
+  unit/core/config/pipeline_config_test.cpp unit/core/config/param_values_test.cpp unit/core/common/option_table_test.cpp
+  unit/core/training/ablation_options_test.cpp)
+densereward_test(plugins_test plugins
+  unit/plugins/curves/monotonic/monotonic_curve_test.cpp unit/plugins/curves/mountain/mountain_curve_test.cpp
+  unit/plugins/curves/scaled/scaled_curve_test.cpp unit/plugins/curves/dip_recover/dip_recover_curve_test.cpp
+  unit/plugins/scorers/baselines/baseline_scorers_test.cpp unit/sdk/history_test.cpp
+  unit/plugins/failure_modes/success/success_mode_test.cpp)
+densereward_test(cli_test cli integration/cli/cli_test.cpp unit/core/cli/commands_test.cpp)
+target_link_libraries(cli_test PRIVATE densereward_cli)
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
 target_link_libraries(cli_test PRIVATE opencv_core opencv_imgcodecs)
-densereward_test(kinematics_test kinematics unit/kinematics/robot_kinematics_test.cpp
-  unit/robot/robot_loader_test.cpp)
-densereward_test(scene_test scene unit/scene/scene_test.cpp unit/scene/body_extent_test.cpp
-  unit/scene/appearance_options_test.cpp)
-densereward_test(planner_test planning unit/planning/planner_test.cpp)
-densereward_test(episode_test episode integration/episode_test.cpp)
+densereward_test(kinematics_test kinematics unit/core/kinematics/robot_kinematics_test.cpp
+  unit/core/robot/robot_loader_test.cpp)
+densereward_test(scene_test scene unit/core/scene/object_library_test.cpp unit/core/scene/scene_sampler_test.cpp
+  unit/core/scene/body_extent_test.cpp unit/core/scene/appearance_test.cpp)
+densereward_test(planner_test planning unit/core/planning/collision_scene_test.cpp
+  unit/plugins/planners/ompl/ompl_planner_test.cpp)
+densereward_test(episode_test episode integration/generation/episode_test.cpp)
 # Whole episodes of every mode on every engine; Simbody's smooth and collision episodes take
 # minutes each: started first, so that the short tests fill the cores beside them.
 set(failure_modes_test_COST 500)
-densereward_test(failure_modes_test modes integration/failure_modes_test.cpp)
-densereward_test(mpc_test mpc integration/mpc_test.cpp)
-densereward_test(explore_test modes integration/explore_test.cpp)
-densereward_test(evaluation_test evaluation unit/evaluation/evaluator_test.cpp unit/evaluation/ablation_test.cpp
-  unit/evaluation/scene_overlap_test.cpp unit/evaluation/occlusion_test.cpp unit/dataset/candidate_groups_test.cpp
-  unit/dataset/damaged_shard_test.cpp unit/dataset/ee_actions_test.cpp
-  unit/rl/reward_shaping_test.cpp unit/scorers/openai_vlm_test.cpp)
+densereward_test(failure_modes_test modes integration/modes/failure_modes_test.cpp)
+densereward_test(mpc_test mpc unit/core/mpc/mpc_runner_test.cpp unit/core/workflows/mpc_test.cpp
+  unit/core/workflows/context_test.cpp)
+densereward_test(explore_test modes integration/modes/explore_test.cpp)
+densereward_test(evaluation_test evaluation unit/core/evaluation/evaluator_test.cpp unit/core/workflows/ablation_test.cpp
+  unit/core/dataset/scene_overlap_test.cpp unit/core/evaluation/occlusion_test.cpp unit/core/dataset/candidate_groups_test.cpp
+  unit/core/dataset/hdf5_reader_test.cpp unit/core/dataset/ee_actions_test.cpp unit/core/common/statistics_test.cpp
+  unit/core/rl/reward_shaping_test.cpp unit/plugins/scorers/openai_vlm/openai_vlm_scorer_test.cpp)
 target_link_libraries(evaluation_test PRIVATE opencv_core opencv_imgcodecs)  # the occlusion picture is read back
-densereward_test(report_test report unit/report/html_report_test.cpp)
-densereward_test(comparison_test pipeline unit/pipeline/source_comparison_test.cpp unit/pipeline/generator_parts_test.cpp)
-densereward_test(episode_tracker_test episode unit/episode/episode_tracker_test.cpp unit/episode/plausibility_test.cpp)
-densereward_test(physics_test physics integration/physics_backend_test.cpp)
-densereward_test(mujoco_prefilter_test physics unit/plugins/mujoco_prefilter_test.cpp)
+densereward_test(report_test report unit/core/report/html_report_test.cpp)
+densereward_test(comparison_test pipeline unit/core/pipeline/source_comparison_test.cpp
+  unit/core/pipeline/slot_plan_test.cpp unit/core/pipeline/fault_policy_test.cpp)
+densereward_test(episode_tracker_test episode unit/core/episode/episode_tracker_test.cpp
+  unit/core/episode/plausibility_test.cpp unit/core/episode/arm_session_test.cpp)
+densereward_test(service_test service unit/core/service/reward_service_test.cpp)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TEST_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+target_link_libraries(service_test PRIVATE PkgConfig::TEST_HTTPLIB)
+densereward_test(physics_test physics integration/engines/physics_backend_test.cpp)
+densereward_test(mujoco_prefilter_test physics unit/plugins/physics/mujoco/collision_prefilter_test.cpp)
 target_link_libraries(mujoco_prefilter_test PRIVATE densereward_mujoco_backend_impl)
-densereward_test(renderer_test renderer integration/renderer_test.cpp)
-densereward_test(appearance_test renderer integration/appearance_test.cpp)
+densereward_test(renderer_test renderer integration/engines/renderer_test.cpp)
+densereward_test(appearance_test renderer integration/engines/appearance_test.cpp)
 
 # A plugin built in another directory against an installed SDK, then loaded through YAML.
 add_test(NAME out_of_tree_plugin
@@ -96,33 +114,38 @@ if(DENSEREWARD_BUILD_BENCHMARKS)
   densereward_project_warnings(physics_bench)
 endif()
 
+# The house's rules from the tree: relative links of the Markdown files, the core folders'
+# dependencies against CONTRIBUTING.md's list, the unit tests' mirror of the source tree.
+add_test(NAME layout COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layout_test.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(layout PROPERTIES LABELS layout TIMEOUT 120)
+
 add_test(NAME generate_and_read_with_h5py
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/generate_and_read.sh $<TARGET_FILE:densereward>
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/generation/generate_and_read.sh $<TARGET_FILE:densereward>
     ${PROJECT_SOURCE_DIR}/configs/default.yaml ${CMAKE_BINARY_DIR}/tests/generated)
 set_tests_properties(generate_and_read_with_h5py PROPERTIES LABELS dataset TIMEOUT 600)
 
 add_test(NAME reward_service
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/service_test.py $<TARGET_FILE:densereward>
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/service/service_test.py $<TARGET_FILE:densereward>
     ${PROJECT_SOURCE_DIR}/sdk/examples/reward_service_client ${FIXTURE_SCORER_DIR})
 set_tests_properties(reward_service PROPERTIES LABELS service TIMEOUT 120)
 
 # scripts/mpc_scenes.py over a real MPC run: its scene table equals the scenes' averages mpc wrote.
 add_test(NAME mpc_scenes_script
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/mpc_scenes_test.py $<TARGET_FILE:densereward>
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/mpc/mpc_scenes_test.py $<TARGET_FILE:densereward>
     ${PROJECT_SOURCE_DIR}/configs/mpc.yaml ${PROJECT_SOURCE_DIR}/scripts/mpc_scenes.py ${CMAKE_BINARY_DIR}/tests/mpc_scenes)
 set_tests_properties(mpc_scenes_script PROPERTIES LABELS mpc TIMEOUT 300)
 
 # The HTML report opened from file:// in headless Chromium (Debian's chromium + chromedriver,
 # driven by python3-selenium).
 add_test(NAME report_in_chromium
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/report_test.py $<TARGET_FILE:densereward>
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/readers/report_test.py $<TARGET_FILE:densereward>
     ${PROJECT_SOURCE_DIR}/configs/all_modes.yaml ${CMAKE_BINARY_DIR}/tests/report)
 set_tests_properties(report_in_chromium PROPERTIES LABELS report TIMEOUT 600)
 
 # Workers, shards (by hand, mpirun, a Slurm array), merge, and resume after SIGKILL and SIGINT
 # all give the dataset of one plain run.
 add_test(NAME scale_workers_shards_resume
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/scale_test.sh $<TARGET_FILE:densereward>
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/reliability/scale_test.sh $<TARGET_FILE:densereward>
     ${PROJECT_SOURCE_DIR}/configs/all_modes.yaml ${CMAKE_BINARY_DIR}/tests/scale)
 set_tests_properties(scale_workers_shards_resume PROPERTIES LABELS scale TIMEOUT 900)
 
@@ -133,7 +156,7 @@ set_tests_properties(scale_workers_shards_resume PROPERTIES LABELS scale TIMEOUT
 # One test per engine, so that ctest runs them beside each other.
 foreach(part mujoco bullet simbody)
   add_test(NAME behaviour_digests_${part}
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/behaviour_digests.sh $<TARGET_FILE:densereward>
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/reliability/behaviour_digests.sh $<TARGET_FILE:densereward>
       ${CMAKE_BINARY_DIR}/tests/behaviour_digests_${part} ${part})
   set_tests_properties(behaviour_digests_${part} PROPERTIES LABELS dataset TIMEOUT 900)
 endforeach()
@@ -145,7 +168,7 @@ set_tests_properties(behaviour_digests_simbody PROPERTIES TIMEOUT 1800 COST 1000
 # into ~/.cache/densereward): all six modes and five objects accepted with another Panda URDF, an
 # arm without a gripper refused up front.
 add_test(NAME registry_assets
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/registry_assets.sh $<TARGET_FILE:densereward>
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/assets/registry_assets.sh $<TARGET_FILE:densereward>
     ${CMAKE_BINARY_DIR}/tests/registry_assets)
 set_tests_properties(registry_assets PROPERTIES LABELS assets TIMEOUT 900)
 
@@ -153,33 +176,33 @@ set_tests_properties(registry_assets PROPERTIES LABELS assets TIMEOUT 900)
 # (scripts/python_env.sh; created on first use, minutes): robomimic's SequenceDataset and train.py,
 # ms-swift's load_dataset.
 add_test(NAME third_party_readers
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/third_party_readers.sh $<TARGET_FILE:densereward>
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/readers/third_party_readers.sh $<TARGET_FILE:densereward>
     ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/tests/third_party_readers)
 set_tests_properties(third_party_readers PROPERTIES LABELS readers TIMEOUT 1800)
 
 # The Python bindings and the Gymnasium environment (with the bindings built: core/python/).
 if(TARGET _densereward)
   add_test(NAME python_rl_env
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/rl_env_test.sh $<TARGET_FILE:densereward>
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/python/rl_env_test.sh $<TARGET_FILE:densereward>
       ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/python ${CMAKE_BINARY_DIR}/tests/python_rl_env)
   set_tests_properties(python_rl_env PROPERTIES LABELS python TIMEOUT 900)
 endif()
 
 add_test(NAME isolation_fault_injection
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/isolation_test.sh $<TARGET_FILE:densereward>
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/reliability/isolation_test.sh $<TARGET_FILE:densereward>
     ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/configs/fault_mix.yaml ${FIXTURE_FAULTS_DIR} ${CMAKE_BINARY_DIR}/tests/isolation)
 set_tests_properties(isolation_fault_injection PROPERTIES LABELS isolation TIMEOUT 600)
 
 # Shards that once crashed a fuzz harness, and those that crash libhdf5 itself: `verify` reports
 # each as corrupt (it reads every shard in a child process) and never crashes.
 add_test(NAME verify_damaged_shards
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/verify_damaged.sh $<TARGET_FILE:densereward>
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/reliability/verify_damaged.sh $<TARGET_FILE:densereward>
     ${CMAKE_CURRENT_SOURCE_DIR}/fuzz ${CMAKE_BINARY_DIR}/tests/verify_damaged)
 set_tests_properties(verify_damaged_shards PROPERTIES LABELS dataset TIMEOUT 300)
 
 # The learned trainer's layout of candidate groups: header-only and without libtorch, so it is built
 # (and run under the sanitizers' build) even where the learned model is not.
-add_executable(group_frames_test unit/plugins/group_frames_test.cpp)
+add_executable(group_frames_test unit/plugins/scorers/learned/group_frames_test.cpp)
 target_include_directories(group_frames_test PRIVATE ${PROJECT_SOURCE_DIR}/plugins/scorers/learned)
 target_link_libraries(group_frames_test PRIVATE GTest::gtest GTest::gtest_main)
 densereward_project_warnings(group_frames_test)
@@ -203,11 +226,11 @@ if(DENSEREWARD_LEARNED)
   # ablate with a baseline that scores no frame: n/a in its table, exit 1 naming it (tiny datasets
   # and one-epoch trainings: the mechanism, not a measurement).
   add_test(NAME ablate_unscored_evaluation
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/ablate_unscored.sh $<TARGET_FILE:densereward>
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/learned/ablate_unscored.sh $<TARGET_FILE:densereward>
       ${FIXTURE_SCORER_DIR} ${CMAKE_BINARY_DIR}/tests/ablate_unscored)
   set_tests_properties(ablate_unscored_evaluation PROPERTIES LABELS learned TIMEOUT 900)
 
-  add_executable(learned_model_test integration/learned_model_test.cpp)
+  add_executable(learned_model_test integration/learned/learned_model_test.cpp)
   target_link_libraries(learned_model_test PRIVATE densereward_core onnx_proto GTest::gtest GTest::gtest_main)
   target_compile_definitions(learned_model_test PRIVATE ${TEST_DEFINITIONS} DR_LEARNED_DIR="${LEARNED_DIR}")
   densereward_project_warnings(learned_model_test)
@@ -218,7 +241,7 @@ if(DENSEREWARD_LEARNED)
   gtest_discover_tests(learned_model_test PROPERTIES LABELS learned FIXTURES_REQUIRED learned_model
     DISCOVERY_MODE PRE_TEST)
 
-  add_executable(reward_net_test unit/plugins/reward_net_test.cpp ${PROJECT_SOURCE_DIR}/plugins/scorers/learned/reward_net.cpp)
+  add_executable(reward_net_test unit/plugins/scorers/learned/reward_net_test.cpp ${PROJECT_SOURCE_DIR}/plugins/scorers/learned/reward_net.cpp)
   target_include_directories(reward_net_test PRIVATE ${PROJECT_SOURCE_DIR}/plugins/scorers/learned)
   target_link_libraries(reward_net_test PRIVATE densereward_reward_inputs ${TORCH_LIBRARIES} onnx GTest::gtest
     GTest::gtest_main)

@@ -6,6 +6,7 @@
 //   evaluate.h   scorers on a dataset -> MAE/VOC tables, per-episode files and plots
 //   ablate.h     the learned scorer's ablations, generating and training what is missing
 //   export.h     a dataset as ms-swift JSONL; a trained model as ONNX
+//   check.h      a config validated as generate would use it
 //   rl.h         the RL environment of a config, with its plugins
 //   mpc.h        MPC with scorers on identical scenes: the Table 2 shape, logs, videos, groups
 //   explain.h    what a recording of MPC's candidates shows about a scorer (occlusion maps)

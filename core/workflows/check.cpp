@@ -1,0 +1,26 @@
+#include "core/workflows/check.h"
+
+#include "core/config/pipeline_config.h"
+#include "core/plugin_loader/plugin_registry.h"
+#include "core/scene/world_factory.h"
+
+namespace densereward {
+
+ConfigCheck check_config(Context& ctx, const std::string& file) {
+  const PipelineConfig cfg = ctx.load(file);
+  ConfigCheck out;
+  for (const ConfigBlock* b : cfg.plugin_blocks()) {
+    try {
+      PluginRegistry::check_creatable(*b->factory, b->params);
+    } catch (const PluginLoadError& e) {
+      throw ConfigError(file + ": in '" + b->slot + "': " + e.what());
+    }
+    ++out.plugin_blocks;
+  }
+  const WorldFactory world(cfg.world());  // the same code `generate` builds its world with
+  out.warnings = world.library().warnings();
+  out.digest = cfg.digest();
+  return out;
+}
+
+}  // namespace densereward

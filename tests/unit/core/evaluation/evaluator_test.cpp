@@ -1,0 +1,302 @@
+// Evaluation metrics against hand-computed values on a tiny synthetic dataset; the oracle's MAE
+// is 0; failures are counted, not scored as zero; the ms-swift export's exact shape.
+#include "core/evaluation/evaluator.h"
+#include "core/common/errors.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
+
+#include "core/dataset/hdf5_writer.h"
+#include "core/dataset/swift_export.h"
+#include "core/evaluation/label_floor.h"
+#include "core/plugin_loader/plugin_registry.h"
+
+namespace densereward {
+namespace {
+
+namespace fs = std::filesystem;
+
+EpisodeResult synthetic(const std::string& mode, const std::vector<double>& labels) {
+  EpisodeResult r;
+  r.accepted = true;
+  r.record.failure_mode = mode;
+  r.record.source = "mujoco";
+  r.record.instruction = "put the lemon in the bowl";
+  r.camera_names = {"exterior"};
+  r.images.resize(1);
+  for (size_t t = 0; t < labels.size(); ++t) {
+    FrameRecord f;
+    f.reward = labels[t];
+    f.progress = labels[t];
+    f.joint_positions = VecX::Zero(7);
+    f.joint_velocities = VecX::Zero(7);
+    f.action = VecX::Zero(8);
+    r.record.frames.push_back(f);
+    Image im;
+    im.width = im.height = 8;
+    im.pixels.assign(8 * 8 * 3, static_cast<std::uint8_t>(30 * t));
+    r.images[0].push_back(im);
+  }
+  return r;
+}
+
+// One directory per test: ctest runs the tests of this binary in parallel processes.
+std::string tiny_dataset() {
+  const std::string dir = ::testing::TempDir() + "eval_tiny_" +
+                          ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  Hdf5ShardWriter w(dir + "/data_000.hdf5", "{}");
+  w.write(0, synthetic("success", {0.0, 0.2, 0.6, 1.0}), "d");
+  w.write(1, synthetic("collision", {0.0, 0.5, 0.2}), "d");
+  return dir;
+}
+
+PluginPtr<Scorer> scorer(PluginRegistry& reg, const std::string& name, double value = 0.5) {
+  const FactoryInfo& f = reg.resolve("scorer", name);
+  Params p;
+  if (name == "constant") p.set("value", value);
+  return reg.create<Scorer>(f, p);
+}
+
+TEST(Evaluator, MaePerModeAndVocMatchHandComputation) {
+  const std::string dir = tiny_dataset();
+  DatasetReader data(dir);
+  ASSERT_EQ(data.episodes().size(), 2u);
+  PluginRegistry reg({DR_PLUGIN_DIR});
+  auto constant = scorer(reg, "constant", 0.5);
+  const EvalReport r = evaluate(data, *constant, "constant", EvalOptions{});
+  EXPECT_NEAR(r.mae.at("mujoco").at("success"), (0.5 + 0.3 + 0.1 + 0.5) / 4, 1e-6);
+  EXPECT_NEAR(r.mae.at("mujoco").at("collision"), (0.5 + 0.0 + 0.3) / 3, 1e-6);
+  EXPECT_NEAR(r.mae.at("all").at("all"), (1.4 + 0.8) / 7, 1e-6);
+  EXPECT_TRUE(std::isnan(r.voc));      // constant predictions carry no order: n/a, not 0
+  EXPECT_TRUE(std::isnan(r.pearson));  // nor a correlation with the labels
+  EXPECT_EQ(r.voc_episodes, 0);
+  EXPECT_NE(eval_markdown(r).find("| constant | mujoco | 0.314 | 0.267 | 0.350 | n/a | 7 | 0 | 100.0% |"),
+            std::string::npos) << eval_markdown(r);
+  auto oracle = scorer(reg, "oracle");
+  const EvalReport o = evaluate(data, *oracle, "oracle", EvalOptions{});
+  EXPECT_NEAR(o.mae.at("all").at("all"), 0.0, 1e-7);
+  EXPECT_NEAR(o.voc, 1.0, 1e-12);
+  auto linear = scorer(reg, "time_linear");
+  const EvalReport l = evaluate(data, *linear, "time_linear", EvalOptions{});
+  EXPECT_NEAR(l.mae.at("mujoco").at("success"), (0 + std::abs(1.0 / 3 - 0.2) + std::abs(2.0 / 3 - 0.6) + 0) / 4, 1e-6);
+  const std::string md = eval_markdown(l);
+  EXPECT_NE(md.find("| scorer | source | overall | collision | success | VOC |"), std::string::npos) << md;
+}
+
+TEST(Evaluator, FailuresAreCountedAndLeftOutOfTheMae) {
+  DatasetReader data(tiny_dataset());
+  PluginRegistry reg({DR_PLUGIN_DIR, DR_FIXTURE_SCORER_DIR});
+  auto flaky = scorer(reg, "flaky");
+  const EvalReport r = evaluate(data, *flaky, "flaky", EvalOptions{});
+  EXPECT_EQ(r.errors, 2 + 1);  // frames 1 and 3 of the first episode, frame 1 of the second
+  // Even frames only: success {0, 0.6} and collision {0, 0.2} against 0.5.
+  EXPECT_NEAR(r.mae.at("mujoco").at("success"), (0.5 + 0.1) / 2, 1e-6);
+  EXPECT_NEAR(r.mae.at("mujoco").at("collision"), (0.5 + 0.3) / 2, 1e-6);
+  EXPECT_NE(eval_markdown(r).find("3 frames were not scored"), std::string::npos);
+  EXPECT_NE(eval_markdown(r).find(" | 4 | 3 | 57.1% |"), std::string::npos) << eval_markdown(r);
+  EXPECT_TRUE(std::isnan(r.episodes[0].predicted[1]));
+}
+
+TEST(Evaluator, AMetricOverNoFramesIsNotAZero) {
+  DatasetReader data(tiny_dataset());
+  PluginRegistry reg({DR_PLUGIN_DIR, DR_FIXTURE_SCORER_DIR});
+  Params p;
+  p.set("every_frame", true);
+  auto failing = reg.create<Scorer>(reg.resolve("scorer", "flaky"), p);
+  const EvalReport r = evaluate(data, *failing, "flaky", EvalOptions{});
+  EXPECT_EQ(r.errors, 4 + 3);
+  EXPECT_TRUE(std::isnan(r.mae.at("all").at("all")));
+  EXPECT_TRUE(std::isnan(r.mae.at("mujoco").at("collision")));
+  EXPECT_TRUE(std::isnan(r.voc));
+  EXPECT_TRUE(std::isnan(r.pearson));
+  const std::string md = eval_markdown(r);
+  EXPECT_NE(md.find("| flaky | mujoco | n/a | n/a | n/a | n/a | 0 | 7 | 0.0% |"), std::string::npos) << md;
+  EXPECT_EQ(md.find("0.000"), std::string::npos) << md;
+  const nlohmann::json j = nlohmann::json::parse(eval_json(r));
+  EXPECT_TRUE(j["mae"]["all"]["all"].is_null()) << j.dump();
+  EXPECT_TRUE(j["voc"].is_null());
+  EXPECT_TRUE(j["episodes"][0]["mae"].is_null());
+  EXPECT_NE(eval_csv(r).find(",4,n/a,n/a,n/a"), std::string::npos) << eval_csv(r);
+}
+
+TEST(Evaluator, SplitIsFixedBySeedAndWrittenIntoTheDataset) {
+  const std::string dir = tiny_dataset();
+  DatasetReader data(dir);
+  EvalOptions o;
+  o.split = "test";
+  o.test_fraction = 0.5;
+  const auto a = split_indices(data, o.split_options());
+  EXPECT_TRUE(fs::exists(dir + "/split.json"));
+  const auto b = split_indices(data, o.split_options());
+  EXPECT_EQ(a, b);
+  o.split = "train";
+  const auto train = split_indices(data, o.split_options());
+  EXPECT_EQ(a.size() + train.size(), 2u);
+  // Once drawn, the file's seed and fraction hold, whatever a later call asks for, and the rule
+  // places each episode by its index alone (as the shards' robomimic masks do).
+  o.split = "test";
+  o.split_seed = 77;
+  o.test_fraction = 0.9;
+  EXPECT_EQ(split_indices(data, o.split_options()), a);
+  for (int i : {0, 1})
+    EXPECT_EQ(std::count(a.begin(), a.end(), i) == 1, in_test_split(0, 0.5, i));
+  o.split = "train";
+  // A damaged split file is named, never read as an empty test side.
+  { std::ofstream(dir + "/split.json") << "{\"seed\": 0, \"test\": [1, "; }
+  try {
+    split_indices(data, o.split_options());
+    ADD_FAILURE() << "a damaged split.json was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("split.json: not a split file"), std::string::npos) << e.what();
+  }
+  o.split = "both";
+  EXPECT_THROW(split_indices(data, o.split_options()), ConfigError);
+}
+
+TEST(SwiftExport, HasTheMsSwiftKeysAndOneImageTagPerImage) {
+  DatasetReader data(tiny_dataset());
+  for (int history : {0, 2, 3}) {
+    SwiftOptions o;
+    o.history = history;
+    o.prompt_file = std::string(DR_SOURCE_DIR) + "/configs/prompts/reward_prompt.txt";
+    const std::string out = ::testing::TempDir() + "swift_test_" + std::to_string(history) + ".jsonl";
+    const SwiftExport written = export_swift(data, o, out);
+    EXPECT_EQ(written.samples, 7);
+    // The contract beside it says what the samples show: the prompt, the history, the encoding.
+    const VlmContract c = VlmContract::load(written.contract_path);
+    EXPECT_EQ(written.contract_path, ::testing::TempDir() + "swift_test_" + std::to_string(history) + ".contract.json");
+    EXPECT_EQ(c.history, history);
+    EXPECT_DOUBLE_EQ(c.history_stride, 0.2);
+    EXPECT_EQ(c.image_encoding, "jpeg");
+    EXPECT_EQ(c.camera, "exterior");
+    std::ifstream in(out);
+    std::string line;
+    int lines = 0;
+    while (std::getline(in, line)) {
+      // ms-swift's messages + images layout: system prompt, user turn with one <image> tag per
+      // image, the reward with 3 decimals as the answer.
+      const nlohmann::json j = nlohmann::json::parse(line);
+      ASSERT_EQ(j.size(), 2u) << line.substr(0, 300);
+      const auto& msg = j.at("messages");
+      ASSERT_EQ(msg.size(), 3u);
+      EXPECT_EQ(msg[0].at("role"), "system");
+      EXPECT_EQ(msg[0].at("content").get<std::string>().rfind("You are a robot manipulation evaluator.", 0), 0u);
+      EXPECT_EQ(msg[1].at("role"), "user");
+      const std::string user = msg[1].at("content");
+      std::string tags;
+      for (int k = 0; k <= history; ++k) tags += "<image>";
+      EXPECT_EQ(user.rfind(tags + "Task: put the lemon in the bowl.", 0), 0u) << user;
+      EXPECT_EQ(msg[2].at("role"), "assistant");
+      EXPECT_TRUE(std::regex_match(msg[2].at("content").get<std::string>(), std::regex(R"([01]\.\d{3})")));
+      EXPECT_EQ(msg[0].at("content").get<std::string>(), c.system_prompt);
+      EXPECT_EQ(user.substr(tags.size()), VlmContract::user_text("put the lemon in the bowl"));
+      const auto& images = j.at("images");
+      ASSERT_EQ(images.size(), static_cast<size_t>(history + 1));
+      for (const auto& image : images) EXPECT_TRUE(fs::exists(image.get<std::string>())) << image;
+      ++lines;
+    }
+    EXPECT_EQ(lines, 7);
+  }
+  SwiftOptions bad;
+  bad.history = 4;
+  EXPECT_THROW(export_swift(data, bad, ::testing::TempDir() + "x.jsonl"), ConfigError);
+}
+
+TEST(SwiftExport, TheTrainAndTestSidesShareNoEpisode) {
+  const std::string dir = tiny_dataset();
+  DatasetReader data(dir);
+  SwiftOptions o;
+  o.prompt_file = std::string(DR_SOURCE_DIR) + "/configs/prompts/reward_prompt.txt";
+  o.split.test_fraction = 0.7;  // with split seed 0: demo_0 on the test side, demo_1 on the train side
+  std::map<std::string, std::set<std::string>> episodes;  // side -> episode image folders
+  long samples = 0;
+  for (const std::string side : {"train", "test"}) {
+    o.split.side = side;
+    const std::string out = ::testing::TempDir() + "swift_split_" + side + ".jsonl";
+    samples += export_swift(data, o, out).samples;
+    std::ifstream in(out);
+    for (std::string line; std::getline(in, line);) {
+      const nlohmann::json sample = nlohmann::json::parse(line);
+      for (const auto& image : sample.at("images"))
+        episodes[side].insert(fs::path(image.get<std::string>()).parent_path().filename().string());
+    }
+  }
+  EXPECT_EQ(samples, 7);  // every frame on one side
+  for (const std::string& e : episodes["train"]) EXPECT_EQ(episodes["test"].count(e), 0u) << e << " is on both sides";
+  // The sides are those of split.json, which `train` and `eval --split test` read.
+  EXPECT_EQ(episodes["test"], std::set<std::string>{"demo_0"});
+  EXPECT_EQ(episodes["train"], std::set<std::string>{"demo_1"});
+  SplitOptions test{"test", 0, 0.7};
+  std::set<std::string> eval_side;
+  for (int i : split_indices(data, test)) eval_side.insert("demo_" + std::to_string(i));
+  EXPECT_EQ(episodes["test"], eval_side);
+}
+
+TEST(SwiftExport, ASideWithoutEpisodesIsAnErrorNotAnEmptyFile) {
+  DatasetReader data(tiny_dataset());
+  SwiftOptions o;
+  o.prompt_file = std::string(DR_SOURCE_DIR) + "/configs/prompts/reward_prompt.txt";
+  o.split = SplitOptions{"test", 0, 0.0};  // nothing on the test side
+  const std::string out = ::testing::TempDir() + "swift_empty_side.jsonl";
+  fs::remove(out);
+  try {
+    export_swift(data, o, out);
+    ADD_FAILURE() << "an empty side was exported";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("the test side of '"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("' holds no episode"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// Episodes whose frames show one path of the hand towards the object (the same measured progress),
+// labelled `scale` times the progress along it.
+EpisodeResult along_path(const std::string& mode, double scale) {
+  std::vector<double> labels;
+  for (int t = 0; t < 10; ++t) labels.push_back(scale * t / 9.0);
+  EpisodeResult r = synthetic(mode, labels);
+  for (int t = 0; t < 10; ++t) {
+    r.record.frames[static_cast<size_t>(t)].ee_pose.translation() = Vec3(0.3 + 0.02 * t, 0.0, 0.4 - 0.03 * t);
+    r.record.frames[static_cast<size_t>(t)].object_pose.translation() = Vec3(0.5, 0.0, 0.03);
+    r.record.frames[static_cast<size_t>(t)].progress = t / 9.0;
+  }
+  return r;
+}
+
+// What frames show fixes the label: no floor. The same frames with two labels: a floor of half
+// their difference (the median of the neighbours is one of the two).
+TEST(LabelFloor, IsZeroWhenTheFramesFixTheLabelAndTheLabelGapWhenTheyCannot) {
+  const std::string dir = ::testing::TempDir() + "label_floor";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  {
+    Hdf5ShardWriter w(dir + "/data_000.hdf5", "{}");
+    w.write(0, along_path("success", 1.0), "d");
+    w.write(1, along_path("success", 1.0), "d");
+    w.write(2, along_path("smooth", 0.5), "d");
+    w.write(3, along_path("smooth", 0.5), "d");
+  }
+  DatasetReader data(dir);
+  LabelFloorOptions o;
+  o.neighbours = 1;
+  EXPECT_NEAR(label_floor(data, {0, 1}, o).mae.at("all"), 0.0, 1e-6);
+  o.neighbours = 3;
+  const LabelFloor both = label_floor(data, {0, 1, 2, 3}, o);
+  double gap = 0;  // |t/9 - 0.5 t/9| over the ten frames
+  for (int t = 0; t < 10; ++t) gap += 0.5 * t / 9.0 / 10.0;
+  EXPECT_NEAR(both.mae.at("all"), gap, 2e-3);
+  EXPECT_NEAR(both.mae.at("smooth"), gap, 2e-3);
+  EXPECT_EQ(both.frames.at("all"), 40);
+  EXPECT_TRUE(label_floor(data, {0}, o).mae.empty()) << "one episode: no neighbours, n/a";
+}
+
+}  // namespace
+}  // namespace densereward
