@@ -64,6 +64,7 @@ densereward_test(episode_test episode integration/generation/episode_test.cpp)
 set(failure_modes_test_COST 500)
 densereward_test(failure_modes_test modes integration/modes/failure_modes_test.cpp)
 densereward_test(mpc_test mpc unit/core/mpc/mpc_runner_test.cpp unit/core/workflows/mpc_test.cpp
+  unit/core/workflows/bench_test.cpp
   unit/core/workflows/context_test.cpp)
 densereward_test(explore_test modes integration/modes/explore_test.cpp)
 densereward_test(evaluation_test evaluation unit/core/evaluation/evaluator_test.cpp unit/core/workflows/ablation_test.cpp
@@ -129,10 +130,10 @@ add_test(NAME reward_service
     ${PROJECT_SOURCE_DIR}/sdk/examples/reward_service_client ${FIXTURE_SCORER_DIR})
 set_tests_properties(reward_service PROPERTIES LABELS service TIMEOUT 120)
 
-# scripts/mpc_scenes.py over a real MPC run: its scene table equals the scenes' averages mpc wrote.
+# experiments/steer/mpc_scenes.py over a real MPC run: its scene table equals the scenes' averages mpc wrote.
 add_test(NAME mpc_scenes_script
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/mpc/mpc_scenes_test.py $<TARGET_FILE:densereward>
-    ${PROJECT_SOURCE_DIR}/configs/mpc.yaml ${PROJECT_SOURCE_DIR}/scripts/mpc_scenes.py ${CMAKE_BINARY_DIR}/tests/mpc_scenes)
+    ${PROJECT_SOURCE_DIR}/configs/mpc.yaml ${PROJECT_SOURCE_DIR}/experiments/steer/mpc_scenes.py ${CMAKE_BINARY_DIR}/tests/mpc_scenes)
 set_tests_properties(mpc_scenes_script PROPERTIES LABELS mpc TIMEOUT 300)
 
 # The HTML report opened from file:// in headless Chromium (Debian's chromium + chromedriver,

@@ -284,7 +284,7 @@ BenchReport bench_mpc(Context& ctx, const std::string& file, const BenchOptions&
     std::unique_ptr<FreeScorer> scorer;
   };
   std::vector<Case> cases;
-  cases.push_back({"the first release's input: " + mo.camera + " at its full size",
+  cases.push_back({"one camera at its full size (" + mo.camera + ")",
                    std::make_unique<FreeScorer>(std::vector<std::string>{mo.camera}, 0, true)});
   if (all_cameras.size() > 1)
     cases.push_back({"model v2's input: every camera at 96 px", std::make_unique<FreeScorer>(all_cameras, 96, true)});
@@ -445,7 +445,10 @@ BenchReport bench_library(Context& ctx, const std::string& file, const BenchOpti
 }  // namespace
 
 BenchReport bench(Context& ctx, const std::string& file, const BenchOptions& o, const Log& log) {
-  if (o.mpc) return bench_mpc(ctx, file, o, log);  // rendered as `mpc` renders (make_lanes)
+  if (o.mpc) {  // rendered as `mpc` renders
+    draw_in_lane_threads();
+    return bench_mpc(ctx, file, o, log);
+  }
   if (o.rl_steps <= 0 && !o.alone_only && ctx.worker_executable.empty())
     throw ConfigError("bench: no densereward executable to run the pipeline with (Context::worker_executable)");
   // One rasteriser thread per renderer, here and in every child run (unless the caller chose):

@@ -203,10 +203,12 @@ void write_tables(const fs::path& out, const MpcOptions& o, const std::vector<st
 
 }  // namespace
 
+void draw_in_lane_threads() { ::setenv("LP_NUM_THREADS", "0", 0); }
+
 OwnedLanes make_lanes(PluginRegistry& registry, const PipelineConfig& cfg, int count) {
   if (count <= 0) count = static_cast<int>(std::thread::hardware_concurrency());
   count = std::clamp(count, 1, 28);
-  ::setenv("LP_NUM_THREADS", "0", 0);
+  draw_in_lane_threads();
   const ConfigBlock& pb = cfg.require("physics");
   const ConfigBlock& rb = cfg.require("renderer");
   OwnedLanes out;

@@ -42,7 +42,8 @@ MpcReport mpc(Context& ctx, const MpcRequest& request, const Log& log = {});
 // config's physics and renderer blocks (`count` 0: one per core, at most 28), and the video's
 // renderer. Sets LP_NUM_THREADS=0 unless the user chose, so that Mesa's llvmpipe rasterises in each
 // lane's own thread (about 15% less time at 96 px than handing every small image to threads of its
-// own); call it before any renderer is built.
+// own); call it before any renderer is built. draw_in_lane_threads() does that alone.
+void draw_in_lane_threads();
 struct OwnedLanes {
   std::vector<PluginPtr<PhysicsBackend>> physics;
   std::vector<PluginPtr<Renderer>> renderers;

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""scripts/mpc_scenes.py over a real `densereward mpc` run: its scene table equals the scenes'
+"""experiments/steer/mpc_scenes.py over a real `densereward mpc` run: its scene table equals the scenes'
 averages that `mpc` wrote itself (mpc.json `scenes`), and runs of other scenes are refused.
 
 Usage: mpc_scenes_test.py DENSEREWARD CONFIG SCRIPT WORKDIR"""

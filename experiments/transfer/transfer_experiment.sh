@@ -14,10 +14,10 @@
 #      in distribution (its MAE on plain scenes minus the plain model's).
 #
 # What is already in OUT is reused. It is a benchmark, not a test (about an hour on 2 cores).
-# Usage: scripts/transfer_experiment.sh [OUT] (environment: TRAIN_PER_MODE, TEST_PER_MODE, SEEDS,
+# Usage: experiments/transfer/transfer_experiment.sh [OUT] (environment: TRAIN_PER_MODE, TEST_PER_MODE, SEEDS,
 #        EPOCHS, EPOCH_SAMPLES, WORKERS, DENSEREWARD)
 set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
+root=$(cd "$(dirname "$0")/../.." && pwd)
 out=$(realpath -m "${1:-$root/out/transfer}")
 cli=${DENSEREWARD:-$root/build/bin/densereward}
 train_per_mode=${TRAIN_PER_MODE:-12}
@@ -75,6 +75,6 @@ for train in plain randomized; do
     done
   done
 done
-/usr/bin/python3 "$root/scripts/transfer_summary.py" "$out" $seeds > "$out/transfer.md"
+/usr/bin/python3 "$root/experiments/transfer/transfer_summary.py" "$out" $seeds > "$out/transfer.md"
 log "wrote $out/transfer.md"
 cat "$out/transfer.md"

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The table of scripts/transfer_experiment.sh: MAE and VOC of each model on each test set, mean +- sd
+"""The table of experiments/transfer/transfer_experiment.sh: MAE and VOC of each model on each test set, mean +- sd
 over the trainer seeds. Usage: transfer_summary.py OUT SEED..."""
 import json
 import statistics

@@ -3,7 +3,7 @@
 state (densereward.Env, configs/rl.yaml) with the same env-step budget and several seeds for each
 reward, and a held-out evaluation of the deterministic policy every --eval-every steps.
 
-    PYTHONPATH=build/python python tools/rl_experiment.py --out out/rl --model out/rl_model/model.pt
+    PYTHONPATH=build/python python experiments/rl/rl_experiment.py --out out/rl --model out/rl_model/model.pt
 
 Rewards (--rewards):
   sparse   1 when the can is first held 5 cm up (the task's success), else 0

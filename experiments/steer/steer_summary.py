@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The tables of scripts/steer_experiment.sh: MPC d_min and evaluation MAE, mean +- sd over
+"""The tables of experiments/steer/steer_experiment.sh: MPC d_min and evaluation MAE, mean +- sd over
 trainer seeds, from the JSON files the product wrote. Usage: steer_summary.py OUT MODEL..."""
 import json
 import statistics
@@ -22,7 +22,7 @@ def main():
     archs = sorted({m.split("_seed")[0] for m in models})
     base = json.loads((out / "mpc" / "baselines" / "mpc.json").read_text())
     tasks = [t for t, v in next(iter(base["rows"].values())).items() if isinstance(v, dict)]  # the rest are totals
-    print("# Does the learned reward model steer? (scripts/steer_experiment.sh)\n")
+    print("# Does the learned reward model steer? (experiments/steer/steer_experiment.sh)\n")
     print(f"MPC, mean d_min (m) over {base['episodes']} episodes per task of {base['steps']} steps; "
           "learned rows: mean ± sd over trainer seeds of the per-seed means. Lower is better.\n")
     print("| row | " + " | ".join(tasks) + " | Avg | mean score spread per step |")

@@ -25,7 +25,7 @@
 # Run it from a copy of the tree that nobody edits meanwhile (e.g. `git worktree add`): bash reads a
 # script as it runs, so an edit breaks the run in progress.
 #
-# Usage: scripts/steer_experiment.sh [OUT] (environment: TRAIN_EPISODES, TEST_EPISODES, SEEDS,
+# Usage: experiments/steer/steer_experiment.sh [OUT] (environment: TRAIN_EPISODES, TEST_EPISODES, SEEDS,
 #        ARCHS (variants: v2, v2rank, v2dagger, v2dagger2, ..., v1, v1rank; a DAgger round after the
 #        variants it is steered by: v2rank before v2dagger, v2dagger before v2dagger2),
 #        EPOCHS, EPOCH_SAMPLES, FINETUNE_EPOCHS (default: none, rounds train from scratch),
@@ -34,7 +34,7 @@
 #        "modes.6.weight=12 modes.6.decoy_share=0.5"; the test set stays configs/steer.yaml's),
 #        MPC_EPISODES, GROUP_EPISODES, WORKERS, DENSEREWARD)
 set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
+root=$(cd "$(dirname "$0")/../.." && pwd)
 out=$(realpath -m "${1:-$root/out/steer}")
 cli=${DENSEREWARD:-$root/build/bin/densereward}
 train_episodes=${TRAIN_EPISODES:-480}
@@ -181,6 +181,6 @@ if ! [ -f "$out/mpc/baselines/mpc.json" ]; then
     --set mpc.episodes="$mpc_episodes" > /dev/null
 fi
 
-/usr/bin/python3 "$root/scripts/steer_summary.py" "$out" "${models[@]}" > "$out/steer.md"
+/usr/bin/python3 "$root/experiments/steer/steer_summary.py" "$out" "${models[@]}" > "$out/steer.md"
 log "wrote $out/steer.md"
 cat "$out/steer.md"

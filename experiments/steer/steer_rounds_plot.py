@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""A picture of scripts/steer_experiment.sh's DAgger rounds: MPC's mean d_min per round of one
+"""A picture of experiments/steer/steer_experiment.sh's DAgger rounds: MPC's mean d_min per round of one
 trainer seed, on the evaluation's scenes (OUT/mpc/NAME) and on every other set of scenes the model
 steered through (the next round's recording, OUT/groups/mpc_NAME, and each --more DIR/NAME), with
 random, oracle_label and the 0.10 m target as lines. The evaluation's mean carries its standard
