@@ -16,6 +16,7 @@ find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # plugin libraries' digests (c
 add_library(densereward_core SHARED
   common/files.cpp
   common/statistics.cpp
+  common/image_file.cpp
   plugin_loader/plugin_registry.cpp
   config/param_values.cpp
   config/pipeline_config.cpp
@@ -75,6 +76,8 @@ add_library(densereward_core SHARED
   rl/rl_env.cpp
   workflows/rl.cpp
   workflows/check.cpp
+  workflows/scene.cpp
+  workflows/shape.cpp
   workflows/mpc.cpp
   workflows/explain.cpp
   workflows/bench.cpp
@@ -123,8 +126,7 @@ add_library(densereward_cli STATIC
   cli/bench_command.cpp
   cli/train_commands.cpp
   cli/ablate_command.cpp)
-target_link_libraries(densereward_cli PUBLIC densereward_core PRIVATE opencv_core opencv_imgproc opencv_imgcodecs
-  opencv_videoio)
+target_link_libraries(densereward_cli PUBLIC densereward_core)
 densereward_project_warnings(densereward_cli)
 add_executable(densereward cli/main.cpp)
 target_link_libraries(densereward PRIVATE densereward_cli CLI11::CLI11)

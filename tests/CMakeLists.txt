@@ -63,9 +63,10 @@ densereward_test(episode_test episode integration/generation/episode_test.cpp)
 # minutes each: started first, so that the short tests fill the cores beside them.
 set(failure_modes_test_COST 500)
 densereward_test(failure_modes_test modes integration/modes/failure_modes_test.cpp)
-densereward_test(mpc_test mpc unit/core/mpc/mpc_runner_test.cpp unit/core/workflows/mpc_test.cpp
-  unit/core/workflows/bench_test.cpp
-  unit/core/workflows/context_test.cpp)
+densereward_test(mpc_test mpc unit/core/mpc/mpc_runner_test.cpp)
+densereward_test(workflows_test workflows unit/core/workflows/mpc_test.cpp unit/core/workflows/bench_test.cpp
+  unit/core/workflows/context_test.cpp unit/core/workflows/scene_test.cpp unit/core/workflows/shape_test.cpp)
+target_link_libraries(workflows_test PRIVATE opencv_core opencv_imgcodecs)
 densereward_test(explore_test modes integration/modes/explore_test.cpp)
 densereward_test(evaluation_test evaluation unit/core/evaluation/evaluator_test.cpp unit/core/workflows/ablation_test.cpp
   unit/core/dataset/scene_overlap_test.cpp unit/core/evaluation/occlusion_test.cpp unit/core/dataset/candidate_groups_test.cpp

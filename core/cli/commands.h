@@ -23,6 +23,7 @@ struct ServiceOptions;
 struct MpcRequest;
 struct ExplainOptions;
 struct BenchOptions;
+struct ShapeOptions;
 }  // namespace densereward
 
 namespace densereward::cli {
@@ -61,14 +62,7 @@ int bench(Context& ctx, const std::string& file, const BenchOptions& o);
 
 // eval, shape, export swift (eval_commands.cpp)
 int eval(Context& ctx, const EvaluateRequest& request);
-struct ShapeCommandOptions {
-  std::string rule = "ppo";
-  std::string camera = "exterior";
-  std::string out;
-  int chunk = 5;
-  int max_steps = 100;
-};
-int shape(Context& ctx, const std::string& dataset, const std::string& scorer, const ShapeCommandOptions& o);
+int shape(Context& ctx, const std::string& dataset, const std::string& scorer, const ShapeOptions& o);
 int export_swift_command(Context& ctx, const std::string& dataset, const SwiftOptions& o, const std::string& out);
 int export_lerobot_command(Context& ctx, const std::string& dataset, const LerobotOptions& o, const std::string& out);
 

@@ -1,4 +1,4 @@
-// `densereward eval`, `shape` and `export swift`.
+// `densereward eval`, `shape`, `export swift` and `export lerobot`.
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -7,10 +7,9 @@
 
 #include "core/cli/commands.h"
 #include "core/common/errors.h"
-#include "core/dataset/hdf5_reader.h"
-#include "core/rl/reward_shaping.h"
 #include "core/workflows/evaluate.h"
 #include "core/workflows/export.h"
+#include "core/workflows/shape.h"
 
 namespace fs = std::filesystem;
 
@@ -34,40 +33,9 @@ int eval(Context& ctx, const EvaluateRequest& r) {
   return status;
 }
 
-int shape(Context& ctx, const std::string& dataset, const std::string& scorer_name, const ShapeCommandOptions& o) {
-  if (o.rule != "ppo" && o.rule != "dsrl") throw ConfigError("--rule must be ppo or dsrl, not '" + o.rule + "'");
-  auto scorer = ctx.make_scorer(scorer_name);
-  DatasetReader data(dataset);
-  EvalOptions eo;
-  eo.camera = o.camera;
-  const EvalReport report = evaluate(data, *scorer, scorer_name, eo);
-  std::ofstream out(o.out);
-  if (!out) throw RunError("cannot write '" + o.out + "'");
-  out << "episode,failure_mode,step,r_sim,r_model,r_shaped\n";
-  PpoShaping ppo;
-  ppo.chunk = o.chunk;
-  ppo.max_steps = o.max_steps;
-  long rows = 0;
-  for (const EpisodeScore& e : report.episodes) {
-    const size_t T = e.predicted.size();
-    // The simulator's sparse reward: 1 on the last step of a completed task.
-    std::vector<double> r_sim(T, 0.0), r_model(T);
-    const bool success = e.mode == "success";
-    if (success && T) r_sim.back() = 1.0;
-    for (size_t t = 0; t < T; ++t) r_model[t] = std::isnan(e.predicted[t]) ? 0.0 : e.predicted[t];
-    std::vector<double> shaped;
-    if (o.rule == "ppo") {
-      std::vector<double> at_ends;
-      for (int t : chunk_ends(static_cast<int>(T), ppo.chunk)) at_ends.push_back(r_model[static_cast<size_t>(t)]);
-      shaped = shape_ppo(r_sim, at_ends, ppo);
-    } else {
-      shaped = shape_dsrl(r_model, success);
-    }
-    for (size_t t = 0; t < T; ++t, ++rows)
-      out << e.index << "," << e.mode << "," << t << "," << r_sim[t] << "," << r_model[t] << "," << shaped[t] << "\n";
-  }
-  if (!out) throw RunError("cannot write '" + o.out + "' (is the disk full?)");
-  std::cout << "wrote " << rows << " shaped rewards (" << o.rule << ", scorer " << scorer_name << ") to " << o.out << "\n";
+int shape(Context& ctx, const std::string& dataset, const std::string& scorer, const ShapeOptions& o) {
+  const long rows = shape_rewards(ctx, dataset, scorer, o);
+  std::cout << "wrote " << rows << " shaped rewards (" << o.rule << ", scorer " << scorer << ") to " << o.out << "\n";
   return 0;
 }
 

@@ -1,5 +1,4 @@
 // `densereward generate`, `worker`, `merge`, `verify`, `compare` and `inspect`.
-#include <H5Cpp.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -12,7 +11,6 @@
 #include "core/common/errors.h"
 #include "core/common/files.h"
 #include "core/dataset/dataset_verify.h"
-#include "core/dataset/hdf5_safe_read.h"
 #include "core/dataset/hdf5_reader.h"
 #include "core/pipeline/merge.h"
 #include "core/pipeline/source_comparison.h"
@@ -121,8 +119,7 @@ int compare(Context&, const std::vector<std::string>& runs, const std::string& o
 }
 
 int inspect(Context&, const std::string& dir) {
-  std::vector<fs::path> shards;
-  for (const std::string& f : shard_files(dir)) shards.push_back(f);
+  const std::vector<ShardCount> shards = count_shards(dir);
   const fs::path stats = fs::path(dir) / "stats.md";
   if (shards.empty() && !fs::exists(stats))
     throw ConfigError("'" + dir + "' is not a DenseReward dataset (no data_*.hdf5 and no stats.md)");
@@ -131,23 +128,13 @@ int inspect(Context&, const std::string& dir) {
     std::cout << in.rdbuf() << "\n";
   }
   std::cout << "## Shards\n\n| file | episodes | frames |\n|---|---|---|\n";
-  H5::Exception::dontPrint();
   int unreadable = 0;
-  for (const fs::path& p : shards) {
-    try {
-      H5::H5File f(p.string(), H5F_ACC_RDONLY);
-      H5::Group data = f.openGroup("data");
-      long frames = 0;
-      const hsize_t n = data.getNumObjs();
-      for (hsize_t i = 0; i < n; ++i) {
-        H5::Group demo = data.openGroup(data.getObjnameByIdx(i));
-        long long samples = 0;
-        demo.openAttribute("num_samples").read(H5::PredType::NATIVE_INT64, &samples);
-        frames += samples;
-      }
-      std::cout << "| " << p.filename().string() << " | " << n << " | " << frames << " |\n";
-    } catch (const H5::Exception& e) {
-      std::cout << "| " << p.filename().string() << " | unreadable: " << hdf5_failure(e) << " | |\n";
+  for (const ShardCount& c : shards) {
+    const std::string name = fs::path(c.file).filename().string();
+    if (c.unreadable.empty()) {
+      std::cout << "| " << name << " | " << c.episodes << " | " << c.frames << " |\n";
+    } else {
+      std::cout << "| " << name << " | unreadable: " << c.unreadable << " | |\n";
       ++unreadable;
     }
   }

@@ -18,6 +18,7 @@
 #include "core/workflows/bench.h"
 #include "core/workflows/explain.h"
 #include "core/workflows/mpc.h"
+#include "core/workflows/shape.h"
 #include "core/workflows/train.h"
 #include "densereward/plugin_abi.h"
 
@@ -296,10 +297,10 @@ void add_eval_command(CLI::App& app, Front& f) {
 void add_shape_command(CLI::App& app, Front& f) {
   struct Args {
     std::string dataset, scorer;
-    cli::ShapeCommandOptions options;
+    densereward::ShapeOptions options;
   };
   auto a = std::make_shared<Args>();
-  cli::ShapeCommandOptions& o = a->options;
+  densereward::ShapeOptions& o = a->options;
   CLI::App* shape = app.add_subcommand("shape", "RL reward shaping over a dataset with a scorer (PPO- or DSRL-style)");
   shape->add_option("DATASET", a->dataset, "dataset directory")->required();
   shape->add_option("--scorer", a->scorer, "scorer plugin")->required();

@@ -70,6 +70,32 @@ std::vector<std::string> shard_files(const std::string& dir) {
   return out;
 }
 
+std::vector<ShardCount> count_shards(const std::string& dir) {
+  H5::Exception::dontPrint();
+  std::vector<ShardCount> out;
+  for (const std::string& file : shard_files(dir)) {
+    ShardCount c;
+    c.file = file;
+    try {
+      H5::H5File f(file, H5F_ACC_RDONLY);
+      H5::Group data = f.openGroup("data");
+      const hsize_t n = data.getNumObjs();
+      for (hsize_t i = 0; i < n; ++i) {
+        H5::Group demo = data.openGroup(data.getObjnameByIdx(i));
+        long long samples = 0;
+        demo.openAttribute("num_samples").read(H5::PredType::NATIVE_INT64, &samples);
+        c.frames += samples;
+      }
+      c.episodes = static_cast<long long>(n);
+    } catch (const H5::Exception& e) {
+      c.unreadable = hdf5_failure(e);
+      c.episodes = c.frames = 0;
+    }
+    out.push_back(c);
+  }
+  return out;
+}
+
 DatasetReader::DatasetReader(const std::string& dir) : dir_(dir) {
   std::vector<fs::path> shards;
   for (const std::string& f : shard_files(dir)) shards.push_back(f);

@@ -46,6 +46,18 @@ struct StoredCamera {
 // name, or pending/ and *.tmp files of a run in progress, are not shards). Empty when none.
 std::vector<std::string> shard_files(const std::string& dir);
 
+// One shard as `densereward inspect` lists it: its episodes and frames (the sum of the episodes'
+// num_samples), or why it cannot be read (empty when it can).
+struct ShardCount {
+  std::string file;
+  long long episodes = 0, frames = 0;
+  std::string unreadable;
+};
+
+// Every shard of `dir` counted, in shard_files' order; one that cannot be read is listed with its
+// reason rather than thrown.
+std::vector<ShardCount> count_shards(const std::string& dir);
+
 class DatasetReader {
  public:
   // Throws ConfigError when `dir` holds no shard, RunError for an unreadable shard.

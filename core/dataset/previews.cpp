@@ -1,10 +1,10 @@
 #include "core/dataset/previews.h"
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "core/common/errors.h"
+#include "core/common/image_file.h"
 
 namespace densereward {
 namespace {
@@ -71,13 +71,7 @@ void draw_plot(cv::Mat& canvas, const EpisodeResult& ep, int cursor) {
 void write_reward_plot(const std::string& path, const EpisodeResult& ep) {
   cv::Mat canvas(220, 640, CV_8UC3);
   draw_plot(canvas, ep, -1);
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, canvas);
-  } catch (const cv::Exception& e) {
-    throw RunError("cannot write '" + path + "': " + e.what());
-  }
-  if (!ok) throw RunError("cannot write '" + path + "'");
+  write_image(path, canvas);
 }
 
 void write_preview_video(const std::string& path, const EpisodeResult& ep, double fps) {

@@ -5,12 +5,12 @@
 #include <filesystem>
 #include <fstream>
 #include <numeric>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <set>
 #include <sstream>
 
 #include "core/common/errors.h"
+#include "core/common/image_file.h"
 #include "core/common/json.h"
 
 namespace fs = std::filesystem;
@@ -232,7 +232,7 @@ void write_eval_plot(const std::string& path, const EpisodeScore& e, const std::
   cv::putText(c, cv::format("demo_%d %s: label (blue, thick), %s (orange); MAE %s", e.index, e.mode.c_str(),
                             scorer.c_str(), metric_text(e.mae).c_str()),
               cv::Point(left, 12), cv::FONT_HERSHEY_PLAIN, 0.8, cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
-  if (!cv::imwrite(path, c)) throw RunError("cannot write '" + path + "'");
+  write_image(path, c);
 }
 
 }  // namespace densereward

@@ -5,11 +5,11 @@
 #include <cmath>
 #include <limits>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
 #include "core/common/errors.h"
+#include "core/common/image_file.h"
 
 namespace densereward {
 
@@ -277,13 +277,7 @@ void write_occlusion_picture(const std::string& path, const std::vector<Occlusio
       cv::Point(4, canvas.rows - 6), cv::FONT_HERSHEY_PLAIN, 1.0, cv::Scalar(0, 0, 0), 1);
   cv::Mat bgr;
   cv::cvtColor(canvas, bgr, cv::COLOR_RGB2BGR);
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, bgr);
-  } catch (const cv::Exception&) {
-    ok = false;
-  }
-  if (!ok) throw RunError("cannot write '" + path + "'");
+  write_image(path, bgr);
 }
 
 }  // namespace densereward

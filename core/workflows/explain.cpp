@@ -10,8 +10,8 @@
 #include "core/common/errors.h"
 #include "core/common/files.h"
 #include "core/common/json.h"
-#include "core/dataset/candidate_groups.h"
 #include "core/common/statistics.h"
+#include "core/dataset/candidate_groups.h"
 
 namespace fs = std::filesystem;
 
@@ -142,12 +142,43 @@ std::vector<ScoreInput> candidate_inputs(const CandidateGroup& g,
   return inputs;
 }
 
-}  // namespace
+// The scorer explain draws maps of, and where its cameras are in the file: their indices into the
+// file's cameras and their names, in the scorer's order. Refuses a scorer that reads no images or
+// sees cameras or a history the file does not hold, and a patch larger than the frames.
+struct Viewer {
+  PluginPtr<Scorer> scorer;
+  std::vector<size_t> cameras;
+  std::vector<std::string> camera_names;
+};
 
-ExplainReport explain(Context& ctx, const ExplainOptions& o, const Log& log) {
-  const CandidateGroupReader reader(o.groups_file);
-  const GroupShape& shape = reader.shape();
-  const size_t count = reader.groups().size();
+Viewer viewer(Context& ctx, const ExplainOptions& o, const GroupShape& shape) {
+  Viewer v;
+  v.scorer = ctx.make_scorer(o.scorer);
+  if (!v.scorer->needs_images())
+    throw ConfigError("scorer '" + o.scorer +
+                      "' reads no images: hiding parts of them cannot change its score");
+  std::vector<std::string> names = v.scorer->cameras();
+  if (names.empty()) names.push_back(shape.cameras.front());
+  for (const std::string& n : names) {
+    const auto at = std::find(shape.cameras.begin(), shape.cameras.end(), n);
+    if (at == shape.cameras.end())
+      throw ConfigError("scorer '" + o.scorer + "' sees camera '" + n + "'; '" + o.groups_file +
+                        "' holds " + shape.describe());
+    v.cameras.push_back(static_cast<size_t>(at - shape.cameras.begin()));
+    v.camera_names.push_back(n);
+  }
+  if (v.scorer->history_length() != shape.history ||
+      std::abs(v.scorer->history_stride() - shape.history_stride) > 1e-9)
+    throw ConfigError("'" + o.groups_file + "': its groups hold " + shape.describe() +
+                      "; scorer '" + o.scorer + "' sees history " +
+                      std::to_string(v.scorer->history_length()) + ", stride " +
+                      number(v.scorer->history_stride(), 3) + " s");
+  patch_corners(shape.size, o.occlusion.patch, o.occlusion.stride);  // throws when they do not fit
+  return v;
+}
+
+// The groups asked for are in the file, and --group comes with --scorer.
+void check_request(const ExplainOptions& o, size_t count) {
   for (int k : o.groups)
     if (k < 0 || static_cast<size_t>(k) >= count)
       throw ConfigError("--group " + std::to_string(k) + ": '" + o.groups_file + "' holds " +
@@ -159,168 +190,178 @@ ExplainReport explain(Context& ctx, const ExplainOptions& o, const Log& log) {
   if (o.groups.empty() && !o.scorer.empty())
     throw ConfigError(
         "--scorer needs --group: the groups (groups.csv lists them) to score again and map");
-  // The scorer, and which of the file's cameras it sees, in its order.
-  PluginPtr<Scorer> scorer;
-  std::vector<size_t> cameras;
-  std::vector<std::string> camera_names;
-  if (!o.groups.empty()) {
-    scorer = ctx.make_scorer(o.scorer);
-    if (!scorer->needs_images())
-      throw ConfigError("scorer '" + o.scorer +
-                        "' reads no images: hiding parts of them cannot change its score");
-    std::vector<std::string> names = scorer->cameras();
-    if (names.empty()) names.push_back(shape.cameras.front());
-    for (const std::string& n : names) {
-      const auto at = std::find(shape.cameras.begin(), shape.cameras.end(), n);
-      if (at == shape.cameras.end())
-        throw ConfigError("scorer '" + o.scorer + "' sees camera '" + n + "'; '" + o.groups_file +
-                          "' holds " + shape.describe());
-      cameras.push_back(static_cast<size_t>(at - shape.cameras.begin()));
-      camera_names.push_back(n);
+}
+
+// One group scored again: the inputs, each candidate's score (NaN where it failed) and the
+// candidates to draw, each with why (the chosen one, the scorer's favourite, the best by label;
+// once each).
+struct Rescored {
+  std::vector<PrivilegedFrame> privileged;  // what the inputs point to
+  std::vector<ScoreInput> inputs;
+  std::vector<Result<double>> results;
+  std::vector<float> scores;
+  std::vector<std::pair<size_t, std::string>> drawn;
+};
+
+void rescore(const CandidateGroupReader& reader, int k, const Viewer& v,
+             const std::string& scorer_name, Rescored& r) {
+  const CandidateGroup& g = reader.groups()[static_cast<size_t>(k)];
+  const std::vector<std::vector<Image>> frames = reader.frames(static_cast<size_t>(k));
+  const size_t K = frames.size();
+  r.inputs = candidate_inputs(g, frames, reader.shape(), v.cameras, r.privileged);
+  r.results = v.scorer->score_batch(r.inputs);
+  r.scores.assign(K, std::nanf(""));
+  std::string first_failure;
+  for (size_t c = 0; c < K && c < r.results.size(); ++c) {
+    if (r.results[c]) {
+      r.scores[c] = static_cast<float>(*r.results[c]);
+    } else if (first_failure.empty()) {
+      first_failure = r.results[c].message();
     }
-    if (scorer->history_length() != shape.history ||
-        std::abs(scorer->history_stride() - shape.history_stride) > 1e-9)
-      throw ConfigError("'" + o.groups_file + "': its groups hold " + shape.describe() +
-                        "; scorer '" + o.scorer + "' sees history " +
-                        std::to_string(scorer->history_length()) + ", stride " +
-                        number(scorer->history_stride(), 3) + " s");
-    patch_corners(shape.size, o.occlusion.patch,
-                  o.occlusion.stride);  // throws when they do not fit
   }
+  if (std::none_of(r.scores.begin(), r.scores.end(), [](float s) { return std::isfinite(s); }))
+    throw RunError("scorer '" + scorer_name + "' scored none of group " + std::to_string(k) +
+                   "'s " + std::to_string(K) + " candidates (first reason: " + first_failure + ")");
+  size_t preferred = 0;
+  for (size_t c = 0; c < K; ++c)
+    if (std::isfinite(r.scores[c]) &&
+        (!std::isfinite(r.scores[preferred]) || r.scores[c] > r.scores[preferred]))
+      preferred = c;
+  r.drawn = {{static_cast<size_t>(g.chosen), "chosen by " + g.chooser}};
+  auto add = [&](size_t c, const std::string& why) {
+    for (auto& [i, text] : r.drawn)
+      if (i == c) {
+        text += ", " + why;
+        return;
+      }
+    r.drawn.emplace_back(c, why);
+  };
+  if (std::isfinite(r.scores[preferred])) add(preferred, scorer_name + "'s highest");
+  add(best_label(g), "best label");
+}
+
+// The occlusion maps of the drawn candidates: GROUP.png's panels and group_K.json's "maps".
+Json draw_maps(const CandidateGroup& g, int k, const Viewer& v, const ExplainOptions& o,
+               const Rescored& r, const std::string& picture, const Log& log) {
+  std::vector<OcclusionPanel> panels;
+  Json maps = Json::array();
+  for (const auto& [c, why] : r.drawn) {
+    if (!r.results[c]) {
+      if (log)
+        log("warning: group " + std::to_string(k) + " candidate " + std::to_string(c) +
+            " does not score (" + r.results[c].message() + "); no map");
+      continue;
+    }
+    const std::vector<OcclusionMap> m = occlusion_maps(*v.scorer, r.inputs[c], o.occlusion);
+    OcclusionPanel p;
+    std::ostringstream cap;
+    cap << "candidate " << c << " (" << why << ")"
+        << "; score " << number(r.scores[c]) << ", label " << number(g.labels[c]) << ", "
+        << number(g.distances[c]) << " m";
+    p.caption = cap.str();
+    p.frames.push_back(r.inputs[c].current);
+    for (const CameraFrames& more : r.inputs[c].more) p.frames.push_back(more.current);
+    p.maps = m;
+    panels.push_back(p);
+    for (const OcclusionMap& one : m) {
+      Json drop = Json::array();
+      for (double d : one.drop) drop.push_back(maybe(d));
+      const int s = one.strongest();
+      maps.push_back(
+          {{"candidate", c},
+           {"why", why},
+           {"camera", v.camera_names[static_cast<size_t>(one.camera)]},
+           {"base", one.base},
+           {"patch", one.patch},
+           {"xs", one.xs},
+           {"ys", one.ys},
+           {"drop", drop},
+           {"failed", one.failed},
+           {"strongest", s < 0 ? Json()
+                               : Json({{"x", one.xs[static_cast<size_t>(s) % one.xs.size()]},
+                                       {"y", one.ys[static_cast<size_t>(s) / one.xs.size()]},
+                                       {"drop", one.drop[static_cast<size_t>(s)]}})}});
+    }
+  }
+  if (!panels.empty()) write_occlusion_picture(picture, panels, v.camera_names, o.scale);
+  return maps;
+}
+
+// explain.md's section of group k: the rank correlations and a row per candidate.
+std::string group_markdown(const CandidateGroup& g, int k, const ExplainOptions& o,
+                           const Rescored& r) {
+  std::ostringstream table;
+  table << "\n## Group " << k << ": " << g.task << ", scene seed " << g.seed << ", episode "
+        << g.episode << ", step " << g.step << "\n\n"
+        << "Chosen by " << g.chooser << ": candidate " << g.chosen
+        << ". Rank correlation with the labels: "
+        << "the recorded scores " << number(ranking(g.scores, g.labels)) << ", " << o.scorer
+        << "'s scores now " << number(ranking(r.scores, g.labels)) << ". Maps: group_" << k
+        << ".png (patch " << o.occlusion.patch << " px, stride " << o.occlusion.stride
+        << " px).\n\n"
+        << "| candidate | label | distance (m) | recorded score (" << g.chooser
+        << ") | score again (" << o.scorer << ") | |\n"
+        << "|---|---|---|---|---|---|\n";
+  for (size_t c = 0; c < r.scores.size(); ++c) {
+    std::string mark;
+    for (const auto& [i, why] : r.drawn)
+      if (i == c) mark = why;
+    table << "| " << c << " | " << number(g.labels[c]) << " | " << number(g.distances[c]) << " | "
+          << number(g.scores[c]) << " | " << number(r.scores[c]) << " | " << mark << " |\n";
+  }
+  return table.str();
+}
+
+// group_K.json: the group, its rank correlations, its candidates and the maps.
+Json group_json(const CandidateGroup& g, int k, const ExplainOptions& o, const Rescored& r,
+                Json maps) {
+  Json cands = Json::array();
+  for (size_t c = 0; c < r.scores.size(); ++c)
+    cands.push_back({{"candidate", c},
+                     {"label", g.labels[c]},
+                     {"distance", g.distances[c]},
+                     {"recorded_score", maybe(g.scores[c])},
+                     {"score", maybe(r.scores[c])}});
+  return Json{{"groups_file", o.groups_file},
+              {"group", k},
+              {"task", g.task},
+              {"seed", g.seed},
+              {"episode", g.episode},
+              {"step", g.step},
+              {"chooser", g.chooser},
+              {"chosen", g.chosen},
+              {"scorer", o.scorer},
+              {"rank_correlation_recorded", maybe(ranking(g.scores, g.labels))},
+              {"rank_correlation", maybe(ranking(r.scores, g.labels))},
+              {"candidates", cands},
+              {"maps", std::move(maps)}};
+}
+
+}  // namespace
+
+ExplainReport explain(Context& ctx, const ExplainOptions& o, const Log& log) {
+  const CandidateGroupReader reader(o.groups_file);
+  check_request(o, reader.groups().size());
+  Viewer v;
+  if (!o.groups.empty()) v = viewer(ctx, o, reader.shape());
   fs::create_directories(o.out);
   write_file_atomic((fs::path(o.out) / "groups.csv").string(), groups_csv(reader));
-  std::string md = episodes_markdown(reader);
+  ExplainReport report;
+  report.markdown = episodes_markdown(reader);
   const std::string md_file = (fs::path(o.out) / "explain.md").string();
   // Written now and again after each group: a group that fails keeps the ones before it.
-  write_file_atomic(md_file, md);
-  ExplainReport report;
-
+  write_file_atomic(md_file, report.markdown);
   for (int k : o.groups) {
     const CandidateGroup& g = reader.groups()[static_cast<size_t>(k)];
-    const std::vector<std::vector<Image>> frames = reader.frames(static_cast<size_t>(k));
-    const size_t K = frames.size();
-    std::vector<PrivilegedFrame> privileged;
-    const std::vector<ScoreInput> inputs = candidate_inputs(g, frames, shape, cameras, privileged);
-    const std::vector<Result<double>> scored = scorer->score_batch(inputs);
-    std::vector<float> scores(K, std::nanf(""));
-    std::string first_failure;
-    for (size_t c = 0; c < K && c < scored.size(); ++c) {
-      if (scored[c]) {
-        scores[c] = static_cast<float>(*scored[c]);
-      } else if (first_failure.empty()) {
-        first_failure = scored[c].message();
-      }
-    }
-    if (std::none_of(scores.begin(), scores.end(), [](float v) { return std::isfinite(v); }))
-      throw RunError("scorer '" + o.scorer + "' scored none of group " + std::to_string(k) + "'s " +
-                     std::to_string(K) + " candidates (first reason: " + first_failure + ")");
-    size_t preferred = 0;
-    for (size_t c = 0; c < K; ++c)
-      if (std::isfinite(scores[c]) &&
-          (!std::isfinite(scores[preferred]) || scores[c] > scores[preferred]))
-        preferred = c;
-    // The candidates to draw: the chosen one, the scorer's favourite, the best by label (once
-    // each).
-    std::vector<std::pair<size_t, std::string>> drawn{
-        {static_cast<size_t>(g.chosen), "chosen by " + g.chooser}};
-    auto add = [&](size_t c, const std::string& why) {
-      for (auto& [i, text] : drawn)
-        if (i == c) {
-          text += ", " + why;
-          return;
-        }
-      drawn.emplace_back(c, why);
-    };
-    if (std::isfinite(scores[preferred])) add(preferred, o.scorer + "'s highest");
-    add(best_label(g), "best label");
-
-    std::vector<OcclusionPanel> panels;
-    Json maps = Json::array();
-    for (const auto& [c, why] : drawn) {
-      if (!scored[c]) {
-        if (log)
-          log("warning: group " + std::to_string(k) + " candidate " + std::to_string(c) + " does not score (" +
-              scored[c].message() + "); no map");
-        continue;
-      }
-      const std::vector<OcclusionMap> m = occlusion_maps(*scorer, inputs[c], o.occlusion);
-      OcclusionPanel p;
-      std::ostringstream cap;
-      cap << "candidate " << c << " (" << why << ")"
-          << "; score " << number(scores[c]) << ", label " << number(g.labels[c]) << ", "
-          << number(g.distances[c]) << " m";
-      p.caption = cap.str();
-      p.frames.push_back(inputs[c].current);
-      for (const CameraFrames& more : inputs[c].more) p.frames.push_back(more.current);
-      p.maps = m;
-      panels.push_back(p);
-      for (const OcclusionMap& one : m) {
-        Json drop = Json::array();
-        for (double d : one.drop) drop.push_back(maybe(d));
-        const int s = one.strongest();
-        maps.push_back(
-            {{"candidate", c},
-             {"why", why},
-             {"camera", camera_names[static_cast<size_t>(one.camera)]},
-             {"base", one.base},
-             {"patch", one.patch},
-             {"xs", one.xs},
-             {"ys", one.ys},
-             {"drop", drop},
-             {"failed", one.failed},
-             {"strongest", s < 0 ? Json()
-                                 : Json({{"x", one.xs[static_cast<size_t>(s) % one.xs.size()]},
-                                         {"y", one.ys[static_cast<size_t>(s) / one.xs.size()]},
-                                         {"drop", one.drop[static_cast<size_t>(s)]}})}});
-      }
-    }
+    Rescored r;
+    rescore(reader, k, v, o.scorer, r);
     const std::string stem = (fs::path(o.out) / ("group_" + std::to_string(k))).string();
-    if (!panels.empty()) write_occlusion_picture(stem + ".png", panels, camera_names, o.scale);
-
-    Json cands = Json::array();
-    std::ostringstream table;
-    table << "\n## Group " << k << ": " << g.task << ", scene seed " << g.seed << ", episode "
-          << g.episode << ", step " << g.step << "\n\n"
-          << "Chosen by " << g.chooser << ": candidate " << g.chosen
-          << ". Rank correlation with the labels: "
-          << "the recorded scores " << number(ranking(g.scores, g.labels)) << ", " << o.scorer
-          << "'s scores now " << number(ranking(scores, g.labels)) << ". Maps: group_" << k
-          << ".png (patch " << o.occlusion.patch << " px, stride " << o.occlusion.stride
-          << " px).\n\n"
-          << "| candidate | label | distance (m) | recorded score (" << g.chooser
-          << ") | score again (" << o.scorer << ") | |\n"
-          << "|---|---|---|---|---|---|\n";
-    for (size_t c = 0; c < K; ++c) {
-      std::string mark;
-      for (const auto& [i, why] : drawn)
-        if (i == c) mark = why;
-      table << "| " << c << " | " << number(g.labels[c]) << " | " << number(g.distances[c]) << " | "
-            << number(g.scores[c]) << " | " << number(scores[c]) << " | " << mark << " |\n";
-      cands.push_back({{"candidate", c},
-                       {"label", g.labels[c]},
-                       {"distance", g.distances[c]},
-                       {"recorded_score", maybe(g.scores[c])},
-                       {"score", maybe(scores[c])}});
-    }
-    md += table.str();
-    write_file_atomic(md_file, md);
-    const Json doc{{"groups_file", o.groups_file},
-                   {"group", k},
-                   {"task", g.task},
-                   {"seed", g.seed},
-                   {"episode", g.episode},
-                   {"step", g.step},
-                   {"chooser", g.chooser},
-                   {"chosen", g.chosen},
-                   {"scorer", o.scorer},
-                   {"rank_correlation_recorded", maybe(ranking(g.scores, g.labels))},
-                   {"rank_correlation", maybe(ranking(scores, g.labels))},
-                   {"candidates", cands},
-                   {"maps", maps}};
-    write_file_atomic(stem + ".json", json_text(doc, 1) + "\n");
+    Json maps = draw_maps(g, k, v, o, r, stem + ".png", log);
+    report.markdown += group_markdown(g, k, o, r);
+    write_file_atomic(md_file, report.markdown);
+    write_file_atomic(stem + ".json", json_text(group_json(g, k, o, r, std::move(maps)), 1) + "\n");
     if (log) log("group " + std::to_string(k) + ": wrote " + stem + ".png and " + stem + ".json");
   }
-  report.markdown = md;
   return report;
 }
 

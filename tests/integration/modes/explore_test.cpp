@@ -47,7 +47,9 @@ double distance(const FrameRecord& f) { return (f.ee_pose.translation() - f.obje
 TEST(Explore, TheLabelFallsWhenTheHandMovesAway) {
   Explore x({{"modes.0.goal_share_min", "0"}, {"modes.0.goal_share_max", "0"}});
   int falls = 0, away = 0;
-  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+  // Scenes until three steps have moved the hand away (how many a random walk makes differs with the
+  // compiler's floating point: gcc's build finds them in seeds 1-3, clang's in more).
+  for (std::uint64_t seed = 1; seed <= 8 && away < 3; ++seed) {
     const EpisodeResult r = x.run(seed);
     ASSERT_TRUE(r.accepted) << r.reject_reason;
     EXPECT_EQ(r.camera_names, (std::vector<std::string>{"exterior", "wrist"}));

@@ -16,6 +16,7 @@
 #include "core/dataset/swift_export.h"
 #include "core/evaluation/label_floor.h"
 #include "core/plugin_loader/plugin_registry.h"
+#include "unit/support/synthetic_episode.h"
 
 namespace densereward {
 namespace {
@@ -23,27 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 
 EpisodeResult synthetic(const std::string& mode, const std::vector<double>& labels) {
-  EpisodeResult r;
-  r.accepted = true;
-  r.record.failure_mode = mode;
-  r.record.source = "mujoco";
-  r.record.instruction = "put the lemon in the bowl";
-  r.camera_names = {"exterior"};
-  r.images.resize(1);
-  for (size_t t = 0; t < labels.size(); ++t) {
-    FrameRecord f;
-    f.reward = labels[t];
-    f.progress = labels[t];
-    f.joint_positions = VecX::Zero(7);
-    f.joint_velocities = VecX::Zero(7);
-    f.action = VecX::Zero(8);
-    r.record.frames.push_back(f);
-    Image im;
-    im.width = im.height = 8;
-    im.pixels.assign(8 * 8 * 3, static_cast<std::uint8_t>(30 * t));
-    r.images[0].push_back(im);
-  }
-  return r;
+  return testing::synthetic_episode(mode, labels);
 }
 
 // One directory per test: ctest runs the tests of this binary in parallel processes.
