@@ -195,8 +195,10 @@ void check_request(const ExplainOptions& o, size_t count) {
 // One group scored again: the inputs, each candidate's score (NaN where it failed) and the
 // candidates to draw, each with why (the chosen one, the scorer's favourite, the best by label;
 // once each).
+// (Filled in place and never copied: its inputs point into its own frames.)
 struct Rescored {
-  std::vector<PrivilegedFrame> privileged;  // what the inputs point to
+  std::vector<std::vector<Image>> frames;   // the inputs' views point into these
+  std::vector<PrivilegedFrame> privileged;  // and these
   std::vector<ScoreInput> inputs;
   std::vector<Result<double>> results;
   std::vector<float> scores;
@@ -206,9 +208,9 @@ struct Rescored {
 void rescore(const CandidateGroupReader& reader, int k, const Viewer& v,
              const std::string& scorer_name, Rescored& r) {
   const CandidateGroup& g = reader.groups()[static_cast<size_t>(k)];
-  const std::vector<std::vector<Image>> frames = reader.frames(static_cast<size_t>(k));
-  const size_t K = frames.size();
-  r.inputs = candidate_inputs(g, frames, reader.shape(), v.cameras, r.privileged);
+  r.frames = reader.frames(static_cast<size_t>(k));
+  const size_t K = r.frames.size();
+  r.inputs = candidate_inputs(g, r.frames, reader.shape(), v.cameras, r.privileged);
   r.results = v.scorer->score_batch(r.inputs);
   r.scores.assign(K, std::nanf(""));
   std::string first_failure;
