@@ -42,7 +42,7 @@ void ArmSession::start(std::uint64_t seed, const std::string& object, const std:
 
   // Settle with the arm at home and the hand open, then take the scene as it rests.
   target_ = world_.robot.home;
-  opening_ = kinematics().max_opening();
+  opening_ = sent_opening_ = kinematics().max_opening();
   releasing_ = returning_ = false;
   const double end = time() + o_.settle_time;
   while (time() < end - 1e-9) {
@@ -59,6 +59,8 @@ void ArmSession::start(std::uint64_t seed, const std::string& object, const std:
   start.object_position = reading_.object.translation();
   start.ee_object_distance = (reading_.ee.translation() - reading_.object.translation()).norm();
   start.object_half_height = scene_.object_half_height;
+  start.fingers = probe_->finger_count();
+  start.max_opening = kinematics().max_opening();
   tracker_.emplace(thresholds, ProgressWeights{}, start);
 }
 
@@ -74,6 +76,7 @@ void ArmSession::join(const ArmSession& other) {
 }
 
 void ArmSession::command(const JointCommand& c) {
+  sent_opening_ = c.gripper_opening;
   physics_.set_joint_targets(c.positions, c.velocities);
   physics_.set_gripper(c.gripper_opening, o_.grip_force);
 }
@@ -106,9 +109,11 @@ StateSample ArmSession::sample() const {
   StateSample s;
   s.time = time();
   s.ee_position = r.ee.translation();
+  s.ee_orientation = Quat(r.ee.rotation());
   s.object_position = r.object.translation();
   s.container_position = container_pose() * parts_.container_centre;
   s.gripper_opening = r.robot.gripper_opening;
+  s.gripper_command = sent_opening_;
   s.finger_contacts = r.facts.finger_contacts();
   s.object_on_table = r.facts.object_on_table;
   s.colliding = r.facts.colliding();
@@ -197,7 +202,8 @@ void ArmSession::run(const ArmMotion& m, const EpisodeTracker::EventSink& sink, 
 ArmSession::Snapshot ArmSession::save() const {
   StateStore* store = physics_.state();
   if (store == nullptr) throw ConfigError("the physics backend cannot save and restore its full state");
-  return Snapshot{std::shared_ptr<const SimState>(store->save()), tracker_, target_, opening_, releasing_, returning_};
+  return Snapshot{std::shared_ptr<const SimState>(store->save()), tracker_, target_, opening_, sent_opening_, releasing_,
+                  returning_};
 }
 
 void ArmSession::restore(const Snapshot& s) {
@@ -207,6 +213,7 @@ void ArmSession::restore(const Snapshot& s) {
   tracker_ = s.tracker;
   target_ = s.target;
   opening_ = s.opening;
+  sent_opening_ = s.sent_opening;
   releasing_ = s.releasing;
   returning_ = s.returning;
   read();

@@ -125,7 +125,7 @@ class ArmSession {
     std::shared_ptr<const SimState> sim;
     std::optional<EpisodeTracker> tracker;
     VecX target;
-    double opening = 0;
+    double opening = 0, sent_opening = 0;
     bool releasing = false, returning = false;
   };
   [[nodiscard]] Snapshot save() const;
@@ -178,6 +178,7 @@ class ArmSession {
   Pose rest_ = Pose::Identity();
   VecX target_;
   double opening_ = 0;
+  double sent_opening_ = 0;  // the gripper opening the last command() sent (a hook may change the runner's)
   bool releasing_ = false, returning_ = false;
   SessionTimes times_;
 };

@@ -34,6 +34,8 @@ class ContactProbe {
   // The robot-scene contacts present at rest (e.g. the base on the table): never a collision.
   void set_baseline(const std::vector<Contact>& contacts) { baseline_ = robot_scene_pairs(contacts); }
   [[nodiscard]] ContactFacts read(const std::vector<Contact>& contacts) const;
+  // The robot's finger links (children of finger joints and of joints mimicking them).
+  [[nodiscard]] int finger_count() const { return static_cast<int>(finger_links_.size()); }
   // "link / body" of the first robot-scene contact not present at rest ("arm / object" if none).
   [[nodiscard]] std::string collision_text(const std::vector<Contact>& contacts) const;
 

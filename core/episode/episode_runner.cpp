@@ -266,7 +266,6 @@ class Episode {
       if (!scene_->is_valid(qpre.q, true)) continue;
       scene_->set_ignored({obj});
       if (!scene_->is_valid(qgrasp.q, true)) continue;
-      session_.tracker().set_grasp_width(c.width);
       q_pregrasp_ = qpre.q;
       q_grasp_ = qgrasp.q;
       out_.times.ik += seconds_since(t0);

@@ -10,22 +10,36 @@ double horizontal(const Vec3& a, const Vec3& b) { return (a.head<2>() - b.head<2
 
 }  // namespace
 
+void EpisodeTracker::update_grip(const StateSample& s) {
+  // Commanded closed (narrower than the widest opening) and narrower than the fingers stand: an
+  // object between open fingers can force them wider than commanded without being squeezed.
+  const bool squeezing = s.gripper_command + t_.grip_squeeze < std::min(s.gripper_opening, start_.max_opening);
+  const int need = std::min(2, std::max(start_.fingers, 1));
+  squeeze_both_ = squeezing && s.finger_contacts >= need;
+  const bool was = grip_;
+  grip_ = squeeze_both_ || (grip_ && squeezing && s.finger_contacts > 0);
+  const Vec3 in_hand = s.ee_orientation.conjugate() * (s.object_position - s.ee_position);
+  // The fingers closing centre the object on the table: where it sits in the hand counts from when
+  // it leaves the table (or when the grip began, off it).
+  if (grip_ && (!was || s.object_on_table)) grip_offset_ = in_hand;
+  holding_ = grip_ && !s.object_on_table && (in_hand - grip_offset_).norm() <= t_.grip_slip;
+}
+
 void EpisodeTracker::update(const StateSample& s, const EventSink& sink) {
   const Vec3& obj = s.object_position;
+  update_grip(s);
   if (!seen_contact_ && s.finger_contacts > 0) {
     seen_contact_ = true;
-    opening_at_contact_ = s.gripper_opening;
     sink(events::kContact, "");
     phase_ = std::max(phase_, Phase::kGrasp);
   }
-  if (seen_contact_ && !seen_lift_ && !s.object_on_table && obj.z() > start_.object_position.z() + t_.lift_rise &&
-      s.finger_contacts > 0) {
+  if (seen_contact_ && !seen_lift_ && holding_ && obj.z() > start_.object_position.z() + t_.lift_rise) {
     seen_lift_ = true;
     lift_xy_ = obj.head<2>();
     sink(events::kLiftOff, "");
     phase_ = std::max(phase_, Phase::kLift);
   }
-  if (seen_lift_ && !seen_move_ && (obj.head<2>() - lift_xy_).norm() > t_.move_travel) {
+  if (seen_lift_ && !seen_move_ && holding_ && (obj.head<2>() - lift_xy_).norm() > t_.move_travel) {
     seen_move_ = true;
     move_distance_ = std::max(horizontal(obj, s.container_position), 1e-3);
     sink(events::kMoveStart, "");
@@ -34,7 +48,7 @@ void EpisodeTracker::update(const StateSample& s, const EventSink& sink) {
   // Place follows the object: the hand over the container with the object still in it. A hand that
   // arrives without it (dropped on the way) leaves the episode in Move, its progress where the
   // object lies.
-  if (seen_move_ && !seen_place_ && !seen_drop_ && object_held(s) &&
+  if (seen_move_ && !seen_place_ && !seen_drop_ && holding_ &&
       horizontal(s.ee_position, s.container_position) < t_.d_place) {
     seen_place_ = true;
     place_height_ = obj.z();
@@ -73,6 +87,12 @@ bool EpisodeTracker::in_container(const StateSample& s) const {
          s.finger_contacts == 0;
 }
 
+double EpisodeTracker::grasp_progress(const StateSample& s) const {
+  if (!seen_contact_) return w_.grasp_start;  // a phase after Grasp is only entered through contact
+  const double touching = w_.finger_touch * std::min(s.finger_contacts, 2);
+  return w_.grasp_start + w_.grasp_span * (touching + (squeeze_both_ ? w_.grip : 0.0));
+}
+
 double EpisodeTracker::progress_of(const StateSample& s) const {
   const Vec3& obj = s.object_position;
   const Vec3& cont = s.container_position;
@@ -81,23 +101,23 @@ double EpisodeTracker::progress_of(const StateSample& s) const {
       const double d = (s.ee_position - obj).norm();
       return w_.reach_span * clamp01(1.0 - d / std::max(start_.ee_object_distance, 1e-3));
     }
-    case Phase::kGrasp: {
-      const double target = std::max(start_.grasp_width - t_.grasp_margin, 0.0);
-      const double span = std::max(opening_at_contact_ - target, 1e-3);
-      const double closed = clamp01((opening_at_contact_ - s.gripper_opening) / span);
-      return w_.grasp_start + w_.grasp_span * (0.5 * closed + 0.25 * s.finger_contacts);
-    }
+    case Phase::kGrasp:
+      return grasp_progress(s);
     case Phase::kLift:
+      if (!holding_) return grasp_progress(s);
       return w_.lift_start + w_.lift_span * clamp01((obj.z() - start_.object_position.z()) / t_.lift_height);
     case Phase::kMove:
+      if (!holding_) return grasp_progress(s);
       return w_.move_start + w_.move_span * clamp01(1.0 - horizontal(obj, cont) / move_distance_);
     case Phase::kPlace:
     case Phase::kReturn: {
+      if (seen_release_) return w_.place_start + w_.place_span * (w_.released + w_.in_container * (in_container(s) ? 1.0 : 0.0));
+      // Lowered into the container, the object may rest on its floor and shift in the hand: the
+      // grip alone holds it here (it was carried to get here).
+      if (!grip_) return grasp_progress(s);
       const double rest = cont.z() + start_.object_half_height;
       const double span = std::max(place_height_ - rest, 1e-3);
-      double f = w_.lowered * clamp01((place_height_ - obj.z()) / span);
-      if (seen_release_) f = w_.released + w_.in_container * (in_container(s) ? 1.0 : 0.0);
-      return w_.place_start + w_.place_span * f;
+      return w_.place_start + w_.place_span * w_.lowered * clamp01((place_height_ - obj.z()) / span);
     }
   }
   return 0.0;

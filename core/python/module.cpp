@@ -139,6 +139,11 @@ py::dict info(const RlStep& s, const RlEnv& env) {
   d["is_success"] = s.success;  // the key Stable-Baselines3's Monitor and callbacks read
   d["collision"] = s.collision;
   d["dropped"] = s.dropped;
+  d["holding"] = s.holding;
+  if (env.options().privileged) {
+    const Vec3& c = s.container_position;
+    d["container_position"] = floats({c.x(), c.y(), c.z()});
+  }
   d["action_clipped"] = s.action_clipped;
   d["score"] = s.score ? py::cast(*s.score) : py::none();
   if (!s.physics_fault.empty()) d["physics_fault"] = s.physics_fault;

@@ -115,8 +115,7 @@ bool RlEnv::goal_reached() const {
   const StateSample s = session_.sample();
   const EpisodeTracker& t = session_.tracker();
   if (o_.goal == "place") return t.released() && t.in_container(s);
-  return s.finger_contacts > 0 && t.object_held(s) &&
-         s.object_position.z() - session_.rest_pose().translation().z() >= o_.lift_height;
+  return t.holding() && s.object_position.z() - session_.rest_pose().translation().z() >= o_.lift_height;
 }
 
 double RlEnv::score_now() {
@@ -127,7 +126,7 @@ double RlEnv::score_now() {
   privileged.reward_label = std::clamp(t.progress(), 0.0, 1.0);
   privileged.ee_object_distance = (last.ee_position - last.object_position).norm();
   privileged.object_container_distance = (last.object_position - last.container_position).norm();
-  privileged.object_in_gripper = last.finger_contacts > 0 && t.object_held(last);
+  privileged.object_in_gripper = t.holding();
   ScoreInput in;
   in.instruction = session_.scene().instruction;
   in.frame_index = steps_;
@@ -171,8 +170,7 @@ RlStep RlEnv::reset(std::uint64_t seed) {
   ended_ = false;
   RlStep out;
   out.observation = last_observation_ = observe();
-  out.phase = phase_name(session_.tracker().phase());
-  out.progress = std::clamp(session_.tracker().progress(), 0.0, 1.0);
+  describe_state(out);
   return out;
 }
 
@@ -217,9 +215,7 @@ void RlEnv::advance(const std::vector<double>& a, RlStep& out) {
     out.physics_fault = fault.what();
     out.truncated = true;
     out.observation = last_observation_;
-    out.phase = phase_name(session_.tracker().phase());
-    out.progress = std::clamp(session_.tracker().progress(), 0.0, 1.0);
-    out.dropped = dropped_;
+    describe_state(out);
     out.step = ++steps_;
     ended_ = true;
     return;
@@ -248,12 +244,19 @@ void RlEnv::advance(const std::vector<double>& a, RlStep& out) {
   }
   ended_ = last;
   out.observation = last_observation_ = observe();
-  out.phase = phase_name(session_.tracker().phase());
-  out.progress = std::clamp(session_.tracker().progress(), 0.0, 1.0);
+  describe_state(out);
   out.success = success;
-  out.collision = session_.tracker().in_collision();
-  out.dropped = dropped_;
   out.step = steps_;
+}
+
+void RlEnv::describe_state(RlStep& out) const {
+  const EpisodeTracker& t = session_.tracker();
+  out.phase = phase_name(t.phase());
+  out.progress = std::clamp(t.progress(), 0.0, 1.0);
+  out.collision = t.in_collision();
+  out.dropped = dropped_;
+  out.holding = t.holding();
+  if (o_.privileged) out.container_position = session_.sample().container_position;
 }
 
 }  // namespace densereward

@@ -59,6 +59,8 @@ struct RlStep {
   std::vector<RlEvent> events;             // raised during this step, in order
   bool success = false;                    // the goal holds now
   bool collision = false, dropped = false; // in a collision stretch now; the object was dropped this episode
+  bool holding = false;                    // the tracker's verdict: the object gripped, off the table, moving with the hand
+  Vec3 container_position = Vec3::Zero();  // rl.privileged: the container's centre
   bool action_clipped = false;
   std::optional<double> score;             // the scorer's score, when this step asked it
   std::string physics_fault;               // the engine's reason when it gave up (the step is truncated, reward 0)
@@ -89,6 +91,8 @@ class RlEnv {
   // The step after the action's checks: IK, the control steps, the frame, the reward.
   void advance(const std::vector<double>& action, RlStep& out);
   RlObservation observe();
+  // What the tracker sees now: phase, progress, collision, drop, holding, the container.
+  void describe_state(RlStep& out) const;
   void render_frame();
   [[nodiscard]] bool goal_reached() const;
   double score_now();

@@ -204,6 +204,37 @@ class Rewards(unittest.TestCase):
                 self.assertEqual(steps[-1][0], 1.0)
                 self.assertEqual(steps[-1][1]["phase"], "lift")
 
+    def test_an_open_gripper_shoving_the_can_onto_the_plate_earns_at_most_the_touch_share(self):
+        """The shortcut an optimiser finds: the fingers open, the hand comes down on the can and
+        shoves it over onto the plate (scene 7 on MuJoCo). The label pays reaching and touching,
+        never Lift, Move or Place; the oracle's dense reward is that label."""
+        touch_share = 0.25  # densereward/label.h: ProgressWeights::touch_share()
+        env = densereward.Env(CONFIG, overrides=CAN + ["rl.max_steps=200", "rl.reward=dense"])
+        obs, _ = env.reset(seed=7)
+        obs, _, _, _, info = env.step([0, 0, 0, -1])
+        plate = info["container_position"].astype(float)
+        stage, progress = "above", []
+        for _ in range(199):
+            ee, obj = obs["ee_pose"][:3].astype(float), obs["object_pose"][:3].astype(float)
+            if stage == "above":
+                target = obj + [0, 0, 0.14]
+                stage = "down" if np.linalg.norm(target - ee) < 0.01 else stage
+            elif stage == "down":  # open, down over the can to 4 cm above the table
+                target = np.append(obj[:2], 0.04)
+                stage = "sweep" if np.linalg.norm(target - ee) < 0.01 else stage
+            else:
+                target = np.append(plate[:2], 0.04)
+            obs, r, term, trunc, info = env.step(np.append(np.clip((target - ee) / 0.02, -1, 1), -1.0))
+            progress.append(info["progress"])
+            self.assertAlmostEqual(r, info["progress"], places=9)
+            self.assertFalse(info["holding"])
+            self.assertIn(info["phase"], ("reach", "grasp"))
+            if np.linalg.norm(plate[:2] - obs["object_pose"][:2]) < 0.03 or term or trunc:
+                break
+        self.assertLess(np.linalg.norm(plate[:2] - obs["object_pose"][:2]), 0.03, "the can lies on the plate")
+        self.assertIn("grasp", [info["phase"]])  # it touched the can
+        self.assertLessEqual(max(progress), touch_share + 1e-9)
+
     def test_dense_oracle_rises_through_the_grasp(self):
         steps = run_scripted(make("rl.reward=dense"), self.SEED)
         rewards = np.array([r for r, _ in steps[1:]])

@@ -8,7 +8,8 @@ opening), "ee_pose" and, with rl.privileged, "object_pose" (position, then quate
 one (size, size, 3) uint8 image per camera of rl.cameras, under its name. The reward is rl.reward's
 (sparse, dense, ppo, dsrl; configs/rl.yaml says each). info: task, instruction, phase, progress (the
 dataset's label of the state), events of the step, success / is_success, collision, dropped,
-action_clipped, score (the scorer's, when the step asked it) and step.
+holding (the label's grasp: gripped, off the table, moving with the hand), container_position (with
+rl.privileged), action_clipped, score (the scorer's, when the step asked it) and step.
 
 step() after the episode ended raises densereward.RunError; so does a scorer that fails, with its
 message, and the env is usable again after reset(). An engine that gives up mid-step (an unstable

@@ -17,18 +17,29 @@
 //    Consecutive colliding samples are one stretch: `collision` at its first, `collision_end` at
 //    the first sample after it.
 //
+// A real grasp. Only the task earns progress: pushing, tipping, rolling or nudging an object
+// earns at most the Reach and touch shares (ProgressWeights::touch_share(), 0.25). Three tests:
+//  - squeezing: the gripper commanded at least `grip_squeeze` narrower than it measures and than
+//    its widest opening (a hand commanded open grips nothing, even when an object between its
+//    fingers forces them wider; nor does one commanded to where it already stands);
+//  - a grip: squeezing with two finger links on the object (every finger link, for a hand with
+//    one); once it has begun, one finger's contact flickering off does not end it, the last one or
+//    the squeeze ending does;
+//  - holding: a grip that carries the object: the object off the table and its centre, in the
+//    TCP's frame, within `grip_slip` of where it sat when it left the table (or the grip began) (it moves with the hand;
+//    an object that slides out, or that the fingers drag, is not held).
+//
 // Phases (Phase, and the integer `phase` dataset of the HDF5 layout: reach 0, grasp 1, lift 2,
 // move 3, place 4, return 5). A phase never goes back.
 //  - Grasp starts at the first sample with a finger contact (event `contact`).
-//  - Lift starts when, after that contact, the object is off the table (it does not touch it), at
-//    least `lift_rise` above where it rested, with a finger still on it (event `lift_off`). An
-//    object tipped or bumped against a finger so that its centre rises gives `lift_off` too.
-//  - Move starts when the lifted object has travelled `move_travel` horizontally from where it
-//    left the table (event `move_start`).
+//  - Lift starts when, after that contact, the object is held (above) and its centre at least
+//    `lift_rise` above where it rested (event `lift_off`). A tipped, bumped or pushed object never
+//    gives `lift_off`.
+//  - Move starts when the held object has travelled `move_travel` horizontally from where it left
+//    the table (event `move_start`).
 //  - Place starts when, during Move, the TCP is within `d_place` (horizontally) of the container's
-//    centre (the horizontal centre of its geometry, wherever its origin lies) with the object still
-//    held: within `held_radius` of the TCP and never dropped (event `place_enter`). A hand that
-//    arrives without the object stays in Move, its progress where the object lies.
+//    centre (the horizontal centre of its geometry, wherever its origin lies) with the object held
+//    and never dropped (event `place_enter`). A hand that arrives without the object stays in Move.
 //  - Return starts, with episode.return_home, in the runner's Return segment after the release.
 // Events besides those:
 //  - `release`: the first sample without finger contact once the gripper was opened on the lifted
@@ -46,12 +57,17 @@
 // Progress in [0, 1] (FrameRecord::progress, the `progress` dataset): each phase owns a share,
 // ProgressWeights below. Inside a phase:
 //  - Reach: the fraction of the start's TCP-to-object distance closed;
-//  - Grasp: half for the fingers closing from their opening at first contact to the grasp width
-//    (less `grasp_margin`), a quarter for each finger touching;
-//  - Lift: the object's rise over `lift_height`;
-//  - Move: the fraction of the object's horizontal distance to the container (at Move's start) closed;
+//  - Grasp: `finger_touch` of it for each finger touching (two at most), `grip` more while the
+//    gripper squeezes with two fingers on the object;
+//  - Lift: the object's rise over `lift_height`, while it is held;
+//  - Move: the fraction of the object's horizontal distance to the container (at Move's start)
+//    closed, while it is held;
 //  - Place: `lowered` of it for lowering the object from where Place began to resting in the
-//    container, `released` once the gripper let go, all of it when the object is inside.
+//    container while the grip lasts (it may rest on the container's floor), `released` once the
+//    gripper let go, all of it when the object is inside.
+//  While the object is not held in Lift or Move (dropped, let go away from the container, put
+//  down), or the grip has ended in Place before the release, the progress is Grasp's: what the
+//  fingers touching and a grip are worth, never where the object lies.
 // A reward curve (reward_curve.h) turns progress and events into r_t.
 //
 // The HDF5 layout per episode (data/demo_N): `phase` (int8, the codes above), `progress` (float),
@@ -70,7 +86,9 @@ struct TrackerThresholds {
   double container_radius = 0.08;   // m, object centre to container centre horizontally: inside it
   double container_height = 0.12;   // m: inside the container means its centre below container z + this
   double lift_height = 0.12;        // m: a lift this high completes the Lift phase's progress (episode.lift_height)
-  double grasp_margin = 0.01;       // m: the gripper is closed when the opening is this below the grasp width
+  double grip_squeeze = 0.002;      // m: commanded this much narrower than measured, the gripper squeezes
+  double grip_slip = 0.04;          // m: the object's centre moved this far in the hand since it left the table: not held
+                                    // (measured over 12 success episodes per engine: at most 1.2 cm MuJoCo, 0.7 Bullet, 3.0 Simbody)
 };
 
 // Each phase's share of the progress: it starts at `<phase>_start` and spans `<phase>_span`
@@ -78,10 +96,14 @@ struct TrackerThresholds {
 struct ProgressWeights {
   double reach_span = 0.2;
   double grasp_start = 0.2, grasp_span = 0.1;
+  double finger_touch = 0.25, grip = 0.5;  // shares of Grasp: each finger touching (two at most), a grip
   double lift_start = 0.3, lift_span = 0.15;
   double move_start = 0.45, move_span = 0.4;
   double place_start = 0.85, place_span = 0.15;
   double lowered = 0.8, released = 0.9, in_container = 0.1;  // shares of Place
+  // The most that reaching and touching earn without a grip (0.25): what a push, a tip or a roll
+  // of the object can reach.
+  [[nodiscard]] constexpr double touch_share() const { return grasp_start + grasp_span * 2 * finger_touch; }
 };
 
 }  // namespace densereward

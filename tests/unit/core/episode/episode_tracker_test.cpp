@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -23,7 +24,7 @@ struct Recorder {
 
 class TrackerTest : public ::testing::Test {
  protected:
-  TrackerTest() : tracker_(TrackerThresholds{}, ProgressWeights{}, start()) { tracker_.set_grasp_width(0.05); }
+  TrackerTest() : tracker_(TrackerThresholds{}, ProgressWeights{}, start()) {}
 
   static TrackerStart start() {
     TrackerStart s;
@@ -32,17 +33,23 @@ class TrackerTest : public ::testing::Test {
     s.object_half_height = kHalfHeight;
     return s;
   }
-  // The hand at `ee`, the object at `obj`, `fingers` finger links on it.
-  static StateSample at(const Vec3& ee, const Vec3& obj, int fingers, double opening = 0.08) {
+  // The hand at `ee`, the object at `obj`, `fingers` finger links on it, the gripper measuring
+  // `opening`, commanded closed (0) when `squeeze`, else to where it is.
+  static StateSample at(const Vec3& ee, const Vec3& obj, int fingers, double opening = 0.08, bool squeeze = false) {
     StateSample s;
     s.ee_position = ee;
     s.object_position = obj;
     s.container_position = kContainer;
     s.finger_contacts = fingers;
     s.gripper_opening = opening;
+    s.gripper_command = squeeze ? 0.0 : opening;
     s.object_on_table = obj.z() <= kObject.z() + 1e-9;
     return s;
   }
+  // Gripped: both fingers on the object, the gripper squeezing it at 5 cm.
+  static StateSample gripped(const Vec3& ee, const Vec3& obj) { return at(ee, obj, 2, 0.05, true); }
+  // The object gripped where it rests, the TCP 5 cm above its centre (as lift_to carries it).
+  void grip_at_rest() { feed(gripped(kObject + Vec3(0, 0, 0.05), kObject)); }
   void feed(const StateSample& s) {
     tracker_.update(s, [&](const char* type, const std::string&) {
       rec_.events.push_back(type);
@@ -50,9 +57,7 @@ class TrackerTest : public ::testing::Test {
     });
   }
   // A held object lifted to `z` (TCP 5 cm above it).
-  void lift_to(double z) {
-    feed(at(Vec3(kObject.x(), kObject.y(), z + 0.05), Vec3(kObject.x(), kObject.y(), z), 2, 0.05));
-  }
+  void lift_to(double z) { feed(gripped(Vec3(kObject.x(), kObject.y(), z + 0.05), Vec3(kObject.x(), kObject.y(), z))); }
 
   EpisodeTracker tracker_;
   Recorder rec_;
@@ -76,15 +81,25 @@ TEST_F(TrackerTest, GraspStartsAtTheFirstFingerContact) {
   EXPECT_EQ(tracker_.phase(), Phase::kGrasp);
   ASSERT_EQ(rec_.events, std::vector<std::string>{events::kContact});
   EXPECT_EQ(rec_.phase_at_event[0], Phase::kReach);  // the event is raised before its phase begins
-  // Open (0.08 at contact), one finger: a quarter of Grasp's 0.1.
+  // Open, one finger: a quarter of Grasp's 0.1.
   EXPECT_NEAR(tracker_.progress(), 0.2 + 0.1 * 0.25, 1e-12);
-  // Closed to the grasp width less the margin (0.04), both fingers: all of Grasp.
-  feed(at(kObject, kObject, 2, 0.04));
+  // Both fingers on it, the gripper still open: the touch share, no more.
+  feed(at(kObject, kObject, 2, 0.05));
+  EXPECT_NEAR(tracker_.progress(), ProgressWeights{}.touch_share(), 1e-12);
+  EXPECT_FALSE(tracker_.gripping());
+  // Commanded just under the grip_squeeze below where it is: not squeezing yet.
+  StateSample barely = at(kObject, kObject, 2, 0.05);
+  barely.gripper_command = 0.05 - TrackerThresholds{}.grip_squeeze * 0.9;
+  feed(barely);
+  EXPECT_FALSE(tracker_.gripping());
+  // Squeezing with both fingers: a grip, all of Grasp.
+  feed(gripped(kObject, kObject));
+  EXPECT_TRUE(tracker_.gripping());
   EXPECT_NEAR(tracker_.progress(), 0.3, 1e-12);
 }
 
-TEST_F(TrackerTest, LiftNeedsContactTheTableLeftAndTheRiseThreshold) {
-  feed(at(kObject, kObject, 2, 0.05));
+TEST_F(TrackerTest, LiftNeedsAGripTheTableLeftAndTheRiseThreshold) {
+  grip_at_rest();
   const double rise = TrackerThresholds{}.lift_rise;
   lift_to(kObject.z() + rise * 0.9);
   EXPECT_EQ(tracker_.phase(), Phase::kGrasp) << "below lift_rise the object has not left the table";
@@ -112,7 +127,7 @@ TEST_F(TrackerTest, SuccessfulEpisodeRunsThroughEveryPhase) {
   };
   for (int i = 0; i <= 10; ++i) step(at(kObject + Vec3(0, 0, 0.4 - 0.04 * i), kObject, 0));
   step(at(kObject, kObject, 2, 0.06));
-  step(at(kObject, kObject, 2, 0.05));
+  step(gripped(kObject + Vec3(0, 0, 0.05), kObject));
   const double top = kObject.z() + 0.12;
   for (int i = 1; i <= 10; ++i) {
     lift_to(kObject.z() + 0.012 * i);
@@ -120,9 +135,7 @@ TEST_F(TrackerTest, SuccessfulEpisodeRunsThroughEveryPhase) {
   }
   EXPECT_EQ(tracker_.phase(), Phase::kLift);
   // Transport: 1.9 cm is not yet Move; 2.1 cm is.
-  auto carried = [&](double y, double z) {
-    return at(Vec3(kObject.x(), y, z + 0.05), Vec3(kObject.x(), y, z), 2, 0.05);
-  };
+  auto carried = [&](double y, double z) { return gripped(Vec3(kObject.x(), y, z + 0.05), Vec3(kObject.x(), y, z)); };
   step(carried(0.019, top));
   EXPECT_EQ(tracker_.phase(), Phase::kLift);
   step(carried(0.021, top));
@@ -152,10 +165,10 @@ TEST_F(TrackerTest, SuccessfulEpisodeRunsThroughEveryPhase) {
 // The gripper opened beside the container (carried past it): `release_away`, not `release`; the
 // object was let go on purpose, so it is no drop either, and the episode never entered Place.
 TEST_F(TrackerTest, AReleaseAwayFromTheContainerIsItsOwnEvent) {
-  feed(at(kObject, kObject, 2, 0.05));
+  grip_at_rest();
   lift_to(kObject.z() + 0.1);
   const double beside = kContainer.x() + TrackerThresholds{}.container_radius + 0.08;
-  feed(at(Vec3(beside, kContainer.y(), 0.15), Vec3(beside, kContainer.y(), 0.1), 2, 0.05));
+  feed(gripped(Vec3(beside, kContainer.y(), 0.15), Vec3(beside, kContainer.y(), 0.1)));
   StateSample open = at(Vec3(beside, kContainer.y(), 0.08), Vec3(beside, kContainer.y(), kObject.z()), 0);
   open.releasing = true;
   feed(open);
@@ -166,7 +179,7 @@ TEST_F(TrackerTest, AReleaseAwayFromTheContainerIsItsOwnEvent) {
 }
 
 TEST_F(TrackerTest, DropIsLosingTheObjectAfterLiftOffBeforeTheRelease) {
-  feed(at(kObject, kObject, 2, 0.05));
+  grip_at_rest();
   lift_to(kObject.z() + 0.1);
   // Fingers off, but the object still within held_radius of the TCP: not yet a drop.
   feed(at(kObject + Vec3(0, 0, 0.15), kObject + Vec3(0, 0, 0.1 - 0.02), 0));
@@ -180,10 +193,10 @@ TEST_F(TrackerTest, DropIsLosingTheObjectAfterLiftOffBeforeTheRelease) {
 // Phases follow the object: dropped during Move, it lies on the table while the hand travels on
 // over the container; the episode stays in Move (no place_enter), its progress where the object is.
 TEST_F(TrackerTest, AHandThatArrivesWithoutTheObjectDoesNotPlace) {
-  feed(at(kObject, kObject, 2, 0.05));
+  grip_at_rest();
   const double top = kObject.z() + 0.12;
   lift_to(top);
-  auto carried = [&](double y) { return at(Vec3(kObject.x(), y, top + 0.05), Vec3(kObject.x(), y, top), 2, 0.05); };
+  auto carried = [&](double y) { return gripped(Vec3(kObject.x(), y, top + 0.05), Vec3(kObject.x(), y, top)); };
   feed(carried(0.03));
   feed(carried(0.1));
   ASSERT_EQ(tracker_.phase(), Phase::kMove);
@@ -195,7 +208,83 @@ TEST_F(TrackerTest, AHandThatArrivesWithoutTheObjectDoesNotPlace) {
   EXPECT_EQ(tracker_.phase(), Phase::kMove);
   EXPECT_EQ(std::count(rec_.events.begin(), rec_.events.end(), std::string(events::kPlaceEnter)), 0);
   EXPECT_NEAR(tracker_.progress(), after_drop, 1e-12) << "the object did not move";
-  EXPECT_LT(tracker_.progress(), 0.85);
+  EXPECT_DOUBLE_EQ(after_drop, 0.2) << "dropped, the object is worth what no finger on it is: Grasp's start";
+}
+
+// The shortcuts an optimiser finds earn no more than reaching and touching: the open hand
+// sweeping the object across the table onto the container, a bump that throws it up off the table
+// against a finger, and a hand closed on nothing pushing it.
+TEST_F(TrackerTest, PushingTippingAndBumpingEarnAtMostTheTouchShare) {
+  const double touch = ProgressWeights{}.touch_share();
+  double most = 0;
+  for (int i = 0; i <= 30; ++i) {  // swept 30 cm along y to the container, both fingers on it, open
+    const Vec3 obj = kObject + Vec3(0, 0.01 * i, 0);
+    feed(at(obj + Vec3(0, -0.03, 0.02), obj, i % 3 == 0 ? 1 : 2));
+    most = std::max(most, tracker_.progress());
+  }
+  // The object between the open fingers forces them wider than the hand opens (commanded open).
+  for (int i = 0; i < 5; ++i) {
+    StateSample wide = at(kObject + Vec3(0, 0.3, 0.02), kObject + Vec3(0, 0.3, 0), 2, 0.0827);
+    wide.gripper_command = start().max_opening;
+    feed(wide);
+    most = std::max(most, tracker_.progress());
+  }
+  EXPECT_FALSE(tracker_.gripping());
+  // Thrown up 3 cm off the table against one finger, the hand open.
+  feed(at(kObject + Vec3(0, 0.3, 0.05), kObject + Vec3(0, 0.3, 0.03), 1));
+  most = std::max(most, tracker_.progress());
+  // The hand closed on nothing (fully shut, no squeeze left) pushing it on.
+  for (int i = 0; i < 5; ++i) {
+    const Vec3 obj = kObject + Vec3(0.01 * i, 0.3, 0);
+    feed(at(obj + Vec3(-0.03, 0, 0.02), obj, 2, 0.0, true));
+    most = std::max(most, tracker_.progress());
+  }
+  EXPECT_LE(most, touch + 1e-12);
+  EXPECT_EQ(tracker_.phase(), Phase::kGrasp);
+  EXPECT_EQ(rec_.events, std::vector<std::string>{events::kContact}) << "no lift_off, no move_start";
+}
+
+// Holding is a grip that carries the object: squeezed and lifted it is held, also while the hand
+// turns with it; a finger's contact flickering off keeps it; the object sliding out of the hand,
+// or dragged over the table, is not held, and the progress falls back to the grasp's.
+TEST_F(TrackerTest, HoldingIsAGripThatCarriesTheObject) {
+  feed(gripped(kObject, kObject + Vec3(0, 0, -0.01)));
+  EXPECT_TRUE(tracker_.gripping());
+  EXPECT_FALSE(tracker_.holding()) << "on the table";
+  // Dragged 3 cm over the table in the grip: no lift.
+  feed(gripped(kObject + Vec3(0.03, 0, 0), kObject + Vec3(0.03, 0, -0.01)));
+  EXPECT_EQ(tracker_.phase(), Phase::kGrasp);
+  // Lifted 6 cm with the hand turned 90 degrees about its vertical: the object turned with it.
+  const Quat turned(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitZ()));
+  StateSample up = gripped(kObject + Vec3(0.03, 0, 0.06), kObject + Vec3(0.03, 0, 0.05));
+  up.ee_orientation = turned;
+  feed(up);
+  EXPECT_TRUE(tracker_.holding());
+  EXPECT_EQ(tracker_.phase(), Phase::kLift);
+  const double lifted = tracker_.progress();
+  EXPECT_GT(lifted, 0.3);
+  // One finger's contact off for a sample: still held.
+  StateSample flicker = up;
+  flicker.finger_contacts = 1;
+  feed(flicker);
+  EXPECT_TRUE(tracker_.holding());
+  EXPECT_NEAR(tracker_.progress(), lifted, 1e-12);
+  // Sliding down out of the fingers, just within and just beyond grip_slip.
+  const double slip = TrackerThresholds{}.grip_slip;
+  StateSample sliding = up;
+  sliding.object_position.z() -= slip * 0.9;
+  feed(sliding);
+  EXPECT_TRUE(tracker_.holding());
+  sliding.object_position.z() = up.object_position.z() - slip * 1.1;
+  feed(sliding);
+  EXPECT_FALSE(tracker_.holding());
+  EXPECT_NEAR(tracker_.progress(), 0.3, 1e-12) << "a grip, no longer carrying it: Grasp's share";
+  // The squeeze let go: no grip at all; the touching fingers are all it is worth.
+  StateSample loose = sliding;
+  loose.gripper_command = loose.gripper_opening;
+  feed(loose);
+  EXPECT_FALSE(tracker_.gripping());
+  EXPECT_NEAR(tracker_.progress(), ProgressWeights{}.touch_share(), 1e-12);
 }
 
 TEST_F(TrackerTest, CollisionsAreBracketedOncePerStretch) {
