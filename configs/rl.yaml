@@ -3,7 +3,9 @@
 # one of can, cup, lemon per episode (picked by the reset seed), on MuJoCo.
 # Rewards (rl.reward): sparse (1 when the goal is first reached), dense (the scorer's score every
 # step), ppo (alpha * sparse + beta * score at the end of every chunk of `chunk` steps; beta
-# = chunk / max_steps unless set), dsrl (-1 + score; the final step of a success gets the score).
+# = chunk / max_steps unless set), dsrl (-1 + score; the final step of a success gets the score),
+# shaped (sparse + shaping_lambda * (gamma * score' - score): potential-based, the recommended
+# dense form; dense and ppo pay lingering short of the goal, `config check` warns).
 # The scorer is any scorer plugin: oracle (the dataset's label of the state), learned
 # (--set scorer.model=FILE), openai_vlm (--set scorer.url=...).
 schema_version: 1

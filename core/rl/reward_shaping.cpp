@@ -44,4 +44,19 @@ std::vector<double> shape_dsrl(const std::vector<double>& r_model, bool success)
   return out;
 }
 
+double potential_step_reward(double r_sim, double phi, double phi_next, bool terminal, const PotentialShaping& o) {
+  return r_sim + o.lambda * (o.gamma * (terminal ? 0.0 : phi_next) - phi);
+}
+
+std::vector<double> shape_potential(const std::vector<double>& r_sim, const std::vector<double>& phi, bool terminated,
+                                    const PotentialShaping& o) {
+  if (phi.size() != r_sim.size() + 1)
+    throw std::invalid_argument("need " + std::to_string(r_sim.size() + 1) + " potentials (one per state), got " +
+                                std::to_string(phi.size()));
+  std::vector<double> out(r_sim.size());
+  for (size_t t = 0; t < r_sim.size(); ++t)
+    out[t] = potential_step_reward(r_sim[t], phi[t], phi[t + 1], terminated && t + 1 == r_sim.size(), o);
+  return out;
+}
+
 }  // namespace densereward

@@ -5,6 +5,15 @@
 //   r_t = alpha * r_sim_t                                otherwise,        beta = C / T_max.
 // DSRL-style: r_t = -1 + r_model_t, except that the final step of a successful episode gets
 //   r_model alone.
+// Potential-based (Ng, Harada and Russell 1999), the recommended dense form:
+//   r_t = r_sim_t + lambda * (gamma * Phi(s_{t+1}) - Phi(s_t)),  Phi = the model's score,
+// with Phi = 0 after a terminal step (the episode ended on success): the shaping terms of an
+// episode telescope to lambda * (gamma^T Phi_T - Phi_0) discounted, whatever happened between, so
+// the optimal policies of the sparse task are kept, and succeeding (sparse 1, Phi_T = 0) is worth
+// at least as much as hovering short of it for the rest of the episode (Phi <= 1, lambda <= 1).
+// The rules preserve the task's optimum as follows: potential-based yes; dense (the score every
+// step) no (lingering pays); PPO's rule no when terminating on success (each chunk's score is paid
+// again); DSRL's yes for scores in [0, 1] (every step costs, so finishing sooner pays).
 #pragma once
 
 #include <optional>
@@ -38,5 +47,16 @@ bool ends_chunk(int t, int chunk, bool last_step);
 double ppo_step_reward(double r_sim, std::optional<double> model, const PpoShaping& options);
 // `final_success`: the step is the last of a successful episode.
 double dsrl_step_reward(double r_model, bool final_success);
+
+struct PotentialShaping {
+  double lambda = 1.0;  // weight of the shaping term, in [0, 1]
+  double gamma = 0.99;  // the learner's discount, in [0, 1]
+};
+// `phi`, `phi_next`: the model's score before and after the step; `terminal`: the step ended the
+// episode on success (Phi of what follows is 0). A truncated episode is not terminal.
+double potential_step_reward(double r_sim, double phi, double phi_next, bool terminal, const PotentialShaping& options);
+// A whole episode: `phi` has one value per state, r_sim.size() + 1 of them.
+std::vector<double> shape_potential(const std::vector<double>& r_sim, const std::vector<double>& phi, bool terminated,
+                                    const PotentialShaping& options);
 
 }  // namespace densereward

@@ -38,6 +38,8 @@ RlEnv::RlEnv(const WorldFactory& factory, const RlEnvOptions& options, const Epi
   ppo_.max_steps = o_.max_steps;
   ppo_.alpha = o_.alpha;
   ppo_.beta = o_.beta;
+  potential_.lambda = o_.shaping_lambda;
+  potential_.gamma = o_.gamma;
   auto camera = [&](const std::string& name, const std::string& why) {
     for (const CameraSpec& c : factory_.cameras())
       if (c.name == name) return c;
@@ -155,6 +157,8 @@ double RlEnv::score_now() {
   return *r;
 }
 
+bool RlEnv::scores_at(int t, bool last) const { return ends_chunk(t, o_.score_every, last); }
+
 RlStep RlEnv::reset(std::uint64_t seed) {
   ended_ = true;  // until the scene is built
   task_ = o_.tasks[static_cast<size_t>(derive_seed(kRlTaskDomain, seed, 0, 0) % o_.tasks.size())];
@@ -167,8 +171,12 @@ RlStep RlEnv::reset(std::uint64_t seed) {
   times_.clear();
   frames_.assign(static_cast<size_t>(scorer_views_), {});
   render_frame();
-  ended_ = false;
+  // Phi(s_0): shaped needs it; dense and dsrl hold it until their first scoring.
+  phi_ = 0;
   RlStep out;
+  if (reward_ == RlReward::kShaped || (reward_ != RlReward::kSparse && reward_ != RlReward::kPpo && o_.score_every > 1))
+    out.score = phi_ = score_now();
+  ended_ = false;
   out.observation = last_observation_ = observe();
   describe_state(out);
   return out;
@@ -230,17 +238,18 @@ void RlEnv::advance(const std::vector<double>& a, RlStep& out) {
   out.truncated = !out.terminated && steps_ >= o_.max_steps;
   const bool last = out.terminated || out.truncated;
   const double sparse = first_success ? 1.0 : 0.0;
+  const double phi = phi_;
+  if (reward_ == RlReward::kPpo ? ends_chunk(steps_ - 1, ppo_.chunk, last)
+                                : reward_ != RlReward::kSparse && scores_at(steps_ - 1, last)) {
+    out.score = score_now();
+    phi_ = *out.score;
+  }
   switch (reward_) {
     case RlReward::kSparse: out.reward = sparse; break;
-    case RlReward::kDense: out.score = score_now(); out.reward = *out.score; break;
-    case RlReward::kPpo:
-      if (ends_chunk(steps_ - 1, ppo_.chunk, last)) out.score = score_now();
-      out.reward = ppo_step_reward(sparse, out.score, ppo_);
-      break;
-    case RlReward::kDsrl:
-      out.score = score_now();
-      out.reward = dsrl_step_reward(*out.score, last && succeeded_);
-      break;
+    case RlReward::kDense: out.reward = phi_; break;
+    case RlReward::kPpo: out.reward = ppo_step_reward(sparse, out.score, ppo_); break;
+    case RlReward::kDsrl: out.reward = dsrl_step_reward(phi_, last && succeeded_); break;
+    case RlReward::kShaped: out.reward = potential_step_reward(sparse, phi, phi_, out.terminated, potential_); break;
   }
   ended_ = last;
   out.observation = last_observation_ = observe();

@@ -96,6 +96,8 @@ class RlEnv {
   void render_frame();
   [[nodiscard]] bool goal_reached() const;
   double score_now();
+  // Whether step t (from 0) scores: every rl.score_every steps, and the episode's last.
+  [[nodiscard]] bool scores_at(int t, bool last) const;
 
   const WorldFactory& factory_;
   RlEnvOptions o_;
@@ -106,6 +108,7 @@ class RlEnv {
   std::string scorer_name_;
   RlReward reward_;
   PpoShaping ppo_;
+  PotentialShaping potential_;
   std::vector<CameraSpec> cams_;  // the observation cameras, then the scorer's others
   std::vector<std::string> cam_sources_;  // the config camera each of cams_ is (placed as each episode draws it)
   std::vector<int> scorer_cams_;  // the scorer's cameras, in its order: indices into cams_
@@ -117,6 +120,7 @@ class RlEnv {
   ArmSession session_;
   int steps_ = 0;
   bool ended_ = true, succeeded_ = false, dropped_ = false;
+  double phi_ = 0;                           // the last score (dense, dsrl, shaped hold it between scorings)
   std::vector<double> times_;                // the scorer's timeline
   std::vector<std::vector<Image>> frames_;   // [scorer view][frame]
   RlObservation last_observation_;

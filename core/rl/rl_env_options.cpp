@@ -22,12 +22,16 @@ const OptionTable<RlEnvOptions>& rl_env_table() {
           .flag("privileged", &O::privileged, "put the object's pose in the observation")
           .texts("cameras", &O::cameras, "cameras whose images are in the observation")
           .integer("image_size", &O::image_size, 16, 1024, "side of the observation images (px)")
-          .choice("reward", &O::reward, {"sparse", "dense", "ppo", "dsrl"},
-                  "sparse, dense (the scorer's score), ppo or dsrl (the paper's rules)")
+          .choice("reward", &O::reward, {"sparse", "dense", "ppo", "dsrl", "shaped"},
+                  "sparse, dense (the scorer's score), ppo or dsrl (the paper's rules), shaped (potential-based, recommended)")
           .text("scorer", &O::scorer, "scorer plugin of the dense, ppo and dsrl rewards (its keys: --set scorer.KEY=...)")
           .integer("chunk", &O::chunk, 1, 100000, "ppo: steps per scored chunk (C)")
           .number("alpha", &O::alpha, 0.0, 1e6, "ppo: weight of the sparse reward")
           .number("beta", &O::beta, -1.0, 1e6, "ppo: weight of the score (-1: chunk / max_steps)")
+          .number("shaping_lambda", &O::shaping_lambda, 0.0, 1.0, "shaped: weight of the shaping term")
+          .number("gamma", &O::gamma, 0.0, 1.0, "shaped: the learner's discount (use the learner's own)")
+          .integer("score_every", &O::score_every, 1, 100000,
+                   "dense, dsrl, shaped: score every this many steps (and at the episode's last), the last score held between")
           .check([](const O& o) {
             if (o.tasks.empty()) throw ConfigError("rl.tasks: name at least one target object");
           });
@@ -41,7 +45,18 @@ RlReward rl_reward(const std::string& name) {
   if (name == "dense") return RlReward::kDense;
   if (name == "ppo") return RlReward::kPpo;
   if (name == "dsrl") return RlReward::kDsrl;
-  throw ConfigError("rl.reward: '" + name + "' is none of sparse, dense, ppo, dsrl");
+  if (name == "shaped") return RlReward::kShaped;
+  throw ConfigError("rl.reward: '" + name + "' is none of sparse, dense, ppo, dsrl, shaped");
+}
+
+std::vector<std::string> rl_reward_warnings(const RlEnvOptions& o) {
+  const RlReward r = rl_reward(o.reward);
+  const bool pays_every_step = r == RlReward::kDense || (r == RlReward::kPpo && o.beta != 0.0);
+  if (!pays_every_step || !o.terminate_on_success) return {};
+  return {"rl.reward: " + o.reward + " pays a positive score on every " + (r == RlReward::kPpo ? "chunk" : "step") +
+          ", and rl.terminate_on_success: true ends the episode at success: a policy that hovers short of the goal "
+          "until rl.max_steps earns more than one that reaches it. Use rl.reward: shaped (potential-based, it keeps "
+          "the task's optimum), or rl.terminate_on_success: false"};
 }
 
 RlEnvOptions rl_env_options(const Params& section) { return rl_env_table().read(section); }

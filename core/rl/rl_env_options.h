@@ -17,7 +17,11 @@ namespace densereward {
 //   ppo     the paper's PPO rule: alpha * sparse + beta * the scorer's score on the last step of
 //           every chunk of `chunk` steps (and the episode's last), beta = chunk / max_steps unless set
 //   dsrl    the paper's DSRL rule: -1 + score, the last step of a successful episode the score alone
-enum class RlReward { kSparse, kDense, kPpo, kDsrl };
+//   shaped  potential-based: sparse + shaping_lambda * (gamma * score' - score), the score after a
+//           success 0 (the recommended dense form: it keeps the task's optimum; reward_shaping.h)
+// dense, dsrl and shaped score every `score_every` steps (and at the episode's last), holding the
+// last score between; ppo scores at the end of every chunk of `chunk` steps.
+enum class RlReward { kSparse, kDense, kPpo, kDsrl, kShaped };
 
 struct RlEnvOptions {
   std::vector<std::string> tasks{"can", "cup", "lemon"};  // target objects; reset(seed) picks one by the seed
@@ -37,6 +41,9 @@ struct RlEnvOptions {
   int chunk = 5;                       // ppo: C
   double alpha = 1.0;                  // ppo: weight of the sparse reward
   double beta = -1.0;                  // ppo: weight of the score (-1: chunk / max_steps)
+  double shaping_lambda = 1.0;         // shaped: weight of the shaping term, [0, 1]
+  double gamma = 0.99;                 // shaped: the learner's discount, [0, 1]
+  int score_every = 1;                 // dense, dsrl, shaped: steps between scorings
 };
 
 // The section's table: its keys (types, defaults from RlEnvOptions{}, ranges, docs), reader and JSON.
@@ -46,5 +53,9 @@ ParamList rl_env_params();
 // the config loader); ConfigError for an empty task list.
 RlEnvOptions rl_env_options(const Params& section);
 RlReward rl_reward(const std::string& name);
+// What a reader of the section should know before training on it: a reward positive on every
+// step (dense) or every chunk (ppo) with rl.terminate_on_success pays lingering short of the goal
+// more than reaching it. Each warning names the keys.
+std::vector<std::string> rl_reward_warnings(const RlEnvOptions& options);
 
 }  // namespace densereward

@@ -2,6 +2,7 @@
 
 #include "core/config/pipeline_config.h"
 #include "core/plugin_loader/plugin_registry.h"
+#include "core/rl/rl_env_options.h"
 #include "core/scene/world_factory.h"
 
 namespace densereward {
@@ -19,6 +20,8 @@ ConfigCheck check_config(Context& ctx, const std::string& file) {
   }
   const WorldFactory world(cfg.world());  // the same code `generate` builds its world with
   out.warnings = world.library().warnings();
+  if (const ConfigBlock* rl = cfg.slot("rl"))
+    for (std::string& w : rl_reward_warnings(rl_env_options(rl->extras))) out.warnings.push_back(std::move(w));
   out.digest = cfg.digest();
   return out;
 }

@@ -13,7 +13,7 @@ namespace densereward {
 struct ConfigCheck {
   int plugin_blocks = 0;
   std::string digest;
-  std::vector<std::string> warnings;  // the object library's
+  std::vector<std::string> warnings;  // the object library's; the rl section's reward (rl_reward_warnings)
 };
 
 // Throws ConfigError naming the file, the block or the key.

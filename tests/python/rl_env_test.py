@@ -64,11 +64,20 @@ def scripted(obs, stage):
     return np.append(np.clip((target - ee) / 0.02, -1, 1), grip).astype(np.float32)
 
 
-def run_scripted(env, seed, steps=100):
+def hovering(obs, stage):
+    """The scripted grasp that stops 3 cm up, 2 cm short of the lift goal, and stays there."""
+    stage.setdefault("rest", float(obs["object_pose"][2]))
+    action = scripted(obs, stage)
+    if stage["name"] == "up" and obs["object_pose"][2] > stage["rest"] + 0.03:
+        action[:3] = 0.0
+    return action
+
+
+def run_scripted(env, seed, steps=100, policy=scripted):
     obs, info = env.reset(seed=seed)
     stage, out = {}, [(None, info)]
     for _ in range(steps):
-        obs, r, term, trunc, info = env.step(scripted(obs, stage))
+        obs, r, term, trunc, info = env.step(policy(obs, stage))
         out.append((r, info))
         if term or trunc:
             break
@@ -256,6 +265,69 @@ class Rewards(unittest.TestCase):
             sparse = 1.0 if t == last else 0.0
             expected = sparse + (beta * info["score"] if ends else 0.0)
             self.assertAlmostEqual(r, expected, places=9, msg=f"step {t}")
+
+    def test_shaped_is_sparse_plus_a_telescoping_potential_difference(self):
+        """r_t = sparse + lambda (gamma Phi_{t+1} - Phi_t), Phi the oracle's score, 0 after the success:
+        the discounted shaping terms sum to lambda (gamma^T Phi_T - Phi_0) on the recorded episode."""
+        lam, gamma = 0.5, 0.95
+        for steps, ends_in_success in ((100, True), (20, False)):
+            with self.subTest(steps=steps):
+                env = make("rl.reward=shaped", f"rl.shaping_lambda={lam}", f"rl.gamma={gamma}", f"rl.max_steps={steps}")
+                run = run_scripted(env, self.SEED)
+                phi = [run[0][1]["score"]] + [info["score"] for _, info in run[1:]]
+                self.assertEqual(run[-1][1]["success"], ends_in_success)
+                shaping = [r - (1.0 if info["success"] else 0.0) for r, info in run[1:]]
+                T = len(shaping)
+                discounted = sum(gamma ** t * x for t, x in enumerate(shaping))
+                last = 0.0 if ends_in_success else phi[-1]
+                self.assertAlmostEqual(discounted, lam * (gamma ** T * last - phi[0]), places=9)
+                for t, (r, info) in enumerate(run[1:]):
+                    self.assertAlmostEqual(info["score"], info["progress"], places=9)  # the oracle's Phi is the label
+
+    def test_succeeding_is_worth_at_least_hovering_for_the_rewards_that_keep_the_optimum(self):
+        """Two fixed trajectories in the real environment: the scripted grasp that lifts the can to the
+        goal (the episode ends), and the same grasp hovering 2 cm short of the goal until max_steps.
+        Discounted at 0.99: sparse, dsrl and shaped pay succeeding at least as much; shaped more;
+        dense pays hovering more (why `config check` warns about it)."""
+        gamma = 0.99
+        def ret(reward, policy):
+            run = run_scripted(make(f"rl.reward={reward}", f"rl.gamma={gamma}"), self.SEED, policy=policy)
+            return sum(gamma ** t * r for t, (r, _) in enumerate(run[1:])), run[-1][1]
+        for reward in ("sparse", "dsrl", "shaped", "dense"):
+            with self.subTest(reward=reward):
+                succeed, end_s = ret(reward, scripted)
+                hover, end_h = ret(reward, hovering)
+                self.assertTrue(end_s["success"])
+                self.assertFalse(end_h["success"])
+                self.assertEqual(end_h["phase"], "lift")  # held, 3 cm up: short of the goal
+                self.assertEqual(end_h["step"], 100)
+                if reward == "dense":
+                    self.assertGreater(hover, succeed)
+                else:
+                    self.assertGreaterEqual(succeed, hover)
+                if reward == "shaped":
+                    self.assertGreater(succeed, hover + 0.1)
+
+    def test_dense_forms_can_score_every_c_steps(self):
+        """rl.score_every = 5: the scorer is asked at reset, on every fifth step and on the last; the
+        reward holds the last score between."""
+        for reward in ("dense", "dsrl", "shaped"):
+            with self.subTest(reward=reward):
+                run = run_scripted(make(f"rl.reward={reward}", "rl.score_every=5"), self.SEED)
+                self.assertIsNotNone(run[0][1]["score"])
+                held = run[0][1]["score"]
+                last = len(run) - 2
+                for t, (r, info) in enumerate(run[1:]):
+                    self.assertEqual(info["score"] is not None, (t + 1) % 5 == 0 or t == last, f"step {t}")
+                    previous, held = held, (info["score"] if info["score"] is not None else held)
+                    if reward == "dense":
+                        self.assertAlmostEqual(r, held, places=9)
+                    elif reward == "dsrl" and t != last:
+                        self.assertAlmostEqual(r, -1.0 + held, places=9)
+                    elif reward == "shaped":
+                        sparse = 1.0 if info["success"] else 0.0
+                        nxt = 0.0 if info["success"] else held
+                        self.assertAlmostEqual(r, sparse + 0.99 * nxt - previous, places=9)
 
     def test_a_learned_model_scores_the_frames_of_its_camera(self):
         """The learned model (its ONNX export: this process holds PyTorch) sees the exterior camera at

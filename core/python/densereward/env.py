@@ -6,7 +6,7 @@ clipped (info["action_clipped"]) or refused with rl.out_of_bounds=error; non-fin
 ValueError. Observations: a dict of float32 "joint_state" (arm positions, arm velocities, gripper
 opening), "ee_pose" and, with rl.privileged, "object_pose" (position, then quaternion w x y z), and
 one (size, size, 3) uint8 image per camera of rl.cameras, under its name. The reward is rl.reward's
-(sparse, dense, ppo, dsrl; configs/rl.yaml says each). info: task, instruction, phase, progress (the
+(sparse, shaped, dense, ppo, dsrl; configs/rl.yaml says each). info: task, instruction, phase, progress (the
 dataset's label of the state), events of the step, success / is_success, collision, dropped,
 holding (the label's grasp: gripped, off the table, moving with the hand), container_position (with
 rl.privileged), action_clipped, score (the scorer's, when the step asked it) and step.

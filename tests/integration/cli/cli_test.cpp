@@ -76,6 +76,31 @@ TEST(Cli, ConfigCheckDefault) {
   EXPECT_NE(r.output.find(": ok ("), std::string::npos) << r.output;
 }
 
+// A reward positive on every step (or chunk) with termination on success pays hovering short of
+// the goal more than reaching it: `config check` says so, naming the keys; the config is still ok.
+// Shaping weights and discounts outside [0, 1] and a scoring interval of 0 are refused.
+TEST(Cli, ConfigCheckWarnsOfARewardThatPaysLingering) {
+  const std::string check = "config check " + kConfigs + "rl.yaml ";
+  for (const std::string reward : {"dense", "ppo"}) {
+    CliRun r = run(check + "--set rl.reward=" + reward);
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("warning: rl.reward: " + reward + " pays a positive score on every"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("rl.terminate_on_success: true"), std::string::npos) << r.output;
+  }
+  for (const std::string sets : {"--set rl.reward=shaped", "--set rl.reward=dsrl", "--set rl.reward=sparse",
+                                 "--set rl.reward=dense --set rl.terminate_on_success=false",
+                                 "--set rl.reward=ppo --set rl.beta=0"}) {
+    CliRun r = run(check + sets);
+    EXPECT_EQ(r.code, 0) << sets << "\n" << r.output;
+    EXPECT_EQ(r.output.find("warning: rl.reward"), std::string::npos) << sets << "\n" << r.output;
+  }
+  for (const std::string bad : {"rl.shaping_lambda=1.5", "rl.gamma=-0.1", "rl.gamma=1.01", "rl.score_every=0", "rl.chunk=0"}) {
+    CliRun r = run(check + "--set " + bad);
+    EXPECT_EQ(r.code, 2) << bad << "\n" << r.output;
+    EXPECT_NE(r.output.find(bad.substr(0, bad.find('='))), std::string::npos) << bad << "\n" << r.output;
+  }
+}
+
 // `config check` builds the world as `generate` does before its first attempt (the same code), so
 // what generate would refuse at once is refused here, naming what to change.
 TEST(Cli, ConfigCheckRunsTheChecksGenerateRuns) {
