@@ -464,6 +464,61 @@ class Training(unittest.TestCase):
         self.assertTrue(np.all(np.abs(action) <= 1))
 
 
+class Finetune(unittest.TestCase):
+    """experiments/rl_finetune/finetune.py end to end on a tiny budget, and its base policy."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.out = os.path.join(WORK, "finetune")
+        cls.script = os.path.join(SRC, "experiments", "rl_finetune", "finetune.py")
+        run = subprocess.run([sys.executable, cls.script, "--out", cls.out, "--demos", "2", "--seeds", "0",
+                              "--steps", "400", "--eval-every", "200", "--eval-scenes", "2", "--n-steps", "200",
+                              "--batch-size", "100", "--bc-iterations", "200", "--workers", "1", "--max-steps", "60",
+                              "--model", MODEL, "--model-dataset", DATASET],
+                             capture_output=True, text=True, env=dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path)))
+        cls.result = run
+
+    def test_every_row_runs_and_reports_its_curve(self):
+        self.assertEqual(self.result.returncode, 0, self.result.stderr[-3000:])
+        results = json.load(open(os.path.join(self.out, "results.json")))
+        self.assertEqual(sorted(results["rows"]), sorted(["sparse", "shaped_learned", "shaped_oracle", "ppo_learned"]))
+        for row, r in results["rows"].items():
+            self.assertEqual(r["steps"], [0, 200, 400], row)
+            self.assertTrue(all(0 <= x <= 1 for x in r["success_mean"]), row)
+        self.assertIn("| shaped_oracle | 1 |", open(os.path.join(self.out, "results.md")).read())
+        self.assertGreater(os.path.getsize(os.path.join(self.out, "curves.png")), 1000)
+        self.assertIn("disjoint", self.result.stdout)
+
+    def test_the_base_policy_saves_loads_acts_and_refuses_another_env(self):
+        self.assertEqual(self.result.returncode, 0, self.result.stderr[-3000:])
+        sys.path.insert(0, os.path.dirname(self.script))
+        import finetune
+        policy = finetune.BcPolicy.load(os.path.join(self.out, "bc.pt"), env=make())
+        env = make()
+        obs, _ = env.reset(seed=3)
+        for _ in range(5):
+            action = policy.act(obs)
+            self.assertEqual(action.shape, (4,))
+            self.assertTrue(np.all(np.abs(action) <= 1))
+            obs, *_ = env.step(action)
+        self.assertEqual(policy.act(obs).tolist(), policy.act(obs).tolist())  # deterministic
+        with self.assertRaises(ValueError) as e:  # no object pose in the observation: 7 values fewer
+            finetune.BcPolicy.load(os.path.join(self.out, "bc.pt"), env=make("rl.privileged=false"))
+        self.assertIn("observation values", str(e.exception))
+
+    def test_scenes_shared_with_the_reward_models_training_are_refused(self):
+        sys.path.insert(0, os.path.dirname(self.script))
+        import finetune
+        trained_on = finetune.model_training_scenes(DATASET)
+        self.assertEqual(len(trained_on), 2)
+        sets = {"test": set(finetune.scene_seeds("test", 5)), "reward model's training": trained_on}
+        finetune.refuse_shared(sets)  # disjoint: fine
+        sets["test"].add(next(iter(trained_on)))
+        with self.assertRaises(SystemExit) as e:
+            finetune.refuse_shared(sets)
+        self.assertIn("the test and reward model's training scenes share 1 seeds", str(e.exception))
+
+
 if __name__ == "__main__":
     os.makedirs(WORK, exist_ok=True)
     unittest.main(argv=[sys.argv[0], "-v"])
