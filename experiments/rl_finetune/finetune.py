@@ -17,6 +17,7 @@ Steps:
           shaped_oracle     sparse + potential-based shaping on the dataset's label (the ceiling)
           ppo_learned       the paper's PPO rule with the learned model (chunk --score-every)
           (without --model the learned rows are skipped, and said so)
+  ppo     warm-started from the BC net; with --critic-warmup N, only the critic learns for N steps
   eval    the deterministic policy on --eval-scenes held-out scenes at step 0 (the BC policy) and every
           --eval-every steps: success (the lift goal), grasp (the label's holding at any step), the
           best progress; a 95% Wilson interval per checkpoint and a t interval over the seeds.
@@ -26,7 +27,8 @@ Scenes: demonstration, validation and test scene seeds are hashed from ("rl-fine
 run seed, k). The script refuses to start when any two of these sets, or the reward model's training
 scenes (--model-dataset, the dataset the model was trained on), share a scene. --split val evaluates
 on the validation scenes (every choice: demos, budget, learning rate); --split test once, with the
-final recipe.
+final recipe, on the test set named by --test-set (the hash's kind: a set once seen is replaced by a
+new name, never reused for another recipe).
 
 Writes OUT/demos.npz, OUT/bc.pt, OUT/runs/ROW_SEED.json as each run ends (a rerun reuses them),
 OUT/results.json, OUT/results.md and OUT/curves.png.
@@ -85,9 +87,14 @@ def model_training_scenes(dataset):
     return {int(data[i]["seed"]) for i in range(len(data))}
 
 
+def eval_kind(args):
+    return "val" if args.split == "val" else args.test_set
+
+
 def scene_sets(args, eval_seeds, train):
-    sets = {"demonstration": set(scene_seeds("demo", 10 * args.demos)), args.split: set(eval_seeds),
-            "other split": set(scene_seeds("test" if args.split == "val" else "val", args.eval_scenes))}
+    other = args.test_set if args.split == "val" else "val"
+    sets = {"demonstration": set(scene_seeds("demo", 10 * args.demos)), eval_kind(args): set(eval_seeds),
+            other: set(scene_seeds(other, args.eval_scenes))}
     for s, t in train.items():
         sets[f"training (run {s})"] = set(t)
     if args.model_dataset:
@@ -339,7 +346,19 @@ def finetune(job):
                 checkpoint(self.num_timesteps)
             return True
     checkpoint(0)
-    model.learn(total_timesteps=a.steps, callback=Every())
+    # Critic warm-up: for the first --critic-warmup steps only the value function learns (the
+    # actor's weights and its log-std frozen), so that the first policy updates use a critic that
+    # knows the BC policy's returns instead of a random one.
+    actor = list(pi.parameters()) + list(model.policy.action_net.parameters()) + [model.policy.log_std]
+    warmup = min(a.critic_warmup, a.steps)
+    if warmup > 0:
+        for q in actor:
+            q.requires_grad_(False)
+        model.learn(total_timesteps=warmup, callback=Every())
+        for q in actor:
+            q.requires_grad_(True)
+    if a.steps > warmup:
+        model.learn(total_timesteps=a.steps - warmup, callback=Every(), reset_num_timesteps=warmup == 0)
     if curve[-1]["steps"] != a.steps:
         checkpoint(a.steps)
     return {"row": job["row"], "seed": job["seed"], "curve": curve, "wall_s": round(time.time() - start, 1)}
@@ -417,6 +436,7 @@ def main():
     p.add_argument("--eval-every", type=int, default=10000)
     p.add_argument("--eval-scenes", type=int, default=50)
     p.add_argument("--split", choices=("val", "test"), default="val")
+    p.add_argument("--test-set", default="test", help="name of the test scenes (a new name for each recipe tested)")
     p.add_argument("--model", default="", help="the learned reward model's ONNX export (rows *_learned)")
     p.add_argument("--model-dataset", default="", help="the dataset the model was trained on: its scenes must not be evaluated")
     p.add_argument("--score-every", type=int, default=5)
@@ -427,6 +447,7 @@ def main():
     p.add_argument("--batch-size", type=int, default=250)
     p.add_argument("--n-epochs", type=int, default=5)
     p.add_argument("--log-std-init", type=float, default=-1.0)
+    p.add_argument("--critic-warmup", type=int, default=0, help="env steps at the start in which only the critic learns")
     p.add_argument("--workers", type=int, default=2)
     args = p.parse_args()
     os.makedirs(os.path.join(args.out, "runs"), exist_ok=True)
@@ -445,10 +466,10 @@ def main():
             log(f"no --model: rows {', '.join(skipped)} skipped")
         rows = [r for r in rows if not r.endswith("_learned")]
     seeds = [int(s) for s in args.seeds.split(",")]
-    eval_seeds = scene_seeds(args.split, args.eval_scenes)
+    eval_seeds = scene_seeds(eval_kind(args), args.eval_scenes)
     train = {s: scene_seeds("train", args.steps + 1, run=s) for s in seeds}  # an episode takes a step at least
     refuse_shared(scene_sets(args, eval_seeds, train))
-    log(f"scenes: {10 * args.demos} demonstration candidates, {len(eval_seeds)} {args.split}, "
+    log(f"scenes: {10 * args.demos} demonstration candidates, {len(eval_seeds)} {eval_kind(args)}, "
         f"{args.steps + 1} training per run{', the reward model' + chr(39) + 's training' if args.model_dataset else ''}: disjoint")
 
     import torch
@@ -482,7 +503,7 @@ def main():
     json.dump({"args": vars(args), "rows": summary, "wall_s": round(time.time() - t0, 1)},
               open(os.path.join(args.out, "results.json"), "w"), indent=1)
     with open(os.path.join(args.out, "results.md"), "w") as f:
-        f.write(f"{args.split} scenes: {args.eval_scenes}; {args.steps} PPO env steps per run; {args.demos} demonstrations\n\n")
+        f.write(f"{eval_kind(args)} scenes: {args.eval_scenes}; {args.steps} PPO env steps per run; {args.demos} demonstrations\n\n")
         f.write(table)
     plot(summary, os.path.join(args.out, "curves.png"))
     print(table)

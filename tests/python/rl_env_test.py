@@ -92,9 +92,9 @@ class Bindings(unittest.TestCase):
             densereward.Config(CONFIG, overrides=["rl.no_such_key=1"])
         self.assertIn("no_such_key", str(e.exception))
         with self.assertRaises(densereward.ConfigError) as e:  # a reward outside the choices, named with its key
-            densereward.Env(CONFIG, overrides=["rl.reward=shaped"])
+            densereward.Env(CONFIG, overrides=["rl.reward=lingering"])
         self.assertIn("rl.reward", str(e.exception))
-        self.assertIn("shaped", str(e.exception))
+        self.assertIn("lingering", str(e.exception))
         with self.assertRaises(ValueError):  # ConfigError is a ValueError
             densereward.Config(os.path.join(WORK, "missing.yaml"))
 
@@ -480,12 +480,14 @@ class Finetune(unittest.TestCase):
 
     def test_every_row_runs_and_reports_its_curve(self):
         self.assertEqual(self.result.returncode, 0, self.result.stderr[-3000:])
-        results = json.load(open(os.path.join(self.out, "results.json")))
+        with open(os.path.join(self.out, "results.json")) as f:
+            results = json.load(f)
         self.assertEqual(sorted(results["rows"]), sorted(["sparse", "shaped_learned", "shaped_oracle", "ppo_learned"]))
         for row, r in results["rows"].items():
             self.assertEqual(r["steps"], [0, 200, 400], row)
             self.assertTrue(all(0 <= x <= 1 for x in r["success_mean"]), row)
-        self.assertIn("| shaped_oracle | 1 |", open(os.path.join(self.out, "results.md")).read())
+        with open(os.path.join(self.out, "results.md")) as f:
+            self.assertIn("| shaped_oracle | 1 |", f.read())
         self.assertGreater(os.path.getsize(os.path.join(self.out, "curves.png")), 1000)
         self.assertIn("disjoint", self.result.stdout)
 
