@@ -4,7 +4,8 @@
 started from its weights, the same env-step budget and hyperparameters for every reward row.
 
     PYTHONPATH=build/python python experiments/rl_finetune/finetune.py --out out/rl_finetune \
-        --demos 10 --seeds 0,1,2,3,4 --steps 30000 --eval-every 10000 --eval-scenes 50 [--model M.onnx]
+        --demos 50 --seeds 0,1,2,3,4 --steps 40000 --eval-every 10000 --eval-scenes 50 \
+        --split test --test-set test2 --model MODEL.onnx --model-dataset MODEL_DATASET
 
 Steps:
   demos   the env's scripted pick-and-lift expert (the one the tests run), with Gaussian action noise,
@@ -397,7 +398,7 @@ def summarise(runs, rows, args):
         if sparse_final is not None:
             hit = [s for s, m in zip(steps, succ.mean(0)) if m >= sparse_final]
             reach = str(hit[0]) if hit else "not reached"
-        lo, hi = succ.mean(0)[-1] - half[-1], succ.mean(0)[-1] + half[-1]
+        lo, hi = max(0.0, succ.mean(0)[-1] - half[-1]), min(1.0, succ.mean(0)[-1] + half[-1])  # a rate stays in [0, 1]
         lines.append(f"| {row} | {n} | {succ.mean(0)[0]:.3f} | {succ.mean(0)[-1]:.3f} [{lo:.3f}, {hi:.3f}] | "
                      f"{grasp.mean(0)[-1]:.3f} | {prog.mean(0)[-1]:.3f} | {reach} |")
     return out, "\n".join(lines) + "\n"
@@ -411,7 +412,7 @@ def plot(summary, path):
     for row, s in summary.items():
         x, m, h = np.array(s["steps"]), np.array(s["success_mean"]), np.array(s["success_ci95_half"])
         axes[0].plot(x, m, marker="o", label=row)
-        axes[0].fill_between(x, m - h, m + h, alpha=0.2)
+        axes[0].fill_between(x, np.clip(m - h, 0, 1), np.clip(m + h, 0, 1), alpha=0.2)
         axes[1].plot(x, s["grasp_mean"], marker="o", label=row)
     axes[0].set(xlabel="PPO env steps", ylabel="held-out success (mean, 95% t interval over seeds)", ylim=(0, 1))
     axes[1].set(xlabel="PPO env steps", ylabel="held-out grasp rate (mean over seeds)", ylim=(0, 1))
