@@ -375,8 +375,10 @@ def t95(n):
 def summarise(runs, rows, args):
     out, lines = {}, []
     lines.append(f"| row | seeds | step 0 (BC) success | final success (mean, 95% t interval over seeds) | "
-                 f"final grasp | final best progress | steps to reach sparse's final rate |")
-    lines.append("|---|---|---|---|---|---|---|")
+                 f"final - sparse, paired by seed (mean, 95% t) | final grasp | final best progress | "
+                 f"steps to reach sparse's final rate |")
+    lines.append("|---|---|---|---|---|---|---|---|")
+    sparse_by_seed = {r["seed"]: r["curve"][-1]["success"] for r in runs if r["row"] == "sparse"}
     sparse_final = None
     for row in rows:
         rs = [r for r in runs if r["row"] == row]
@@ -399,7 +401,15 @@ def summarise(runs, rows, args):
             hit = [s for s, m in zip(steps, succ.mean(0)) if m >= sparse_final]
             reach = str(hit[0]) if hit else "not reached"
         lo, hi = max(0.0, succ.mean(0)[-1] - half[-1]), min(1.0, succ.mean(0)[-1] + half[-1])  # a rate stays in [0, 1]
-        lines.append(f"| {row} | {n} | {succ.mean(0)[0]:.3f} | {succ.mean(0)[-1]:.3f} [{lo:.3f}, {hi:.3f}] | "
+        # The rows share their seeds' training scenes and PPO seeds: a paired difference removes the
+        # seed's own luck, which dominates the spread.
+        diffs = [r["curve"][-1]["success"] - sparse_by_seed[r["seed"]] for r in rs if r["seed"] in sparse_by_seed]
+        paired = "n/a"
+        if row != "sparse" and len(diffs) > 1:
+            d, dh = float(np.mean(diffs)), t95(len(diffs) - 1) * float(np.std(diffs, ddof=1)) / math.sqrt(len(diffs))
+            out[row]["paired_difference"] = {"mean": d, "ci95_half": dh, "seeds": len(diffs)}
+            paired = f"{d:+.3f} [{d - dh:+.3f}, {d + dh:+.3f}]"
+        lines.append(f"| {row} | {n} | {succ.mean(0)[0]:.3f} | {succ.mean(0)[-1]:.3f} [{lo:.3f}, {hi:.3f}] | {paired} | "
                      f"{grasp.mean(0)[-1]:.3f} | {prog.mean(0)[-1]:.3f} | {reach} |")
     return out, "\n".join(lines) + "\n"
 
@@ -450,6 +460,7 @@ def main():
     p.add_argument("--log-std-init", type=float, default=-1.0)
     p.add_argument("--critic-warmup", type=int, default=0, help="env steps at the start in which only the critic learns")
     p.add_argument("--workers", type=int, default=2)
+    p.add_argument("--bc-only", action="store_true", help="evaluate the base policy alone and stop")
     args = p.parse_args()
     os.makedirs(os.path.join(args.out, "runs"), exist_ok=True)
     t0 = time.time()
@@ -475,11 +486,20 @@ def main():
 
     import torch
     torch.set_num_threads(1)
+    import densereward
     bc_path = os.path.join(args.out, "bc.pt")
     obs, act, used = collect_demos(args, log)
     np.savez(os.path.join(args.out, "demos.npz"), obs=obs, act=act, seeds=np.array(used, dtype=np.uint64))
     bc = train_bc(obs, act, args, log)
     bc.save(bc_path)
+    if args.bc_only:  # how good the base policy is, alone (choose --demos with it on --split val)
+        env = Normalised(densereward.Env(args.config, overrides=env_overrides(args) + ["rl.reward=sparse"]),
+                         bc.mean, bc.std).wrap()
+        e = evaluate(lambda o: np.clip(bc.net(torch.as_tensor(o)[None])[0].detach().numpy(), -1, 1), env, eval_seeds)
+        json.dump(e, open(os.path.join(args.out, "bc_eval.json"), "w"))
+        log(f"bc alone, {args.demos} demonstrations, {eval_kind(args)} scenes: success {e['success']:.2f} "
+            f"(95% Wilson {e['success_ci95'][0]:.2f}-{e['success_ci95'][1]:.2f}), grasp {e['grasp']:.2f}")
+        return
 
     jobs, runs = [], []
     for row in rows:
