@@ -24,7 +24,7 @@ set_target_properties(_densereward PROPERTIES UNITY_BUILD OFF
 target_link_libraries(_densereward PRIVATE densereward_core)
 densereward_project_warnings(_densereward)
 
-set(DENSEREWARD_PYTHON_FILES __init__.py env.py)
+set(DENSEREWARD_PYTHON_FILES __init__.py env.py expert.py)
 foreach(f ${DENSEREWARD_PYTHON_FILES})
   configure_file(densereward/${f} ${DENSEREWARD_PYTHON_DIR}/${f} COPYONLY)
 endforeach()

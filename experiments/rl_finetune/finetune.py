@@ -8,7 +8,7 @@ started from its weights, the same env-step budget and hyperparameters for every
         --split test --test-set test2 --model MODEL.onnx --model-dataset MODEL_DATASET
 
 Steps:
-  demos   the env's scripted pick-and-lift expert (the one the tests run), with Gaussian action noise,
+  demos   the package's scripted pick-and-lift expert (densereward.lift_expert), with Gaussian action noise,
           on demonstration scenes; its successful episodes are the demonstrations (--demos of them)
   bc      an MLP (--hidden, tanh) regressed on the demonstrations' (observation, action) pairs; saved
           with its observation and action sizes, refused by an env of other sizes
@@ -119,28 +119,7 @@ def flat(obs):
 
 
 # ---------------------------------------------------------------------------------------------
-# The demonstrations: the scripted expert of tests/python/rl_env_test.py, with noise.
-
-def expert(obs, stage):
-    ee, obj = obs["ee_pose"][:3].astype(float), obs["object_pose"][:3].astype(float)
-    s = stage.setdefault("name", "above")
-    if s == "above":
-        target, grip = obj + [0, 0, 0.10], -1.0
-        if np.linalg.norm(target - ee) < 0.01:
-            stage["name"] = "down"
-    elif s == "down":
-        target, grip = obj + [0, 0, 0.035], -1.0
-        if np.linalg.norm(target - ee) < 0.008:
-            stage["name"], stage["closing"] = "close", 0
-    elif s == "close":
-        target, grip = ee, 1.0
-        stage["closing"] += 1
-        if stage["closing"] >= 8:
-            stage["name"] = "up"
-    else:
-        target, grip = ee + [0, 0, 0.02], 1.0
-    return np.append(np.clip((target - ee) / 0.02, -1, 1), grip)
-
+# The demonstrations: the package's scripted expert (densereward.lift_expert), with noise.
 
 def collect_demos(args, log):
     import densereward
@@ -154,7 +133,7 @@ def collect_demos(args, log):
         obs, _ = env.reset(seed=seed)
         stage, o, a = {}, [], []
         while True:
-            action = np.clip(expert(obs, stage) + rng.normal(0, args.demo_noise, 4) * [1, 1, 1, 0], -1, 1)
+            action = np.clip(densereward.lift_expert(obs, stage) + rng.normal(0, args.demo_noise, 4) * [1, 1, 1, 0], -1, 1)
             o.append(flat(obs))
             a.append(action.astype(np.float32))
             obs, _, term, trunc, info = env.step(action)
@@ -236,36 +215,26 @@ def train_bc(obs, act, args, log):
 # ---------------------------------------------------------------------------------------------
 # Evaluation and fine-tuning.
 
-class Normalised:
-    """The observation as the BC net sees it (flattened, standardised by the demonstrations'
-    statistics), so PPO's copy of the net sees the same inputs."""
+def state_env(env, mean, std, scene_seeds=None):
+    """`env` observed as the BC net sees it (flattened, standardised by the demonstrations'
+    statistics), so PPO's copy of the net sees the same inputs; with `scene_seeds`, every reset
+    takes the next of them (the hashed training scenes)."""
+    import gymnasium
+    seeds = iter(scene_seeds) if scene_seeds is not None else None
 
-    def __init__(self, env, mean, std):
-        import gymnasium
-        self.env, self.mean, self.std = env, mean, std
-        self.observation_space = gymnasium.spaces.Box(-np.inf, np.inf, mean.shape, np.float32)
-        self.action_space = env.action_space
+    class StateEnv(gymnasium.ObservationWrapper):
+        def __init__(self):
+            super().__init__(env)
+            self.observation_space = gymnasium.spaces.Box(-np.inf, np.inf, mean.shape, np.float32)
 
-    def wrap(self):
-        import gymnasium
-        outer = self
+        def reset(self, **kw):
+            if seeds is not None:
+                kw["seed"] = next(seeds)
+            return super().reset(**kw)
 
-        class Wrapped(gymnasium.Wrapper):
-            def __init__(self):
-                super().__init__(outer.env)
-                self.observation_space = outer.observation_space
-
-            def reset(self, **kw):
-                obs, info = self.env.reset(**kw)
-                return outer.norm(obs), info
-
-            def step(self, action):
-                obs, r, term, trunc, info = self.env.step(action)
-                return outer.norm(obs), r, term, trunc, info
-        return Wrapped()
-
-    def norm(self, obs):
-        return ((flat(obs) - self.mean) / self.std).astype(np.float32)
+        def observation(self, obs):
+            return ((flat(obs) - mean) / std).astype(np.float32)
+    return StateEnv()
 
 
 def wilson(k, n, z=1.96):
@@ -308,18 +277,10 @@ def finetune(job):
 
     a = argparse.Namespace(**job["args"])
     bc = BcPolicy.load(job["bc"])
-    norm_train = Normalised(densereward.Env(a.config, overrides=env_overrides(a) + row_overrides(job["row"], a)),
-                            bc.mean, bc.std)
-    bc.check(norm_train.env)
-    train_seeds = iter(job["train_seeds"])
-
-    class SceneSeeded(type(norm_train.wrap())):
-        def reset(self, **kw):  # every training episode on a hashed training scene
-            kw["seed"] = next(train_seeds)
-            return super().reset(**kw)
-    env = SceneSeeded()
-    eval_norm = Normalised(densereward.Env(a.config, overrides=env_overrides(a) + ["rl.reward=sparse"]), bc.mean, bc.std)
-    eval_env = eval_norm.wrap()
+    core = densereward.Env(a.config, overrides=env_overrides(a) + row_overrides(job["row"], a))
+    bc.check(core)
+    env = state_env(core, bc.mean, bc.std, job["train_seeds"])
+    eval_env = state_env(densereward.Env(a.config, overrides=env_overrides(a) + ["rl.reward=sparse"]), bc.mean, bc.std)
     model = PPO("MlpPolicy", env, learning_rate=a.lr, n_steps=a.n_steps, batch_size=a.batch_size, n_epochs=a.n_epochs,
                 gamma=a.gamma, ent_coef=0.0, seed=job["seed"], device="cpu", verbose=0,
                 policy_kwargs={"net_arch": {"pi": [a.hidden, a.hidden], "vf": [a.hidden, a.hidden]},
@@ -367,9 +328,10 @@ def finetune(job):
 
 # ---------------------------------------------------------------------------------------------
 
-def t95(n):
-    table = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306, 9: 2.262}
-    return table.get(n, 1.96)
+def t95(dof):
+    """The two-sided 95% quantile of Student's t with `dof` degrees of freedom."""
+    from scipy.stats import t
+    return float(t.ppf(0.975, dof))
 
 
 def summarise(runs, rows, args):
@@ -493,8 +455,8 @@ def main():
     bc = train_bc(obs, act, args, log)
     bc.save(bc_path)
     if args.bc_only:  # how good the base policy is, alone (choose --demos with it on --split val)
-        env = Normalised(densereward.Env(args.config, overrides=env_overrides(args) + ["rl.reward=sparse"]),
-                         bc.mean, bc.std).wrap()
+        env = state_env(densereward.Env(args.config, overrides=env_overrides(args) + ["rl.reward=sparse"]),
+                        bc.mean, bc.std)
         e = evaluate(lambda o: np.clip(bc.net(torch.as_tensor(o)[None])[0].detach().numpy(), -1, 1), env, eval_seeds)
         json.dump(e, open(os.path.join(args.out, "bc_eval.json"), "w"))
         log(f"bc alone, {args.demos} demonstrations, {eval_kind(args)} scenes: success {e['success']:.2f} "

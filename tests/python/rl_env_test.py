@@ -42,26 +42,8 @@ def make(*overrides, **kwargs):
 
 
 def scripted(obs, stage):
-    """A scripted pick-and-lift from the privileged state: above the object, down, close, up.
-    `stage` is a dict the caller keeps across steps."""
-    ee, obj = obs["ee_pose"][:3].astype(float), obs["object_pose"][:3].astype(float)
-    s = stage.setdefault("name", "above")
-    if s == "above":
-        target, grip = obj + [0, 0, 0.10], -1.0
-        if np.linalg.norm(target - ee) < 0.01:
-            stage["name"] = "down"
-    elif s == "down":
-        target, grip = obj + [0, 0, 0.035], -1.0  # the fingertips around the can, the palm above it
-        if np.linalg.norm(target - ee) < 0.008:
-            stage["name"], stage["closing"] = "close", 0
-    elif s == "close":
-        target, grip = ee, 1.0
-        stage["closing"] += 1
-        if stage["closing"] >= 8:
-            stage["name"] = "up"
-    else:
-        target, grip = ee + [0, 0, 0.02], 1.0
-    return np.append(np.clip((target - ee) / 0.02, -1, 1), grip).astype(np.float32)
+    """The package's scripted pick-and-lift (densereward.lift_expert)."""
+    return densereward.lift_expert(obs, stage).astype(np.float32)
 
 
 def hovering(obs, stage):
@@ -241,7 +223,7 @@ class Rewards(unittest.TestCase):
             if np.linalg.norm(plate[:2] - obs["object_pose"][:2]) < 0.03 or term or trunc:
                 break
         self.assertLess(np.linalg.norm(plate[:2] - obs["object_pose"][:2]), 0.03, "the can lies on the plate")
-        self.assertIn("grasp", [info["phase"]])  # it touched the can
+        self.assertEqual(info["phase"], "grasp")  # it touched the can
         self.assertLessEqual(max(progress), touch_share + 1e-9)
 
     def test_dense_oracle_rises_through_the_grasp(self):

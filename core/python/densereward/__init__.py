@@ -13,8 +13,9 @@ import gymnasium
 
 from ._densereward import Config, ConfigError, Dataset, RunError, Scorer
 from .env import Env, default_config
+from .expert import lift_expert
 
-__all__ = ["Config", "ConfigError", "Dataset", "Env", "RunError", "Scorer", "default_config"]
+__all__ = ["Config", "ConfigError", "Dataset", "Env", "RunError", "Scorer", "default_config", "lift_expert"]
 
 # Pick-and-lift (the RL experiment's task) and pick-and-place, on configs/rl.yaml; keyword arguments
 # of gymnasium.make go to Env (config, overrides, plugin_paths, render_mode).
