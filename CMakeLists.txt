@@ -47,6 +47,7 @@ if(DENSEREWARD_SANITIZE)
 endif()
 
 include(GNUInstallDirs)
+include(cmake/dependencies.cmake)
 # Plugins live in <prefix>/lib/densereward/plugins, in the build tree as in an install, so the
 # loader finds them next to the executable (<prefix>/bin/../lib/densereward/plugins) either way.
 set(DENSEREWARD_PLUGIN_SUBDIR "lib/densereward/plugins")

@@ -101,9 +101,16 @@ target_link_libraries(densereward_core PUBLIC DenseReward::sdk yaml-cpp ${CMAKE_
   opencv_videoio nlohmann_json::nlohmann_json PkgConfig::HTTPLIB ZLIB::ZLIB OpenSSL::Crypto)
 target_include_directories(densereward_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(densereward_core PUBLIC ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
-target_compile_definitions(densereward_core PRIVATE
-  DENSEREWARD_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${DENSEREWARD_PLUGIN_SUBDIR}"
-  DENSEREWARD_PLUGIN_SUBDIR="${DENSEREWARD_PLUGIN_SUBDIR}")
+target_compile_definitions(densereward_core PRIVATE DENSEREWARD_PLUGIN_SUBDIR="${DENSEREWARD_PLUGIN_SUBDIR}")
+# The install prefix's plugin folder, a last place to look, reaches one file only, outside the unity
+# batches. A wheel has none: its prefix is a temporary folder that pip moves, so the core finds the
+# plugins beside itself.
+set(DENSEREWARD_PREFIX_PLUGIN_DIR "${CMAKE_INSTALL_PREFIX}/${DENSEREWARD_PLUGIN_SUBDIR}")
+if(SKBUILD)
+  set(DENSEREWARD_PREFIX_PLUGIN_DIR "")
+endif()
+set_source_files_properties(plugin_loader/plugin_registry.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON
+  COMPILE_DEFINITIONS DENSEREWARD_INSTALL_PLUGIN_DIR="${DENSEREWARD_PREFIX_PLUGIN_DIR}")
 densereward_project_warnings(densereward_core)
 # Where shipped_file() finds the source tree's configs when nothing is installed; one file only, so
 # that the absolute path keeps ccache's other entries valid in any clone.

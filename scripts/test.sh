@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The test suite: installs what is needed, builds, runs the tests with ctest (all but two, below); then the suite
+# The test suite: installs what is needed, builds, runs the tests with ctest (all but two, below); `pip install .`
+# into a fresh virtual environment (tests/python/pip_install_test.sh); then the suite
 # again under AddressSanitizer + UndefinedBehaviorSanitizer, the worker pool and the reward
 # service under ThreadSanitizer (scripts/sanitizers.sh), and every fuzz harness for 30 s
 # (scripts/fuzz.sh, clang + libFuzzer).
@@ -16,6 +17,8 @@ bash scripts/python_env.sh > /dev/null
 (cd build && ctest --output-on-failure -j "$(nproc)" \
   -E "FailureModes\.(SmoothIsJitteryCompletesAndIsTheScaledSuccessCurve|CollisionHitsTheSceneAndPeaksAtTheCollision)/simbody")
 
+echo "== pip install . in a fresh virtual environment, used from outside the tree =="
+bash tests/python/pip_install_test.sh
 echo "== the test suite under ASan+UBSan =="
 bash scripts/sanitizers.sh asan
 echo "== the worker pool and the service under TSan =="

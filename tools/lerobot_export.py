@@ -32,11 +32,19 @@ import shutil
 import sys
 import time
 
-import av
-import h5py
-import numpy as np
-import pyarrow as pa
-import pyarrow.parquet as pq
+# Exit status 3 (and no traceback) when this interpreter lacks a module the export needs:
+# `densereward export lerobot` reports it with the interpreter's name and the package extra.
+MISSING_MODULES_EXIT = 3
+try:
+    import av
+    import h5py
+    import numpy as np
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+except ImportError as e:
+    print(f"lerobot_export.py: {sys.executable} cannot import {e.name or e}: the export needs pyarrow, av (PyAV), "
+          "h5py and numpy (pip install 'densereward[lerobot]', or pip install pyarrow av h5py numpy)", file=sys.stderr)
+    sys.exit(MISSING_MODULES_EXIT)
 
 CHUNK_SIZE = 1000  # files per chunk, LeRobot's default
 DATA_FILE_MB = 100  # LeRobot's default caps per file

@@ -177,6 +177,7 @@ struct BoundDataset {
 
 PYBIND11_MODULE(_densereward, m) {
   m.doc() = "DenseReward's C++ core (the densereward package wraps it)";
+  m.attr("__version__") = DENSEREWARD_VERSION;  // the project's one version (CMakeLists.txt's project())
   static py::exception<ConfigError> config_error(m, "ConfigError", PyExc_ValueError);
   static py::exception<RunError> run_error(m, "RunError", PyExc_RuntimeError);
   py::register_exception_translator([](std::exception_ptr p) {

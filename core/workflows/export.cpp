@@ -40,6 +40,11 @@ void export_lerobot_dataset(const std::string& dataset, const LerobotOptions& o,
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
+  constexpr int kMissingModules = 3;  // tools/lerobot_export.py: MISSING_MODULES_EXIT
+  if (WIFEXITED(status) && WEXITSTATUS(status) == kMissingModules)
+    throw RunError("the LeRobot export needs pyarrow, PyAV and h5py in the Python that runs it (" + o.python +
+                   "): install them there (pip install 'densereward[lerobot]', or pip install pyarrow av h5py), or name another Python with "
+                   "--python or DENSEREWARD_PYTHON (a pip-installed densereward uses its own environment's)");
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     throw RunError("the LeRobot export failed (" + o.python + " " + o.tool + " exited " +
                    (WIFEXITED(status) ? std::to_string(WEXITSTATUS(status)) : std::string("on a signal")) +

@@ -35,7 +35,12 @@ function(densereward_add_plugin NAME)
     add_custom_command(TARGET ${target} POST_BUILD
       COMMAND ${CMAKE_COMMAND} -E create_symlink ${target}.so densereward_${alias}.so
       WORKING_DIRECTORY $<TARGET_FILE_DIR:${target}> VERBATIM)
-    install(CODE "execute_process(COMMAND \${CMAKE_COMMAND} -E create_symlink ${target}.so densereward_${alias}.so
-      WORKING_DIRECTORY \$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${DENSEREWARD_PLUGIN_INSTALL_DIR})")
+    # A wheel cannot hold a symbolic link (pip would unpack a second copy of the library, and two
+    # libraries registering one name are refused), so a wheel has none: the registry finds an alias
+    # by scanning the plugin folder.
+    if(NOT SKBUILD)
+      install(CODE "execute_process(COMMAND \${CMAKE_COMMAND} -E create_symlink ${target}.so densereward_${alias}.so
+        WORKING_DIRECTORY \$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${DENSEREWARD_PLUGIN_INSTALL_DIR})")
+    endif()
   endforeach()
 endfunction()

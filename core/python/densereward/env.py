@@ -16,19 +16,15 @@ message, and the env is usable again after reset(). An engine that gives up mid-
 state) ends the episode instead: truncated, reward 0, the last good observation, and its reason in
 info["physics_fault"].
 """
-import os
-
-import gymnasium
+try:
+    import gymnasium
+    from gymnasium import spaces
+except ImportError as e:
+    raise ImportError(f"densereward.Env needs gymnasium ({e}); install it with: pip install 'densereward[gym]'") from e
 import numpy as np
-from gymnasium import spaces
 
-from . import _paths
+from . import default_config
 from ._densereward import RlEnv
-
-
-def default_config():
-    """The packaged configs/rl.yaml (MuJoCo, the paper's table scene)."""
-    return os.path.join(_paths.CONFIG_DIR, "rl.yaml")
 
 
 class Env(gymnasium.Env):
