@@ -74,7 +74,8 @@ int ablate(Context& ctx, const std::string& file);
 
 // serve (serve_command.cpp): the bearer token comes from `token_file` or
 // $DENSEREWARD_SERVICE_TOKEN, never from an argument.
-int serve(Context& ctx, const std::string& scorer, const ServiceOptions& options, const std::string& token_file);
+int serve(Context& ctx, const std::string& scorer, const ServiceOptions& options, const std::string& token_file,
+          bool allow_unauthenticated);
 // mpc (mpc_command.cpp)
 int mpc(Context& ctx, const MpcRequest& request);
 // explain (explain_command.cpp): a candidate-group recording's rank correlations, and for the

@@ -318,6 +318,7 @@ void add_shape_command(CLI::App& app, Front& f) {
 void add_serve_command(CLI::App& app, Front& f) {
   struct Args {
     std::string scorer, token_file;
+    bool allow_unauthenticated = false;
     densereward::ServiceOptions service;
   };
   auto a = std::make_shared<Args>();
@@ -329,18 +330,37 @@ void add_serve_command(CLI::App& app, Front& f) {
       ->check(CLI::Range(0, 65535));
   serve->add_option("--host", service.host, "address to bind")->capture_default_str();
   serve->add_option("--max-batch", service.max_batch, "most items per /score_batch")->capture_default_str();
-  serve->add_option("--max-image-side", service.max_image_side, "largest image side accepted (px)")
+  serve->add_option("--max-image-side", service.max_image_side, "largest image side accepted (px, at most 65535)")
       ->capture_default_str();
   serve->add_option("--max-body-bytes", service.max_body_bytes, "largest request body accepted (bytes; more get 413)")
       ->capture_default_str()->check(CLI::Range(size_t{1024}, size_t{1} << 34));
   serve->add_option("--max-in-flight", service.threads, "score requests served at once (more get 429)")
       ->capture_default_str()->check(CLI::Range(1, 1024));
+  serve->add_option("--max-json-depth", service.max_json_depth, "deepest nesting of arrays and objects in a body (more: 400)")
+      ->capture_default_str();
+  serve->add_option("--max-request-pixels", service.max_request_pixels,
+                    "decoded pixels one request's images may hold, counted from their headers (more: 413)")
+      ->capture_default_str();
+  serve->add_option("--max-pixels-in-flight", service.max_pixels_in_flight,
+                    "decoded pixels all requests together may hold (more: 429)")
+      ->capture_default_str();
+  serve->add_option("--max-connections", service.max_connections, "connections served at once, one thread each")
+      ->capture_default_str();
+  serve->add_option("--max-waiting", service.max_waiting,
+                    "connections sending a request or idle at once; beyond, the longest waiting is cut (408)")
+      ->capture_default_str();
+  serve->add_option("--request-timeout", service.request_timeout_s, "seconds a connection has to send one whole request (then 408)")
+      ->capture_default_str();
   serve->add_option("--token-file", a->token_file,
                     "require 'Authorization: Bearer TOKEN' on every request, TOKEN read from this file "
                     "(or from $DENSEREWARD_SERVICE_TOKEN; never from the command line)")
       ->type_name("FILE");
+  serve->add_flag("--allow-unauthenticated", a->allow_unauthenticated,
+                  "serve a --host other than loopback without a token (anyone who reaches the port may use it)");
   add_override_option(*serve, f);
-  serve->callback([&f, a] { f.run([&](Context& c) { return cli::serve(c, a->scorer, a->service, a->token_file); }); });
+  serve->callback([&f, a] {
+    f.run([&](Context& c) { return cli::serve(c, a->scorer, a->service, a->token_file, a->allow_unauthenticated); });
+  });
 }
 
 void add_mpc_command(CLI::App& app, Front& f) {

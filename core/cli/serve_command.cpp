@@ -13,8 +13,10 @@
 
 namespace densereward::cli {
 
-int serve(Context& ctx, const std::string& scorer_name, const ServiceOptions& given, const std::string& token_file) {
+int serve(Context& ctx, const std::string& scorer_name, const ServiceOptions& given, const std::string& token_file,
+          bool allow_unauthenticated) {
   ServiceOptions options = given;
+  check_service_options(options);
   if (!token_file.empty()) {
     std::ifstream in(token_file);
     if (!in) throw ConfigError("--token-file '" + token_file + "' cannot be read");
@@ -23,6 +25,16 @@ int serve(Context& ctx, const std::string& scorer_name, const ServiceOptions& gi
     if (options.token.empty()) throw ConfigError("--token-file '" + token_file + "' holds no token on its first line");
   } else if (const char* t = std::getenv("DENSEREWARD_SERVICE_TOKEN"); t && *t) {
     options.token = t;
+  }
+  // Beyond loopback anyone who reaches the port can use the scorer (and its CPU): a token, or a
+  // flag that says so.
+  if (!is_loopback_host(options.host)) {
+    if (options.token.empty() && !allow_unauthenticated)
+      throw ConfigError("--host " + options.host + " serves beyond this machine without a token: give --token-file "
+                        "(or $DENSEREWARD_SERVICE_TOKEN), or --allow-unauthenticated to serve it open");
+    if (options.token.empty())
+      std::cerr << "warning: serving on " << options.host << " without a token (--allow-unauthenticated): anyone who "
+                << "reaches this port can use the scorer\n";
   }
   auto scorer = ctx.make_scorer(scorer_name);
   // Signals are taken by one thread with sigwait, which then stops the server: nothing unsafe

@@ -1,11 +1,14 @@
 #!/usr/bin/python3
 """The reward service against a live server on loopback, through the stdlib example client:
-scores one and a batch of 28, refuses bad requests with 400 and keeps serving, reports latency.
+scores one and a batch of 28, refuses bad requests with 400 and keeps serving, reports latency;
+then as a hostile client would (modest numbers here; tests/bench/service_attack_bench.py has the
+full ones): nesting, a pixel bomb, slow and idle clients, a flood, and option ranges.
 Usage: service_test.py DENSEREWARD_BINARY CLIENT_DIR FIXTURE_SCORER_DIR"""
 import base64
 import io
 import json
 import os
+import socket
 import struct
 import subprocess
 import sys
@@ -91,7 +94,9 @@ try:
     huge = bytearray(png_from_rgb(1, 1, b"\x10\x20\x30"))
     huge[16:24] = struct.pack(">II", 30000, 30000)
     expect_400(lambda: client.score("x", [bytes(huge)]), "is 30000x30000, larger than the limit of 2048 px")
-    expect_400(lambda: client.score("x", [png[:60]]), "is a PNG image of 64x64 that cannot be decoded")
+    # time_linear reads no image: a PNG cut short is checked (its header) but never decoded.
+    if abs(client.score("x", [png[:60]], frame_index=0, episode_length=1) - 1.0) > 1e-9:
+        fail("an image was decoded for a scorer that reads none")
     jpeg = io.BytesIO()
     PIL.Image.new("RGB", (64, 48), (200, 30, 30)).save(jpeg, "JPEG")
     jpeg = bytearray(jpeg.getvalue())
@@ -227,6 +232,7 @@ try:
     url = line.split()[-1]
     client = RewardClient(url, timeout=10)
     expect_json_error(url + "/score", b"{" + b" " * 8192 + b"}", 413, "larger than the limit of 4096 bytes")
+    expect_400(lambda: client.score("x", [png[:60]]), "is a PNG image of 64x64 that cannot be decoded")
     rewards, errors = client.score_batch([RewardClient.item("x", [png], frame_index=i, episode_length=4) for i in range(2)])
     if rewards != [None, None] or "returned 1.5, outside [0, 1]" not in errors[0] or "odd frame" not in errors[1]:
         fail(f"a reward outside [0, 1] was passed on: {rewards} {errors}")
@@ -234,3 +240,127 @@ try:
 finally:
     server.terminate()
     server.wait(timeout=10)
+
+# Attacks. A decoding scorer (the fixture) with small budgets: JSON nested 50,000 deep is a 400; a
+# request whose PNGs (12 KB each) decode to more pixels than --max-request-pixels is a 413 before
+# anything is decoded; slow senders and idle sockets are cut (408) while /health answers within a
+# second; a flood gets 200 or 429 with Retry-After, never a reset.
+server = subprocess.Popen([sys.argv[1], "--plugin-path", sys.argv[3], "serve", "--scorer", "flaky", "--port", "0",
+                           "--max-request-pixels", "5000000", "--max-pixels-in-flight", "5000000",
+                           "--request-timeout", "2", "--max-waiting", "8", "--max-connections", "48",
+                           "--max-in-flight", "4"], stdout=subprocess.PIPE, text=True)
+try:
+    line = server.stdout.readline()
+    url = line.split()[-1]
+    host, port = url[len("http://"):].split(":")
+    port = int(port)
+    client = RewardClient(url, timeout=10)
+    expect_json_error(url + "/score", b"[" * 50000 + b"]" * 50000, 400, "deeper than the limit of 32 levels")
+    bomb = io.BytesIO()
+    PIL.Image.new("RGB", (2048, 2048), (40, 40, 40)).save(bomb, "PNG")
+    bomb = bomb.getvalue()
+    if len(bomb) > 20000:
+        fail(f"the 2048 x 2048 PNG is {len(bomb)} bytes")
+    if abs(client.score("x", [bomb], frame_index=0, episode_length=2) - 0.5) > 1e-9:
+        fail("one 2048 x 2048 frame, within the budget, was not scored")
+    expect_json_error(url + "/score", json.dumps({"instruction": "x", "frames": [b64(bomb)] * 3}).encode(), 413,
+                      "decode to 12582912 pixels, more than the limit of 5000000 per request")
+
+    def health_seconds():
+        t0 = time.perf_counter()
+        if RewardClient(url, timeout=10).health()["status"] != "ok":
+            fail("health")
+        return time.perf_counter() - t0
+
+    # Slow senders: headers, then one byte of the body every 0.3 s.
+    slow = []
+    for _ in range(16):
+        s_ = socket.create_connection((host, port))
+        s_.sendall(b"POST /score HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Length: 100000\r\n\r\n")
+        slow.append(s_)
+    stop = threading.Event()
+
+    def dribble():
+        while not stop.is_set():
+            for s_ in slow:
+                try:
+                    s_.send(b" ")
+                except OSError:
+                    pass
+            time.sleep(0.3)
+
+    dribbler = threading.Thread(target=dribble)
+    dribbler.start()
+    worst = max(health_seconds() for _ in range(10) if not time.sleep(0.25))
+    time.sleep(2.5)
+    stop.set()
+    dribbler.join()
+    answers = []
+    for s_ in slow:
+        s_.settimeout(5)
+        try:
+            answers.append(s_.recv(4096))
+        except OSError as e:
+            answers.append(repr(e).encode())
+        s_.close()
+    if worst > 1.0:
+        fail(f"/health took {worst:.2f} s while 16 clients sent slowly")
+    cut = [a for a in answers if a.startswith(b"HTTP/1.1 408")]
+    if len(cut) != len(slow):
+        fail(f"{len(slow) - len(cut)} of {len(slow)} slow senders were not cut with 408: {[a for a in answers if a not in cut][:3]}")
+    print(f"16 slow senders: /health within {worst:.3f} s, all cut with 408 ({cut[0].split(b'{')[-1][:80]!r})")
+    # Idle sockets: 60 connections that send nothing (more than --max-connections: 12 wait to be served).
+    idle = [socket.create_connection((host, port)) for _ in range(60)]
+    time.sleep(0.2)
+    worst = max(health_seconds() for _ in range(5))
+    for s_ in idle:
+        s_.close()
+    if worst > 1.0:
+        fail(f"/health took {worst:.2f} s beside 60 idle sockets")
+    print(f"60 idle sockets: /health within {worst:.3f} s")
+    # A flood: 150 clients at once, each a batch of 4 small frames.
+    statuses, retry_after = [], []
+    small = [RewardClient.item("x", [png], frame_index=0, episode_length=2)] * 4
+
+    def flood_one():
+        body = json.dumps({"items": small}).encode()
+        request = urllib.request.Request(url + "/score_batch", data=body, headers={"Content-Type": "application/json"})
+        try:
+            with urllib.request.urlopen(request, timeout=30) as r:
+                code = r.status
+        except urllib.error.HTTPError as e:
+            code = e.code
+            if code == 429:
+                retry_after.append(e.headers.get("Retry-After"))
+        except OSError as e:
+            code = repr(e)
+        with lock:
+            statuses.append(code)
+
+    flood = [threading.Thread(target=flood_one) for _ in range(150)]
+    for t in flood:
+        t.start()
+    for t in flood:
+        t.join()
+    if set(statuses) - {200, 429} or any(r != "1" for r in retry_after):
+        fail(f"a flood of 150 got other answers than 200 and 429 (with Retry-After): "
+             f"{[x for x in statuses if x not in (200, 429)][:3]} {set(retry_after)}")
+    print(f"a flood of 150 clients: {statuses.count(200)} scored, {statuses.count(429)} answered 429 with Retry-After")
+    if health_seconds() > 1.0:
+        fail("/health slow after the attacks")
+    print("reward service under attack: ok")
+finally:
+    server.terminate()
+    server.wait(timeout=10)
+
+# Option ranges, and a bind beyond loopback without a token.
+for args, text in ((["--max-image-side", "-1"], "--max-image-side must be at least 1 (is -1)"),
+                   (["--max-batch", "-5"], "--max-batch must be at least 1 (is -5)"),
+                   (["--max-waiting", "200"], "--max-waiting must be below --max-connections"),
+                   (["--request-timeout", "0"], "--request-timeout must be in [0.1, 3600]"),
+                   (["--host", "0.0.0.0"], "serves beyond this machine without a token: give --token-file")):
+    r = subprocess.run([sys.argv[1], "serve", "--scorer", "time_linear", "--port", "0"] + args,
+                       capture_output=True, text=True, timeout=30)
+    if r.returncode == 0 or text not in r.stderr:
+        fail(f"serve {' '.join(args)}: exit {r.returncode}, {r.stderr.strip()!r}; expected {text!r}")
+print("serve option ranges and the non-loopback refusal: ok")
