@@ -484,6 +484,11 @@ class DeadlineStream : public httplib::Stream {
 class WatchedServer : public httplib::Server {
  public:
   WatchedServer(ConnectionTable& table, const ServiceOptions& o) : table_(table), o_(o) {}
+  bool serve(socket_t sock) { return process_and_close_socket(sock); }
+  void stop_serving() {
+    stopped_ = true;
+    stop();
+  }
 
  private:
   bool process_and_close_socket(socket_t sock) override {
@@ -493,7 +498,7 @@ class WatchedServer : public httplib::Server {
     const int write_ms = static_cast<int>(write_timeout_sec_ * 1000 + write_timeout_usec_ / 1000);
     bool ok = false;
     DeadlineStream strm(sock, *c, read_ms, write_ms, o_);
-    for (size_t count = keep_alive_max_count_; count > 0 && is_running(); --count) {
+    for (size_t count = keep_alive_max_count_; count > 0 && !stopped_; --count) {
       // The next request: its first byte within the keep-alive timeout (the first request's too),
       // then the whole of it within request_timeout_s.
       pollfd p{sock, POLLIN, 0};
@@ -512,6 +517,7 @@ class WatchedServer : public httplib::Server {
 
   ConnectionTable& table_;
   const ServiceOptions& o_;
+  std::atomic<bool> stopped_{false};
 };
 
 // Decoded pixels held by all requests at once, within max_pixels_in_flight; a request's share is
@@ -738,6 +744,7 @@ int RewardService::bind() {
 }
 
 void RewardService::listen() { impl_->server.listen_after_bind(); }
-void RewardService::stop() { impl_->server.stop(); }
+void RewardService::stop() { impl_->server.stop_serving(); }
+void RewardService::serve_connection(int socket) { impl_->server.serve(socket); }
 
 }  // namespace densereward

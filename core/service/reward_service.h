@@ -78,6 +78,9 @@ class RewardService {
   // Serves until stop() (from a signal handler or another thread).
   void listen();
   void stop();
+  // Serves one connection on a socket already connected (one end of a socketpair, say) as the
+  // listening loop serves each it accepts, then closes it. For the whole-request fuzz harness.
+  void serve_connection(int socket);
 
  private:
   struct Impl;
