@@ -202,6 +202,12 @@ add_test(NAME verify_damaged_shards
     ${CMAKE_CURRENT_SOURCE_DIR}/fuzz ${CMAKE_BINARY_DIR}/tests/verify_damaged)
 set_tests_properties(verify_damaged_shards PROPERTIES LABELS dataset TIMEOUT 300)
 
+add_test(NAME damaged_data_readers
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/reliability/damaged_data_test.py
+    $<TARGET_FILE:densereward> ${PROJECT_SOURCE_DIR}/configs/default.yaml ${CMAKE_BINARY_DIR}/tests/damaged_data
+    ${CMAKE_BINARY_DIR}/python)
+set_tests_properties(damaged_data_readers PROPERTIES LABELS dataset TIMEOUT 600)
+
 # The learned trainer's layout of candidate groups: header-only and without libtorch, so it is built
 # (and run under the sanitizers' build) even where the learned model is not.
 add_executable(group_frames_test unit/plugins/scorers/learned/group_frames_test.cpp)

@@ -83,6 +83,7 @@ int mpc(Context& ctx, const MpcRequest& request);
 int explain(Context& ctx, const ExplainOptions& options);
 // report (report_command.cpp)
 int report(Context& ctx, const std::string& dataset, const std::vector<std::string>& eval_dirs, const std::string& out,
-           int page_size);
+           int page_size,
+           bool skip_damaged);
 
 }  // namespace densereward::cli

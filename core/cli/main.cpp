@@ -53,6 +53,12 @@ struct Front {
   }
 };
 
+void add_skip_damaged_flag(CLI::App& app, bool& flag) {
+  app.add_flag("--skip-damaged", flag,
+               "leave out damaged episodes (unreadable, labels outside [0, 1], checksum mismatch), listing them, "
+               "instead of refusing the dataset");
+}
+
 void add_override_option(CLI::App& app, Front& f) {
   app.add_option("--set", f.overrides, "override a config key, e.g. --set modes.0.weight=2 (repeatable)")
       ->type_name("KEY=VALUE");
@@ -290,6 +296,7 @@ void add_eval_command(CLI::App& app, Front& f) {
   eval->add_option("--out", r->out_dir,
                    "output directory (default DATASET/eval_SCORER; with several scorers, OUT/SCORER each)");
   eval->add_option("--plots-per-mode", r->plots_per_mode, "episodes plotted per mode")->capture_default_str();
+  add_skip_damaged_flag(*eval, r->skip_damaged);
   add_override_option(*eval, f);
   eval->callback([&f, r] { f.run([&](Context& c) { return cli::eval(c, *r); }); });
 }
@@ -311,6 +318,7 @@ void add_shape_command(CLI::App& app, Front& f) {
       ->check(CLI::Range(1, 100000000));
   shape->add_option("--camera", o.camera, "camera the scorer sees")->capture_default_str();
   shape->add_option("--out", o.out, "CSV of episode, step, r_sim, r_model, r_shaped")->required();
+  add_skip_damaged_flag(*shape, o.skip_damaged);
   add_override_option(*shape, f);
   shape->callback([&f, a] { f.run([&](Context& c) { return cli::shape(c, a->dataset, a->scorer, a->options); }); });
 }
@@ -436,6 +444,7 @@ void add_export_commands(CLI::App& app, Front& f) {
       ->capture_default_str();
   to_swift->add_option("--split-seed", swift.split.seed, "seed of the train/test split (when split.json is first drawn)")
       ->capture_default_str();
+  add_skip_damaged_flag(*to_swift, swift.skip_damaged);
   to_swift->callback([&f, a] { f.run([&](Context& c) { return cli::export_swift_command(c, a->dataset, a->swift, a->out); }); });
   densereward::LerobotOptions& lr = a->lerobot;
   lr.tool = default_lerobot_tool();
@@ -453,6 +462,7 @@ void add_export_commands(CLI::App& app, Front& f) {
       ->capture_default_str();
   to_lerobot->add_option("--tool", lr.tool, "the exporter script")->capture_default_str();
   to_lerobot->add_flag("--overwrite", lr.overwrite, "replace a non-empty --out");
+  add_skip_damaged_flag(*to_lerobot, lr.skip_damaged);
   to_lerobot->callback([&f, a] { f.run([&](Context& c) { return cli::export_lerobot_command(c, a->dataset, a->lerobot, a->out); }); });
   CLI::App* to_onnx =
       exporter->add_subcommand("onnx", "a trained reward model as ONNX, for the `onnx` scorer and other runtimes");
@@ -505,6 +515,7 @@ void add_report_command(CLI::App& app, Front& f) {
     std::string dir, out = "report";
     std::vector<std::string> evals;
     int page_size = 50;
+    bool skip_damaged = false;
   };
   auto a = std::make_shared<Args>();
   CLI::App* report = app.add_subcommand(
@@ -515,7 +526,10 @@ void add_report_command(CLI::App& app, Front& f) {
   report->add_option("--out", a->out, "report directory (index.html inside)")->capture_default_str();
   report->add_option("--page-size", a->page_size, "gallery episodes per page")->capture_default_str()
       ->check(CLI::Range(1, 10000));
-  report->callback([&f, a] { f.run([&](Context& c) { return cli::report(c, a->dir, a->evals, a->out, a->page_size); }); });
+  add_skip_damaged_flag(*report, a->skip_damaged);
+  report->callback([&f, a] {
+    f.run([&](Context& c) { return cli::report(c, a->dir, a->evals, a->out, a->page_size, a->skip_damaged); });
+  });
 }
 
 }  // namespace

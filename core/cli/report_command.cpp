@@ -7,8 +7,9 @@
 namespace densereward::cli {
 
 int report(Context&, const std::string& dataset, const std::vector<std::string>& eval_dirs,
-           const std::string& out, int page_size) {
+           const std::string& out, int page_size, bool skip_damaged) {
   ReportOptions o;
+  o.skip_damaged = skip_damaged;
   o.dataset = dataset;
   o.eval_dirs = eval_dirs;
   o.out = out;
@@ -18,6 +19,7 @@ int report(Context&, const std::string& dataset, const std::vector<std::string>&
   });
   std::cout << "wrote " << out << "/index.html: " << s.episodes << " episodes, " << s.videos << " videos, " << s.curves
             << " curves, " << s.scorers << " scorers in " << s.seconds << " s\n";
+  if (!s.skipped.empty()) std::cerr << damaged_summary(s.skipped) << "\n";
   return 0;
 }
 

@@ -7,6 +7,7 @@
 #include <zlib.h>
 
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 namespace densereward {
@@ -51,7 +52,35 @@ void add_datasets(const H5::Group& g, const std::string& prefix, EpisodeChecksum
 
 }  // namespace
 
-void EpisodeChecksum::add(const std::string& name, const void* data, size_t bytes) {
+void EpisodeChecksum::add(const std::string& name, const void* data, size_t bytes) { parts_[name] = crc(data, bytes); }
+
+std::string EpisodeChecksum::parts_text() const {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  char buf[16];
+  for (const auto& [name, part] : parts_) {
+    std::snprintf(buf, sizeof(buf), "%08x", static_cast<unsigned>(part));
+    j[name] = buf;
+  }
+  return j.dump();
+}
+
+EpisodeChecksum EpisodeChecksum::from_parts(const std::string& text, const std::string& where) {
+  EpisodeChecksum out;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(text);
+    if (!j.is_object()) throw RunError("");
+    for (const auto& [name, hex] : j.items()) {
+      const std::string h = hex.get<std::string>();
+      if (h.size() != 8 || h.find_first_not_of("0123456789abcdef") != std::string::npos) throw RunError("");
+      out.parts_[name] = static_cast<std::uint32_t>(std::stoul(h, nullptr, 16));
+    }
+  } catch (const std::exception&) {
+    throw RunError(where + ": its part_checksums attribute is damaged");
+  }
+  return out;
+}
+
+std::uint32_t EpisodeChecksum::crc(const void* data, size_t bytes) {
   uLong crc = crc32(0L, Z_NULL, 0);
   const auto* p = static_cast<const Bytef*>(data);
   while (bytes > 0) {  // crc32 takes a uInt length
@@ -60,7 +89,7 @@ void EpisodeChecksum::add(const std::string& name, const void* data, size_t byte
     p += chunk;
     bytes -= chunk;
   }
-  parts_[name] = static_cast<std::uint32_t>(crc);
+  return static_cast<std::uint32_t>(crc);
 }
 
 std::string EpisodeChecksum::text() const {

@@ -15,6 +15,13 @@ class EpisodeChecksum {
  public:
   void add(const std::string& name, const void* data, size_t bytes);
   [[nodiscard]] std::string text() const;  // "crc32:" + 8 hex digits
+  // Each part's CRC (attribute "part_checksums", JSON {name: 8 hex digits}), so that a reader can
+  // check the arrays it reads without reading the rest; they combine to text().
+  [[nodiscard]] std::string parts_text() const;
+  // The parts of a stored parts_text(); throws RunError naming `where` when it is not one.
+  static EpisodeChecksum from_parts(const std::string& parts_text, const std::string& where);
+  [[nodiscard]] const std::map<std::string, std::uint32_t>& parts() const { return parts_; }
+  static std::uint32_t crc(const void* data, size_t bytes);
 
  private:
   std::map<std::string, std::uint32_t> parts_;

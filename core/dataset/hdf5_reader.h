@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/errors.h"
 #include "densereward/episode.h"
 #include "densereward/types.h"
 
@@ -33,6 +34,24 @@ struct EpisodeSummary {
   std::optional<std::map<std::string, int>> curve_anchors;
   // What the appearance draw chose (the "appearance" attribute, JSON); empty before it was stored.
   std::string appearance;
+  // The CRC of each array as written (the "part_checksums" attribute), so the camera frames are
+  // checked when they are read; empty for an episode written before it was stored.
+  std::map<std::string, std::uint32_t> part_checksums;
+};
+
+// An episode (or a whole shard) that cannot be used as it is: unreadable, a label that is not a
+// number in [0, 1], or an array that does not match its checksum.
+struct DamagedEpisode {
+  std::string where;  // "demo_3 in 'DIR/data_000.hdf5'", or a shard
+  std::string what;
+};
+
+// Thrown for a damaged episode (RunError, exit 1), its text naming the episode, the file and what
+// is wrong; a reader that skips damaged episodes lists them instead.
+class DamagedEpisodeError : public RunError {
+ public:
+  DamagedEpisodeError(DamagedEpisode d);
+  DamagedEpisode damage;
 };
 
 // A camera as it drew an episode (cameras/<name>/ of the episode group): K in pixels and the
@@ -58,14 +77,21 @@ struct ShardCount {
 // reason rather than thrown.
 std::vector<ShardCount> count_shards(const std::string& dir);
 
+// Every episode is checked as it is read: its labels (rewards, progress) finite and in [0, 1], its
+// phases in range, and the arrays it reads against their checksums (when the episode stores them).
+// A damaged episode, or a shard that cannot be read, is refused with DamagedEpisodeError naming
+// it; with `skip_damaged` it is left out of episodes() and listed in damaged() instead.
 class DatasetReader {
  public:
-  // Throws ConfigError when `dir` holds no shard, RunError for an unreadable shard.
-  explicit DatasetReader(const std::string& dir);
+  // Throws ConfigError when `dir` holds no shard, DamagedEpisodeError for a damaged one (unless skipping).
+  explicit DatasetReader(const std::string& dir, bool skip_damaged = false);
   ~DatasetReader();
   [[nodiscard]] const std::vector<EpisodeSummary>& episodes() const { return episodes_; }
+  [[nodiscard]] const std::vector<DamagedEpisode>& damaged() const { return damaged_; }
+  [[nodiscard]] bool skips_damaged() const { return skip_damaged_; }
   [[nodiscard]] const std::string& dir() const { return dir_; }
-  // All frames of one camera of an episode, in order.
+  // All frames of one camera of an episode, in order; DamagedEpisodeError when they cannot be read
+  // or do not match their checksum.
   [[nodiscard]] std::vector<Image> images(const EpisodeSummary& episode, const std::string& camera) const;
   // The stored parameters of one camera of an episode; RunError naming the episode and file when the
   // episode has none (written before 2026-12-21) or they are damaged.
@@ -73,7 +99,12 @@ class DatasetReader {
 
  private:
   std::string dir_;
+  bool skip_damaged_ = false;
   std::vector<EpisodeSummary> episodes_;
+  std::vector<DamagedEpisode> damaged_;
 };
+
+// "skipped N damaged episodes: WHERE: WHAT; ..." for a command's output; empty when none.
+std::string damaged_summary(const std::vector<DamagedEpisode>& damaged);
 
 }  // namespace densereward

@@ -281,6 +281,7 @@ void Hdf5ShardWriter::write(int index, const EpisodeResult& ep, const std::strin
     const unsigned long long seed = r.seed;
     sum.add("@seed", &seed, sizeof(seed));
     write_string_attr(demo, "checksum", sum.text());
+    write_string_attr(demo, "part_checksums", sum.parts_text());
     impl_->file.flush(H5F_SCOPE_GLOBAL);
   } catch (const H5::Exception& e) {
     throw RunError("cannot write episode demo_" + std::to_string(index) + " to '" + path_ + "': " +

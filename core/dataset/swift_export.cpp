@@ -22,6 +22,12 @@ std::string contract_path_of(const std::string& jsonl) {
   return (p.parent_path() / (p.stem().string() + ".contract.json")).string();
 }
 
+namespace {
+SwiftExport export_swift_into(const DatasetReader& data, const SwiftOptions& o, VlmContract& contract,
+                              const std::set<int>& wanted, const fs::path& out, const fs::path& image_dir,
+                              const fs::path& tmp);
+}  // namespace
+
 SwiftExport export_swift(const DatasetReader& data, const SwiftOptions& o, const std::string& jsonl) {
   if (o.history < 0 || o.history > 3) throw ConfigError("--history must be 0..3, not " + std::to_string(o.history));
   if (!(o.stride > 0)) throw ConfigError("--history-stride must be above 0 seconds");
@@ -42,18 +48,42 @@ SwiftExport export_swift(const DatasetReader& data, const SwiftOptions& o, const
   const fs::path out = fs::absolute(jsonl);
   const fs::path image_dir = out.parent_path() / (out.stem().string() + "_images");
   std::error_code ec;
+  const bool had_image_dir = fs::exists(image_dir, ec);
   fs::create_directories(image_dir, ec);
   if (ec) throw RunError("cannot create '" + image_dir.string() + "': " + ec.message());
   const fs::path tmp = out.string() + ".tmp";
+  try {
+    return export_swift_into(data, o, contract, wanted, out, image_dir, tmp);
+  } catch (...) {
+    fs::remove(tmp, ec);
+    if (!had_image_dir) fs::remove_all(image_dir, ec);
+    throw;
+  }
+}
+
+namespace {
+
+SwiftExport export_swift_into(const DatasetReader& data, const SwiftOptions& o, VlmContract& contract,
+                              const std::set<int>& wanted, const fs::path& out, const fs::path& image_dir,
+                              const fs::path& tmp) {
+  std::error_code ec;
   std::ofstream f(tmp);
   if (!f) throw RunError("cannot write '" + out.string() + "'");
   SwiftExport result;
+  result.skipped = data.damaged();
   for (const EpisodeSummary& e : data.episodes()) {
     if (!wanted.count(e.index)) continue;
-    ++result.episodes;
     if (std::find(e.cameras.begin(), e.cameras.end(), o.camera) == e.cameras.end())
       throw ConfigError("episode " + e.group + " has no camera '" + o.camera + "' (--camera)");
-    const std::vector<Image> frames = data.images(e, o.camera);
+    std::vector<Image> frames;
+    try {
+      frames = data.images(e, o.camera);
+    } catch (const DamagedEpisodeError& d) {
+      if (!data.skips_damaged()) throw;
+      result.skipped.push_back(d.damage);
+      continue;
+    }
+    ++result.episodes;
     if (!frames.empty() && contract.image_width == 0) {
       contract.image_width = frames[0].width;
       contract.image_height = frames[0].height;
@@ -109,5 +139,7 @@ SwiftExport export_swift(const DatasetReader& data, const SwiftOptions& o, const
   if (ec) throw RunError("cannot write '" + out.string() + "': " + ec.message());
   return result;
 }
+
+}  // namespace
 
 }  // namespace densereward

@@ -27,18 +27,21 @@ struct SwiftOptions {
   std::string camera = "exterior";
   std::string prompt_file;  // the system prompt (configs/prompts/reward_prompt.txt)
   SplitOptions split;       // side all | train | test
+  bool skip_damaged = false;  // (export_swift_dataset) leave damaged episodes out instead of refusing
 };
 
 struct SwiftExport {
   long samples = 0;
   int episodes = 0;
   std::string contract_path;  // <name>.contract.json beside the JSONL
+  std::vector<DamagedEpisode> skipped;  // damaged episodes left out (a reader that skips them)
 };
 
 // The contract path of a JSONL file: train.jsonl -> train.contract.json.
 std::string contract_path_of(const std::string& jsonl_path);
 
-// Throws ConfigError / RunError naming the file.
+// Throws ConfigError / RunError naming the file; on failure nothing of the export is left (no
+// JSONL, no .tmp, no images folder it made).
 SwiftExport export_swift(const DatasetReader& data, const SwiftOptions& options, const std::string& jsonl_path);
 
 }  // namespace densereward

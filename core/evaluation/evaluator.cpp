@@ -29,15 +29,29 @@ EvalReport evaluate(const DatasetReader& data, Scorer& scorer, const std::string
   std::map<std::string, std::map<std::string, double>> sum;
   double voc_sum = 0, pearson_sum = 0;
   int pearson_episodes = 0;
+  report.skipped = data.damaged();
+  // A scorer that reads no images (an oracle, a baseline) is given empty frames: nothing is decoded,
+  // and damaged camera frames do not stop it.
+  const bool reads_images = scorer.needs_images();
   for (const EpisodeSummary& e : data.episodes()) {
     if (!wanted.count(e.index)) continue;
     std::vector<std::vector<Image>> views;
-    for (const std::string& camera : cameras) {
-      if (std::find(e.cameras.begin(), e.cameras.end(), camera) == e.cameras.end())
-        throw ConfigError("episode " + e.group + " has no camera '" + camera + "' (" +
-                          (scorer.cameras().empty() ? "--camera" : "the scorer's cameras") + "); it has: " +
-                          [&] { std::string s; for (const auto& c : e.cameras) s += (s.empty() ? "" : ", ") + c; return s; }());
-      views.push_back(data.images(e, camera));
+    try {
+      for (const std::string& camera : cameras) {
+        if (!reads_images) {
+          views.emplace_back(static_cast<size_t>(e.frames));
+          continue;
+        }
+        if (std::find(e.cameras.begin(), e.cameras.end(), camera) == e.cameras.end())
+          throw ConfigError("episode " + e.group + " has no camera '" + camera + "' (" +
+                            (scorer.cameras().empty() ? "--camera" : "the scorer's cameras") + "); it has: " +
+                            [&] { std::string s; for (const auto& c : e.cameras) s += (s.empty() ? "" : ", ") + c; return s; }());
+        views.push_back(data.images(e, camera));
+      }
+    } catch (const DamagedEpisodeError& d) {
+      if (!data.skips_damaged()) throw;
+      report.skipped.push_back(d.damage);
+      continue;
     }
     const std::vector<Image>& frames = views[0];
     const std::vector<double> times = frame_times(frames.size(), e.frame_dt);
@@ -179,6 +193,10 @@ std::string eval_markdown(const EvalReport& r) {
     os << "\n" << r.errors << " frames were not scored and are left out of the MAE:\n\n";
     for (const auto& [why, n] : r.error_reasons) os << "- " << n << "x " << why << "\n";
   }
+  if (!r.skipped.empty()) {
+    os << "\n" << r.skipped.size() << " damaged episodes were skipped (--skip-damaged) and are in no figure:\n\n";
+    for (const DamagedEpisode& d : r.skipped) os << "- " << d.where << ": " << d.what << "\n";
+  }
   return os.str();
 }
 
@@ -209,6 +227,9 @@ std::string eval_json(const EvalReport& r) {
                             {"pearson", e.pearson}, {"errors", e.errors}, {"voc", e.voc}, {"predicted", predicted}});
   }
   j["episodes"] = episodes;
+  Json skipped = Json::array();
+  for (const DamagedEpisode& d : r.skipped) skipped.push_back(Json{{"where", d.where}, {"what", d.what}});
+  j["skipped_damaged"] = skipped;
   return json_text(j, 2) + "\n";
 }
 

@@ -49,6 +49,9 @@ struct EvalReport {
   std::map<std::string, int> error_reasons;
   // The label floor (label_floor.h) for the scorer's history, per mode and "all"; empty: not estimated.
   std::map<std::string, double> label_floor;
+  // Damaged episodes left out (a reader that skips them): found at loading, or when their frames
+  // were read. Never counted in any figure.
+  std::vector<DamagedEpisode> skipped;
 
   // No frame was scored: the report measured nothing (`eval` and `ablate` fail the run).
   [[nodiscard]] bool scored_nothing() const {

@@ -202,8 +202,19 @@ PYBIND11_MODULE(_densereward, m) {
       .def_property_readonly("effective_yaml", [](const BoundConfig& c) { return c.config->effective_yaml(); })
       .def_property_readonly("digest", [](const BoundConfig& c) { return c.config->digest(); });
 
-  py::class_<BoundDataset>(m, "Dataset", "a dataset directory (its data_*.hdf5 shards)")
-      .def(py::init([](const std::string& dir) { return BoundDataset{std::make_unique<DatasetReader>(dir)}; }), py::arg("dir"))
+  py::class_<BoundDataset>(m, "Dataset",
+                           "a dataset directory (its data_*.hdf5 shards); a damaged episode raises RunError naming "
+                           "it, or with skip_damaged=True is left out and listed in .damaged")
+      .def(py::init([](const std::string& dir, bool skip_damaged) {
+             return BoundDataset{std::make_unique<DatasetReader>(dir, skip_damaged)};
+           }),
+           py::arg("dir"), py::arg("skip_damaged") = false)
+      .def_property_readonly("damaged",
+                             [](const BoundDataset& d) {
+                               std::vector<std::pair<std::string, std::string>> out;
+                               for (const DamagedEpisode& e : d.reader->damaged()) out.emplace_back(e.where, e.what);
+                               return out;
+                             })
       .def("__len__", [](const BoundDataset& d) { return d.reader->episodes().size(); })
       .def("__getitem__",
            [](const BoundDataset& d, py::ssize_t i) {

@@ -507,7 +507,7 @@ ReportSummary write_report(const ReportOptions& o, const std::function<void(int,
   const auto t0 = std::chrono::steady_clock::now();
   if (o.page_size < 1) throw ConfigError("--page-size must be at least 1");
   // Read and check every input first: a bad one stops the run before any file is touched.
-  const DatasetReader data(o.dataset);
+  const DatasetReader data(o.dataset, o.skip_damaged);
   const fs::path dataset(o.dataset);
   const double fps = frame_hz_of(dataset);
   const fs::path stats_file = dataset / "stats.json";
@@ -572,6 +572,7 @@ ReportSummary write_report(const ReportOptions& o, const std::function<void(int,
   write_file_atomic((out / "report.js").string(), report_assets::kJs);
   write_file_atomic((out / "index.html").string(), index_html(overview, evaluation, title));
   summary.episodes = total;
+  summary.skipped = data.damaged();
   summary.scorers = static_cast<int>(evals.size());
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return summary;

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "core/dataset/hdf5_reader.h"
+
 namespace densereward {
 
 struct ReportOptions {
@@ -17,11 +19,13 @@ struct ReportOptions {
   std::vector<std::string> eval_dirs;  // directories written by `eval` on that dataset
   std::string out = "report";
   int page_size = 50;                  // gallery episodes per page
+  bool skip_damaged = false;           // leave damaged episodes out (listed) instead of refusing
 };
 
 struct ReportSummary {
   int episodes = 0, videos = 0, curves = 0, scorers = 0;
   double seconds = 0;
+  std::vector<DamagedEpisode> skipped;  // damaged episodes left out
 };
 
 // Every input is read and checked before anything is written (ConfigError naming the file, key

@@ -52,7 +52,7 @@ Evaluation evaluate_scorers(Context& ctx, const EvaluateRequest& r) {
   if (r.scorers.empty()) throw ConfigError("eval needs --scorer NAME (repeatable)");
   std::vector<PluginPtr<Scorer>> scorers;
   for (const std::string& name : r.scorers) scorers.push_back(ctx.make_scorer(name, r.scorers));
-  DatasetReader data(r.dataset);
+  DatasetReader data(r.dataset, r.skip_damaged);
   // A model tested on scenes it was trained on reports an optimistic error: refused before scoring.
   const std::vector<int> evaluated = split_indices(data, r.options.split_options());
   refuse_models_trained_on(ctx, scene_set(data, "test set", &evaluated));

@@ -16,6 +16,7 @@ struct EvaluateRequest {
   EvalOptions options;
   std::string out_dir;               // default DATASET/eval_SCORER; with several scorers OUT/SCORER each
   int plots_per_mode = 3;
+  bool skip_damaged = false;         // leave damaged episodes out (listed) instead of refusing the dataset
 };
 
 struct Evaluation {

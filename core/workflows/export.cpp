@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <set>
 
 #include "core/common/errors.h"
 #include "core/dataset/hdf5_reader.h"
@@ -15,14 +16,28 @@ extern char** environ;
 namespace densereward {
 
 SwiftExport export_swift_dataset(const std::string& dataset, const SwiftOptions& options, const std::string& out) {
-  DatasetReader data(dataset);
+  DatasetReader data(dataset, options.skip_damaged);
   return export_swift(data, options, out);
 }
 
-void export_lerobot_dataset(const std::string& dataset, const LerobotOptions& o, const std::string& out) {
-  DatasetReader data(dataset);
-  const std::vector<int> chosen = split_indices(data, o.split);
-  if (chosen.empty()) throw ConfigError("the " + o.split.side + " side of '" + dataset + "' holds no episode");
+std::vector<DamagedEpisode> export_lerobot_dataset(const std::string& dataset, const LerobotOptions& o,
+                                                   const std::string& out) {
+  DatasetReader data(dataset, o.skip_damaged);
+  std::vector<DamagedEpisode> skipped = data.damaged();
+  std::vector<int> chosen;
+  const std::vector<int> side = split_indices(data, o.split);
+  const std::set<int> wanted(side.begin(), side.end());
+  for (const EpisodeSummary& e : data.episodes()) {
+    if (!wanted.count(e.index)) continue;
+    try {
+      for (const std::string& camera : e.cameras) (void)data.images(e, camera);
+      chosen.push_back(e.index);
+    } catch (const DamagedEpisodeError& d) {
+      if (!o.skip_damaged) throw;
+      skipped.push_back(d.damage);
+    }
+  }
+  if (chosen.empty()) throw ConfigError("the " + o.split.side + " side of '" + dataset + "' holds no usable episode");
   std::error_code ec;
   if (!std::filesystem::is_regular_file(o.tool, ec))
     throw ConfigError("the LeRobot exporter '" + o.tool + "' is missing (--tool)");
@@ -49,6 +64,7 @@ void export_lerobot_dataset(const std::string& dataset, const LerobotOptions& o,
     throw RunError("the LeRobot export failed (" + o.python + " " + o.tool + " exited " +
                    (WIFEXITED(status) ? std::to_string(WEXITSTATUS(status)) : std::string("on a signal")) +
                    "; its message is above; it needs pyarrow, PyAV (av) and h5py, which `pip install lerobot` brings)");
+  return skipped;
 }
 
 void export_model(Context& ctx, const std::string& model, const std::string& format, const std::string& trainer_name,

@@ -20,10 +20,14 @@ struct LerobotOptions {
   SplitOptions split;              // side all | train | test of the dataset's seeded split
   int crf = 18;                    // H.264 quality
   bool overwrite = false;
+  bool skip_damaged = false;       // leave damaged episodes out instead of refusing the dataset
 };
 
-// Runs the tool over the chosen episodes; throws ConfigError / RunError with its reason.
-void export_lerobot_dataset(const std::string& dataset, const LerobotOptions& options, const std::string& out);
+// Runs the tool over the chosen episodes, each checked first (labels, and every camera's frames
+// against their checksum), so a damaged episode is refused by name here rather than in the tool;
+// throws ConfigError / RunError with its reason. Returns the damaged episodes left out.
+std::vector<DamagedEpisode> export_lerobot_dataset(const std::string& dataset, const LerobotOptions& options,
+                                                   const std::string& out);
 
 // Throws RunError with the trainer's reason when it cannot.
 void export_model(Context& ctx, const std::string& model, const std::string& format, const std::string& trainer,

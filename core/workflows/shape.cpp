@@ -1,9 +1,10 @@
 #include "core/workflows/shape.h"
 
 #include <cmath>
-#include <fstream>
+#include <sstream>
 
 #include "core/common/errors.h"
+#include "core/common/files.h"
 #include "core/dataset/hdf5_reader.h"
 #include "core/evaluation/evaluator.h"
 #include "core/rl/reward_shaping.h"
@@ -13,12 +14,12 @@ namespace densereward {
 long shape_rewards(Context& ctx, const std::string& dataset, const std::string& scorer_name, const ShapeOptions& o) {
   if (o.rule != "ppo" && o.rule != "dsrl") throw ConfigError("--rule must be ppo or dsrl, not '" + o.rule + "'");
   auto scorer = ctx.make_scorer(scorer_name);
-  DatasetReader data(dataset);
+  DatasetReader data(dataset, o.skip_damaged);
   EvalOptions eo;
   eo.camera = o.camera;
   const EvalReport report = evaluate(data, *scorer, scorer_name, eo);
-  std::ofstream out(o.out);
-  if (!out) throw RunError("cannot write '" + o.out + "'");
+  if (o.skipped != nullptr) *o.skipped = report.skipped;
+  std::ostringstream out;
   out << "episode,failure_mode,step,r_sim,r_model,r_shaped\n";
   PpoShaping ppo;
   ppo.chunk = o.chunk;
@@ -41,7 +42,7 @@ long shape_rewards(Context& ctx, const std::string& dataset, const std::string& 
     for (size_t t = 0; t < T; ++t, ++rows)
       out << e.index << "," << e.mode << "," << t << "," << r_sim[t] << "," << r_model[t] << "," << shaped[t] << "\n";
   }
-  if (!out) throw RunError("cannot write '" + o.out + "' (is the disk full?)");
+  write_file_atomic(o.out, out.str());
   return rows;
 }
 

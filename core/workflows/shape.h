@@ -8,6 +8,9 @@
 #pragma once
 
 #include <string>
+#include <vector>
+
+#include "core/dataset/hdf5_reader.h"
 
 #include "core/workflows/context.h"
 
@@ -19,9 +22,11 @@ struct ShapeOptions {
   std::string out;    // the CSV file
   int chunk = 5;      // ppo's action chunk C
   int max_steps = 100;  // ppo's T_max (beta = C / T_max)
+  bool skip_damaged = false;  // leave damaged episodes out (listed in `skipped`) instead of refusing
+  std::vector<DamagedEpisode>* skipped = nullptr;  // where to list them (may be null)
 };
 
-// Returns the number of rows written.
+// Returns the number of rows written; the CSV is written whole or not at all.
 long shape_rewards(Context& ctx, const std::string& dataset, const std::string& scorer, const ShapeOptions& options);
 
 }  // namespace densereward

@@ -3,6 +3,8 @@
 #include "densereward/plugin.h"
 #include "densereward/scorer.h"
 
+#include <string>
+
 namespace {
 
 using namespace densereward;
@@ -18,7 +20,11 @@ class OracleScorer final : public Scorer {
   Result<double> score(const ScoreInput& in) override {
     if (in.privileged == nullptr)
       return Status::error("oracle needs privileged simulation data, which this caller does not give");
-    return in.privileged->reward_label;
+    // A label is a number in [0, 1]; anything else is damage, never passed on as a reward.
+    const double label = in.privileged->reward_label;
+    if (!(label >= 0.0 && label <= 1.0))
+      return Status::error("the frame's label is " + std::to_string(label) + ", not a number in [0, 1] (damaged data)");
+    return label;
   }
 };
 
