@@ -101,7 +101,8 @@ target_link_libraries(densereward_core PUBLIC DenseReward::sdk yaml-cpp ${CMAKE_
   opencv_videoio nlohmann_json::nlohmann_json PkgConfig::HTTPLIB ZLIB::ZLIB OpenSSL::Crypto)
 target_include_directories(densereward_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(densereward_core PUBLIC ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
-target_compile_definitions(densereward_core PRIVATE DENSEREWARD_PLUGIN_SUBDIR="${DENSEREWARD_PLUGIN_SUBDIR}")
+target_compile_definitions(densereward_core PRIVATE DENSEREWARD_PLUGIN_SUBDIR="${DENSEREWARD_PLUGIN_SUBDIR}"
+  DENSEREWARD_VERSION="${PROJECT_VERSION}")  # the project's one version, written into every dataset
 # The install prefix's plugin folder, a last place to look, reaches one file only, outside the unity
 # batches. A wheel has none: its prefix is a temporary folder that pip moves, so the core finds the
 # plugins beside itself.

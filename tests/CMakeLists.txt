@@ -70,7 +70,8 @@ target_link_libraries(workflows_test PRIVATE opencv_core opencv_imgcodecs)
 densereward_test(explore_test modes integration/modes/explore_test.cpp)
 densereward_test(evaluation_test evaluation unit/core/evaluation/evaluator_test.cpp unit/core/workflows/ablation_test.cpp
   unit/core/dataset/scene_overlap_test.cpp unit/core/evaluation/occlusion_test.cpp unit/core/dataset/candidate_groups_test.cpp
-  unit/core/dataset/hdf5_reader_test.cpp unit/core/dataset/ee_actions_test.cpp unit/core/common/statistics_test.cpp
+  unit/core/dataset/hdf5_reader_test.cpp unit/core/dataset/hdf5_writer_test.cpp unit/core/dataset/ee_actions_test.cpp
+  unit/core/common/statistics_test.cpp
   unit/core/rl/reward_shaping_test.cpp unit/plugins/scorers/openai_vlm/openai_vlm_scorer_test.cpp)
 target_link_libraries(evaluation_test PRIVATE opencv_core opencv_imgcodecs)  # the occlusion picture is read back
 densereward_test(report_test report unit/core/report/html_report_test.cpp)

@@ -164,7 +164,7 @@ void add_generate_command(CLI::App& app, Front& f) {
       ->check(CLI::Range(1, 100000000));
   generate->add_option("--episodes-per-mode", gen.episodes_per_mode,
                        "accepted episodes of every mode (overrides --episodes and the weights)")
-      ->check(CLI::Range(0, 100000000));
+      ->check(CLI::Range(1, 100000000));
   generate->add_option("--out", gen.out_dir, "output directory")->capture_default_str();
   generate->add_option("--seed", gen.seed, "run seed (slot s tries seeds hashed from (seed, s, 0), (seed, s, 1), ...; runs of different seeds share no scene)")
       ->capture_default_str();

@@ -2,6 +2,7 @@
 
 #include <dlfcn.h>
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <openssl/evp.h>
 #include <unistd.h>
 
@@ -62,6 +63,26 @@ void sync_file(const std::string& path) {
   if (rc != 0) throw RunError("cannot flush '" + path + "' to disk (is the disk full?)");
 }
 
+void write_bytes_durable(const std::string& path, const void* data, std::size_t size) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw RunError("cannot write '" + path + "': " + std::strerror(errno));
+  struct stat st {};
+  const bool regular = ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode);  // only a file of ours is removed on failure
+  const auto* p = static_cast<const char*>(data);
+  int error = 0;
+  for (std::size_t done = 0; done < size && error == 0;) {
+    const ssize_t n = ::write(fd, p + done, size - done);
+    if (n > 0) done += static_cast<std::size_t>(n);
+    else if (n < 0 && errno != EINTR) error = errno;
+  }
+  if (error == 0 && ::fsync(fd) != 0) error = errno;
+  if (::close(fd) != 0 && error == 0) error = errno;
+  if (error != 0) {
+    if (regular) ::unlink(path.c_str());
+    throw RunError("cannot write '" + path + "': " + std::strerror(error) + (error == ENOSPC ? " (the disk is full)" : ""));
+  }
+}
+
 void write_file_atomic(const std::string& path, const std::string& text, bool durable) {
   const std::string tmp = path + ".tmp";
   {
@@ -110,6 +131,19 @@ double resident_mb(int pid) {
 std::string signal_name(int sig) {
   const char* abbrev = ::sigabbrev_np(sig);
   return abbrev ? std::string("SIG") + abbrev : "signal " + std::to_string(sig);
+}
+
+void reserve_room(const std::string& path, std::uintmax_t bytes, const std::string& what) {
+  const std::string room = path + ".room";
+  const int fd = ::open(room.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw RunError("cannot write " + what + ": " + std::strerror(errno));
+  const int r = ::fallocate(fd, 0, 0, static_cast<off_t>(bytes));
+  const int e = errno;
+  ::close(fd);
+  ::unlink(room.c_str());
+  if (r != 0 && e != EOPNOTSUPP && e != ENOSYS)
+    throw RunError("cannot write " + what + ": no room for its " + std::to_string((bytes + (1u << 20) - 1) >> 20) +
+                   " MB (" + std::strerror(e) + "; is the disk full?)");
 }
 
 }  // namespace densereward

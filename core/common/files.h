@@ -2,6 +2,7 @@
 // that fall back to copies, and the pieces the pipes to child processes need.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 namespace densereward {
@@ -9,6 +10,15 @@ namespace densereward {
 // Writes `text` to `path` through `path`.tmp and a rename; with `durable`, fsyncs before the
 // rename so the file survives a power cut too. Throws RunError naming the file.
 void write_file_atomic(const std::string& path, const std::string& text, bool durable = false);
+
+// Writes `size` bytes to `path` (truncating it) and flushes them to disk; RunError naming the file
+// (a full disk among the reasons) with the partial file removed.
+void write_bytes_durable(const std::string& path, const void* data, std::size_t size);
+
+// Makes sure `bytes` can be written beside `path` before a writer that handles a full disk badly
+// (libhdf5 1.10 crashes closing a file whose writes failed) starts: the room is taken by a file of
+// that size beside it and given back at once. RunError naming `what` (and the disk) when there is none.
+void reserve_room(const std::string& path, std::uintmax_t bytes, const std::string& what);
 
 // Flushes a file's data to disk (fsync). Throws RunError naming the file.
 void sync_file(const std::string& path);

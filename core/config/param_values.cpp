@@ -28,7 +28,7 @@ bool parse_double(const std::string& text, double& out) {
     else if (text == "-.inf" || text == "-.Inf") out = -HUGE_VAL;
     else return false;
   }
-  return !std::isnan(out);
+  return std::isfinite(out);  // a key takes a number; infinity and NaN are no setting any key means
 }
 
 bool parse_int(const std::string& text, std::int64_t& out) {
@@ -46,7 +46,12 @@ bool in_range(const ParamSpec& s, double v) {
   return (!s.min || v >= *s.min) && (!s.max || v <= *s.max);
 }
 
+// A scalar written in quotes ("20", 'true'): yaml-cpp gives it the non-specific tag "!". A number
+// or a flag must be written bare; quoted, it is a string.
+bool quoted(const YAML::Node& n) { return n.IsScalar() && n.Tag() == "!"; }
+
 std::string node_text(const YAML::Node& n) {
+  if (quoted(n)) return "the string \"" + n.Scalar() + "\" (a number or a flag is written without quotes)";
   if (n.IsScalar()) return "'" + n.Scalar() + "'";
   if (n.IsSequence()) return "a list";
   if (n.IsMap()) return "a mapping";
@@ -78,7 +83,7 @@ bool to_param_value(const YAML::Node& node, const ParamSpec& s, ParamValue& out,
   };
   switch (s.type) {
     case DR_PARAM_BOOL: {
-      if (!node.IsScalar()) return fail(node_text(node));
+      if (!node.IsScalar() || quoted(node)) return fail(node_text(node));
       const std::string& t = node.Scalar();
       if (t == "true" || t == "True" || t == "TRUE" || t == "yes" || t == "on") out = true;
       else if (t == "false" || t == "False" || t == "FALSE" || t == "no" || t == "off") out = false;
@@ -87,14 +92,14 @@ bool to_param_value(const YAML::Node& node, const ParamSpec& s, ParamValue& out,
     }
     case DR_PARAM_INT: {
       std::int64_t v = 0;
-      if (!node.IsScalar() || !parse_int(node.Scalar(), v)) return fail(node_text(node));
+      if (!node.IsScalar() || quoted(node) || !parse_int(node.Scalar(), v)) return fail(node_text(node));
       if (!in_range(s, static_cast<double>(v))) return fail(node_text(node));
       out = v;
       return true;
     }
     case DR_PARAM_DOUBLE: {
       double v = 0;
-      if (!node.IsScalar() || !parse_double(node.Scalar(), v)) return fail(node_text(node));
+      if (!node.IsScalar() || quoted(node) || !parse_double(node.Scalar(), v)) return fail(node_text(node));
       if (!in_range(s, v)) return fail(node_text(node));
       out = v;
       return true;
@@ -118,7 +123,7 @@ bool to_param_value(const YAML::Node& node, const ParamSpec& s, ParamValue& out,
       std::vector<double> v;
       for (size_t i = 0; i < node.size(); ++i) {
         double x = 0;
-        if (!node[i].IsScalar() || !parse_double(node[i].Scalar(), x) || !in_range(s, x))
+        if (!node[i].IsScalar() || quoted(node[i]) || !parse_double(node[i].Scalar(), x) || !in_range(s, x))
           return fail("element " + std::to_string(i) + " = " + node_text(node[i]));
         v.push_back(x);
       }

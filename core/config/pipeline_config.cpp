@@ -238,10 +238,12 @@ class Checker {
       fail(loc_, node, path,
            "'" + slot + "' must be a mapping such as { plugin: NAME } or a plugin name");
     }
+    YAML::Node library_node;
     for (const auto& [k, kn, v] : entries) {
       if (k == "library") {
         if (!v.IsScalar()) fail(loc_, v, child_path(path, k), "'library' must be a file path");
         b.library = v.Scalar();
+        library_node = v;
       } else if (k == "name") {
         if (!v.IsScalar()) fail(loc_, v, child_path(path, k), "'name' must be a plain name");
         b.params.instance_name = v.Scalar();
@@ -250,6 +252,8 @@ class Checker {
     try {
       b.factory = &registry_.resolve(spec.kind, b.plugin, b.library, base_dir_, slot);
     } catch (const PluginLoadError& e) {
+      // Blamed on what chose the library: its `library:` (a line, or the --set that gave it) when set.
+      if (!b.library.empty()) fail(loc_, library_node, child_path(path, "library"), e.what());
       fail(loc_, plugin_node, child_path(path, "plugin"), e.what());
     }
     if (b.params.instance_name.empty()) b.params.instance_name = slot;

@@ -35,16 +35,7 @@ void check_room(const std::string& tmp, const std::string& path, const std::vect
       const std::uintmax_t size = fs::file_size(e.file, ec);
       if (!ec) need += size + size / 16;
     }
-  const std::string room = tmp + ".room";
-  const int fd = ::open(room.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw RunError("cannot write shard '" + path + "': " + std::strerror(errno));
-  const int r = ::fallocate(fd, 0, 0, static_cast<off_t>(need));
-  const int e = errno;
-  ::close(fd);
-  ::unlink(room.c_str());
-  if (r != 0 && e != EOPNOTSUPP && e != ENOSYS)
-    throw RunError("cannot write shard '" + path + "': no room for its " + std::to_string(need >> 20) + " MB (" +
-                   std::strerror(e) + "; is the disk full?)");
+  reserve_room(tmp, need, "shard '" + path + "'");
 }
 
 // mask/<name>: the demo names of a subset, as fixed-length byte strings (robomimic decodes each).
@@ -91,7 +82,7 @@ void assemble_shard(const std::string& path, const std::vector<EpisodeSource>& e
           masks[mode].push_back(e.group);
       }
       hdf5::write_string_attr(data, "env_args", env_args);
-      hdf5::write_string_attr(data, "densereward_version", "0.1.0");
+      hdf5::write_string_attr(data, "densereward_version", DENSEREWARD_VERSION);
       hdf5::write_string_attr(data, "image_convention", kImageConvention);
       H5::Group mask = out.createGroup("mask");
       for (const auto& [key, demos] : masks) write_mask(mask, key, demos);

@@ -2,7 +2,10 @@
 
 #include <H5Cpp.h>
 
+#include <vector>
+
 #include "core/common/errors.h"
+#include "core/common/files.h"
 #include "core/common/json.h"
 #include "core/dataset/ee_actions.h"
 #include "core/dataset/episode_checksum.h"
@@ -106,10 +109,12 @@ Hdf5ShardWriter::Hdf5ShardWriter(const std::string& path, const std::string& env
     : impl_(std::make_unique<Impl>()), path_(path) {
   try {
     H5::Exception::dontPrint();
-    impl_->file = H5::H5File(path, H5F_ACC_TRUNC);
+    H5::FileAccPropList access;
+    access.setCore(1 << 20, false);  // in memory, grown a megabyte at a time, no backing file
+    impl_->file = H5::H5File(path, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, access);
     impl_->data = impl_->file.createGroup("data");
     write_string_attr(impl_->data, "env_args", env_args);
-    write_string_attr(impl_->data, "densereward_version", "0.1.0");
+    write_string_attr(impl_->data, "densereward_version", DENSEREWARD_VERSION);
     write_string_attr(impl_->data, "image_convention", kImageConvention);
     impl_->file.flush(H5F_SCOPE_GLOBAL);
   } catch (const H5::Exception& e) {
@@ -118,15 +123,33 @@ Hdf5ShardWriter::Hdf5ShardWriter(const std::string& path, const std::string& env
 }
 
 Hdf5ShardWriter::~Hdf5ShardWriter() {
+  if (closed_) return;
   try {
-    if (impl_->data.getId() > 0) {
-      if (impl_->data.attrExists("total")) impl_->data.removeAttr("total");
-      write_scalar_attr(impl_->data, "total", H5::PredType::NATIVE_INT64, static_cast<long long>(frames_));
-    }
-    impl_->file.close();
-  } catch (const H5::Exception&) {
-    // Destructors must not throw; the episodes themselves were flushed as they were written.
+    close();
+  } catch (const RunError&) {
+    // Destructors must not throw; close() reports the failure to a caller that asks.
   }
+}
+
+void Hdf5ShardWriter::close() {
+  if (closed_) return;
+  closed_ = true;
+  std::vector<char> image;
+  try {
+    if (impl_->data.attrExists("total")) impl_->data.removeAttr("total");
+    write_scalar_attr(impl_->data, "total", H5::PredType::NATIVE_INT64, static_cast<long long>(frames_));
+    impl_->data.close();
+    impl_->file.flush(H5F_SCOPE_GLOBAL);
+    const ssize_t n = H5Fget_file_image(impl_->file.getId(), nullptr, 0);
+    if (n < 0) throw RunError("cannot write '" + path_ + "': libhdf5 gave no file image");
+    image.resize(static_cast<size_t>(n));
+    if (H5Fget_file_image(impl_->file.getId(), image.data(), image.size()) != n)
+      throw RunError("cannot write '" + path_ + "': libhdf5 gave no file image");
+    impl_->file.close();
+  } catch (const H5::Exception& e) {
+    throw RunError("cannot write '" + path_ + "': " + e.getDetailMsg());
+  }
+  write_bytes_durable(path_, image.data(), image.size());
 }
 
 void Hdf5ShardWriter::write(int index, const EpisodeResult& ep, const std::string& digest, const PluginOrigin* mode) {
@@ -282,7 +305,6 @@ void Hdf5ShardWriter::write(int index, const EpisodeResult& ep, const std::strin
     sum.add("@seed", &seed, sizeof(seed));
     write_string_attr(demo, "checksum", sum.text());
     write_string_attr(demo, "part_checksums", sum.parts_text());
-    impl_->file.flush(H5F_SCOPE_GLOBAL);
   } catch (const H5::Exception& e) {
     throw RunError("cannot write episode demo_" + std::to_string(index) + " to '" + path_ + "': " +
                    e.getDetailMsg() + " (is the disk full?)");

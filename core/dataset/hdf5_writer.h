@@ -38,11 +38,18 @@ struct PluginOrigin {
   std::string plugin, library, sha256;
 };
 
+// The file is built in memory (libhdf5's core driver) and written to `path` by close() with plain
+// POSIX writes: a full disk is then an ordinary write error naming the file, where libhdf5 1.10,
+// writing itself, crashes closing a file whose writes failed.
 class Hdf5ShardWriter {
  public:
-  // Creates (truncates) `path`; throws RunError when it cannot.
+  // Starts the file of `path`; throws RunError when it cannot.
   Hdf5ShardWriter(const std::string& path, const std::string& env_args_json);
+  // Closes without reporting (use close() to know that the file was written).
   ~Hdf5ShardWriter();
+  // Writes the file to `path` (truncating it) and syncs it; RunError naming the file when it
+  // cannot (a full disk), with nothing of it left behind.
+  void close();
   Hdf5ShardWriter(const Hdf5ShardWriter&) = delete;
   Hdf5ShardWriter& operator=(const Hdf5ShardWriter&) = delete;
 
@@ -59,6 +66,7 @@ class Hdf5ShardWriter {
   std::string path_;
   int episodes_ = 0;
   long frames_ = 0;
+  bool closed_ = false;
 };
 
 // JSON of an episode's events: [{"type": ..., "frame": ..., "time": ..., "detail": ...}, ...].

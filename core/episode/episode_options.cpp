@@ -1,5 +1,10 @@
 #include "core/episode/episode_options.h"
 
+#include <cmath>
+
+#include "core/common/errors.h"
+#include "densereward/number_text.h"
+
 namespace densereward {
 
 const OptionTable<EpisodeOptions>& episode_table() {
@@ -40,5 +45,12 @@ const OptionTable<EpisodeOptions>& episode_table() {
 
 ParamList episode_params() { return episode_table().params(); }
 EpisodeOptions episode_options(const Params& section) { return episode_table().read(section); }
+
+void check_frame_rate(const EpisodeOptions& episode, double control_hz) {
+  const double ratio = control_hz / episode.frame_hz;
+  if (ratio < 1.0 - 1e-9 || std::abs(ratio - std::round(ratio)) > 1e-6)
+    throw ConfigError("episode.frame_hz (" + number_text(episode.frame_hz) + ") must divide physics.control_hz (" +
+                      number_text(control_hz) + "): labelled frames are a whole number of control steps apart");
+}
 
 }  // namespace densereward

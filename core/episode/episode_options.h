@@ -33,5 +33,9 @@ const OptionTable<EpisodeOptions>& episode_table();
 ParamList episode_params();
 // Reads a checked `episode:` section.
 EpisodeOptions episode_options(const Params& section);
+// Labelled frames are a whole number of control steps apart, so episode.frame_hz must divide the
+// control rate (physics.control_hz): a ConfigError naming both keys otherwise (a frame rate above
+// the control rate would otherwise be written at the control rate, while the files say frame_hz).
+void check_frame_rate(const EpisodeOptions& episode, double control_hz);
 
 }  // namespace densereward

@@ -31,12 +31,10 @@ void write_previews(const fs::path& dir, int slot, const EpisodeResult& ep, doub
 
 void write_episode_files(const std::string& pending_tmp, int slot, const EpisodeResult& ep, const EpisodeFiles& f) {
   if (!f.previews_dir.empty()) write_previews(f.previews_dir, slot, ep, f.fps);
-  {
-    Hdf5ShardWriter w(pending_tmp, f.env_args);
-    const auto origin = f.modes.find(ep.record.failure_mode);
-    w.write(slot, ep, f.digest, origin == f.modes.end() ? nullptr : &origin->second);
-  }
-  sync_file(pending_tmp);
+  Hdf5ShardWriter w(pending_tmp, f.env_args);
+  const auto origin = f.modes.find(ep.record.failure_mode);
+  w.write(slot, ep, f.digest, origin == f.modes.end() ? nullptr : &origin->second);
+  w.close();  // written and synced, or a RunError naming the file
 }
 
 Committer::Committer(RunDirectory& dir, const SlotPlan& plan, int episodes_per_shard, EpisodeFiles files)

@@ -45,6 +45,7 @@ struct Generator::Impl {
 
   Impl(const PipelineConfig& cfg, PluginRegistry& reg)
       : config(cfg), registry(reg), factory(cfg.world()), episode(episode_options(cfg.require("episode").extras)) {
+    check_frame_rate(episode, factory.control_hz());
     for (const std::string& w : factory.library().warnings()) std::cerr << "warning: " << w << "\n";
     source = cfg.require("physics").plugin;
     if (cfg.slot_list("modes").empty())
@@ -499,8 +500,13 @@ GenerationStats Generator::run(const GenerateOptions& o, const std::function<voi
   stats.worker_restarts = restarts.load();
   record_resources(stats, process);
   if (loop.error()) {
+    // The run's own error is the one reported: recording the status may fail for the same reason
+    // (a full disk), and must not replace it.
     settings.status = "incomplete";
-    dir.write_settings(settings);
+    try {
+      dir.write_settings(settings);
+    } catch (const RunError&) {
+    }
     std::rethrow_exception(loop.error());
   }
   return finish(dir, settings, plan, committer, loop, stats);

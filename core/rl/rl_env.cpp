@@ -34,6 +34,9 @@ RlEnv::RlEnv(const WorldFactory& factory, const RlEnvOptions& options, const Epi
       session_(factory, episode_, *checked(physics)) {
   if (reward_ != RlReward::kSparse && scorer_ == nullptr)
     throw ConfigError("rl.reward " + o_.reward + " needs a scorer (rl.scorer)");
+  // The task objects and the container are the library's: checked here, not at the first reset().
+  for (const std::string& n : o_.tasks) (void)factory_.library().object(n, "rl.tasks");
+  (void)factory_.library().container(o_.container, "rl.container");
   ppo_.chunk = o_.chunk;
   ppo_.max_steps = o_.max_steps;
   ppo_.alpha = o_.alpha;

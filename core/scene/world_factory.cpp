@@ -125,6 +125,11 @@ WorldFactory::WorldFactory(const WorldConfig& config)
     cam.up = section.up;
     if ((cam.target - cam.position).norm() < 1e-9)
       throw ConfigError(c.slot + ": position and target are the same point");
+    // The image's up must be a direction, and not the viewing one (the image's roll would be undefined).
+    if (cam.up.norm() < 1e-9) throw ConfigError(c.slot + ".up: [0, 0, 0] is no direction");
+    if (cam.up.normalized().cross((cam.target - cam.position).normalized()).norm() < 1e-6)
+      throw ConfigError(c.slot + ".up: it is parallel to the viewing direction (target - position), so the image's "
+                                 "roll is undefined");
     if (cam.mount != "world") {
       bool found = false;
       for (const auto& l : robot_.links) found = found || l.name == cam.mount;

@@ -41,6 +41,7 @@ class WorldFactory {
   [[nodiscard]] const AppearanceOptions& appearance() const { return appearance_; }
   [[nodiscard]] double timestep() const { return timestep_; }
   [[nodiscard]] int steps_per_control() const { return steps_per_control_; }
+  [[nodiscard]] double control_hz() const { return 1.0 / (timestep_ * steps_per_control_); }
 
  private:
   [[nodiscard]] WorldSpec world_of(const SceneInstance& scene) const;

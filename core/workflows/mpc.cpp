@@ -232,6 +232,7 @@ MpcReport mpc(Context& ctx, const MpcRequest& r, const Log& log) {
   WorldFactory factory(cfg.world());
   const MpcOptions o = mpc_options(cfg.require("mpc").extras);
   const EpisodeOptions episode = episode_options(cfg.require("episode").extras);
+  check_frame_rate(episode, factory.control_hz());
   const OwnedLanes lanes = make_lanes(ctx.registry(), cfg, o.workers);
   MpcRunner runner(factory, o, episode, lanes.lanes, lanes.video.get(), cfg.require("physics").plugin);
   // The episodes' scenes: a model must not be steered through scenes it was trained on.

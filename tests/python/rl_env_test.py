@@ -79,6 +79,23 @@ class Bindings(unittest.TestCase):
         self.assertIn("lingering", str(e.exception))
         with self.assertRaises(ValueError):  # ConfigError is a ValueError
             densereward.Config(os.path.join(WORK, "missing.yaml"))
+        # A task the library lacks is refused when the env is made, naming rl.tasks (not at reset()).
+        with self.assertRaises(densereward.ConfigError) as e:
+            densereward.Env(CONFIG, overrides=["rl.tasks=[unicorn]"])
+        self.assertIn("rl.tasks", str(e.exception))
+        self.assertIn("unicorn", str(e.exception))
+
+    def test_a_seed_out_of_range_is_refused_before_anything_is_reseeded(self):
+        env = make()
+        env.reset(seed=3)
+        state = env.np_random.bit_generator.state
+        for bad in (2**70, -1, 1.5, True, "7"):
+            with self.assertRaises(ValueError) as e:
+                env.reset(seed=bad)
+            self.assertIn("[0, 2**64)", str(e.exception))
+        self.assertEqual(env.np_random.bit_generator.state, state, "a refused seed reseeded the env")
+        env.reset(seed=2**64 - 1)
+        env.close()
 
     def test_dataset_episodes_are_numpy_and_scorers_score_them(self):
         data = densereward.Dataset(DATASET)

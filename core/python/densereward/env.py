@@ -65,7 +65,11 @@ class Env(gymnasium.Env):
         return self._core.max_steps
 
     def reset(self, *, seed=None, options=None):
-        """The scene of `seed` (with no seed, one drawn from the env's generator)."""
+        """The scene of `seed` (with no seed, one drawn from the env's generator); a seed is a whole
+        number in [0, 2**64), checked before anything is reseeded."""
+        if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer))
+                                 or not 0 <= int(seed) < 2**64):
+            raise ValueError(f"reset(seed={seed!r}): a seed is a whole number in [0, 2**64)")
         super().reset(seed=seed)
         scene_seed = seed if seed is not None else int(self.np_random.integers(0, 2**53))
         obs, info = self._core.reset(int(scene_seed))

@@ -200,7 +200,7 @@ TEST(Cli, SyntaxErrorAndMissingFile) {
 TEST(Cli, BrokenPluginThroughConfig) {
   CliRun r = run("config check " + kFixtures + "broken_plugin.yaml --plugin-path " + DR_FIXTURE_BROKEN_DIR);
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("broken_plugin.yaml:5:22:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("broken_plugin.yaml:5:48:"), std::string::npos) << r.output;  // its library: value
   EXPECT_NE(r.output.find("major versions differ"), std::string::npos) << r.output;
 }
 
@@ -215,6 +215,39 @@ TEST(Cli, SetOverridesAndShow) {
   CliRun malformed = run("config check " + kConfigs + "default.yaml --set nothing");
   EXPECT_EQ(malformed.code, 2);
   EXPECT_NE(malformed.output.find("expected KEY=VALUE"), std::string::npos) << malformed.output;
+}
+
+// Configs that would quietly do something else are refused, naming the key (or the --set).
+TEST(Cli, ConfigsThatWouldQuietlyDoSomethingElseAreRefused) {
+  const std::string dir = ::testing::TempDir() + "quiet_configs/";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream quoted(dir + "quoted.yaml");
+    std::ifstream in(kConfigs + "default.yaml");
+    std::string line;
+    while (std::getline(in, line)) {
+      const auto at = line.find("frame_hz: 20");
+      if (at != std::string::npos) line.replace(at, 12, "frame_hz: \"20\"");
+      quoted << line << "\n";
+    }
+  }
+  struct Case {
+    std::string args, expected;
+  } cases[] = {
+      {"config check " + kConfigs + "default.yaml --set physics.control_hz=1", "episode.frame_hz (20) must divide physics.control_hz (1)"},
+      {"config check " + kConfigs + "default.yaml --set episode.frame_hz=30", "episode.frame_hz (30) must divide physics.control_hz (100)"},
+      {"config check " + kConfigs + "all_modes.yaml --set modes.0.weight=.inf", "modes.0.weight=.inf"},
+      {"config check " + kConfigs + "default.yaml --set cameras.0.up=[0,0,0]", ".up: [0, 0, 0] is no direction"},
+      {"config check " + dir + "quoted.yaml", "the string \"20\" (a number or a flag is written without quotes)"},
+      {"config check " + kConfigs + "default.yaml --set physics.library=/etc/passwd", "--set physics.library=/etc/passwd: "},
+      {"generate " + kConfigs + "default.yaml --episodes-per-mode 0 --out " + dir + "none", "--episodes-per-mode"},
+  };
+  for (const Case& c : cases) {
+    const CliRun r = run(c.args);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.expected), std::string::npos) << c.args << "\n" << r.output;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir + "none")) << "a refused generate made its output folder";
 }
 
 TEST(Cli, UsageErrors) {
