@@ -71,7 +71,7 @@ void decode_into(const PendingImage& p) {
   std::vector<std::uint8_t> buf(p.bytes.begin(), p.bytes.end());
   cv::Mat bgr;
   try {
-    bgr = cv::imdecode(buf, cv::IMREAD_COLOR);
+    bgr = cv::imdecode(buf, cv::IMREAD_COLOR | cv::IMREAD_IGNORE_ORIENTATION);  // the size its header states
   } catch (const cv::Exception&) {
   }
   // The decoded size must be the one the header claimed (the budgets were counted from it).
