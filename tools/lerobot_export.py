@@ -31,10 +31,12 @@ import os
 import shutil
 import sys
 import time
+import zlib
 
 # Exit status 3 (and no traceback) when this interpreter lacks a module the export needs:
 # `densereward export lerobot` reports it with the interpreter's name and the package extra.
 MISSING_MODULES_EXIT = 3
+DAMAGED_EXIT = 4  # an episode does not match its checksums: named on stderr, nothing written
 try:
     import av
     import h5py
@@ -57,6 +59,26 @@ DEFAULT_FEATURES = {
     "index": {"dtype": "int64", "shape": [1], "names": None},
     "task_index": {"dtype": "int64", "shape": [1], "names": None},
 }
+
+
+# The arrays the export reads, by their names in part_checksums (each array's CRC-32 as written).
+CHECKED = ("actions", "actions_joint", "rewards", "progress", "phase", "obs/robot0_joint_pos", "obs/robot0_gripper_qpos",
+           "obs/robot0_eef_pos", "obs/robot0_eef_quat", "obs/object_pos", "obs/object_quat")
+
+
+def damage_of(group, frames_of):
+    """What is wrong with an episode group, or None: an array it reads that does not match its CRC
+    (episodes written before part_checksums was stored are not checked here; their labels were
+    range-checked by `densereward export lerobot`)."""
+    if "part_checksums" not in group.attrs:
+        return None
+    parts = json.loads(text(group.attrs["part_checksums"]))
+    arrays = {name: group[name][()] for name in CHECKED if name in parts and name in group}
+    arrays.update({f"obs/{cam}_image": frames for cam, frames in frames_of.items()})
+    for name, array in arrays.items():
+        if name in parts and f"{zlib.crc32(memoryview(np.ascontiguousarray(array)).cast('B')):08x}" != parts[name]:
+            return f"'{name}' does not match its checksum (changed or damaged since it was written)"
+    return None
 
 
 def text(v):
@@ -200,6 +222,8 @@ def main():
     parser.add_argument("--repo-id", default="densereward/pick_place")
     parser.add_argument("--crf", type=int, default=18, help="H.264 quality (lower is closer to the frames)")
     parser.add_argument("--overwrite", action="store_true")
+    parser.add_argument("--skip-damaged", action="store_true",
+                        help="leave out (and name) an episode whose arrays do not match their checksums")
     a = parser.parse_args()
     wanted = None if not a.episodes else {int(x) for x in a.episodes.split(",") if x}
     episodes = episodes_of(a.dataset, wanted)
@@ -263,13 +287,26 @@ def main():
         pq.write_table(table, path)
         data_rows, data_bytes = [], 0
 
-    for episode_index, (source_index, shard, name) in enumerate(episodes):
+    episode_index = -1
+    for source_index, shard, name in episodes:
         with h5py.File(shard, "r") as f:
             g = f["data"][name]
+            obs = g["obs"]
+            # Every array the export reads, checked against its CRC before anything of the episode is written.
+            frames_of = {cam: obs[cam + "_image"][()] for cam in cameras}
+            damage = damage_of(g, frames_of)
+            if damage:
+                message = f"damaged episode {name} in '{shard}': {damage}"
+                if not a.skip_damaged:
+                    shutil.rmtree(tmp, ignore_errors=True)
+                    print(f"lerobot_export.py: {message}", file=sys.stderr)
+                    sys.exit(DAMAGED_EXIT)
+                print(f"skipped {message}", file=sys.stderr)
+                continue
+            episode_index += 1
             T = int(g.attrs["num_samples"])
             instruction, mode = text(g.attrs["instruction"]), text(g.attrs["failure_mode"])
             task_index = tasks.setdefault(instruction, len(tasks))
-            obs = g["obs"]
             state = np.concatenate([obs["robot0_joint_pos"][()], obs["robot0_gripper_qpos"][()],
                                     obs["robot0_eef_pos"][()], obs["robot0_eef_quat"][()]], axis=1).astype(np.float32)
             env_state = np.concatenate([obs["object_pos"][()], obs["object_quat"][()]], axis=1).astype(np.float32)
@@ -298,7 +335,7 @@ def main():
             c, fn = chunk_file(data_file)
             row.update({"data/chunk_index": c, "data/file_index": fn, "dataset_from_index": index, "dataset_to_index": index + T})
             for cam in cameras:
-                frames = obs[cam + "_image"][()]
+                frames = frames_of[cam]
                 row.update(videos[cam].add_episode(frames))
                 stats[f"observation.images.{cam}"] = image_stats(frames)
             for feature, s in stats.items():
@@ -317,6 +354,9 @@ def main():
         if data_bytes > DATA_FILE_MB * 1024 * 1024:
             flush_data()
             data_file += 1
+    if not episode_rows:
+        shutil.rmtree(tmp, ignore_errors=True)
+        sys.exit("error: every episode chosen is damaged; nothing was written")
     flush_data()
     for v in videos.values():
         v.close()
@@ -338,9 +378,9 @@ def main():
     # The dataset does not name its robot (the URDF is in the run's config.yaml): null, as LeRobot
     # writes for a dataset created without one.
     info = {"codebase_version": "v3.0", "robot_type": None,
-            "total_episodes": len(episodes), "total_frames": index, "total_tasks": len(tasks),
+            "total_episodes": len(episode_rows), "total_frames": index, "total_tasks": len(tasks),
             "chunks_size": CHUNK_SIZE, "data_files_size_in_mb": DATA_FILE_MB, "video_files_size_in_mb": VIDEO_FILE_MB,
-            "fps": fps, "splits": {"train": f"0:{len(episodes)}"},
+            "fps": fps, "splits": {"train": f"0:{len(episode_rows)}"},
             "data_path": "data/chunk-{chunk_index:03d}/file-{file_index:03d}.parquet",
             "video_path": "videos/{video_key}/chunk-{chunk_index:03d}/file-{file_index:03d}.mp4",
             "features": features}
@@ -355,7 +395,7 @@ def main():
     pq.write_table(progress, os.path.join(tmp, "sarm_progress.parquet"))
     os.replace(tmp, a.out)
     seconds = time.time() - started
-    print(f"wrote {len(episodes)} episodes, {index} frames, {len(cameras)} cameras to {a.out} as LeRobot v3.0 "
+    print(f"wrote {len(episode_rows)} episodes, {index} frames, {len(cameras)} cameras to {a.out} as LeRobot v3.0 "
           f"in {seconds:.1f} s ({index / max(seconds, 1e-9):.0f} frames/s)")
 
 

@@ -6,7 +6,6 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
-#include <set>
 
 #include "core/common/errors.h"
 #include "core/dataset/hdf5_reader.h"
@@ -22,21 +21,8 @@ SwiftExport export_swift_dataset(const std::string& dataset, const SwiftOptions&
 
 std::vector<DamagedEpisode> export_lerobot_dataset(const std::string& dataset, const LerobotOptions& o,
                                                    const std::string& out) {
-  DatasetReader data(dataset, o.skip_damaged);
-  std::vector<DamagedEpisode> skipped = data.damaged();
-  std::vector<int> chosen;
-  const std::vector<int> side = split_indices(data, o.split);
-  const std::set<int> wanted(side.begin(), side.end());
-  for (const EpisodeSummary& e : data.episodes()) {
-    if (!wanted.count(e.index)) continue;
-    try {
-      for (const std::string& camera : e.cameras) (void)data.images(e, camera);
-      chosen.push_back(e.index);
-    } catch (const DamagedEpisodeError& d) {
-      if (!o.skip_damaged) throw;
-      skipped.push_back(d.damage);
-    }
-  }
+  DatasetReader data(dataset, o.skip_damaged);  // the labels checked here, the frames by the tool as it reads them
+  const std::vector<int> chosen = split_indices(data, o.split);
   if (chosen.empty()) throw ConfigError("the " + o.split.side + " side of '" + dataset + "' holds no usable episode");
   std::error_code ec;
   if (!std::filesystem::is_regular_file(o.tool, ec))
@@ -46,6 +32,7 @@ std::vector<DamagedEpisode> export_lerobot_dataset(const std::string& dataset, c
   std::vector<std::string> args = {o.python, o.tool, dataset, "--out", out, "--episodes", episodes,
                                    "--crf", std::to_string(o.crf)};
   if (o.overwrite) args.push_back("--overwrite");
+  if (o.skip_damaged) args.push_back("--skip-damaged");
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -55,7 +42,10 @@ std::vector<DamagedEpisode> export_lerobot_dataset(const std::string& dataset, c
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
-  constexpr int kMissingModules = 3;  // tools/lerobot_export.py: MISSING_MODULES_EXIT
+  constexpr int kMissingModules = 3, kDamaged = 4;  // tools/lerobot_export.py: MISSING_MODULES_EXIT, DAMAGED_EXIT
+  if (WIFEXITED(status) && WEXITSTATUS(status) == kDamaged)
+    throw RunError("the LeRobot export stopped at a damaged episode (named above) and wrote nothing; "
+                   "--skip-damaged leaves damaged episodes out");
   if (WIFEXITED(status) && WEXITSTATUS(status) == kMissingModules)
     throw RunError("the LeRobot export needs pyarrow, PyAV and h5py in the Python that runs it (" + o.python +
                    "): install them there (pip install 'densereward[lerobot]', or pip install pyarrow av h5py), or name another Python with "
@@ -64,7 +54,7 @@ std::vector<DamagedEpisode> export_lerobot_dataset(const std::string& dataset, c
     throw RunError("the LeRobot export failed (" + o.python + " " + o.tool + " exited " +
                    (WIFEXITED(status) ? std::to_string(WEXITSTATUS(status)) : std::string("on a signal")) +
                    "; its message is above; it needs pyarrow, PyAV (av) and h5py, which `pip install lerobot` brings)");
-  return skipped;
+  return data.damaged();
 }
 
 void export_model(Context& ctx, const std::string& model, const std::string& format, const std::string& trainer_name,

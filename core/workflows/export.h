@@ -23,9 +23,10 @@ struct LerobotOptions {
   bool skip_damaged = false;       // leave damaged episodes out instead of refusing the dataset
 };
 
-// Runs the tool over the chosen episodes, each checked first (labels, and every camera's frames
-// against their checksum), so a damaged episode is refused by name here rather than in the tool;
-// throws ConfigError / RunError with its reason. Returns the damaged episodes left out.
+// Runs the tool over the chosen episodes: their labels checked here, every array the tool reads
+// against its checksum by the tool before it writes anything of the episode (a damaged one is
+// named, and refused or with skip_damaged left out); throws ConfigError / RunError with its reason.
+// Returns the damaged episodes this reader left out (the tool names its own on stderr).
 std::vector<DamagedEpisode> export_lerobot_dataset(const std::string& dataset, const LerobotOptions& options,
                                                    const std::string& out);
 

@@ -9,8 +9,8 @@ lerobot, report and the Python package:
 - a changed camera frame in demo_2: refused by the readers that read frames, never by a scorer
   that reads none;
 - a truncated shard: refused naming it, or skipped with its episodes;
-- export swift leaves nothing behind when it fails; export lerobot refuses with the product's own
-  message, no traceback; the oracle scorer refuses a label outside [0, 1].
+- export swift leaves nothing behind when it fails; export lerobot (the test environment's Python)
+  refuses naming the episode, no traceback, or skips it; the oracle refuses a label outside [0, 1].
 
 Usage: damaged_data_test.py DENSEREWARD CONFIG WORK_DIR PYTHON_PACKAGE_DIR
 """
@@ -95,11 +95,24 @@ run("export", "swift", frames, "--out", swift, "--skip-damaged", text="skipped 1
 lines = open(swift).read().splitlines()
 if not lines or any("demo_2" in line for line in lines):
     fail("export swift --skip-damaged exported the damaged episode")
-# LeRobot: the product's own refusal, before the exporter runs (this Python lacks pyarrow: it is never reached).
-env_out = subprocess.run([cli, "export", "lerobot", frames, "--out", os.path.join(work, "lerobot"), "--python",
-                          "/usr/bin/python3"], capture_output=True, text=True, timeout=600)
-if env_out.returncode == 0 or "Traceback" in env_out.stderr or "damaged episode demo_2" not in env_out.stderr:
-    fail(f"export lerobot on a damaged dataset: exit {env_out.returncode}\n{env_out.stderr}")
+# LeRobot (the test environment's Python, with pyarrow and PyAV): the exporter checks every array it
+# reads before it writes anything of the episode; the refusal names it, without a traceback.
+root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
+python = subprocess.run(["bash", os.path.join(root, "scripts", "python_env.sh")], capture_output=True, text=True,
+                        check=True).stdout.strip()
+lerobot = os.path.join(work, "lerobot")
+r = subprocess.run([cli, "export", "lerobot", frames, "--out", lerobot, "--python", python], capture_output=True,
+                   text=True, timeout=600)
+if r.returncode == 0 or "Traceback" in r.stderr or "damaged episode demo_2" not in r.stderr \
+        or "'obs/exterior_image' does not match its checksum" not in r.stderr:
+    fail(f"export lerobot on a damaged dataset: exit {r.returncode}\n{r.stderr}")
+if os.path.exists(lerobot) or os.path.exists(lerobot + ".partial"):
+    fail("a refused export lerobot left files")
+r = subprocess.run([cli, "export", "lerobot", frames, "--out", lerobot, "--python", python, "--skip-damaged"],
+                   capture_output=True, text=True, timeout=600)
+info = json.load(open(os.path.join(lerobot, "meta", "info.json"))) if r.returncode == 0 else {}
+if r.returncode != 0 or "skipped damaged episode demo_2" not in r.stderr or info.get("total_episodes") != 2:
+    fail(f"export lerobot --skip-damaged: exit {r.returncode}, {info.get('total_episodes')} episodes\n{r.stderr}")
 
 # A truncated shard.
 cut = os.path.join(work, "truncated")
