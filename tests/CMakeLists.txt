@@ -203,10 +203,16 @@ add_test(NAME verify_damaged_shards
     ${CMAKE_CURRENT_SOURCE_DIR}/fuzz ${CMAKE_BINARY_DIR}/tests/verify_damaged)
 set_tests_properties(verify_damaged_shards PROPERTIES LABELS dataset TIMEOUT 300)
 
+# (The Python package's part runs where the bindings are built; "-" skips it.)
+if(TARGET _densereward)
+  set(DENSEREWARD_TEST_PYTHON_PACKAGE ${CMAKE_BINARY_DIR}/python)
+else()
+  set(DENSEREWARD_TEST_PYTHON_PACKAGE -)
+endif()
 add_test(NAME damaged_data_readers
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/reliability/damaged_data_test.py
     $<TARGET_FILE:densereward> ${PROJECT_SOURCE_DIR}/configs/default.yaml ${CMAKE_BINARY_DIR}/tests/damaged_data
-    ${CMAKE_BINARY_DIR}/python)
+    ${DENSEREWARD_TEST_PYTHON_PACKAGE})
 set_tests_properties(damaged_data_readers PROPERTIES LABELS dataset TIMEOUT 600)
 
 # The learned trainer's layout of candidate groups: header-only and without libtorch, so it is built

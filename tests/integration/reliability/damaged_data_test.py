@@ -12,7 +12,7 @@ lerobot, report and the Python package:
 - export swift leaves nothing behind when it fails; export lerobot (the test environment's Python)
   refuses naming the episode, no traceback, or skips it; the oracle refuses a label outside [0, 1].
 
-Usage: damaged_data_test.py DENSEREWARD CONFIG WORK_DIR PYTHON_PACKAGE_DIR
+Usage: damaged_data_test.py DENSEREWARD CONFIG WORK_DIR PYTHON_PACKAGE_DIR (- where the bindings are not built)
 """
 import json
 import os
@@ -124,7 +124,11 @@ run("eval", cut, "--scorer", "oracle", "--out", os.path.join(work, "e4"), "--ski
 if [e["episode"] for e in json.load(open(os.path.join(work, "e4", "eval.json")))["episodes"]] != [0, 1]:
     fail("eval --skip-damaged over a truncated shard")
 
-# The Python package.
+# The Python package (where the bindings are built).
+if package == "-":
+    print("damaged data: refused by name, skipped and listed with --skip-damaged, nothing left behind "
+          "(the Python package not built here): ok")
+    sys.exit(0)
 sys.path.insert(0, package)
 import densereward  # noqa: E402
 
