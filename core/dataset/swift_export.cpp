@@ -23,46 +23,8 @@ std::string contract_path_of(const std::string& jsonl) {
 }
 
 namespace {
-SwiftExport export_swift_into(const DatasetReader& data, const SwiftOptions& o, VlmContract& contract,
-                              const std::set<int>& wanted, const fs::path& out, const fs::path& image_dir,
-                              const fs::path& tmp);
-}  // namespace
 
-SwiftExport export_swift(const DatasetReader& data, const SwiftOptions& o, const std::string& jsonl) {
-  if (o.history < 0 || o.history > 3) throw ConfigError("--history must be 0..3, not " + std::to_string(o.history));
-  if (!(o.stride > 0)) throw ConfigError("--history-stride must be above 0 seconds");
-  if (o.every < 1) throw ConfigError("--every must be at least 1");
-  std::ifstream pin(o.prompt_file);
-  if (!pin) throw ConfigError("prompt file '" + o.prompt_file + "' cannot be read (--prompt)");
-  std::stringstream ps;
-  ps << pin.rdbuf();
-  VlmContract contract;
-  contract.system_prompt = VlmContract::trim_prompt(ps.str());
-  contract.history = o.history;
-  contract.history_stride = o.stride;
-  contract.camera = o.camera;
-  const std::vector<int> chosen = split_indices(data, o.split);
-  if (chosen.empty()) throw ConfigError("the " + o.split.side + " side of '" + data.dir() + "' holds no episode");
-  const std::set<int> wanted(chosen.begin(), chosen.end());
-
-  const fs::path out = fs::absolute(jsonl);
-  const fs::path image_dir = out.parent_path() / (out.stem().string() + "_images");
-  std::error_code ec;
-  const bool had_image_dir = fs::exists(image_dir, ec);
-  fs::create_directories(image_dir, ec);
-  if (ec) throw RunError("cannot create '" + image_dir.string() + "': " + ec.message());
-  const fs::path tmp = out.string() + ".tmp";
-  try {
-    return export_swift_into(data, o, contract, wanted, out, image_dir, tmp);
-  } catch (...) {
-    fs::remove(tmp, ec);
-    if (!had_image_dir) fs::remove_all(image_dir, ec);
-    throw;
-  }
-}
-
-namespace {
-
+// The export itself, into `tmp` and `image_dir`; export_swift removes both when it throws.
 SwiftExport export_swift_into(const DatasetReader& data, const SwiftOptions& o, VlmContract& contract,
                               const std::set<int>& wanted, const fs::path& out, const fs::path& image_dir,
                               const fs::path& tmp) {
@@ -141,5 +103,38 @@ SwiftExport export_swift_into(const DatasetReader& data, const SwiftOptions& o, 
 }
 
 }  // namespace
+
+SwiftExport export_swift(const DatasetReader& data, const SwiftOptions& o, const std::string& jsonl) {
+  if (o.history < 0 || o.history > 3) throw ConfigError("--history must be 0..3, not " + std::to_string(o.history));
+  if (!(o.stride > 0)) throw ConfigError("--history-stride must be above 0 seconds");
+  if (o.every < 1) throw ConfigError("--every must be at least 1");
+  std::ifstream pin(o.prompt_file);
+  if (!pin) throw ConfigError("prompt file '" + o.prompt_file + "' cannot be read (--prompt)");
+  std::stringstream ps;
+  ps << pin.rdbuf();
+  VlmContract contract;
+  contract.system_prompt = VlmContract::trim_prompt(ps.str());
+  contract.history = o.history;
+  contract.history_stride = o.stride;
+  contract.camera = o.camera;
+  const std::vector<int> chosen = split_indices(data, o.split);
+  if (chosen.empty()) throw ConfigError("the " + o.split.side + " side of '" + data.dir() + "' holds no episode");
+  const std::set<int> wanted(chosen.begin(), chosen.end());
+
+  const fs::path out = fs::absolute(jsonl);
+  const fs::path image_dir = out.parent_path() / (out.stem().string() + "_images");
+  std::error_code ec;
+  const bool had_image_dir = fs::exists(image_dir, ec);
+  fs::create_directories(image_dir, ec);
+  if (ec) throw RunError("cannot create '" + image_dir.string() + "': " + ec.message());
+  const fs::path tmp = out.string() + ".tmp";
+  try {
+    return export_swift_into(data, o, contract, wanted, out, image_dir, tmp);
+  } catch (...) {
+    fs::remove(tmp, ec);
+    if (!had_image_dir) fs::remove_all(image_dir, ec);
+    throw;
+  }
+}
 
 }  // namespace densereward
