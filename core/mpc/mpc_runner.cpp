@@ -6,12 +6,15 @@
 #include <thread>
 
 #include "core/common/errors.h"
+#include "core/common/seed_hash.h"
 #include "core/common/statistics.h"
 #include "core/common/stopwatch.h"
 #include "densereward/history.h"
 
 namespace densereward {
 namespace {
+
+constexpr std::uint64_t kMpcTieDomain = 0x6d7063746965ULL;  // "mpctie": which of tied candidates is chosen
 
 // The tracker's events of a rollout are not recorded: a candidate's label is its progress.
 void ignore_event(const char*, const std::string&) {}
@@ -187,7 +190,7 @@ MpcEpisode MpcRunner::run(const std::string& task, std::uint64_t seed, Scorer* s
     MpcStep s;
     const std::vector<Rollout> rolled = roll_out(e, saved);
     for (const Rollout& r : rolled) s.candidates.push_back(r.outcome);
-    score(e, rolled, scorer, builtin, s, ep);
+    score(e, step, rolled, scorer, builtin, s, ep);
     if (groups && s.chosen >= 0) groups(group_of(e, rolled, s, step));
     if (s.chosen < 0) {
       ep.stopped = "every candidate of step " + std::to_string(step) + " failed to score (first: " + ep.first_failure + ")";
@@ -277,9 +280,15 @@ const Image& MpcRunner::frame_at(const Episode& e, const Rollout& own, int v, si
   return own.images[static_cast<size_t>(v)][static_cast<size_t>(at)];
 }
 
+int break_tie(std::uint64_t scene_seed, int step, int tied) {
+  if (tied < 1) throw RunError("break_tie: no candidate to choose from");
+  return static_cast<int>(derive_seed(kMpcTieDomain, scene_seed, static_cast<std::uint64_t>(step), 0) %
+                          static_cast<std::uint64_t>(tied));
+}
+
 // The candidates' scores (one batch for a scorer, with the executed history; a built-in's value
 // otherwise), the best one chosen, and the spread and rank correlation of the scores.
-void MpcRunner::score(Episode& e, const std::vector<Rollout>& rolled, Scorer* scorer, MpcBuiltin builtin, MpcStep& s,
+void MpcRunner::score(Episode& e, int step, const std::vector<Rollout>& rolled, Scorer* scorer, MpcBuiltin builtin, MpcStep& s,
                       MpcEpisode& ep) {
   if (scorer) {
     std::vector<PrivilegedFrame> privileged(rolled.size());
@@ -328,13 +337,19 @@ void MpcRunner::score(Episode& e, const std::vector<Rollout>& rolled, Scorer* sc
     }
   }
   std::vector<double> scored_scores, scored_labels;
+  std::vector<int> best;  // the candidates of the best score
   for (size_t i = 0; i < s.candidates.size(); ++i) {
     const CandidateOutcome& c = s.candidates[i];
     if (!c.scored) continue;
     scored_scores.push_back(c.score);
     scored_labels.push_back(c.label);
-    if (s.chosen < 0 || c.score > s.candidates[static_cast<size_t>(s.chosen)].score) s.chosen = static_cast<int>(i);
+    if (best.empty() || c.score > s.candidates[static_cast<size_t>(best[0])].score) best.clear();
+    if (best.empty() || c.score == s.candidates[static_cast<size_t>(best[0])].score) best.push_back(static_cast<int>(i));
   }
+  // A tie is broken at random, seeded by the scene and the step, so a scorer that gives every
+  // candidate the same value (a constant) moves at random rather than always taking the first.
+  s.tied = static_cast<int>(best.size());
+  if (!best.empty()) s.chosen = best[static_cast<size_t>(break_tie(e.seed, step, s.tied))];
   if (!scored_scores.empty()) {
     const auto [lo, hi] = std::minmax_element(scored_scores.begin(), scored_scores.end());
     s.spread = *hi - *lo;
@@ -378,7 +393,9 @@ void MpcRunner::execute(Episode& e, const ArmSession::Snapshot& from, MpcStep& s
   main.restore(from);
   const ArmMotion m = main.motion(e.candidates[static_cast<size_t>(s.chosen)]);
   const int frame_every = main.steps_per_frame();
+  const double rest_z = main.rest_pose().translation().z();
   main.run(m, ignore_event, [&](int k) {
+    ep.outcome.update(main.tracker(), main.sample(), rest_z);
     if (k % frame_every != 0 && k != m.steps) return;
     e.times.push_back(main.time());
     for (int v = 0; v < e.views; ++v)

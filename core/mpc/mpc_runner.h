@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "core/episode/task_outcome.h"
 #include "core/dataset/candidate_groups.h"
 #include "core/episode/arm_session.h"
 #include "core/episode/episode_options.h"
@@ -47,6 +48,10 @@ enum class MpcBuiltin { kIdeal, kOracleLabel, kOracleDistance };
 // "ideal", "oracle_label", "oracle_distance"; nullopt for any other name (a scorer plugin).
 std::optional<MpcBuiltin> mpc_builtin(const std::string& name);
 
+// Which of `tied` candidates sharing the best score a decision takes: uniform over them, from a
+// hash of the scene's seed and the step, so a run is repeatable and a constant scorer moves at random.
+int break_tie(std::uint64_t scene_seed, int step, int tied);
+
 struct CandidateOutcome {
   double score = 0;      // the scorer's value (or the built-in's)
   bool scored = false;   // false when the scorer failed on it (skipped and counted)
@@ -60,6 +65,7 @@ struct CandidateOutcome {
 
 struct MpcStep {
   int chosen = -1;
+  int tied = 0;  // candidates that shared the best score (one of them chosen at random, seeded by scene and step)
   std::vector<CandidateOutcome> candidates;
   double distance = 0;  // after executing the chosen candidate
   double label = 0;     // the label after executing it
@@ -79,6 +85,7 @@ struct MpcEpisode {
   int failed_candidates = 0;
   std::string first_failure;  // the scorer's reason for the first candidate it failed on
   std::string stopped;  // why the episode ended early ("all candidates failed"), empty otherwise
+  TaskOutcome outcome;  // what the executed steps achieved (contact, grasp, lift, placed)
 };
 
 struct MpcTimes {
@@ -128,7 +135,7 @@ class MpcRunner {
   // decision's rollouts, scores and choice; the chosen candidate executed.
   void open(Episode& e, Scorer* scorer, bool recording);
   std::vector<Rollout> roll_out(Episode& e, const ArmSession::Snapshot& from);
-  void score(Episode& e, const std::vector<Rollout>& rolled, Scorer* scorer, MpcBuiltin builtin, MpcStep& s,
+  void score(Episode& e, int step, const std::vector<Rollout>& rolled, Scorer* scorer, MpcBuiltin builtin, MpcStep& s,
              MpcEpisode& ep);
   CandidateGroup group_of(const Episode& e, const std::vector<Rollout>& rolled, const MpcStep& s, int step) const;
   void execute(Episode& e, const ArmSession::Snapshot& from, MpcStep& s, MpcEpisode& ep);

@@ -20,6 +20,7 @@
 #include "core/common/statistics.h"
 #include "core/dataset/candidate_groups.h"
 #include "core/episode/episode_options.h"
+#include "core/episode/task_outcome.h"
 #include "core/workflows/train.h"
 
 namespace fs = std::filesystem;
@@ -67,6 +68,9 @@ void write_mpc_video(const fs::path& path, const MpcEpisode& ep, const std::stri
   }
 }
 
+// d_min below this (m) is counted apart: the fingertip centre within an object's radius or so.
+constexpr double kCloseDistance = 0.03;
+
 // One row's outcomes over its episodes.
 struct Row {
   std::map<std::string, std::vector<double>> d_min;  // per task, per episode
@@ -75,15 +79,25 @@ struct Row {
   double rank_sum = 0;  // over the steps whose rank correlation is defined
   long ranked_steps = 0;
   long candidates = 0, failed = 0;  // candidates rolled out, and those the scorer failed on
+  long tied_steps = 0;               // decisions among two or more candidates of the best score
+  // Task outcomes: episodes with a finger contact, a grasp, a lift, a placed object, d_min < 3 cm.
+  int episodes = 0, contact = 0, grasp = 0, lift = 0, placed = 0, close = 0;
   std::string first_failure;
   // A scorer that scored no candidate steered nothing: its d_min is not a measurement.
   [[nodiscard]] bool measured() const { return candidates == 0 || failed < candidates; }
   void add(const MpcEpisode& ep) {
     d_min[ep.task].push_back(ep.d_min);
+    ++episodes;
+    contact += ep.outcome.contact;
+    grasp += ep.outcome.grasp;
+    lift += ep.outcome.lift;
+    placed += ep.outcome.placed;
+    close += ep.d_min < kCloseDistance;
     failed += ep.failed_candidates;
     if (first_failure.empty()) first_failure = ep.first_failure;
     for (const MpcStep& s : ep.steps) {
       candidates += static_cast<long>(s.candidates.size());
+      tied_steps += s.tied > 1;
       spread_sum += s.spread;
       ++steps;
       if (!std::isnan(s.rank_correlation)) {
@@ -98,7 +112,7 @@ struct Row {
 void log_episode(std::ostream& log, const std::string& name, const MpcEpisode& ep, int episode) {
   for (size_t k = 0; k < ep.steps.size(); ++k) {
     const MpcStep& s = ep.steps[k];
-    log << name << "," << ep.task << "," << episode << "," << ep.seed << "," << k << "," << s.chosen << ","
+    log << name << "," << ep.task << "," << episode << "," << ep.seed << "," << k << "," << s.chosen << "," << s.tied << ","
         << (s.chosen >= 0 ? std::to_string(s.candidates[static_cast<size_t>(s.chosen)].score) : "") << "," << s.spread
         << "," << s.score_sd << "," << s.distance << "," << s.label << "," << ep.failed_candidates << ","
         << metric_text(s.rank_correlation) << "\n";
@@ -183,6 +197,26 @@ void write_tables(const fs::path& out, const MpcOptions& o, const std::vector<st
          << (table.at(name).measured() ? metric_text(scene_avgs[name][static_cast<size_t>(e)]) : std::string("n/a"));
     md << " |\n";
   }
+  // What the episodes achieved of the task, by the label's tests (core/episode/task_outcome.h).
+  md << "\nTask outcomes: episodes (of each row's " << o.episodes * static_cast<int>(o.tasks.size())
+     << ", every task) in which a finger touched the object, the gripper closed on it, it was held "
+     << metric_text(100 * TaskOutcome::kLift, 0) << " cm above its rest, it was let go in the container, and d_min fell below "
+     << metric_text(100 * kCloseDistance, 0) << " cm; over " << o.steps << " steps of " << metric_text(o.action_time, 2)
+     << " s (" << metric_text(o.steps * o.action_time, 1) << " s); ties: decisions among several candidates of the best "
+        "score, broken at random (seeded by scene and step).\n\n| scorer | contact | grasp | lift | placed | d_min < "
+     << metric_text(100 * kCloseDistance, 0) << " cm | tied decisions |\n|---|---|---|---|---|---|---|\n";
+  for (const std::string& name : scorers) {
+    const Row& row = table.at(name);
+    const auto share = [&](int n) {
+      return row.episodes ? std::to_string(n) + "/" + std::to_string(row.episodes) : std::string("n/a");
+    };
+    md << "| " << name << " | " << share(row.contact) << " | " << share(row.grasp) << " | " << share(row.lift) << " | "
+       << share(row.placed) << " | " << share(row.close) << " | "
+       << (row.steps ? std::to_string(row.tied_steps) + "/" + std::to_string(row.steps) : std::string("n/a")) << " |\n";
+    json["rows"][name]["outcomes"] = {{"episodes", row.episodes}, {"contact", row.contact}, {"grasp", row.grasp},
+                                      {"lift", row.lift}, {"placed", row.placed}, {"d_min_below_3cm", row.close},
+                                      {"tied_steps", row.tied_steps}, {"steps", row.steps}};
+  }
   const MpcTimes& t = runner.times();
   if (t.decisions) {
     const double per = 1000.0 / t.decisions;
@@ -252,7 +286,7 @@ MpcReport mpc(Context& ctx, const MpcRequest& r, const Log& log) {
   fs::create_directories(out / "videos", ec);
   if (ec) throw RunError("cannot create '" + r.out_dir + "': " + ec.message());
   std::ofstream csv(out / "mpc_log.csv");
-  csv << "scorer,task,episode,seed,step,chosen,score,spread,score_sd,distance,label,failed_candidates,rank_correlation\n";
+  csv << "scorer,task,episode,seed,step,chosen,tied,score,spread,score_sd,distance,label,failed_candidates,rank_correlation\n";
   std::optional<CandidateGroupWriter> groups;
   if (!r.groups_file.empty())
     groups.emplace(r.groups_file, record_shape(o),

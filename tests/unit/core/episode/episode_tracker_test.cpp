@@ -2,6 +2,7 @@
 // hand it. Each test states what a boundary means and checks it just below and just above its
 // threshold.
 #include "core/episode/episode_tracker.h"
+#include "core/episode/task_outcome.h"
 
 #include <gtest/gtest.h>
 
@@ -62,6 +63,63 @@ class TrackerTest : public ::testing::Test {
   EpisodeTracker tracker_;
   Recorder rec_;
 };
+
+// The task outcomes MPC reports (core/episode/task_outcome.h), fed as the runner feeds them: a
+// scripted grasp, lift and place gives contact, grasp, lift and placed; a miss (the hand closing
+// in the air beside the object) gives none; a push with open fingers gives contact at most.
+TEST_F(TrackerTest, TaskOutcomesCountOnlyWhatTheEpisodeDid) {
+  TaskOutcome outcome;
+  auto step = [&](const StateSample& s) {
+    feed(s);
+    outcome.update(tracker_, s, kObject.z());
+  };
+  for (int i = 0; i <= 10; ++i) step(at(kObject + Vec3(0, 0, 0.4 - 0.04 * i), kObject, 0));
+  step(at(kObject, kObject, 2, 0.06));
+  EXPECT_TRUE(outcome.contact);
+  EXPECT_FALSE(outcome.grasp);
+  step(gripped(kObject + Vec3(0, 0, 0.05), kObject));
+  EXPECT_TRUE(outcome.grasp);
+  for (int i = 1; i <= 4; ++i) {
+    const Vec3 obj(kObject.x(), kObject.y(), kObject.z() + 0.012 * i);  // up to 4.8 cm: not yet a lift
+    step(gripped(obj + Vec3(0, 0, 0.05), obj));
+  }
+  EXPECT_FALSE(outcome.lift);
+  const double top = kObject.z() + 0.12;
+  for (double y = 0.0; y < kContainer.y(); y += 0.03) {
+    const Vec3 obj(kObject.x(), y, top);
+    step(gripped(obj + Vec3(0, 0, 0.05), obj));
+  }
+  EXPECT_TRUE(outcome.lift);
+  EXPECT_FALSE(outcome.placed);
+  const double rest = kContainer.z() + kHalfHeight;
+  step(gripped(Vec3(kObject.x(), kContainer.y(), rest + 0.05), Vec3(kObject.x(), kContainer.y(), rest)));
+  StateSample open = at(Vec3(kObject.x(), kContainer.y(), rest + 0.05), Vec3(kObject.x(), kContainer.y(), rest), 0);
+  open.releasing = true;
+  step(open);
+  EXPECT_TRUE(outcome.placed);
+
+  // A miss: the hand closes 6 cm beside the object, never touching it.
+  EpisodeTracker missed(TrackerThresholds{}, ProgressWeights{}, start());
+  TaskOutcome miss;
+  for (double opening : {0.08, 0.04, 0.0}) {
+    const StateSample s = at(kObject + Vec3(0.06, 0, 0), kObject, 0, opening, true);
+    missed.update(s, [](const char*, const std::string&) {});
+    miss.update(missed, s, kObject.z());
+  }
+  EXPECT_FALSE(miss.contact || miss.grasp || miss.lift || miss.placed);
+
+  // A push: one open finger shoves the object 20 cm along the table.
+  EpisodeTracker pushed(TrackerThresholds{}, ProgressWeights{}, start());
+  TaskOutcome push;
+  for (int i = 0; i <= 10; ++i) {
+    const Vec3 obj = kObject + Vec3(0, 0.02 * i, 0);
+    const StateSample s = at(obj + Vec3(0, -0.04, 0), obj, 1);
+    pushed.update(s, [](const char*, const std::string&) {});
+    push.update(pushed, s, kObject.z());
+  }
+  EXPECT_TRUE(push.contact);
+  EXPECT_FALSE(push.grasp || push.lift || push.placed);
+}
 
 TEST_F(TrackerTest, ReachProgressIsTheShareOfTheStartDistanceClosed) {
   feed(at(kObject + Vec3(0, 0, 0.4), kObject, 0));

@@ -38,6 +38,7 @@ struct Mpc {
     const FactoryInfo& f = registry.resolve("scorer", name);
     Params p;
     if (name == "random") p.set("seed", std::int64_t{3});
+    if (name == "constant") p.set("value", 0.5);
     return registry.create<Scorer>(f, p);
   }
   PluginRegistry registry;
@@ -108,6 +109,34 @@ TEST(Mpc, SameSeedSameEpisode) {
   EXPECT_EQ(a.frames.back().pixels, b.frames.back().pixels);
 }
 
+
+// Ties are broken at random, seeded: a constant scorer ties every candidate, and its choices are
+// neither always the first candidate nor different between two runs of the same scene; over many
+// scenes and steps each of 28 tied candidates is taken about as often as the others.
+TEST(Mpc, TiesAreBrokenUniformlyAtRandomSeededBySceneAndStep) {
+  Mpc m;
+  MpcRunner runner = m.runner();
+  auto constant = m.scorer("constant");
+  const MpcEpisode a = runner.run("can", 5, constant.get());
+  const MpcEpisode b = runner.run("can", 5, constant.get());
+  ASSERT_EQ(a.steps.size(), 3u);
+  bool all_first = true;
+  for (size_t i = 0; i < a.steps.size(); ++i) {
+    EXPECT_EQ(a.steps[i].tied, 28) << "a constant ties every candidate";
+    EXPECT_EQ(a.steps[i].chosen, b.steps[i].chosen) << "the same scene and step take the same candidate";
+    all_first = all_first && a.steps[i].chosen == 0;
+  }
+  EXPECT_FALSE(all_first) << "a tie took the first candidate every time";
+  std::vector<int> counts(28, 0);
+  const int draws = 28 * 500;
+  for (int k = 0; k < draws; ++k) ++counts[static_cast<size_t>(break_tie(1000 + static_cast<std::uint64_t>(k / 7), k % 7, 28))];
+  // Chi-square with 27 degrees of freedom: its 99.9th percentile is 55.5.
+  double chi2 = 0;
+  for (int c : counts) chi2 += (c - 500.0) * (c - 500.0) / 500.0;
+  EXPECT_LT(chi2, 55.5) << "tie-breaking is not uniform";
+  EXPECT_EQ(break_tie(7, 2, 1), 0);
+  EXPECT_THROW(break_tie(7, 2, 0), RunError);
+}
 
 // The built-in oracle rows: oracle_label scores a candidate by the label the dataset gives its
 // state (the follow curve of the tracker's progress), oracle_distance by 1 - d/d0.
