@@ -84,7 +84,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
     const std::string head = answer.substr(at, end - at);
     const size_t cl = head.find("Content-Length: ");
     const size_t length = cl == std::string::npos ? 0 : std::strtoul(head.c_str() + cl + 16, nullptr, 10);
-    at = end + 4 + length;
+    // The answer to a HEAD request states its body's length and sends none: the next response
+    // follows its headers at once.
+    const size_t next = end + 4 + length;
+    const bool bodiless = answer.compare(end + 4, 9, "HTTP/1.1 ") == 0 &&
+                          (next >= answer.size() || answer.compare(next, 9, "HTTP/1.1 ") != 0);
+    at = bodiless ? end + 4 : next;
   }
   return 0;
 }
