@@ -77,8 +77,8 @@ struct ShardCount {
 // reason rather than thrown.
 std::vector<ShardCount> count_shards(const std::string& dir);
 
-// Every episode is checked as it is read: its labels (rewards, progress) finite and in [0, 1], its
-// phases in range, and the arrays it reads against their checksums (when the episode stores them).
+// Every episode is checked as it is read: its labels (rewards, progress) finite and in [0, 1], and
+// the arrays it reads against their checksums (when the episode stores them: part_checksums).
 // A damaged episode, or a shard that cannot be read, is refused with DamagedEpisodeError naming
 // it; with `skip_damaged` it is left out of episodes() and listed in damaged() instead.
 class DatasetReader {
