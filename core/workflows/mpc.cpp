@@ -210,12 +210,17 @@ void write_tables(const fs::path& out, const MpcOptions& o, const std::vector<st
     const auto share = [&](int n) {
       return row.episodes ? std::to_string(n) + "/" + std::to_string(row.episodes) : std::string("n/a");
     };
-    md << "| " << name << " | " << share(row.contact) << " | " << share(row.grasp) << " | " << share(row.lift) << " | "
+    // A row whose every decision was a tie chose at random throughout (a scorer blind to the
+    // candidates, such as time_linear or constant): said in its name, so it is not read as steering.
+    const bool all_tied = row.steps > 0 && row.tied_steps == row.steps;
+    md << "| " << name << (all_tied ? " (every decision a tie: a random choice)" : "") << " | " << share(row.contact)
+       << " | " << share(row.grasp) << " | " << share(row.lift) << " | "
        << share(row.placed) << " | " << share(row.close) << " | "
        << (row.steps ? std::to_string(row.tied_steps) + "/" + std::to_string(row.steps) : std::string("n/a")) << " |\n";
     json["rows"][name]["outcomes"] = {{"episodes", row.episodes}, {"contact", row.contact}, {"grasp", row.grasp},
                                       {"lift", row.lift}, {"placed", row.placed}, {"d_min_below_3cm", row.close},
-                                      {"tied_steps", row.tied_steps}, {"steps", row.steps}};
+                                      {"tied_steps", row.tied_steps}, {"steps", row.steps},
+                                      {"random_choice", all_tied}};
   }
   const MpcTimes& t = runner.times();
   if (t.decisions) {
