@@ -32,6 +32,15 @@ def b64(data):
     return base64.b64encode(data).decode()
 
 
+def run_concurrently(target, n):
+    """`target` in n threads at once; returns when every one has finished."""
+    threads = [threading.Thread(target=target) for _ in range(n)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+
+
 def expect_json_error(url, body, status, text):
     """A request answered `status` with a JSON body whose "error" holds `text`."""
     request = urllib.request.Request(url, data=body, headers={"Content-Type": "application/json"})
@@ -155,11 +164,7 @@ try:
                 latencies.append(time.perf_counter() - t0)
 
     t0 = time.perf_counter()
-    workers = [threading.Thread(target=load) for _ in range(8)]
-    for w in workers:
-        w.start()
-    for w in workers:
-        w.join()
+    run_concurrently(load, 8)
     wall = time.perf_counter() - t0
     latencies.sort()
     if failures:
@@ -205,11 +210,7 @@ try:
             with lock:
                 statuses.append(code)
 
-    threads = [threading.Thread(target=burst) for _ in range(6)]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
+    run_concurrently(burst, 6)
     if set(statuses) - {200, 429}:
         fail(f"answers under a burst beyond the in-flight limit: {sorted(set(statuses))}")
     print(f"burst beyond --max-in-flight 1: {statuses.count(200)} scored, {statuses.count(429)} answered 429")
@@ -337,11 +338,7 @@ try:
         with lock:
             statuses.append(code)
 
-    flood = [threading.Thread(target=flood_one) for _ in range(150)]
-    for t in flood:
-        t.start()
-    for t in flood:
-        t.join()
+    run_concurrently(flood_one, 150)
     if set(statuses) - {200, 429} or any(r != "1" for r in retry_after):
         fail(f"a flood of 150 got other answers than 200 and 429 (with Retry-After): "
              f"{[x for x in statuses if x not in (200, 429)][:3]} {set(retry_after)}")
