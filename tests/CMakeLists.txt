@@ -54,6 +54,17 @@ find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
 target_link_libraries(cli_test PRIVATE opencv_core opencv_imgcodecs)
 densereward_test(kinematics_test kinematics unit/core/kinematics/robot_kinematics_test.cpp
   unit/core/robot/robot_loader_test.cpp)
+# MJCF robots against MuJoCo's own kinematics, with robosuite's Panda and gripper (from robosuite's
+# wheel on PyPI, fetched once per machine into the cache by the fixture; never committed).
+add_test(NAME fetch_robosuite_assets
+  COMMAND bash -c "bash ${PROJECT_SOURCE_DIR}/scripts/fetch_robosuite_assets.sh > ${CMAKE_BINARY_DIR}/tests/robosuite_assets.txt")
+set_tests_properties(fetch_robosuite_assets PROPERTIES LABELS assets FIXTURES_SETUP robosuite_assets TIMEOUT 600)
+add_executable(mjcf_robot_test unit/core/robot/mjcf_robot_test.cpp)
+target_link_libraries(mjcf_robot_test PRIVATE densereward_core mujoco::mujoco GTest::gtest GTest::gtest_main)
+target_compile_definitions(mjcf_robot_test PRIVATE ${TEST_DEFINITIONS}
+  DR_ROBOSUITE_ASSETS_FILE="${CMAKE_BINARY_DIR}/tests/robosuite_assets.txt")
+densereward_project_warnings(mjcf_robot_test)
+gtest_discover_tests(mjcf_robot_test PROPERTIES LABELS kinematics FIXTURES_REQUIRED robosuite_assets DISCOVERY_MODE PRE_TEST)
 densereward_test(scene_test scene unit/core/scene/object_library_test.cpp unit/core/scene/scene_sampler_test.cpp
   unit/core/scene/body_extent_test.cpp unit/core/scene/appearance_test.cpp)
 densereward_test(planner_test planning unit/core/planning/collision_scene_test.cpp

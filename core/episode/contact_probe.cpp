@@ -2,25 +2,19 @@
 
 #include <algorithm>
 
+#include "core/kinematics/robot_kinematics.h"
+
 namespace densereward {
-namespace {
-
-bool is_finger_joint(const RobotSpec& robot, const JointSpec& j) {
-  auto listed = [&](const std::string& name) {
-    return std::find(robot.finger_joints.begin(), robot.finger_joints.end(), name) != robot.finger_joints.end();
-  };
-  return listed(j.name) || (!j.mimic_joint.empty() && listed(j.mimic_joint));
-}
-
-}  // namespace
 
 ContactProbe::ContactProbe(const WorldSpec& world, int object, int table, double impact_force)
     : object_(world.bodies[static_cast<size_t>(object)].name),
       table_(table >= 0 ? world.bodies[static_cast<size_t>(table)].name : std::string()),
       impact_force_(impact_force) {
   for (const LinkSpec& l : world.robot.links) links_.insert(l.name);
-  for (const JointSpec& j : world.robot.joints)
-    if (is_finger_joint(world.robot, j)) finger_links_.insert(j.child);
+  finger_links_ = finger_parts(world.robot);
+  std::set<std::string> fingers;
+  for (const auto& [link, finger] : finger_links_) fingers.insert(finger);
+  finger_count_ = static_cast<int>(fingers.size());
 }
 
 ContactFacts ContactProbe::read(const std::vector<Contact>& contacts) const {
@@ -32,8 +26,8 @@ ContactFacts ContactProbe::read(const std::vector<Contact>& contacts) const {
     f.object_penetration = std::max(f.object_penetration, -c.distance);
     if (other == table_ && !table_.empty()) f.object_on_table = true;
     if (!is_robot_link(other)) continue;
-    if (finger_links_.count(other)) {
-      f.finger_links.insert(other);
+    if (auto finger = finger_links_.find(other); finger != finger_links_.end()) {
+      f.finger_links.insert(finger->second);
       // A finger striking the object (pushing far harder than it can squeeze) is a collision.
       if (c.normal_force > impact_force_) f.arm_object = true;
     } else {

@@ -5,6 +5,7 @@
 // state.
 #pragma once
 
+#include <map>
 #include <set>
 #include <string>
 #include <utility>
@@ -35,7 +36,7 @@ class ContactProbe {
   void set_baseline(const std::vector<Contact>& contacts) { baseline_ = robot_scene_pairs(contacts); }
   [[nodiscard]] ContactFacts read(const std::vector<Contact>& contacts) const;
   // The robot's finger links (children of finger joints and of joints mimicking them).
-  [[nodiscard]] int finger_count() const { return static_cast<int>(finger_links_.size()); }
+  [[nodiscard]] int finger_count() const { return finger_count_; }
   // "link / body" of the first robot-scene contact not present at rest ("arm / object" if none).
   [[nodiscard]] std::string collision_text(const std::vector<Contact>& contacts) const;
 
@@ -43,7 +44,9 @@ class ContactProbe {
   [[nodiscard]] bool is_robot_link(const std::string& name) const { return links_.count(name) > 0; }
   [[nodiscard]] std::set<std::pair<std::string, std::string>> robot_scene_pairs(const std::vector<Contact>& contacts) const;
 
-  std::set<std::string> links_, finger_links_;
+  std::set<std::string> links_;
+  std::map<std::string, std::string> finger_links_;
+  int finger_count_ = 0;  // a finger's link -> the finger (finger_parts)
   std::string object_, table_;
   double impact_force_;
   std::set<std::pair<std::string, std::string>> baseline_;

@@ -9,6 +9,21 @@
 
 namespace densereward {
 
+std::map<std::string, std::string> finger_parts(const RobotSpec& spec) {
+  auto listed = [&](const std::string& name) {
+    return std::find(spec.finger_joints.begin(), spec.finger_joints.end(), name) != spec.finger_joints.end();
+  };
+  std::map<std::string, std::string> parts;
+  // Joints come in tree order, so a welded link's parent is assigned before it.
+  for (const JointSpec& j : spec.joints) {
+    if (listed(j.name) || (!j.mimic_joint.empty() && listed(j.mimic_joint)))
+      parts[j.child] = j.child;
+    else if (auto it = parts.find(j.parent); it != parts.end() && j.type == JointSpec::Type::kFixed)
+      parts[j.child] = it->second;
+  }
+  return parts;
+}
+
 RobotKinematics::RobotKinematics(const RobotSpec& spec) : spec_(spec) {
   std::map<std::string, int> link_index;
   for (size_t i = 0; i < spec.links.size(); ++i) link_index[spec.links[i].name] = static_cast<int>(i);

@@ -9,12 +9,18 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "densereward/world.h"
 
 namespace densereward {
+
+// Which finger each part of the gripper belongs to: the child link of every finger joint (listed, or
+// mimicking one) and every link welded to it by fixed joints (robosuite's finger pads are bodies of
+// their own), mapped to that child link's name. A finger is one finger however many links it has.
+std::map<std::string, std::string> finger_parts(const RobotSpec& spec);
 
 class RobotKinematics {
  public:

@@ -12,6 +12,7 @@
 
 #include "core/common/errors.h"
 #include "core/robot/mesh_loader.h"
+#include "core/robot/mjcf_robot.h"
 
 namespace fs = std::filesystem;
 
@@ -220,14 +221,14 @@ const JointSpec* find_joint(const RobotSpec& spec, const std::string& name) {
 }
 
 // The moving joints on the path from the base to the end-effector link.
-std::vector<std::string> arm_path(const RobotSpec& spec, const std::string& ee_link, const std::string& file) {
+std::vector<std::string> arm_path(const RobotSpec& spec, const std::string& ee_link, const std::string& what) {
   std::vector<std::string> path;
   for (std::string link = ee_link; link != spec.base_link;) {
     const JointSpec* parent = nullptr;
     for (const auto& j : spec.joints)
       if (j.child == link) parent = &j;
     if (parent == nullptr)
-      throw ConfigError("robot URDF '" + file + "': no path from the base link '" + spec.base_link +
+      throw ConfigError(what + ": no path from the base link '" + spec.base_link +
                         "' to the end-effector link '" + ee_link + "'");
     if (parent->type != JointSpec::Type::kFixed) path.insert(path.begin(), parent->name);
     link = parent->parent;
@@ -238,15 +239,16 @@ std::vector<std::string> arm_path(const RobotSpec& spec, const std::string& ee_l
 // The robot: section against the URDF: the end-effector link, the arm joints (on the path to it,
 // revolute, continuous or prismatic), the finger joints (prismatic), the home pose (within limits).
 void apply_robot_options(RobotSpec& spec, const RobotOptions& o) {
-  const std::string& file = o.urdf;
+  const std::string& file = spec.source;
+  const std::string what = std::string(o.mjcf.empty() ? "robot URDF" : "robot MJCF") + " '" + file + "'";
   if (o.ee_link.empty()) throw ConfigError("robot.ee_link is empty; name the tool centre link of '" + file + "'");
   if (std::none_of(spec.links.begin(), spec.links.end(), [&](const LinkSpec& l) { return l.name == o.ee_link; })) {
     std::string names;
     for (const auto& l : spec.links) names += (names.empty() ? "" : ", ") + l.name;
-    throw ConfigError("robot URDF '" + file + "' has no link '" + o.ee_link + "' (robot.ee_link); links: " + names);
+    throw ConfigError(what + " has no link '" + o.ee_link + "' (robot.ee_link); links: " + names);
   }
   spec.ee_link = o.ee_link;
-  const std::vector<std::string> path = arm_path(spec, o.ee_link, file);
+  const std::vector<std::string> path = arm_path(spec, o.ee_link, what);
   if (o.arm_joints.empty()) {
     spec.arm_joints = path;
   } else {
@@ -286,6 +288,12 @@ void apply_robot_options(RobotSpec& spec, const RobotOptions& o) {
 }  // namespace
 
 RobotSpec load_robot(const RobotOptions& o) {
+  if (!o.mjcf.empty()) {
+    RobotSpec spec = load_mjcf_robot_tree({o.mjcf, o.gripper_mjcf, o.gripper_attach, o.finger_joints});
+    spec.base_pose = o.base_pose * spec.base_pose;  // the root body's own pose in its file, placed
+    apply_robot_options(spec, o);
+    return spec;
+  }
   const std::string& file = o.urdf;
   const urdf::ModelInterfaceSharedPtr model = parse_urdf_file(file, "robot URDF");
   const fs::path dir = fs::absolute(file).parent_path();

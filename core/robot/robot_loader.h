@@ -1,6 +1,7 @@
-// Builds the SDK's RobotSpec from a URDF (urdfdom) and its meshes (assimp), and checks that it
-// fits what the pipeline needs: an end-effector link reachable from the base through the named
-// arm joints, the named finger joints, and a home pose of the right length within limits.
+// Builds the SDK's RobotSpec from a URDF (urdfdom) and its meshes (assimp), or from MJCF
+// (core/robot/mjcf_robot.h), and checks that it fits what the pipeline needs: an end-effector link
+// reachable from the base through the named arm joints, the named finger joints, and a home pose of
+// the right length within limits.
 #pragma once
 
 #include <string>
@@ -11,7 +12,10 @@
 namespace densereward {
 
 struct RobotOptions {
-  std::string urdf;                        // path to the URDF file
+  std::string urdf;                        // path to the URDF file, or
+  std::string mjcf;                        // the MJCF file (core/robot/mjcf_robot.h)
+  std::string gripper_mjcf;                // with mjcf: the gripper's own MJCF, or empty
+  std::string gripper_attach;              // the arm's body or site the gripper is fixed to
   std::string ee_link;                     // tool centre point link
   std::vector<std::string> arm_joints;     // empty: every moving joint from base to ee_link
   std::vector<std::string> finger_joints;  // prismatic joints of the gripper
@@ -19,7 +23,8 @@ struct RobotOptions {
   Pose base_pose = Pose::Identity();
 };
 
-// Throws ConfigError naming the file, link or joint.
+// From the URDF or, when options.mjcf is given, the MJCF. Throws ConfigError naming the file, link
+// or joint.
 RobotSpec load_robot(const RobotOptions& options);
 
 // A rigid object described by a URDF (pybullet_data's, a model zoo's): one link, or links joined by

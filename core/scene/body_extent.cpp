@@ -73,25 +73,22 @@ GripperGeometry gripper_geometry(const RobotKinematics& kin) {
   const std::vector<Pose> links = kin.link_poses(robot.home, kin.finger_position(kin.max_opening()));
   const Pose ee = kin.ee_pose(robot.home);
   const Vec3 approach = ee.linear().col(2);
-  // The closing direction: the first finger joint's axis, in the world.
   Vec3 closing = ee.linear().col(1);
   auto link_index = [&](const std::string& name) {
     for (size_t i = 0; i < robot.links.size(); ++i)
       if (robot.links[i].name == name) return static_cast<int>(i);
     return -1;
   };
-  std::vector<int> fingers;
+  // The closing direction: the first listed finger joint's axis; the pads: every part of every finger.
   for (const JointSpec& j : robot.joints) {
-    const bool listed = std::find(robot.finger_joints.begin(), robot.finger_joints.end(), j.name) != robot.finger_joints.end();
-    const bool mimics = !j.mimic_joint.empty() && std::find(robot.finger_joints.begin(), robot.finger_joints.end(),
-                                                            j.mimic_joint) != robot.finger_joints.end();
-    if (!listed && !mimics) continue;
-    const int child = link_index(j.child), parent = link_index(j.parent);
-    if (child < 0) continue;
-    fingers.push_back(child);
-    if (listed && parent >= 0 && fingers.size() == 1)
+    if (std::find(robot.finger_joints.begin(), robot.finger_joints.end(), j.name) == robot.finger_joints.end()) continue;
+    if (const int parent = link_index(j.parent); parent >= 0)
       closing = (links[static_cast<size_t>(parent)] * j.origin).linear() * j.axis.normalized();
+    break;
   }
+  std::vector<int> fingers;
+  for (const auto& [link, finger] : finger_parts(robot))
+    if (const int i = link_index(link); i >= 0) fingers.push_back(i);
   const Vec3 across = approach.cross(closing).normalized();
   double lo = std::numeric_limits<double>::infinity(), hi = -lo, width = 0;
   for (int f : fingers) {

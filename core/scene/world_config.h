@@ -17,6 +17,9 @@ namespace densereward {
 // The robot: section as the config gives it (WorldFactory turns it into RobotOptions).
 struct RobotSection {
   std::string urdf = "robots/panda.urdf";  // relative to the config file
+  std::string mjcf;                        // instead of urdf: an MJCF robot (core/robot/mjcf_robot.h)
+  std::string gripper_mjcf;                // with mjcf: the gripper's own file, fixed to gripper_attach
+  std::string gripper_attach;
   std::string ee_link = "panda_tcp";
   std::vector<std::string> arm_joints;     // empty: every moving joint from base to ee_link
   std::vector<std::string> finger_joints{"panda_finger_joint1"};

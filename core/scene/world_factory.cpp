@@ -40,17 +40,17 @@ std::string config_file(const WorldConfig& c, const std::string& key, const std:
 // What an arm needs for pick-and-place episodes beyond being a valid URDF, and the names it must not
 // share with the scene (the engines' world body; the bodies the scene sampler makes). Errors no
 // seed can change: refused here, before the first attempt (and by `config check`), never retried.
-void check_robot_for_episodes(const RobotSpec& robot, const std::string& urdf) {
+void check_robot_for_episodes(const RobotSpec& robot, const std::string& file) {
   for (const LinkSpec& l : robot.links)
     if (l.name == "world" || l.name == "table" || l.name == "container" || l.name == "object" ||
         l.name.rfind("distractor", 0) == 0)
-      throw ConfigError("robot URDF '" + urdf + "' has a link named '" + l.name + "', a name the simulation gives " +
+      throw ConfigError("robot '" + file + "' has a link named '" + l.name + "', a name the simulation gives " +
                         (l.name == "world" ? "its world body (remove the 'world' link and the fixed joint to the base: "
                                              "the base is welded to the world at robot.base_position)"
                                            : "a scene body (rename the link)"));
   if (robot.finger_joints.empty())
     throw ConfigError("robot.finger_joints is empty: episodes grasp with a parallel gripper; name its finger joint(s) "
-                      "of '" + urdf + "' (prismatic)");
+                      "of '" + file + "' (prismatic)");
 }
 
 }  // namespace
@@ -60,6 +60,9 @@ const OptionTable<RobotSection>& robot_table() {
   static const OptionTable<O> table =
       OptionTable<O>("robot", "the robot: URDF, end-effector, gripper, home pose")
           .text("urdf", &O::urdf, "robot URDF, relative to this config file")
+          .text("mjcf", &O::mjcf, "robot MJCF instead of the URDF (read by MuJoCo's compiler), relative to this config file")
+          .text("gripper_mjcf", &O::gripper_mjcf, "with mjcf: the gripper's own MJCF (robosuite's layout)")
+          .text("gripper_attach", &O::gripper_attach, "with gripper_mjcf: the arm's body or site the gripper is fixed to")
           .text("ee_link", &O::ee_link, "tool centre point link")
           .texts("arm_joints", &O::arm_joints, "controlled arm joints (empty: every moving joint from base to ee_link)")
           .texts("finger_joints", &O::finger_joints, "prismatic gripper joints (mimic joints of these follow them)")
@@ -99,7 +102,18 @@ WorldFactory::WorldFactory(const WorldConfig& config)
   for (const auto& n : scene_.containers) (void)library_.container(n, "scene.containers");
   const RobotSection r = robot_table().read(config.robot);
   RobotOptions ro;
-  ro.urdf = config_file(config, "robot.urdf", r.urdf);
+  if (!r.mjcf.empty()) {
+    if (config.where.count("robot.urdf") != 0)
+      throw ConfigError(config.place("robot.mjcf") + ": robot.urdf and robot.mjcf are both given; a robot is read from one");
+    ro.mjcf = config_file(config, "robot.mjcf", r.mjcf);
+    ro.gripper_mjcf = config_file(config, "robot.gripper_mjcf", r.gripper_mjcf);
+    ro.gripper_attach = r.gripper_attach;
+  } else {
+    if (!r.gripper_mjcf.empty() || !r.gripper_attach.empty())
+      throw ConfigError(config.place(r.gripper_mjcf.empty() ? "robot.gripper_attach" : "robot.gripper_mjcf") +
+                        ": a gripper MJCF goes with robot.mjcf; a URDF robot carries its gripper");
+    ro.urdf = config_file(config, "robot.urdf", r.urdf);
+  }
   ro.ee_link = r.ee_link;
   ro.arm_joints = r.arm_joints;
   ro.finger_joints = r.finger_joints;
@@ -108,7 +122,7 @@ WorldFactory::WorldFactory(const WorldConfig& config)
   ro.base_pose.translation() = r.base_position;
   ro.base_pose.linear() = Eigen::AngleAxisd(r.base_yaw, Vec3::UnitZ()).toRotationMatrix();
   robot_ = load_robot(ro);
-  check_robot_for_episodes(robot_, ro.urdf);
+  check_robot_for_episodes(robot_, robot_.source);
   kinematics_ = std::make_unique<RobotKinematics>(robot_);
   gripper_ = gripper_geometry(*kinematics_);
 
@@ -134,7 +148,7 @@ WorldFactory::WorldFactory(const WorldConfig& config)
       bool found = false;
       for (const auto& l : robot_.links) found = found || l.name == cam.mount;
       if (!found)
-        throw ConfigError(c.slot + ".mount: '" + cam.mount + "' is neither 'world' nor a link of " + ro.urdf);
+        throw ConfigError(c.slot + ".mount: '" + cam.mount + "' is neither 'world' nor a link of " + robot_.source);
     }
     for (const auto& other : cameras_)
       if (other.name == cam.name) throw ConfigError(c.slot + ".name: two cameras are named '" + cam.name + "'");
