@@ -186,6 +186,13 @@ add_test(NAME registry_assets
     ${CMAKE_BINARY_DIR}/tests/registry_assets)
 set_tests_properties(registry_assets PROPERTIES LABELS assets TIMEOUT 900)
 
+# MJCF robots by others: robosuite's Panda and gripper generating all six modes on MuJoCo; the MJCF
+# the robot model cannot hold refused up front (tests/integration/assets/robosuite_robot.sh).
+add_test(NAME robosuite_robot
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/assets/robosuite_robot.sh $<TARGET_FILE:densereward>
+    ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/tests/robosuite_robot)
+set_tests_properties(robosuite_robot PROPERTIES LABELS assets TIMEOUT 900)
+
 # The datasets in the third-party tools that read them, in the test virtual environment
 # (scripts/python_env.sh; created on first use, minutes): robomimic's SequenceDataset and train.py,
 # ms-swift's load_dataset.

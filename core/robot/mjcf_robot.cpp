@@ -47,7 +47,7 @@ ModelPtr compile(const std::string& file, const std::string& what) {
     throw ConfigError(what + " '" + file + "' does not compile in MuJoCo " + std::string(mj_versionString()) + ": " +
                       msg +
                       (mujoco3 ? " (an attribute or value of a later MuJoCo: remove it or use the 2.2 equivalent, "
-                                 "docs/robots.md lists those known)"
+                                 "docs/robots-scenes-cameras.md lists those known)"
                                : ""));
   }
   return ModelPtr(m);
@@ -127,7 +127,14 @@ class TreeReader {
   // What the RobotSpec cannot hold is refused here, by name, before anything is built.
   void check_constraints() const {
     for (int e = 0; e < m_->neq; ++e) {
-      const std::string name = name_of(m_, mjOBJ_EQUALITY, e, "equality " + std::to_string(e));
+      // An unnamed constraint is named by what it joins (Menagerie's are unnamed).
+      const bool bodies = m_->eq_type[e] == mjEQ_CONNECT || m_->eq_type[e] == mjEQ_WELD;
+      const std::string name = name_of(
+          m_, mjOBJ_EQUALITY, e,
+          "#" + std::to_string(e) +
+              (bodies ? " between bodies " + body_name(m_->eq_obj1id[e]) + " and " +
+                            (m_->eq_obj2id[e] >= 0 ? body_name(m_->eq_obj2id[e]) : std::string("world"))
+                      : std::string()));
       if (m_->eq_type[e] != mjEQ_JOINT)
         throw ConfigError(where() + ": equality constraint '" + name + "' (" +
                           (m_->eq_type[e] == mjEQ_CONNECT ? "connect"
