@@ -146,8 +146,9 @@ urdf::ModelInterfaceSharedPtr parse_urdf_file(const std::string& file, const std
   urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(ss.str());
   console_bridge::restorePreviousOutputHandler();
   if (!model && ss.str().find("<mujoco") != std::string::npos)
-    throw ConfigError(what + " '" + file + "' is an MJCF (MuJoCo XML) model, not a URDF: robots and objects are "
-                      "read from URDF; use the URDF description");
+    throw ConfigError(what + " '" + file + "' is an MJCF (MuJoCo XML) model, not a URDF: " +
+                      (what == "robot URDF" ? std::string("give it as robot.mjcf (robot.urdf is for URDF files)")
+                                            : std::string("objects are read from URDF or mesh files")));
   if (!model)
     throw ConfigError(what + " '" + file + "' does not parse: " + (handler.lines.empty() ? "invalid URDF" : handler.lines));
   return model;

@@ -115,7 +115,8 @@ TEST(MeshLoader, ColladaVerticesAreReadAsWrittenWhateverTheirUpAxis) {
 TEST(RobotLoader, Errors) {
   EXPECT_NE(error_of(two_link("no_such.urdf")).find("no_such.urdf' does not exist"), std::string::npos);
   EXPECT_NE(error_of(two_link("truncated.urdf")).find("truncated.urdf' does not parse"), std::string::npos);
-  EXPECT_NE(error_of(two_link("mjcf_arm.xml")).find("mjcf_arm.xml' is an MJCF (MuJoCo XML) model, not a URDF"),
+  EXPECT_NE(error_of(two_link("mjcf_arm.xml"))
+                .find("mjcf_arm.xml' is an MJCF (MuJoCo XML) model, not a URDF: give it as robot.mjcf"),
             std::string::npos) << error_of(two_link("mjcf_arm.xml"));
   // A lead byte of UTF-8 without its continuation (TinyXML would read past the text's end).
   RobotOptions bytes = two_link();
