@@ -4,7 +4,8 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(assimp REQUIRED)
-find_package(mujoco REQUIRED)  # MJCF robots are read by MuJoCo's own compiler (robot/mjcf_robot.cpp)
+find_package(mujoco REQUIRED)  # MJCF robots and demonstrations' models are read by MuJoCo's own compiler
+find_package(tinyxml2 REQUIRED)  # demonstrations' MJCF turned into MuJoCo 2.2's (demos/)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(HDF5 REQUIRED COMPONENTS CXX)
 find_package(nlohmann_json REQUIRED)
@@ -24,6 +25,7 @@ add_library(densereward_core SHARED
   robot/mesh_loader.cpp
   robot/robot_loader.cpp
   robot/mjcf_robot.cpp
+  demos/robosuite_demos.cpp
   kinematics/robot_kinematics.cpp
   scene/body_extent.cpp
   scene/appearance.cpp
@@ -99,7 +101,7 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp
   COMMENT "Embedding the report's CSS and JS" VERBATIM)
 target_include_directories(densereward_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(densereward_core PUBLIC DenseReward::sdk yaml-cpp ${CMAKE_DL_LIBS}
-  PRIVATE urdfdom::urdfdom_model assimp::assimp mujoco::mujoco fcl opencv_core opencv_imgproc opencv_imgcodecs
+  PRIVATE urdfdom::urdfdom_model assimp::assimp mujoco::mujoco tinyxml2::tinyxml2 fcl opencv_core opencv_imgproc opencv_imgcodecs
   opencv_videoio nlohmann_json::nlohmann_json PkgConfig::HTTPLIB ZLIB::ZLIB OpenSSL::Crypto)
 target_include_directories(densereward_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(densereward_core PUBLIC ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})

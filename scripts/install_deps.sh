@@ -7,7 +7,7 @@ packages=(
   build-essential cmake pkg-config ccache git
   libeigen3-dev libyaml-cpp-dev libcli11-dev
   libmujoco-dev libqhull-dev libbullet-dev libsimbody-dev
-  liburdfdom-dev libconsole-bridge-dev libassimp-dev libopencv-dev
+  liburdfdom-dev libconsole-bridge-dev libassimp-dev libopencv-dev libtinyxml2-dev
   libegl-dev libgl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri
   libhdf5-dev zlib1g-dev python3-h5py nlohmann-json3-dev libcpp-httplib-dev libssl-dev
   libfcl-dev libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev

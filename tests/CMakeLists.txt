@@ -65,6 +65,22 @@ target_compile_definitions(mjcf_robot_test PRIVATE ${TEST_DEFINITIONS}
   DR_ROBOSUITE_ASSETS_FILE="${CMAKE_BINARY_DIR}/tests/robosuite_assets.txt")
 densereward_project_warnings(mjcf_robot_test)
 gtest_discover_tests(mjcf_robot_test PROPERTIES LABELS kinematics FIXTURES_REQUIRED robosuite_assets DISCOVERY_MODE PRE_TEST)
+# Demonstrations recorded by robosuite (in the robosuite venv of scripts/python_env.sh, cached once per
+# machine by the fixture): read, their models compiled by MuJoCo 2.2, their states replayed into the
+# product's robot model and checked against robosuite's own simulation.
+add_test(NAME record_robosuite_demos
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/demos/record_robosuite_demos.sh ${PROJECT_SOURCE_DIR}
+    ${CMAKE_BINARY_DIR}/tests/robosuite_demos.txt)
+set_tests_properties(record_robosuite_demos PROPERTIES LABELS demos FIXTURES_SETUP robosuite_demos TIMEOUT 1200)
+add_executable(robosuite_demos_test unit/core/demos/robosuite_demos_test.cpp)
+target_link_libraries(robosuite_demos_test PRIVATE densereward_core GTest::gtest GTest::gtest_main)
+target_include_directories(robosuite_demos_test SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(robosuite_demos_test PRIVATE ${TEST_DEFINITIONS}
+  DR_ROBOSUITE_ASSETS_FILE="${CMAKE_BINARY_DIR}/tests/robosuite_assets.txt"
+  DR_ROBOSUITE_DEMOS_FILE="${CMAKE_BINARY_DIR}/tests/robosuite_demos.txt")
+densereward_project_warnings(robosuite_demos_test)
+gtest_discover_tests(robosuite_demos_test PROPERTIES LABELS demos FIXTURES_REQUIRED "robosuite_assets;robosuite_demos"
+  DISCOVERY_MODE PRE_TEST)
 densereward_test(scene_test scene unit/core/scene/object_library_test.cpp unit/core/scene/scene_sampler_test.cpp
   unit/core/scene/body_extent_test.cpp unit/core/scene/appearance_test.cpp)
 densereward_test(planner_test planning unit/core/planning/collision_scene_test.cpp

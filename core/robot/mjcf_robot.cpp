@@ -74,12 +74,13 @@ std::string name_of(const mjModel* m, mjtObj type, int id, const std::string& fa
 // One compiled file read into links and joints.
 class TreeReader {
  public:
-  TreeReader(const mjModel* m, std::string file, const std::vector<std::string>& fingers)
-      : m_(m), file_(std::move(file)), fingers_(fingers) {}
+  // `root`: the robot's root body in a scene (empty: the worldbody's one body).
+  TreeReader(const mjModel* m, std::string file, const std::vector<std::string>& fingers, std::string root = "")
+      : m_(m), file_(std::move(file)), fingers_(fingers), root_name_(std::move(root)) {}
 
   // Fills links and joints (the root body first); returns the root body's pose in the file's world.
   Pose read(RobotSpec& spec) {
-    root_ = find_root();
+    root_ = root_name_.empty() ? find_root() : named_root();
     check_constraints();
     anchor_.assign(static_cast<size_t>(m_->nbody), Vec3::Zero());
     for (int b = root_; b < m_->nbody; ++b) {
@@ -124,9 +125,26 @@ class TreeReader {
     return roots[0];
   }
 
-  // What the RobotSpec cannot hold is refused here, by name, before anything is built.
+  // A scene's robot: the named body and what hangs from it; the rest of the scene is not read here.
+  int named_root() const {
+    const int b = mj_name2id(m_, mjOBJ_BODY, root_name_.c_str());
+    if (b < 0) throw ConfigError(where() + " has no body named '" + root_name_ + "' (the robot's root)");
+    if (m_->body_jntnum[b] != 0)
+      throw ConfigError(where() + ": the robot's root body '" + root_name_ + "' has a joint");
+    return b;
+  }
+
+  // What the RobotSpec cannot hold is refused here, by name, before anything is built (in a scene,
+  // what touches the robot's bodies only).
   void check_constraints() const {
+    auto in_robot = [&](int body) { return body >= 0 && (body == root_ || below_root(body)); };
     for (int e = 0; e < m_->neq; ++e) {
+      const bool joints = m_->eq_type[e] == mjEQ_JOINT;
+      const int a = m_->eq_obj1id[e], b = m_->eq_obj2id[e];
+      const bool touches = joints ? in_robot(m_->jnt_bodyid[a]) || (b >= 0 && in_robot(m_->jnt_bodyid[b]))
+                           : m_->eq_type[e] == mjEQ_CONNECT || m_->eq_type[e] == mjEQ_WELD ? in_robot(a) || in_robot(b)
+                                                                                            : true;
+      if (!touches) continue;
       // An unnamed constraint is named by what it joins (Menagerie's are unnamed).
       const bool bodies = m_->eq_type[e] == mjEQ_CONNECT || m_->eq_type[e] == mjEQ_WELD;
       const std::string name = name_of(
@@ -150,7 +168,7 @@ class TreeReader {
                           "joint held at a constant)");
     }
     for (int a = 0; a < m_->nu; ++a)
-      if (m_->actuator_trntype[a] != mjTRN_JOINT)
+      if (m_->actuator_trntype[a] != mjTRN_JOINT && root_name_.empty())
         throw ConfigError(where() + ": actuator '" + name_of(m_, mjOBJ_ACTUATOR, a, "actuator " + std::to_string(a)) +
                           "' drives a tendon, site or slider-crank, not a joint; the robot model drives joints "
                           "only (a gripper coupled through a tendon is not supported)");
@@ -309,6 +327,7 @@ class TreeReader {
   const mjModel* m_;
   std::string file_;
   const std::vector<std::string>& fingers_;
+  std::string root_name_;
   int root_ = 0;
   std::vector<Vec3> anchor_;  // each body's joint anchor in the body frame: the link frame's origin
   std::map<int, std::shared_ptr<const TriangleMesh>> meshes_;
@@ -326,6 +345,18 @@ void check_unique_names(const RobotSpec& spec) {
 }
 
 }  // namespace
+
+RobotSpec mjcf_robot_subtree(const mjModel* model, const std::string& root, const std::vector<std::string>& fingers,
+                             const std::string& what) {
+  RobotSpec spec;
+  spec.source = what;
+  TreeReader reader(model, what, fingers, root);
+  spec.base_pose = reader.read(spec);
+  spec.base_link = root;
+  spec.name = root;
+  check_unique_names(spec);
+  return spec;
+}
 
 RobotSpec load_mjcf_robot_tree(const MjcfRobotFiles& files) {
   RobotSpec spec;

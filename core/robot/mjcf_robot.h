@@ -32,6 +32,8 @@
 
 #include "densereward/world.h"
 
+struct mjModel_;  // MuJoCo's compiled model (mujoco/mjmodel.h)
+
 namespace densereward {
 
 struct MjcfRobotFiles {
@@ -45,5 +47,11 @@ struct MjcfRobotFiles {
 // finger joints and home are applied by the caller. Throws ConfigError naming the file and the
 // element.
 RobotSpec load_mjcf_robot_tree(const MjcfRobotFiles& files);
+
+// The robot of a compiled scene (a robosuite demonstration's model): body `root` and every body
+// below it, read as above; base_pose is the root's pose in the scene. `what` names the model in
+// errors and becomes the spec's source.
+RobotSpec mjcf_robot_subtree(const mjModel_* model, const std::string& root, const std::vector<std::string>& fingers,
+                             const std::string& what);
 
 }  // namespace densereward

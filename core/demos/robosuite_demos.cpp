@@ -1,0 +1,231 @@
+#include "core/demos/robosuite_demos.h"
+
+#include <H5Cpp.h>
+#include <mujoco/mujoco.h>
+#include <tinyxml2.h>
+
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <mutex>
+
+#include "core/common/errors.h"
+#include "core/dataset/hdf5_attrs.h"
+#include "core/dataset/hdf5_safe_read.h"
+
+namespace fs = std::filesystem;
+
+namespace densereward {
+namespace {
+
+// demo_N sorted by N (h5py lists demo_10 before demo_2).
+int demo_number(const std::string& name) {
+  if (name.rfind("demo_", 0) != 0 || name.size() == 5) return -1;
+  for (size_t i = 5; i < name.size(); ++i)
+    if (name[i] < '0' || name[i] > '9') return -1;
+  return std::stoi(name.substr(5));
+}
+
+Eigen::MatrixXd read_matrix(const H5::Group& g, const std::string& name, const std::string& where) {
+  if (!g.nameExists(name)) throw ConfigError(where + " has no '" + name + "' dataset");
+  const H5::DataSet d = g.openDataSet(name);
+  const H5::DataSpace space = d.getSpace();
+  if (space.getSimpleExtentNdims() != 2) throw ConfigError(where + "/" + name + " is not a 2-D array");
+  hsize_t dims[2];
+  space.getSimpleExtentDims(dims);
+  (void)checked_elements(d, sizeof(double), where + "/" + name);
+  std::vector<double> buffer(static_cast<size_t>(dims[0] * dims[1]));
+  d.read(buffer.data(), H5::PredType::NATIVE_DOUBLE);
+  Eigen::MatrixXd out = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      buffer.data(), static_cast<Eigen::Index>(dims[0]), static_cast<Eigen::Index>(dims[1]));
+  if (!out.allFinite()) throw ConfigError(where + "/" + name + " holds values that are not finite");
+  return out;
+}
+
+Pose pose_from_matrix(const mjtNum* pos, const mjtNum* mat) {
+  Pose p = Pose::Identity();
+  p.linear() << mat[0], mat[1], mat[2], mat[3], mat[4], mat[5], mat[6], mat[7], mat[8];
+  p.translation() = Vec3(pos[0], pos[1], pos[2]);
+  return p;
+}
+
+}  // namespace
+
+RobosuiteDemoFile::RobosuiteDemoFile(std::string path) : path_(std::move(path)) {
+  try {
+    H5::Exception::dontPrint();
+    if (!fs::is_regular_file(path_)) throw ConfigError("demonstration file '" + path_ + "' does not exist");
+    const H5::H5File f(path_, H5F_ACC_RDONLY);
+    if (!f.nameExists("data")) throw ConfigError("demonstration file '" + path_ + "' has no 'data' group (robosuite's layout)");
+    const H5::Group data = f.openGroup("data");
+    env_ = hdf5::read_string_attr(data, "env");
+    for (hsize_t i = 0; i < data.getNumObjs(); ++i) {
+      const std::string name = data.getObjnameByIdx(i);
+      if (demo_number(name) >= 0) demos_.push_back(name);
+    }
+    std::sort(demos_.begin(), demos_.end(),
+              [](const std::string& a, const std::string& b) { return demo_number(a) < demo_number(b); });
+    if (demos_.empty()) throw ConfigError("demonstration file '" + path_ + "' has no demo_N group under 'data'");
+  } catch (const H5::Exception& e) {
+    throw ConfigError("demonstration file '" + path_ + "' cannot be read: " + hdf5_failure(e));
+  }
+}
+
+RobosuiteDemo RobosuiteDemoFile::read(const std::string& demo) const {
+  const std::string where = "'" + path_ + "' data/" + demo;
+  try {
+    const H5::H5File f(path_, H5F_ACC_RDONLY);
+    const H5::Group g = f.openGroup("data/" + demo);
+    RobosuiteDemo out;
+    out.name = demo;
+    if (!g.attrExists("model_file"))
+      throw ConfigError(where + " has no model_file attribute (the MJCF it was recorded in): it cannot be replayed");
+    out.model_xml = hdf5::read_string_attr(g, "model_file");
+    out.states = read_matrix(g, "states", where);
+    out.actions = read_matrix(g, "actions", where);
+    if (out.states.rows() != out.actions.rows())
+      throw ConfigError(where + ": " + std::to_string(out.states.rows()) + " states but " +
+                        std::to_string(out.actions.rows()) + " actions (robosuite records one state per action)");
+    if (out.states.rows() == 0) throw ConfigError(where + " has no states");
+    return out;
+  } catch (const H5::Exception& e) {
+    throw ConfigError(where + " cannot be read: " + hdf5_failure(e));
+  }
+}
+
+Mujoco22Mjcf mjcf_for_mujoco22(const std::string& xml, const std::vector<std::string>& asset_dirs,
+                               const std::string& what) {
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS)
+    throw ConfigError(what + ": the model's MJCF does not parse (line " + std::to_string(doc.ErrorLineNum()) +
+                      "): " + doc.ErrorStr());
+  Mujoco22Mjcf out;
+  auto label = [](const tinyxml2::XMLElement* e) {
+    const char* name = e->Attribute("name");
+    return std::string(e->Name()) + (name != nullptr ? " '" + std::string(name) + "'" : "") + " (line " +
+           std::to_string(e->GetLineNum()) + ")";
+  };
+  // Depth first over every element.
+  std::vector<tinyxml2::XMLElement*> stack{doc.RootElement()};
+  while (!stack.empty()) {
+    tinyxml2::XMLElement* e = stack.back();
+    stack.pop_back();
+    if (e == nullptr) continue;
+    for (tinyxml2::XMLElement* c = e->FirstChildElement(); c != nullptr; c = c->NextSiblingElement()) stack.push_back(c);
+    const std::string tag = e->Name();
+    // MuJoCo 3 attributes with a 2.2 equivalent (docs/robots-scenes-cameras.md's table).
+    if (tag == "texture" && e->Attribute("colorspace") != nullptr) {
+      e->DeleteAttribute("colorspace");  // 2.2 reads every texture as sRGB
+      out.changes.push_back(label(e) + ": colorspace dropped");
+    }
+    if (tag == "light" && e->Attribute("type") != nullptr) {
+      const std::string type = e->Attribute("type");
+      if (type != "directional" && type != "spot")
+        throw ConfigError(what + ": " + label(e) + " has type=\"" + type + "\", a light MuJoCo 2.2 cannot make");
+      e->DeleteAttribute("type");
+      if (type == "directional") e->SetAttribute("directional", "true");
+      out.changes.push_back(label(e) + ": type=\"" + type + "\" as directional=\"" +
+                            (type == "directional" ? "true" : "false") + "\"");
+    }
+    // Asset paths of the recording machine, found again here.
+    if (const char* file = e->Attribute("file"); file != nullptr) {
+      const std::string path = file;
+      std::error_code ec;
+      if (fs::is_regular_file(path, ec)) continue;
+      std::string found;
+      const std::string marker = "robosuite/models/assets/";
+      if (const size_t at = path.rfind(marker); at != std::string::npos)
+        for (const std::string& dir : asset_dirs) {
+          const fs::path candidate = fs::path(dir) / path.substr(at + marker.size());
+          if (fs::is_regular_file(candidate, ec)) {
+            found = candidate.string();
+            break;
+          }
+        }
+      if (found.empty())
+        throw ConfigError(what + ": " + label(e) + " names '" + path + "', which is not here" +
+                          (asset_dirs.empty() ? std::string(" (give robosuite's models/assets folder with --assets)")
+                                              : " nor under " + asset_dirs.front()));
+      e->SetAttribute("file", found.c_str());
+    }
+  }
+  tinyxml2::XMLPrinter printer;
+  doc.Print(&printer);
+  out.xml = printer.CStr();
+  return out;
+}
+
+DemoReplay::DemoReplay(const std::string& xml, std::string what) : what_(std::move(what)) {
+  // The text through MuJoCo's virtual file system: its asset paths are absolute.
+  static std::mutex mutex;  // MuJoCo 2.2's XML reader keeps process-wide state
+  std::lock_guard<std::mutex> lock(mutex);
+  mjVFS vfs;
+  mj_defaultVFS(&vfs);
+  const char* name = "demonstration.xml";
+  if (mj_makeEmptyFileVFS(&vfs, name, static_cast<int>(xml.size())) != 0)
+    throw ConfigError(what_ + ": no room for the model in MuJoCo's virtual file system");
+  std::memcpy(vfs.filedata[mj_findFileVFS(&vfs, name)], xml.data(), xml.size());
+  char error[2048] = {0};
+  m_ = mj_loadXML(name, &vfs, error, sizeof(error));
+  mj_deleteVFS(&vfs);
+  if (m_ == nullptr) {
+    std::string msg = error;
+    std::replace(msg.begin(), msg.end(), '\n', ' ');
+    throw ConfigError(what_ + ": its model does not compile in MuJoCo " + std::string(mj_versionString()) + ": " + msg);
+  }
+  d_ = mj_makeData(m_);
+}
+
+DemoReplay::~DemoReplay() {
+  if (d_ != nullptr) mj_deleteData(d_);
+  if (m_ != nullptr) mj_deleteModel(m_);
+}
+
+int DemoReplay::state_width() const { return 1 + m_->nq + m_->nv; }
+
+void DemoReplay::set_state(const Eigen::VectorXd& row) {
+  if (row.size() != state_width())
+    throw ConfigError(what_ + ": a state has " + std::to_string(row.size()) + " values but its model has 1 + nq + nv = 1 + " +
+                      std::to_string(m_->nq) + " + " + std::to_string(m_->nv) + " = " + std::to_string(state_width()));
+  d_->time = row[0];
+  std::copy(row.data() + 1, row.data() + 1 + m_->nq, d_->qpos);
+  std::copy(row.data() + 1 + m_->nq, row.data() + row.size(), d_->qvel);
+  mj_forward(m_, d_);
+}
+
+int DemoReplay::id(int type, const std::string& name, const char* kind) const {
+  const int i = mj_name2id(m_, type, name.c_str());
+  if (i < 0) throw ConfigError(what_ + ": its model has no " + kind + " named '" + name + "'");
+  return i;
+}
+
+Pose DemoReplay::body_pose(const std::string& body) const {
+  const int b = id(mjOBJ_BODY, body, "body");
+  return pose_from_matrix(d_->xpos + 3 * b, d_->xmat + 9 * b);
+}
+
+Pose DemoReplay::site_pose(const std::string& site) const {
+  const int s = id(mjOBJ_SITE, site, "site");
+  return pose_from_matrix(d_->site_xpos + 3 * s, d_->site_xmat + 9 * s);
+}
+
+double DemoReplay::joint_position(const std::string& joint) const {
+  return d_->qpos[m_->jnt_qposadr[id(mjOBJ_JOINT, joint, "joint")]];
+}
+
+bool DemoReplay::touching(const std::string& a, const std::string& b, bool subtree) const {
+  const int ba = id(mjOBJ_BODY, a, "body"), bb = id(mjOBJ_BODY, b, "body");
+  auto in = [&](int body, int root) {
+    if (!subtree) return body == root;
+    for (int p = body; p > 0; p = m_->body_parentid[p])
+      if (p == root) return true;
+    return false;
+  };
+  for (int c = 0; c < d_->ncon; ++c) {
+    const int g1 = m_->geom_bodyid[d_->contact[c].geom1], g2 = m_->geom_bodyid[d_->contact[c].geom2];
+    if ((in(g1, ba) && g2 == bb) || (in(g2, ba) && g1 == bb)) return true;
+  }
+  return false;
+}
+
+}  // namespace densereward
