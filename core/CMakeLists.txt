@@ -26,6 +26,7 @@ add_library(densereward_core SHARED
   robot/robot_loader.cpp
   robot/mjcf_robot.cpp
   demos/robosuite_demos.cpp
+  demos/demo_labeller.cpp
   kinematics/robot_kinematics.cpp
   scene/body_extent.cpp
   scene/appearance.cpp
@@ -82,6 +83,7 @@ add_library(densereward_core SHARED
   workflows/check.cpp
   workflows/scene.cpp
   workflows/shape.cpp
+  workflows/label.cpp
   workflows/mpc.cpp
   workflows/explain.cpp
   workflows/bench.cpp

@@ -81,6 +81,13 @@ target_compile_definitions(robosuite_demos_test PRIVATE ${TEST_DEFINITIONS}
 densereward_project_warnings(robosuite_demos_test)
 gtest_discover_tests(robosuite_demos_test PROPERTIES LABELS demos FIXTURES_REQUIRED "robosuite_assets;robosuite_demos"
   DISCOVERY_MODE PRE_TEST)
+# `densereward label` on the recorded demos: labelled, events against robosuite's, bad input named.
+add_test(NAME label_robosuite_demos
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/demos/label_robosuite.sh $<TARGET_FILE:densereward>
+    ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/tests/robosuite_demos.txt ${CMAKE_BINARY_DIR}/tests/robosuite_assets.txt
+    ${CMAKE_BINARY_DIR}/tests/label_robosuite)
+set_tests_properties(label_robosuite_demos PROPERTIES LABELS demos FIXTURES_REQUIRED "robosuite_assets;robosuite_demos"
+  TIMEOUT 900)
 densereward_test(scene_test scene unit/core/scene/object_library_test.cpp unit/core/scene/scene_sampler_test.cpp
   unit/core/scene/body_extent_test.cpp unit/core/scene/appearance_test.cpp)
 densereward_test(planner_test planning unit/core/planning/collision_scene_test.cpp

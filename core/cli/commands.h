@@ -24,6 +24,7 @@ struct MpcRequest;
 struct ExplainOptions;
 struct BenchOptions;
 struct ShapeOptions;
+struct LabelRequest;
 }  // namespace densereward
 
 namespace densereward::cli {
@@ -56,6 +57,8 @@ int merge(Context& ctx, const std::vector<std::string>& shards, const std::strin
 int verify(Context& ctx, const std::string& dir);
 int compare(Context& ctx, const std::vector<std::string>& runs, const std::string& out);
 int inspect(Context& ctx, const std::string& dir);
+// label: demonstrations recorded by others in (generate_commands.cpp)
+int label(Context& ctx, const LabelRequest& request);
 
 // bench (bench_command.cpp)
 int bench(Context& ctx, const std::string& file, const BenchOptions& o);

@@ -15,6 +15,7 @@
 #include "core/pipeline/merge.h"
 #include "core/pipeline/source_comparison.h"
 #include "core/workflows/generate.h"
+#include "core/workflows/label.h"
 
 namespace fs = std::filesystem;
 
@@ -142,6 +143,15 @@ int inspect(Context&, const std::string& dir) {
   std::cerr << "error: " << unreadable << " of " << shards.size() << " shards of '" << dir
             << "' cannot be read (`densereward verify` names the damaged episodes)\n";
   return 1;
+}
+
+int label(Context& ctx, const LabelRequest& request) {
+  const LabelSummary s = label_demonstrations(ctx, request, [](const std::string& line) { std::cerr << line << "\n"; });
+  std::cout << "labelled " << s.labelled << " demonstrations (" << s.frames << " frames) of " << request.demos << " into "
+            << request.out << "; " << s.succeeded << " succeed by the tracker's outcome";
+  if (s.failed > 0) std::cout << "; " << s.failed << " could not be labelled";
+  std::cout << " (" << s.report << ")\n";
+  return s.failed > 0 ? 1 : 0;
 }
 
 }  // namespace densereward::cli

@@ -18,6 +18,7 @@
 #include "core/workflows/bench.h"
 #include "core/workflows/explain.h"
 #include "core/workflows/mpc.h"
+#include "core/workflows/label.h"
 #include "core/workflows/shape.h"
 #include "core/workflows/train.h"
 #include "densereward/plugin_abi.h"
@@ -149,6 +150,27 @@ void add_scene_commands(CLI::App& app, Front& f) {
   render->add_option("--out", a->out_dir, "output directory")->capture_default_str();
   add_override_option(*render, f);
   render->callback([&f, a] { f.run([&](Context& c) { return cli::scene_render(c, a->file, a->seed, a->out_dir); }); });
+}
+
+void add_label_command(CLI::App& app, Front& f) {
+  auto r = std::make_shared<densereward::LabelRequest>();
+  CLI::App* label = app.add_subcommand(
+      "label", "label demonstrations recorded by others (robosuite/robomimic HDF5: LIBERO, MimicGen, ...) into a dataset");
+  label->add_option("DEMOS", r->demos, "the demonstration file (data/demo_N with states, actions, model_file)")->required();
+  label->add_option("--out", r->out, "dataset directory")->required();
+  label->add_option("--config", r->config, "cameras, renderer and episode thresholds (default: configs/label_robosuite.yaml)");
+  label->add_option("--assets", r->assets,
+                    "robosuite's models/assets folder, where a recorded asset path is not found (repeatable; "
+                    "scripts/fetch_robosuite_assets.sh prints one)");
+  label->add_option("--object", r->object, "the object's body (default: robosuite's for the file's env)");
+  label->add_option("--container", r->container, "the container's body ('none': the task has none)");
+  label->add_option("--table", r->table, "the table's body")->capture_default_str();
+  label->add_option("--robot-root", r->robot_root, "the robot's root body");
+  label->add_option("--ee-link", r->ee_link, "the tool centre body");
+  label->add_flag("--no-images", r->no_images, "no camera frames (labels, states and events only)");
+  label->add_flag("--overwrite", r->overwrite, "replace a dataset already in --out");
+  add_override_option(*label, f);
+  label->callback([&f, r] { f.run([&](Context& c) { return cli::label(c, *r); }); });
 }
 
 void add_generate_command(CLI::App& app, Front& f) {
@@ -554,6 +576,7 @@ int main(int argc, char** argv) {
   add_config_commands(app, f);
   add_scene_commands(app, f);
   add_generate_command(app, f);
+  add_label_command(app, f);
   add_bench_command(app, f);
   add_dataset_commands(app, f);
   add_eval_command(app, f);

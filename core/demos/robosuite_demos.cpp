@@ -213,6 +213,28 @@ double DemoReplay::joint_position(const std::string& joint) const {
   return d_->qpos[m_->jnt_qposadr[id(mjOBJ_JOINT, joint, "joint")]];
 }
 
+std::vector<Contact> DemoReplay::contacts() const {
+  std::vector<Contact> out;
+  auto body = [&](int geom) {
+    const char* n = mj_id2name(m_, mjOBJ_BODY, m_->geom_bodyid[geom]);
+    return std::string(n != nullptr ? n : "world");
+  };
+  for (int c = 0; c < d_->ncon; ++c) {
+    const mjContact& k = d_->contact[c];
+    Contact x;
+    x.body_a = body(k.geom1);
+    x.body_b = body(k.geom2);
+    x.position = Vec3(k.pos[0], k.pos[1], k.pos[2]);
+    x.normal = Vec3(k.frame[0], k.frame[1], k.frame[2]);
+    x.distance = k.dist;
+    mjtNum force[6];
+    mj_contactForce(m_, d_, c, force);
+    x.normal_force = std::abs(force[0]);
+    out.push_back(std::move(x));
+  }
+  return out;
+}
+
 bool DemoReplay::touching(const std::string& a, const std::string& b, bool subtree) const {
   const int ba = id(mjOBJ_BODY, a, "body"), bb = id(mjOBJ_BODY, b, "body");
   auto in = [&](int body, int root) {

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "densereward/physics_backend.h"
 #include "densereward/types.h"
 
 struct mjModel_;
@@ -73,6 +74,9 @@ class DemoReplay {
   [[nodiscard]] Pose body_pose(const std::string& body) const;
   [[nodiscard]] Pose site_pose(const std::string& site) const;
   [[nodiscard]] double joint_position(const std::string& joint) const;
+  // The contacts of the state, between the bodies' names (the robot model's links are named as
+  // its bodies), with their normal forces.
+  [[nodiscard]] std::vector<Contact> contacts() const;
   // Whether any geom of body `a` (or of bodies below it, with `subtree`) touches any geom of `b`.
   [[nodiscard]] bool touching(const std::string& a, const std::string& b, bool subtree = false) const;
 

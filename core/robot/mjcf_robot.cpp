@@ -90,6 +90,20 @@ class TreeReader {
     return pose_of(m_->body_pos + 3 * root_, m_->body_quat + 4 * root_);
   }
 
+  // Body b's geoms in the frame `to_link` maps its body frame to: those that can touch something
+  // (contype or conaffinity nonzero) into `collisions`, the others into `visuals`.
+  void body_geometry(int b, const Pose& to_link, std::vector<Geometry>& collisions, std::vector<Geometry>& visuals) {
+    const std::string name = body_name(b);
+    for (int g = 0; g < m_->ngeom; ++g) {
+      if (m_->geom_bodyid[g] != b) continue;
+      Geometry geom = geometry(g, to_link, name);
+      if (m_->geom_contype[g] != 0 || m_->geom_conaffinity[g] != 0)
+        collisions.push_back(std::move(geom));
+      else
+        visuals.push_back(std::move(geom));
+    }
+  }
+
   [[nodiscard]] std::string body_name(int b) const { return name_of(m_, mjOBJ_BODY, b, "body" + std::to_string(b)); }
   [[nodiscard]] const Vec3& anchor(int b) const { return anchor_[static_cast<size_t>(b)]; }
   [[nodiscard]] int root() const { return root_; }
@@ -306,14 +320,7 @@ class TreeReader {
     link.inertial.com = principal.translation();
     const Vec3 diag(m_->body_inertia[3 * b], m_->body_inertia[3 * b + 1], m_->body_inertia[3 * b + 2]);
     link.inertial.inertia = principal.linear() * diag.asDiagonal() * principal.linear().transpose();
-    for (int g = 0; g < m_->ngeom; ++g) {
-      if (m_->geom_bodyid[g] != b) continue;
-      Geometry geom = geometry(g, to_link, name);
-      if (m_->geom_contype[g] != 0 || m_->geom_conaffinity[g] != 0)
-        link.collisions.push_back(std::move(geom));
-      else
-        link.visuals.push_back(std::move(geom));
-    }
+    body_geometry(b, to_link, link.collisions, link.visuals);
     spec.links.push_back(std::move(link));
     if (b == root_) return;
     const int parent = m_->body_parentid[b];
@@ -326,7 +333,7 @@ class TreeReader {
 
   const mjModel* m_;
   std::string file_;
-  const std::vector<std::string>& fingers_;
+  std::vector<std::string> fingers_;
   std::string root_name_;
   int root_ = 0;
   std::vector<Vec3> anchor_;  // each body's joint anchor in the body frame: the link frame's origin
@@ -356,6 +363,22 @@ RobotSpec mjcf_robot_subtree(const mjModel* model, const std::string& root, cons
   spec.name = root;
   check_unique_names(spec);
   return spec;
+}
+
+MjcfBody mjcf_body(const mjModel_* model, const std::string& body, const std::string& what) {
+  const int b = mj_name2id(model, mjOBJ_BODY, body.c_str());
+  if (b < 0) throw ConfigError(what + ": its model has no body named '" + body + "'");
+  MjcfBody out;
+  TreeReader reader(model, what, {});
+  reader.body_geometry(b, Pose::Identity(), out.collisions, out.visuals);
+  out.inertial.mass = model->body_mass[b];
+  Pose principal = Pose::Identity();
+  principal.linear() = Quat(model->body_iquat[4 * b], model->body_iquat[4 * b + 1], model->body_iquat[4 * b + 2],
+                            model->body_iquat[4 * b + 3]).normalized().toRotationMatrix();
+  out.inertial.com = Vec3(model->body_ipos[3 * b], model->body_ipos[3 * b + 1], model->body_ipos[3 * b + 2]);
+  const Vec3 diag(model->body_inertia[3 * b], model->body_inertia[3 * b + 1], model->body_inertia[3 * b + 2]);
+  out.inertial.inertia = principal.linear() * diag.asDiagonal() * principal.linear().transpose();
+  return out;
 }
 
 RobotSpec load_mjcf_robot_tree(const MjcfRobotFiles& files) {

@@ -51,6 +51,14 @@ RobotSpec load_mjcf_robot_tree(const MjcfRobotFiles& files);
 // The robot of a compiled scene (a robosuite demonstration's model): body `root` and every body
 // below it, read as above; base_pose is the root's pose in the scene. `what` names the model in
 // errors and becomes the spec's source.
+// One body of a compiled scene (an object, the table): its geoms in the body frame, split as a
+// link's are, and its inertia. ConfigError naming `what` and the body when the model has none.
+struct MjcfBody {
+  std::vector<Geometry> collisions, visuals;
+  Inertial inertial;
+};
+MjcfBody mjcf_body(const mjModel_* model, const std::string& body, const std::string& what);
+
 RobotSpec mjcf_robot_subtree(const mjModel_* model, const std::string& root, const std::vector<std::string>& fingers,
                              const std::string& what);
 

@@ -237,8 +237,12 @@ std::vector<std::string> arm_path(const RobotSpec& spec, const std::string& ee_l
   return path;
 }
 
-// The robot: section against the URDF: the end-effector link, the arm joints (on the path to it,
-// revolute, continuous or prismatic), the finger joints (prismatic), the home pose (within limits).
+}  // namespace
+
+std::vector<std::string> arm_joints_to(const RobotSpec& spec, const std::string& ee_link) {
+  return arm_path(spec, ee_link, "robot '" + spec.source + "'");
+}
+
 void apply_robot_options(RobotSpec& spec, const RobotOptions& o) {
   const std::string& file = spec.source;
   const std::string what = std::string(o.mjcf.empty() ? "robot URDF" : "robot MJCF") + " '" + file + "'";
@@ -285,8 +289,6 @@ void apply_robot_options(RobotSpec& spec, const RobotOptions& o) {
                         std::to_string(j->upper) + "]");
   }
 }
-
-}  // namespace
 
 RobotSpec load_robot(const RobotOptions& o) {
   if (!o.mjcf.empty()) {

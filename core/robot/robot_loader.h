@@ -23,6 +23,13 @@ struct RobotOptions {
   Pose base_pose = Pose::Identity();
 };
 
+// The robot: section applied to a read model (`spec.source` names it): the end-effector link, the
+// arm joints (on the path to it, revolute, continuous or prismatic; empty: every moving joint on
+// it), the finger joints (prismatic), the home pose (within limits). Throws ConfigError.
+void apply_robot_options(RobotSpec& spec, const RobotOptions& options);
+// The moving joints from the base to `ee_link`, base first; ConfigError when there is no path.
+std::vector<std::string> arm_joints_to(const RobotSpec& spec, const std::string& ee_link);
+
 // From the URDF or, when options.mjcf is given, the MJCF. Throws ConfigError naming the file, link
 // or joint.
 RobotSpec load_robot(const RobotOptions& options);

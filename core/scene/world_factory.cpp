@@ -96,6 +96,40 @@ const OptionTable<PhysicsSection>& physics_table() {
   return table;
 }
 
+std::vector<CameraSpec> camera_specs(const WorldConfig& config, const RobotSpec& robot) {
+  std::vector<CameraSpec> cameras;
+  for (const WorldConfig::Camera& c : config.cameras) {
+    const CameraSection section = camera_table().read(c.keys, c.slot);
+    CameraSpec cam;
+    cam.name = section.name;
+    cam.width = section.width;
+    cam.height = section.height;
+    cam.fovy_deg = section.fovy;
+    cam.mount = section.mount;
+    cam.position = section.position;
+    cam.target = section.target;
+    cam.up = section.up;
+    if ((cam.target - cam.position).norm() < 1e-9)
+      throw ConfigError(c.slot + ": position and target are the same point");
+    // The image's up must be a direction, and not the viewing one (the image's roll would be undefined).
+    if (cam.up.norm() < 1e-9) throw ConfigError(c.slot + ".up: [0, 0, 0] is no direction");
+    if (cam.up.normalized().cross((cam.target - cam.position).normalized()).norm() < 1e-6)
+      throw ConfigError(c.slot + ".up: it is parallel to the viewing direction (target - position), so the image's "
+                                 "roll is undefined");
+    if (cam.mount != "world") {
+      bool found = false;
+      for (const auto& l : robot.links) found = found || l.name == cam.mount;
+      if (!found)
+        throw ConfigError(c.slot + ".mount: '" + cam.mount + "' is neither 'world' nor a link of " + robot.source);
+    }
+    for (const auto& other : cameras)
+      if (other.name == cam.name) throw ConfigError(c.slot + ".name: two cameras are named '" + cam.name + "'");
+    cameras.push_back(cam);
+  }
+
+  return cameras;
+}
+
 WorldFactory::WorldFactory(const WorldConfig& config)
     : scene_(scene_options(config.scene)), library_(ObjectLibrary::load(config_file(config, "scene.object_library", scene_.object_library))) {
   for (const auto& n : scene_.objects) (void)library_.object(n, "scene.objects");
@@ -126,34 +160,7 @@ WorldFactory::WorldFactory(const WorldConfig& config)
   kinematics_ = std::make_unique<RobotKinematics>(robot_);
   gripper_ = gripper_geometry(*kinematics_);
 
-  for (const WorldConfig::Camera& c : config.cameras) {
-    const CameraSection section = camera_table().read(c.keys, c.slot);
-    CameraSpec cam;
-    cam.name = section.name;
-    cam.width = section.width;
-    cam.height = section.height;
-    cam.fovy_deg = section.fovy;
-    cam.mount = section.mount;
-    cam.position = section.position;
-    cam.target = section.target;
-    cam.up = section.up;
-    if ((cam.target - cam.position).norm() < 1e-9)
-      throw ConfigError(c.slot + ": position and target are the same point");
-    // The image's up must be a direction, and not the viewing one (the image's roll would be undefined).
-    if (cam.up.norm() < 1e-9) throw ConfigError(c.slot + ".up: [0, 0, 0] is no direction");
-    if (cam.up.normalized().cross((cam.target - cam.position).normalized()).norm() < 1e-6)
-      throw ConfigError(c.slot + ".up: it is parallel to the viewing direction (target - position), so the image's "
-                                 "roll is undefined");
-    if (cam.mount != "world") {
-      bool found = false;
-      for (const auto& l : robot_.links) found = found || l.name == cam.mount;
-      if (!found)
-        throw ConfigError(c.slot + ".mount: '" + cam.mount + "' is neither 'world' nor a link of " + robot_.source);
-    }
-    for (const auto& other : cameras_)
-      if (other.name == cam.name) throw ConfigError(c.slot + ".name: two cameras are named '" + cam.name + "'");
-    cameras_.push_back(cam);
-  }
+  cameras_ = camera_specs(config, robot_);
 
   if (config.appearance) {
     appearance_ = appearance_options(*config.appearance);

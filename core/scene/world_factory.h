@@ -19,6 +19,10 @@
 
 namespace densereward {
 
+// The cameras: section read and checked against `robot` (a mounted camera names one of its links).
+// Throws ConfigError naming the camera's slot and key.
+std::vector<CameraSpec> camera_specs(const WorldConfig& config, const RobotSpec& robot);
+
 class WorldFactory {
  public:
   // Throws ConfigError for a bad robot, library or camera section.

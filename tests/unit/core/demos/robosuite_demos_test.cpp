@@ -56,6 +56,14 @@ int first(const Eigen::VectorXd& flags, bool value) {
   return -1;
 }
 
+// The frame after the last set flag: when the cube leaves the table for good (while the hand closes,
+// robosuite's soft contacts press it into the table and lose the contact now and then).
+int after_last(const Eigen::VectorXd& flags) {
+  for (Eigen::Index i = flags.size() - 1; i >= 0; --i)
+    if (flags[i] > 0.5) return static_cast<int>(i) + 1;
+  return 0;
+}
+
 TEST(RobosuiteDemos, ReplayedStatesPutHandFingersAndObjectWhereRobosuiteDid) {
   const std::string dir = line_of(DR_ROBOSUITE_DEMOS_FILE) + "/lift";
   const std::string assets = line_of(DR_ROBOSUITE_ASSETS_FILE);
@@ -116,11 +124,11 @@ TEST(RobosuiteDemos, ReplayedStatesPutHandFingersAndObjectWhereRobosuiteDid) {
       our_table[t] = replay.touching("table", "cube_main") ? 1 : 0;
     }
     EXPECT_LT(worst, 1e-9) << name;
-    const int ref_contact = first(contact.col(0), true), ref_lift = first(on_table.col(0).tail(on_table.rows() - 1), false);
-    const int our_first = first(our_contact, true), our_lift = first(our_table.tail(our_table.rows() - 1), false);
+    const int ref_contact = first(contact.col(0), true), ref_lift = after_last(on_table.col(0));
+    const int our_first = first(our_contact, true), our_lift = after_last(our_table);
     ASSERT_GE(ref_contact, 0) << name;
     contact_within += std::abs(our_first - ref_contact) <= 2 ? 1 : 0;
-    lift_within += ref_lift >= 0 && our_lift >= 0 && std::abs(our_lift - ref_lift) <= 2 ? 1 : 0;
+    lift_within += ref_lift > 0 && ref_lift < on_table.rows() && std::abs(our_lift - ref_lift) <= 2 ? 1 : 0;
   }
   EXPECT_EQ(contact_within, 20);
   EXPECT_EQ(lift_within, 20);

@@ -1,0 +1,14 @@
+# `densereward label DEMOS.hdf5 --out DIR` reads the cameras, the renderer and the tracker's episode
+# thresholds from here; the robot, the object and the scene come from each demonstration's own model
+# (robosuite's names: --object, --container, --table, --robot-root, --ee-link name others).
+# The cameras are placed for robosuite's table-top tasks (the table's top at z = 0.8 m, the arm's
+# base at x = -0.56 m); the wrist camera rides on robosuite's Panda hand. This is not a generation
+# config: its wrist camera names a link of the demos' robot, which `config check` (checking a
+# generation's robot: section) does not know.
+schema_version: 1
+renderer: { plugin: mujoco_gl, shadows: false, reflections: false, multisample: 0 }
+cameras:
+  - { name: exterior, width: 224, height: 224, fovy: 50, position: [0.55, 0.45, 1.22], target: [-0.12, 0.0, 0.84] }
+  - { name: wrist, width: 224, height: 224, fovy: 75, mount: gripper0_right_right_gripper,
+      position: [0.0, 0.055, 0.04], target: [0.0, 0.01, 0.2], up: [0, 1, 0] }
+episode: { frame_hz: 20, d_place: 0.06 }

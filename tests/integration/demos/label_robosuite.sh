@@ -1,0 +1,114 @@
+#!/usr/bin/env bash
+# `densereward label` on demonstrations robosuite recorded itself (the fixture's 20 Lift demos,
+# record_robosuite_demos.sh), as if recorded on another machine (every asset path elsewhere, found
+# again with --assets): every demo labelled, frame for frame; the tracker's first contact and lift-off
+# within 2 frames of what robosuite's own simulation shows; the tracker's success agreeing with
+# robosuite's on >= 95% of demos; both cameras drawn; the dataset read by `inspect` and `eval`. Bad
+# input: a demo without model_file, states of the wrong width, an asset found nowhere, an object the
+# model lacks, an --out that holds a dataset; each named, the other demos labelled, nothing lost.
+# Usage: label_robosuite.sh DENSEREWARD_BINARY SOURCE_DIR DEMOS_FILE ASSETS_FILE WORK_DIR
+set -euo pipefail
+cli=$1 src=$2 demos=$(cat "$3")/lift assets=$(cat "$4") work=$5
+rm -rf "$work" && mkdir -p "$work"
+python=$(bash "$src/scripts/python_env.sh" robosuite)
+
+# The recording machine's paths moved away: only --assets finds them.
+"$python" - "$demos/demo.hdf5" "$work/moved.hdf5" <<'EOF'
+import shutil, sys
+import h5py
+shutil.copy(sys.argv[1], sys.argv[2])
+with h5py.File(sys.argv[2], "r+") as f:
+    for demo in f["data"].values():
+        xml = demo.attrs["model_file"]
+        at = xml.index("robosuite/models/assets/")
+        prefix = xml[xml.rindex('"', 0, at) + 1:at]
+        demo.attrs["model_file"] = xml.replace(prefix, "/recording/machine/site-packages/")
+EOF
+"$cli" label "$work/moved.hdf5" --out "$work/ds" --assets "$assets" > "$work/label.txt" 2>&1 \
+  || { cat "$work/label.txt"; exit 1; }
+grep -q "labelled 20 demonstrations" "$work/label.txt" || { cat "$work/label.txt"; exit 1; }
+
+"$python" - "$work/ds" "$demos" <<'EOF'
+import json, sys
+import h5py
+import numpy as np
+ds, demos = sys.argv[1], sys.argv[2]
+report = {e["demo"]: e for e in json.load(open(ds + "/label_report.json"))}
+text = lambda v: v.decode() if isinstance(v, bytes) else str(v)
+agree, contact_ok, lift_ok = 0, 0, 0
+with h5py.File(demos + "/demo.hdf5", "r") as src, h5py.File(demos + "/reference.hdf5", "r") as ref, \
+        h5py.File(ds + "/data_000.hdf5", "r") as out:
+    for name in src["data"]:
+        entry = report[name]
+        assert "error" not in entry, entry
+        demo = out["data"][entry["dataset_demo"]]
+        T = src["data"][name]["states"].shape[0]
+        assert demo.attrs["num_samples"] == T, (name, demo.attrs["num_samples"], T)
+        assert text(demo.attrs["source"]) == "robosuite"
+        events = {}
+        for e in json.loads(text(demo.attrs["events"])):
+            events.setdefault(e["type"], e["frame"])
+        r = ref[name]
+        first_contact = int(np.argmax(r["finger_contact"][:]))
+        # The cube leaves the table for good the frame after its last table contact (while the hand
+        # closes, robosuite's soft contacts press it 1 cm into the table and lose the contact now
+        # and then: the first frame without one is not the lift).
+        first_off = int(np.nonzero(r["object_on_table"][:])[0][-1]) + 1
+        contact_ok += abs(events.get("contact", -99) - first_contact) <= 2
+        lift_ok += abs(events.get("lift_off", -99) - first_off) <= 2
+        agree += bool(entry["success"]) == bool(r["success"][-1])
+        rewards = demo["rewards"][:]
+        assert rewards[0] < 0.05 and rewards.max() > rewards[0], (name, rewards[0], rewards.max())
+        for cam in ("exterior", "wrist"):
+            images = demo["obs"][cam + "_image"]
+            assert images.shape[0] == T and images.shape[1:] == (224, 224, 3), images.shape
+            assert images[T // 2].std() > 10, f"{name}: a flat {cam} image"
+n = len(report)
+print(f"{n} demos: contact within 2 frames {contact_ok}, lift-off within 2 frames {lift_ok}, success agrees {agree}")
+assert n == 20 and contact_ok == n and lift_ok == n and agree >= 0.95 * n
+EOF
+"$cli" inspect "$work/ds" > "$work/inspect.txt" 2>&1 || { cat "$work/inspect.txt"; exit 1; }
+"$cli" eval "$work/ds" --scorer time_linear --out "$work/eval" > "$work/eval.txt" 2>&1 || { cat "$work/eval.txt"; exit 1; }
+grep -q "robosuite" "$work/eval/eval.md" || { cat "$work/eval/eval.md"; echo "eval has no robosuite source"; exit 1; }
+
+# Bad input, each named; the good demos are still labelled.
+"$python" - "$work/moved.hdf5" "$work" <<'EOF'
+import shutil, sys
+import h5py
+src, work = sys.argv[1], sys.argv[2]
+shutil.copy(src, work + "/bad.hdf5")
+with h5py.File(work + "/bad.hdf5", "r+") as f:
+    del f["data/demo_2"].attrs["model_file"]          # no model_file
+    states = f["data/demo_3/states"][:]
+    del f["data/demo_3/states"]
+    f["data/demo_3"].create_dataset("states", data=states[:, :-1])  # one column short
+    xml = f["data/demo_4"].attrs["model_file"]
+    f["data/demo_4"].attrs["model_file"] = xml.replace("cube_main", "cube_main_renamed")  # the object not where named
+EOF
+set +e
+"$cli" label "$work/bad.hdf5" --out "$work/bad_ds" --assets "$assets" --no-images > "$work/bad.txt" 2>&1
+rc=$?
+set -e
+[ "$rc" = 1 ] || { cat "$work/bad.txt"; echo "a file with bad demos exited $rc, not 1"; exit 1; }
+for want in "data/demo_2 has no model_file attribute" \
+            "demo_3: its states have 31 columns but its model has 1 + nq + nv = 32" \
+            "demo_4: its model has no body named 'cube_main'" \
+            "labelled 17 demonstrations"; do
+  grep -qF "$want" "$work/bad.txt" "$work/bad_ds/label_report.md" || { cat "$work/bad.txt"; echo "missing: $want"; exit 1; }
+done
+# An asset found nowhere (no --assets): every demo names the first missing file; no dataset is written.
+set +e
+"$cli" label "$work/moved.hdf5" --out "$work/no_assets" --no-images > "$work/no_assets.txt" 2>&1
+rc=$?
+set -e
+[ "$rc" = 1 ] && grep -q "names '/recording/machine/site-packages/robosuite/models/assets/.*', which is not here (give robosuite's models/assets folder with --assets)" "$work/no_assets.txt" \
+  && [ ! -e "$work/no_assets/data_000.hdf5" ] || { cat "$work/no_assets.txt"; echo "missing assets not refused (rc $rc)"; exit 1; }
+# An --out holding a dataset: refused, the dataset untouched.
+before=$(sha256sum "$work/ds/data_000.hdf5")
+set +e
+"$cli" label "$work/moved.hdf5" --out "$work/ds" --no-images > "$work/again.txt" 2>&1
+rc=$?
+set -e
+[ "$rc" = 2 ] && grep -q "already holds a dataset" "$work/again.txt" && [ "$(sha256sum "$work/ds/data_000.hdf5")" = "$before" ] \
+  || { cat "$work/again.txt"; echo "an --out holding a dataset was not refused (rc $rc)"; exit 1; }
+echo "label robosuite: ok"
