@@ -55,12 +55,12 @@ def scripted_policy(env, obs, object_key, target, rng):
     yield from toward(grasp + np.array([0, 0, 0.15]), 1, tol=0.01)
     if target is not None:
         yield from toward(np.array([target[0], target[1], obs["robot0_eef_pos"][2]]), 1, tol=0.01, steps=300)
-        yield from toward(np.array([target[0], target[1], target[2] + 0.08]), 1, tol=0.01)
+        yield from toward(np.array([target[0], target[1], target[2] + 0.12]), 1, tol=0.01)
         yield from hold(-1, 15)
     yield from hold(-1 if target is not None else 1, 10)
 
 
-def reference(env, object_body, object_geoms):
+def reference(env, object_body, object_geoms, support_body):
     """What robosuite's MuJoCo computes from the state the simulation is in: the state (time, qpos,
     qvel) copied into fresh data and forwarded, as robosuite's own set_state_from_flattened and
     forward do (the data after a step holds the kinematics of the step's start)."""
@@ -79,7 +79,8 @@ def reference(env, object_body, object_geoms):
     important = robot.gripper["right"].important_geoms if isinstance(robot.gripper, dict) else robot.gripper.important_geoms
     finger_geoms = {name(mujoco.mjtObj.mjOBJ_GEOM, g) for g in important["left_finger"] + important["right_finger"]}
     object_ids = {name(mujoco.mjtObj.mjOBJ_GEOM, g) for g in object_geoms}
-    table = {name(mujoco.mjtObj.mjOBJ_GEOM, "table_collision")}
+    support = name(mujoco.mjtObj.mjOBJ_BODY, support_body)
+    table = {g for g in range(model.ngeom) if model.geom_bodyid[g] == support}
     pairs = [(data.contact[i].geom1, data.contact[i].geom2) for i in range(data.ncon)]
     touch = lambda a, b: any((g1 in a and g2 in b) or (g2 in a and g1 in b) for g1, g2 in pairs)
     eef_quat = np.zeros(4)
@@ -92,7 +93,7 @@ def reference(env, object_body, object_geoms):
         "object_quat": np.array(data.xquat[body]),
         "success": bool(env._check_success()),
         "finger_contact": touch(finger_geoms, object_ids),
-        "object_on_table": touch(table, object_ids),
+        "object_on_table": touch(table, object_ids),  # the body it rests on: Lift's table, PickPlaceCan's bin1
     }
 
 
@@ -119,11 +120,12 @@ def main():
     collector = DataCollectionWrapper(env, raw)
     rng = np.random.default_rng(args.seed)
     if args.env == "Lift":
-        object_key, object_body, target = "cube", "cube_main", None
+        object_key, object_body, support_body, target = "cube", "cube_main", "table", None
     else:
-        object_key, object_body = "Can", "Can_main"
+        object_key, object_body, support_body = "Can", "Can_main", "bin1"
     os.makedirs(args.out, exist_ok=True)
     references = {}  # episode folder -> robosuite's own view of each recorded state
+    failed = []
     made, attempts = 0, 0
     while made < args.demos and attempts < (args.max_attempts or 3 * args.demos):
         attempts += 1
@@ -133,12 +135,12 @@ def main():
         object_geoms = [g for g in env.sim.model.geom_names if g and g.startswith(object_body.split("_")[0] + "_g")]
         # The wrapper records the state before the first action and after every action; gather
         # drops the last, so states[i] is the state action i was taken in.
-        states = [reference(env, object_body, object_geoms)]
+        states = [reference(env, object_body, object_geoms, support_body)]
         policy = scripted_policy(env, obs, object_key, target, rng)
         action = next(policy)
         while True:
             obs, _, _, _ = collector.step(action)
-            states.append(reference(env, object_body, object_geoms))
+            states.append(reference(env, object_body, object_geoms, support_body))
             try:
                 action = policy.send(obs)
             except StopIteration:
@@ -149,9 +151,12 @@ def main():
             made += 1
             references[os.path.basename(collector.ep_directory)] = states[:-1]
         else:
-            # robosuite gathers only successes; this attempt's folder goes so that none is kept.
-            shutil.rmtree(collector.ep_directory, ignore_errors=True)
+            failed.append(collector.ep_directory)
     collector.close()
+    # An attempt that did not end in success goes, so that gather keeps none of it (the wrapper
+    # writes into its folder until the next reset, so it goes only now).
+    for folder in failed:
+        shutil.rmtree(folder, ignore_errors=True)
     # gather_demonstrations_as_hdf5 numbers the folders it keeps in os.listdir order.
     order = [d for d in os.listdir(raw) if d in references]
     gather_demonstrations_as_hdf5(raw, args.out, env_info)

@@ -27,7 +27,10 @@ DemoScene robosuite_scene(const std::string& env) {
     s.instruction = "lift the cube";
   } else if (env == "PickPlaceCan") {
     s.object = "Can_main";
+    s.table = "bin1";  // the can starts in one bin and goes to a quarter of the other
     s.container = "bin2";
+    // robosuite's target for the can: the centre of bin2's quarter at +x, +y (bin_size 0.39 x 0.49 m).
+    s.container_centre = Vec3(0.39 / 4, 0.49 / 4, 0);
     s.instruction = "pick up the can and put it in the bin";
   } else {
     throw ConfigError("robosuite environment '" + env +
@@ -155,6 +158,7 @@ LabelledDemo label_demo(const RobosuiteDemo& demo, const std::string& file, cons
   rec.frame_dt = demo.states.rows() > 1 ? demo.states(1, 0) - demo.states(0, 0) : 0.05;
   rec.object_initial_pose = object0;
   rec.container_pose = container >= 0 ? world.bodies[static_cast<size_t>(container)].pose : translation(nowhere);
+  rec.container_centre = names.container_centre;
   rec.table_height = table_top;
   rec.object_half_height = half_height;
   ep.scene.bodies = world.bodies;
@@ -197,7 +201,7 @@ LabelledDemo label_demo(const RobosuiteDemo& demo, const std::string& file, cons
     s.ee_position = ee.translation();
     s.ee_orientation = Quat(ee.rotation());
     s.object_position = obj.translation();
-    s.container_position = container >= 0 ? world.bodies[static_cast<size_t>(container)].pose.translation() : nowhere;
+    s.container_position = container >= 0 ? world.bodies[static_cast<size_t>(container)].pose * names.container_centre : nowhere;
     s.gripper_opening = opening;
     s.gripper_command = close ? 0.0 : kin.max_opening();
     s.finger_contacts = facts.finger_contacts();

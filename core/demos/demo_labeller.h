@@ -31,6 +31,7 @@ struct DemoScene {
   std::vector<std::string> finger_joints{"gripper0_right_finger_joint1", "gripper0_right_finger_joint2"};
   std::string object;     // the body with the object's free joint
   std::string container;  // empty: a task without one
+  Vec3 container_centre = Vec3::Zero();  // where in the container's frame the object goes
   std::string table = "table";
   std::string instruction;
 };

@@ -127,6 +127,20 @@ Mujoco22Mjcf mjcf_for_mujoco22(const std::string& xml, const std::vector<std::st
       out.changes.push_back(label(e) + ": type=\"" + type + "\" as directional=\"" +
                             (type == "directional" ? "true" : "false") + "\"");
     }
+    if (tag == "mesh" && e->Attribute("content_type") != nullptr) {
+      // 2.2 tells a mesh's format by its file name's ending; MuJoCo 3 may name it instead.
+      const std::string type = e->Attribute("content_type");
+      const char* file = e->Attribute("file");
+      const std::string ending = file != nullptr ? fs::path(file).extension().string() : "";
+      const bool agrees = (type == "model/stl" && (ending == ".stl" || ending == ".STL")) ||
+                          (type == "model/obj" && (ending == ".obj" || ending == ".OBJ")) ||
+                          (type == "model/vnd.mujoco.msh" && ending == ".msh");
+      if (!agrees)
+        throw ConfigError(what + ": " + label(e) + " has content_type=\"" + type +
+                          "\", which MuJoCo 2.2 cannot read from a file ending '" + ending + "'");
+      e->DeleteAttribute("content_type");
+      out.changes.push_back(label(e) + ": content_type dropped (the file's ending says it)");
+    }
     // Asset paths of the recording machine, found again here.
     if (const char* file = e->Attribute("file"); file != nullptr) {
       const std::string path = file;

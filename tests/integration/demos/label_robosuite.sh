@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# `densereward label` on demonstrations robosuite recorded itself (the fixture's 20 Lift demos,
-# record_robosuite_demos.sh), as if recorded on another machine (every asset path elsewhere, found
+# `densereward label` on demonstrations robosuite recorded itself (the fixture's 20 Lift and 20
+# PickPlaceCan demos, record_robosuite_demos.sh), as if recorded on another machine (every asset path elsewhere, found
 # again with --assets): every demo labelled, frame for frame; the tracker's first contact and lift-off
 # within 2 frames of what robosuite's own simulation shows; the tracker's success agreeing with
 # robosuite's on >= 95% of demos; both cameras drawn; the dataset read by `inspect` and `eval`. Bad
@@ -13,7 +13,8 @@ rm -rf "$work" && mkdir -p "$work"
 python=$(bash "$src/scripts/python_env.sh" robosuite)
 
 # The recording machine's paths moved away: only --assets finds them.
-"$python" - "$demos/demo.hdf5" "$work/moved.hdf5" <<'EOF'
+move() {  # SOURCE TARGET
+  "$python" - "$1" "$2" <<'EOF'
 import shutil, sys
 import h5py
 shutil.copy(sys.argv[1], sys.argv[2])
@@ -24,15 +25,22 @@ with h5py.File(sys.argv[2], "r+") as f:
         prefix = xml[xml.rindex('"', 0, at) + 1:at]
         demo.attrs["model_file"] = xml.replace(prefix, "/recording/machine/site-packages/")
 EOF
-"$cli" label "$work/moved.hdf5" --out "$work/ds" --assets "$assets" > "$work/label.txt" 2>&1 \
-  || { cat "$work/label.txt"; exit 1; }
-grep -q "labelled 20 demonstrations" "$work/label.txt" || { cat "$work/label.txt"; exit 1; }
-
-"$python" - "$work/ds" "$demos" <<'EOF'
+}
+move "$demos/demo.hdf5" "$work/moved.hdf5"
+# Lift with both cameras; PickPlaceCan (20 demos of 150-370 frames) without images, to keep the
+# test short: its labels are the same either way.
+for env in lift pickplacecan; do
+  images=""
+  if [ $env = lift ]; then cp "$work/moved.hdf5" "$work/moved_$env.hdf5"; else
+    images=--no-images; move "$(dirname "$demos")/$env/demo.hdf5" "$work/moved_$env.hdf5"; fi
+  "$cli" label "$work/moved_$env.hdf5" --out "$work/ds_$env" --assets "$assets" $images > "$work/label_$env.txt" 2>&1 \
+    || { cat "$work/label_$env.txt"; exit 1; }
+  grep -q "labelled 20 demonstrations" "$work/label_$env.txt" || { cat "$work/label_$env.txt"; exit 1; }
+  "$python" - "$work/ds_$env" "$(dirname "$demos")/$env" "$images" <<'EOF'
 import json, sys
 import h5py
 import numpy as np
-ds, demos = sys.argv[1], sys.argv[2]
+ds, demos, no_images = sys.argv[1], sys.argv[2], sys.argv[3] == "--no-images"
 report = {e["demo"]: e for e in json.load(open(ds + "/label_report.json"))}
 text = lambda v: v.decode() if isinstance(v, bytes) else str(v)
 agree, contact_ok, lift_ok = 0, 0, 0
@@ -50,25 +58,26 @@ with h5py.File(demos + "/demo.hdf5", "r") as src, h5py.File(demos + "/reference.
             events.setdefault(e["type"], e["frame"])
         r = ref[name]
         first_contact = int(np.argmax(r["finger_contact"][:]))
-        # The cube leaves the table for good the frame after its last table contact (while the hand
-        # closes, robosuite's soft contacts press it 1 cm into the table and lose the contact now
-        # and then: the first frame without one is not the lift).
+        # The object leaves its support for good the frame after its last contact with it (while
+        # the hand closes, robosuite's soft contacts press it 1 cm into the table and lose the
+        # contact now and then: the first frame without one is not the lift).
         first_off = int(np.nonzero(r["object_on_table"][:])[0][-1]) + 1
         contact_ok += abs(events.get("contact", -99) - first_contact) <= 2
         lift_ok += abs(events.get("lift_off", -99) - first_off) <= 2
         agree += bool(entry["success"]) == bool(r["success"][-1])
         rewards = demo["rewards"][:]
         assert rewards[0] < 0.05 and rewards.max() > rewards[0], (name, rewards[0], rewards.max())
-        for cam in ("exterior", "wrist"):
+        for cam in ([] if no_images else ["exterior", "wrist"]):
             images = demo["obs"][cam + "_image"]
             assert images.shape[0] == T and images.shape[1:] == (224, 224, 3), images.shape
             assert images[T // 2].std() > 10, f"{name}: a flat {cam} image"
 n = len(report)
-print(f"{n} demos: contact within 2 frames {contact_ok}, lift-off within 2 frames {lift_ok}, success agrees {agree}")
+print(f"{demos}: {n} demos: contact within 2 frames {contact_ok}, lift-off within 2 frames {lift_ok}, success agrees {agree}")
 assert n == 20 and contact_ok == n and lift_ok == n and agree >= 0.95 * n
 EOF
-"$cli" inspect "$work/ds" > "$work/inspect.txt" 2>&1 || { cat "$work/inspect.txt"; exit 1; }
-"$cli" eval "$work/ds" --scorer time_linear --out "$work/eval" > "$work/eval.txt" 2>&1 || { cat "$work/eval.txt"; exit 1; }
+done
+"$cli" inspect "$work/ds_lift" > "$work/inspect.txt" 2>&1 || { cat "$work/inspect.txt"; exit 1; }
+"$cli" eval "$work/ds_lift" --scorer time_linear --out "$work/eval" > "$work/eval.txt" 2>&1 || { cat "$work/eval.txt"; exit 1; }
 grep -q "robosuite" "$work/eval/eval.md" || { cat "$work/eval/eval.md"; echo "eval has no robosuite source"; exit 1; }
 
 # Bad input, each named; the good demos are still labelled.
@@ -104,11 +113,11 @@ set -e
 [ "$rc" = 1 ] && grep -q "names '/recording/machine/site-packages/robosuite/models/assets/.*', which is not here (give robosuite's models/assets folder with --assets)" "$work/no_assets.txt" \
   && [ ! -e "$work/no_assets/data_000.hdf5" ] || { cat "$work/no_assets.txt"; echo "missing assets not refused (rc $rc)"; exit 1; }
 # An --out holding a dataset: refused, the dataset untouched.
-before=$(sha256sum "$work/ds/data_000.hdf5")
+before=$(sha256sum "$work/ds_lift/data_000.hdf5")
 set +e
-"$cli" label "$work/moved.hdf5" --out "$work/ds" --no-images > "$work/again.txt" 2>&1
+"$cli" label "$work/moved.hdf5" --out "$work/ds_lift" --no-images > "$work/again.txt" 2>&1
 rc=$?
 set -e
-[ "$rc" = 2 ] && grep -q "already holds a dataset" "$work/again.txt" && [ "$(sha256sum "$work/ds/data_000.hdf5")" = "$before" ] \
+[ "$rc" = 2 ] && grep -q "already holds a dataset" "$work/again.txt" && [ "$(sha256sum "$work/ds_lift/data_000.hdf5")" = "$before" ] \
   || { cat "$work/again.txt"; echo "an --out holding a dataset was not refused (rc $rc)"; exit 1; }
 echo "label robosuite: ok"

@@ -12,7 +12,7 @@ cache=${XDG_CACHE_HOME:-$HOME/.cache}/densereward/robosuite-demos-$key
 if [ ! -f "$cache/.complete" ]; then
   python=$(bash "$src/scripts/python_env.sh" robosuite)
   rm -rf "$cache" "$(dirname "$cache")"/robosuite-demos-* && mkdir -p "$cache"
-  for env in Lift; do
+  for env in Lift PickPlaceCan; do
     dir=$cache/$(echo "$env" | tr '[:upper:]' '[:lower:]')
     "$python" "$src/tools/robosuite_demos.py" --env "$env" --demos 20 --seed 1 --out "$dir" > "$cache/$env.log" 2>&1 \
       || { tail -20 "$cache/$env.log"; echo "recording $env demonstrations failed"; exit 1; }

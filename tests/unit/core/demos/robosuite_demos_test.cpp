@@ -1,8 +1,8 @@
 // robosuite demonstrations in: the file read, its model turned into MuJoCo 2.2's with the recording
 // machine's asset paths found again, every state replayed into the product's robot model, and the
 // hand, fingers and object where robosuite's own simulation (MuJoCo 3.3.7) put them, to 1e-9 m;
-// the first finger contact and the cube leaving the table within 2 frames of what robosuite's
-// state shows. The demonstrations are recorded by robosuite itself (the fixture
+// the first finger contact and the object leaving its support for good within 2 frames of what
+// robosuite's state shows; 20 Lift and 20 PickPlaceCan demos. The demonstrations are recorded by robosuite itself (the fixture
 // tests/integration/demos/record_robosuite_demos.sh); bad files are made here.
 #include "core/demos/robosuite_demos.h"
 
@@ -64,11 +64,14 @@ int after_last(const Eigen::VectorXd& flags) {
   return 0;
 }
 
-TEST(RobosuiteDemos, ReplayedStatesPutHandFingersAndObjectWhereRobosuiteDid) {
-  const std::string dir = line_of(DR_ROBOSUITE_DEMOS_FILE) + "/lift";
+// One file of recorded demos (`env`: its folder) replayed and compared; returns how many demos of
+// the file have their first contact and their lift-off within 2 frames of robosuite's.
+void replay_and_compare(const std::string& env, const std::string& robosuite_env, const std::string& object,
+                        const std::string& support) {
+  const std::string dir = line_of(DR_ROBOSUITE_DEMOS_FILE) + "/" + env;
   const std::string assets = line_of(DR_ROBOSUITE_ASSETS_FILE);
   const RobosuiteDemoFile file(dir + "/demo.hdf5");
-  EXPECT_EQ(file.env(), "Lift");
+  EXPECT_EQ(file.env(), robosuite_env);
   ASSERT_EQ(file.demos().size(), 20u);
   EXPECT_EQ(file.demos()[1], "demo_2");  // number order, not h5py's (demo_10 after demo_1)
   H5::H5File ref_file(dir + "/reference.hdf5", H5F_ACC_RDONLY);
@@ -96,7 +99,7 @@ TEST(RobosuiteDemos, ReplayedStatesPutHandFingersAndObjectWhereRobosuiteDid) {
     const RobotKinematics kin(robot);
     const H5::Group ref = ref_file.openGroup(name);
     const Eigen::MatrixXd eef = read_reference(ref, "eef_pos"), finger_pos = read_reference(ref, "finger_pos"),
-                          object = read_reference(ref, "object_pos");
+                          object_pos = read_reference(ref, "object_pos");
     const Eigen::MatrixXd contact = read_reference(ref, "finger_contact"), on_table = read_reference(ref, "object_on_table");
     ASSERT_EQ(eef.rows(), demo.states.rows());
     Eigen::VectorXd our_contact(demo.states.rows()), our_table(demo.states.rows());
@@ -116,12 +119,16 @@ TEST(RobosuiteDemos, ReplayedStatesPutHandFingersAndObjectWhereRobosuiteDid) {
       };
       const double e1 = (kin.ee_pose(q).translation() - eef.row(t).transpose()).norm();
       const double e2 = (link("gripper0_right_leftfinger").translation() - finger_pos.block<1, 3>(t, 0).transpose()).norm();
-      const double e3 = (replay.body_pose("cube_main").translation() - object.row(t).transpose()).norm();
+      const double e3 = (replay.body_pose(object).translation() - object_pos.row(t).transpose()).norm();
       worst = std::max({worst, e1, e2, e3});
       links = kin.link_poses(q, -replay.joint_position(fingers[1]));
       worst = std::max(worst, (link("gripper0_right_rightfinger").translation() - finger_pos.block<1, 3>(t, 3).transpose()).norm());
-      our_contact[t] = replay.touching("gripper0_right_right_gripper", "cube_main", true) ? 1 : 0;
-      our_table[t] = replay.touching("table", "cube_main") ? 1 : 0;
+      // A finger (its pad included) on the object, as robosuite's finger geoms are.
+      our_contact[t] = replay.touching("gripper0_right_leftfinger", object, true) ||
+                               replay.touching("gripper0_right_rightfinger", object, true)
+                           ? 1
+                           : 0;
+      our_table[t] = replay.touching(support, object) ? 1 : 0;
     }
     EXPECT_LT(worst, 1e-9) << name;
     const int ref_contact = first(contact.col(0), true), ref_lift = after_last(on_table.col(0));
@@ -130,8 +137,13 @@ TEST(RobosuiteDemos, ReplayedStatesPutHandFingersAndObjectWhereRobosuiteDid) {
     contact_within += std::abs(our_first - ref_contact) <= 2 ? 1 : 0;
     lift_within += ref_lift > 0 && ref_lift < on_table.rows() && std::abs(our_lift - ref_lift) <= 2 ? 1 : 0;
   }
-  EXPECT_EQ(contact_within, 20);
-  EXPECT_EQ(lift_within, 20);
+  EXPECT_EQ(contact_within, 20) << env;
+  EXPECT_EQ(lift_within, 20) << env;
+}
+
+TEST(RobosuiteDemos, ReplayedStatesPutHandFingersAndObjectWhereRobosuiteDid) {
+  replay_and_compare("lift", "Lift", "cube_main", "table");
+  replay_and_compare("pickplacecan", "PickPlaceCan", "Can_main", "bin1");
 }
 
 // A robosuite-layout file with one demo, its parts given or left out.
