@@ -32,8 +32,9 @@ case "${1:-}" in
   asan)
     # Simbody's six failure-mode episodes (minutes: its integrator runs at about real time) are
     # left to the ordinary run (scripts/test.sh runs four of them); its backend tests run here. The
-    # long scripted runs, and the third-party readers (Python, not instrumented, over the commands
-    # the other tests cover), run in the ordinary build only.
+    # long scripted runs (robosuite's robot generating, `label` rendering 2,900 frames: their code
+    # runs here through mjcf_robot_test and robosuite_demos_test), and the third-party readers
+    # (Python, not instrumented, over the commands the other tests cover), run in the ordinary build only.
     BUILD_TARGETS="" asan_build
     cd build-asan
     # No renderer threads: LeakSanitizer's check at exit stops every thread, and now and then it
@@ -47,7 +48,7 @@ case "${1:-}" in
       LSAN_OPTIONS="suppressions=$here/tests/sanitizers/lsan.supp:print_suppressions=0" \
       UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" LP_NUM_THREADS=0 MESA_SHADER_CACHE_DISABLE=true \
       ctest --output-on-failure -j "$(nproc)" --repeat until-pass:2 \
-        -E "scale_workers_shards_resume|behaviour_digests|report_in_chromium|isolation_fault_injection|registry_assets|third_party_readers|FailureModes.*/simbody"
+        -E "scale_workers_shards_resume|behaviour_digests|report_in_chromium|isolation_fault_injection|registry_assets|robosuite_robot|label_robosuite_demos|third_party_readers|FailureModes.*/simbody"
     ;;
   tsan)
     BUILD_DIR=build-tsan BUILD_TYPE=Debug \

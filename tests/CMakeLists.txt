@@ -72,7 +72,7 @@ add_test(NAME record_robosuite_demos
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/demos/record_robosuite_demos.sh ${PROJECT_SOURCE_DIR}
     ${CMAKE_BINARY_DIR}/tests/robosuite_demos.txt)
 set_tests_properties(record_robosuite_demos PROPERTIES LABELS demos FIXTURES_SETUP robosuite_demos TIMEOUT 1200)
-add_executable(robosuite_demos_test unit/core/demos/robosuite_demos_test.cpp)
+add_executable(robosuite_demos_test unit/core/demos/robosuite_demos_test.cpp unit/core/demos/demo_labeller_test.cpp)
 target_link_libraries(robosuite_demos_test PRIVATE densereward_core GTest::gtest GTest::gtest_main)
 target_include_directories(robosuite_demos_test SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(robosuite_demos_test PRIVATE ${TEST_DEFINITIONS}

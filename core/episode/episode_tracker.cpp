@@ -113,8 +113,9 @@ double EpisodeTracker::progress_of(const StateSample& s) const {
     case Phase::kReturn: {
       if (seen_release_) return w_.place_start + w_.place_span * (w_.released + w_.in_container * (in_container(s) ? 1.0 : 0.0));
       // Lowered into the container, the object may rest on its floor and shift in the hand: the
-      // grip alone holds it here (it was carried to get here).
-      if (!grip_) return grasp_progress(s);
+      // grip alone holds it here (it was carried to get here). The hand opening on it is the
+      // release under way: no grip any more, the object still between the fingers.
+      if (!grip_ && !s.releasing) return grasp_progress(s);
       const double rest = cont.z() + start_.object_half_height;
       const double span = std::max(place_height_ - rest, 1e-3);
       return w_.place_start + w_.place_span * w_.lowered * clamp01((place_height_ - obj.z()) / span);

@@ -63,11 +63,13 @@
 //  - Move: the fraction of the object's horizontal distance to the container (at Move's start)
 //    closed, while it is held;
 //  - Place: `lowered` of it for lowering the object from where Place began to resting in the
-//    container while the grip lasts (it may rest on the container's floor), `released` once the
-//    gripper let go, all of it when the object is inside.
+//    container while the grip lasts (it may rest on the container's floor) or the hand is opening
+//    on it (the runner's release, until the fingers leave it: a slow gripper takes several
+//    frames), `released` once the gripper let go, all of it when the object is inside.
 //  While the object is not held in Lift or Move (dropped, let go away from the container, put
-//  down), or the grip has ended in Place before the release, the progress is Grasp's: what the
-//  fingers touching and a grip are worth, never where the object lies.
+//  down), or the grip has ended in Place before the release otherwise than by opening the hand,
+//  the progress is Grasp's: what the fingers touching and a grip are worth, never where the
+//  object lies.
 // A reward curve (reward_curve.h) turns progress and events into r_t.
 //
 // The HDF5 layout per episode (data/demo_N): `phase` (int8, the codes above), `progress` (float),

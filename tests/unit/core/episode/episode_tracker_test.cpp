@@ -206,6 +206,16 @@ TEST_F(TrackerTest, SuccessfulEpisodeRunsThroughEveryPhase) {
   step(carried(kContainer.y(), (top + rest) / 2));
   EXPECT_NEAR(tracker_.progress(), 0.85 + 0.15 * 0.8 * 0.5, 1e-9);
   step(carried(kContainer.y(), rest));
+  // A slow gripper (robosuite's Panda takes 8 frames): opened on the object, both fingers still on
+  // it for a few samples. The release is under way, so the progress holds.
+  for (int i = 0; i < 3; ++i) {
+    StateSample opening = at(Vec3(kObject.x(), kContainer.y(), rest + 0.05), Vec3(kObject.x(), kContainer.y(), rest), 2,
+                             0.05 + 0.005 * i);
+    opening.gripper_command = 0.08;
+    opening.releasing = true;
+    step(opening);
+    EXPECT_FALSE(tracker_.released());
+  }
   // Released: the gripper opens, the fingers leave the object, which lies in the container.
   StateSample open = at(Vec3(kObject.x(), kContainer.y(), rest + 0.05), Vec3(kObject.x(), kContainer.y(), rest), 0);
   open.releasing = true;
