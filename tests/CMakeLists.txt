@@ -87,7 +87,7 @@ add_test(NAME label_robosuite_demos
     ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/tests/robosuite_demos.txt ${CMAKE_BINARY_DIR}/tests/robosuite_assets.txt
     ${CMAKE_BINARY_DIR}/tests/label_robosuite)
 set_tests_properties(label_robosuite_demos PROPERTIES LABELS demos FIXTURES_REQUIRED "robosuite_assets;robosuite_demos"
-  TIMEOUT 900)
+  TIMEOUT 900 COST 300)  # two minutes: started early, beside the short tests
 densereward_test(scene_test scene unit/core/scene/object_library_test.cpp unit/core/scene/scene_sampler_test.cpp
   unit/core/scene/body_extent_test.cpp unit/core/scene/appearance_test.cpp)
 densereward_test(planner_test planning unit/core/planning/collision_scene_test.cpp

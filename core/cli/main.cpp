@@ -270,6 +270,10 @@ void add_bench_command(CLI::App& app, Front& f) {
                     "the library sweep: N success episodes of every object of the library (one generate each, "
                     "--workers' largest count), acceptance per object in library.md")
       ->check(CLI::Range(1, 100000));
+  bench->add_option("--label", o.label_demos,
+                    "time `label` of this demonstration file against `generate` of CONFIG, one core each "
+                    "(bench_label.md)");
+  bench->add_option("--label-config", o.label_config, "the label run's --config (default: configs/label_robosuite.yaml)");
   bench->add_option("--out", o.out_dir, "output directory (bench.md, bench.json)")->capture_default_str();
   add_override_option(*bench, f);
   bench->callback([&f, a] {

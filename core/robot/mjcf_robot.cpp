@@ -9,8 +9,10 @@
 #include <mutex>
 #include <set>
 #include <stdexcept>
+#include <string_view>
 
 #include "core/common/errors.h"
+#include "core/common/seed_hash.h"
 #include "core/robot/mesh_loader.h"
 
 namespace densereward {
@@ -232,16 +234,31 @@ class TreeReader {
   // account for that), shared by every geom that uses it.
   std::shared_ptr<const TriangleMesh> mesh(int id) {
     if (auto it = meshes_.find(id); it != meshes_.end()) return it->second;
+    const float* v = m_->mesh_vert + 3 * m_->mesh_vertadr[id];
+    const int* f = m_->mesh_face + 3 * m_->mesh_faceadr[id];
+    const size_t nv = static_cast<size_t>(m_->mesh_vertnum[id]), nf = static_cast<size_t>(m_->mesh_facenum[id]);
+    // The same compiled mesh in another model (every demonstration of a file has the robot's) is
+    // converted once per process: winding a robot's worth of visual meshes costs more than the
+    // rest of reading it.
+    const std::uint64_t key =
+        fnv1a64(std::string_view(reinterpret_cast<const char*>(f), nf * 3 * sizeof(int)),
+                fnv1a64(std::string_view(reinterpret_cast<const char*>(v), nv * 3 * sizeof(float))));
+    static std::mutex cache_mutex;
+    static std::map<std::uint64_t, std::shared_ptr<const TriangleMesh>> cache;
+    {
+      std::lock_guard<std::mutex> lock(cache_mutex);
+      if (auto it = cache.find(key); it != cache.end()) return meshes_[id] = it->second;
+    }
     auto mesh = std::make_shared<TriangleMesh>();
     mesh->source = file_ + " mesh '" + name_of(m_, mjOBJ_MESH, id, "mesh" + std::to_string(id)) + "'";
-    const float* v = m_->mesh_vert + 3 * m_->mesh_vertadr[id];
-    for (int i = 0; i < m_->mesh_vertnum[id]; ++i) mesh->vertices.emplace_back(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
-    const int* f = m_->mesh_face + 3 * m_->mesh_faceadr[id];
-    for (int i = 0; i < m_->mesh_facenum[id]; ++i) mesh->faces.emplace_back(f[3 * i], f[3 * i + 1], f[3 * i + 2]);
+    for (size_t i = 0; i < nv; ++i) mesh->vertices.emplace_back(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+    for (size_t i = 0; i < nf; ++i) mesh->faces.emplace_back(f[3 * i], f[3 * i + 1], f[3 * i + 2]);
     // MuJoCo compiles a file's faces as written; the engines that get them as vertex lists refuse
     // faces wound against their neighbours (robosuite's visual OBJ parts have some), so they are
     // wound as a loaded mesh file's are.
     (void)orient_faces(*mesh);
+    std::lock_guard<std::mutex> lock(cache_mutex);
+    cache[key] = mesh;
     meshes_[id] = mesh;
     return mesh;
   }

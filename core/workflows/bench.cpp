@@ -442,6 +442,55 @@ BenchReport bench_library(Context& ctx, const std::string& file, const BenchOpti
   return report;
 }
 
+// `label` of the demos against `generate` of CONFIG, each a child on one core: both render the
+// same kind of cameras, so frames and images per second compare what each spends around them.
+BenchReport bench_label(Context& ctx, const std::string& file, const BenchOptions& o, const Log& log) {
+  const fs::path out(o.out_dir);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw RunError("cannot create '" + o.out_dir + "': " + ec.message());
+  std::vector<std::string> extra;
+  for (const auto& p : ctx.plugin_paths()) extra.insert(extra.end(), {"--plugin-path", p});
+  std::vector<std::string> gen{"generate", file, "--overwrite", "--no-previews", "--workers", "1", "--episodes-per-mode",
+                               std::to_string(o.episodes_per_mode), "--out", (out / "generate").string()};
+  gen.insert(gen.end(), extra.begin(), extra.end());
+  for (const auto& s : ctx.override_texts()) gen.insert(gen.end(), {"--set", s});
+  std::vector<std::string> lab{"label", o.label_demos, "--overwrite", "--out", (out / "label").string()};
+  if (!o.label_config.empty()) lab.insert(lab.end(), {"--config", o.label_config});
+  lab.insert(lab.end(), extra.begin(), extra.end());
+  if (log) log("bench: generate, 1 worker ...");
+  const Child g = run_child(ctx.worker_executable, gen, out / "generate", out / "generate.log", o.pin ? 1 : 0);
+  if (log) log("bench: label ...");
+  const Child l = run_child(ctx.worker_executable, lab, out / "label", out / "label.log", o.pin ? 1 : 0);
+  auto rates = [](const Child& c) {
+    const double wall = c.stats.at("wall_seconds").get<double>();
+    return std::pair<double, double>(c.stats.at("frames").get<double>() / wall, c.stats.at("renders").get<double>() / wall);
+  };
+  const auto [gf, gi] = rates(g);
+  const auto [lf, li] = rates(l);
+  json report = {{"config", file}, {"demos", o.label_demos},
+                 {"generate", {{"frames", g.stats.at("frames")}, {"renders", g.stats.at("renders")},
+                               {"wall_seconds", g.stats.at("wall_seconds")}, {"frames_per_second", gf},
+                               {"images_per_second", gi}, {"peak_mb", g.peak_mb}}},
+                 {"label", {{"frames", l.stats.at("frames")}, {"renders", l.stats.at("renders")},
+                            {"wall_seconds", l.stats.at("wall_seconds")}, {"frames_per_second", lf},
+                            {"images_per_second", li}, {"peak_mb", l.peak_mb}}},
+                 {"label_over_generate_frames", lf / gf}, {"label_over_generate_images", li / gi}};
+  std::ostringstream md;
+  md << "# densereward bench --label: " << o.label_demos << " against " << file << " (one core each)\n\n"
+     << "| run | frames | images | wall (s) | frames/s | images/s | peak MB |\n|---|---|---|---|---|---|---|\n";
+  for (const char* k : {"generate", "label"}) {
+    const json& r = report[k];
+    md << "| " << k << " | " << r["frames"] << " | " << r["renders"] << " | " << fmt(r["wall_seconds"]) << " | "
+       << fmt(r["frames_per_second"], 1) << " | " << fmt(r["images_per_second"], 1) << " | " << fmt(r["peak_mb"], 0) << " |\n";
+  }
+  md << "\nlabel / generate: " << fmt(lf / gf) << "x the frames per second, " << fmt(li / gi)
+     << "x the images per second (generate also renders its grasp views and rejected attempts' frames).\n";
+  write_file_atomic((out / "bench_label.md").string(), md.str());
+  write_file_atomic((out / "bench_label.json").string(), json_text(report, 2) + "\n");
+  return {md.str() + "\nwrote bench_label.md and bench_label.json to " + o.out_dir + "\n", 0, ""};
+}
+
 }  // namespace
 
 BenchReport bench(Context& ctx, const std::string& file, const BenchOptions& o, const Log& log) {
@@ -457,6 +506,7 @@ BenchReport bench(Context& ctx, const std::string& file, const BenchOptions& o, 
   ::setenv("LP_NUM_THREADS", "1", 0);
   if (o.rl_steps > 0) return bench_rl(ctx, file, o);
   if (o.library_episodes > 0) return bench_library(ctx, file, o, log);
+  if (!o.label_demos.empty()) return bench_label(ctx, file, o, log);
   PipelineConfig cfg = ctx.load(file);
   const fs::path out(o.out_dir);
   std::error_code ec;

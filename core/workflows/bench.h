@@ -5,7 +5,8 @@
 // own; the engine and renderer figures come from this process, on the scenes of seeds 1-8. With
 // `mpc`: MPC's decision steps for the inputs scorers ask for, on 1..N lanes; with `rl_steps`: the
 // RL environment's steps per second; with `library_episodes`: the library sweep (success episodes
-// of every object, acceptance per object). Each writes its tables (.md, .json) to `out_dir`.
+// of every object, acceptance per object); with `label_demos`: labelling others' demonstrations
+// against generating, on one core each. Each writes its tables (.md, .json) to `out_dir`.
 #pragma once
 
 #include <string>
@@ -28,6 +29,10 @@ struct BenchOptions {
   int rl_steps = 0;    // > 0: time this many RL environment steps (CONFIG has an rl: section) instead
   bool alone_only = false;   // time the engine and the renderer alone; no pipeline runs
   int library_episodes = 0;  // > 0: the library sweep, this many success episodes of every object
+  // Not empty: `label` of this demonstration file (with label_config's cameras) against `generate`
+  // of CONFIG (episodes_per_mode per mode), one worker each, frames and images per second.
+  std::string label_demos;
+  std::string label_config;  // default: the shipped configs/label_robosuite.yaml
 };
 
 struct BenchReport {

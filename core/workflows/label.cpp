@@ -6,6 +6,7 @@
 #include "core/common/errors.h"
 #include "core/common/files.h"
 #include "core/common/json.h"
+#include "core/common/stopwatch.h"
 #include "core/config/pipeline_config.h"
 #include "core/dataset/hdf5_shards.h"
 #include "core/dataset/hdf5_writer.h"
@@ -16,6 +17,7 @@ namespace fs = std::filesystem;
 
 namespace densereward {
 LabelSummary label_demonstrations(Context& ctx, const LabelRequest& r, const Log& log) {
+  const auto t0 = SteadyClock::now();
   const RobosuiteDemoFile file(r.demos);
   std::error_code ec;
   const std::string shard = (fs::path(r.out) / "data_000.hdf5").string();
@@ -78,6 +80,7 @@ LabelSummary label_demonstrations(Context& ctx, const LabelRequest& r, const Log
         ++summary.labelled;
         summary.succeeded += labelled.success ? 1 : 0;
         summary.frames += static_cast<long>(labelled.episode.record.frames.size());
+        for (const auto& camera : labelled.episode.images) summary.images += static_cast<long>(camera.size());
         const EventLog& ev = labelled.episode.record.events;
         auto frame_of = [&ev](const char* type) {
           const auto e = ev.first(type);
@@ -125,6 +128,10 @@ LabelSummary label_demonstrations(Context& ctx, const LabelRequest& r, const Log
   fs::remove(pending, ec);
   write_file_atomic(summary.report, md.str());
   write_file_atomic(json_path, json_text(report, 2) + "\n");
+  // As generate's stats.json has them (densereward bench --label reads them).
+  const Json stats = {{"source", "robosuite"}, {"episodes", summary.labelled}, {"failed", summary.failed},
+                      {"frames", summary.frames}, {"renders", summary.images}, {"wall_seconds", seconds_since(t0)}};
+  write_file_atomic((fs::path(r.out) / "stats.json").string(), json_text(stats, 2) + "\n");
   return summary;
 }
 

@@ -2,7 +2,8 @@
 // in robosuite's HDF5 layout (core/demos/robosuite_demos.h) labelled as the product labels its own
 // episodes (core/demos/demo_labeller.h) and written as a dataset every other command reads
 // (DIR/data_000.hdf5), with DIR/label_report.md and .json: per demo, what was labelled (frames,
-// events, the task outcomes, what its model needed for MuJoCo 2.2) or why it could not be.
+// events, the task outcomes, what its model needed for MuJoCo 2.2) or why it could not be; and
+// DIR/stats.json (episodes, frames, renders, wall_seconds, as generate's).
 //
 // A demo that cannot be labelled is reported and left out; when none can, the run fails (RunError)
 // and writes no dataset. A DIR that already holds a dataset is refused unless overwriting, so that
@@ -29,7 +30,7 @@ struct LabelRequest {
 
 struct LabelSummary {
   int labelled = 0, failed = 0, succeeded = 0;  // succeeded: by the tracker's outcome
-  long frames = 0;
+  long frames = 0, images = 0;
   std::string report;  // the Markdown report's path
 };
 
