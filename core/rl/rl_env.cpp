@@ -26,7 +26,6 @@ RlEnv::RlEnv(const WorldFactory& factory, const RlEnvOptions& options, const Epi
     : factory_(factory),
       o_(options),
       episode_(episode),
-      physics_(physics),
       renderer_(renderer),
       scorer_(scorer),
       scorer_name_(std::move(scorer_name)),

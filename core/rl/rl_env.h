@@ -102,7 +102,6 @@ class RlEnv {
   const WorldFactory& factory_;
   RlEnvOptions o_;
   EpisodeOptions episode_;
-  PhysicsBackend* physics_;
   Renderer* renderer_;
   Scorer* scorer_;
   std::string scorer_name_;
