@@ -11,7 +11,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${FUZZ_SECONDS:-30}"
 harnesses=("$@")
-[ ${#harnesses[@]} -gt 0 ] || harnesses=(config urdf scene mesh hdf5_reader swift_export service_request service_http)
+[ ${#harnesses[@]} -gt 0 ] || harnesses=(config urdf scene mesh hdf5_reader swift_export service_request service_http demo_mjcf)
 plugins="densereward_mujoco densereward_mujoco_gl densereward_ompl densereward_antipodal densereward_success
   densereward_collision densereward_miss densereward_fall densereward_smooth densereward_recover densereward_monotonic
   densereward_mountain densereward_scaled densereward_dip_recover densereward_baselines densereward_oracle"

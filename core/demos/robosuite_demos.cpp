@@ -12,6 +12,7 @@
 #include "core/common/errors.h"
 #include "core/dataset/hdf5_attrs.h"
 #include "core/dataset/hdf5_safe_read.h"
+#include "core/robot/mjcf_robot.h"
 
 namespace fs = std::filesystem;
 
@@ -173,6 +174,7 @@ DemoReplay::DemoReplay(const std::string& xml, std::string what) : what_(std::mo
   // The text through MuJoCo's virtual file system: its asset paths are absolute.
   static std::mutex mutex;  // MuJoCo 2.2's XML reader keeps process-wide state
   std::lock_guard<std::mutex> lock(mutex);
+  install_mujoco_error_handler();
   mjVFS vfs;
   mj_defaultVFS(&vfs);
   const char* name = "demonstration.xml";
@@ -180,7 +182,12 @@ DemoReplay::DemoReplay(const std::string& xml, std::string what) : what_(std::mo
     throw ConfigError(what_ + ": no room for the model in MuJoCo's virtual file system");
   std::memcpy(vfs.filedata[mj_findFileVFS(&vfs, name)], xml.data(), xml.size());
   char error[2048] = {0};
-  m_ = mj_loadXML(name, &vfs, error, sizeof(error));
+  try {
+    m_ = mj_loadXML(name, &vfs, error, sizeof(error));
+  } catch (const std::exception& e) {
+    mj_deleteVFS(&vfs);
+    throw ConfigError(what_ + ": MuJoCo failed compiling its model: " + e.what());
+  }
   mj_deleteVFS(&vfs);
   if (m_ == nullptr) {
     std::string msg = error;

@@ -31,7 +31,7 @@ ModelPtr compile(const std::string& file, const std::string& what) {
   // The XML parser and compiler keep process-wide state in MuJoCo 2.2.
   static std::mutex mutex;
   std::lock_guard<std::mutex> lock(mutex);
-  if (mju_user_error == nullptr) mju_user_error = on_mujoco_error;
+  install_mujoco_error_handler();
   char error[2048] = {0};
   mjModel* m = nullptr;
   try {
@@ -369,6 +369,12 @@ void check_unique_names(const RobotSpec& spec) {
 }
 
 }  // namespace
+
+void install_mujoco_error_handler() {
+  static std::mutex mutex;
+  std::lock_guard<std::mutex> lock(mutex);
+  if (mju_user_error == nullptr) mju_user_error = on_mujoco_error;
+}
 
 RobotSpec mjcf_robot_subtree(const mjModel* model, const std::string& root, const std::vector<std::string>& fingers,
                              const std::string& what) {

@@ -51,6 +51,10 @@ RobotSpec load_mjcf_robot_tree(const MjcfRobotFiles& files);
 // The robot of a compiled scene (a robosuite demonstration's model): body `root` and every body
 // below it, read as above; base_pose is the root's pose in the scene. `what` names the model in
 // errors and becomes the spec's source.
+// MuJoCo's error handler made to throw std::runtime_error (its default prints and exits the
+// process) when no handler is installed yet; the physics plugins install one of the same kind.
+void install_mujoco_error_handler();
+
 // One body of a compiled scene (an object, the table): its geoms in the body frame, split as a
 // link's are, and its inertia. ConfigError naming `what` and the body when the model has none.
 struct MjcfBody {

@@ -3,7 +3,7 @@
 # build each is linked with replay_main.cpp and ctest runs it over its committed corpus and the
 # inputs that once crashed it (regressions/), so those stay fixed without clang.
 find_package(nlohmann_json REQUIRED)
-set(DENSEREWARD_FUZZ_HARNESSES config urdf scene mesh hdf5_reader swift_export service_request service_http)
+set(DENSEREWARD_FUZZ_HARNESSES config urdf scene mesh hdf5_reader swift_export service_request service_http demo_mjcf)
 set(DENSEREWARD_FUZZ_HARNESSES ${DENSEREWARD_FUZZ_HARNESSES} PARENT_SCOPE)
 foreach(h ${DENSEREWARD_FUZZ_HARNESSES})
   if(DENSEREWARD_FUZZ)
