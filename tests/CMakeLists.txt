@@ -71,7 +71,11 @@ gtest_discover_tests(mjcf_robot_test PROPERTIES LABELS kinematics FIXTURES_REQUI
 add_test(NAME record_robosuite_demos
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/demos/record_robosuite_demos.sh ${PROJECT_SOURCE_DIR}
     ${CMAKE_BINARY_DIR}/tests/robosuite_demos.txt)
-set_tests_properties(record_robosuite_demos PROPERTIES LABELS demos FIXTURES_SETUP robosuite_demos TIMEOUT 1200)
+# It needs robosuite's assets itself only through its dependents: requiring them here makes ctest
+# fetch them first for every test that requires the demos (gtest_discover_tests' PROPERTIES cannot
+# carry a list of two fixtures).
+set_tests_properties(record_robosuite_demos PROPERTIES LABELS demos FIXTURES_SETUP robosuite_demos
+  FIXTURES_REQUIRED robosuite_assets TIMEOUT 1200)
 add_executable(robosuite_demos_test unit/core/demos/robosuite_demos_test.cpp unit/core/demos/demo_labeller_test.cpp)
 target_link_libraries(robosuite_demos_test PRIVATE densereward_core GTest::gtest GTest::gtest_main)
 target_include_directories(robosuite_demos_test SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
@@ -79,7 +83,7 @@ target_compile_definitions(robosuite_demos_test PRIVATE ${TEST_DEFINITIONS}
   DR_ROBOSUITE_ASSETS_FILE="${CMAKE_BINARY_DIR}/tests/robosuite_assets.txt"
   DR_ROBOSUITE_DEMOS_FILE="${CMAKE_BINARY_DIR}/tests/robosuite_demos.txt")
 densereward_project_warnings(robosuite_demos_test)
-gtest_discover_tests(robosuite_demos_test PROPERTIES LABELS demos FIXTURES_REQUIRED "robosuite_assets;robosuite_demos"
+gtest_discover_tests(robosuite_demos_test PROPERTIES LABELS demos FIXTURES_REQUIRED robosuite_demos
   DISCOVERY_MODE PRE_TEST)
 # `densereward label` on the recorded demos: labelled, events against robosuite's, bad input named.
 add_test(NAME label_robosuite_demos
