@@ -274,6 +274,7 @@ void add_bench_command(CLI::App& app, Front& f) {
                     "time `label` of this demonstration file against `generate` of CONFIG, one core each "
                     "(bench_label.md)");
   bench->add_option("--label-config", o.label_config, "the label run's --config (default: configs/label_robosuite.yaml)");
+  bench->add_option("--label-assets", o.label_assets, "the label run's --assets (repeatable)");
   bench->add_option("--out", o.out_dir, "output directory (bench.md, bench.json)")->capture_default_str();
   add_override_option(*bench, f);
   bench->callback([&f, a] {

@@ -457,6 +457,7 @@ BenchReport bench_label(Context& ctx, const std::string& file, const BenchOption
   for (const auto& s : ctx.override_texts()) gen.insert(gen.end(), {"--set", s});
   std::vector<std::string> lab{"label", o.label_demos, "--overwrite", "--out", (out / "label").string()};
   if (!o.label_config.empty()) lab.insert(lab.end(), {"--config", o.label_config});
+  for (const auto& a : o.label_assets) lab.insert(lab.end(), {"--assets", a});
   lab.insert(lab.end(), extra.begin(), extra.end());
   if (log) log("bench: generate, 1 worker ...");
   const Child g = run_child(ctx.worker_executable, gen, out / "generate", out / "generate.log", o.pin ? 1 : 0);

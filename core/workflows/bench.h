@@ -33,6 +33,7 @@ struct BenchOptions {
   // of CONFIG (episodes_per_mode per mode), one worker each, frames and images per second.
   std::string label_demos;
   std::string label_config;  // default: the shipped configs/label_robosuite.yaml
+  std::vector<std::string> label_assets;  // the label run's --assets
 };
 
 struct BenchReport {

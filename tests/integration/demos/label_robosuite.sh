@@ -120,4 +120,26 @@ rc=$?
 set -e
 [ "$rc" = 2 ] && grep -q "already holds a dataset" "$work/again.txt" && [ "$(sha256sum "$work/ds_lift/data_000.hdf5")" = "$before" ] \
   || { cat "$work/again.txt"; echo "an --out holding a dataset was not refused (rc $rc)"; exit 1; }
+# bench --label: both runs timed in one, on small images (2 demos against one generated episode).
+"$python" - "$work/moved.hdf5" "$work/two.hdf5" <<'EOF'
+import shutil, sys
+import h5py
+shutil.copy(sys.argv[1], sys.argv[2])
+with h5py.File(sys.argv[2], "r+") as f:
+    for name in list(f["data"]):
+        if name not in ("demo_1", "demo_2"):
+            del f["data"][name]
+EOF
+sed -e 's/width: 224, height: 224/width: 64, height: 64/' "$src/configs/label_robosuite.yaml" > "$work/label_small.yaml"
+"$cli" bench "$src/configs/default.yaml" --label "$work/two.hdf5" --label-config "$work/label_small.yaml" --label-assets "$assets" \
+  --episodes-per-mode 1 --set cameras.0.width=64 --set cameras.0.height=64 --set cameras.1.width=64 \
+  --set cameras.1.height=64 --out "$work/bench" > "$work/bench.txt" 2>&1 || { cat "$work/bench.txt"; exit 1; }
+"$python" - "$work/bench/bench_label.json" <<'EOF'
+import json, math, sys
+r = json.load(open(sys.argv[1]))
+for k in ("generate", "label"):
+    assert r[k]["frames"] > 0 and r[k]["renders"] > 0 and r[k]["frames_per_second"] > 0, (k, r[k])
+assert r["label"]["renders"] == 2 * r["label"]["frames"], r["label"]  # two cameras, every frame
+assert math.isfinite(r["label_over_generate_frames"]) and r["label_over_generate_frames"] > 0
+EOF
 echo "label robosuite: ok"
