@@ -124,7 +124,9 @@ LabelledDemo label_demo(const RobosuiteDemo& demo, const std::string& file, cons
 
   // The tracker, started as an episode's is.
   const Pose object0 = replay.body_pose(names.object);
-  const double table_top = z_extent(world.bodies[table], world.bodies[table].pose).second;
+  // The object rests on its support at the start: its lowest point is the support's top there (a
+  // bin's floor, not its walls' top).
+  const double table_top = z_extent(world.bodies[object], object0).first;
   const double half_height = object0.translation().z() - table_top;
   auto link_poses = [&] {
     std::vector<Pose> poses;

@@ -54,12 +54,17 @@ LabelSummary label_demonstrations(Context& ctx, const LabelRequest& r, const Log
     o.renderer = renderer.get();
     o.cameras = [&world](const RobotSpec& robot) { return camera_specs(world, robot); };
   }
-  // The frame rate the demos were recorded at (robosuite's control_freq), from the first one.
-  const RobosuiteDemo first = file.read(file.demos().front());
-  const double frame_hz = first.states.rows() > 1 && first.states(1, 0) > first.states(0, 0)
-                              ? 1.0 / (first.states(1, 0) - first.states(0, 0))
-                              : 20.0;
-
+  // The frame rate the demos were recorded at (robosuite's control_freq), from the first that
+  // reads (a demo that does not is reported below with the others).
+  double frame_hz = 20.0;
+  for (const std::string& name : file.demos()) {
+    try {
+      const RobosuiteDemo d = file.read(name);
+      if (d.states.rows() > 1 && d.states(1, 0) > d.states(0, 0)) frame_hz = 1.0 / (d.states(1, 0) - d.states(0, 0));
+      break;
+    } catch (const ConfigError&) {
+    }
+  }
   fs::create_directories(r.out);
   const std::string pending = (fs::path(r.out) / ".label_pending.hdf5").string();
   const std::string digest = config.digest();

@@ -87,7 +87,7 @@ import h5py
 src, work = sys.argv[1], sys.argv[2]
 shutil.copy(src, work + "/bad.hdf5")
 with h5py.File(work + "/bad.hdf5", "r+") as f:
-    del f["data/demo_2"].attrs["model_file"]          # no model_file
+    del f["data/demo_1"].attrs["model_file"]          # no model_file (the first demo: the others still go)
     states = f["data/demo_3/states"][:]
     del f["data/demo_3/states"]
     f["data/demo_3"].create_dataset("states", data=states[:, :-1])  # one column short
@@ -99,7 +99,7 @@ set +e
 rc=$?
 set -e
 [ "$rc" = 1 ] || { cat "$work/bad.txt"; echo "a file with bad demos exited $rc, not 1"; exit 1; }
-for want in "data/demo_2 has no model_file attribute" \
+for want in "data/demo_1 has no model_file attribute" \
             "demo_3: its states have 31 columns but its model has 1 + nq + nv = 32" \
             "demo_4: its model has no body named 'cube_main'" \
             "labelled 17 demonstrations"; do
