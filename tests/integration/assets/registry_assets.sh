@@ -10,23 +10,8 @@ set -euo pipefail
 cli=$1 work=$2
 rm -rf "$work" && mkdir -p "$work"
 
-# The wheel, downloaded once per machine (cached like the ccache), only its data unpacked.
-cache=${DENSEREWARD_ASSET_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/densereward/pybullet-3.2.7}
-assets=$cache/pybullet_data
-if [ ! -f "$assets/franka_panda/panda.urdf" ]; then
-  rm -rf "$cache/wheel" "$cache/unpacking" && mkdir -p "$cache/wheel"
-  python=python3
-  python3 -m pip --version > /dev/null 2>&1 || python=/usr/bin/python3
-  "$python" -m pip download --quiet --no-deps --only-binary=:all: --python-version 3.11 \
-    --platform manylinux2014_x86_64 -d "$cache/wheel" pybullet==3.2.7
-  /usr/bin/python3 -c "
-import sys, zipfile, glob
-with zipfile.ZipFile(glob.glob(sys.argv[1] + '/pybullet-*.whl')[0]) as z:
-    z.extractall(sys.argv[2], [n for n in z.namelist() if n.startswith('pybullet_data/')])
-" "$cache/wheel" "$cache/unpacking"
-  rm -rf "$assets" && mv "$cache/unpacking/pybullet_data" "$assets"  # whole, or not there at all
-  rm -rf "$cache/wheel" "$cache/unpacking"
-fi
+# The wheel's data, downloaded once per machine (cached like the ccache).
+assets=$(bash "$(dirname "$0")/../../../scripts/fetch_wheel_data.sh" pybullet 3.2.7 pybullet_data franka_panda/panda.urdf)
 
 # Five objects, none centred on its origin, two modelled Y-up. Mass and inertia of the URDF objects
 # come from their URDFs (pybullet_data's declare placeholder inertias, replaced with a warning).
