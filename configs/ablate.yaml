@@ -10,6 +10,7 @@ ablate:
   seed: 1
   test_configs: [all_modes.yaml, bullet.yaml, simbody.yaml]   # the first is in-source
   test_episodes_per_mode: [4, 4, 2]     # Simbody takes about 2 minutes per episode
+  imported_tests: []                    # datasets made elsewhere (`densereward label`), more test sources
   test_seed: 100001                     # the same scenes on every engine (seeds are hashed: no scene of seed 1)
   trainer_seeds: [0, 1, 2]              # every run three times; the tables give mean +- sd
   history: [0, 1, 2, 3]

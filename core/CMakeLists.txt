@@ -27,6 +27,7 @@ add_library(densereward_core SHARED
   robot/mjcf_robot.cpp
   demos/robosuite_demos.cpp
   demos/demo_labeller.cpp
+  demos/demo_branch.cpp
   kinematics/robot_kinematics.cpp
   scene/body_extent.cpp
   scene/appearance.cpp

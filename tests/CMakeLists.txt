@@ -76,7 +76,8 @@ add_test(NAME record_robosuite_demos
 # carry a list of two fixtures).
 set_tests_properties(record_robosuite_demos PROPERTIES LABELS demos FIXTURES_SETUP robosuite_demos
   FIXTURES_REQUIRED robosuite_assets TIMEOUT 1200)
-add_executable(robosuite_demos_test unit/core/demos/robosuite_demos_test.cpp unit/core/demos/demo_labeller_test.cpp)
+add_executable(robosuite_demos_test unit/core/demos/robosuite_demos_test.cpp unit/core/demos/demo_labeller_test.cpp
+  unit/core/demos/demo_branch_test.cpp)
 target_link_libraries(robosuite_demos_test PRIVATE densereward_core GTest::gtest GTest::gtest_main)
 target_include_directories(robosuite_demos_test SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(robosuite_demos_test PRIVATE ${TEST_DEFINITIONS}
@@ -91,7 +92,7 @@ add_test(NAME label_robosuite_demos
     ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/tests/robosuite_demos.txt ${CMAKE_BINARY_DIR}/tests/robosuite_assets.txt
     ${CMAKE_BINARY_DIR}/tests/label_robosuite)
 set_tests_properties(label_robosuite_demos PROPERTIES LABELS demos FIXTURES_REQUIRED "robosuite_assets;robosuite_demos"
-  TIMEOUT 900 COST 300)  # two minutes: started early, beside the short tests
+  TIMEOUT 900 COST 300)  # three and a half minutes: started early, beside the short tests
 densereward_test(scene_test scene unit/core/scene/object_library_test.cpp unit/core/scene/scene_sampler_test.cpp
   unit/core/scene/body_extent_test.cpp unit/core/scene/appearance_test.cpp)
 densereward_test(planner_test planning unit/core/planning/collision_scene_test.cpp

@@ -150,8 +150,11 @@ int label(Context& ctx, const LabelRequest& request) {
   std::cout << "labelled " << s.labelled << " demonstrations (" << s.frames << " frames) of " << request.demos << " into "
             << request.out << "; " << s.succeeded << " succeed by the tracker's outcome";
   if (s.failed > 0) std::cout << "; " << s.failed << " could not be labelled";
+  if (!request.branch_modes.empty())
+    std::cout << "; " << s.branches << " branches accepted of " << s.branch_attempts << " attempts";
   std::cout << " (" << s.report << ")\n";
-  return s.failed > 0 ? 1 : 0;
+  // Branches asked for and none accepted: the run's branching failed as a whole.
+  return s.failed > 0 || (!request.branch_modes.empty() && s.branches == 0) ? 1 : 0;
 }
 
 }  // namespace densereward::cli

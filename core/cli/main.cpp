@@ -169,6 +169,12 @@ void add_label_command(CLI::App& app, Front& f) {
   label->add_option("--ee-link", r->ee_link, "the tool centre body");
   label->add_flag("--no-images", r->no_images, "no camera frames (labels, states and events only)");
   label->add_flag("--overwrite", r->overwrite, "replace a dataset already in --out");
+  label->add_option("--branch", r->branch_modes,
+                    "failure modes (the config's modes: names) to branch every demo into, from one of its frames "
+                    "before the hand touches anything: fall, miss, smooth, collision, ...")
+      ->delimiter(',');
+  label->add_option("--branch-frame", r->branch_frame, "the frame to branch at (default: half-way to the first touch)");
+  label->add_option("--branch-tries", r->branch_tries, "seeds tried per demo and mode")->capture_default_str();
   add_override_option(*label, f);
   label->callback([&f, r] { f.run([&](Context& c) { return cli::label(c, *r); }); });
 }

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <map>
 #include <set>
 
 #include "core/common/errors.h"
@@ -17,6 +18,13 @@ namespace densereward {
 bool in_test_split(std::uint64_t seed, double test_fraction, int index) {
   const auto threshold = static_cast<std::uint64_t>(test_fraction * 1e6);
   return splitmix64(seed * 1000003ULL + static_cast<std::uint64_t>(index)) % 1000000 < threshold;
+}
+
+int split_index(int index, const std::string& branch_of) {
+  if (branch_of.rfind("demo_", 0) != 0) return index;
+  const std::string digits = branch_of.substr(5);
+  if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) return index;
+  return std::stoi(digits);
 }
 
 SplitOptions dataset_split(const std::string& dir, SplitOptions defaults) {
@@ -40,7 +48,11 @@ std::vector<int> split_indices(const DatasetReader& data, const SplitOptions& o)
   if (o.side != "all" && o.side != "train" && o.side != "test")
     throw ConfigError("--split must be all, train or test, not '" + o.side + "'");
   std::vector<int> all;
-  for (const auto& e : data.episodes()) all.push_back(e.index);
+  std::map<int, int> key;  // episode index -> the index its side is drawn for (split_index)
+  for (const auto& e : data.episodes()) {
+    all.push_back(e.index);
+    key[e.index] = split_index(e.index, e.branch_of);
+  }
   if (o.side == "all") return all;
   const fs::path path = fs::path(data.dir()) / "split.json";
   const SplitOptions split = dataset_split(data.dir(), o);
@@ -49,7 +61,7 @@ std::vector<int> split_indices(const DatasetReader& data, const SplitOptions& o)
     // is now (episodes added later, by a resumed run, fall by the same rule).
     std::set<int> test;
     for (int i : all)
-      if (in_test_split(split.seed, split.test_fraction, i)) test.insert(i);
+      if (in_test_split(split.seed, split.test_fraction, key[i])) test.insert(i);
     Json j;
     j["seed"] = split.seed;
     j["test_fraction"] = split.test_fraction;
@@ -58,7 +70,7 @@ std::vector<int> split_indices(const DatasetReader& data, const SplitOptions& o)
   }
   std::vector<int> out;
   for (int i : all)
-    if ((o.side == "test") == in_test_split(split.seed, split.test_fraction, i)) out.push_back(i);
+    if ((o.side == "test") == in_test_split(split.seed, split.test_fraction, key[i])) out.push_back(i);
   return out;
 }
 

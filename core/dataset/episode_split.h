@@ -22,6 +22,10 @@ struct SplitOptions {
 // The rule: whether episode `index` is on the test side of the split of this seed and fraction.
 // It depends on nothing else, so an episode keeps its side as a run grows or is merged.
 bool in_test_split(std::uint64_t seed, double test_fraction, int index);
+// The index the rule is applied to for an episode: its own, or, for a branch of another episode of
+// the dataset (the "branch_of" attribute names its group, "demo_N"), N: a branch shares its parent's
+// scene, so it falls on its parent's side and train and test never share a scene.
+int split_index(int index, const std::string& branch_of);
 
 // The seed and fraction of the split of dataset directory `dir`: split.json's when it exists, else
 // the given ones. Throws ConfigError naming a damaged split.json.

@@ -147,6 +147,12 @@ EpisodeSummary read_episode(const H5::Group& data, const std::string& group, con
   demo.openAttribute("seed").read(H5::PredType::NATIVE_UINT64, &seed);
   e.seed = seed;
   if (demo.attrExists("appearance")) e.appearance = read_string_attr(demo, "appearance");
+  if (demo.attrExists("branch_frame")) {
+    long long k = -1;
+    demo.openAttribute("branch_frame").read(H5::PredType::NATIVE_INT64, &k);
+    e.branch_frame = static_cast<int>(k);
+    if (demo.attrExists("branch_of")) e.branch_of = read_string_attr(demo, "branch_of");
+  }
   // Datasets written before frame_dt was stored were all recorded at 20 Hz.
   if (demo.attrExists("frame_dt")) demo.openAttribute("frame_dt").read(H5::PredType::NATIVE_DOUBLE, &e.frame_dt);
   if (!(e.frame_dt > 0) || e.frame_dt > 60) throw RunError("its frame_dt is " + std::to_string(e.frame_dt) + " s");

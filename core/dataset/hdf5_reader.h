@@ -34,6 +34,10 @@ struct EpisodeSummary {
   std::optional<std::map<std::string, int>> curve_anchors;
   // What the appearance draw chose (the "appearance" attribute, JSON); empty before it was stored.
   std::string appearance;
+  // A branch of an imported demonstration: what it branched and the last frame kept from it (the
+  // "branch_of" and "branch_frame" attributes); -1 for an episode of its own.
+  std::string branch_of;
+  int branch_frame = -1;
   // The CRC of each array as written (the "part_checksums" attribute), so the camera frames are
   // checked when they are read; empty for an episode written before it was stored.
   std::map<std::string, std::uint32_t> part_checksums;

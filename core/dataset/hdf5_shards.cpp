@@ -76,8 +76,10 @@ void assemble_shard(const std::string& path, const std::vector<EpisodeSource>& e
         it->second.openGroup(name).openAttribute("num_samples").read(H5::PredType::NATIVE_INT64, &samples);
         total += samples;
         const int index = std::stoi(e.group.substr(e.group.find('_') + 1));
-        masks[in_test_split(split.seed, split.test_fraction, index) ? "valid" : "train"].push_back(e.group);
-        const std::string mode = hdf5::read_string_attr(it->second.openGroup(name), "failure_mode");
+        const H5::Group group = it->second.openGroup(name);
+        const std::string parent = group.attrExists("branch_of") ? hdf5::read_string_attr(group, "branch_of") : "";
+        masks[in_test_split(split.seed, split.test_fraction, split_index(index, parent)) ? "valid" : "train"].push_back(e.group);
+        const std::string mode = hdf5::read_string_attr(group, "failure_mode");
         if (!mode.empty() && mode.find('/') == std::string::npos && mode != "." && mode != "train" && mode != "valid")
           masks[mode].push_back(e.group);
       }

@@ -195,6 +195,12 @@ void Hdf5ShardWriter::write(int index, const EpisodeResult& ep, const std::strin
     write_string_attr(demo, "container", ep.scene.container_kind);
     // What the appearance draw chose (textures, colours, materials, lights, cameras), as JSON.
     if (!ep.scene.appearance.empty()) write_string_attr(demo, "appearance", ep.scene.appearance);
+    // A branch of an imported demonstration (core/demos/demo_branch.h): what it branched, and the
+    // last frame it kept from it (frames 0..branch_frame are the demo's, the rest simulated).
+    if (ep.branch_frame >= 0) {
+      write_string_attr(demo, "branch_of", ep.branch_of);
+      write_scalar_attr(demo, "branch_frame", H5::PredType::NATIVE_INT64, static_cast<long long>(ep.branch_frame));
+    }
     // Each camera's pinhole model as it drew this episode: K (3 x 3, pixels, OpenCV's convention:
     // x right, y down, z forward, pixel centres at whole numbers) and per frame the camera's pose
     // in the world (4 x 4, world_from_camera). Cameras jittered per episode differ episode by episode.

@@ -234,9 +234,12 @@ LabelledDemo label_demo(const RobosuiteDemo& demo, const std::string& file, cons
     fr.object_table_contact = s.object_on_table;
     fr.robot_scene_contact = facts.robot_scene;
     rec.frames.push_back(fr);
+    std::vector<Pose> bodies;
+    for (size_t b = 0; b < world.bodies.size(); ++b) bodies.push_back(b == static_cast<size_t>(object) ? obj : world.bodies[b].pose);
+    out.links.push_back(links);
+    out.bodies.push_back(bodies);
+    out.trackers.push_back(tracker);
     if (o.renderer != nullptr) {
-      std::vector<Pose> bodies;
-      for (size_t b = 0; b < world.bodies.size(); ++b) bodies.push_back(b == static_cast<size_t>(object) ? obj : world.bodies[b].pose);
       for (size_t c = 0; c < cameras.size(); ++c) {
         Image image;
         if (Status st = o.renderer->render(links, bodies, static_cast<int>(c), image, nullptr); !st)
@@ -258,6 +261,7 @@ LabelledDemo label_demo(const RobosuiteDemo& demo, const std::string& file, cons
   ep.notes = {{"contact", outcome.contact ? 1.0 : 0.0}, {"grasp", outcome.grasp ? 1.0 : 0.0},
               {"lift", outcome.lift ? 1.0 : 0.0}, {"placed", outcome.placed ? 1.0 : 0.0}};
   ep.accepted = true;
+  out.world = std::move(world);
   return out;
 }
 

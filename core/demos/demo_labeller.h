@@ -20,6 +20,7 @@
 #include "core/demos/robosuite_demos.h"
 #include "core/episode/episode_options.h"
 #include "core/episode/episode_result.h"
+#include "core/episode/episode_tracker.h"
 #include "densereward/renderer.h"
 
 namespace densereward {
@@ -53,6 +54,12 @@ struct LabelledDemo {
   EpisodeResult episode;
   std::vector<std::string> changes;  // what the model needed to compile in MuJoCo 2.2
   bool success = false;              // the tracker's verdict (see the header comment)
+  // What a branch from one of its frames needs (core/demos/demo_branch.h): the demo's scene as every
+  // engine gets it (its robot's home: the first state's arm joints), and per frame the poses the
+  // renderer draws and the tracker after it.
+  WorldSpec world;
+  std::vector<std::vector<Pose>> links, bodies;
+  std::vector<EpisodeTracker> trackers;
 };
 
 // Throws ConfigError naming the demo (its model, a name the model lacks, a state's width).

@@ -31,19 +31,46 @@ ArmSession::ArmSession(const WorldFactory& factory, const EpisodeOptions& option
 
 void ArmSession::start(std::uint64_t seed, const std::string& object, const std::string& container,
                        const std::string& what) {
-  auto t0 = SteadyClock::now();
+  const auto t0 = SteadyClock::now();
   world_ = object.empty() ? factory_.make(seed, scene_) : factory_.make_for(seed, object, container, scene_);
   times_.scene += seconds_since(t0);
+  build_and_settle(world_.robot.home, kinematics().max_opening(), what);
+  start_tracker();
+}
+
+void ArmSession::start(const EpisodeStart& from, const std::string& what) {
+  world_ = from.world;
+  scene_ = from.scene;
+  if (from.arm.size() != static_cast<Eigen::Index>(world_.robot.arm_joints.size()))
+    throw RunError(what + ": " + std::to_string(from.arm.size()) + " arm joints given for a robot of " +
+                   std::to_string(world_.robot.arm_joints.size()));
+  build_and_settle(from.arm, from.opening, what);
+  parts_.container_centre = from.container_centre;  // the task's region, not the body's middle
+  if (from.tracker)
+    tracker_ = from.tracker;
+  else
+    start_tracker();
+  time_offset_ = from.time - physics_.time();
+}
+
+// Builds world_ in the engine, places the arm at `arm` with the hand at `opening`, lets the scene
+// settle with those held, reads it and takes its contacts as the baseline and its object pose as
+// the rest.
+void ArmSession::build_and_settle(const VecX& arm, double opening, const std::string& what) {
   parts_ = tracked_parts(world_, scene_, what);
   probe_.emplace(world_, parts_.object, parts_.table, o_.impact_force);
-  t0 = SteadyClock::now();
+  const auto t0 = SteadyClock::now();
   if (Status s = physics_.build(world_); !s) throw AttemptRejected(std::string(kPhysicsBuildFailed) + s.message());
   times_.physics += seconds_since(t0);
+  if (arm != world_.robot.home || opening != kinematics().max_opening())
+    if (Status s = physics_.set_robot_configuration(arm, opening); !s)
+      throw AttemptRejected("physics: the arm cannot be placed at the start: " + s.message());
 
-  // Settle with the arm at home and the hand open, then take the scene as it rests.
-  target_ = world_.robot.home;
-  opening_ = sent_opening_ = kinematics().max_opening();
+  // Settle with the arm and the hand held, then take the scene as it rests.
+  target_ = arm;
+  opening_ = sent_opening_ = opening;
   releasing_ = returning_ = false;
+  time_offset_ = 0;
   const double end = time() + o_.settle_time;
   while (time() < end - 1e-9) {
     command({target_, VecX::Zero(target_.size()), opening_});
@@ -52,6 +79,10 @@ void ArmSession::start(std::uint64_t seed, const std::string& object, const std:
   read();
   probe_->set_baseline(reading_.contacts);
   rest_ = reading_.object;
+}
+
+// The tracker started at the scene as it rests (the label's Reach measured from here).
+void ArmSession::start_tracker() {
   TrackerThresholds thresholds;
   thresholds.d_place = o_.d_place;
   thresholds.lift_height = o_.lift_height;
@@ -70,6 +101,7 @@ void ArmSession::join(const ArmSession& other) {
   parts_ = other.parts_;
   probe_ = other.probe_;
   rest_ = other.rest_;
+  time_offset_ = other.time_offset_;
   const auto t0 = SteadyClock::now();
   if (Status s = physics_.build(world_); !s) throw AttemptRejected(std::string(kPhysicsBuildFailed) + s.message());
   times_.physics += seconds_since(t0);

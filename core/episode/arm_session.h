@@ -30,6 +30,7 @@
 #include "core/common/errors.h"
 #include "core/episode/contact_probe.h"
 #include "core/episode/episode_options.h"
+#include "core/episode/episode_start.h"
 #include "core/episode/episode_tracker.h"
 #include "core/scene/world_factory.h"
 #include "densereward/arm_action.h"
@@ -95,6 +96,10 @@ class ArmSession {
   // tracker started. `what` names the scene in errors ("mpc: the scene of task 'cup'").
   void start(std::uint64_t seed, const std::string& object = "", const std::string& container = "",
              const std::string& what = "the episode's scene");
+  // The scene, arm and tracker given (an imported demonstration's frame: episode_start.h), built,
+  // settled with the arm held at `from.arm`, read, its contacts at rest taken as the baseline; the
+  // session's time() then reads from.time.
+  void start(const EpisodeStart& from, const std::string& what);
   // The scene of `other`, built in this session's backend and nothing stepped: restore() a state
   // saved by `other` into it (MPC's lanes).
   void join(const ArmSession& other);
@@ -151,7 +156,7 @@ class ArmSession {
   [[nodiscard]] EpisodeTracker& tracker() { return *tracker_; }
   [[nodiscard]] PhysicsBackend& physics() const { return physics_; }
   [[nodiscard]] const RobotKinematics& kinematics() const { return factory_.kinematics(); }
-  [[nodiscard]] double time() const { return physics_.time(); }
+  [[nodiscard]] double time() const { return physics_.time() + time_offset_; }
   [[nodiscard]] double control_dt() const { return factory_.timestep() * factory_.steps_per_control(); }
   // Control steps between two labelled frames (episode.frame_hz), and those of a motion lasting
   // `duration` seconds (at least one).
@@ -163,6 +168,8 @@ class ArmSession {
   [[nodiscard]] const SessionTimes& times() const { return times_; }
 
  private:
+  void build_and_settle(const VecX& arm, double opening, const std::string& what);
+  void start_tracker();
   ArmMotion line_to(const VecX& goal, double opening, double duration) const;
   VecX solve(const Vec3& translation, bool& reached);
 
@@ -180,6 +187,7 @@ class ArmSession {
   double opening_ = 0;
   double sent_opening_ = 0;  // the gripper opening the last command() sent (a hook may change the runner's)
   bool releasing_ = false, returning_ = false;
+  double time_offset_ = 0;  // time() - the engine's (a start from a given state keeps its time)
   SessionTimes times_;
 };
 

@@ -49,6 +49,10 @@ struct EpisodeResult {
   std::vector<std::vector<Pose>> camera_poses;        // [camera][frame]
   SceneInstance scene;
   StageTimes times;
+  // An episode begun from a given state (episode_start.h): what it branched and the last frame it
+  // kept (frames 0..branch_frame are the branched record's); -1 for an episode of its own.
+  std::string branch_of;
+  int branch_frame = -1;
 };
 
 }  // namespace densereward

@@ -41,8 +41,8 @@ double top_of(const BodySpec& b) {
 class Episode {
  public:
   Episode(const WorldFactory& f, const EpisodeOptions& o, EpisodePlugins& p, std::uint64_t seed,
-          const std::string& mode, EpisodeResult& out)
-      : f_(f), o_(o), p_(p), seed_(seed), out_(out), rng_(seed ^ 0x5eedULL), session_(f, o, *p.physics) {
+          const std::string& mode, EpisodeResult& out, const EpisodeStart* from)
+      : f_(f), o_(o), p_(p), seed_(seed), out_(out), from_(from), rng_(seed ^ 0x5eedULL), session_(f, o, *p.physics) {
     out_.record.failure_mode = mode;
     out_.record.seed = seed;
   }
@@ -61,7 +61,10 @@ class Episode {
 
   void run() {
     // The scene, built, settled and read at rest; the world's bodies where they settled.
-    session_.start(seed_);
+    if (from_ != nullptr)
+      session_.start(*from_, "the branch of " + from_->branch_of);
+    else
+      session_.start(seed_);
     out_.scene = session_.scene();
     out_.record.instruction = out_.scene.instruction;
     world_ = session_.world();
@@ -73,11 +76,11 @@ class Episode {
     ctx_.control_dt = session_.control_dt();
     frame_every_ = session_.steps_per_frame();
     out_.record.frame_dt = frame_every_ * ctx_.control_dt;
-    out_.record.source = "";
+    out_.record.source = from_ != nullptr ? from_->source : "";
     out_.record.table_height = out_.scene.table_height;
     out_.record.object_half_height = out_.scene.object_half_height;
     check_physics();
-    out_.record.object_initial_pose = object_pose();
+    out_.record.object_initial_pose = from_ != nullptr ? from_->object_initial_pose : object_pose();
     out_.record.container_pose = body_pose(container_);
     out_.record.container_centre = session_.parts().container_centre;
     out_.container_size = body_size(world_.bodies[static_cast<size_t>(container_)]);
@@ -92,7 +95,9 @@ class Episode {
     const size_t dataset_cams = cams.size();
     for (const CameraSpec& c : grasp_cameras()) cams.push_back(c);
     const auto t0 = Clock::now();
-    if (Status s = p_.renderer->build(world_, cams); !s) throw Reject(std::string(kRendererBuildFailed) + s.message());
+    // No camera at all (an imported demo's branch labelled without images): nothing to draw.
+    if (!cams.empty())
+      if (Status s = p_.renderer->build(world_, cams); !s) throw Reject(std::string(kRendererBuildFailed) + s.message());
     out_.images.assign(dataset_cams, {});
     check_in_view(dataset_cams);
     out_.times.rendering += seconds_since(t0);
@@ -109,7 +114,7 @@ class Episode {
     scene_ = std::make_unique<CollisionScene>(f_.kinematics(), world_.bodies, o_.collision_padding);
     choose_grasp(candidates);
 
-    capture();  // frame 0
+    begin_record();
     std::vector<Segment> segments{Segment::kApproach, Segment::kDescend, Segment::kClose, Segment::kLift,
                                   Segment::kTransport, Segment::kRelease};
     if (o_.return_home) segments.push_back(Segment::kReturn);
@@ -317,7 +322,7 @@ class Episode {
           above.translation().y() = centre.y();
           above.translation().z() = c.translation().z() + top_of(world_.bodies[static_cast<size_t>(container_)]) +
                                     o_.transport_clearance + bottom_below_tcp;
-          execute(plan(s, q_cmd(), ik(above, q_cmd()), false));
+          execute(plan(s, q_cmd(), reach(above, q_cmd()), false));
           break;
         }
         case Segment::kRelease: {
@@ -328,7 +333,7 @@ class Episode {
           down.translation().z() = c.translation().z() + top_of(world_.bodies[static_cast<size_t>(container_)]) +
                                    0.01 + bottom_below_tcp;
           down.translation().z() = std::min(down.translation().z(), f_.kinematics().ee_pose(q_cmd()).translation().z());
-          execute(plan(s, q_cmd(), ik(down, q_cmd()), true));
+          execute(plan(s, q_cmd(), reach(down, q_cmd()), true));
           if (!replan_ && !end_) {
             session_.set_releasing(true);
             session_.set_opening(f_.kinematics().max_opening());
@@ -364,7 +369,7 @@ class Episode {
     sync_context();
     p_.mode->on_episode_start(ctx_);
     honour_rejection("on_episode_start");
-    capture();  // frame 0
+    begin_record();
     while (!end_) {
       sync_context();
       const std::optional<ArmAction> a = p_.mode->next_action(ctx_);
@@ -412,8 +417,37 @@ class Episode {
     const auto t0 = Clock::now();
     const auto r = f_.kinematics().solve_ik(target, seed);
     out_.times.ik += seconds_since(t0);
-    if (!r.ok) throw Reject("no IK for the " + std::string(segment_name(ctx_.segment)) + " target");
+    if (!r.ok) {
+      char at[96];
+      const Vec3& p = target.translation();
+      std::snprintf(at, sizeof(at), "the TCP at (%.3f, %.3f, %.3f) m", p.x(), p.y(), p.z());
+      throw Reject("no IK for the " + std::string(segment_name(ctx_.segment)) + " target", at);
+    }
     return r.q;
+  }
+
+  // IK of a Transport or Release target; one out of reach with the hand's orientation kept (a
+  // container at the edge of the arm's reach, as robosuite's PickPlace bin is) is tried again with the hand
+  // tilted, its approach axis leaning outward from the robot's base (which brings the wrist nearer
+  // the base) or inward, by 10 to 40 degrees, the smallest tilt first. A target within reach is
+  // solved as it was, so generated scenes are unchanged.
+  VecX reach(const Pose& target, const VecX& seed) {
+    const auto t0 = Clock::now();
+    auto r = f_.kinematics().solve_ik(target, seed);
+    Vec3 out = target.translation() - world_.robot.base_pose.translation();
+    out.z() = 0;
+    if (!r.ok && out.norm() > 1e-6) {
+      const Vec3 axis = Vec3::UnitZ().cross(out.normalized());
+      for (int deg = 10; deg <= 40 && !r.ok; deg += 10)
+        for (double sign : {-1.0, 1.0}) {
+          Pose tilted = target;
+          tilted.linear() = Eigen::AngleAxisd(sign * deg * M_PI / 180, axis).toRotationMatrix() * target.linear();
+          r = f_.kinematics().solve_ik(tilted, seed);
+          if (r.ok) break;
+        }
+    }
+    out_.times.ik += seconds_since(t0);
+    return r.ok ? r.q : ik(target, seed);  // none: rejected as out of reach, with the target
   }
 
   Trajectory plan(Segment s, const VecX& from, const VecX& to, bool line) {
@@ -531,6 +565,24 @@ class Episode {
   }
 
   // ---- events, phases, progress ------------------------------------------------------------
+  // Frame 0, or, for an episode from a given state, that state's frames and events: the first
+  // simulated frame follows them a frame interval later.
+  void begin_record() {
+    if (from_ == nullptr) {
+      capture();
+      return;
+    }
+    if (from_->frames.empty() || from_->links.size() != from_->frames.size() || from_->bodies.size() != from_->frames.size())
+      throw RunError("the start of " + from_->branch_of + " has no frames, or not their poses");
+    frames() = from_->frames;
+    frames().back().action.resize(0);  // the branch's first command
+    out_.branch_of = from_->branch_of;
+    out_.branch_frame = frame_index() - 1;
+    frame_links_ = from_->links;
+    frame_bodies_ = from_->bodies;
+    for (const Event& e : from_->events.all()) out_.record.events.add(e);
+  }
+
   int frame_index() const { return static_cast<int>(out_.record.frames.size()); }
 
   void add_event(const char* type, const std::string& detail) {
@@ -635,6 +687,7 @@ class Episode {
   EpisodePlugins& p_;
   std::uint64_t seed_;
   EpisodeResult& out_;
+  const EpisodeStart* from_;
   std::mt19937_64 rng_;
   ArmSession session_;
   EpisodeContext ctx_;
@@ -651,10 +704,10 @@ class Episode {
 
 }  // namespace
 
-EpisodeResult EpisodeRunner::run(std::uint64_t seed, const std::string& mode_name,
-                                 EpisodePlugins& plugins) const {
+EpisodeResult EpisodeRunner::run(std::uint64_t seed, const std::string& mode_name, EpisodePlugins& plugins,
+                                 const EpisodeStart* from) const {
   EpisodeResult out;
-  Episode e(factory_, o_, plugins, seed, mode_name, out);
+  Episode e(factory_, o_, plugins, seed, mode_name, out, from);
   try {
     e.run();
   } catch (const Reject& r) {

@@ -16,6 +16,7 @@
 
 #include "core/episode/episode_options.h"
 #include "core/episode/episode_result.h"
+#include "core/episode/episode_start.h"
 #include "core/scene/world_factory.h"
 #include "densereward/failure_mode.h"
 #include "densereward/grasp_sampler.h"
@@ -41,8 +42,11 @@ class EpisodeRunner {
       : factory_(factory), o_(options) {}
 
   // Runs one attempt. Never throws for what the episode itself can cause (no grasp, no plan,
-  // physics blow-up): those come back as a rejected result with a reason.
-  EpisodeResult run(std::uint64_t seed, const std::string& mode_name, EpisodePlugins& plugins) const;
+  // physics blow-up): those come back as a rejected result with a reason. With `from`, the episode
+  // begins from that state (an imported demonstration's frame: episode_start.h) and its record
+  // from that state's frames; the seed then draws only the failure mode's randomness and plans.
+  EpisodeResult run(std::uint64_t seed, const std::string& mode_name, EpisodePlugins& plugins,
+                    const EpisodeStart* from = nullptr) const;
 
  private:
   const WorldFactory& factory_;

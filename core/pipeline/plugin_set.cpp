@@ -38,7 +38,7 @@ EpisodePlugins PluginSet::episode_plugins(int mode_index) {
   return EpisodePlugins{physics.get(), renderer.get(), grasp.get(), planner.get(), m.mode.get(), m.curve.get()};
 }
 
-std::unique_ptr<PluginSet> make_plugin_set(const PipelineConfig& config, PluginRegistry& registry) {
+std::unique_ptr<PluginSet> make_plugin_set(const PipelineConfig& config, PluginRegistry& registry, bool grasp) {
   auto set = std::make_unique<PluginSet>();
   auto make = [&](const std::string& key, auto tag) {
     using I = typename decltype(tag)::type;
@@ -48,7 +48,7 @@ std::unique_ptr<PluginSet> make_plugin_set(const PipelineConfig& config, PluginR
   };
   set->physics = make("physics", std::type_identity<PhysicsBackend>{});
   set->renderer = make("renderer", std::type_identity<Renderer>{});
-  set->grasp = make("grasp", std::type_identity<GraspSampler>{});
+  if (grasp) set->grasp = make("grasp", std::type_identity<GraspSampler>{});
   set->planner = make("planner", std::type_identity<MotionPlanner>{});
   for (const ConfigBlock& b : config.slot_list("modes")) {
     PluginSet::Mode m;

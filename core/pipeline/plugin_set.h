@@ -31,7 +31,9 @@ struct PluginSet {
   EpisodePlugins episode_plugins(int mode_index);
 };
 
-// Creates every plugin the config names; throws ConfigError / PluginLoadError.
-std::unique_ptr<PluginSet> make_plugin_set(const PipelineConfig& config, PluginRegistry& registry);
+// Creates every plugin the config names; throws ConfigError / PluginLoadError. Without `grasp`, the
+// set has no grasp sampler and the config needs no grasp: section (episodes that bring their own
+// grasp: an imported demonstration's branches, core/demos/demo_branch.h).
+std::unique_ptr<PluginSet> make_plugin_set(const PipelineConfig& config, PluginRegistry& registry, bool grasp = true);
 
 }  // namespace densereward

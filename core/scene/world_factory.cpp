@@ -156,6 +156,15 @@ WorldFactory::WorldFactory(const WorldConfig& config)
   ro.base_pose.translation() = r.base_position;
   ro.base_pose.linear() = Eigen::AngleAxisd(r.base_yaw, Vec3::UnitZ()).toRotationMatrix();
   robot_ = load_robot(ro);
+  finish(config);
+}
+
+WorldFactory::WorldFactory(const WorldConfig& config, RobotSpec robot) : scene_(scene_options(config.scene)) {
+  robot_ = std::move(robot);
+  finish(config);
+}
+
+void WorldFactory::finish(const WorldConfig& config) {
   check_robot_for_episodes(robot_, robot_.source);
   kinematics_ = std::make_unique<RobotKinematics>(robot_);
   gripper_ = gripper_geometry(*kinematics_);

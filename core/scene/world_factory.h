@@ -27,6 +27,10 @@ class WorldFactory {
  public:
   // Throws ConfigError for a bad robot, library or camera section.
   explicit WorldFactory(const WorldConfig& config);
+  // The config's physics, cameras and appearance for a robot read elsewhere (an imported
+  // demonstration's); no object library is loaded, so it draws no scenes (make() throws): it
+  // serves episodes begun from a given state (core/episode/episode_start.h).
+  WorldFactory(const WorldConfig& config, RobotSpec robot);
 
   // The world of one episode; `scene` receives what was sampled and drawn (its cameras included:
   // every renderer of the episode takes scene.cameras, not cameras()).
@@ -49,6 +53,7 @@ class WorldFactory {
 
  private:
   [[nodiscard]] WorldSpec world_of(const SceneInstance& scene) const;
+  void finish(const WorldConfig& config);  // everything after the robot is read
 
   RobotSpec robot_;
   std::unique_ptr<RobotKinematics> kinematics_;

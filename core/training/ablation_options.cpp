@@ -14,6 +14,9 @@ const OptionTable<AblateOptions>& ablate_table() {
                  "pipeline configs of the test datasets, one per source; the first is in-source")
           .numbers("test_episodes_per_mode", &O::test_episodes_per_mode, 1, 100000,
                    "test episodes of every mode, per test config (the last repeats)")
+          .texts("imported_tests", &O::imported_tests,
+                 "dataset directories made elsewhere (`densereward label`: demos and their branches), each one "
+                 "more test source, named by its episodes' source")
           .integer("test_seed", &O::test_seed, 0, {}, "generation seed of every test dataset (the same scenes on each engine)")
           .numbers("history", &O::history, 0, 3, "history lengths of the history ablation")
           .integer("default_history", &O::default_history, 0, 3, "history of the failure-data and cross-source runs")

@@ -20,6 +20,9 @@ struct AblateOptions {
   // Pipeline configs of the test datasets, one per source; the first is in-source.
   std::vector<std::string> test_configs{"all_modes.yaml", "bullet.yaml", "simbody.yaml"};
   std::vector<double> test_episodes_per_mode{4, 4, 2};  // per test config (the last repeats)
+  // Datasets made elsewhere, each one more test source named by its episodes' source: demos
+  // recorded by others and their branches (`densereward label`), beside the engines' test sets.
+  std::vector<std::string> imported_tests;
   std::uint64_t test_seed = 100001;                // of every test dataset: the same scenes on each engine
   std::vector<double> history{0, 1, 2, 3};         // history lengths of the history ablation
   int default_history = 2;                         // of the failure-data and cross-source runs

@@ -60,6 +60,24 @@ void make_datasets(Context& plain, const PipelineConfig& cfg, const fs::path& ou
     a.test_sources.push_back(source);
     a.test_datasets[source] = dir;
   }
+  // Imported test sets (a labelled robosuite dataset): named by their episodes' one source.
+  for (const std::string& imported : o.imported_tests) {
+    const std::string dir = resolve(imported, base);
+    const DatasetReader data(dir);
+    std::string source;
+    for (const EpisodeSummary& e : data.episodes()) {
+      if (!source.empty() && e.source != source)
+        throw ConfigError(cfg.source() + ": ablate.imported_tests: '" + dir + "' mixes the sources '" + source +
+                          "' and '" + e.source + "'; give one dataset per source");
+      source = e.source;
+    }
+    if (source.empty()) throw ConfigError(cfg.source() + ": ablate.imported_tests: '" + dir + "' has no episodes");
+    if (a.test_datasets.count(source))
+      throw ConfigError(cfg.source() + ": ablate.imported_tests: '" + dir + "' is of source '" + source +
+                        "', which another test set already is");
+    a.test_sources.push_back(source);
+    a.test_datasets[source] = dir;
+  }
   // Before minutes of training: no test set may replay a training scene (ablate.seed and
   // ablate.test_seed equal, or a dataset directory filled by hand).
   const SceneSet trained = scene_set(DatasetReader(a.train_dataset), "training set");

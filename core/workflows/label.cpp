@@ -10,12 +10,45 @@
 #include "core/config/pipeline_config.h"
 #include "core/dataset/hdf5_shards.h"
 #include "core/dataset/hdf5_writer.h"
+#include "core/common/seed_hash.h"
+#include "core/demos/demo_branch.h"
 #include "core/demos/demo_labeller.h"
+#include "core/episode/episode_runner.h"
+#include "core/pipeline/plugin_set.h"
 #include "core/scene/world_factory.h"
 
 namespace fs = std::filesystem;
 
 namespace densereward {
+namespace {
+
+// The plugins branches run with: the config's physics, renderer, planner and modes, and which of
+// those modes each requested one is. ConfigError naming the config and a mode it lacks.
+struct BranchPlugins {
+  std::unique_ptr<PluginSet> set;
+  std::vector<int> modes;  // index into set->modes, per requested mode
+};
+BranchPlugins branch_plugins(Context& ctx, const PipelineConfig& config, const LabelRequest& r) {
+  BranchPlugins b;
+  if (r.branch_modes.empty()) return b;
+  if (r.branch_tries < 1) throw ConfigError("label: --branch-tries must be at least 1, not " + std::to_string(r.branch_tries));
+  b.set = make_plugin_set(config, ctx.registry(), false);
+  std::string names;
+  for (const PluginSet::Mode& m : b.set->modes) names += (names.empty() ? "" : ", ") + m.name;
+  for (const std::string& want : r.branch_modes) {
+    int found = -1;
+    for (size_t i = 0; i < b.set->modes.size(); ++i)
+      if (b.set->modes[i].name == want) found = static_cast<int>(i);
+    if (found < 0)
+      throw ConfigError("label: --branch " + want + ": " + config.source() + " has no such mode in modes: (it has " +
+                        (names.empty() ? std::string("none") : names) + ")");
+    b.modes.push_back(found);
+  }
+  return b;
+}
+
+}  // namespace
+
 LabelSummary label_demonstrations(Context& ctx, const LabelRequest& r, const Log& log) {
   const auto t0 = SteadyClock::now();
   const RobosuiteDemoFile file(r.demos);
@@ -65,12 +98,18 @@ LabelSummary label_demonstrations(Context& ctx, const LabelRequest& r, const Log
     } catch (const ConfigError&) {
     }
   }
+  BranchPlugins branching = branch_plugins(ctx, config, r);
   fs::create_directories(r.out);
   const std::string pending = (fs::path(r.out) / ".label_pending.hdf5").string();
   const std::string digest = config.digest();
   LabelSummary summary;
   Json report = Json::array();
-  std::ostringstream md;
+  std::ostringstream md, branch_md;
+  branch_md << "\n## Branches\n\nEach labelled demo branched at one frame into simulated failures of its scene (" +
+                   std::to_string(r.branch_tries) + " seeds at most per mode; the first accepted is kept).\n\n"
+               "| demo | mode | branch frame | attempts | accepted | dataset episode | rejections |\n"
+               "|---|---|---|---|---|---|---|\n";
+  int written = 0;
   md << "# Labelled demonstrations\n\n`" << r.demos << "` (robosuite env " << file.env() << "), " << file.demos().size()
      << " demos.\n\n| demo | frames | contact | lift_off | release | outcome | success | model changes | why not labelled |\n"
         "|---|---|---|---|---|---|---|---|---|\n";
@@ -81,7 +120,8 @@ LabelSummary label_demonstrations(Context& ctx, const LabelRequest& r, const Log
       try {
         const RobosuiteDemo demo = file.read(name);
         const LabelledDemo labelled = label_demo(demo, r.demos, o);
-        writer.write(summary.labelled, labelled.episode, digest);
+        const std::string parent = "demo_" + std::to_string(written);
+        writer.write(written++, labelled.episode, digest);
         ++summary.labelled;
         summary.succeeded += labelled.success ? 1 : 0;
         summary.frames += static_cast<long>(labelled.episode.record.frames.size());
@@ -95,7 +135,7 @@ LabelSummary label_demonstrations(Context& ctx, const LabelRequest& r, const Log
         std::string outcome;
         for (const auto& [k, v] : labelled.episode.notes)
           if (v > 0) outcome += (outcome.empty() ? "" : ", ") + k;
-        entry.update({{"dataset_demo", "demo_" + std::to_string(summary.labelled - 1)},
+        entry.update({{"dataset_demo", parent},
                       {"frames", labelled.episode.record.frames.size()},
                       {"contact_frame", contact}, {"lift_off_frame", lift}, {"release_frame", release},
                       {"outcome", labelled.episode.notes}, {"success", labelled.success},
@@ -106,6 +146,62 @@ LabelSummary label_demonstrations(Context& ctx, const LabelRequest& r, const Log
            << (labelled.success ? "yes" : "no") << " | " << labelled.changes.size() << " | |\n";
         log(name + ": " + std::to_string(labelled.episode.record.frames.size()) + " frames, " +
             (labelled.success ? "success" : "no success") + " by the tracker");
+        if (branching.set) {
+          Json branches = Json::array();
+          try {
+            const std::string what = "'" + r.demos + "' " + name;
+            const BranchWindow window = branch_window(labelled, what);
+            const int k = r.branch_frame >= 0 ? r.branch_frame : default_branch_frame(window);
+            const WorldFactory factory(world, labelled.world.robot);
+            EpisodeOptions eo = o.episode;
+            eo.frame_hz = 1.0 / labelled.episode.record.frame_dt;  // a branch keeps its demo's frame rate
+            eo.grasp_views = 0;                                     // and goes for its demo's grasp
+            check_frame_rate(eo, factory.control_hz());
+            const EpisodeStart start = branch_start(labelled, k, parent, factory.timestep(), what);
+            DemoGrasp grasp(labelled, window, k);
+            const EpisodeRunner runner(factory, eo);
+            for (size_t m = 0; m < r.branch_modes.size(); ++m) {
+              const std::string& mode = r.branch_modes[m];
+              std::map<std::string, int> rejections;
+              std::map<std::string, std::string> details;  // the first attempt's numbers per reason
+              int attempts = 0;
+              std::string stored;
+              for (int a = 0; a < r.branch_tries && stored.empty(); ++a) {
+                EpisodePlugins plugins = branching.set->episode_plugins(branching.modes[m]);
+                plugins.grasp = &grasp;
+                const std::uint64_t seed =
+                    derive_seed(fnv1a64("branch"), labelled.episode.record.seed, fnv1a64(mode), static_cast<std::uint64_t>(a));
+                const EpisodeResult ep = runner.run(seed, mode, plugins, &start);
+                ++attempts;
+                ++summary.branch_attempts;
+                if (!ep.accepted) {
+                  if (rejections[ep.reject_reason]++ == 0) details[ep.reject_reason] = ep.reject_detail;
+                  continue;
+                }
+                stored = "demo_" + std::to_string(written);
+                writer.write(written++, ep, digest);
+                ++summary.branches;
+                summary.frames += static_cast<long>(ep.record.frames.size());
+                for (const auto& camera : ep.images) summary.images += static_cast<long>(camera.size());
+              }
+              std::string why;
+              for (const auto& [reason, n] : rejections)
+                why += (why.empty() ? "" : "; ") + reason + " (" + std::to_string(n) + ")" +
+                       (details[reason].empty() ? "" : ": " + details[reason]);
+              branches.push_back({{"mode", mode}, {"frame", k}, {"attempts", attempts}, {"accepted", !stored.empty()},
+                                  {"dataset_demo", stored}, {"rejections", rejections}});
+              branch_md << "| " << name << " | " << mode << " | " << k << " | " << attempts << " | "
+                        << (stored.empty() ? "no" : "yes") << " | " << (stored.empty() ? "-" : stored) << " | " << why << " |\n";
+              log(name + ": branch " + mode + " at frame " + std::to_string(k) + ": " +
+                  (stored.empty() ? "none of " + std::to_string(attempts) + " accepted (" + why + ")" : "accepted as " + stored));
+            }
+          } catch (const ConfigError& e) {
+            entry["branch_error"] = e.what();
+            branch_md << "| " << name << " | | | | no | | " << e.what() << " |\n";
+            log(name + ": not branched: " + e.what());
+          }
+          entry["branches"] = branches;
+        }
       } catch (const ConfigError& e) {
         ++summary.failed;
         entry["error"] = e.what();
@@ -114,12 +210,16 @@ LabelSummary label_demonstrations(Context& ctx, const LabelRequest& r, const Log
       }
       report.push_back(entry);
     }
-    if (summary.labelled > 0) writer.close();
+    if (written > 0) writer.close();
   }
   const std::string json_path = (fs::path(r.out) / "label_report.json").string();
   summary.report = (fs::path(r.out) / "label_report.md").string();
-  md << "\n" << summary.labelled << " labelled (" << summary.frames << " frames), " << summary.failed
-     << " not; " << summary.succeeded << " succeed by the tracker's outcome.\n";
+  md << "\n" << summary.labelled << " labelled, " << summary.failed << " not; " << summary.succeeded
+     << " succeed by the tracker's outcome.\n";
+  if (branching.set)
+    md << branch_md.str() << "\n" << summary.branches << " branches accepted of " << summary.branch_attempts
+       << " attempts.\n";
+  md << "\n" << written << " episodes written (" << summary.frames << " frames).\n";
   if (summary.labelled == 0) {
     fs::remove(pending, ec);
     write_file_atomic(summary.report, md.str());
@@ -128,13 +228,14 @@ LabelSummary label_demonstrations(Context& ctx, const LabelRequest& r, const Log
                    "' could be labelled (" + summary.report + " says why)");
   }
   std::vector<EpisodeSource> sources;
-  for (int i = 0; i < summary.labelled; ++i) sources.push_back({pending, "demo_" + std::to_string(i)});
+  for (int i = 0; i < written; ++i) sources.push_back({pending, "demo_" + std::to_string(i)});
   assemble_shard(shard, sources, env_args_json(digest, "robosuite", frame_hz), SplitOptions{});
   fs::remove(pending, ec);
   write_file_atomic(summary.report, md.str());
   write_file_atomic(json_path, json_text(report, 2) + "\n");
   // As generate's stats.json has them (densereward bench --label reads them).
-  const Json stats = {{"source", "robosuite"}, {"episodes", summary.labelled}, {"failed", summary.failed},
+  const Json stats = {{"source", "robosuite"}, {"episodes", written}, {"demos", summary.labelled},
+                      {"branches", summary.branches}, {"branch_attempts", summary.branch_attempts}, {"failed", summary.failed},
                       {"frames", summary.frames}, {"renders", summary.images}, {"wall_seconds", seconds_since(t0)}};
   write_file_atomic((fs::path(r.out) / "stats.json").string(), json_text(stats, 2) + "\n");
   return summary;

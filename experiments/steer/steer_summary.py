@@ -2,18 +2,11 @@
 """The tables of experiments/steer/steer_experiment.sh: MPC d_min and evaluation MAE, mean +- sd over
 trainer seeds, from the JSON files the product wrote. Usage: steer_summary.py OUT MODEL..."""
 import json
-import statistics
 import sys
 from pathlib import Path
 
-
-def mean_sd(values):
-    values = [v for v in values if v is not None]
-    if not values:
-        return "n/a"
-    if len(values) == 1:
-        return f"{values[0]:.3f}"
-    return f"{statistics.mean(values):.3f} ± {statistics.stdev(values):.3f}"
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "common"))
+from stats import mean_sd  # noqa: E402
 
 
 def main():

@@ -31,38 +31,14 @@ mkdir -p "$out/data" "$out/models" "$out/eval"
 start=$(date +%s)
 log() { echo "[transfer $(( $(date +%s) - start )) s] $*" >&2; }
 
-dataset() {  # NAME CONFIG SEED EPISODES_PER_MODE
-  local dir=$out/data/$1
-  if [ -f "$dir/stats.json" ] && ! [ -d "$dir/pending" ]; then log "using $dir"; return; fi
-  log "generating $dir"
-  if [ -f "$dir/run.json" ]; then
-    "$cli" generate "$root/configs/$2" --resume "$dir" --workers "$workers"
-  else
-    "$cli" generate "$root/configs/$2" --episodes-per-mode "$4" --seed "$3" --workers "$workers" --no-previews \
-      "${small[@]}" --out "$dir"
-  fi
-}
+source "$root/experiments/common/datasets.sh"
 dataset plain_train all_modes.yaml 2201 "$train_per_mode"
 dataset randomized_train randomized.yaml 2202 "$train_per_mode"
 dataset plain_test all_modes.yaml 2203 "$test_per_mode"
 dataset randomized_test randomized.yaml 2204 "$test_per_mode"
 dataset heldout_test randomized_heldout.yaml 2205 "$test_per_mode"
 
-# Two trainings at once, one thread each (the trainer's speed per thread is nearly flat on 2 cores).
-pids=()
-for train in plain randomized; do
-  for seed in $seeds; do
-    model=$out/models/${train}_s$seed.pt
-    [ -f "$model" ] && continue
-    log "training $train, trainer seed $seed"
-    "$cli" train "$out/data/${train}_train" --out "$model" --split all --epochs "$epochs" \
-      --set trainer.seed="$seed" --set trainer.threads=1 --set trainer.epoch_samples="$epoch_samples" \
-      > "$out/models/${train}_s$seed.log" 2>&1 &
-    pids+=($!)
-    if [ "${#pids[@]}" -ge "$workers" ]; then wait "${pids[0]}"; pids=("${pids[@]:1}"); fi
-  done
-done
-for p in "${pids[@]}"; do wait "$p"; done
+train_models plain randomized
 
 for train in plain randomized; do
   for seed in $seeds; do

@@ -26,6 +26,17 @@ with h5py.File(sys.argv[2], "r+") as f:
         demo.attrs["model_file"] = xml.replace(prefix, "/recording/machine/site-packages/")
 EOF
 }
+first_two() {  # SOURCE TARGET: a copy with demo_1 and demo_2 only
+  "$python" - "$1" "$2" <<'EOF'
+import shutil, sys
+import h5py
+shutil.copy(sys.argv[1], sys.argv[2])
+with h5py.File(sys.argv[2], "r+") as f:
+    for name in list(f["data"]):
+        if name not in ("demo_1", "demo_2"):
+            del f["data"][name]
+EOF
+}
 move "$demos/demo.hdf5" "$work/moved.hdf5"
 # Lift with both cameras; PickPlaceCan (20 demos of 150-370 frames) without images, to keep the
 # test short: its labels are the same either way.
@@ -121,15 +132,7 @@ set -e
 [ "$rc" = 2 ] && grep -q "already holds a dataset" "$work/again.txt" && [ "$(sha256sum "$work/ds_lift/data_000.hdf5")" = "$before" ] \
   || { cat "$work/again.txt"; echo "an --out holding a dataset was not refused (rc $rc)"; exit 1; }
 # bench --label: both runs timed in one, on small images (2 demos against one generated episode).
-"$python" - "$work/moved.hdf5" "$work/two.hdf5" <<'EOF'
-import shutil, sys
-import h5py
-shutil.copy(sys.argv[1], sys.argv[2])
-with h5py.File(sys.argv[2], "r+") as f:
-    for name in list(f["data"]):
-        if name not in ("demo_1", "demo_2"):
-            del f["data"][name]
-EOF
+first_two "$work/moved.hdf5" "$work/two.hdf5"
 sed -e 's/width: 224, height: 224/width: 64, height: 64/' "$src/configs/label_robosuite.yaml" > "$work/label_small.yaml"
 "$cli" bench "$src/configs/default.yaml" --label "$work/two.hdf5" --label-config "$work/label_small.yaml" --label-assets "$assets" \
   --episodes-per-mode 1 --set cameras.0.width=64 --set cameras.0.height=64 --set cameras.1.width=64 \
@@ -142,4 +145,68 @@ for k in ("generate", "label"):
 assert r["label"]["renders"] == 2 * r["label"]["frames"], r["label"]  # two cameras, every frame
 assert math.isfinite(r["label_over_generate_frames"]) and r["label_over_generate_frames"] > 0
 EOF
+# Branches: two PickPlaceCan demos branched before their first touch into miss, collision and
+# smooth on MuJoCo (64 px images). Each accepted branch keeps its demo's frames up to the branch
+# frame (states, progress, images), shows its failure after it, and falls on its demo's side of
+# the train/valid split.
+first_two "$work/moved_pickplacecan.hdf5" "$work/two_can.hdf5"
+"$cli" label "$work/two_can.hdf5" --out "$work/branches" --config "$work/label_small.yaml" --assets "$assets" \
+  --branch miss,collision,smooth --branch-tries 2 > "$work/branches.txt" 2>&1 || { cat "$work/branches.txt"; exit 1; }
+"$python" - "$work/branches" <<'EOF'
+import json, sys
+import h5py
+import numpy as np
+ds = sys.argv[1]
+report = json.load(open(ds + "/label_report.json"))
+text = lambda v: v.decode() if isinstance(v, bytes) else str(v)
+failure = {"miss": "missed_grasp", "collision": "collision"}
+accepted = {}
+with h5py.File(ds + "/data_000.hdf5", "r") as f:
+    side = {text(d): m for m in ("train", "valid") for d in f["mask"][m][:]}
+    for entry in report:
+        parent = f["data"][entry["dataset_demo"]]
+        assert "branch_frame" not in parent.attrs
+        for b in entry["branches"]:
+            if not b["accepted"]:
+                continue
+            accepted[b["mode"]] = accepted.get(b["mode"], 0) + 1
+            g = f["data"][b["dataset_demo"]]
+            k = int(g.attrs["branch_frame"])
+            assert k == b["frame"] and text(g.attrs["branch_of"]) == entry["dataset_demo"], (b, dict(g.attrs))
+            assert text(g.attrs["failure_mode"]) == b["mode"] and text(g.attrs["source"]) == "robosuite"
+            assert g.attrs["num_samples"] > k + 10
+            for key in ("obs/robot0_joint_pos", "obs/object_pos", "progress"):
+                assert np.array_equal(g[key][: k + 1], parent[key][: k + 1]), (b, key)
+            for cam in ("exterior", "wrist"):
+                diff = np.abs(g["obs"][cam + "_image"][: k + 1].astype(int) - parent["obs"][cam + "_image"][: k + 1])
+                assert diff.mean() < 1.0, (b, cam, diff.mean())
+            assert abs(g["progress"][k + 1] - g["progress"][k]) < 0.03, (b, g["progress"][k : k + 2])
+            events = json.loads(text(g.attrs["events"]))
+            if b["mode"] in failure:
+                first = [e["frame"] for e in events if e["type"] == failure[b["mode"]]]
+                assert first and first[0] > k, (b, events)
+            assert side[b["dataset_demo"]] == side[entry["dataset_demo"]], b
+            assert b["dataset_demo"] in {text(d) for d in f["mask"][b["mode"]][:]}
+print("branches accepted:", accepted)
+assert accepted.get("miss") == 2 and sum(accepted.values()) >= 4, accepted
+EOF
+grep -q "## Branches" "$work/branches/label_report.md" || { cat "$work/branches/label_report.md"; exit 1; }
+# Bad branching, each named: a mode the config lacks (refused before anything is written); a
+# frame past the first touch (every demo still labelled, none branched: exit 1); Lift (no container).
+set +e
+"$cli" label "$work/two_can.hdf5" --out "$work/no_mode" --assets "$assets" --no-images --branch nosuch > "$work/no_mode.txt" 2>&1
+rc_mode=$?
+"$cli" label "$work/two_can.hdf5" --out "$work/late" --assets "$assets" --no-images --branch miss --branch-frame 150 \
+  > "$work/late.txt" 2>&1
+rc_late=$?
+"$cli" label "$work/two.hdf5" --out "$work/lift_branch" --assets "$assets" --no-images --branch miss > "$work/lift_branch.txt" 2>&1
+rc_lift=$?
+set -e
+[ "$rc_mode" = 2 ] && grep -q "label: --branch nosuch: .*label_robosuite.yaml has no such mode in modes: (it has miss, collision" \
+  "$work/no_mode.txt" && [ ! -e "$work/no_mode" ] || { cat "$work/no_mode.txt"; echo "an unknown mode was not refused"; exit 1; }
+[ "$rc_late" = 1 ] && grep -q "labelled 2 demonstrations" "$work/late.txt" && [ -e "$work/late/data_000.hdf5" ] \
+  && grep -q "frame 150 cannot start a branch: a branch starts at frames 0\.\." "$work/late/label_report.md" \
+  || { cat "$work/late.txt"; echo "a frame past the first touch was not refused (rc $rc_late)"; exit 1; }
+[ "$rc_lift" = 1 ] && grep -q "its task has no container" "$work/lift_branch/label_report.md" \
+  || { cat "$work/lift_branch.txt"; echo "a Lift branch was not refused (rc $rc_lift)"; exit 1; }
 echo "label robosuite: ok"

@@ -9,18 +9,13 @@
 #include <fstream>
 
 #include "core/common/errors.h"
+#include "demo_fixture.h"
 #include "densereward/label.h"
 
 namespace densereward {
 namespace {
 
-std::string demos_dir() {
-  std::ifstream in(DR_ROBOSUITE_DEMOS_FILE);
-  std::string dir;
-  std::getline(in, dir);
-  if (dir.empty()) throw std::runtime_error(std::string("the fixture did not run: ") + DR_ROBOSUITE_DEMOS_FILE);
-  return dir;
-}
+using testing::demos_dir;
 
 LabelledDemo label_first(const std::string& env, const std::string& robosuite_env) {
   const std::string path = demos_dir() + "/" + env + "/demo.hdf5";

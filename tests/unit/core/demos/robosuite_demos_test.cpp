@@ -15,29 +15,15 @@
 #include "core/common/errors.h"
 #include "core/kinematics/robot_kinematics.h"
 #include "core/robot/mjcf_robot.h"
+#include "demo_fixture.h"
 
 namespace fs = std::filesystem;
 
 namespace densereward {
 namespace {
 
-std::string line_of(const char* file) {
-  std::ifstream in(file);
-  std::string dir;
-  std::getline(in, dir);
-  if (dir.empty()) throw std::runtime_error(std::string("the fixture did not run: ") + file + " is empty");
-  return dir;
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a ConfigError";
-  return "";
-}
+using testing::config_error_of;
+using testing::fixture_line;
 
 Eigen::MatrixXd read_reference(const H5::Group& g, const std::string& name) {
   const H5::DataSet d = g.openDataSet(name);
@@ -68,8 +54,8 @@ int after_last(const Eigen::VectorXd& flags) {
 // the file have their first contact and their lift-off within 2 frames of robosuite's.
 void replay_and_compare(const std::string& env, const std::string& robosuite_env, const std::string& object,
                         const std::string& support) {
-  const std::string dir = line_of(DR_ROBOSUITE_DEMOS_FILE) + "/" + env;
-  const std::string assets = line_of(DR_ROBOSUITE_ASSETS_FILE);
+  const std::string dir = fixture_line(DR_ROBOSUITE_DEMOS_FILE) + "/" + env;
+  const std::string assets = fixture_line(DR_ROBOSUITE_ASSETS_FILE);
   const RobosuiteDemoFile file(dir + "/demo.hdf5");
   EXPECT_EQ(file.env(), robosuite_env);
   ASSERT_EQ(file.demos().size(), 20u);
@@ -169,26 +155,26 @@ std::string demo_file(const std::string& name, bool model_file, int states, int 
 
 TEST(RobosuiteDemos, BadFilesAreRefusedNamingTheDemo) {
   const std::string no_model = demo_file("no_model", false, 3, 3);
-  EXPECT_NE(error_of([&] { (void)RobosuiteDemoFile(no_model).read("demo_1"); })
+  EXPECT_NE(config_error_of([&] { (void)RobosuiteDemoFile(no_model).read("demo_1"); })
                 .find("data/demo_1 has no model_file attribute"),
             std::string::npos);
   const std::string uneven = demo_file("uneven", true, 3, 4);
-  EXPECT_NE(error_of([&] { (void)RobosuiteDemoFile(uneven).read("demo_1"); }).find("data/demo_1: 3 states but 4 actions"),
+  EXPECT_NE(config_error_of([&] { (void)RobosuiteDemoFile(uneven).read("demo_1"); }).find("data/demo_1: 3 states but 4 actions"),
             std::string::npos);
   // A state of the wrong width for its model: 1 + nq + nv = 3 here.
   const std::string wide = demo_file("wide", true, 2, 2, 5);
   const RobosuiteDemo demo = RobosuiteDemoFile(wide).read("demo_1");
   DemoReplay replay(mjcf_for_mujoco22(demo.model_xml, {}, "demo_1").xml, "demo_1");
-  EXPECT_NE(error_of([&] { replay.set_state(demo.states.row(0).transpose()); })
+  EXPECT_NE(config_error_of([&] { replay.set_state(demo.states.row(0).transpose()); })
                 .find("demo_1: a state has 5 values but its model has 1 + nq + nv = 1 + 1 + 1 = 3"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { (void)replay.body_pose("cube_main"); }).find("its model has no body named 'cube_main'"),
+  EXPECT_NE(config_error_of([&] { (void)replay.body_pose("cube_main"); }).find("its model has no body named 'cube_main'"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { (void)RobosuiteDemoFile("/nonexistent/demo.hdf5"); }).find("does not exist"), std::string::npos);
+  EXPECT_NE(config_error_of([&] { (void)RobosuiteDemoFile("/nonexistent/demo.hdf5"); }).find("does not exist"), std::string::npos);
 }
 
 TEST(RobosuiteDemos, Mujoco3AttributesAndForeignAssetPathsAreTurnedInto22s) {
-  const std::string assets = line_of(DR_ROBOSUITE_ASSETS_FILE);
+  const std::string assets = fixture_line(DR_ROBOSUITE_ASSETS_FILE);
   const std::string xml = R"(<mujoco><asset>
   <texture name="t" type="2d" builtin="flat" width="8" height="8" colorspace="sRGB"/>
   <mesh name="m" file="/home/someone/venv/robosuite/models/assets/robots/panda/meshes/link0.stl"/>
@@ -203,11 +189,11 @@ TEST(RobosuiteDemos, Mujoco3AttributesAndForeignAssetPathsAreTurnedInto22s) {
   // A file found nowhere: the first one named, with where it was looked for.
   std::string missing = xml;
   missing.replace(missing.find("link0.stl"), 9, "link99.stl");
-  const std::string msg = error_of([&] { (void)mjcf_for_mujoco22(missing, {assets}, "demo_4"); });
+  const std::string msg = config_error_of([&] { (void)mjcf_for_mujoco22(missing, {assets}, "demo_4"); });
   EXPECT_NE(msg.find("demo_4: mesh 'm' (line 3) names '/home/someone/venv/robosuite/models/assets/robots/panda/meshes/link99.stl', "
                      "which is not here nor under " + assets),
             std::string::npos) << msg;
-  EXPECT_NE(error_of([&] { (void)mjcf_for_mujoco22("<mujoco><worldbody>", {}, "demo_5"); }).find("demo_5: the model's MJCF does not parse"),
+  EXPECT_NE(config_error_of([&] { (void)mjcf_for_mujoco22("<mujoco><worldbody>", {}, "demo_5"); }).find("demo_5: the model's MJCF does not parse"),
             std::string::npos);
 }
 

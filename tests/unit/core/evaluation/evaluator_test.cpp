@@ -108,6 +108,19 @@ TEST(Evaluator, AMetricOverNoFramesIsNotAZero) {
   EXPECT_NE(eval_csv(r).find(",4,n/a,n/a,n/a"), std::string::npos) << eval_csv(r);
 }
 
+// A branch of another episode (an imported demo's: the "branch_of" attribute) is drawn for its
+// parent's index, so the two never straddle the split; anything else for its own.
+TEST(Evaluator, ABranchFallsOnItsParentsSideOfTheSplit) {
+  EXPECT_EQ(split_index(12, "demo_3"), 3);
+  EXPECT_EQ(split_index(12, ""), 12);
+  EXPECT_EQ(split_index(12, "demo_"), 12);
+  EXPECT_EQ(split_index(12, "demo_3x"), 12);
+  EXPECT_EQ(split_index(12, "lift.hdf5/demo_3"), 12);
+  for (int parent = 0; parent < 50; ++parent)
+    EXPECT_EQ(in_test_split(5, 0.3, split_index(1000 + parent, "demo_" + std::to_string(parent))),
+              in_test_split(5, 0.3, parent));
+}
+
 TEST(Evaluator, SplitIsFixedBySeedAndWrittenIntoTheDataset) {
   const std::string dir = tiny_dataset();
   DatasetReader data(dir);

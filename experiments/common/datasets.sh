@@ -1,0 +1,31 @@
+# Shared by the experiments' scripts (experiments/common/README.md): datasets made or resumed, and
+# the learned model trained on them once per trainer seed. What is already in $out is reused.
+
+dataset() {  # NAME CONFIG SEED EPISODES_PER_MODE
+  local dir=$out/data/$1
+  if [ -f "$dir/stats.json" ] && ! [ -d "$dir/pending" ]; then log "using $dir"; return; fi
+  log "generating $dir"
+  if [ -f "$dir/run.json" ]; then
+    "$cli" generate "$root/configs/$2" --resume "$dir" --workers "$workers"
+  else
+    "$cli" generate "$root/configs/$2" --episodes-per-mode "$4" --seed "$3" --workers "$workers" --no-previews \
+      "${small[@]}" --out "$dir"
+  fi
+}
+
+train_models() {  # TRAIN... : $workers trainings at once, one thread each (the trainer's speed per thread is nearly flat on 2 cores)
+  local pids=() train seed model
+  for train in "$@"; do
+    for seed in $seeds; do
+      model=$out/models/${train}_s$seed.pt
+      [ -f "$model" ] && continue
+      log "training $train, trainer seed $seed"
+      "$cli" train "$out/data/${train}_train" --out "$model" --split all --epochs "$epochs" \
+        --set trainer.seed="$seed" --set trainer.threads=1 --set trainer.epoch_samples="$epoch_samples" \
+        > "$out/models/${train}_s$seed.log" 2>&1 &
+      pids+=($!)
+      if [ "${#pids[@]}" -ge "$workers" ]; then wait "${pids[0]}"; pids=("${pids[@]:1}"); fi
+    done
+  done
+  for p in "${pids[@]}"; do wait "$p"; done
+}
