@@ -292,6 +292,19 @@ void Hdf5ShardWriter::write(int index, const EpisodeResult& ep, const std::strin
     dataset(sum, "", demo, "actions", H5::PredType::NATIVE_FLOAT, ee.values, {T, 7});
     write_scalar_attr(demo, "actions_clipped_frames", H5::PredType::NATIVE_INT64, static_cast<long long>(ee.clipped_frames));
     dataset(sum, "", demo, "actions_joint", H5::PredType::NATIVE_FLOAT, actions, {T, adim});
+    // A labelled demonstration's own actions as recorded (robosuite's controller input, its meaning
+    // in the actions_source_info attribute: the recording's env_info), beside the product's.
+    if (ep.source_actions.size() > 0) {
+      if (static_cast<hsize_t>(ep.source_actions.rows()) != T)
+        throw RunError("episode " + std::to_string(index) + ": " + std::to_string(ep.source_actions.rows()) +
+                       " recorded actions for " + std::to_string(T) + " frames");
+      std::vector<double> recorded;
+      for (Eigen::Index t = 0; t < ep.source_actions.rows(); ++t)
+        for (Eigen::Index j = 0; j < ep.source_actions.cols(); ++j) recorded.push_back(ep.source_actions(t, j));
+      dataset(sum, "", demo, "actions_source", H5::PredType::NATIVE_DOUBLE, recorded,
+              {T, static_cast<hsize_t>(ep.source_actions.cols())});
+      write_string_attr(demo, "actions_source_info", ep.source_actions_info);
+    }
     dataset(sum, "", demo, "rewards", H5::PredType::NATIVE_FLOAT, rewards, {T});
     dataset(sum, "", demo, "dones", H5::PredType::NATIVE_UINT8, dones, {T});
     dataset(sum, "", demo, "states", H5::PredType::NATIVE_DOUBLE, states, {T, 2 * dof + 8});

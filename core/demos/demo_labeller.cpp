@@ -257,6 +257,8 @@ LabelledDemo label_demo(const RobosuiteDemo& demo, const std::string& file, cons
     a << next.joint_positions, demo.actions(static_cast<Eigen::Index>(t), demo.actions.cols() - 1) >= 0 ? 0.0 : kin.max_opening();
     rec.frames[t].action = a;
   }
+  ep.source_actions = demo.actions;
+  ep.source_actions_info = o.actions_info;
   out.success = container >= 0 ? outcome.placed : outcome.lift;
   ep.notes = {{"contact", outcome.contact ? 1.0 : 0.0}, {"grasp", outcome.grasp ? 1.0 : 0.0},
               {"lift", outcome.lift ? 1.0 : 0.0}, {"placed", outcome.placed ? 1.0 : 0.0}};

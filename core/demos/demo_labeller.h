@@ -48,6 +48,7 @@ struct DemoLabelOptions {
   Renderer* renderer = nullptr;          // nullptr: no images
   EpisodeOptions episode;                // the tracker's d_place, lift_height, impact_force
   std::string source = "robosuite";
+  std::string actions_info;              // what the demo's actions mean (the file's env_info), stored with them
 };
 
 struct LabelledDemo {

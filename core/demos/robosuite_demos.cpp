@@ -60,6 +60,7 @@ RobosuiteDemoFile::RobosuiteDemoFile(std::string path) : path_(std::move(path)) 
     if (!f.nameExists("data")) throw ConfigError("demonstration file '" + path_ + "' has no 'data' group (robosuite's layout)");
     const H5::Group data = f.openGroup("data");
     env_ = hdf5::read_string_attr(data, "env");
+    if (data.attrExists("env_info")) env_info_ = hdf5::read_string_attr(data, "env_info");
     for (hsize_t i = 0; i < data.getNumObjs(); ++i) {
       const std::string name = data.getObjnameByIdx(i);
       if (demo_number(name) >= 0) demos_.push_back(name);

@@ -35,13 +35,16 @@ class RobosuiteDemoFile {
   explicit RobosuiteDemoFile(std::string path);
   [[nodiscard]] const std::string& path() const { return path_; }
   [[nodiscard]] const std::string& env() const { return env_; }            // "Lift", "PickPlaceCan", ...
+  // The recording's environment arguments (robosuite's env_info JSON: its controller, what its
+  // actions mean); empty when the file has none.
+  [[nodiscard]] const std::string& env_info() const { return env_info_; }
   [[nodiscard]] const std::vector<std::string>& demos() const { return demos_; }  // demo_1, demo_2, ... in number order
   // ConfigError naming the file and the demo: no model_file, no states or actions, rows that differ
   // in number, values that are not finite.
   [[nodiscard]] RobosuiteDemo read(const std::string& demo) const;
 
  private:
-  std::string path_, env_;
+  std::string path_, env_, env_info_;
   std::vector<std::string> demos_;
 };
 

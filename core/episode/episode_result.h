@@ -53,6 +53,10 @@ struct EpisodeResult {
   // kept (frames 0..branch_frame are the branched record's); -1 for an episode of its own.
   std::string branch_of;
   int branch_frame = -1;
+  // A demonstration recorded by others: its own actions as recorded, one row per frame (robosuite's
+  // controller input), and what they mean (the recording's env_info); empty for any other episode.
+  Eigen::MatrixXd source_actions;
+  std::string source_actions_info;
 };
 
 }  // namespace densereward

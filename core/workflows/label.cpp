@@ -14,6 +14,7 @@
 #include "core/demos/demo_branch.h"
 #include "core/demos/demo_labeller.h"
 #include "core/episode/episode_runner.h"
+#include "core/pipeline/generation_stats.h"
 #include "core/pipeline/plugin_set.h"
 #include "core/scene/world_factory.h"
 
@@ -78,6 +79,7 @@ LabelSummary label_demonstrations(Context& ctx, const LabelRequest& r, const Log
   o.scene = names;
   o.asset_dirs = r.assets;
   o.source = "robosuite";
+  o.actions_info = file.env_info();
   o.episode = episode_options(config.require("episode").extras);
   PluginPtr<Renderer> renderer;
   const WorldConfig world = config.world();
@@ -110,6 +112,17 @@ LabelSummary label_demonstrations(Context& ctx, const LabelRequest& r, const Log
                "| demo | mode | branch frame | attempts | accepted | dataset episode | rejections |\n"
                "|---|---|---|---|---|---|---|\n";
   int written = 0;
+  // stats.json and stats.md as generate writes them (the report, `compare` and bench --label read
+  // them): the demos one row (their episodes' failure_mode is success), each branch mode its own.
+  static constexpr const char* kDemos = "demos (success)";
+  GenerationStats stats;
+  stats.source = "robosuite";
+  long demo_images = 0;
+  auto reject = [&stats](ModeStats& m, const std::string& reason, const std::string& detail) {
+    ++m.rejections[reason];
+    ++stats.rejections[reason];
+    if (!detail.empty()) stats.rejection_details[reason] = detail;
+  };
   md << "# Labelled demonstrations\n\n`" << r.demos << "` (robosuite env " << file.env() << "), " << file.demos().size()
      << " demos.\n\n| demo | frames | contact | lift_off | release | outcome | success | model changes | why not labelled |\n"
         "|---|---|---|---|---|---|---|---|---|\n";
@@ -125,7 +138,13 @@ LabelSummary label_demonstrations(Context& ctx, const LabelRequest& r, const Log
         ++summary.labelled;
         summary.succeeded += labelled.success ? 1 : 0;
         summary.frames += static_cast<long>(labelled.episode.record.frames.size());
-        for (const auto& camera : labelled.episode.images) summary.images += static_cast<long>(camera.size());
+        for (const auto& camera : labelled.episode.images) {
+          summary.images += static_cast<long>(camera.size());
+          demo_images += static_cast<long>(camera.size());
+        }
+        ModeStats& demos = stats.modes[kDemos];
+        ++demos.accepted;
+        demos.frames += static_cast<long>(labelled.episode.record.frames.size());
         const EventLog& ev = labelled.episode.record.events;
         auto frame_of = [&ev](const char* type) {
           const auto e = ev.first(type);
@@ -162,6 +181,8 @@ LabelSummary label_demonstrations(Context& ctx, const LabelRequest& r, const Log
             const EpisodeRunner runner(factory, eo);
             for (size_t m = 0; m < r.branch_modes.size(); ++m) {
               const std::string& mode = r.branch_modes[m];
+              ModeStats& branch_stats = stats.modes[mode];
+              ++branch_stats.target;
               std::map<std::string, int> rejections;
               std::map<std::string, std::string> details;  // the first attempt's numbers per reason
               int attempts = 0;
@@ -174,13 +195,18 @@ LabelSummary label_demonstrations(Context& ctx, const LabelRequest& r, const Log
                 const EpisodeResult ep = runner.run(seed, mode, plugins, &start);
                 ++attempts;
                 ++summary.branch_attempts;
+                ++branch_stats.attempts;
+                add_times(stats.times, ep.times);
                 if (!ep.accepted) {
                   if (rejections[ep.reject_reason]++ == 0) details[ep.reject_reason] = ep.reject_detail;
+                  reject(branch_stats, ep.reject_reason, ep.reject_detail);
                   continue;
                 }
                 stored = "demo_" + std::to_string(written);
                 writer.write(written++, ep, digest);
                 ++summary.branches;
+                ++branch_stats.accepted;
+                branch_stats.frames += static_cast<long>(ep.record.frames.size());
                 summary.frames += static_cast<long>(ep.record.frames.size());
                 for (const auto& camera : ep.images) summary.images += static_cast<long>(camera.size());
               }
@@ -196,6 +222,11 @@ LabelSummary label_demonstrations(Context& ctx, const LabelRequest& r, const Log
                   (stored.empty() ? "none of " + std::to_string(attempts) + " accepted (" + why + ")" : "accepted as " + stored));
             }
           } catch (const ConfigError& e) {
+            for (const std::string& mode : r.branch_modes) {
+              ModeStats& branch_stats = stats.modes[mode];
+              ++branch_stats.target;
+              reject(branch_stats, "demo not branched", e.what());
+            }
             entry["branch_error"] = e.what();
             branch_md << "| " << name << " | | | | no | | " << e.what() << " |\n";
             log(name + ": not branched: " + e.what());
@@ -204,6 +235,7 @@ LabelSummary label_demonstrations(Context& ctx, const LabelRequest& r, const Log
         }
       } catch (const ConfigError& e) {
         ++summary.failed;
+        reject(stats.modes[kDemos], "demo not labelled", e.what());
         entry["error"] = e.what();
         md << "| " << name << " | | | | | | | | " << e.what() << " |\n";
         log(name + ": not labelled: " + e.what());
@@ -233,11 +265,17 @@ LabelSummary label_demonstrations(Context& ctx, const LabelRequest& r, const Log
   fs::remove(pending, ec);
   write_file_atomic(summary.report, md.str());
   write_file_atomic(json_path, json_text(report, 2) + "\n");
-  // As generate's stats.json has them (densereward bench --label reads them).
-  const Json stats = {{"source", "robosuite"}, {"episodes", written}, {"demos", summary.labelled},
-                      {"branches", summary.branches}, {"branch_attempts", summary.branch_attempts}, {"failed", summary.failed},
-                      {"frames", summary.frames}, {"renders", summary.images}, {"wall_seconds", seconds_since(t0)}};
-  write_file_atomic((fs::path(r.out) / "stats.json").string(), json_text(stats, 2) + "\n");
+  ModeStats& demos = stats.modes[kDemos];
+  demos.target = demos.attempts = static_cast<int>(file.demos().size());
+  for (const auto& [name, m] : stats.modes) {
+    stats.accepted += m.accepted;
+    stats.attempts += m.attempts;
+    stats.frames += m.frames;
+  }
+  stats.times.renders += demo_images;  // the branches' renders are in their times
+  stats.wall_seconds = seconds_since(t0);
+  write_file_atomic((fs::path(r.out) / "stats.json").string(), stats_json(stats));
+  write_file_atomic((fs::path(r.out) / "stats.md").string(), stats_markdown(stats));
   return summary;
 }
 

@@ -13,7 +13,8 @@
 #   3. the learned model (the default architecture, both cameras, H = 2) trained on each training
 #      set with SEEDS trainer seeds; every model evaluated on every test set (`densereward eval`).
 #   4. OUT/robosuite.md (robosuite_summary.py): MAE over every frame with a 95% bootstrap interval over
-#      episodes, per test set and per mode of the branched set, and VOC over the success episodes.
+#      episodes, per test set and per mode of the branched set, and VOC over the success episodes;
+#      beside the models, a constant 0.2 (the `constant` scorer), what knowing nothing scores.
 #
 # No choice is made on these test sets: the recipe is experiments/transfer's, fixed before. What is
 # already in OUT is reused. It is a benchmark, not a test (about 45 minutes on 2 cores).
@@ -65,6 +66,13 @@ for train in plain randomized; do
         --out "$dir" --plots-per-mode 0 > "$dir.log" 2>&1
     done
   done
+done
+# The floor of knowing nothing: a constant 0.2 (about the share Reach and touch earn).
+for test in plain_test robosuite_lift robosuite_pickplacecan; do
+  dir=$out/eval/constant_on_$test
+  [ -f "$dir/eval.json" ] && continue
+  "$cli" eval "$out/data/$test" --split all --scorer constant --set scorer.value=0.2 --out "$dir" --plots-per-mode 0 \
+    > "$dir.log" 2>&1
 done
 /usr/bin/python3 "$root/experiments/robosuite/robosuite_summary.py" "$out" $seeds > "$out/robosuite.md"
 log "wrote $out/robosuite.md"

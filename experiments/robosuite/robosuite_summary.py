@@ -16,13 +16,20 @@ tests = [("plain_test", "product scenes (in-source)"), ("robosuite_lift", "robos
 trains = [("plain", "plain scenes"), ("randomized", "randomised scenes")]
 
 
-def episodes(train, seed, test):
-    with open(f"{out}/eval/{train}_s{seed}_on_{test}/eval.json") as f:
+def evaluation(name):
+    with open(f"{out}/eval/{name}/eval.json") as f:
         return json.load(f)
 
 
+def runs(train, test):
+    """The evaluations of one row on one test set: a model per trainer seed, or the constant baseline."""
+    if train == "constant":
+        return [evaluation(f"constant_on_{test}")]
+    return [evaluation(f"{train}_s{s}_on_{test}") for s in seeds]
+
+
 def cell(train, test, select=lambda e: True):
-    rows = [frame_mae([e for e in episodes(train, s, test)["episodes"] if select(e)]) for s in seeds]
+    rows = [frame_mae([e for e in r["episodes"] if select(e)]) for r in runs(train, test)]
     if any(r[0] is None for r in rows):
         return "n/a"
     text = mean_sd([r[0] for r in rows], "+-")
@@ -31,10 +38,11 @@ def cell(train, test, select=lambda e: True):
 
 
 def count(test, select=lambda e: True):
-    eps = [e for e in episodes(trains[0][0], seeds[0], test)["episodes"] if select(e)]
+    eps = [e for e in runs(trains[0][0], test)[0]["episodes"] if select(e)]
     return len(eps), sum(len(e["predicted"]) for e in eps)
 
 
+rows = trains + [("constant", "a constant 0.2 (no model)")]
 print(f"# A model trained on the product's scenes, on robosuite's demonstrations ({len(seeds)} trainer seed(s): "
       f"{', '.join(seeds)})\n")
 print("MAE over every frame (lower is better): mean +- sd over the trainer seeds, and in brackets the widest "
@@ -42,9 +50,9 @@ print("MAE over every frame (lower is better): mean +- sd over the trainer seeds
 print("| trained on | " + " | ".join(f"MAE {name}" for _, name in tests) + " | " +
       " | ".join(f"VOC {name}" for _, name in tests) + " |")
 print("|---|" + "---|" * (2 * len(tests)))
-for train, name in trains:
+for train, name in rows:
     maes = [cell(train, t) for t, _ in tests]
-    vocs = [mean_sd([episodes(train, s, t)["voc"] for s in seeds], "+-") for t, _ in tests]
+    vocs = [mean_sd([r["voc"] for r in runs(train, t)], "+-") for t, _ in tests]
     print(f"| {name} | " + " | ".join(maes + vocs) + " |")
 print("\n| test set | episodes | frames |\n|---|---|---|")
 for t, name in tests:
@@ -52,9 +60,9 @@ for t, name in tests:
     print(f"| {name} | {n} | {frames} |")
 
 test = "robosuite_pickplacecan"
-modes = sorted({e["failure_mode"] for e in episodes(trains[0][0], seeds[0], test)["episodes"]})
+modes = sorted({e["failure_mode"] for e in runs(trains[0][0], test)[0]["episodes"]})
 print("\n## PickPlaceCan by mode: the demos (success) and their branches\n")
 print("| trained on | " + " | ".join(f"{m} ({count(test, lambda e, m=m: e['failure_mode'] == m)[0]})" for m in modes) + " |")
 print("|---|" + "---|" * len(modes))
-for train, name in trains:
+for train, name in rows:
     print(f"| {name} | " + " | ".join(cell(train, test, lambda e, m=m: e["failure_mode"] == m) for m in modes) + " |")

@@ -64,6 +64,9 @@ with h5py.File(demos + "/demo.hdf5", "r") as src, h5py.File(demos + "/reference.
         T = src["data"][name]["states"].shape[0]
         assert demo.attrs["num_samples"] == T, (name, demo.attrs["num_samples"], T)
         assert text(demo.attrs["source"]) == "robosuite"
+        # The demo's own actions, as recorded, and what they mean (the file's env_info).
+        assert np.array_equal(demo["actions_source"][:], src["data"][name]["actions"][:]), name
+        assert text(demo.attrs["actions_source_info"]) == text(src["data"].attrs["env_info"]), name
         events = {}
         for e in json.loads(text(demo.attrs["events"])):
             events.setdefault(e["type"], e["frame"])
@@ -175,6 +178,7 @@ with h5py.File(ds + "/data_000.hdf5", "r") as f:
             assert k == b["frame"] and text(g.attrs["branch_of"]) == entry["dataset_demo"], (b, dict(g.attrs))
             assert text(g.attrs["failure_mode"]) == b["mode"] and text(g.attrs["source"]) == "robosuite"
             assert g.attrs["num_samples"] > k + 10
+            assert "actions_source" not in g and "actions_source" in parent  # the branch's actions are not the demo's
             for key in ("obs/robot0_joint_pos", "obs/object_pos", "progress"):
                 assert np.array_equal(g[key][: k + 1], parent[key][: k + 1]), (b, key)
             for cam in ("exterior", "wrist"):
@@ -191,6 +195,11 @@ print("branches accepted:", accepted)
 assert accepted.get("miss") == 2 and sum(accepted.values()) >= 4, accepted
 EOF
 grep -q "## Branches" "$work/branches/label_report.md" || { cat "$work/branches/label_report.md"; exit 1; }
+# The HTML report reads the labelled dataset: its acceptance per mode is the demos' and the branches'.
+"$cli" report "$work/branches" --out "$work/branch_report" > "$work/branch_report.txt" 2>&1 \
+  || { cat "$work/branch_report.txt"; echo "report refused a labelled dataset"; exit 1; }
+grep -q "demos (success)" "$work/branch_report/index.html" && grep -q "Acceptance per mode (robosuite" "$work/branch_report/index.html" \
+  || { echo "the report has no acceptance row for the demos"; exit 1; }
 # Bad branching, each named: a mode the config lacks (refused before anything is written); a
 # frame past the first touch (every demo still labelled, none branched: exit 1); Lift (no container).
 set +e
