@@ -1,5 +1,25 @@
-# Shared by the experiments' scripts (experiments/common/README.md): datasets made or resumed, and
-# the learned model trained on them once per trainer seed. What is already in $out is reused.
+# Shared by the experiments' scripts (experiments/common/README.md): the 96 px recipe of
+# experiments/transfer, datasets made or resumed, and the learned model trained on them once per
+# trainer seed. What is already in $out is reused.
+
+# setup NAME [OUT]: the recipe's settings, each from the environment or its default (OUT, else
+# out/NAME; TRAIN_PER_MODE 12, TEST_PER_MODE 4, SEEDS "0 1", EPOCHS 8, EPOCH_SAMPLES 6000, WORKERS 2,
+# DENSEREWARD), OUT's folders, and `log`. $root must be set.
+setup() {
+  name=$1
+  out=$(realpath -m "${2:-$root/out/$1}")
+  cli=${DENSEREWARD:-$root/build/bin/densereward}
+  train_per_mode=${TRAIN_PER_MODE:-12}
+  test_per_mode=${TEST_PER_MODE:-4}
+  seeds=${SEEDS:-"0 1"}
+  epochs=${EPOCHS:-8}
+  epoch_samples=${EPOCH_SAMPLES:-6000}
+  workers=${WORKERS:-2}
+  small=(--set cameras.0.width=96 --set cameras.0.height=96 --set cameras.1.width=96 --set cameras.1.height=96)
+  mkdir -p "$out/data" "$out/models" "$out/eval"
+  start=$(date +%s)
+}
+log() { echo "[$name $(( $(date +%s) - start )) s] $*" >&2; }
 
 dataset() {  # NAME CONFIG SEED EPISODES_PER_MODE
   local dir=$out/data/$1

@@ -18,20 +18,8 @@
 #        EPOCHS, EPOCH_SAMPLES, WORKERS, DENSEREWARD)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
-out=$(realpath -m "${1:-$root/out/transfer}")
-cli=${DENSEREWARD:-$root/build/bin/densereward}
-train_per_mode=${TRAIN_PER_MODE:-12}
-test_per_mode=${TEST_PER_MODE:-4}
-seeds=${SEEDS:-"0 1"}
-epochs=${EPOCHS:-8}
-epoch_samples=${EPOCH_SAMPLES:-6000}
-workers=${WORKERS:-2}
-small=(--set cameras.0.width=96 --set cameras.0.height=96 --set cameras.1.width=96 --set cameras.1.height=96)
-mkdir -p "$out/data" "$out/models" "$out/eval"
-start=$(date +%s)
-log() { echo "[transfer $(( $(date +%s) - start )) s] $*" >&2; }
-
 source "$root/experiments/common/datasets.sh"
+setup transfer "${1:-}"
 dataset plain_train all_modes.yaml 2201 "$train_per_mode"
 dataset randomized_train randomized.yaml 2202 "$train_per_mode"
 dataset plain_test all_modes.yaml 2203 "$test_per_mode"
