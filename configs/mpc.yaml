@@ -1,9 +1,9 @@
 # The paper's MPC evaluation: tasks can, cup and lemon on a table with a plate; 10 episodes of 15
 # decision steps; 28 candidates per step (27 end-effector translations of +-d, one gripper toggle).
 # Built-in rows: ideal (true distance), oracle_label (the dataset's label of the candidate's
-# state), oracle_distance (1 - d/d0); any scorer plugin besides:
-#   densereward mpc configs/mpc.yaml --scorer oracle_label --scorer oracle_distance --scorer random \
-#     --scorer time_linear --scorer ideal
+# state), oracle_distance (1 - d/d0: ideal's choices by construction); any scorer plugin besides
+# (random: a random choice; constant and time_linear tie every candidate, so theirs is one too):
+#   densereward mpc configs/mpc.yaml --scorer oracle_label --scorer random --scorer constant --scorer ideal
 schema_version: 1
 physics: { plugin: mujoco, timestep: 0.002, control_hz: 100 }
 robot:

@@ -66,7 +66,7 @@ add_library(densereward_core SHARED
   dataset/episode_split.cpp
   dataset/scene_overlap.cpp
   evaluation/evaluator.cpp
-  evaluation/label_floor.cpp
+  evaluation/knn_reference.cpp
   evaluation/occlusion.cpp
   training/training_data.cpp
   training/ablation_options.cpp

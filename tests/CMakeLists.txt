@@ -177,6 +177,13 @@ add_test(NAME mpc_scenes_script
     ${PROJECT_SOURCE_DIR}/configs/mpc.yaml ${PROJECT_SOURCE_DIR}/experiments/steer/mpc_scenes.py ${CMAKE_BINARY_DIR}/tests/mpc_scenes)
 set_tests_properties(mpc_scenes_script PROPERTIES LABELS mpc TIMEOUT 300)
 
+# experiments/common/protocol.py (declared scene sets, the test-once guard, the recipe digest) and the
+# steer experiment's selection rule (steer_summary.py --select).
+add_test(NAME experiment_protocol
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/experiments/protocol_test.py ${PROJECT_SOURCE_DIR}
+    ${CMAKE_BINARY_DIR}/tests/experiment_protocol)
+set_tests_properties(experiment_protocol PROPERTIES LABELS experiments TIMEOUT 60)
+
 # The HTML report opened from file:// in headless Chromium (Debian's chromium + chromedriver,
 # driven by python3-selenium).
 add_test(NAME report_in_chromium

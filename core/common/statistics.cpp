@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <random>
 #include <sstream>
 
 namespace densereward {
@@ -68,6 +69,39 @@ MeanSpread mean_spread(const std::vector<double>& v) {
   m.sd = std::sqrt(q / static_cast<double>(v.size() - 1));
   m.se = m.sd / std::sqrt(static_cast<double>(v.size()));
   return m;
+}
+
+std::string interval_text(const Interval& i, int digits) {
+  if (!i.measured()) return "n/a";
+  return "[" + metric_text(i.low, digits) + ", " + metric_text(i.high, digits) + "]";
+}
+
+Interval bootstrap_interval(std::size_t units, const std::function<double(const std::vector<std::size_t>&)>& statistic,
+                            const BootstrapOptions& o) {
+  Interval interval;
+  if (units < 2 || o.resamples < 1) return interval;
+  std::mt19937_64 rng(o.seed);
+  std::uniform_int_distribution<std::size_t> pick(0, units - 1);
+  std::vector<std::size_t> sample(units);
+  std::vector<double> values;
+  values.reserve(static_cast<size_t>(o.resamples));
+  for (int r = 0; r < o.resamples; ++r) {
+    for (std::size_t& s : sample) s = pick(rng);
+    const double v = statistic(sample);
+    if (!std::isnan(v)) values.push_back(v);
+  }
+  if (values.empty()) return interval;
+  std::sort(values.begin(), values.end());
+  // The q-quantile interpolated between the order statistics around (n - 1) q.
+  auto quantile = [&](double q) {
+    const double at = q * static_cast<double>(values.size() - 1);
+    const auto below = static_cast<size_t>(std::floor(at));
+    const size_t above = std::min(below + 1, values.size() - 1);
+    return values[below] + (at - static_cast<double>(below)) * (values[above] - values[below]);
+  };
+  interval.low = quantile((1.0 - o.level) / 2.0);
+  interval.high = quantile(1.0 - (1.0 - o.level) / 2.0);
+  return interval;
 }
 
 }  // namespace densereward

@@ -16,6 +16,66 @@
 namespace fs = std::filesystem;
 
 namespace densereward {
+namespace {
+
+// An episode's summed absolute error and the frames it is over.
+struct EpisodeError {
+  double error = 0;
+  long frames = 0;
+};
+// The MAE over the frames of the episodes picked (with repeats); kNotMeasured over no frame.
+double mae_of(const std::vector<EpisodeError>& eps, const std::vector<std::size_t>& pick) {
+  double error = 0;
+  long frames = 0;
+  for (std::size_t i : pick) {
+    error += eps[i].error;
+    frames += eps[i].frames;
+  }
+  return frames ? error / static_cast<double>(frames) : kNotMeasured;
+}
+Interval mae_interval(const std::vector<EpisodeError>& eps) {
+  return bootstrap_interval(eps.size(), [&](const std::vector<std::size_t>& pick) { return mae_of(eps, pick); });
+}
+
+// EvalReport's intervals, from its episodes: every MAE cell over the episodes that fill it (with a
+// frame scored), the MAE without the exploration source, and the mean VOC over the success episodes.
+void add_intervals(EvalReport& r) {
+  std::map<std::string, std::map<std::string, std::vector<EpisodeError>>> cells;
+  std::map<std::string, std::vector<EpisodeError>> without_explore;
+  std::set<std::string> explored;
+  std::vector<double> vocs;
+  for (const EpisodeScore& e : r.episodes) {
+    if (!std::isnan(e.voc)) vocs.push_back(e.voc);
+    const long n = static_cast<long>(std::count_if(e.predicted.begin(), e.predicted.end(),
+                                                   [](double p) { return !std::isnan(p); }));
+    if (!n) continue;
+    const EpisodeError err{e.mae * static_cast<double>(n), n};
+    for (const std::string& src : {e.source, std::string("all")}) {
+      for (const std::string& mode : {e.mode, std::string("all")}) cells[src][mode].push_back(err);
+      if (e.mode == "explore") explored.insert(src);
+      else without_explore[src].push_back(err);
+    }
+  }
+  for (const auto& [src, modes] : cells)
+    for (const auto& [mode, eps] : modes) r.mae_interval[src][mode] = mae_interval(eps);
+  for (const std::string& src : explored) {
+    const std::vector<EpisodeError>& eps = without_explore[src];
+    std::vector<std::size_t> all(eps.size());
+    std::iota(all.begin(), all.end(), 0);
+    r.mae_without_explore[src] = mae_of(eps, all);
+    r.mae_without_explore_interval[src] = mae_interval(eps);
+  }
+  r.voc_interval = bootstrap_interval(vocs.size(), [&](const std::vector<std::size_t>& pick) {
+    double s = 0;
+    for (std::size_t i : pick) s += vocs[i];
+    return s / static_cast<double>(pick.size());
+  });
+}
+
+Json interval_json(const Interval& i) { return Json::array({i.low, i.high}); }
+
+}  // namespace
+
 EvalReport evaluate(const DatasetReader& data, Scorer& scorer, const std::string& name, const EvalOptions& o) {
   EvalReport report;
   report.scorer = name;
@@ -129,6 +189,7 @@ EvalReport evaluate(const DatasetReader& data, Scorer& scorer, const std::string
     }
   if (report.voc_episodes) report.voc = voc_sum / report.voc_episodes;
   if (pearson_episodes) report.pearson = pearson_sum / static_cast<double>(pearson_episodes);
+  add_intervals(report);
   return report;
 }
 
@@ -172,6 +233,39 @@ std::string eval_table_markdown(const std::vector<const EvalReport*>& reports) {
   return os.str();
 }
 
+std::string eval_interval_markdown(const EvalReport& r) {
+  std::set<std::string> modes;
+  for (const auto& [src, m] : r.mae_interval)
+    for (const auto& [mode, i] : m)
+      if (mode != "all") modes.insert(mode);
+  const bool explore = !r.mae_without_explore.empty();
+  std::ostringstream os;
+  os << "| source | overall" << (explore ? " | without explore" : "");
+  for (const auto& m : modes) os << " | " << m;
+  os << " | VOC |\n|---|---" << (explore ? "|---" : "");
+  for (size_t i = 0; i < modes.size(); ++i) os << "|---";
+  os << "|---|\n";
+  const bool one_source = r.mae_interval.size() == 2;
+  for (const auto& [src, m] : r.mae_interval) {
+    if (src == "all" && one_source) continue;  // one source: its row is the overall row
+    os << "| " << src << " | " << interval_text(m.at("all"));
+    if (explore) {
+      const auto it = r.mae_without_explore.find(src);
+      os << " | "
+         << (it == r.mae_without_explore.end()
+                 ? "–"
+                 : metric_text(it->second) + " " + interval_text(r.mae_without_explore_interval.at(src)));
+    }
+    for (const auto& mode : modes) {
+      const auto it = m.find(mode);
+      os << " | " << (it == m.end() ? "–" : interval_text(it->second));
+    }
+    // VOC is over every source's success episodes: on the overall row.
+    os << " | " << (src == "all" || one_source ? interval_text(r.voc_interval) : "–") << " |\n";
+  }
+  return os.str();
+}
+
 std::string eval_markdown(const EvalReport& r) {
   std::ostringstream os;
   os << "# Evaluation: " << r.scorer << "\n\nMAE per failure mode (lower is better), VOC on successful episodes "
@@ -179,13 +273,16 @@ std::string eval_markdown(const EvalReport& r) {
      << eval_table_markdown({&r});
   os << "\nMean Pearson r per episode: " << metric_text(r.pearson) << " over " << r.episodes.size() << " episodes; VOC over "
      << r.voc_episodes << " successful episodes.\n";
-  if (!r.label_floor.empty()) {
-    os << "\nLabel floor (an estimate of the lowest MAE an image-only model with this history can reach: a "
-          "nearest-neighbour oracle that sees the measured progress and phase of the window's frames, blind to "
-          "the rest; it errs high, a model that reads more from its frames can beat it; "
-          "core/evaluation/label_floor.h): "
-       << metric_text(r.label_floor.at("all")) << " overall";
-    for (const auto& [mode, v] : r.label_floor)
+  os << "\n95% bootstrap intervals over episodes (" << BootstrapOptions{}.resamples
+     << " resamples with replacement of each cell's episodes; the MAE over their frames, the mean VOC over the "
+        "success episodes; n/a below two episodes):\n\n"
+     << eval_interval_markdown(r);
+  if (!r.knn_reference.empty()) {
+    os << "\nkNN reference (a reference, not a bound: the MAE of a nearest-neighbour predictor that sees the "
+          "measured progress and phase of the window's frames, blind to the rest; a model that reads more from "
+          "its frames can beat it, one that reads less falls short of it; core/evaluation/knn_reference.h): "
+       << metric_text(r.knn_reference.at("all")) << " overall";
+    for (const auto& [mode, v] : r.knn_reference)
       if (mode != "all") os << "; " << mode << " " << metric_text(v);
     os << ".\n";
   }
@@ -217,7 +314,19 @@ std::string eval_json(const EvalReport& r) {
   j["pearson"] = r.pearson;
   j["errors"] = r.errors;
   j["mae"] = r.mae;
-  j["label_floor"] = r.label_floor.empty() ? Json(nullptr) : Json(r.label_floor);
+  Json intervals = Json::object();
+  for (const auto& [src, m] : r.mae_interval)
+    for (const auto& [mode, i] : m) intervals[src][mode] = interval_json(i);
+  j["mae_interval"] = intervals;
+  j["voc_interval"] = interval_json(r.voc_interval);
+  Json without = Json::object(), without_interval = Json::object();
+  for (const auto& [src, v] : r.mae_without_explore) {
+    without[src] = v;
+    without_interval[src] = interval_json(r.mae_without_explore_interval.at(src));
+  }
+  j["mae_without_explore"] = without;
+  j["mae_without_explore_interval"] = without_interval;
+  j["knn_reference"] = r.knn_reference.empty() ? Json(nullptr) : Json(r.knn_reference);
   Json episodes = Json::array();
   for (const auto& e : r.episodes) {
     // Per-frame predictions (4 decimals; null where the scorer failed) for reports and plots.

@@ -1,6 +1,6 @@
 // Scores a dataset with a scorer and measures it: MAE overall, per source and per failure mode
 // (the paper's Table 1 shape), VOC (Spearman correlation of predictions with time on successful
-// episodes) and Pearson r per episode. Frames a scorer fails on are counted and left out of the
+// episodes) and Pearson r per episode; MAE and VOC with 95% bootstrap intervals over episodes. Frames a scorer fails on are counted and left out of the
 // means, never turned into zeros.
 #pragma once
 
@@ -47,8 +47,16 @@ struct EvalReport {
   int voc_episodes = 0;
   double pearson = kNotMeasured;  // mean over the episodes with a Pearson r
   std::map<std::string, int> error_reasons;
-  // The label floor (label_floor.h) for the scorer's history, per mode and "all"; empty: not estimated.
-  std::map<std::string, double> label_floor;
+  // 95% percentile bootstrap intervals over episodes (bootstrap_interval: a cell's episodes
+  // resampled with replacement, the MAE over their frames), as `mae`; not measured below two episodes.
+  std::map<std::string, std::map<std::string, Interval>> mae_interval;
+  // The overall MAE of a source over every episode but the exploration source's (mode "explore",
+  // the easiest frames), with its interval; only for sources that have exploration episodes.
+  std::map<std::string, double> mae_without_explore;
+  std::map<std::string, Interval> mae_without_explore_interval;
+  Interval voc_interval;  // of the mean VOC, over the success episodes
+  // The kNN reference (knn_reference.h) for the scorer's history, per mode and "all"; empty: not estimated.
+  std::map<std::string, double> knn_reference;
   // Damaged episodes left out (a reader that skips them): found at loading, or when their frames
   // were read. Never counted in any figure.
   std::vector<DamagedEpisode> skipped;
@@ -72,6 +80,9 @@ std::string eval_csv(const EvalReport& r);
 // MAE overall and per failure mode, VOC, frames and errors.
 std::string eval_table_markdown(const std::vector<const EvalReport*>& reports);
 std::string eval_json(const EvalReport& r);
+// The report's 95% bootstrap intervals as a Markdown table: a row per source, the overall MAE, the
+// MAE without exploration episodes (where there are any), each mode's MAE and the VOC.
+std::string eval_interval_markdown(const EvalReport& r);
 // PNG of predicted vs labelled reward of one episode.
 void write_eval_plot(const std::string& path, const EpisodeScore& e, const std::string& scorer);
 

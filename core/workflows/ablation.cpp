@@ -122,11 +122,11 @@ std::string ablation_markdown(const Ablation& a) {
   os << " |\n| VOC (this product)";
   for (const auto& runs : hist)
     os << " | " << mean_sd(runs, [&](const AblationRun& x) { return x.tests.count(in) ? x.tests.at(in).voc : -1; }, 3);
-  os << " |\n| label floor";
+  os << " |\n| kNN reference";
   for (const auto& runs : hist) {
     const AblationRun* r = runs.front();
     const auto t = r->tests.find(in);
-    os << " | " << number(t != r->tests.end() && t->second.label_floor.count("all") ? t->second.label_floor.at("all") : -1, 3);
+    os << " | " << number(t != r->tests.end() && t->second.knn_reference.count("all") ? t->second.knn_reference.at("all") : -1, 3);
   }
   os << " |\n";
 

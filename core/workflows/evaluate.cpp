@@ -7,7 +7,7 @@
 #include "core/common/errors.h"
 #include "core/common/files.h"
 #include "core/dataset/episode_split.h"
-#include "core/evaluation/label_floor.h"
+#include "core/evaluation/knn_reference.h"
 #include "core/workflows/train.h"
 
 namespace fs = std::filesystem;
@@ -17,22 +17,22 @@ namespace densereward {
 EvalReport evaluate_into(const DatasetReader& data, Scorer& scorer, const std::string& name, const EvalOptions& options,
                          const std::string& out_dir, int plots_per_mode) {
   EvalReport report = evaluate(data, scorer, name, options);
-  // The floor for this scorer's history, once per dataset, split and history.
+  // The kNN reference for this scorer's history, once per dataset, split and history.
   static std::mutex cache_mutex;
   static std::map<std::string, std::map<std::string, double>> cache;
   const std::string key = data.dir() + "|" + options.split + "|" + std::to_string(options.split_seed) + "|" +
                           std::to_string(scorer.history_length()) + "|" + std::to_string(scorer.history_stride());
   {
     std::lock_guard<std::mutex> lock(cache_mutex);
-    if (auto it = cache.find(key); it != cache.end()) report.label_floor = it->second;
+    if (auto it = cache.find(key); it != cache.end()) report.knn_reference = it->second;
   }
-  if (report.label_floor.empty()) {
-    LabelFloorOptions fo;
+  if (report.knn_reference.empty()) {
+    KnnReferenceOptions fo;
     fo.history = std::max(0, scorer.history_length());
     fo.stride = scorer.history_stride();
-    report.label_floor = label_floor(data, split_indices(data, options.split_options()), fo).mae;
+    report.knn_reference = knn_reference(data, split_indices(data, options.split_options()), fo).mae;
     std::lock_guard<std::mutex> lock(cache_mutex);
-    cache[key] = report.label_floor;
+    cache[key] = report.knn_reference;
   }
   const fs::path out(out_dir);
   std::error_code ec;

@@ -13,6 +13,18 @@ def mean_sd(values, pm="±"):
     return f"{statistics.mean(values):.3f} {pm} {statistics.stdev(values):.3f}"
 
 
+def bootstrap_interval(units, statistic, resamples=2000, seed=43, level=0.95):
+    """The percentile bootstrap interval of statistic(sample) over the units resampled with
+    replacement (nearest order statistics): (low, high), or (None, None) below two units."""
+    units = list(units)
+    if len(units) < 2:
+        return None, None
+    rng = random.Random(seed)
+    boots = sorted(statistic([rng.choice(units) for _ in units]) for _ in range(resamples))
+    tail = (1 - level) / 2
+    return boots[max(int(tail * resamples) - 1, 0)], boots[int((1 - tail) * resamples) - 1]
+
+
 def frame_mae(episodes, resamples=2000, seed=43):
     """MAE over every scored frame of eval.json episodes, and its 95% bootstrap interval over episodes
     (the episodes resampled with replacement): (mae, low, high), or (None, None, None) over no frame."""
@@ -24,6 +36,4 @@ def frame_mae(episodes, resamples=2000, seed=43):
     def mae(sample):
         return sum(err for err, _ in sample) / sum(n for _, n in sample)
 
-    rng = random.Random(seed)
-    boots = sorted(mae([rng.choice(eps) for _ in eps]) for _ in range(resamples))
-    return mae(eps), boots[int(0.025 * resamples) - 1], boots[int(0.975 * resamples) - 1]
+    return (mae(eps),) + bootstrap_interval(eps, mae, resamples, seed)

@@ -33,6 +33,8 @@ def cell(train, test, select=lambda e: True):
     if any(r[0] is None for r in rows):
         return "n/a"
     text = mean_sd([r[0] for r in rows], "+-")
+    if any(r[1] is None for r in rows):  # one episode: no interval
+        return text
     lo, hi = min(r[1] for r in rows), max(r[2] for r in rows)
     return f"{text} [{lo:.3f}, {hi:.3f}]"
 

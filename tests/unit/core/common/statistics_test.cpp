@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numeric>
 
 namespace densereward {
 namespace {
@@ -33,6 +34,47 @@ TEST(Metrics, MeanSpreadNamesSdAndSe) {
   EXPECT_TRUE(std::isnan(one.sd) && std::isnan(one.se)) << "no spread over one value";
   EXPECT_EQ(metric_text(one.sd), "n/a");
   EXPECT_EQ(metric_text(0.12345), "0.123");
+}
+
+// The mean of 50 zeros and 50 ones: a resample's mean is a Binomial(100, 1/2) count over 100, whose
+// 2.5% and 97.5% quantiles are 40 and 60, so the 95% percentile interval is [0.40, 0.60] up to
+// the resampling's own noise (about 0.005 at 20,000 resamples).
+TEST(Bootstrap, IntervalOfAMeanHasTheKnownAnswer) {
+  std::vector<double> v(100, 0.0);
+  std::fill(v.begin() + 50, v.end(), 1.0);
+  auto mean_of = [&](const std::vector<std::size_t>& idx) {
+    double s = 0;
+    for (std::size_t i : idx) s += v[i];
+    return s / static_cast<double>(idx.size());
+  };
+  const Interval i = bootstrap_interval(v.size(), mean_of, {20000, 0.95, 7});
+  ASSERT_TRUE(i.measured());
+  EXPECT_NEAR(i.low, 0.40, 0.012);
+  EXPECT_NEAR(i.high, 0.60, 0.012);
+  // A 50% interval of the same: Binomial(100, 1/2)'s quartiles are 47 and 53.
+  const Interval half = bootstrap_interval(v.size(), mean_of, {20000, 0.5, 7});
+  EXPECT_NEAR(half.low, 0.47, 0.012);
+  EXPECT_NEAR(half.high, 0.53, 0.012);
+  // The same seed gives the same interval; another seed another (the resampling is seeded, not fixed).
+  const Interval again = bootstrap_interval(v.size(), mean_of, {20000, 0.95, 7});
+  EXPECT_EQ(again.low, i.low);
+  EXPECT_EQ(again.high, i.high);
+  const Interval other = bootstrap_interval(v.size(), mean_of, {200, 0.95, 8});
+  const Interval first = bootstrap_interval(v.size(), mean_of, {200, 0.95, 7});
+  EXPECT_TRUE(other.low != first.low || other.high != first.high);
+}
+
+TEST(Bootstrap, NothingToResampleIsNotMeasured) {
+  auto constant = [](const std::vector<std::size_t>&) { return 0.25; };
+  const Interval c = bootstrap_interval(10, constant);
+  EXPECT_DOUBLE_EQ(c.low, 0.25);
+  EXPECT_DOUBLE_EQ(c.high, 0.25);
+  EXPECT_EQ(interval_text(c), "[0.250, 0.250]");
+  EXPECT_FALSE(bootstrap_interval(1, constant).measured()) << "one unit has no spread to resample";
+  EXPECT_FALSE(bootstrap_interval(0, constant).measured());
+  auto never = [](const std::vector<std::size_t>&) { return kNotMeasured; };
+  EXPECT_FALSE(bootstrap_interval(10, never).measured());
+  EXPECT_EQ(interval_text(bootstrap_interval(10, never)), "n/a");
 }
 
 }  // namespace

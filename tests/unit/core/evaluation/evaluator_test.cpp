@@ -14,7 +14,7 @@
 
 #include "core/dataset/hdf5_writer.h"
 #include "core/dataset/swift_export.h"
-#include "core/evaluation/label_floor.h"
+#include "core/evaluation/knn_reference.h"
 #include "core/plugin_loader/plugin_registry.h"
 #include "unit/support/synthetic_episode.h"
 
@@ -106,6 +106,57 @@ TEST(Evaluator, AMetricOverNoFramesIsNotAZero) {
   EXPECT_TRUE(j["voc"].is_null());
   EXPECT_TRUE(j["episodes"][0]["mae"].is_null());
   EXPECT_NE(eval_csv(r).find(",4,n/a,n/a,n/a"), std::string::npos) << eval_csv(r);
+}
+
+// Every MAE cell and the VOC come with a 95% bootstrap interval over episodes, and the overall MAE
+// also without the exploration source. With two episodes of as many frames a resample's MAE is one
+// episode's (a quarter of the draws each) or their mean, so the interval is exactly [one, other];
+// a cell of one episode has no interval.
+TEST(Evaluator, IntervalsOverEpisodesAndTheMaeWithoutExploration) {
+  const std::string dir = ::testing::TempDir() + "eval_intervals";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  {
+    Hdf5ShardWriter w(dir + "/data_000.hdf5", "{}");
+    w.write(0, synthetic("success", {0.0, 0.2, 0.6, 1.0}), "d");  // against 0.5: MAE 0.35
+    w.write(1, synthetic("success", {0.5, 0.5, 0.5, 0.5}), "d");  // 0
+    w.write(2, synthetic("explore", {0.1, 0.1, 0.1, 0.1}), "d");  // 0.4
+    w.write(3, synthetic("collision", {0.0, 0.5, 0.2}), "d");     // 0.8 / 3
+  }
+  DatasetReader data(dir);
+  PluginRegistry reg({DR_PLUGIN_DIR});
+  auto constant = scorer(reg, "constant", 0.5);
+  const EvalReport r = evaluate(data, *constant, "constant", EvalOptions{});
+  const Interval success = r.mae_interval.at("mujoco").at("success");
+  EXPECT_NEAR(success.low, 0.0, 1e-6);
+  EXPECT_NEAR(success.high, 0.35, 1e-6);
+  EXPECT_FALSE(r.mae_interval.at("mujoco").at("explore").measured()) << "one episode: no interval";
+  const Interval all = r.mae_interval.at("all").at("all");
+  EXPECT_LT(all.low, r.mae.at("all").at("all"));
+  EXPECT_GT(all.high, r.mae.at("all").at("all"));
+  EXPECT_GE(all.low, 0.0);
+  EXPECT_LE(all.high, 0.4);
+  EXPECT_NEAR(r.mae.at("all").at("all"), (1.4 + 0 + 1.6 + 0.8) / 15, 1e-6);
+  EXPECT_NEAR(r.mae_without_explore.at("mujoco"), (1.4 + 0 + 0.8) / 11, 1e-6);
+  EXPECT_TRUE(r.mae_without_explore_interval.at("mujoco").measured());
+  const std::string md = eval_markdown(r);
+  EXPECT_NE(md.find("| source | overall | without explore | collision | explore | success | VOC |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| n/a | [0.000, 0.350] | n/a |"), std::string::npos) << md;
+  const nlohmann::json j = nlohmann::json::parse(eval_json(r));
+  EXPECT_NEAR(j["mae_interval"]["mujoco"]["success"][1].get<double>(), 0.35, 1e-6);
+  EXPECT_TRUE(j["mae_interval"]["mujoco"]["explore"][0].is_null());
+  EXPECT_NEAR(j["mae_without_explore"]["mujoco"].get<double>(), 0.2, 1e-6);
+  EXPECT_TRUE(j["voc_interval"][0].is_null()) << "constant predictions: no VOC, no interval";
+  // Rising predictions on both success episodes: VOC 1 on each, an interval of [1, 1].
+  auto linear = scorer(reg, "time_linear");
+  const EvalReport l = evaluate(data, *linear, "time_linear", EvalOptions{});
+  EXPECT_DOUBLE_EQ(l.voc_interval.low, 1.0);
+  EXPECT_DOUBLE_EQ(l.voc_interval.high, 1.0);
+  // Without exploration episodes there is no such column.
+  auto oracle = scorer(reg, "oracle");
+  const EvalReport tiny = evaluate(DatasetReader(tiny_dataset()), *oracle, "oracle", EvalOptions{});
+  EXPECT_TRUE(tiny.mae_without_explore.empty());
+  EXPECT_EQ(eval_markdown(tiny).find("without explore"), std::string::npos);
 }
 
 // A branch of another episode (an imported demo's: the "branch_of" attribute) is drawn for its
@@ -267,8 +318,8 @@ EpisodeResult along_path(const std::string& mode, double scale) {
 
 // What frames show fixes the label: no floor. The same frames with two labels: a floor of half
 // their difference (the median of the neighbours is one of the two).
-TEST(LabelFloor, IsZeroWhenTheFramesFixTheLabelAndTheLabelGapWhenTheyCannot) {
-  const std::string dir = ::testing::TempDir() + "label_floor";
+TEST(KnnReference, IsZeroWhenTheFramesFixTheLabelAndTheLabelGapWhenTheyCannot) {
+  const std::string dir = ::testing::TempDir() + "knn_reference";
   fs::remove_all(dir);
   fs::create_directories(dir);
   {
@@ -279,17 +330,17 @@ TEST(LabelFloor, IsZeroWhenTheFramesFixTheLabelAndTheLabelGapWhenTheyCannot) {
     w.write(3, along_path("smooth", 0.5), "d");
   }
   DatasetReader data(dir);
-  LabelFloorOptions o;
+  KnnReferenceOptions o;
   o.neighbours = 1;
-  EXPECT_NEAR(label_floor(data, {0, 1}, o).mae.at("all"), 0.0, 1e-6);
+  EXPECT_NEAR(knn_reference(data, {0, 1}, o).mae.at("all"), 0.0, 1e-6);
   o.neighbours = 3;
-  const LabelFloor both = label_floor(data, {0, 1, 2, 3}, o);
+  const KnnReference both = knn_reference(data, {0, 1, 2, 3}, o);
   double gap = 0;  // |t/9 - 0.5 t/9| over the ten frames
   for (int t = 0; t < 10; ++t) gap += 0.5 * t / 9.0 / 10.0;
   EXPECT_NEAR(both.mae.at("all"), gap, 2e-3);
   EXPECT_NEAR(both.mae.at("smooth"), gap, 2e-3);
   EXPECT_EQ(both.frames.at("all"), 40);
-  EXPECT_TRUE(label_floor(data, {0}, o).mae.empty()) << "one episode: no neighbours, n/a";
+  EXPECT_TRUE(knn_reference(data, {0}, o).mae.empty()) << "one episode: no neighbours, n/a";
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-#include "core/evaluation/label_floor.h"
+#include "core/evaluation/knn_reference.h"
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -9,12 +9,12 @@
 
 namespace densereward {
 
-LabelFloor label_floor(const DatasetReader& data, const std::vector<int>& wanted, const LabelFloorOptions& o) {
+KnnReference knn_reference(const DatasetReader& data, const std::vector<int>& wanted, const KnnReferenceOptions& o) {
   const std::set<int> keep(wanted.begin(), wanted.end());
   std::vector<const EpisodeSummary*> eps;
   for (const EpisodeSummary& e : data.episodes())
     if (keep.count(e.index)) eps.push_back(&e);
-  LabelFloor out;
+  KnnReference out;
   out.episodes = static_cast<int>(eps.size());
   if (eps.size() < 2) return out;
 
