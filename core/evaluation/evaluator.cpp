@@ -33,6 +33,13 @@ double mae_of(const std::vector<EpisodeError>& eps, const std::vector<std::size_
   }
   return frames ? error / static_cast<double>(frames) : kNotMeasured;
 }
+// An episode's summed error over the frames it scored.
+EpisodeError episode_error(const EpisodeScore& e) {
+  const long n = static_cast<long>(std::count_if(e.predicted.begin(), e.predicted.end(),
+                                                 [](double p) { return !std::isnan(p); }));
+  return {n ? e.mae * static_cast<double>(n) : 0.0, n};
+}
+
 Interval mae_interval(const std::vector<EpisodeError>& eps) {
   return bootstrap_interval(eps.size(), [&](const std::vector<std::size_t>& pick) { return mae_of(eps, pick); });
 }
@@ -46,10 +53,8 @@ void add_intervals(EvalReport& r) {
   std::vector<double> vocs;
   for (const EpisodeScore& e : r.episodes) {
     if (!std::isnan(e.voc)) vocs.push_back(e.voc);
-    const long n = static_cast<long>(std::count_if(e.predicted.begin(), e.predicted.end(),
-                                                   [](double p) { return !std::isnan(p); }));
-    if (!n) continue;
-    const EpisodeError err{e.mae * static_cast<double>(n), n};
+    const EpisodeError err = episode_error(e);
+    if (!err.frames) continue;
     for (const std::string& src : {e.source, std::string("all")}) {
       for (const std::string& mode : {e.mode, std::string("all")}) cells[src][mode].push_back(err);
       if (e.mode == "explore") explored.insert(src);
@@ -74,7 +79,31 @@ void add_intervals(EvalReport& r) {
 
 Json interval_json(const Interval& i) { return Json::array({i.low, i.high}); }
 
+
 }  // namespace
+
+PairedDifference paired_mae_difference(const EvalReport& base, const EvalReport& other) {
+  std::map<std::pair<std::uint64_t, std::string>, EpisodeError> by_scene;
+  for (const EpisodeScore& e : base.episodes)
+    if (const EpisodeError err = episode_error(e); err.frames) by_scene[{e.seed, e.mode}] = err;
+  std::vector<EpisodeError> a, b;
+  for (const EpisodeScore& e : other.episodes) {
+    const EpisodeError err = episode_error(e);
+    const auto it = by_scene.find({e.seed, e.mode});
+    if (!err.frames || it == by_scene.end()) continue;
+    a.push_back(it->second);
+    b.push_back(err);
+  }
+  PairedDifference d;
+  d.pairs = static_cast<int>(a.size());
+  if (a.empty()) return d;
+  const auto difference = [&](const std::vector<std::size_t>& pick) { return mae_of(b, pick) - mae_of(a, pick); };
+  std::vector<std::size_t> all(a.size());
+  std::iota(all.begin(), all.end(), 0);
+  d.difference = difference(all);
+  d.interval = bootstrap_interval(a.size(), difference);
+  return d;
+}
 
 EvalReport evaluate(const DatasetReader& data, Scorer& scorer, const std::string& name, const EvalOptions& o) {
   EvalReport report;
@@ -140,6 +169,7 @@ EvalReport evaluate(const DatasetReader& data, Scorer& scorer, const std::string
     const std::vector<Result<double>> scores = scorer.score_batch(inputs);
     EpisodeScore s;
     s.index = e.index;
+    s.seed = e.seed;
     s.mode = e.failure_mode;
     s.source = e.source;
     std::vector<double> good_pred, good_label;
@@ -234,6 +264,7 @@ std::string eval_table_markdown(const std::vector<const EvalReport*>& reports) {
 }
 
 std::string eval_interval_markdown(const EvalReport& r) {
+  if (r.mae_interval.empty()) return "n/a: no frame was scored.\n";
   std::set<std::string> modes;
   for (const auto& [src, m] : r.mae_interval)
     for (const auto& [mode, i] : m)

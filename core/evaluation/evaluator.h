@@ -27,6 +27,7 @@ struct EvalOptions {
 
 struct EpisodeScore {
   int index = 0;
+  std::uint64_t seed = 0;  // the episode's scene: the same seed on another engine is the same scene
   std::string mode, source;
   std::vector<double> predicted;  // NaN where the scorer failed
   std::vector<double> labels;
@@ -72,6 +73,17 @@ struct EvalReport {
 
 EvalReport evaluate(const DatasetReader& data, Scorer& scorer, const std::string& scorer_name,
                     const EvalOptions& options);
+
+// One scorer on the same scenes of two test sets (another engine, another appearance): the
+// episodes of `other` and `base` with the same seed and mode are pairs, and the difference is
+// MAE(other) - MAE(base), each over the frames of its side of the pairs, with a 95% bootstrap
+// interval resampling the pairs. Unmeasured (pairs 0) where no episode pairs up.
+struct PairedDifference {
+  int pairs = 0;
+  double difference = kNotMeasured;
+  Interval interval;
+};
+PairedDifference paired_mae_difference(const EvalReport& base, const EvalReport& other);
 
 // Table 1 shaped Markdown, a per-episode CSV and JSON.
 std::string eval_markdown(const EvalReport& r);

@@ -149,6 +149,39 @@ std::string ablation_markdown(const Ablation& a) {
     }
     os << " |\n";
   }
+  // The same scenes on each engine: every learned run's paired difference from the in-source set,
+  // and how many episodes of each mode every test set has behind it.
+  if (const auto runs = find_runs(a, a.default_history, true); !runs.empty() && a.test_sources.size() > 1) {
+    os << "\nPaired over the scenes both test sets hold (the same seed and mode; MAE on the source minus MAE "
+          "in-source over the pairs' frames, with a 95% bootstrap interval resampling the pairs), per trainer "
+          "seed:\n\n";
+    for (size_t i = 1; i < a.test_sources.size(); ++i) {
+      const std::string& s = a.test_sources[i];
+      os << "- " << s << " - " << in << ":";
+      for (const AblationRun* r : runs) {
+        if (!r->tests.count(s) || !r->tests.count(in)) continue;
+        const PairedDifference d = paired_mae_difference(r->tests.at(in), r->tests.at(s));
+        os << " seed " << r->seed << " " << (d.difference > 0 ? "+" : "") << metric_text(d.difference) << " "
+           << interval_text(d.interval) << " (" << d.pairs << " pairs);";
+      }
+      os << "\n";
+    }
+    os << "\nEpisodes per mode in each test set:";
+    for (const auto& s : a.test_sources) {
+      const auto t = runs.front()->tests.find(s);
+      if (t == runs.front()->tests.end()) continue;
+      std::map<std::string, int> per_mode;
+      for (const EpisodeScore& e : t->second.episodes) ++per_mode[e.mode];
+      os << " " << s << " (";
+      bool first = true;
+      for (const auto& [mode, n] : per_mode) {
+        os << (first ? "" : ", ") << mode << " " << n;
+        first = false;
+      }
+      os << ");";
+    }
+    os << "\n";
+  }
 
   os << "\n## The learned scorer beside the oracle and the baselines, per mode and source\n\n";
   std::vector<const EvalReport*> rows;
@@ -190,13 +223,24 @@ std::string ablation_json(const Ablation& a) {
   j["test_seed"] = a.test_seed;
   Json runs = Json::array();
   for (const AblationRun& r : a.runs) {
-    Json mae = Json::object();
-    for (const auto& [src, report] : r.tests) mae[src] = report.mae.at("all");
+    Json mae = Json::object(), interval = Json::object(), paired = Json::object();
+    const std::string in = a.test_sources.empty() ? a.train_source : a.test_sources.front();
+    for (const auto& [src, report] : r.tests) {
+      mae[src] = report.mae.at("all");
+      const auto all = report.mae_interval.find("all");
+      const Interval i = all == report.mae_interval.end() ? Interval{} : all->second.at("all");
+      interval[src] = Json::array({i.low, i.high});
+      if (src == in || !r.tests.count(in)) continue;
+      const PairedDifference d = paired_mae_difference(r.tests.at(in), report);
+      paired[src] = {{"pairs", d.pairs}, {"difference", d.difference},
+                     {"interval", Json::array({d.interval.low, d.interval.high})}};
+    }
     runs.push_back(Json{{"name", r.name}, {"history", r.history}, {"failures", r.failures}, {"per_mode", r.per_mode},
                         {"trainer_seed", r.seed},
                         {"train_episodes", r.data.train_episodes}, {"train_frames", r.data.train_frames},
                         {"epochs", r.training.epochs_done}, {"samples_per_second", r.training.samples_per_second},
-                        {"seconds", r.training.seconds}, {"peak_rss_mb", r.peak_rss_mb}, {"mae", mae}});
+                        {"seconds", r.training.seconds}, {"peak_rss_mb", r.peak_rss_mb}, {"mae", mae},
+                        {"mae_interval", interval}, {"paired_with_in_source", paired}});
   }
   j["runs"] = runs;
   Json baselines = Json::object();

@@ -159,6 +159,44 @@ TEST(Evaluator, IntervalsOverEpisodesAndTheMaeWithoutExploration) {
   EXPECT_EQ(eval_markdown(tiny).find("without explore"), std::string::npos);
 }
 
+// The same scenes on two engines: episodes pair by seed and mode, and the difference of the two
+// MAEs over the pairs comes with a bootstrap interval; an episode without its pair is left out.
+TEST(Evaluator, PairedDifferenceOverTheSameScenes) {
+  const std::string dir = ::testing::TempDir() + "eval_paired";
+  fs::remove_all(dir);
+  auto write = [&](const std::string& name, const std::string& source, const std::vector<std::vector<double>>& labels,
+                   const std::vector<std::uint64_t>& seeds) {
+    fs::create_directories(dir + "/" + name);
+    Hdf5ShardWriter w(dir + "/" + name + "/data_000.hdf5", "{}");
+    for (size_t i = 0; i < labels.size(); ++i) {
+      EpisodeResult e = synthetic("success", labels[i]);
+      e.record.source = source;
+      e.record.seed = seeds[i];
+      w.write(static_cast<int>(i), e, "d");
+    }
+  };
+  // Against a constant 0.5: MuJoCo's episodes err 0.1 and 0.3; Bullet's, on the same scenes, 0.2
+  // and 0.4, and one more scene (seed 9) MuJoCo does not have.
+  write("mujoco", "mujoco", {{0.4, 0.6}, {0.2, 0.8}}, {5, 7});
+  write("bullet", "bullet", {{0.3, 0.7}, {0.1, 0.9}, {0.5, 0.5}}, {5, 7, 9});
+  PluginRegistry reg({DR_PLUGIN_DIR});
+  auto constant = scorer(reg, "constant", 0.5);
+  const EvalReport a = evaluate(DatasetReader(dir + "/mujoco"), *constant, "constant", EvalOptions{});
+  const EvalReport b = evaluate(DatasetReader(dir + "/bullet"), *constant, "constant", EvalOptions{});
+  ASSERT_EQ(a.episodes.size(), 2u);
+  EXPECT_EQ(a.episodes[1].seed, 7u);
+  const PairedDifference d = paired_mae_difference(a, b);
+  EXPECT_EQ(d.pairs, 2);
+  EXPECT_NEAR(d.difference, 0.1, 1e-6);  // (0.2 + 0.4) / 2 - (0.1 + 0.3) / 2
+  // Every pair differs by 0.1: so does every resample.
+  EXPECT_NEAR(d.interval.low, 0.1, 1e-6);
+  EXPECT_NEAR(d.interval.high, 0.1, 1e-6);
+  EvalReport unpaired = b;
+  for (EpisodeScore& e : unpaired.episodes) e.seed += 100;
+  EXPECT_EQ(paired_mae_difference(a, unpaired).pairs, 0);
+  EXPECT_TRUE(std::isnan(paired_mae_difference(a, unpaired).difference)) << "no pair: not measured";
+}
+
 // A branch of another episode (an imported demo's: the "branch_of" attribute) is drawn for its
 // parent's index, so the two never straddle the split; anything else for its own.
 TEST(Evaluator, ABranchFallsOnItsParentsSideOfTheSplit) {

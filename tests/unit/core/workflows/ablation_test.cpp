@@ -46,6 +46,18 @@ TEST(Ablation, TablesHaveThePapersShapesAndTheProductsNumbers) {
   a.runs.back().data.train_episodes = 16;
   a.baselines["time_linear"] = {{"mujoco", report("time_linear", "mujoco", 0.2, 0.4)},
                                 {"bullet", report("time_linear", "bullet", 0.21, 0.41)}};
+  // The same two scenes on both engines (seeds 1 and 2), 10 frames each: Bullet errs 0.05 more on each.
+  for (const auto& [src, base] : {std::pair<std::string, double>{"mujoco", 0.10}, {"bullet", 0.15}})
+    for (std::uint64_t seed : {1, 2}) {
+      EpisodeScore e;
+      e.seed = seed;
+      e.mode = "success";
+      e.source = src;
+      e.predicted.assign(10, 0.5);
+      e.labels.assign(10, 0.5);
+      e.mae = base + 0.02 * static_cast<double>(seed);
+      a.runs[2].tests[src].episodes.push_back(e);
+    }
   EXPECT_DOUBLE_EQ(ablation_mae(a.runs[2], "bullet"), 0.16);
   EXPECT_DOUBLE_EQ(ablation_mae(a.runs[2], "mujoco", "collision"), 0.055);
   EXPECT_DOUBLE_EQ(ablation_mae(a.runs[0], "bullet"), -1);
@@ -68,6 +80,10 @@ TEST(Ablation, TablesHaveThePapersShapesAndTheProductsNumbers) {
   EXPECT_NE(md.find("| scorer, trained on | mujoco (in-source) | bullet |"), std::string::npos) << md;
   EXPECT_NE(md.find("| learned (H=2), mujoco | 0.1100 | 0.1600 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| time_linear (no training) | 0.2000 | 0.2100 |"), std::string::npos) << md;
+  // Paired over the scenes both hold, and the episodes behind each test set.
+  EXPECT_NE(md.find("- bullet - mujoco: seed 0 +0.050 [0.050, 0.050] (2 pairs);"), std::string::npos) << md;
+  EXPECT_NE(md.find("Episodes per mode in each test set: mujoco (success 2); bullet (success 2);"), std::string::npos)
+      << md;
   // The eval table holds the learned rows under one name, and the baselines.
   EXPECT_NE(md.find("| learned (H=2, trainer seed 0) | bullet | 0.160"), std::string::npos) << md;
   EXPECT_NE(md.find("| time_linear | mujoco | 0.200"), std::string::npos) << md;
@@ -80,6 +96,8 @@ TEST(Ablation, TablesHaveThePapersShapesAndTheProductsNumbers) {
     if (run.at("name") == "h2") {
       found = true;
       EXPECT_DOUBLE_EQ(run.at("mae").at("bullet").at("all").get<double>(), 0.16) << run;
+      EXPECT_EQ(run.at("paired_with_in_source").at("bullet").at("pairs").get<int>(), 2) << run;
+      EXPECT_NEAR(run.at("paired_with_in_source").at("bullet").at("difference").get<double>(), 0.05, 1e-9) << run;
     }
   EXPECT_TRUE(found) << js;
 }
