@@ -78,7 +78,7 @@ set_tests_properties(record_robosuite_demos PROPERTIES LABELS demos FIXTURES_SET
   FIXTURES_REQUIRED robosuite_assets TIMEOUT 1200)
 add_executable(robosuite_demos_test unit/core/demos/robosuite_demos_test.cpp unit/core/demos/demo_labeller_test.cpp
   unit/core/demos/demo_branch_test.cpp)
-target_link_libraries(robosuite_demos_test PRIVATE densereward_core GTest::gtest GTest::gtest_main)
+target_link_libraries(robosuite_demos_test PRIVATE densereward_core mujoco::mujoco GTest::gtest GTest::gtest_main)
 target_include_directories(robosuite_demos_test SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(robosuite_demos_test PRIVATE ${TEST_DEFINITIONS}
   DR_ROBOSUITE_ASSETS_FILE="${CMAKE_BINARY_DIR}/tests/robosuite_assets.txt"

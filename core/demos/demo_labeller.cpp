@@ -70,7 +70,7 @@ LabelledDemo label_demo(const RobosuiteDemo& demo, const std::string& file, cons
   LabelledDemo out;
   const Mujoco22Mjcf xml = mjcf_for_mujoco22(demo.model_xml, o.asset_dirs, what);
   out.changes = xml.changes;
-  DemoReplay replay(xml.xml, what);
+  DemoReplay replay(mjcf_without_textures(xml.xml, what), what);
   if (demo.states.cols() != replay.state_width())
     throw ConfigError(what + ": its states have " + std::to_string(demo.states.cols()) +
                       " columns but its model has 1 + nq + nv = " + std::to_string(replay.state_width()));

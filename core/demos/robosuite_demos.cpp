@@ -171,8 +171,31 @@ Mujoco22Mjcf mjcf_for_mujoco22(const std::string& xml, const std::vector<std::st
   return out;
 }
 
-DemoReplay::DemoReplay(const std::string& xml, std::string what) : what_(std::move(what)) {
-  // The text through MuJoCo's virtual file system: its asset paths are absolute.
+std::string mjcf_without_textures(const std::string& xml, const std::string& what) {
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS)
+    throw ConfigError(what + ": the model's MJCF does not parse (line " + std::to_string(doc.ErrorLineNum()) +
+                      "): " + doc.ErrorStr());
+  std::vector<tinyxml2::XMLElement*> stack{doc.RootElement()}, textures;
+  while (!stack.empty()) {
+    tinyxml2::XMLElement* e = stack.back();
+    stack.pop_back();
+    if (e == nullptr) continue;
+    for (tinyxml2::XMLElement* c = e->FirstChildElement(); c != nullptr; c = c->NextSiblingElement()) stack.push_back(c);
+    const std::string tag = e->Name();
+    if (tag == "texture") textures.push_back(e);
+    if (tag == "material") e->DeleteAttribute("texture");
+  }
+  for (tinyxml2::XMLElement* t : textures) t->Parent()->DeleteChild(t);
+  tinyxml2::XMLPrinter printer;
+  doc.Print(&printer);
+  return printer.CStr();
+}
+
+namespace {
+
+// `xml` compiled by MuJoCo 2.2, through its virtual file system (the asset paths are absolute).
+mjModel* compile_demo_model(const std::string& xml, const std::string& what) {
   static std::mutex mutex;  // MuJoCo 2.2's XML reader keeps process-wide state
   std::lock_guard<std::mutex> lock(mutex);
   install_mujoco_error_handler();
@@ -180,27 +203,63 @@ DemoReplay::DemoReplay(const std::string& xml, std::string what) : what_(std::mo
   mj_defaultVFS(&vfs);
   const char* name = "demonstration.xml";
   if (mj_makeEmptyFileVFS(&vfs, name, static_cast<int>(xml.size())) != 0)
-    throw ConfigError(what_ + ": no room for the model in MuJoCo's virtual file system");
+    throw ConfigError(what + ": no room for the model in MuJoCo's virtual file system");
   std::memcpy(vfs.filedata[mj_findFileVFS(&vfs, name)], xml.data(), xml.size());
   char error[2048] = {0};
+  mjModel* m = nullptr;
   try {
-    m_ = mj_loadXML(name, &vfs, error, sizeof(error));
+    m = mj_loadXML(name, &vfs, error, sizeof(error));
   } catch (const std::exception& e) {
     mj_deleteVFS(&vfs);
-    throw ConfigError(what_ + ": MuJoCo failed compiling its model: " + e.what());
+    throw ConfigError(what + ": MuJoCo failed compiling its model: " + e.what());
   }
   mj_deleteVFS(&vfs);
-  if (m_ == nullptr) {
+  if (m == nullptr) {
     std::string msg = error;
     std::replace(msg.begin(), msg.end(), '\n', ' ');
-    throw ConfigError(what_ + ": its model does not compile in MuJoCo " + std::string(mj_versionString()) + ": " + msg);
+    throw ConfigError(what + ": its model does not compile in MuJoCo " + std::string(mj_versionString()) + ": " + msg);
   }
+  return m;
+}
+
+// `xml` with its <size> njmax and nconmax at most `rows` and `contacts`; empty when it asks for no
+// more than that (or does not parse: the compiler says why).
+std::string with_room(const std::string& xml, int rows, int contacts) {
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS || doc.RootElement() == nullptr) return "";
+  bool capped = false;
+  for (tinyxml2::XMLElement* size = doc.RootElement()->FirstChildElement("size"); size != nullptr;
+       size = size->NextSiblingElement("size"))
+    for (const auto& [key, most] : {std::pair<const char*, int>{"njmax", rows}, {"nconmax", contacts}})
+      if (size->IntAttribute(key, 0) > most) {
+        size->SetAttribute(key, most);
+        capped = true;
+      }
+  if (!capped) return "";
+  tinyxml2::XMLPrinter printer;
+  doc.Print(&printer);
+  return printer.CStr();
+}
+
+}  // namespace
+
+DemoReplay::DemoReplay(const std::string& xml, std::string what) : what_(std::move(what)) {
+  // robosuite's models ask for room for 5,000 constraint rows and contacts (its base.xml's
+  // <size>), and MuJoCo 2.2 sizes every mjData by them, the compiler's own included: efc_AR alone
+  // is njmax^2 doubles, 200 MB zeroed twice per demo, most of what labelling a demo cost besides
+  // rendering. A replay's states need a few hundred; the model is compiled with that room, and
+  // compiled again as written the first time a state fills it (MuJoCo's CNSTRFULL or CONTACTFULL
+  // warning), so no contact or constraint is ever cut.
+  const std::string small = with_room(xml, kReplayConstraintRows, kReplayContacts);
+  m_ = compile_demo_model(small.empty() ? xml : small, what_);
+  if (!small.empty()) as_written_ = xml;
   d_ = mj_makeData(m_);
 }
 
 DemoReplay::~DemoReplay() {
   if (d_ != nullptr) mj_deleteData(d_);
   if (m_ != nullptr) mj_deleteModel(m_);
+  for (mjModel* m : retired_) mj_deleteModel(m);
 }
 
 int DemoReplay::state_width() const { return 1 + m_->nq + m_->nv; }
@@ -213,6 +272,18 @@ void DemoReplay::set_state(const Eigen::VectorXd& row) {
   std::copy(row.data() + 1, row.data() + 1 + m_->nq, d_->qpos);
   std::copy(row.data() + 1 + m_->nq, row.data() + row.size(), d_->qvel);
   mj_forward(m_, d_);
+  const bool full = d_->warning[mjWARN_CONTACTFULL].number > 0 || d_->warning[mjWARN_CNSTRFULL].number > 0;
+  if (full && !as_written_.empty()) {
+    // The model as written; the smaller one stays alive, as callers may hold it (its names,
+    // bodies and joints are the same).
+    mjModel* m = compile_demo_model(as_written_, what_);
+    as_written_.clear();
+    mj_deleteData(d_);
+    retired_.push_back(m_);
+    m_ = m;
+    d_ = mj_makeData(m_);
+    set_state(row);
+  }
 }
 
 int DemoReplay::id(int type, const std::string& name, const char* kind) const {

@@ -59,11 +59,18 @@ struct Mujoco22Mjcf {
 Mujoco22Mjcf mjcf_for_mujoco22(const std::string& xml, const std::vector<std::string>& asset_dirs,
                                const std::string& what);
 
+// What a replay compiles of that MJCF: the model without its textures (<texture> elements and the
+// materials' texture="..."). A replay reads poses, contacts and the materials' colours, and the
+// product's renderer draws robosuite's scene in those colours; decoding robosuite's PNG textures
+// was about a third of compiling a demo. ConfigError naming `what` for XML that does not parse.
+std::string mjcf_without_textures(const std::string& xml, const std::string& what);
+
 // One demonstration's compiled model with a state set in it.
 class DemoReplay {
  public:
   // Compiles `xml` (MuJoCo 2.2 MJCF with absolute asset paths); ConfigError naming `what` with
-  // MuJoCo's message.
+  // MuJoCo's message. model() may change after set_state (a state that needs more room than the
+  // first compile gave); a model it returned before stays valid as long as the replay.
   DemoReplay(const std::string& xml, std::string what);
   ~DemoReplay();
   DemoReplay(const DemoReplay&) = delete;
@@ -88,9 +95,14 @@ class DemoReplay {
 
  private:
   [[nodiscard]] int id(int type, const std::string& name, const char* kind) const;
+  // The room a replay's model is compiled with (the constructor says why); the text as written
+  // while the model has less room than it asks for; models replaced by a larger one.
+  static constexpr int kReplayConstraintRows = 1000, kReplayContacts = 500;
   std::string what_;
   mjModel_* m_ = nullptr;
   mjData_* d_ = nullptr;
+  std::string as_written_;
+  std::vector<mjModel_*> retired_;
 };
 
 }  // namespace densereward

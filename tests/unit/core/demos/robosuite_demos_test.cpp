@@ -8,7 +8,9 @@
 
 #include <H5Cpp.h>
 #include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -195,6 +197,47 @@ TEST(RobosuiteDemos, Mujoco3AttributesAndForeignAssetPathsAreTurnedInto22s) {
             std::string::npos) << msg;
   EXPECT_NE(config_error_of([&] { (void)mjcf_for_mujoco22("<mujoco><worldbody>", {}, "demo_5"); }).find("demo_5: the model's MJCF does not parse"),
             std::string::npos);
+}
+
+// A replay's data is made smaller than robosuite's <size njmax="5000" nconmax="5000"/> asks, and
+// made again at the model's own size when a state fills it: 40 balls in one place touch in 780
+// pairs, one contact each, more than the small room holds (and 3,120 constraint rows, fewer than
+// the model's own room), and the replay finds every contact MuJoCo finds at full size.
+TEST(RobosuiteDemos, ACrowdedStateGetsTheRoomItsModelAsksFor) {
+  std::string xml = R"(<mujoco><size njmax="5000" nconmax="5000"/><worldbody>)";
+  const int balls = 40;
+  for (int i = 0; i < balls; ++i)
+    xml += "<body name=\"b" + std::to_string(i) + "\" pos=\"0 0 " + std::to_string(0.001 * i) +
+           "\"><freejoint/><geom type=\"sphere\" size=\"0.05\"/></body>";
+  xml += "</worldbody></mujoco>";
+  DemoReplay replay(xml, "crowded");
+  EXPECT_LT(replay.model()->njmax, 5000) << "made smaller than robosuite asks";
+  // The reference: the same model and state at the model's own size.
+  char error[1000] = {0};
+  mjVFS vfs;
+  mj_defaultVFS(&vfs);
+  ASSERT_EQ(mj_makeEmptyFileVFS(&vfs, "crowded.xml", static_cast<int>(xml.size())), 0);
+  std::memcpy(vfs.filedata[mj_findFileVFS(&vfs, "crowded.xml")], xml.data(), xml.size());
+  mjModel* m = mj_loadXML("crowded.xml", &vfs, error, sizeof(error));
+  mj_deleteVFS(&vfs);
+  ASSERT_NE(m, nullptr) << error;
+  mjData* d = mj_makeData(m);
+  mj_forward(m, d);
+  const int full = d->ncon;
+  Eigen::VectorXd row = Eigen::VectorXd::Zero(replay.state_width());
+  std::copy(m->qpos0, m->qpos0 + m->nq, row.data() + 1);
+  mj_deleteData(d);
+  mj_deleteModel(m);
+  ASSERT_GT(full, 500) << "the state must overflow the replay's first room";
+  replay.set_state(row);
+  EXPECT_EQ(replay.model()->njmax, 5000);
+  EXPECT_EQ(replay.model()->nconmax, 5000);
+  size_t contacts = 0;
+  for (int i = 0; i < balls; ++i)
+    for (int j = i + 1; j < balls; ++j)
+      if (replay.touching("b" + std::to_string(i), "b" + std::to_string(j))) ++contacts;
+  EXPECT_EQ(contacts, static_cast<size_t>(balls * (balls - 1) / 2)) << "every pair touches, none cut";
+  EXPECT_EQ(replay.contacts().size(), static_cast<size_t>(full));
 }
 
 }  // namespace
