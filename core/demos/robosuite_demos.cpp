@@ -43,6 +43,32 @@ Eigen::MatrixXd read_matrix(const H5::Group& g, const std::string& name, const s
   return out;
 }
 
+// The MJCF text parsed: ConfigError naming `what` and the line where it does not parse.
+void parse_mjcf(tinyxml2::XMLDocument& doc, const std::string& xml, const std::string& what) {
+  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS)
+    throw ConfigError(what + ": the model's MJCF does not parse (line " + std::to_string(doc.ErrorLineNum()) +
+                      "): " + doc.ErrorStr());
+}
+
+// Every element of the document, depth first, given to `visit` (which may edit its attributes).
+template <class Visit>
+void each_element(tinyxml2::XMLDocument& doc, Visit visit) {
+  std::vector<tinyxml2::XMLElement*> stack{doc.RootElement()};
+  while (!stack.empty()) {
+    tinyxml2::XMLElement* e = stack.back();
+    stack.pop_back();
+    if (e == nullptr) continue;
+    for (tinyxml2::XMLElement* c = e->FirstChildElement(); c != nullptr; c = c->NextSiblingElement()) stack.push_back(c);
+    visit(e);
+  }
+}
+
+std::string mjcf_text(const tinyxml2::XMLDocument& doc) {
+  tinyxml2::XMLPrinter printer;
+  doc.Print(&printer);
+  return printer.CStr();
+}
+
 Pose pose_from_matrix(const mjtNum* pos, const mjtNum* mat) {
   Pose p = Pose::Identity();
   p.linear() << mat[0], mat[1], mat[2], mat[3], mat[4], mat[5], mat[6], mat[7], mat[8];
@@ -98,22 +124,14 @@ RobosuiteDemo RobosuiteDemoFile::read(const std::string& demo) const {
 Mujoco22Mjcf mjcf_for_mujoco22(const std::string& xml, const std::vector<std::string>& asset_dirs,
                                const std::string& what) {
   tinyxml2::XMLDocument doc;
-  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS)
-    throw ConfigError(what + ": the model's MJCF does not parse (line " + std::to_string(doc.ErrorLineNum()) +
-                      "): " + doc.ErrorStr());
+  parse_mjcf(doc, xml, what);
   Mujoco22Mjcf out;
   auto label = [](const tinyxml2::XMLElement* e) {
     const char* name = e->Attribute("name");
     return std::string(e->Name()) + (name != nullptr ? " '" + std::string(name) + "'" : "") + " (line " +
            std::to_string(e->GetLineNum()) + ")";
   };
-  // Depth first over every element.
-  std::vector<tinyxml2::XMLElement*> stack{doc.RootElement()};
-  while (!stack.empty()) {
-    tinyxml2::XMLElement* e = stack.back();
-    stack.pop_back();
-    if (e == nullptr) continue;
-    for (tinyxml2::XMLElement* c = e->FirstChildElement(); c != nullptr; c = c->NextSiblingElement()) stack.push_back(c);
+  each_element(doc, [&](tinyxml2::XMLElement* e) {
     const std::string tag = e->Name();
     // MuJoCo 3 attributes with a 2.2 equivalent (docs/robots-scenes-cameras.md's table).
     if (tag == "texture" && e->Attribute("colorspace") != nullptr) {
@@ -147,7 +165,7 @@ Mujoco22Mjcf mjcf_for_mujoco22(const std::string& xml, const std::vector<std::st
     if (const char* file = e->Attribute("file"); file != nullptr) {
       const std::string path = file;
       std::error_code ec;
-      if (fs::is_regular_file(path, ec)) continue;
+      if (fs::is_regular_file(path, ec)) return;
       std::string found;
       const std::string marker = "robosuite/models/assets/";
       if (const size_t at = path.rfind(marker); at != std::string::npos)
@@ -164,32 +182,22 @@ Mujoco22Mjcf mjcf_for_mujoco22(const std::string& xml, const std::vector<std::st
                                               : " nor under " + asset_dirs.front()));
       e->SetAttribute("file", found.c_str());
     }
-  }
-  tinyxml2::XMLPrinter printer;
-  doc.Print(&printer);
-  out.xml = printer.CStr();
+  });
+  out.xml = mjcf_text(doc);
   return out;
 }
 
 std::string mjcf_without_textures(const std::string& xml, const std::string& what) {
   tinyxml2::XMLDocument doc;
-  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS)
-    throw ConfigError(what + ": the model's MJCF does not parse (line " + std::to_string(doc.ErrorLineNum()) +
-                      "): " + doc.ErrorStr());
-  std::vector<tinyxml2::XMLElement*> stack{doc.RootElement()}, textures;
-  while (!stack.empty()) {
-    tinyxml2::XMLElement* e = stack.back();
-    stack.pop_back();
-    if (e == nullptr) continue;
-    for (tinyxml2::XMLElement* c = e->FirstChildElement(); c != nullptr; c = c->NextSiblingElement()) stack.push_back(c);
+  parse_mjcf(doc, xml, what);
+  std::vector<tinyxml2::XMLElement*> textures;
+  each_element(doc, [&](tinyxml2::XMLElement* e) {
     const std::string tag = e->Name();
     if (tag == "texture") textures.push_back(e);
     if (tag == "material") e->DeleteAttribute("texture");
-  }
+  });
   for (tinyxml2::XMLElement* t : textures) t->Parent()->DeleteChild(t);
-  tinyxml2::XMLPrinter printer;
-  doc.Print(&printer);
-  return printer.CStr();
+  return mjcf_text(doc);
 }
 
 namespace {
@@ -235,10 +243,7 @@ std::string with_room(const std::string& xml, int rows, int contacts) {
         size->SetAttribute(key, most);
         capped = true;
       }
-  if (!capped) return "";
-  tinyxml2::XMLPrinter printer;
-  doc.Print(&printer);
-  return printer.CStr();
+  return capped ? mjcf_text(doc) : "";
 }
 
 }  // namespace

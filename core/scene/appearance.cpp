@@ -87,6 +87,9 @@ const OptionTable<AppearanceOptions>& appearance_table() {
                   "[min, max] texture tiles per metre on the table and floor", true)
           .vector("object_texture_repeat", &O::object_texture_repeat, 0.01, 1000.0,
                   "[min, max] texture tiles per metre on objects", true)
+          .numbers("object_rgba", &O::object_rgba, 0.0, 1.0,
+                   "the target object's colour [r, g, b, a] instead of its library colour (before color_jitter); "
+                   "[]: the library's")
           .number("color_jitter", &O::color_jitter, 0.0, 1.0, "+- on every RGB channel of the scene's bodies")
           .number("robot_color_jitter", &O::robot_color_jitter, 0.0, 1.0, "+- on the robot's RGB (one offset per episode)")
           .vector("specular", &O::specular, 0.0, 1.0, "[min, max] specular of the scene's materials", true)
@@ -108,6 +111,9 @@ const OptionTable<AppearanceOptions>& appearance_table() {
                   "the object's centre must lie this share of the image inside every world camera, or the episode "
                   "is rejected (object out of view)")
           .check([](const O& o) {
+            if (!o.object_rgba.empty() && o.object_rgba.size() != 4)
+              throw ConfigError("appearance.object_rgba: a colour is 4 numbers [r, g, b, a] (or [] for the library's), got " +
+                                std::to_string(o.object_rgba.size()));
             if (o.lights.x() != std::floor(o.lights.x()) || o.lights.y() != std::floor(o.lights.y()))
               throw ConfigError("appearance.lights: the number of lights is a whole number, got [" +
                                 std::to_string(o.lights.x()) + ", " + std::to_string(o.lights.y()) + "]");
@@ -172,6 +178,8 @@ void apply_appearance(const AppearanceOptions& o, const TextureSet& textures, co
     Eigen::Vector3f jitter = Eigen::Vector3f::Zero();
     if (o.color_jitter > 0) jitter = d.colour(static_cast<float>(-o.color_jitter), static_cast<float>(o.color_jitter));
     for (Geometry& g : b.visuals.empty() ? b.geoms : b.visuals) {
+      if (b.role == BodySpec::Role::kObject && o.object_rgba.size() == 4)
+        for (int k = 0; k < 4; ++k) g.rgba[k] = static_cast<float>(o.object_rgba[static_cast<size_t>(k)]);
       // A textured surface shows its texture's own colours (the geom's colour multiplies them).
       if (m.texture.kind != Texture::Kind::kNone) g.rgba.head<3>().setConstant(1.0f);
       for (int k = 0; k < 3; ++k) g.rgba[k] = std::clamp(g.rgba[k] + jitter[k], 0.0f, 1.0f);

@@ -33,6 +33,9 @@ struct AppearanceOptions {
   double object_texture_share = 0.5;      // share of objects and containers that get a texture
   Eigen::Vector2d table_texture_repeat{2.0, 6.0};     // tiles per metre
   Eigen::Vector2d object_texture_repeat{15.0, 40.0};  // tiles per metre
+  // The target object's colour (RGBA, each in [0, 1]) instead of its library colour, before the
+  // jitter; empty: the library's. What a test of a colour cue changes (the white cup made red).
+  std::vector<double> object_rgba;
   double color_jitter = 0.0;        // +- on every RGB channel of the scene's bodies
   double robot_color_jitter = 0.0;  // +- on the robot's paint (one offset for all its links)
   Eigen::Vector2d specular{0.5, 0.5}, shininess{0.5, 0.5}, reflectance{0.0, 0.0};  // ranges, [0, 1]

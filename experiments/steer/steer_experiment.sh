@@ -24,7 +24,8 @@
 #      settings and configs; experiments/common/protocol.py guard, the ledger LEDGER, default
 #      experiments/steer/test_ledger.jsonl, which is committed): MPC on the test mpc.seed beside
 #      random, constant, oracle_label and ideal on the same scenes, with paired intervals
-#      (mpc_scenes.py), and the evaluation on the test dataset: OUT/test/test.md. A second look at
+#      (mpc_scenes.py), the cup task again with the cup drawn red and with jittered colours (the
+#      colour cue), and the evaluation on the test dataset: OUT/test/test.md. A second look at
 #      the test set for one digest is refused unless FORCE=REASON, which the ledger records.
 #
 # What is already in OUT is reused: a dataset is resumed, a finished model or evaluation kept, a
@@ -184,6 +185,7 @@ done
 # MPC: every model, then the rows without a model (the learned rows' figures come first in a long
 # run), on the scenes of SEED, EPISODES per task, into DIR/NAME (mpc.json there: done).
 mpc_rows=(oracle_label random constant ideal)
+mpc_extra=()  # more settings of every run_mpc run
 run_mpc() {  # DIR SEED EPISODES NAME...
   local dir=$1 mpc_seed=$2 episodes=$3 name
   shift 3
@@ -192,14 +194,14 @@ run_mpc() {  # DIR SEED EPISODES NAME...
     log "MPC on mpc.seed $mpc_seed: $name"
     # shellcheck disable=SC2086  # the settings are words without spaces (paths of OUT)
     "$cli" mpc "$root/configs/mpc.yaml" --scorer learned ${scoring[$name]} --out "$dir/$name" \
-      --no-videos --set mpc.seed="$mpc_seed" --set mpc.episodes="$episodes" > /dev/null
+      --no-videos --set mpc.seed="$mpc_seed" --set mpc.episodes="$episodes" "${mpc_extra[@]}" > /dev/null
   done
   if ! [ -f "$dir/baselines/mpc.json" ]; then
     log "MPC on mpc.seed $mpc_seed: the rows without a model"
     local args=() r
     for r in "${mpc_rows[@]}"; do args+=(--scorer "$r"); done
     "$cli" mpc "$root/configs/mpc.yaml" "${args[@]}" --out "$dir/baselines" --no-videos \
-      --set mpc.seed="$mpc_seed" --set mpc.episodes="$episodes" > /dev/null
+      --set mpc.seed="$mpc_seed" --set mpc.episodes="$episodes" "${mpc_extra[@]}" > /dev/null
   fi
 }
 for s in $validation_mpc_seeds; do run_mpc "$out/mpc/seed$s" "$s" "$mpc_episodes" "${models[@]}"; done
@@ -236,7 +238,16 @@ for name in "${finals[@]}" constant; do
   "$cli" eval "$out/data/final_test" "$@" --out "$test_dir/eval/$name" --plots-per-mode 0 > /dev/null
 done
 test_seed=$(proto get "$protocol" test.mpc_seeds 0)
-run_mpc "$test_dir/mpc" "$test_seed" "$(proto get "$protocol" test.mpc_episodes)" "${finals[@]}"
+test_episodes=$(proto get "$protocol" test.mpc_episodes)
+run_mpc "$test_dir/mpc" "$test_seed" "$test_episodes" "${finals[@]}"
+# The colour cue (the cup, the plate and the robot's paint are all near white): the cup task again
+# on the test scenes with the cup drawn red, and with the scene's and the robot's colours jittered
+# as configs/randomized.yaml jitters them.
+mpc_extra=(--set 'mpc.tasks=[cup]' --set 'appearance.object_rgba=[0.85, 0.15, 0.1, 1]')
+run_mpc "$test_dir/mpc_red_cup" "$test_seed" "$test_episodes" "${finals[@]}"
+mpc_extra=(--set 'mpc.tasks=[cup]' --set appearance.color_jitter=0.2 --set appearance.robot_color_jitter=0.25)
+run_mpc "$test_dir/mpc_jittered" "$test_seed" "$test_episodes" "${finals[@]}"
+mpc_extra=()
 runs=()
 for s in $validation_mpc_seeds; do runs+=("validation=$out/mpc/seed$s/baselines/mpc.json"); done
 proto check "$protocol" --runs "${runs[@]}" "test=$test_dir/mpc/baselines/mpc.json" >&2

@@ -143,6 +143,37 @@ def select(out, models, quiet=False):
     return best[0] if quiet else print(best[0])
 
 
+def colour_cue(test_dir, models):
+    """The cup task on the test scenes as shipped (a white cup), with the cup red and with jittered
+    colours: mean d_min ± se over the scenes, and the grasp count, per row."""
+    variants = [("white cup", test_dir / "mpc"), ("red cup", test_dir / "mpc_red_cup"),
+                ("jittered colours", test_dir / "mpc_jittered")]
+    if not all((d / "baselines" / "mpc.json").exists() for _, d in variants):
+        return
+    print("\nThe colour cue: the cup task on the same scenes, mean d_min (m) ± se over the scenes, and "
+          "episodes with a closed grasp:\n")
+    print("| row | " + " | ".join(name for name, _ in variants) + " |\n|---" + "|---" * len(variants) + "|")
+
+    def cell(run, row):
+        r = run["rows"].get(row)
+        if not r or not r.get("cup") or not r["cup"].get("d_min"):
+            return "n/a"
+        d = r["cup"]["d_min"]
+        m = sum(d) / len(d)
+        se = (sum((x - m) ** 2 for x in d) / (len(d) - 1) / len(d)) ** 0.5 if len(d) > 1 else float("nan")
+        grasp = (r.get("outcomes") or {}).get("grasp")
+        return f"{m:.3f} ± {se:.3f} (se)" + (f", grasp {grasp}" if grasp is not None else "")
+    runs = {name: load(d / "baselines" / "mpc.json") for name, d in variants}
+    for row in runs["white cup"]["rows"]:
+        print(f"| {row} | " + " | ".join(cell(runs[name], row) for name, _ in variants) + " |")
+    for m in models:
+        learned = {name: load(d / m / "mpc.json") for name, d in variants if (d / m / "mpc.json").exists()}
+        print(f"| learned {m} | " + " | ".join(cell(learned[name], "learned") if name in learned else "n/a"
+                                              for name, _ in variants) + " |")
+    print("\n(The white-cup column is the cup task of the three-task run above; its grasp count is over all "
+          "three tasks, the other columns' over the cup alone.)")
+
+
 def test(out, models, test_dir):
     mpc = test_dir / "mpc"
     base = load(mpc / "baselines" / "mpc.json")
@@ -176,6 +207,7 @@ def test(out, models, test_dir):
         print(f"- the seeds' mean - {other}: {sum(diff) / len(diff):.3f}, 95% "
               + ("n/a" if lo is None else f"[{lo:.3f}, {hi:.3f}]")
               + " (bootstrap over the scenes, these trainer seeds fixed; the sd over seeds above is their spread)")
+    colour_cue(test_dir, models)
     print("\nEvaluation on the test dataset, MAE and VOC, mean ± sd over trainer seeds:\n")
     evaluation_table(test_dir / "eval", models, ("constant",))
     print("\n95% bootstrap intervals over episodes (eval.json), per trainer seed:\n")

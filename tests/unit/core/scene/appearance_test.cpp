@@ -116,6 +116,25 @@ TEST(AppearanceOptions, TheDefaultDrawLeavesAPlainSceneAsItWas) {
   EXPECT_TRUE(s.robot_rgb_offset.isZero());
 }
 
+// The target object recoloured (the colour-cue test): its geoms take the colour, nothing else does,
+// and a colour that is not 4 numbers is refused naming the key (a number outside [0, 1] is the
+// config schema's: "expected list of numbers each in [0, 1]").
+TEST(AppearanceOptions, TheObjectRgbaRecoloursTheTargetOnly) {
+  SceneInstance s = plain_scene();
+  const std::vector<double> red{0.85, 0.15, 0.1, 1.0};
+  apply_appearance(appearance_options(section({{"object_rgba", red}})), TextureSet(), cameras(), 7, s);
+  EXPECT_EQ(s.bodies[1].geoms[0].rgba, Eigen::Vector4f(0.85f, 0.15f, 0.1f, 1.0f));
+  EXPECT_EQ(s.bodies[0].geoms[0].rgba, Eigen::Vector4f(0.62f, 0.48f, 0.34f, 1.0f)) << "the table keeps its colour";
+  std::string msg = error_of([] { appearance_options(section({{"object_rgba", std::vector<double>{0.9, 0.1, 0.1}}})); });
+  EXPECT_NE(msg.find("appearance.object_rgba: a colour is 4 numbers"), std::string::npos) << msg;
+  // With jitter the recoloured object is jittered like the rest; the draw is the same as without it.
+  SceneInstance a = plain_scene(), b = plain_scene();
+  apply_appearance(appearance_options(section({{"color_jitter", 0.1}})), TextureSet(), cameras(), 7, a);
+  apply_appearance(appearance_options(section({{"color_jitter", 0.1}, {"object_rgba", red}})), TextureSet(), cameras(), 7, b);
+  EXPECT_EQ(a.bodies[0].geoms[0].rgba, b.bodies[0].geoms[0].rgba) << "recolouring draws nothing";
+  EXPECT_NEAR(b.bodies[1].geoms[0].rgba[0] - 0.85f, a.bodies[1].geoms[0].rgba[0] - 0.62f, 1e-6);
+}
+
 TEST(AppearanceOptions, ADrawIsTheSeedsAndStaysWithinItsRanges) {
   const AppearanceOptions o = appearance_options(section({{"table_textures", std::vector<std::string>{"checker", "gradient"}},
                                                           {"specular", std::vector<double>{0.2, 0.3}},
