@@ -49,3 +49,17 @@ train_models() {  # TRAIN... : $workers trainings at once, one thread each (the 
   done
   for p in "${pids[@]}"; do wait "$p"; done
 }
+
+evaluate_models() {  # DATASET LABEL TRAIN...: every trainer seed's model of each TRAIN on $out/data/DATASET, into $out/eval/TRAIN_sSEED_on_LABEL (kept once done)
+  local data=$1 label=$2 train seed dir
+  shift 2
+  for train in "$@"; do
+    for seed in $seeds; do
+      dir=$out/eval/${train}_s${seed}_on_$label
+      [ -f "$dir/eval.json" ] && continue
+      log "evaluating $train (seed $seed) on $label"
+      "$cli" eval "$out/data/$data" --split all --scorer learned --set scorer.model="$out/models/${train}_s$seed.pt" \
+        --out "$dir" --plots-per-mode 0 > "$dir.log" 2>&1
+    done
+  done
+}

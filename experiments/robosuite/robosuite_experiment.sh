@@ -44,17 +44,7 @@ fi
 
 train_models plain randomized
 
-for train in plain randomized; do
-  for seed in $seeds; do
-    for test in plain_test robosuite_lift robosuite_pickplacecan; do
-      dir=$out/eval/${train}_s${seed}_on_$test
-      [ -f "$dir/eval.json" ] && continue
-      log "evaluating $train (seed $seed) on $test"
-      "$cli" eval "$out/data/$test" --split all --scorer learned --set scorer.model="$out/models/${train}_s$seed.pt" \
-        --out "$dir" --plots-per-mode 0 > "$dir.log" 2>&1
-    done
-  done
-done
+for test in plain_test robosuite_lift robosuite_pickplacecan; do evaluate_models "$test" "$test" plain randomized; done
 # The floor of knowing nothing: a constant 0.2 (about the share Reach and touch earn).
 for test in plain_test robosuite_lift robosuite_pickplacecan; do
   dir=$out/eval/constant_on_$test

@@ -28,17 +28,7 @@ dataset heldout_test randomized_heldout.yaml 2205 "$test_per_mode"
 
 train_models plain randomized
 
-for train in plain randomized; do
-  for seed in $seeds; do
-    for test in plain randomized heldout; do
-      dir=$out/eval/${train}_s${seed}_on_$test
-      [ -f "$dir/eval.json" ] && continue
-      log "evaluating $train (seed $seed) on $test"
-      "$cli" eval "$out/data/${test}_test" --split all --scorer learned --set scorer.model="$out/models/${train}_s$seed.pt" \
-        --out "$dir" --plots-per-mode 0 > "$dir.log" 2>&1
-    done
-  done
-done
+for test in plain randomized heldout; do evaluate_models "${test}_test" "$test" plain randomized; done
 /usr/bin/python3 "$root/experiments/transfer/transfer_summary.py" "$out" $seeds > "$out/transfer.md"
 log "wrote $out/transfer.md"
 cat "$out/transfer.md"
