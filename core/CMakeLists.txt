@@ -30,6 +30,7 @@ add_library(densereward_core SHARED
   demos/demo_branch.cpp
   kinematics/robot_kinematics.cpp
   scene/body_extent.cpp
+  scene/image_region.cpp
   scene/appearance.cpp
   scene/object_library.cpp
   scene/scene_sampler.cpp

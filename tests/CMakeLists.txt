@@ -94,7 +94,7 @@ add_test(NAME label_robosuite_demos
 set_tests_properties(label_robosuite_demos PROPERTIES LABELS demos FIXTURES_REQUIRED "robosuite_assets;robosuite_demos"
   TIMEOUT 900 COST 300)  # three and a half minutes: started early, beside the short tests
 densereward_test(scene_test scene unit/core/scene/object_library_test.cpp unit/core/scene/scene_sampler_test.cpp
-  unit/core/scene/body_extent_test.cpp unit/core/scene/appearance_test.cpp)
+  unit/core/scene/body_extent_test.cpp unit/core/scene/appearance_test.cpp unit/core/scene/image_region_test.cpp)
 densereward_test(planner_test planning unit/core/planning/collision_scene_test.cpp
   unit/plugins/planners/ompl/ompl_planner_test.cpp)
 densereward_test(episode_test episode integration/generation/episode_test.cpp)
@@ -183,6 +183,12 @@ add_test(NAME experiment_protocol
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/experiments/protocol_test.py ${PROJECT_SOURCE_DIR}
     ${CMAKE_BINARY_DIR}/tests/experiment_protocol)
 set_tests_properties(experiment_protocol PROPERTIES LABELS experiments TIMEOUT 60)
+# experiments/steer/occlusion_stats.py: where a scorer's occlusion maps fall (the object, the
+# container), counted from explain's files.
+add_test(NAME occlusion_stats_script
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/experiments/occlusion_stats_test.py ${PROJECT_SOURCE_DIR}
+    ${CMAKE_BINARY_DIR}/tests/occlusion_stats)
+set_tests_properties(occlusion_stats_script PROPERTIES LABELS experiments TIMEOUT 60)
 
 # The HTML report opened from file:// in headless Chromium (Debian's chromium + chromedriver,
 # driven by python3-selenium).

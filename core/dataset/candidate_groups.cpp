@@ -48,6 +48,41 @@ T read_scalar(const H5::H5Object& obj, const std::string& name, const H5::PredTy
   return v;
 }
 
+// A group's regions as (K, V, 3) floats; empty when not recorded. Throws RunError when they are
+// recorded for other candidates or cameras than the group has.
+std::vector<float> flat_regions(const std::vector<std::vector<ImageRegion>>& regions, size_t K, size_t V,
+                                const std::string& name, const std::string& where) {
+  std::vector<float> out;
+  if (regions.empty()) return out;
+  if (regions.size() != K)
+    throw RunError(where + ": " + name + " of " + std::to_string(regions.size()) + " candidates, not " + std::to_string(K));
+  for (const auto& per : regions) {
+    if (per.size() != V)
+      throw RunError(where + ": " + name + " of " + std::to_string(per.size()) + " cameras, not " + std::to_string(V));
+    for (const ImageRegion& r : per) out.insert(out.end(), {r.x, r.y, r.radius});
+  }
+  return out;
+}
+
+// The regions dataset `name` of a group when the file has it (empty otherwise), checked (K, V, 3).
+std::vector<std::vector<ImageRegion>> read_regions(const H5::Group& g, const std::string& name, size_t K, size_t V,
+                                                   const std::string& where) {
+  std::vector<std::vector<ImageRegion>> out;
+  if (!g.nameExists(name)) return out;
+  H5::DataSet d = g.openDataSet(name);
+  hsize_t dims[3] = {0, 0, 0};
+  if (d.getSpace().getSimpleExtentNdims() != 3) throw RunError(where + ": '" + name + "' is not (K, V, 3)");
+  d.getSpace().getSimpleExtentDims(dims);
+  if (dims[0] != K || dims[1] != V || dims[2] != 3)
+    throw RunError(where + ": '" + name + "' is (" + std::to_string(dims[0]) + ", " + std::to_string(dims[1]) + ", " +
+                   std::to_string(dims[2]) + "), not (" + std::to_string(K) + ", " + std::to_string(V) + ", 3)");
+  const std::vector<float> flat = read_array<float>(g, name, H5::PredType::NATIVE_FLOAT, where);
+  if (flat.size() != K * V * 3) throw RunError(where + ": '" + name + "' holds fewer values than it claims");
+  out.assign(K, std::vector<ImageRegion>(V));
+  for (size_t i = 0; i < K * V; ++i) out[i / V][i % V] = {flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]};
+  return out;
+}
+
 }  // namespace
 
 std::string GroupShape::describe() const {
@@ -98,6 +133,9 @@ void CandidateGroupWriter::write(const CandidateGroup& g) {
     throw RunError(where + ": " + std::to_string(K) + " labels, " + std::to_string(g.distances.size()) +
                    " distances, " + std::to_string(g.scores.size()) + " scores and " + std::to_string(g.frames.size()) +
                    " candidates' frames (all must be the same, and more than none)");
+  const size_t V = shape_.cameras.size();
+  const std::vector<float> objects = flat_regions(g.object_regions, K, V, "object regions", where);
+  const std::vector<float> containers = flat_regions(g.container_regions, K, V, "container regions", where);
   const size_t per = static_cast<size_t>(S) * S * 3;
   std::vector<std::uint8_t> pixels;
   pixels.reserve(K * static_cast<size_t>(F) * per);
@@ -130,6 +168,10 @@ void CandidateGroupWriter::write(const CandidateGroup& g) {
     write_array(group, "labels", H5::PredType::NATIVE_FLOAT, g.labels, {k}, false);
     write_array(group, "distances", H5::PredType::NATIVE_FLOAT, g.distances, {k}, false);
     write_array(group, "scores", H5::PredType::NATIVE_FLOAT, g.scores, {k}, false);
+    const auto v = static_cast<hsize_t>(V);
+    if (!objects.empty()) write_array(group, "object_regions", H5::PredType::NATIVE_FLOAT, objects, {k, v, 3}, false);
+    if (!containers.empty())
+      write_array(group, "container_regions", H5::PredType::NATIVE_FLOAT, containers, {k, v, 3}, false);
     impl_->file.flush(H5F_SCOPE_GLOBAL);
   } catch (const H5::Exception& e) {
     throw RunError("cannot write " + where + ": " + e.getDetailMsg());
@@ -200,6 +242,8 @@ CandidateGroupReader::CandidateGroupReader(const std::string& path) : path_(path
                        ", " + std::to_string(dims[1]) + ", " + std::to_string(dims[2]) + ", " + std::to_string(dims[3]) +
                        ", " + std::to_string(dims[4]) + "): they do not fit one another or the file's shape (" +
                        shape_.describe() + ")");
+      g.object_regions = read_regions(gr, "object_regions", K, shape_.cameras.size(), at);
+      g.container_regions = read_regions(gr, "container_regions", K, shape_.cameras.size(), at);
       groups_.push_back(std::move(g));
       names_.push_back(name);
     }

@@ -13,11 +13,16 @@
 //     labels          (K,) float32   the label of the state each candidate reached
 //     distances       (K,) float32   the true end-effector-object distance after it (m)
 //     scores          (K,) float32   the chooser's score of it
+//     object_regions, container_regions
+//                     (K, V, 3) float32  where each candidate's current frame of each camera shows
+//                     the target object and the container: x, y, radius (px of the stored frame;
+//                     NaN: behind the camera). Files of earlier releases lack them.
 //
 // Every group is flushed when written, so a recording that stops leaves the groups before it
 // readable.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -38,6 +43,13 @@ struct GroupShape {
   bool operator==(const GroupShape&) const = default;
 };
 
+// Where a frame shows a body: the disc around it (pixels: x right, y down); NaN when the body is
+// behind the camera.
+struct ImageRegion {
+  float x = std::nanf(""), y = std::nanf(""), radius = std::nanf("");
+  [[nodiscard]] bool known() const { return std::isfinite(x) && std::isfinite(y) && std::isfinite(radius); }
+};
+
 struct CandidateGroup {
   std::string task, instruction, chooser;
   std::uint64_t seed = 0;
@@ -45,6 +57,9 @@ struct CandidateGroup {
   int frame_index = 0, episode_length = 0;       // as the scorer's ScoreInput had them
   std::vector<float> labels, distances, scores;  // one per candidate
   std::vector<std::vector<Image>> frames;        // [candidate][shape.frames_per_candidate()]
+  // [candidate][camera]: where its current frames show the target and the container; empty when
+  // not recorded (files of earlier releases).
+  std::vector<std::vector<ImageRegion>> object_regions, container_regions;
 };
 
 class CandidateGroupWriter {

@@ -13,6 +13,7 @@
 #include "core/episode/arm_session.h"
 #include "core/episode/plausibility.h"
 #include "core/scene/body_extent.h"
+#include "core/scene/image_region.h"
 #include "core/planning/collision_scene.h"
 
 namespace densereward {
@@ -180,13 +181,14 @@ class Episode {
       if (Status s = p_.renderer->render(reading().links, reading().bodies, static_cast<int>(c), scratch, nullptr); !s)
         throw Reject("renderer: " + s.message());
       const CameraIntrinsics k = p_.renderer->intrinsics(static_cast<int>(c));
-      const Vec3 p = p_.renderer->camera_pose(static_cast<int>(c)).inverse() * object_pose().translation();
-      const double u = p.z() > 0 ? k.fx * p.x() / p.z() + k.cx : -1, v = p.z() > 0 ? k.fy * p.y() / p.z() + k.cy : -1;
+      const std::optional<Eigen::Vector2d> at =
+          project_point(k, p_.renderer->camera_pose(static_cast<int>(c)), object_pose().translation());
+      const double u = at ? at->x() : -1, v = at ? at->y() : -1;
       const double mu = out_.scene.view_margin * k.width, mv = out_.scene.view_margin * k.height;
-      if (p.z() <= 0 || u < mu || u > k.width - 1 - mu || v < mv || v > k.height - 1 - mv) {
+      if (!at || u < mu || u > k.width - 1 - mu || v < mv || v > k.height - 1 - mv) {
         char detail[200];
         std::snprintf(detail, sizeof(detail), "camera %s: the object's centre is at (%.0f, %.0f) px of %d x %d%s",
-                      spec.name.c_str(), u, v, k.width, k.height, p.z() <= 0 ? " (behind the camera)" : "");
+                      spec.name.c_str(), u, v, k.width, k.height, at ? "" : " (behind the camera)");
         throw Reject("object out of view", detail);
       }
     }

@@ -146,6 +146,39 @@ int OcclusionMap::strongest() const {
   return best;
 }
 
+RegionShare region_share(const OcclusionMap& m, double x, double y, double radius) {
+  RegionShare out;
+  std::vector<std::pair<double, bool>> scored;  // drop, overlaps the disc
+  double positive = 0, positive_on = 0;
+  for (size_t r = 0; r < m.ys.size(); ++r)
+    for (size_t c = 0; c < m.xs.size(); ++c) {
+      const double d = m.drop[r * m.xs.size() + c];
+      if (std::isnan(d)) continue;
+      // The patch covers pixels [x0, x0 + patch) x [y0, y0 + patch): the point of it nearest the
+      // disc's centre, against the radius.
+      const double x0 = m.xs[c], y0 = m.ys[r];
+      const double nx = std::clamp(x, x0, x0 + m.patch), ny = std::clamp(y, y0, y0 + m.patch);
+      const bool on = std::hypot(nx - x, ny - y) <= radius;
+      scored.emplace_back(d, on);
+      positive += std::max(d, 0.0);
+      if (on) {
+        ++out.patches;
+        positive_on += std::max(d, 0.0);
+      }
+    }
+  out.scored = static_cast<int>(scored.size());
+  // The strongest patch on the disc, ranked as competitions are (1 + the patches that lowered the
+  // score more), and only when it lowered the score at all: hiding it must matter to rank.
+  double best = -std::numeric_limits<double>::infinity();
+  for (const auto& [d, on] : scored)
+    if (on) best = std::max(best, d);
+  if (best > 0)
+    out.best_rank = 1 + static_cast<int>(std::count_if(scored.begin(), scored.end(),
+                                                       [&](const auto& p) { return p.first > best; }));
+  out.positive_share = positive > 0 ? positive_on / positive : kNaN;
+  return out;
+}
+
 std::vector<OcclusionMap> occlusion_maps(Scorer& scorer, const ScoreInput& input,
                                          const OcclusionOptions& o) {
   if (o.batch < 1) throw ConfigError("occlusion batch must be at least 1");

@@ -39,6 +39,19 @@ struct OcclusionMap {
   [[nodiscard]] int strongest() const;
 };
 
+// How a map's strongest patches fall on a disc of its camera's frame (where it shows the object or
+// the container: core/dataset/candidate_groups.h's regions): the rank by drop among the scored
+// patches (1 + those that lowered the score more) of the strongest patch overlapping the disc, 0 when
+// no patch on it lowered the score; how many scored patches overlap it; and their share of the map's
+// positive drop (NaN when no patch lowered the score).
+struct RegionShare {
+  int best_rank = 0;
+  int patches = 0;
+  int scored = 0;  // the map's scored patches (the ranks' range)
+  double positive_share = 0.0;
+};
+RegionShare region_share(const OcclusionMap& map, double x, double y, double radius);
+
 // The patch corners along a side of `size` pixels: 0, stride, ... and size - patch last. Throws
 // ConfigError when patch or stride is not in 1..size.
 std::vector<int> patch_corners(int size, int patch, int stride);

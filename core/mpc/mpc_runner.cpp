@@ -9,6 +9,7 @@
 #include "core/common/seed_hash.h"
 #include "core/common/statistics.h"
 #include "core/common/stopwatch.h"
+#include "core/scene/image_region.h"
 #include "densereward/history.h"
 
 namespace densereward {
@@ -64,6 +65,8 @@ struct MpcRunner::Rollout {
   CandidateOutcome outcome;
   double progress = 0;                     // the tracker's, unclamped
   std::vector<std::vector<Image>> images;  // [view][render_at index]
+  // [view]: where its last frames show the target and the container.
+  std::vector<ImageRegion> object_regions, container_regions;
 };
 
 MpcRunner::MpcRunner(const WorldFactory& factory, const MpcOptions& options, const EpisodeOptions& episode,
@@ -86,6 +89,15 @@ void draw(Renderer& r, const ArmSession& s, int cam, Image& out, double& seconds
   const auto t0 = SteadyClock::now();
   if (Status st = r.render(s.reading().links, s.reading().bodies, cam, out, nullptr); !st) throw RunError(st.message());
   seconds += seconds_since(t0);
+}
+
+// Where camera `cam`'s last render by `r` shows body `index` of the session's world as last read.
+ImageRegion region_of(const Renderer& r, const ArmSession& s, int cam, int index) {
+  const std::optional<ImageDisc> d =
+      body_in_image(r.intrinsics(cam), r.camera_pose(cam), s.world().bodies[static_cast<size_t>(index)],
+                    s.reading().bodies[static_cast<size_t>(index)]);
+  if (!d) return {};
+  return {static_cast<float>(d->x), static_cast<float>(d->y), static_cast<float>(d->radius)};
 }
 
 }  // namespace
@@ -237,6 +249,11 @@ std::vector<MpcRunner::Rollout> MpcRunner::roll_out(Episode& e, const ArmSession
             ++next;
           }
         });
+        if (!render_at.empty())
+          for (int v = 0; v < e.views; ++v) {  // the renderer's last render of v: the candidate's end
+            out.object_regions.push_back(region_of(renderer, session, v, session.parts().object));
+            out.container_regions.push_back(region_of(renderer, session, v, session.parts().container));
+          }
         const ArmReading& r = session.reading();
         out.outcome.commanded = m.goal;
         out.outcome.commanded_opening = m.opening;
@@ -375,6 +392,8 @@ CandidateGroup MpcRunner::group_of(const Episode& e, const std::vector<Rollout>&
     g.labels.push_back(static_cast<float>(c.label));
     g.distances.push_back(static_cast<float>(c.distance));
     g.scores.push_back(static_cast<float>(c.scored ? c.score : std::nan("")));
+    g.object_regions.push_back(rolled[i].object_regions);
+    g.container_regions.push_back(rolled[i].container_regions);
     auto& frames = g.frames.emplace_back();
     for (int v = 0; v < e.views; ++v) {
       for (size_t index : e.picked)

@@ -242,6 +242,23 @@ void rescore(const CandidateGroupReader& reader, int k, const Viewer& v,
   add(best_label(g), "best label");
 }
 
+// How map m of candidate c falls on where that candidate's frame shows a body (region_share), or
+// null where the recording has no region for it (files of earlier releases, a body behind the
+// camera).
+Json region_json(const OcclusionMap& m, const std::vector<std::vector<ImageRegion>>& regions, size_t c,
+                 size_t camera) {
+  if (c >= regions.size() || camera >= regions[c].size() || !regions[c][camera].known()) return Json();
+  const ImageRegion& r = regions[c][camera];
+  const RegionShare share = region_share(m, r.x, r.y, r.radius);
+  return {{"x", r.x},
+          {"y", r.y},
+          {"radius", r.radius},
+          {"best_rank", share.best_rank > 0 ? Json(share.best_rank) : Json()},
+          {"patches", share.patches},
+          {"scored_patches", share.scored},
+          {"positive_share", maybe(share.positive_share)}};
+}
+
 // The occlusion maps of the drawn candidates: GROUP.png's panels and group_K.json's "maps".
 Json draw_maps(const CandidateGroup& g, int k, const Viewer& v, const ExplainOptions& o,
                const Rescored& r, const std::string& picture, const Log& log) {
@@ -279,6 +296,8 @@ Json draw_maps(const CandidateGroup& g, int k, const Viewer& v, const ExplainOpt
            {"ys", one.ys},
            {"drop", drop},
            {"failed", one.failed},
+           {"object_region", region_json(one, g.object_regions, c, v.cameras[static_cast<size_t>(one.camera)])},
+           {"container_region", region_json(one, g.container_regions, c, v.cameras[static_cast<size_t>(one.camera)])},
            {"strongest", s < 0 ? Json()
                                : Json({{"x", one.xs[static_cast<size_t>(s) % one.xs.size()]},
                                        {"y", one.ys[static_cast<size_t>(s) / one.xs.size()]},
@@ -289,9 +308,19 @@ Json draw_maps(const CandidateGroup& g, int k, const Viewer& v, const ExplainOpt
   return maps;
 }
 
-// explain.md's section of group k: the rank correlations and a row per candidate.
+// "rank 3 of 121, 12% of the drop" for a map's region (region_json), "n/a" without one.
+std::string region_text(const Json& region) {
+  if (region.is_null()) return "n/a";
+  std::string rank = region["best_rank"].is_null() ? "no patch on it lowers the score" : "rank " + region["best_rank"].dump() + " of " +
+                                                                             region["scored_patches"].dump();
+  const Json& share = region["positive_share"];
+  return rank + ", " + (share.is_null() ? "n/a" : number(100 * share.get<double>(), 0) + "%") + " of the drop";
+}
+
+// explain.md's section of group k: the rank correlations, a row per candidate, and where each map's
+// strongest patches fall (on the object, on the container).
 std::string group_markdown(const CandidateGroup& g, int k, const ExplainOptions& o,
-                           const Rescored& r) {
+                           const Rescored& r, const Json& maps) {
   std::ostringstream table;
   table << "\n## Group " << k << ": " << g.task << ", scene seed " << g.seed << ", episode "
         << g.episode << ", step " << g.step << "\n\n"
@@ -310,6 +339,14 @@ std::string group_markdown(const CandidateGroup& g, int k, const ExplainOptions&
       if (i == c) mark = why;
     table << "| " << c << " | " << number(g.labels[c]) << " | " << number(g.distances[c]) << " | "
           << number(g.scores[c]) << " | " << number(r.scores[c]) << " | " << mark << " |\n";
+  }
+  if (!maps.empty()) {
+    table << "\nWhere each map's strongest patches fall: the rank of the strongest patch on the body "
+             "(1: the map's strongest) and the body's share of the score's positive drop.\n\n"
+          << "| candidate | camera | on the object | on the container |\n|---|---|---|---|\n";
+    for (const Json& m : maps)
+      table << "| " << m["candidate"].dump() << " | " << m["camera"].get<std::string>() << " | "
+            << region_text(m["object_region"]) << " | " << region_text(m["container_region"]) << " |\n";
   }
   return table.str();
 }
@@ -359,7 +396,7 @@ ExplainReport explain(Context& ctx, const ExplainOptions& o, const Log& log) {
     rescore(reader, k, v, o.scorer, r);
     const std::string stem = (fs::path(o.out) / ("group_" + std::to_string(k))).string();
     Json maps = draw_maps(g, k, v, o, r, stem + ".png", log);
-    report.markdown += group_markdown(g, k, o, r);
+    report.markdown += group_markdown(g, k, o, r, maps);
     write_file_atomic(md_file, report.markdown);
     write_file_atomic(stem + ".json", json_text(group_json(g, k, o, r, std::move(maps)), 1) + "\n");
     if (log) log("group " + std::to_string(k) + ": wrote " + stem + ".png and " + stem + ".json");

@@ -26,7 +26,9 @@
 #      random, constant, oracle_label and ideal on the same scenes, with paired intervals
 #      (mpc_scenes.py), the cup task again with the cup drawn red and with jittered colours (the
 #      colour cue), and the evaluation on the test dataset: OUT/test/test.md. A second look at
-#      the test set for one digest is refused unless FORCE=REASON, which the ledger records.
+#      the test set for one digest is refused unless FORCE=REASON, which the ledger records; and
+#      where the first trainer seed's model looks on OCCLUSION_EPISODES (default 20) of the test
+#      scenes' cup episodes (occlusion_maps.sh: OUT/test/occlusion/occlusion.md).
 #
 # What is already in OUT is reused: a dataset is resumed, a finished model or evaluation kept, a
 # training with checkpoints resumed. It is a benchmark, not a test: on 2 cores it takes hours (the
@@ -41,7 +43,7 @@
 #        FINETUNE_LR (default 0.0003), ENSEMBLE (variants of ARCHS, e.g. "v2rank v2dagger"),
 #        TRAIN_SET (KEY=VALUE words: `--set`s of the training set's generation only, e.g.
 #        "modes.6.weight=12 modes.6.decoy_share=0.5"; the test set stays configs/steer.yaml's),
-#        MPC_EPISODES (default: the protocol's validation.mpc_episodes), GROUP_EPISODES, WORKERS,
+#        MPC_EPISODES (default: the protocol's validation.mpc_episodes), GROUP_EPISODES, WORKERS, OCCLUSION_EPISODES,
 #        DENSEREWARD, PROTOCOL, TEST, FORCE, LEDGER)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -248,6 +250,11 @@ run_mpc "$test_dir/mpc_red_cup" "$test_seed" "$test_episodes" "${finals[@]}"
 mpc_extra=(--set 'mpc.tasks=[cup]' --set appearance.color_jitter=0.2 --set appearance.robot_color_jitter=0.25)
 run_mpc "$test_dir/mpc_jittered" "$test_seed" "$test_episodes" "${finals[@]}"
 mpc_extra=()
+# What the first trainer seed's model looks at on the test scenes' cup episodes: how often the
+# strongest occlusion patches fall on the cup and on the plate (OUT/test/occlusion/occlusion.md).
+# shellcheck disable=SC2086  # the settings are words without spaces (paths of OUT)
+bash "$root/experiments/steer/occlusion_maps.sh" "$test_dir/occlusion" "$test_seed" "${OCCLUSION_EPISODES:-20}" \
+  ${scoring[${finals[0]}]} > /dev/null
 runs=()
 for s in $validation_mpc_seeds; do runs+=("validation=$out/mpc/seed$s/baselines/mpc.json"); done
 proto check "$protocol" --runs "${runs[@]}" "test=$test_dir/mpc/baselines/mpc.json" >&2

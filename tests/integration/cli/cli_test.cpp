@@ -468,11 +468,24 @@ TEST(CliExplain, RankCorrelationsMapsAndBadInput) {
   for (const auto& m : j.at("maps")) {
     EXPECT_EQ(m.at("camera").get<std::string>(), "exterior");
     EXPECT_EQ(m.at("base").get<double>(), 0.5);
+    // The recording placed the can in the frame; no patch on it changes flaky's score: no rank.
+    const auto& can = m.at("object_region");
+    ASSERT_FALSE(can.is_null()) << m.dump();
+    EXPECT_TRUE(can.at("x").get<double>() >= 0 && can.at("x").get<double>() < 32) << can.dump();
+    EXPECT_GT(can.at("patches").get<int>(), 0) << can.dump();
+    EXPECT_TRUE(can.at("best_rank").is_null() && can.at("positive_share").is_null()) << can.dump();
+    EXPECT_FALSE(m.at("container_region").is_null()) << m.dump();
     EXPECT_EQ(m.at("drop").size(), 16u);  // 4 x 4 patches of 8 px over 32 px
     for (const auto& d : m.at("drop")) EXPECT_EQ(d.get<double>(), 0.0);
   }
   const cv::Mat png = cv::imread(dir + "/maps/group_1.png", cv::IMREAD_COLOR);
   EXPECT_FALSE(png.empty());
+  {
+    std::ifstream md(dir + "/maps/explain.md");
+    const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("| exterior | no patch on it lowers the score, n/a of the drop | no patch on it lowers the score"),
+              std::string::npos) << text;
+  }
 
   // A scorer that scores none of them fails the run, keeping the listing it wrote.
   r = run(fixtures + "explain " + groups + " --group 0 --scorer flaky --set scorer.every_frame=true --out " + dir +

@@ -434,9 +434,10 @@ struct CliRun {
   std::string output;  // stdout and stderr together
 };
 
-CliRun cli(const std::string& args) {
+// A shell command line's exit status and output.
+CliRun shell(const std::string& command) {
   CliRun r;
-  FILE* p = ::popen((std::string(DR_CLI) + " " + args + " 2>&1").c_str(), "r");
+  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
   if (p == nullptr) return r;
   char buf[4096];
   size_t n = 0;
@@ -445,6 +446,8 @@ CliRun cli(const std::string& args) {
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
 }
+
+CliRun cli(const std::string& args) { return shell(std::string(DR_CLI) + " " + args); }
 
 TEST_F(LearnedModel, CommandLineErrorsNameTheProblemAndKeepWhatWasWritten) {
   const std::string dir = scratch("cli");
@@ -578,6 +581,34 @@ TEST_F(LearnedModel, CandidateGroupsFromMpcTrainTheRankingLoss) {
     EXPECT_EQ(cameras, (std::set<std::string>{"exterior", "wrist"}));
     EXPECT_GT(largest, 0.0);
     EXPECT_TRUE(fs::exists(dir + "/explain/group_3.png"));
+    // The recording says where each candidate's exterior frame shows the object: the map's
+    // strongest patch on it is ranked among the scored patches, or not at all.
+    for (const auto& m : j.at("maps")) {
+      if (m.at("camera") != "exterior") continue;
+      const auto& object = m.at("object_region");
+      ASSERT_FALSE(object.is_null()) << m.dump();
+      EXPECT_GT(object.at("patches").get<int>(), 0) << object.dump();
+      if (!object.at("best_rank").is_null()) {
+        EXPECT_LE(object.at("best_rank").get<int>(), 16) << object.dump();
+      }
+    }
+  }
+  // experiments/steer/occlusion_stats.py counts those maps: a row per camera and body, the maps of
+  // the three candidates drawn.
+  r = shell("/usr/bin/python3 " + std::string(DR_SOURCE_DIR) + "/experiments/steer/occlusion_stats.py " + dir +
+            "/explain --json " + dir + "/occlusion.json");
+  ASSERT_EQ(r.code, 0) << r.output;
+  {
+    std::ifstream jf(dir + "/occlusion.json");
+    const nlohmann::json j = nlohmann::json::parse(jf);
+    std::set<std::string> rows;
+    for (const auto& row : j.at("rows")) {
+      rows.insert(row.at("camera").get<std::string>() + "/" + row.at("body").get<std::string>());
+      EXPECT_EQ(row.at("groups").get<int>(), 1) << row.dump();
+      EXPECT_GE(row.at("maps").get<int>(), 1) << row.dump();
+      EXPECT_LE(row.at("top").get<int>(), row.at("maps").get<int>()) << row.dump();
+    }
+    EXPECT_TRUE(rows.count("exterior/object") && rows.count("exterior/container")) << j.dump();
   }
 
   // Steering the model through the scenes it was trained on is refused; another mpc.seed passes

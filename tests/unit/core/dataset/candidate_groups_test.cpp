@@ -31,6 +31,9 @@ CandidateGroup group(int candidates, std::uint8_t base) {
     g.labels.push_back(0.1f * static_cast<float>(c));
     g.distances.push_back(0.3f - 0.01f * static_cast<float>(c));
     g.scores.push_back(0.05f * static_cast<float>(c));
+    // The object in view of both cameras, the container behind the wrist camera.
+    g.object_regions.push_back({{1.5f + c, 2.25f, 0.75f}, {4.0f, 5.0f + c, 2.5f}});
+    g.container_regions.push_back({{6.0f, 7.0f, 1.0f + c}, ImageRegion{}});
     auto& frames = g.frames.emplace_back();
     for (int f = 0; f < shape().frames_per_candidate(); ++f) {
       Image im;
@@ -70,6 +73,15 @@ TEST(CandidateGroups, WhatIsWrittenReadsBackExactly) {
   EXPECT_EQ(got.labels, want.labels);
   EXPECT_EQ(got.distances, want.distances);
   EXPECT_EQ(got.scores, want.scores);
+  ASSERT_EQ(got.object_regions.size(), 3u);
+  ASSERT_EQ(got.container_regions.size(), 3u);
+  for (size_t c = 0; c < 3; ++c)
+    for (size_t v = 0; v < 2; ++v) {
+      const ImageRegion &o = got.object_regions[c][v], &w = want.object_regions[c][v];
+      EXPECT_TRUE(o.x == w.x && o.y == w.y && o.radius == w.radius) << c << " " << v;
+      EXPECT_EQ(got.container_regions[c][v].known(), v == 0);
+    }
+  for (size_t c = 0; c < 3; ++c) EXPECT_EQ(got.container_regions[c][0].radius, 1.0f + static_cast<float>(c));
   const auto frames = r.frames(0);
   ASSERT_EQ(frames.size(), 3u);
   for (size_t c = 0; c < 3; ++c)
@@ -95,8 +107,23 @@ TEST(CandidateGroups, AGroupThatDoesNotFitTheShapeIsRefusedAndTheOthersKept) {
     CandidateGroup unlabelled = group(2, 0);
     unlabelled.labels.pop_back();
     EXPECT_THROW(w.write(unlabelled), RunError);
+    CandidateGroup one_camera = group(2, 0);
+    one_camera.container_regions[1].pop_back();
+    try {
+      w.write(one_camera);
+      ADD_FAILURE() << "regions of one camera were written to a file of two";
+    } catch (const RunError& e) {
+      EXPECT_NE(std::string(e.what()).find("container regions of 1 cameras, not 2"), std::string::npos) << e.what();
+    }
+    CandidateGroup unplaced = group(2, 0);  // a recording without regions: none written, none read
+    unplaced.object_regions.clear();
+    unplaced.container_regions.clear();
+    w.write(unplaced);
   }
-  EXPECT_EQ(CandidateGroupReader(path("b.h5")).groups().size(), 1u);
+  const CandidateGroupReader r(path("b.h5"));
+  ASSERT_EQ(r.groups().size(), 2u);
+  EXPECT_EQ(r.groups()[0].object_regions.size(), 2u);
+  EXPECT_TRUE(r.groups()[1].object_regions.empty() && r.groups()[1].container_regions.empty());
 }
 
 TEST(CandidateGroups, DamagedAndForeignFilesAreErrorsNamingThem) {

@@ -125,6 +125,33 @@ TEST(Occlusion, OnlyPatchesOverWhatTheScorerReadsLowerItsScore) {
   EXPECT_EQ(x.frames[1].pixels, frame_with_square(30, 12, 6).pixels);
 }
 
+// A disc over what the scorer reads holds the map's strongest patch and all of the drop; a disc
+// elsewhere ranks nothing (no patch on it lowers the score) and holds none of it.
+TEST(Occlusion, ADiscOverWhatTheScorerReadsHoldsTheStrongestPatchAndTheDrop) {
+  Input x;
+  SquareScorer scorer(0, false);
+  const std::vector<OcclusionMap> maps = occlusion_maps(scorer, x.in, patches(8, 4));
+  const RegionShare on = region_share(maps[0], 33, 15, 3);
+  EXPECT_EQ(on.best_rank, 1);
+  EXPECT_EQ(on.scored, 121);
+  EXPECT_GT(on.patches, 0);
+  EXPECT_DOUBLE_EQ(on.positive_share, 1.0);
+  const RegionShare off = region_share(maps[0], 6, 40, 4);
+  EXPECT_EQ(off.best_rank, 0);
+  EXPECT_GT(off.patches, 0);
+  EXPECT_DOUBLE_EQ(off.positive_share, 0.0);
+  // A disc grazing the square's patches ranks below the strongest: patches covering the whole square
+  // lower the score more than one that covers its corner only.
+  const RegionShare edge = region_share(maps[0], 26, 10, 1.5);  // of its patches, (24, 8) holds a corner of the square
+  EXPECT_GT(edge.best_rank, 1);
+  EXPECT_GT(edge.positive_share, 0.0);
+  EXPECT_LT(edge.positive_share, 1.0);
+  // Nothing lowered the other camera's score: no rank, no share.
+  const RegionShare flat = region_share(maps[1], 33, 15, 3);
+  EXPECT_EQ(flat.best_rank, 0);
+  EXPECT_TRUE(std::isnan(flat.positive_share));
+}
+
 TEST(Occlusion, AnotherCamerasHistoryFrameIsHiddenToo) {
   Input x;
   SquareScorer scorer(1, true);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/common/errors.h"
 #include "core/mpc/mpc_runner.h"
@@ -341,6 +342,26 @@ TEST(Mpc, RecordedGroupsHoldWhatTheScorerSaw) {
         EXPECT_EQ(g.frames[c][f].width, 32);
         EXPECT_EQ(g.frames[c][f].pixels, scorer.inputs[k][c][f]) << "step " << k << " candidate " << c << " frame " << f;
       }
+      // Where the candidate's current exterior frame shows the lemon: its yellow pixels lie in the
+      // recorded disc, whose centre is in the frame; the container is placed in view too.
+      ASSERT_EQ(g.object_regions.at(c).size(), 2u);
+      ASSERT_EQ(g.container_regions.at(c).size(), 2u);
+      const ImageRegion& lemon = g.object_regions[c][0];
+      ASSERT_TRUE(lemon.known() && g.container_regions[c][0].known());
+      EXPECT_TRUE(lemon.x >= 0 && lemon.x < 32 && lemon.y >= 0 && lemon.y < 32 && lemon.radius > 0.5f)
+          << lemon.x << "," << lemon.y << " r " << lemon.radius;
+      const Image& current = g.frames[c][2];  // exterior: history 2, then the current frame
+      int yellow = 0, outside = 0;
+      for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 32; ++x) {
+          const std::uint8_t* p = &current.pixels[(static_cast<size_t>(y) * 32 + static_cast<size_t>(x)) * 3];
+          if (p[0] > 100 && p[1] > 80 && p[2] * 2 < p[1]) {
+            ++yellow;
+            outside += std::hypot(x + 0.5 - lemon.x, y + 0.5 - lemon.y) > lemon.radius + 1;
+          }
+        }
+      EXPECT_GT(yellow, 0) << "step " << k << " candidate " << c;
+      EXPECT_EQ(outside, 0) << "step " << k << " candidate " << c << ": yellow pixels outside the lemon's disc";
     }
   }
   // Without a scorer the recording's cameras are rendered; oracle_label picks the best label.
