@@ -21,16 +21,23 @@ setup() {
 }
 log() { echo "[$name $(( $(date +%s) - start )) s] $*" >&2; }
 
-dataset() {  # NAME CONFIG SEED EPISODES_PER_MODE
-  local dir=$out/data/$1
+# generate_once DIR CONFIG ARGS...: the dataset in DIR kept when finished, resumed when a run was
+# interrupted, else generated from CONFIG with ARGS (and $workers workers, no previews). $cli,
+# $workers and `log` must be set.
+generate_once() {
+  local dir=$1 config=$2
+  shift 2
   if [ -f "$dir/stats.json" ] && ! [ -d "$dir/pending" ]; then log "using $dir"; return; fi
   log "generating $dir"
   if [ -f "$dir/run.json" ]; then
-    "$cli" generate "$root/configs/$2" --resume "$dir" --workers "$workers"
+    "$cli" generate "$config" --resume "$dir" --workers "$workers"
   else
-    "$cli" generate "$root/configs/$2" --episodes-per-mode "$4" --seed "$3" --workers "$workers" --no-previews \
-      "${small[@]}" --out "$dir"
+    "$cli" generate "$config" "$@" --workers "$workers" --no-previews --out "$dir"
   fi
+}
+
+dataset() {  # NAME CONFIG SEED EPISODES_PER_MODE: the recipe's 96 px dataset
+  generate_once "$out/data/$1" "$root/configs/$2" --episodes-per-mode "$4" --seed "$3" "${small[@]}"
 }
 
 train_models() {  # TRAIN... : $workers trainings at once, one thread each (the trainer's speed per thread is nearly flat on 2 cores)

@@ -67,18 +67,13 @@ finetune_lr=${FINETUNE_LR:-0.0003}
 ensemble=${ENSEMBLE:-}
 workers=${WORKERS:-2}
 mkdir -p "$out/models" "$out/eval" "$out/mpc" "$out/groups"
+# shellcheck source=../common/datasets.sh
+source "$root/experiments/common/datasets.sh"  # generate_once (its recipe's own functions are not used here)
 start=$(date +%s)
 log() { echo "[steer $(( $(date +%s) - start )) s] $*" >&2; }
 
-dataset() {  # NAME SEED EPISODES
-  local dir=$out/data/$1
-  if [ -f "$dir/stats.json" ] && ! [ -d "$dir/pending" ]; then log "using $dir"; return; fi
-  log "generating $dir"
-  if [ -f "$dir/run.json" ]; then
-    "$cli" generate "$root/configs/steer.yaml" --resume "$dir" --workers "$workers"
-  else
-    "$cli" generate "$root/configs/steer.yaml" --episodes "$3" --seed "$2" --workers "$workers" --no-previews --out "$dir" "${@:4}"
-  fi
+dataset() {  # NAME SEED EPISODES [GENERATE ARGS...]: configs/steer.yaml's 224 px episodes
+  generate_once "$out/data/$1" "$root/configs/steer.yaml" --episodes "$3" --seed "$2" "${@:4}"
 }
 train_set=()
 for kv in ${TRAIN_SET:-}; do train_set+=(--set "$kv"); done  # word-split: settings without spaces
