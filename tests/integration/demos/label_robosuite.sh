@@ -38,14 +38,18 @@ with h5py.File(sys.argv[2], "r+") as f:
 EOF
 }
 move "$demos/demo.hdf5" "$work/moved.hdf5"
+# The shipped config's cameras at 64 px: the test checks that both are drawn, not their 224 px
+# (rendering is most of labelling's time; bench --label measures it at the config's size).
+sed -e 's/width: 224, height: 224/width: 64, height: 64/' "$src/configs/label_robosuite.yaml" > "$work/label_small.yaml"
+grep -q "width: 64, height: 64" "$work/label_small.yaml" || { echo "configs/label_robosuite.yaml has no 224 px camera to shrink"; exit 1; }
 # Lift with both cameras; PickPlaceCan (20 demos of 150-370 frames) without images, to keep the
 # test short: its labels are the same either way.
 for env in lift pickplacecan; do
   images=""
   if [ $env = lift ]; then cp "$work/moved.hdf5" "$work/moved_$env.hdf5"; else
     images=--no-images; move "$(dirname "$demos")/$env/demo.hdf5" "$work/moved_$env.hdf5"; fi
-  "$cli" label "$work/moved_$env.hdf5" --out "$work/ds_$env" --assets "$assets" $images > "$work/label_$env.txt" 2>&1 \
-    || { cat "$work/label_$env.txt"; exit 1; }
+  "$cli" label "$work/moved_$env.hdf5" --out "$work/ds_$env" --config "$work/label_small.yaml" --assets "$assets" $images \
+    > "$work/label_$env.txt" 2>&1 || { cat "$work/label_$env.txt"; exit 1; }
   grep -q "labelled 20 demonstrations" "$work/label_$env.txt" || { cat "$work/label_$env.txt"; exit 1; }
   "$python" - "$work/ds_$env" "$(dirname "$demos")/$env" "$images" <<'EOF'
 import json, sys
@@ -83,7 +87,7 @@ with h5py.File(demos + "/demo.hdf5", "r") as src, h5py.File(demos + "/reference.
         assert rewards[0] < 0.05 and rewards.max() > rewards[0], (name, rewards[0], rewards.max())
         for cam in ([] if no_images else ["exterior", "wrist"]):
             images = demo["obs"][cam + "_image"]
-            assert images.shape[0] == T and images.shape[1:] == (224, 224, 3), images.shape
+            assert images.shape[0] == T and images.shape[1:] == (64, 64, 3), images.shape
             assert images[T // 2].std() > 10, f"{name}: a flat {cam} image"
 n = len(report)
 print(f"{demos}: {n} demos: contact within 2 frames {contact_ok}, lift-off within 2 frames {lift_ok}, success agrees {agree}")
@@ -136,7 +140,6 @@ set -e
   || { cat "$work/again.txt"; echo "an --out holding a dataset was not refused (rc $rc)"; exit 1; }
 # bench --label: both runs timed in one, on small images (2 demos against one generated episode).
 first_two "$work/moved.hdf5" "$work/two.hdf5"
-sed -e 's/width: 224, height: 224/width: 64, height: 64/' "$src/configs/label_robosuite.yaml" > "$work/label_small.yaml"
 "$cli" bench "$src/configs/default.yaml" --label "$work/two.hdf5" --label-config "$work/label_small.yaml" --label-assets "$assets" \
   --episodes-per-mode 1 --set cameras.0.width=64 --set cameras.0.height=64 --set cameras.1.width=64 \
   --set cameras.1.height=64 --out "$work/bench" > "$work/bench.txt" 2>&1 || { cat "$work/bench.txt"; exit 1; }
