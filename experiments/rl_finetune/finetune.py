@@ -328,6 +328,18 @@ def finetune(job):
 
 # ---------------------------------------------------------------------------------------------
 
+def recorded(args):
+    """The options as results.json keeps them: paths inside the repository relative to its root, so a
+    committed result names no machine's folders."""
+    root = os.path.realpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+    out = dict(vars(args))
+    for key in ("config", "model", "model_dataset", "out"):
+        path = out.get(key)
+        if path and os.path.isabs(path) and os.path.realpath(path).startswith(root + os.sep):
+            out[key] = os.path.relpath(os.path.realpath(path), root)
+    return out
+
+
 def t95(dof):
     """The two-sided 95% quantile of Student's t with `dof` degrees of freedom."""
     from scipy.stats import t
@@ -483,7 +495,7 @@ def main():
             log(f"{r['row']} seed {r['seed']}: success {c[0]['success']:.2f} -> {c[-1]['success']:.2f}, "
                 f"grasp {c[0]['grasp']:.2f} -> {c[-1]['grasp']:.2f} ({r['wall_s']:.0f} s)")
     summary, table = summarise(runs, rows, args)
-    json.dump({"args": vars(args), "rows": summary, "wall_s": round(time.time() - t0, 1)},
+    json.dump({"args": recorded(args), "rows": summary, "wall_s": round(time.time() - t0, 1)},
               open(os.path.join(args.out, "results.json"), "w"), indent=1)
     with open(os.path.join(args.out, "results.md"), "w") as f:
         f.write(f"{eval_kind(args)} scenes: {args.eval_scenes}; {args.steps} PPO env steps per run; {args.demos} demonstrations\n\n")

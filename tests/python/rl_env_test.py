@@ -482,6 +482,7 @@ class Finetune(unittest.TestCase):
         with open(os.path.join(self.out, "results.json")) as f:
             results = json.load(f)
         self.assertEqual(sorted(results["rows"]), sorted(["sparse", "shaped_learned", "shaped_oracle", "ppo_learned"]))
+        self.assertEqual(results["args"]["config"], os.path.join("configs", "rl.yaml"))  # no machine's folders
         for row, r in results["rows"].items():
             self.assertEqual(r["steps"], [0, 200, 400], row)
             self.assertTrue(all(0 <= x <= 1 for x in r["success_mean"]), row)
