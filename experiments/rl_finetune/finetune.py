@@ -475,9 +475,11 @@ def main():
             f"(95% Wilson {e['success_ci95'][0]:.2f}-{e['success_ci95'][1]:.2f}), grasp {e['grasp']:.2f}")
         return
 
+    # Seed by seed, every row of a seed before the next seed's: a run cut short still leaves whole
+    # seeds, which the paired differences need.
     jobs, runs = [], []
-    for row in rows:
-        for s in seeds:
+    for s in seeds:
+        for row in rows:
             path = os.path.join(args.out, "runs", f"{row}_{s}.json")
             if os.path.exists(path):
                 runs.append(json.load(open(path)))
