@@ -12,7 +12,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 cli=${DENSEREWARD:-$root/build/bin/densereward}
-[ $# -ge 3 ] || { sed -n 2,12p "$0" >&2; exit 2; }
+[ $# -ge 3 ] || { sed -n 2,11p "$0" >&2; exit 2; }
 out=$1 seed=$2 episodes=$3
 shift 3
 steps=${STEPS:-"2 5 8"} task=${TASK:-cup}
