@@ -43,6 +43,7 @@ struct MpcRunner::Episode {
   std::vector<CameraSpec> cams;  // scored cameras: the lanes' renderer cameras 0..views-1
   int views = 0;
   bool sees = false;             // the scorer is given images
+  bool recording = false;        // the decisions' groups are kept (their image regions computed)
   int history = 0;               // history frames the scorer (or the recording) sees
   double stride = kDefaultHistoryStride;
   std::vector<ArmAction> candidates;
@@ -106,6 +107,7 @@ ImageRegion region_of(const Renderer& r, const ArmSession& s, int cam, int index
 // cameras (the scorer's, or a recording's when the scorer sees no images) on the lanes' renderers,
 // and the video camera.
 void MpcRunner::open(Episode& e, Scorer* scorer, bool recording) {
+  e.recording = recording;
   e.lanes.reserve(lanes_.size());
   for (const MpcLane& lane : lanes_) e.lanes.emplace_back(factory_, episode_, *lane.physics);
   e.main().start(e.seed, e.task, o_.container, "mpc: the scene of task '" + e.task + "'");
@@ -249,7 +251,7 @@ std::vector<MpcRunner::Rollout> MpcRunner::roll_out(Episode& e, const ArmSession
             ++next;
           }
         });
-        if (!render_at.empty())
+        if (e.recording && !render_at.empty())
           for (int v = 0; v < e.views; ++v) {  // the renderer's last render of v: the candidate's end
             out.object_regions.push_back(region_of(renderer, session, v, session.parts().object));
             out.container_regions.push_back(region_of(renderer, session, v, session.parts().container));
